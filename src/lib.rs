@@ -1,0 +1,19 @@
+//! navsim: planar robot motion planning with the Lyapunov-based control laws
+//! of Prasad, Sharma and Vanualailai.
+//!
+//! Data flows one way through the stages, each a module with one job:
+//!
+//! ```text
+//! syntax   (pest grammar → syntax tree with byte spans)
+//!   → model    (name resolution, constant evaluation, validation → typed Scenario, diagnostics)
+//!   → dynamics (the paper's control laws as vector fields)
+//!   → solver   (integrators, events, outcomes, Lyapunov audit, observers)
+//!   → front-ends: cli, tui, batch, gen, plot
+//! ```
+//!
+//! No stage reaches back: the solver never sees syntax, the front-ends never
+//! evaluate the control law themselves.
+
+pub mod cli;
+pub mod model;
+pub mod syntax;

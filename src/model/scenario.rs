@@ -1,0 +1,262 @@
+//! The validated, typed scenario model: what every later stage consumes.
+//!
+//! A value of these types is only ever produced by [`crate::model::compile`]
+//! (or built by hand in tests), and it guarantees what the syntax tree does
+//! not: defaults applied, angles in radians, loops and sweeps unrolled, every
+//! number finite, every positive quantity positive, and every obstacle
+//! carrying the byte span of the text it came from. The solver and the
+//! front-ends never look at syntax.
+
+use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
+
+/// A point or a vector of the plane, in workspace units.
+pub type Vec2 = Vector2<f64>;
+
+/// A byte range `[start, end)` into the source file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+pub struct Span {
+    pub start: usize,
+    pub end: usize,
+}
+
+impl Span {
+    pub fn new(start: usize, end: usize) -> Self {
+        Span { start, end }
+    }
+    pub fn len(&self) -> usize {
+        self.end - self.start
+    }
+    pub fn is_empty(&self) -> bool {
+        self.start == self.end
+    }
+}
+
+impl From<Span> for miette::SourceSpan {
+    fn from(span: Span) -> Self {
+        (span.start, span.len()).into()
+    }
+}
+
+/// Every scenario of one compiled `.nav` file, in source order.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ScenarioFile {
+    pub scenarios: Vec<Scenario>,
+}
+
+/// One scenario (or one instance of a swept scenario), ready to simulate.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Scenario {
+    /// `fig1`, or `fig1[d_max=2,speed=0.5]` for a sweep instance.
+    pub name: String,
+    /// The values bound by `sweep` for this instance, in declaration order;
+    /// empty when the scenario has no sweep.
+    pub sweep: Vec<SweepValue>,
+    pub robot: Robot,
+    pub target: Target,
+    /// The scenario-wide sensing margin `d_max` (> 0), Definition 3.
+    pub d_max: f64,
+    /// Fixed obstacles in source order (loops unrolled).
+    pub obstacles: Vec<Obstacle>,
+    pub workspace: Workspace,
+    pub solver: SolverSettings,
+    /// The whole `scenario "…" { … }` block.
+    pub span: Span,
+}
+
+/// One `NAME = value` binding of a sweep instance.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepValue {
+    pub name: String,
+    pub value: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Robot {
+    PointMass(PointMass),
+    RpArm(RpArm),
+}
+
+impl Robot {
+    /// The initial position of the point mass, or of the arm's end-effector.
+    pub fn start(&self) -> Vec2 {
+        match self {
+            Robot::PointMass(p) => p.start,
+            Robot::RpArm(a) => a.start,
+        }
+    }
+    /// `|v0|`, the initial speed (> 0).
+    pub fn speed(&self) -> f64 {
+        match self {
+            Robot::PointMass(p) => p.speed,
+            Robot::RpArm(a) => a.speed,
+        }
+    }
+    /// The protective radius `r_p` by which obstacles are inflated (0 for the arm).
+    pub fn radius(&self) -> f64 {
+        match self {
+            Robot::PointMass(p) => p.radius,
+            Robot::RpArm(_) => 0.0,
+        }
+    }
+    /// `point_mass` or `rp_arm`, as written in the language.
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            Robot::PointMass(_) => "point_mass",
+            Robot::RpArm(_) => "rp_arm",
+        }
+    }
+}
+
+/// The point-mass robot of Section II: a disk of radius `r_p` at `(x, y)`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PointMass {
+    pub start: Vec2,
+    /// `|v0|` (default 1, > 0).
+    pub speed: f64,
+    /// The protective radius `r_p` (default 0, ≥ 0).
+    pub radius: f64,
+}
+
+/// The planar RP manipulator of Section VIII, anchored at the origin.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RpArm {
+    /// `ℓ`, the fixed length of the revolute first link (> 0).
+    pub link: f64,
+    /// The end-effector's start; `r(0) = ‖start‖ − ℓ > 0`, `θ(0) = atan2`.
+    pub start: Vec2,
+    /// `|v0|` of the end-effector (default 1, > 0).
+    pub speed: f64,
+    /// Upper bound on the prismatic extension `r`, when the arm has one.
+    pub max_extension: Option<f64>,
+}
+
+impl RpArm {
+    /// The initial joint state `(r(0), θ(0))`, eq. (6).
+    pub fn initial_joints(&self) -> (f64, f64) {
+        (self.start.norm() - self.link, self.start.y.atan2(self.start.x))
+    }
+}
+
+/// The target disk `T` of Definition 1.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Target {
+    /// The equilibrium point `e = (p1, p2)`.
+    pub center: Vec2,
+    /// `r_t` (default 0.1, > 0).
+    pub radius: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ObstacleShape {
+    Ellipse,
+    Circle,
+}
+
+/// A fixed elliptical obstacle `FO_l` of Definition 2, possibly rotated.
+///
+/// A circle is an ellipse with equal semi-axes; `shape` only records how it
+/// was written.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Obstacle {
+    pub label: Option<String>,
+    pub shape: ObstacleShape,
+    /// `(o_1l, o_2l)`.
+    pub center: Vec2,
+    /// The semi-axes `(a_l, b_l)` before inflation by the robot radius (> 0).
+    pub semi_axes: Vec2,
+    /// Rotation of the `a` axis from the x axis, radians (0 = the paper's case).
+    pub angle: f64,
+    /// This obstacle's own sensing margin, overriding the scenario's.
+    pub d_max: Option<f64>,
+    /// The obstacle's block in the source.
+    pub span: Span,
+}
+
+impl Obstacle {
+    /// The label when it has one, else `#index` (0-based, source order).
+    pub fn display_name(&self, index: usize) -> String {
+        match &self.label {
+            Some(label) => format!("\"{label}\""),
+            None => format!("#{index}"),
+        }
+    }
+    /// The sensing margin in force for this obstacle.
+    pub fn effective_d_max(&self, scenario_d_max: f64) -> f64 {
+        self.d_max.unwrap_or(scenario_d_max)
+    }
+}
+
+/// The axis-aligned rectangle the robot is meant to stay in.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Workspace {
+    pub min: Vec2,
+    pub max: Vec2,
+    /// False when the rectangle was derived (bounding box plus a margin).
+    pub explicit: bool,
+}
+
+impl Workspace {
+    pub fn contains(&self, p: Vec2) -> bool {
+        p.x >= self.min.x && p.x <= self.max.x && p.y >= self.min.y && p.y <= self.max.y
+    }
+}
+
+/// Integrator choice and its settings, each with a documented default.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "method", rename_all = "snake_case")]
+pub enum SolverSettings {
+    /// The classical fixed-step fourth-order Runge–Kutta scheme the paper uses.
+    Rk4 {
+        /// Step size (default 0.01, > 0).
+        dt: f64,
+        /// Simulated time limit (default 1000, > 0).
+        t_max: f64,
+        /// Distance from the target centre that counts as converged (default 1e-3, > 0).
+        tolerance: f64,
+    },
+    /// Dormand–Prince 5(4) with error control.
+    Dopri5 {
+        /// Relative tolerance (default 1e-8, > 0).
+        rtol: f64,
+        /// Absolute tolerance (default 1e-10, > 0).
+        atol: f64,
+        /// Simulated time limit (default 1000, > 0).
+        t_max: f64,
+        /// Distance from the target centre that counts as converged (default 1e-3, > 0).
+        tolerance: f64,
+    },
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        SolverSettings::Rk4 { dt: 0.01, t_max: 1000.0, tolerance: 1e-3 }
+    }
+}
+
+impl SolverSettings {
+    pub const DEFAULT_RTOL: f64 = 1e-8;
+    pub const DEFAULT_ATOL: f64 = 1e-10;
+
+    pub fn t_max(&self) -> f64 {
+        match self {
+            SolverSettings::Rk4 { t_max, .. } | SolverSettings::Dopri5 { t_max, .. } => *t_max,
+        }
+    }
+    pub fn tolerance(&self) -> f64 {
+        match self {
+            SolverSettings::Rk4 { tolerance, .. } | SolverSettings::Dopri5 { tolerance, .. } => {
+                *tolerance
+            }
+        }
+    }
+    /// `rk4` or `dopri5`, as written in the language.
+    pub fn method_name(&self) -> &'static str {
+        match self {
+            SolverSettings::Rk4 { .. } => "rk4",
+            SolverSettings::Dopri5 { .. } => "dopri5",
+        }
+    }
+}

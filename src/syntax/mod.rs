@@ -1,0 +1,1 @@
+//! The pest grammar (`grammar/navsim.pest`) and the syntax tree with spans.
