@@ -14,6 +14,12 @@
 //! No stage reaches back: the solver never sees syntax, the front-ends never
 //! evaluate the control law themselves.
 
+pub mod batch;
 pub mod cli;
+pub mod dynamics;
+pub mod gen;
 pub mod model;
+pub mod plot;
+pub mod solver;
 pub mod syntax;
+pub mod tui;

@@ -5,6 +5,13 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod batch;
+mod check;
+mod compile;
+mod gen;
+mod plot;
+mod run;
+
 /// Exit statuses shared by every subcommand.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Exit {
@@ -39,9 +46,30 @@ struct Cli {
 }
 
 #[derive(Debug, Subcommand)]
-enum Command {}
+enum Command {
+    /// Compile scenario files and report every diagnostic.
+    Check(check::CheckArgs),
+    /// Print the validated model of a scenario file as JSON or YAML.
+    Compile(compile::CompileArgs),
+    /// Simulate a scenario: live in the terminal, or headless with a summary.
+    Run(run::RunArgs),
+    /// Run every scenario of many files in parallel and tabulate the results.
+    Batch(batch::BatchArgs),
+    /// Generate random valid scenario files.
+    Gen(gen::GenArgs),
+    /// Draw a publication-style SVG figure of a run.
+    Plot(plot::PlotArgs),
+}
 
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
-    match cli.command {}
+    let exit = match cli.command {
+        Command::Check(args) => check::run(args),
+        Command::Compile(args) => compile::run(args),
+        Command::Run(args) => run::run(args),
+        Command::Batch(args) => batch::run(args),
+        Command::Gen(args) => gen::run(args),
+        Command::Plot(args) => plot::run(args),
+    };
+    exit.into()
 }

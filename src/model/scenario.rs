@@ -135,7 +135,10 @@ pub struct RpArm {
 impl RpArm {
     /// The initial joint state `(r(0), θ(0))`, eq. (6).
     pub fn initial_joints(&self) -> (f64, f64) {
-        (self.start.norm() - self.link, self.start.y.atan2(self.start.x))
+        (
+            self.start.norm() - self.link,
+            self.start.y.atan2(self.start.x),
+        )
     }
 }
 
@@ -232,7 +235,11 @@ pub enum SolverSettings {
 
 impl Default for SolverSettings {
     fn default() -> Self {
-        SolverSettings::Rk4 { dt: 0.01, t_max: 1000.0, tolerance: 1e-3 }
+        SolverSettings::Rk4 {
+            dt: 0.01,
+            t_max: 1000.0,
+            tolerance: 1e-3,
+        }
     }
 }
 

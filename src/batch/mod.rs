@@ -1,0 +1,1 @@
+//! `navsim batch`: many runs in parallel, tabulated.

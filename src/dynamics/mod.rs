@@ -1,0 +1,1 @@
+//! The paper's control laws as vector fields: one file per robot kind.

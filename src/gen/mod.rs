@@ -1,0 +1,1 @@
+//! `navsim gen`: random valid scenarios (Assumption 1 respected).

@@ -1,0 +1,1 @@
+//! `navsim plot`: publication-style SVG figures.

@@ -1,0 +1,1 @@
+//! Integrators, events, outcomes, the Lyapunov audit and the observer stream.
