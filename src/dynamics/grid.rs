@@ -5,23 +5,22 @@
 //! (`α_l = 0`, Definition 3), so summing over the obstacles whose zone box
 //! contains the point, in ascending index order, adds the same terms in the
 //! same order as the plain sum over all of them: the result is identical to
-//! the last bit. Two things make that hold:
-//!
-//! - each box is the exact bounding box of the rotated, inflated zone ellipse
-//!   (semi-axes `a + r_p + d_max`, `b + r_p + d_max`), padded by far more than
-//!   the rounding error of any evaluation of `D_l < 1`, so no point the
-//!   engine counts as inside a zone lies outside its box;
-//! - zones too large for their box to mean anything in floating point
-//!   (semi-axes past [`HUGE_EXTENT`], where `1/A²` underflows and `D_l`
-//!   evaluates to 0 everywhere) are kept in a list returned at every point.
+//! the last bit. For that, no point where the engine *evaluates* `D_l < 1`
+//! may lie outside obstacle `l`'s box, rounding included. So each box is
+//! derived from the very coefficients the engine evaluates — the zone's
+//! quadratic form `D(d) = xx·dx² + xy·dx·dy + yy·dy²` of the offset from the
+//! centre, which already carries the inflation by the robot radius, the
+//! obstacle's own `d_max` and its rotation — and padded by far more than the
+//! rounding error of that evaluation. Forms for which that bound does not
+//! hold (too elongated, non-finite, or so large that `D_l` underflows to 0 at
+//! any distance) are not boxed: they are returned at every point.
 //!
 //! The grid is built once per scenario; a query allocates nothing and costs
-//! two multiplications, two comparisons and a slice lookup.
+//! two multiplications, four comparisons and a slice lookup.
 
-use crate::model::{Obstacle, Scenario, Vec2};
+use crate::model::Vec2;
 
-/// Half-extents above this are treated as covering the whole plane: the
-/// engine's `1/A²` is then below `1e-300` and `D_l` is 0 at any distance.
+/// Half-extents above this are treated as covering the whole plane.
 pub const HUGE_EXTENT: f64 = 1e150;
 
 /// A zone box spanning more cells than this (in x times y) is not stored in
@@ -29,9 +28,26 @@ pub const HUGE_EXTENT: f64 = 1e150;
 /// memory by `MAX_CELLS_PER_BOX · q` entries however the zones overlap.
 const MAX_CELLS_PER_BOX: usize = 64;
 
-/// Relative padding of every box: many orders of magnitude above the few
-/// ulps of rounding in `D_l`, many below any geometric meaning.
-const RELATIVE_PAD: f64 = 1e-9;
+/// Forms with `det < MIN_CONDITION · xx · yy` (a zone more than about 10⁴
+/// times longer than wide) are returned everywhere: for them the rounding
+/// of `D_l` is no longer small against the padding below.
+const MIN_CONDITION: f64 = 1e-8;
+
+/// Relative padding of every box. Evaluating `D_l` rounds by at most a few
+/// ulps times the form's condition number (≤ 1/[`MIN_CONDITION`]), about
+/// 1e-7 of `D_l`; this is ten times that, and far below geometric meaning.
+const RELATIVE_PAD: f64 = 1e-6;
+
+/// The sensing zone of one obstacle as the engine evaluates it:
+/// `D_l < 1` exactly when `xx·dx² + xy·dx·dy + yy·dy² < 1` for the offset
+/// `d = x − center`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ZoneForm {
+    pub center: Vec2,
+    pub xx: f64,
+    pub xy: f64,
+    pub yy: f64,
+}
 
 /// An axis-aligned box `[min, max]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -41,23 +57,28 @@ pub struct Aabb {
 }
 
 impl Aabb {
-    /// The padded bounding box of the sensing zone of `obstacle` for a robot
-    /// of radius `robot_radius`, with the zone margin `d_max` in force.
+    /// The padded bounding box of `{d : D(d) ≤ 1}`, or `None` when the zone
+    /// cannot be boxed reliably (see the module docs).
     ///
-    /// For an ellipse with semi-axes `A`, `B` rotated by `φ`, the half-widths
-    /// are `hypot(A cos φ, B sin φ)` and `hypot(A sin φ, B cos φ)`.
-    pub fn of_sensing_zone(obstacle: &Obstacle, robot_radius: f64, d_max: f64) -> Aabb {
-        let a = obstacle.semi_axes.x + robot_radius + d_max;
-        let b = obstacle.semi_axes.y + robot_radius + d_max;
-        let (sin, cos) = obstacle.angle.sin_cos();
-        let half = Vec2::new((a * cos).hypot(b * sin), (a * sin).hypot(b * cos));
-        let c = obstacle.center;
-        let pad = |h: f64, c: f64| h * (1.0 + RELATIVE_PAD) + c.abs() * 8.0 * f64::EPSILON;
-        let half = Vec2::new(pad(half.x, c.x), pad(half.y, c.y));
-        Aabb {
-            min: c - half,
-            max: c + half,
+    /// For the positive definite form `[[xx, xy/2], [xy/2, yy]]` with
+    /// determinant `det`, the ellipse's half-widths are `√(yy/det)` in x and
+    /// `√(xx/det)` in y.
+    pub fn of_zone(zone: &ZoneForm) -> Option<Aabb> {
+        let ZoneForm { center, xx, xy, yy } = *zone;
+        let det = xx * yy - 0.25 * xy * xy;
+        let well_conditioned = xx > 0.0 && yy > 0.0 && det > MIN_CONDITION * xx * yy;
+        if !(well_conditioned && det.is_finite() && center.x.is_finite() && center.y.is_finite()) {
+            return None;
         }
+        let half = |coefficient: f64, c: f64| {
+            (coefficient / det).sqrt() * (1.0 + RELATIVE_PAD) + c.abs() * 8.0 * f64::EPSILON
+        };
+        let half = Vec2::new(half(yy, center.x), half(xx, center.y));
+        let huge = !(half.x <= HUGE_EXTENT && half.y <= HUGE_EXTENT);
+        (!huge).then(|| Aabb {
+            min: center - half,
+            max: center + half,
+        })
     }
 
     pub fn contains(&self, p: Vec2) -> bool {
@@ -71,26 +92,6 @@ impl Aabb {
     fn height(&self) -> f64 {
         self.max.y - self.min.y
     }
-
-    /// False for boxes that cannot be placed in a grid: non-finite, or so
-    /// large that the zone test no longer depends on the distance.
-    fn is_gridable(&self) -> bool {
-        let finite = self.min.x.is_finite()
-            && self.min.y.is_finite()
-            && self.max.x.is_finite()
-            && self.max.y.is_finite();
-        finite && self.width() <= HUGE_EXTENT && self.height() <= HUGE_EXTENT
-    }
-}
-
-/// The sensing-zone boxes of every obstacle of `scenario`, in source order.
-pub fn sensing_zone_boxes(scenario: &Scenario) -> Vec<Aabb> {
-    let radius = scenario.robot.radius();
-    scenario
-        .obstacles
-        .iter()
-        .map(|o| Aabb::of_sensing_zone(o, radius, o.effective_d_max(scenario.d_max)))
-        .collect()
 }
 
 /// Obstacle indices bucketed by grid cell (compressed rows: the entries of
@@ -108,25 +109,18 @@ pub struct ZoneGrid {
 }
 
 impl ZoneGrid {
-    /// The grid over the sensing zones of `scenario`.
-    pub fn for_scenario(scenario: &Scenario) -> ZoneGrid {
-        ZoneGrid::new(&sensing_zone_boxes(scenario))
-    }
-
-    /// The grid over `boxes`; candidate `i` stands for `boxes[i]`.
+    /// The grid over `zones`; candidate `l` stands for `zones[l]`.
     ///
     /// # Panics
-    /// With more than `u32::MAX` boxes, far beyond what fits in memory as
+    /// With more than `u32::MAX` zones, far beyond what fits in memory as
     /// obstacles anyway.
-    pub fn new(boxes: &[Aabb]) -> ZoneGrid {
-        assert!(u32::try_from(boxes.len()).is_ok(), "too many obstacles");
-        let gridable: Vec<usize> = (0..boxes.len())
-            .filter(|&i| boxes[i].is_gridable())
-            .collect();
-        let Some(extent) = union(gridable.iter().map(|&i| boxes[i])) else {
-            return ZoneGrid::empty((0..boxes.len() as u32).collect());
+    pub fn new(zones: &[ZoneForm]) -> ZoneGrid {
+        assert!(u32::try_from(zones.len()).is_ok(), "too many obstacles");
+        let boxes: Vec<Option<Aabb>> = zones.iter().map(Aabb::of_zone).collect();
+        let Some(extent) = union(boxes.iter().flatten().copied()) else {
+            return ZoneGrid::empty((0..zones.len() as u32).collect());
         };
-        let cell = cell_size(&extent, gridable.iter().map(|&i| boxes[i]));
+        let cell = cell_size(&extent, boxes.iter().flatten().copied());
         let mut grid = ZoneGrid {
             origin: extent.min,
             inv_cell: 1.0 / cell,
@@ -136,7 +130,7 @@ impl ZoneGrid {
             entries: Vec::new(),
             everywhere: Vec::new(),
         };
-        grid.fill(boxes);
+        grid.fill(&boxes);
         grid
     }
 
@@ -154,10 +148,13 @@ impl ZoneGrid {
 
     /// Buckets every box in two passes (count, then place), visiting boxes in
     /// ascending order so every cell's list comes out ascending.
-    fn fill(&mut self, boxes: &[Aabb]) {
+    fn fill(&mut self, boxes: &[Option<Aabb>]) {
         let ncells = self.cols * self.rows;
         let mut counts = vec![0u32; ncells + 1];
-        let placement: Vec<Option<CellRange>> = boxes.iter().map(|b| self.cell_range(b)).collect();
+        let placement: Vec<Option<CellRange>> = boxes
+            .iter()
+            .map(|b| b.and_then(|b| self.cell_range(&b)))
+            .collect();
         for (i, range) in placement.iter().enumerate() {
             match range {
                 Some(r) => r.for_each_cell(self.cols, |k| counts[k + 1] += 1),
@@ -180,11 +177,8 @@ impl ZoneGrid {
         self.cell_start = counts;
     }
 
-    /// The cells a box overlaps, or `None` when it belongs in `everywhere`.
+    /// The cells a box overlaps, or `None` when it spans too many.
     fn cell_range(&self, b: &Aabb) -> Option<CellRange> {
-        if !b.is_gridable() {
-            return None;
-        }
         let (x0, x1) = (self.col_clamped(b.min.x), self.col_clamped(b.max.x));
         let (y0, y1) = (self.row_clamped(b.min.y), self.row_clamped(b.max.y));
         let range = CellRange { x0, x1, y0, y1 };
@@ -337,84 +331,61 @@ fn clamp_index(f: f64, n: usize) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{ObstacleShape, Span};
     use proptest::prelude::*;
 
-    fn obstacle(center: (f64, f64), axes: (f64, f64), angle: f64, d_max: Option<f64>) -> Obstacle {
-        Obstacle {
-            label: None,
-            shape: ObstacleShape::Ellipse,
+    /// A zone as the engine builds it: semi-axes `(a, b)` (inflation and
+    /// margin included) rotated by `angle`, as a quadratic form.
+    fn zone(center: (f64, f64), axes: (f64, f64), angle: f64) -> ZoneForm {
+        let (s, c) = angle.sin_cos();
+        let (ia2, ib2) = (1.0 / (axes.0 * axes.0), 1.0 / (axes.1 * axes.1));
+        ZoneForm {
             center: Vec2::new(center.0, center.1),
-            semi_axes: Vec2::new(axes.0, axes.1),
-            angle,
-            d_max,
-            span: Span::default(),
+            xx: c * c * ia2 + s * s * ib2,
+            xy: 2.0 * c * s * (ia2 - ib2),
+            yy: s * s * ia2 + c * c * ib2,
         }
     }
 
-    /// `D_l` at `p` as the engine evaluates it: rotate into the ellipse's
-    /// frame, multiply by the inverse squared zone semi-axes.
-    fn zone_value(o: &Obstacle, radius: f64, d_max: f64, p: Vec2) -> f64 {
-        let (sin, cos) = o.angle.sin_cos();
-        let d = p - o.center;
-        let (u, v) = (cos * d.x + sin * d.y, -sin * d.x + cos * d.y);
-        let a = o.semi_axes.x + radius + d_max;
-        let b = o.semi_axes.y + radius + d_max;
-        u * u * (1.0 / (a * a)) + v * v * (1.0 / (b * b))
+    /// `D_l` at `p`, evaluated the way the engine does.
+    fn zone_value(z: &ZoneForm, p: Vec2) -> f64 {
+        let (dx, dy) = (p.x - z.center.x, p.y - z.center.y);
+        z.xx * (dx * dx) + z.xy * (dx * dy) + z.yy * (dy * dy)
     }
 
-    fn in_zone(obstacles: &[Obstacle], radius: f64, d_max: f64, p: Vec2) -> Vec<usize> {
-        (0..obstacles.len())
-            .filter(|&i| {
-                let o = &obstacles[i];
-                zone_value(o, radius, o.effective_d_max(d_max), p) < 1.0
-            })
-            .collect()
-    }
-
-    fn grid_of(obstacles: &[Obstacle], radius: f64, d_max: f64) -> ZoneGrid {
-        let boxes: Vec<Aabb> = obstacles
-            .iter()
-            .map(|o| Aabb::of_sensing_zone(o, radius, o.effective_d_max(d_max)))
-            .collect();
-        ZoneGrid::new(&boxes)
-    }
-
-    fn assert_covers(grid: &ZoneGrid, obstacles: &[Obstacle], radius: f64, d_max: f64, p: Vec2) {
+    fn assert_covers(grid: &ZoneGrid, zones: &[ZoneForm], p: Vec2) {
         let candidates: Vec<usize> = grid.candidates(p).collect();
         assert!(
             candidates.windows(2).all(|w| w[0] < w[1]),
             "candidates not strictly ascending at {p:?}: {candidates:?}"
         );
-        for i in in_zone(obstacles, radius, d_max, p) {
-            assert!(
-                candidates.binary_search(&i).is_ok(),
-                "obstacle {i} has D < 1 at {p:?} but is not a candidate"
-            );
+        for (l, z) in zones.iter().enumerate() {
+            if zone_value(z, p) < 1.0 {
+                assert!(
+                    candidates.binary_search(&l).is_ok(),
+                    "zone {l} has D < 1 at {p:?} but is not a candidate"
+                );
+            }
         }
     }
 
     #[test]
     fn rotated_zone_box_is_tight() {
         // A 4×1 ellipse turned by 90° spans 1 in x and 4 in y.
-        let o = obstacle((10.0, -3.0), (4.0, 1.0), std::f64::consts::FRAC_PI_2, None);
-        let b = Aabb::of_sensing_zone(&o, 0.0, 0.0);
-        assert!((b.max.x - 11.0).abs() < 1e-6 && (b.min.x - 9.0).abs() < 1e-6);
-        assert!((b.max.y - 1.0).abs() < 1e-6 && (b.min.y + 7.0).abs() < 1e-6);
-    }
-
-    #[test]
-    fn zone_box_includes_robot_radius_and_own_d_max() {
-        let o = obstacle((0.0, 0.0), (1.0, 2.0), 0.0, Some(3.0));
-        let b = Aabb::of_sensing_zone(&o, 0.5, o.effective_d_max(0.1));
-        assert!((b.max.x - 4.5).abs() < 1e-6);
-        assert!((b.max.y - 5.5).abs() < 1e-6);
+        let b = Aabb::of_zone(&zone((10.0, -3.0), (4.0, 1.0), std::f64::consts::FRAC_PI_2))
+            .expect("a plain ellipse is boxed");
+        assert!((b.max.x - 11.0).abs() < 1e-5 && (b.min.x - 9.0).abs() < 1e-5);
+        assert!((b.max.y - 1.0).abs() < 1e-5 && (b.min.y + 7.0).abs() < 1e-5);
+        // At 45° a 4×1 ellipse spans √((16 + 1)/2) either way.
+        let b = Aabb::of_zone(&zone((0.0, 0.0), (4.0, 1.0), std::f64::consts::FRAC_PI_4))
+            .expect("a plain ellipse is boxed");
+        let half = (8.5f64).sqrt();
+        assert!((b.max.x - half).abs() < 1e-5 && (b.max.y - half).abs() < 1e-5);
     }
 
     #[test]
     fn far_point_and_nan_have_no_candidates() {
-        let obstacles = [obstacle((0.0, 0.0), (1.0, 1.0), 0.0, None)];
-        let grid = grid_of(&obstacles, 0.0, 0.5);
+        let zones = [zone((0.0, 0.0), (1.5, 1.5), 0.0)];
+        let grid = ZoneGrid::new(&zones);
         assert_eq!(grid.candidates(Vec2::new(100.0, 0.0)).count(), 0);
         assert_eq!(grid.candidates(Vec2::new(f64::NAN, 0.0)).count(), 0);
         assert_eq!(
@@ -424,20 +395,25 @@ mod tests {
     }
 
     #[test]
-    fn huge_zone_is_a_candidate_everywhere_and_order_is_kept() {
-        let obstacles = [
-            obstacle((5.0, 5.0), (1.0, 1.0), 0.0, None),
-            obstacle((0.0, 0.0), (1e300, 1e300), 0.0, None),
-            obstacle((5.5, 5.0), (1.0, 1.0), 0.0, None),
+    fn unboxable_zones_are_candidates_everywhere_in_index_order() {
+        let zones = [
+            zone((5.0, 5.0), (1.0, 1.0), 0.0),
+            // So large that D underflows to 0 at any distance.
+            zone((0.0, 0.0), (1e300, 1e300), 0.0),
+            zone((5.5, 5.0), (1.0, 1.0), 0.0),
+            // So thin that the rounding of D is not small against the padding.
+            zone((-3.0, 2.0), (1e3, 1e-3), 0.3),
+            // Degenerate: not an ellipse at all.
+            zone((1.0, 1.0), (f64::INFINITY, 1.0), 0.0),
         ];
-        let grid = grid_of(&obstacles, 0.0, 0.5);
+        let grid = ZoneGrid::new(&zones);
         assert_eq!(
             grid.candidates(Vec2::new(5.2, 5.0)).collect::<Vec<_>>(),
-            [0, 1, 2]
+            [0, 1, 2, 3, 4]
         );
         assert_eq!(
             grid.candidates(Vec2::new(-1e200, 3.0)).collect::<Vec<_>>(),
-            [1]
+            [1, 3, 4]
         );
     }
 
@@ -451,87 +427,79 @@ mod tests {
     fn memory_stays_linear_for_overlapping_large_zones() {
         // 1 000 zones that all cover the same 100×100 square, among 3 000
         // small ones that set a fine cell size.
-        let mut obstacles: Vec<Obstacle> = (0..1000)
-            .map(|i| obstacle((50.0 + (i % 7) as f64, 50.0), (50.0, 50.0), 0.0, None))
+        let mut zones: Vec<ZoneForm> = (0..1000)
+            .map(|i| zone((50.0 + (i % 7) as f64, 50.0), (50.0, 50.0), 0.0))
             .collect();
-        obstacles.extend(
-            (0..3000)
-                .map(|i| obstacle(((i % 100) as f64, (i / 100) as f64), (0.1, 0.1), 0.0, None)),
-        );
-        let grid = grid_of(&obstacles, 0.0, 0.1);
+        zones
+            .extend((0..3000).map(|i| zone(((i % 100) as f64, (i / 100) as f64), (0.2, 0.2), 0.0)));
+        let grid = ZoneGrid::new(&zones);
         let (cols, rows) = grid.dimensions();
         assert!(cols * rows > 1000, "the small zones should set a fine grid");
-        assert!(grid.stored_entries() <= (MAX_CELLS_PER_BOX + 2) * obstacles.len());
-        assert_covers(&grid, &obstacles, 0.0, 0.1, Vec2::new(3.05, 7.0));
+        assert!(grid.stored_entries() <= (MAX_CELLS_PER_BOX + 2) * zones.len());
+        assert_covers(&grid, &zones, Vec2::new(3.05, 7.0));
     }
 
     #[test]
     fn points_on_a_dense_lattice_match_brute_force() {
-        let obstacles: Vec<Obstacle> = (0..400)
+        let zones: Vec<ZoneForm> = (0..400)
             .map(|i| {
                 let (x, y) = ((i % 20) as f64 * 5.0, (i / 20) as f64 * 5.0);
-                obstacle(
-                    (x, y),
-                    (1.0 + (i % 3) as f64, 0.5),
-                    i as f64 * 0.37,
-                    (i % 5 == 0).then_some(2.0),
-                )
+                let axes = (1.8 + (i % 3) as f64, 0.8 + (i % 5) as f64 * 0.4);
+                zone((x, y), axes, i as f64 * 0.37)
             })
             .collect();
-        let grid = grid_of(&obstacles, 0.3, 0.5);
+        let grid = ZoneGrid::new(&zones);
         for ix in -20..220 {
             for iy in -20..220 {
-                let p = Vec2::new(ix as f64 * 0.5, iy as f64 * 0.5);
-                assert_covers(&grid, &obstacles, 0.3, 0.5, p);
+                assert_covers(&grid, &zones, Vec2::new(ix as f64 * 0.5, iy as f64 * 0.5));
             }
         }
     }
 
-    fn obstacle_strategy() -> impl Strategy<Value = Obstacle> {
+    fn zone_strategy() -> impl Strategy<Value = ZoneForm> {
         (
             (-1000.0..1000.0f64, -1000.0..1000.0f64),
-            (1e-3..50.0f64, 1e-3..50.0f64),
+            (1e-3..60.0f64, 1e-3..60.0f64),
             -7.0..7.0f64,
-            proptest::option::of(1e-6..20.0f64),
         )
-            .prop_map(|(c, axes, angle, d)| obstacle(c, axes, angle, d))
+            .prop_map(|(c, axes, angle)| zone(c, axes, angle))
+    }
+
+    /// The point at parameter `t` on the boundary of an ellipse of
+    /// semi-axes `(a, b)` rotated by `angle` about `center`, scaled by `k`.
+    fn on_ellipse(center: Vec2, (a, b): (f64, f64), angle: f64, t: f64, k: f64) -> Vec2 {
+        let (sin, cos) = angle.sin_cos();
+        let (u, v) = (k * a * t.cos(), k * b * t.sin());
+        center + Vec2::new(cos * u - sin * v, sin * u + cos * v)
     }
 
     proptest! {
         #[test]
         fn candidates_cover_every_zone_containing_the_point(
-            obstacles in proptest::collection::vec(obstacle_strategy(), 1..60),
-            radius in 0.0..3.0f64,
-            d_max in 1e-6..10.0f64,
+            zones in proptest::collection::vec(zone_strategy(), 1..60),
             probes in proptest::collection::vec((0usize..60, -1.2..1.2f64, -1.2..1.2f64), 1..40),
         ) {
-            let grid = grid_of(&obstacles, radius, d_max);
+            let grid = ZoneGrid::new(&zones);
             for (which, s, t) in probes {
-                // Probe near an obstacle's zone, inside and just outside it.
-                let o = &obstacles[which % obstacles.len()];
-                let reach = o.semi_axes.max() + radius + o.effective_d_max(d_max);
-                let p = o.center + Vec2::new(s, t) * reach;
-                assert_covers(&grid, &obstacles, radius, d_max, p);
+                // Probe around one zone, inside it and just outside.
+                let z = &zones[which % zones.len()];
+                let reach = 1.0 / z.xx.min(z.yy).sqrt();
+                assert_covers(&grid, &zones, z.center + Vec2::new(s, t) * reach);
             }
         }
 
         #[test]
         fn candidates_cover_points_on_the_zone_boundary(
-            o in obstacle_strategy(),
-            radius in 0.0..3.0f64,
-            d_max in 1e-6..10.0f64,
-            params in proptest::collection::vec(0.0..std::f64::consts::TAU, 1..40),
+            center in (-1e6..1e6f64, -1e6..1e6f64),
+            axes in (1e-3..100.0f64, 1e-3..100.0f64),
+            angle in -7.0..7.0f64,
+            params in proptest::collection::vec((0.0..std::f64::consts::TAU, 0.999_999..1.0f64), 1..40),
         ) {
-            let obstacles = [o];
-            let grid = grid_of(&obstacles, radius, d_max);
-            let o = &obstacles[0];
-            let a = o.semi_axes.x + radius + o.effective_d_max(d_max);
-            let b = o.semi_axes.y + radius + o.effective_d_max(d_max);
-            let (sin, cos) = o.angle.sin_cos();
-            for t in params {
-                let (u, v) = (a * t.cos(), b * t.sin());
-                let p = o.center + Vec2::new(cos * u - sin * v, sin * u + cos * v);
-                assert_covers(&grid, &obstacles, radius, d_max, p);
+            let zones = [zone(center, axes, angle)];
+            let grid = ZoneGrid::new(&zones);
+            for (t, k) in params {
+                let p = on_ellipse(zones[0].center, axes, angle, t, k);
+                assert_covers(&grid, &zones, p);
             }
         }
     }
