@@ -1,1 +1,501 @@
-//! `navsim gen`: random valid scenarios (Assumption 1 respected).
+//! `navsim gen`: random valid scenarios that respect the paper's Assumption 1.
+//!
+//! [`generate`] turns [`GenSettings`] and a file index into a [`Generated`]
+//! scenario: the typed [`Scenario`] and the `.nav` text that compiles to it.
+//! Each index draws from its own ChaCha stream of the seed, so file `i` is
+//! the same whatever the count, the thread that made it, or the machine:
+//! sampling uses only the portable `rand` distributions and IEEE arithmetic
+//! (no transcendental functions decide anything), and every number is
+//! rounded to a short decimal before any check, so the text and the model
+//! agree exactly.
+//!
+//! # What "valid" means here (our reading of Assumption 1)
+//! Every obstacle is an ellipse whose sensing zone (semi-axes `a + d_max`,
+//! `b + d_max`) lies inside the disk of radius `max(a, b) + d_max`. Those
+//! disks keep at least [`GenSettings::gap`] apart from each other, from the
+//! start point, from the target disk, from the workspace border (they lie
+//! inside it) and, for the arm, from the link's own sensing disk of radius
+//! `link + d_max` around the base. So sensing zones never overlap, the
+//! robot starts and ends outside every sensing zone, and there is always a
+//! corridor at least `gap` wide between any two zones.
+
+mod nav_text;
+mod placement;
+
+use std::fmt;
+use std::str::FromStr;
+
+use rand::Rng;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use crate::model::{
+    Obstacle, ObstacleShape, PointMass, Robot, RpArm, Scenario, SolverSettings, Target, Vec2,
+    Workspace,
+};
+use placement::DiskGrid;
+
+/// The most obstacles one file may hold, the language's own limit.
+pub const MAX_OBSTACLES: usize = 1_000_000;
+
+/// How many draws one obstacle (or the start, or the target) may take
+/// before the workspace is declared too crowded.
+const ATTEMPTS_PER_PLACEMENT: usize = 10_000;
+
+/// Settings of one `navsim gen` run; every field's default is documented.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GenSettings {
+    /// How many files the run writes; it sets the zero padding of the names.
+    pub count: usize,
+    /// Seed of the whole run (file `i` uses ChaCha stream `i` of it).
+    pub seed: u64,
+    /// Obstacles per file, drawn uniformly from the range.
+    pub obstacles: ObstacleCount,
+    /// `point_mass` (default) or `rp_arm`.
+    pub robot: RobotKind,
+    /// Side of the square workspace; `None` (default) picks
+    /// [`GenSettings::default_workspace_side`] for the largest obstacle count.
+    pub workspace: Option<f64>,
+    /// The sensing margin written as the scenario's `d_max` (default 1).
+    pub d_max: f64,
+    /// Free space kept between any two sensing zones, start, target and
+    /// border (default 0.5): the corridor Assumption 1 asks for.
+    pub gap: f64,
+    /// Semi-axes are drawn uniformly from `[min, max]` (default 0.5 to 2.5).
+    pub semi_axes: (f64, f64),
+    /// Radius of the target disk (default 0.5, as in the paper's figures).
+    pub target_radius: f64,
+}
+
+impl Default for GenSettings {
+    fn default() -> Self {
+        GenSettings {
+            count: 1,
+            seed: 0,
+            obstacles: ObstacleCount { min: 5, max: 5 },
+            robot: RobotKind::PointMass,
+            workspace: None,
+            d_max: 1.0,
+            gap: 0.5,
+            semi_axes: (0.5, 2.5),
+            target_radius: 0.5,
+        }
+    }
+}
+
+impl GenSettings {
+    /// 30 (the paper's workspace) for up to 9 obstacles, then `10·√K`
+    /// rounded up, which keeps about a third of the area inside sensing
+    /// zones whatever K is.
+    pub fn default_workspace_side(obstacles: usize) -> f64 {
+        (10.0 * (obstacles as f64).sqrt()).ceil().max(30.0)
+    }
+
+    pub fn workspace_side(&self) -> f64 {
+        self.workspace
+            .unwrap_or_else(|| Self::default_workspace_side(self.obstacles.max))
+    }
+
+    /// `gen_0042.nav`: zero-padded to the width of the last index (at least 4).
+    pub fn file_name(&self, index: usize) -> String {
+        format!("{}.nav", self.scenario_name(index))
+    }
+
+    fn scenario_name(&self, index: usize) -> String {
+        let width = self.count.saturating_sub(1).to_string().len().max(4);
+        format!("gen_{index:0width$}")
+    }
+}
+
+/// A fixed obstacle count `K`, or a range written `A..B` (half-open, as
+/// the language's `for`) or `A..=B`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ObstacleCount {
+    /// Inclusive bounds.
+    pub min: usize,
+    pub max: usize,
+}
+
+impl FromStr for ObstacleCount {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<Self, String> {
+        let number = |part: &str| {
+            part.trim()
+                .parse::<usize>()
+                .map_err(|_| format!("`{part}` is not a whole number"))
+        };
+        let (min, max) = if let Some((low, high)) = text.split_once("..=") {
+            (number(low)?, number(high)?)
+        } else if let Some((low, high)) = text.split_once("..") {
+            let (low, high) = (number(low)?, number(high)?);
+            if high <= low {
+                return Err(format!("the range {text} is empty (A..B excludes B)"));
+            }
+            (low, high - 1)
+        } else {
+            let count = number(text)?;
+            (count, count)
+        };
+        if min > max {
+            return Err(format!("the range {text} is empty"));
+        }
+        if max > MAX_OBSTACLES {
+            return Err(format!("at most {MAX_OBSTACLES} obstacles per file"));
+        }
+        Ok(ObstacleCount { min, max })
+    }
+}
+
+impl fmt::Display for ObstacleCount {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.min == self.max {
+            write!(f, "{}", self.min)
+        } else {
+            write!(f, "{}..={}", self.min, self.max)
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[value(rename_all = "snake_case")]
+pub enum RobotKind {
+    PointMass,
+    RpArm,
+}
+
+impl RobotKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            RobotKind::PointMass => "point_mass",
+            RobotKind::RpArm => "rp_arm",
+        }
+    }
+}
+
+/// One generated scenario: the model, and the `.nav` text that compiles to it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Generated {
+    pub file_name: String,
+    pub scenario: Scenario,
+    pub text: String,
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GenError {
+    #[error(
+        "file {index}: could not place {what} after {ATTEMPTS_PER_PLACEMENT} tries \
+         in a {side}×{side} workspace; give a larger --workspace or fewer obstacles"
+    )]
+    Crowded {
+        index: usize,
+        what: String,
+        side: f64,
+    },
+    #[error("invalid settings: {0}")]
+    Settings(String),
+}
+
+/// Generates file `index` of the run described by `settings`.
+pub fn generate(settings: &GenSettings, index: usize) -> Result<Generated, GenError> {
+    check_settings(settings)?;
+    let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
+    rng.set_stream(index as u64);
+    let layout = Layout::sample(settings, index, &mut rng)?;
+    let mut scenario = layout.scenario(settings.scenario_name(index));
+    let text = nav_text::render(&header(settings, index), &mut scenario);
+    Ok(Generated {
+        file_name: settings.file_name(index),
+        scenario,
+        text,
+    })
+}
+
+/// The comment atop each file: how to make it again.
+fn header(settings: &GenSettings, index: usize) -> String {
+    let workspace = match settings.workspace {
+        Some(side) => format!(" --workspace {side}"),
+        None => String::new(),
+    };
+    format!(
+        "navsim gen --seed {} --obstacles {} --robot {}{workspace}: file {index}\n\
+         Random ellipses whose sensing zones (d_max = {}) keep {} apart (Assumption 1).",
+        settings.seed,
+        settings.obstacles,
+        settings.robot.name(),
+        settings.d_max,
+        settings.gap,
+    )
+}
+
+fn check_settings(settings: &GenSettings) -> Result<(), GenError> {
+    let positive = |value: f64, name: &str| {
+        if value.is_finite() && value > 0.0 {
+            Ok(())
+        } else {
+            Err(GenError::Settings(format!("{name} must be positive")))
+        }
+    };
+    positive(settings.workspace_side(), "the workspace side")?;
+    positive(settings.d_max, "d_max")?;
+    positive(settings.gap, "the gap")?;
+    positive(settings.semi_axes.0, "the smallest semi-axis")?;
+    positive(settings.target_radius, "the target radius")?;
+    if !(settings.semi_axes.1 >= settings.semi_axes.0 && settings.semi_axes.1.is_finite()) {
+        return Err(GenError::Settings("the semi-axis range is empty".into()));
+    }
+    Ok(())
+}
+
+/// The sampled geometry of one scenario, before it is named and written.
+struct Layout {
+    min: Vec2,
+    max: Vec2,
+    robot: Robot,
+    target: Vec2,
+    d_max: f64,
+    target_radius: f64,
+    obstacles: Vec<(Vec2, Vec2, f64)>,
+}
+
+impl Layout {
+    fn sample(
+        settings: &GenSettings,
+        index: usize,
+        rng: &mut ChaCha8Rng,
+    ) -> Result<Layout, GenError> {
+        let side = settings.workspace_side();
+        let (min, max) = match settings.robot {
+            RobotKind::PointMass => (Vec2::zeros(), Vec2::new(side, side)),
+            RobotKind::RpArm => (Vec2::new(-side, -side) / 2.0, Vec2::new(side, side) / 2.0),
+        };
+        let mut sampler = Sampler {
+            settings,
+            index,
+            rng,
+            min,
+            max,
+            // The arm's base and link, as a disk everything keeps clear of.
+            base_keep_out: match settings.robot {
+                RobotKind::PointMass => None,
+                RobotKind::RpArm => Some(arm_link(side) + settings.d_max),
+            },
+            grid: DiskGrid::new(
+                min,
+                max,
+                (settings.semi_axes.1 + settings.d_max).max(settings.target_radius),
+                settings.gap,
+            ),
+        };
+        let (start, target) = sampler.start_and_target()?;
+        let count = sampler
+            .rng
+            .gen_range(settings.obstacles.min..=settings.obstacles.max);
+        let obstacles = (0..count)
+            .map(|_| sampler.obstacle())
+            .collect::<Result<Vec<_>, _>>()?;
+        let robot = match settings.robot {
+            RobotKind::PointMass => Robot::PointMass(PointMass {
+                start,
+                speed: 1.0,
+                radius: 0.0,
+            }),
+            RobotKind::RpArm => Robot::RpArm(RpArm {
+                link: arm_link(side),
+                start,
+                speed: 1.0,
+                max_extension: None,
+            }),
+        };
+        Ok(Layout {
+            min,
+            max,
+            robot,
+            target,
+            d_max: settings.d_max,
+            target_radius: settings.target_radius,
+            obstacles,
+        })
+    }
+
+    fn scenario(self, name: String) -> Scenario {
+        let distance = (self.robot.start() - self.target).norm();
+        Scenario {
+            name,
+            sweep: Vec::new(),
+            solver: SolverSettings::Rk4 {
+                dt: 0.01,
+                t_max: time_limit(distance / self.robot.speed()),
+                tolerance: 1e-3,
+            },
+            robot: self.robot,
+            target: Target {
+                center: self.target,
+                radius: self.target_radius,
+            },
+            d_max: self.d_max,
+            obstacles: self
+                .obstacles
+                .into_iter()
+                .map(|(center, semi_axes, angle)| Obstacle {
+                    label: None,
+                    shape: ObstacleShape::Ellipse,
+                    center,
+                    semi_axes,
+                    angle,
+                    d_max: None,
+                    span: Default::default(),
+                })
+                .collect(),
+            workspace: Workspace {
+                min: self.min,
+                max: self.max,
+                explicit: true,
+            },
+            span: Default::default(),
+        }
+    }
+}
+
+/// The arm's fixed link: 5 as in the paper's Fig. 4, shorter in small workspaces.
+fn arm_link(side: f64) -> f64 {
+    (side / 6.0).min(5.0)
+}
+
+/// Simulated time allowed: 40 time units per unit of straight-line travel
+/// time (rounded up to a hundred, at least 1000). Undisturbed, the robot
+/// needs `T·ln(D/tolerance)` with `T = D/|v0|`, which is under `16·T` for
+/// any workspace below 10⁴, so a timeout means a real detour or a stall.
+fn time_limit(straight_travel_time: f64) -> f64 {
+    ((40.0 * straight_travel_time / 100.0).ceil() * 100.0).max(1000.0)
+}
+
+struct Sampler<'a> {
+    settings: &'a GenSettings,
+    index: usize,
+    rng: &'a mut ChaCha8Rng,
+    min: Vec2,
+    max: Vec2,
+    base_keep_out: Option<f64>,
+    grid: DiskGrid,
+}
+
+impl Sampler<'_> {
+    /// Start and target at least half the workspace apart, both clear of the
+    /// arm's link; each becomes a disk the obstacles keep away from.
+    fn start_and_target(&mut self) -> Result<(Vec2, Vec2), GenError> {
+        let target_radius = self.settings.target_radius;
+        let start = self.retry("the start", |s| {
+            let point = s.point_inside(0.0);
+            s.keeps_clear(point, 0.0).then_some(point)
+        })?;
+        self.grid.insert(start, 0.0);
+        let min_distance = (self.max.x - self.min.x) / 2.0;
+        let target = self.retry("the target", |s| {
+            let point = s.point_inside(target_radius);
+            let far = (point - start).norm_squared() >= min_distance * min_distance;
+            (far && s.keeps_clear(point, target_radius)).then_some(point)
+        })?;
+        self.grid.insert(target, target_radius);
+        Ok((start, target))
+    }
+
+    /// One ellipse `(center, semi_axes, angle)` whose sensing disk fits.
+    fn obstacle(&mut self) -> Result<(Vec2, Vec2, f64), GenError> {
+        let (smallest, largest) = self.settings.semi_axes;
+        let d_max = self.settings.d_max;
+        let obstacle = self.retry("an obstacle", |s| {
+            let semi_axes = Vec2::new(
+                round_to(s.rng.gen_range(smallest..=largest), 100.0),
+                round_to(s.rng.gen_range(smallest..=largest), 100.0),
+            );
+            let angle = round_to(s.rng.gen_range(0.0..std::f64::consts::PI), 1000.0);
+            let radius = semi_axes.x.max(semi_axes.y) + d_max;
+            let center = s.point_inside(radius);
+            let clear = s.keeps_clear(center, radius) && s.grid.fits(center, radius);
+            clear.then_some((center, semi_axes, angle, radius))
+        })?;
+        let (center, semi_axes, angle, radius) = obstacle;
+        self.grid.insert(center, radius);
+        Ok((center, semi_axes, angle))
+    }
+
+    /// A point whose disk of `radius` plus the gap lies inside the workspace,
+    /// rounded to hundredths (so it may fall outside; callers check the fit).
+    fn point_inside(&mut self, radius: f64) -> Vec2 {
+        let inset = radius + self.settings.gap;
+        let coordinate = |rng: &mut ChaCha8Rng, low: f64, high: f64| {
+            if low < high {
+                round_to(rng.gen_range(low..high), 100.0)
+            } else {
+                f64::NAN // no room: every check against NaN fails
+            }
+        };
+        let x = coordinate(self.rng, self.min.x + inset, self.max.x - inset);
+        let y = coordinate(self.rng, self.min.y + inset, self.max.y - inset);
+        Vec2::new(x, y)
+    }
+
+    fn keeps_clear(&self, center: Vec2, radius: f64) -> bool {
+        let inside_workspace = center.x - radius >= self.min.x
+            && center.x + radius <= self.max.x
+            && center.y - radius >= self.min.y
+            && center.y + radius <= self.max.y;
+        let clear = match self.base_keep_out {
+            None => true,
+            Some(keep_out) => {
+                let reach = keep_out + radius + self.settings.gap;
+                center.norm_squared() >= reach * reach
+            }
+        };
+        inside_workspace && clear
+    }
+
+    fn retry<T>(
+        &mut self,
+        what: &str,
+        mut attempt: impl FnMut(&mut Self) -> Option<T>,
+    ) -> Result<T, GenError> {
+        (0..ATTEMPTS_PER_PLACEMENT)
+            .find_map(|_| attempt(self))
+            .ok_or_else(|| GenError::Crowded {
+                index: self.index,
+                what: what.to_string(),
+                side: self.max.x - self.min.x,
+            })
+    }
+}
+
+/// `value` rounded to a multiple of `1/scale`, never `-0`, so that its
+/// shortest decimal form parses back to exactly the same `f64`.
+fn round_to(value: f64, scale: f64) -> f64 {
+    (value * scale).round() / scale + 0.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn obstacle_counts_parse_like_the_language_ranges() {
+        assert_eq!("7".parse(), Ok(ObstacleCount { min: 7, max: 7 }));
+        assert_eq!("5..10".parse(), Ok(ObstacleCount { min: 5, max: 9 }));
+        assert_eq!("5..=10".parse(), Ok(ObstacleCount { min: 5, max: 10 }));
+        assert!("5..5".parse::<ObstacleCount>().is_err());
+        assert!("ten".parse::<ObstacleCount>().is_err());
+        assert!("2000000".parse::<ObstacleCount>().is_err());
+    }
+
+    #[test]
+    fn rounded_numbers_print_as_short_decimals() {
+        assert_eq!(round_to(-0.0001, 100.0).to_string(), "0");
+        assert_eq!(round_to(12.3456, 100.0).to_string(), "12.35");
+        assert_eq!(round_to(0.1 + 0.2, 1000.0).to_string(), "0.3");
+    }
+
+    #[test]
+    fn time_limit_rounds_up_to_a_hundred_with_a_floor() {
+        assert_eq!(time_limit(1.0), 1000.0);
+        assert_eq!(time_limit(30.01), 1300.0);
+    }
+}

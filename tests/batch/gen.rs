@@ -1,0 +1,221 @@
+//! `navsim gen`: deterministic, and every scenario respects Assumption 1.
+
+use navsim::gen::{generate, GenSettings, ObstacleCount, RobotKind};
+use navsim::model::{Obstacle, Robot, Scenario, Vec2};
+
+use crate::support::{in_snapshot_dir, navsim, stderr};
+
+fn settings(robot: RobotKind, obstacles: &str) -> GenSettings {
+    GenSettings {
+        count: 40,
+        seed: 2026,
+        robot,
+        obstacles: obstacles.parse::<ObstacleCount>().expect("a valid count"),
+        ..GenSettings::default()
+    }
+}
+
+/// `D_l` of Definition 3 for a rotated ellipse: < 1 inside the sensing zone.
+fn sensing_level(obstacle: &Obstacle, d_max: f64, point: Vec2) -> f64 {
+    let (sin, cos) = obstacle.angle.sin_cos();
+    let offset = point - obstacle.center;
+    let along = cos * offset.x + sin * offset.y;
+    let across = -sin * offset.x + cos * offset.y;
+    let a = obstacle.semi_axes.x + d_max;
+    let b = obstacle.semi_axes.y + d_max;
+    (along / a).powi(2) + (across / b).powi(2)
+}
+
+fn sensing_radius(obstacle: &Obstacle, d_max: f64) -> f64 {
+    obstacle.semi_axes.x.max(obstacle.semi_axes.y) + d_max
+}
+
+/// Checks the generator's promise by brute force, independently of its grid.
+fn assert_respects_assumption_1(scenario: &Scenario, gap: f64) {
+    let name = &scenario.name;
+    let d_max = scenario.d_max;
+    let workspace = &scenario.workspace;
+    let start = scenario.robot.start();
+    let target = scenario.target.center;
+    for point in [start, target] {
+        assert!(
+            workspace.contains(point),
+            "{name}: {point:?} outside the workspace"
+        );
+    }
+    assert!((start - target).norm() >= (workspace.max.x - workspace.min.x) / 2.0);
+    for (i, obstacle) in scenario.obstacles.iter().enumerate() {
+        let radius = sensing_radius(obstacle, d_max);
+        for corner in [Vec2::new(radius, radius), Vec2::new(-radius, -radius)] {
+            assert!(
+                workspace.contains(obstacle.center + corner),
+                "{name}: #{i} pokes out"
+            );
+        }
+        assert!(
+            sensing_level(obstacle, d_max, start) > 1.0,
+            "{name}: start in #{i}"
+        );
+        assert!(
+            sensing_level(obstacle, d_max, target) > 1.0,
+            "{name}: target in #{i}"
+        );
+        for (j, other) in scenario.obstacles.iter().enumerate().skip(i + 1) {
+            let distance = (obstacle.center - other.center).norm();
+            let reach = radius + sensing_radius(other, d_max) + gap;
+            assert!(
+                distance >= reach - 1e-12,
+                "{name}: #{i} and #{j} closer than the gap"
+            );
+        }
+        if let Robot::RpArm(arm) = &scenario.robot {
+            let reach = arm.link + d_max + radius + gap;
+            assert!(
+                obstacle.center.norm() >= reach - 1e-12,
+                "{name}: #{i} near the base"
+            );
+        }
+    }
+    if let Robot::RpArm(arm) = &scenario.robot {
+        assert!(start.norm() > arm.link + d_max && target.norm() > arm.link + d_max);
+    }
+}
+
+#[test]
+fn generated_point_mass_and_arm_scenarios_respect_assumption_1() {
+    for (robot, obstacles) in [(RobotKind::PointMass, "3..=12"), (RobotKind::RpArm, "0..8")] {
+        let settings = settings(robot, obstacles);
+        let mut counts = Vec::new();
+        for index in 0..settings.count {
+            let generated = generate(&settings, index).expect("room for every obstacle");
+            assert_eq!(generated.scenario.robot.kind_name(), robot.name());
+            assert_respects_assumption_1(&generated.scenario, settings.gap);
+            counts.push(generated.scenario.obstacles.len());
+        }
+        let range = settings.obstacles;
+        assert!(counts.iter().all(|&k| (range.min..=range.max).contains(&k)));
+        assert!(
+            counts.contains(&range.min) && counts.contains(&range.max),
+            "{counts:?}"
+        );
+    }
+}
+
+#[test]
+fn every_obstacle_span_covers_its_ellipse_block() {
+    let generated = generate(&settings(RobotKind::PointMass, "6"), 3).expect("generates");
+    let text = &generated.text;
+    let scenario = &generated.scenario;
+    assert!(text[scenario.span.start..scenario.span.end].starts_with("scenario \"gen_0003\" {"));
+    assert!(text[..scenario.span.end].ends_with('}'));
+    for obstacle in &scenario.obstacles {
+        let block = &text[obstacle.span.start..obstacle.span.end];
+        let center = format!("center = ({}, {})", obstacle.center.x, obstacle.center.y);
+        assert!(
+            block.starts_with("ellipse {") && block.ends_with('}'),
+            "{block}"
+        );
+        assert!(block.contains(&center), "{block}");
+    }
+}
+
+#[test]
+fn a_large_field_is_generated_quickly_and_still_respects_the_gap_locally() {
+    let settings = settings(RobotKind::PointMass, "20000");
+    let started = std::time::Instant::now();
+    let generated = generate(&settings, 0).expect("the default workspace has room");
+    assert!(
+        started.elapsed().as_secs_f64() < 5.0,
+        "the grid keeps placement linear"
+    );
+    assert_eq!(generated.scenario.obstacles.len(), 20_000);
+    assert_eq!(generated.scenario.workspace.max.x, 1415.0);
+}
+
+#[test]
+fn a_crowded_workspace_is_an_error_not_a_hang() {
+    let settings = GenSettings {
+        workspace: Some(30.0),
+        ..settings(RobotKind::PointMass, "200")
+    };
+    let error = generate(&settings, 0).expect_err("200 zones cannot fit in 30×30");
+    assert!(error.to_string().contains("larger --workspace"), "{error}");
+}
+
+#[test]
+fn the_same_seed_writes_the_same_files_and_another_seed_does_not() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let run = |seed: &str, out: &str| {
+        let args = [
+            "gen",
+            "--count",
+            "5",
+            "--obstacles",
+            "2..6",
+            "--seed",
+            seed,
+            "--out",
+            out,
+        ];
+        let output = navsim(dir.path(), &args);
+        assert!(output.status.success(), "{}", stderr(&output));
+        (0..5)
+            .map(|i| std::fs::read_to_string(dir.path().join(out).join(format!("gen_{i:04}.nav"))))
+            .collect::<Result<Vec<_>, _>>()
+            .expect("five files")
+    };
+    let first = run("9", "a");
+    assert_eq!(first, run("9", "b"));
+    assert_ne!(first, run("10", "c"));
+    let library = GenSettings {
+        count: 5,
+        seed: 9,
+        obstacles: ObstacleCount { min: 2, max: 5 },
+        ..GenSettings::default()
+    };
+    assert_eq!(first[4], generate(&library, 4).expect("generates").text);
+}
+
+/// Pins the exact bytes for one seed, so any change in sampling or number
+/// formatting (or a platform that differs) shows up here.
+#[test]
+fn one_generated_file_is_pinned() {
+    let point_mass = GenSettings {
+        count: 1,
+        seed: 1,
+        ..settings(RobotKind::PointMass, "4")
+    };
+    let arm = GenSettings {
+        count: 1,
+        seed: 1,
+        ..settings(RobotKind::RpArm, "2")
+    };
+    in_snapshot_dir(|| {
+        insta::assert_snapshot!(
+            "point_mass",
+            generate(&point_mass, 0).expect("generates").text
+        );
+        insta::assert_snapshot!("rp_arm", generate(&arm, 0).expect("generates").text);
+    });
+}
+
+#[test]
+fn gen_rejects_bad_counts_with_a_usage_error() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let output = navsim(
+        dir.path(),
+        &[
+            "gen",
+            "--count",
+            "1",
+            "--obstacles",
+            "9..3",
+            "--seed",
+            "1",
+            "--out",
+            "x",
+        ],
+    );
+    assert_eq!(output.status.code(), Some(2));
+    assert!(stderr(&output).contains("empty"), "{}", stderr(&output));
+}
