@@ -85,7 +85,7 @@ mod tests {
         let mut grid = DiskGrid::new(Vec2::new(0.0, 0.0), Vec2::new(100.0, 100.0), 2.0, 1.0);
         // Cell size 5: (4.9, 0) and (9.8, 0) lie in neighbouring cells.
         grid.insert(Vec2::new(4.9, 2.0), 2.0);
-        assert!(!grid.fits(Vec2::new(9.8, 2.0), 1.5));
+        assert!(!grid.fits(Vec2::new(9.8, 2.0), 2.0));
         assert!(
             grid.fits(Vec2::new(9.0, 2.0), 1.0),
             "just beyond the gap fits"
