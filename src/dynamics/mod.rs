@@ -1,2 +1,110 @@
 //! The paper's control laws as vector fields: one file per robot kind.
+//!
+//! [`law`] holds the control law and the obstacle field, written to read like
+//! the paper. Each robot is a [`System`]: a state, the map from state to the
+//! Cartesian point the law steers, and the vector field. The integrators in
+//! [`crate::solver`] only ever see this trait, so a new robot kind (a
+//! unicycle, say) is one new file implementing it.
+
+mod ellipse;
 pub mod grid;
+pub mod law;
+mod point_mass;
+mod rp_arm;
+
+use std::fmt::Debug;
+use std::ops::{Add, Mul, Sub};
+
+use nalgebra::SVector;
+use serde::Serialize;
+
+use crate::model::Vec2;
+pub use ellipse::distance_to_ellipse;
+pub use law::{ObstacleField, Probe, ZoneKey};
+pub use point_mass::PointMassSystem;
+pub use rp_arm::RpArmSystem;
+
+/// A state vector an integrator can combine linearly.
+pub trait State:
+    Copy + Debug + Add<Output = Self> + Sub<Output = Self> + Mul<f64, Output = Self>
+{
+    /// The components, for error norms and finiteness checks.
+    fn components(&self) -> &[f64];
+
+    fn is_finite(&self) -> bool {
+        self.components().iter().all(|c| c.is_finite())
+    }
+}
+
+impl<const N: usize> State for SVector<f64, N> {
+    fn components(&self) -> &[f64] {
+        self.as_slice()
+    }
+}
+
+/// Which obstacle an event or an outcome is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ObstacleId {
+    /// The scenario's `l`-th ellipse (0-based, source order).
+    Ellipse(usize),
+    /// The RP arm's first link, the artificial obstacle `r ≤ 0` of Section VIII-B.
+    Link,
+    /// The RP arm's `max_extension`, an artificial obstacle `r ≥ r_max`.
+    MaxExtension,
+}
+
+/// The vector field with everything the solver reports about it at a point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evaluation<St> {
+    /// `dy/dt`.
+    pub rate: St,
+    /// `S = Σ α_l β_l / R_l`, artificial obstacles included; `ε = atan S`.
+    pub sum: f64,
+    /// The obstacle the point is inside, if any: the law is undefined there.
+    pub inside: Option<ObstacleId>,
+    /// The smallest `R_l` among obstacles whose sensing zone contains the
+    /// point (`+∞` when none), and which obstacle it belongs to.
+    pub min_r: f64,
+    pub nearest: Option<ObstacleId>,
+    /// Fingerprint of the sensing zones containing the point and their `β`.
+    pub zones: ZoneKey,
+}
+
+/// A robot under the paper's control law.
+pub trait System {
+    type State: State;
+
+    fn initial_state(&self) -> Self::State;
+
+    /// The Cartesian point the law steers (the point mass, or the end-effector).
+    fn position(&self, y: &Self::State) -> Vec2;
+
+    /// The joint state `(r, θ)` for an arm.
+    fn joints(&self, _y: &Self::State) -> Option<(f64, f64)> {
+        None
+    }
+
+    /// The equilibrium point `e`.
+    fn target(&self) -> Vec2;
+
+    /// `k = |v0| / ‖x(0) − e‖` of the velocity algorithm (2).
+    fn gain(&self) -> f64;
+
+    /// The vector field at an integrator stage, or the obstacle the point is
+    /// inside. This is the hot path.
+    fn rate(&self, y: &Self::State) -> Result<Self::State, ObstacleId>;
+
+    /// The vector field and its details, once per step.
+    fn evaluate(&self, y: &Self::State) -> Evaluation<Self::State>;
+
+    /// Every obstacle, artificial ones included, for event scans.
+    fn obstacles(&self) -> Vec<ObstacleId>;
+
+    /// `D − 1`, `f` and `R` of one obstacle at state `y`.
+    fn probe(&self, y: &Self::State, obstacle: ObstacleId) -> Probe;
+
+    /// The Euclidean distance from `position` to `obstacle` (inflated by the
+    /// robot radius), when the robot has that obstacle.
+    fn gap(&self, position: Vec2, obstacle: ObstacleId) -> Option<f64>;
+}

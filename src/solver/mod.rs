@@ -1,1 +1,119 @@
 //! Integrators, events, outcomes, the Lyapunov audit and the observer stream.
+//!
+//! The whole public surface is small:
+//!
+//! ```no_run
+//! use navsim::solver::{simulate, Recorder};
+//! # fn demo(scenario: &navsim::model::Scenario) {
+//! let summary = simulate(scenario, &mut ());          // just the summary
+//! let mut recorder = Recorder::default();             // or watch every step
+//! let summary = simulate(scenario, &mut recorder);
+//! println!("{} after {} steps", summary.outcome.kind_name(), summary.stats.steps);
+//! # }
+//! ```
+//!
+//! * [`simulate`] runs one scenario with the integrator its `solver` block
+//!   names ([`SolverSettings`](crate::model::SolverSettings)) and returns a
+//!   [`Summary`] (serde-serialisable, as `navsim batch` writes it).
+//! * An [`Observer`] receives the run as a stream: [`Observer::start`], a
+//!   [`Sample`] per accepted step ([`Observer::step`]), each located
+//!   [`Event`] in time order, and the [`Summary`] ([`Observer::finish`]).
+//!   `()` observes nothing, `(A, B)` feeds two observers, `&mut O` works,
+//!   [`Recorder`] keeps everything in memory, [`TrajectoryCsv`] writes CSV.
+//! * Every run ends with exactly one [`Outcome`]; nothing loops forever
+//!   ([`Limits::max_steps`]).
+
+mod audit;
+mod dopri5;
+mod driver;
+mod integrator;
+mod observer;
+mod outcome;
+mod rk4;
+mod summary;
+mod trajectory;
+
+pub use audit::{Audit, Rise};
+pub use driver::EVENT_TIME_TOLERANCE;
+pub use observer::{Observer, Recorder};
+pub use outcome::{Event, EventKind, NumericalIssue, Outcome, Sample};
+pub use summary::{Clearance, Stats, Summary};
+pub use trajectory::TrajectoryCsv;
+
+use crate::dynamics::{PointMassSystem, RpArmSystem, System};
+use crate::model::{Robot, Scenario, SolverSettings};
+use dopri5::Dopri5;
+use driver::Driver;
+use rk4::Rk4;
+
+/// Safety limits of a run, each with its default.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Limits {
+    /// Hard cap on integrator steps, accepted plus rejected, after which the
+    /// run ends as `numerical_error` (`step_limit`). Default 100 000 000:
+    /// ten times the largest benchmark, a few minutes at most.
+    pub max_steps: u64,
+    /// Length of the stall window, in free-space time constants
+    /// `‖x(0) − e‖ / |v0|` (in free space the distance falls by a factor `e`
+    /// per time constant). Default 1.
+    pub stall_window: f64,
+    /// A run is stalled when, over a full window spent in a sensing zone, the
+    /// distance to the target fell by less than this fraction. Default 1e-3:
+    /// a thousandth of the progress free space would give. Smaller values
+    /// report stalls later; larger ones may flag slow but real progress.
+    pub stall_progress: f64,
+    /// dopri5's step-size floor. Default 1e-10 (so collisions found by
+    /// shrinking the step are located to better than 1e-9).
+    pub min_step: f64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            max_steps: 100_000_000,
+            stall_window: 1.0,
+            stall_progress: 1e-3,
+            min_step: 1e-10,
+        }
+    }
+}
+
+/// Runs `scenario` with default [`Limits`], streaming it to `observer`.
+pub fn simulate<O: Observer>(scenario: &Scenario, observer: &mut O) -> Summary {
+    simulate_with(scenario, &Limits::default(), observer)
+}
+
+/// Runs `scenario` under `limits`, streaming it to `observer`.
+pub fn simulate_with<O: Observer>(
+    scenario: &Scenario,
+    limits: &Limits,
+    observer: &mut O,
+) -> Summary {
+    match &scenario.robot {
+        Robot::PointMass(robot) => simulate_system(
+            &PointMassSystem::new(robot, scenario),
+            scenario,
+            limits,
+            observer,
+        ),
+        Robot::RpArm(arm) => {
+            simulate_system(&RpArmSystem::new(arm, scenario), scenario, limits, observer)
+        }
+    }
+}
+
+/// Runs any [`System`] with the scenario's target, solver and time span.
+pub fn simulate_system<Sys: System, O: Observer>(
+    sys: &Sys,
+    scenario: &Scenario,
+    limits: &Limits,
+    observer: &mut O,
+) -> Summary {
+    let driver = Driver::new(sys, scenario, limits, observer);
+    match scenario.solver {
+        SolverSettings::Rk4 { dt, t_max, .. } => driver.run(&mut Rk4::new(dt, t_max)),
+        SolverSettings::Dopri5 { rtol, atol, .. } => {
+            driver.run(&mut Dopri5::new(rtol, atol, limits.min_step))
+        }
+    }
+}

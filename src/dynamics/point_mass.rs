@@ -1,0 +1,92 @@
+//! The point-mass robot of Section II under the law of Section V, eq. (1)–(5).
+
+use nalgebra::Vector2;
+
+use super::law::{self, ObstacleField, Probe};
+use super::{Evaluation, ObstacleId, System};
+use crate::model::{PointMass, Scenario, Vec2};
+
+/// System (1): `ẋ = u1, ẏ = u2` with `u` from (4); the state is `(x, y)`.
+#[derive(Debug, Clone)]
+pub struct PointMassSystem {
+    start: Vec2,
+    target: Vec2,
+    gain: f64,
+    field: ObstacleField,
+}
+
+impl PointMassSystem {
+    pub fn new(robot: &PointMass, scenario: &Scenario) -> Self {
+        let target = scenario.target.center;
+        PointMassSystem {
+            start: robot.start,
+            target,
+            gain: law::speed_gain(robot.speed, robot.start, target),
+            field: ObstacleField::new(&scenario.obstacles, robot.radius, scenario.d_max),
+        }
+    }
+}
+
+impl System for PointMassSystem {
+    type State = Vector2<f64>;
+
+    fn initial_state(&self) -> Vec2 {
+        self.start
+    }
+
+    fn position(&self, y: &Vec2) -> Vec2 {
+        *y
+    }
+
+    fn target(&self) -> Vec2 {
+        self.target
+    }
+
+    fn gain(&self) -> f64 {
+        self.gain
+    }
+
+    #[inline]
+    fn rate(&self, y: &Vec2) -> Result<Vec2, ObstacleId> {
+        let field = self.field.accumulate(*y, self.target);
+        match field.inside {
+            Some(l) => Err(ObstacleId::Ellipse(l)),
+            None => Ok(law::velocity(*y, self.target, self.gain, field.sum)),
+        }
+    }
+
+    fn evaluate(&self, y: &Vec2) -> Evaluation<Vec2> {
+        let field = self.field.accumulate_full(*y, self.target);
+        Evaluation {
+            rate: law::velocity(*y, self.target, self.gain, field.sum),
+            sum: field.sum,
+            inside: field.inside.map(ObstacleId::Ellipse),
+            min_r: field.detail.min_r,
+            nearest: field.detail.nearest.map(ObstacleId::Ellipse),
+            zones: field.detail.zones,
+        }
+    }
+
+    fn obstacles(&self) -> Vec<ObstacleId> {
+        (0..self.field.len()).map(ObstacleId::Ellipse).collect()
+    }
+
+    fn probe(&self, y: &Vec2, obstacle: ObstacleId) -> Probe {
+        match obstacle {
+            ObstacleId::Ellipse(l) => self.field.probe(l, *y, self.target),
+            // A point mass has no artificial obstacles: never near one.
+            ObstacleId::Link | ObstacleId::MaxExtension => Probe {
+                zone: f64::INFINITY,
+                side: 0.0,
+                body: f64::INFINITY,
+            },
+        }
+    }
+
+    fn gap(&self, position: Vec2, obstacle: ObstacleId) -> Option<f64> {
+        match obstacle {
+            ObstacleId::Ellipse(l) => self.field.gap(l, position),
+            ObstacleId::Link | ObstacleId::MaxExtension => None,
+        }
+    }
+}

@@ -1,0 +1,521 @@
+//! The run driver: steps an integrator, finds and locates events, keeps the
+//! audit and the clearance, and decides the run's one outcome.
+
+use std::time::Instant;
+
+use super::audit::Auditor;
+use super::integrator::{Advance, Integrator};
+use super::observer::Observer;
+use super::outcome::{Event, EventKind, NumericalIssue, Outcome, Sample};
+use super::summary::{Clearance, Stats, Summary};
+use super::Limits;
+use crate::dynamics::law::{self, beta};
+use crate::dynamics::{Evaluation, ObstacleId, State, System};
+use crate::model::{Scenario, Vec2};
+
+/// Events and crossings are located to this many time units.
+pub const EVENT_TIME_TOLERANCE: f64 = 1e-9;
+
+/// One accepted point of the trajectory with what the driver derives from it.
+#[derive(Debug, Clone, Copy)]
+struct Point<St> {
+    t: f64,
+    y: St,
+    eval: Evaluation<St>,
+    position: Vec2,
+    distance: f64,
+}
+
+/// The closest approach to an obstacle so far.
+#[derive(Debug, Clone, Copy)]
+struct Closest {
+    min_r: f64,
+    obstacle: ObstacleId,
+    t: f64,
+    position: Vec2,
+}
+
+/// Watches for the distance to the target no longer falling meaningfully.
+#[derive(Debug, Clone, Copy)]
+struct StallWatch {
+    window: f64,
+    keep: f64,
+    floor: f64,
+    since_t: f64,
+    since_distance: f64,
+}
+
+impl StallWatch {
+    /// The obstacle holding the robot, when a full window has passed in
+    /// which the distance fell by less than the configured fraction while the
+    /// robot was in that obstacle's sensing zone.
+    fn stalled<St>(&mut self, here: &Point<St>) -> Option<ObstacleId> {
+        if here.t - self.since_t < self.window {
+            return None;
+        }
+        let crawling =
+            here.distance > self.floor && here.distance > self.keep * self.since_distance;
+        self.since_t = here.t;
+        self.since_distance = here.distance;
+        here.eval.nearest.filter(|_| crawling)
+    }
+}
+
+pub(crate) struct Driver<'a, Sys: System, O: Observer> {
+    sys: &'a Sys,
+    scenario: &'a Scenario,
+    observer: &'a mut O,
+    wants_steps: bool,
+    max_steps: u64,
+    stats: Stats,
+    path_length: f64,
+    time_to_target: Option<f64>,
+    audit: Auditor,
+    closest: Option<Closest>,
+    stall: StallWatch,
+    obstacles: Vec<ObstacleId>,
+    pending: Vec<(f64, EventKind)>,
+}
+
+impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
+    pub(crate) fn new(
+        sys: &'a Sys,
+        scenario: &'a Scenario,
+        limits: &Limits,
+        observer: &'a mut O,
+    ) -> Self {
+        let start = sys.position(&sys.initial_state());
+        let initial_distance = (start - sys.target()).norm();
+        Driver {
+            sys,
+            scenario,
+            wants_steps: observer.wants_steps(),
+            observer,
+            max_steps: limits.max_steps,
+            stats: Stats::default(),
+            path_length: 0.0,
+            time_to_target: None,
+            audit: Auditor::new(
+                law::lyapunov(start, sys.target()),
+                sys.target(),
+                f64::NEG_INFINITY,
+            ),
+            closest: None,
+            stall: StallWatch {
+                window: limits.stall_window / sys.gain(),
+                keep: 1.0 - limits.stall_progress,
+                floor: 1e-12 * initial_distance,
+                since_t: 0.0,
+                since_distance: initial_distance,
+            },
+            obstacles: sys.obstacles(),
+            pending: Vec::new(),
+        }
+    }
+
+    pub(crate) fn run<I: Integrator<Sys>>(mut self, integrator: &mut I) -> Summary {
+        let started = Instant::now();
+        self.observer.start(self.scenario);
+        let y = self.sys.initial_state();
+        let eval = self.sys.evaluate(&y);
+        self.stats.evaluations += 1;
+        let mut here = self.point(0.0, y, eval);
+        self.record(&here);
+        self.emit_sample(&here);
+        let outcome = self.integrate(integrator, &mut here);
+        let summary = self.summary(outcome, &here, started.elapsed().as_secs_f64());
+        self.observer.finish(&summary);
+        summary
+    }
+
+    fn integrate<I: Integrator<Sys>>(
+        &mut self,
+        integrator: &mut I,
+        here: &mut Point<Sys::State>,
+    ) -> Outcome {
+        if let Some(obstacle) = here.eval.inside {
+            return self.collide(here, obstacle);
+        }
+        if here.distance <= self.scenario.target.radius {
+            self.time_to_target = Some(0.0);
+            self.emit_event(EventKind::EnteredTarget, here);
+        }
+        if here.distance <= self.scenario.solver.tolerance() {
+            self.emit_event(EventKind::Converged, here);
+            return Outcome::Converged { t: here.t };
+        }
+        let t_max = self.scenario.solver.t_max();
+        loop {
+            if self.stats.steps + self.stats.rejected >= self.max_steps {
+                return self.numerical_error(NumericalIssue::StepLimit, here);
+            }
+            match integrator.advance(
+                self.sys,
+                here.t,
+                &here.y,
+                &here.eval,
+                t_max,
+                &mut self.stats,
+            ) {
+                Advance::Accepted { t, y, eval, last } => {
+                    if !y.is_finite() || !eval.rate.is_finite() {
+                        return self.numerical_error(NumericalIssue::NotFinite, here);
+                    }
+                    let next = self.point(t, y, eval);
+                    if let Some(outcome) = self.finish_step(integrator, here, next) {
+                        return outcome;
+                    }
+                    if last {
+                        return Outcome::Timeout { t: here.t };
+                    }
+                    if let Some(nearest) = self.stall.stalled(here) {
+                        return Outcome::Stalled {
+                            t: here.t,
+                            position: here.position,
+                            nearest,
+                            name: self.obstacle_name(nearest),
+                        };
+                    }
+                }
+                Advance::Blocked { h, obstacle } => {
+                    return self.locate_collision(integrator, here, h, obstacle)
+                }
+                Advance::Collided { obstacle } => return self.collide(here, obstacle),
+                Advance::Failed(issue) => return self.numerical_error(issue, here),
+            }
+        }
+    }
+
+    fn point(&self, t: f64, y: Sys::State, eval: Evaluation<Sys::State>) -> Point<Sys::State> {
+        let position = self.sys.position(&y);
+        Point {
+            t,
+            y,
+            eval,
+            position,
+            distance: (position - self.sys.target()).norm(),
+        }
+    }
+
+    /// Emits the events of the step `here → next` in time order and moves to
+    /// `next`, or to the located convergence point when the step crosses it.
+    fn finish_step<I: Integrator<Sys>>(
+        &mut self,
+        integrator: &I,
+        here: &mut Point<Sys::State>,
+        next: Point<Sys::State>,
+    ) -> Option<Outcome> {
+        self.find_events(integrator, here, &next);
+        if self.pending.is_empty() {
+            self.advance_to(here, next);
+            return None;
+        }
+        self.pending.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let converged_at = self
+            .pending
+            .iter()
+            .position(|(_, kind)| *kind == EventKind::Converged);
+        if let Some(index) = converged_at {
+            self.pending.truncate(index + 1);
+        }
+        let pending = std::mem::take(&mut self.pending);
+        let mut last_point = next;
+        for &(tau, kind) in &pending {
+            let at = self.point_within(integrator, here, tau).unwrap_or(next);
+            if kind == EventKind::EnteredTarget && self.time_to_target.is_none() {
+                self.time_to_target = Some(at.t);
+            }
+            self.emit_event(kind, &at);
+            last_point = at;
+        }
+        self.pending = pending;
+        if converged_at.is_some() {
+            self.advance_to(here, last_point);
+            return Some(Outcome::Converged { t: here.t });
+        }
+        self.advance_to(here, next);
+        None
+    }
+
+    /// The accepted point `tau` into the current step.
+    fn point_within<I: Integrator<Sys>>(
+        &mut self,
+        integrator: &I,
+        here: &Point<Sys::State>,
+        tau: f64,
+    ) -> Option<Point<Sys::State>> {
+        let y = integrator
+            .state_within(self.sys, tau, &mut self.stats)
+            .ok()?;
+        let eval = self.sys.evaluate(&y);
+        self.stats.evaluations += 1;
+        Some(self.point(here.t + tau, y, eval))
+    }
+
+    fn advance_to(&mut self, here: &mut Point<Sys::State>, next: Point<Sys::State>) {
+        self.path_length += (next.position - here.position).norm();
+        *here = next;
+        self.record(here);
+        self.emit_sample(here);
+    }
+
+    /// Audit and clearance bookkeeping for an accepted point.
+    fn record(&mut self, here: &Point<Sys::State>) {
+        self.audit
+            .record(here.t, here.position, 0.5 * here.distance * here.distance);
+        self.audit.record_rate(law::lyapunov_rate(
+            here.position,
+            self.sys.target(),
+            self.sys.gain(),
+            here.eval.sum,
+        ));
+        if let Some(obstacle) = here.eval.nearest {
+            if self.closest.is_none_or(|c| here.eval.min_r < c.min_r) {
+                self.closest = Some(Closest {
+                    min_r: here.eval.min_r,
+                    obstacle,
+                    t: here.t,
+                    position: here.position,
+                });
+            }
+        }
+    }
+
+    /// Fills `pending` with the events of the step `from → to`, each with its
+    /// located offset `tau` into the step.
+    fn find_events<I: Integrator<Sys>>(
+        &mut self,
+        integrator: &I,
+        from: &Point<Sys::State>,
+        to: &Point<Sys::State>,
+    ) {
+        self.pending.clear();
+        let h = to.t - from.t;
+        let target = self.sys.target();
+        let tolerance = self.scenario.solver.tolerance();
+        let radius = self.scenario.target.radius;
+        if from.distance > radius && to.distance <= radius {
+            let tau = self.locate(integrator, h, |sys, y| {
+                (sys.position(y) - target).norm() <= radius
+            });
+            self.pending.push((tau, EventKind::EnteredTarget));
+        }
+        if to.distance <= tolerance {
+            let tau = self.locate(integrator, h, |sys, y| {
+                (sys.position(y) - target).norm() <= tolerance
+            });
+            self.pending.push((tau, EventKind::Converged));
+        }
+        let workspace = &self.scenario.workspace;
+        if workspace.contains(from.position) && !workspace.contains(to.position) {
+            let tau = self.locate(integrator, h, |sys, y| !workspace.contains(sys.position(y)));
+            self.pending.push((tau, EventKind::LeftWorkspace));
+        }
+        if from.eval.zones != to.eval.zones {
+            self.find_zone_events(integrator, from, to);
+        }
+    }
+
+    /// Sensing-zone entries and exits and `β` switches, found by probing
+    /// every obstacle at both ends of the step.
+    fn find_zone_events<I: Integrator<Sys>>(
+        &mut self,
+        integrator: &I,
+        from: &Point<Sys::State>,
+        to: &Point<Sys::State>,
+    ) {
+        let h = to.t - from.t;
+        for index in 0..self.obstacles.len() {
+            let obstacle = self.obstacles[index];
+            let before = self.sys.probe(&from.y, obstacle);
+            let after = self.sys.probe(&to.y, obstacle);
+            let (was_in, is_in) = (before.zone < 0.0, after.zone < 0.0);
+            if was_in != is_in {
+                let tau = self.locate(integrator, h, |sys, y| {
+                    (sys.probe(y, obstacle).zone < 0.0) == is_in
+                });
+                let kind = if is_in {
+                    EventKind::EnteredSensingZone { obstacle }
+                } else {
+                    EventKind::LeftSensingZone { obstacle }
+                };
+                self.pending.push((tau, kind));
+            }
+            let new_beta = beta(after.side);
+            if (was_in || is_in) && beta(before.side) != new_beta {
+                let tau = self.locate(integrator, h, |sys, y| {
+                    beta(sys.probe(y, obstacle).side) == new_beta
+                });
+                self.pending.push((
+                    tau,
+                    EventKind::BetaSwitched {
+                        obstacle,
+                        beta: new_beta as i8,
+                    },
+                ));
+            }
+        }
+    }
+
+    /// The first offset into the current step of size `h` at which `reached`
+    /// holds, by bisection to [`EVENT_TIME_TOLERANCE`], given that it does
+    /// not hold at the start and holds at the end.
+    fn locate<I: Integrator<Sys>>(
+        &mut self,
+        integrator: &I,
+        h: f64,
+        reached: impl Fn(&Sys, &Sys::State) -> bool,
+    ) -> f64 {
+        let (mut lo, mut hi) = (0.0, h);
+        while hi - lo > EVENT_TIME_TOLERANCE {
+            let mid = 0.5 * (lo + hi);
+            match integrator.state_within(self.sys, mid, &mut self.stats) {
+                Ok(y) if reached(self.sys, &y) => hi = mid,
+                Ok(_) => lo = mid,
+                Err(_) => hi = mid,
+            }
+        }
+        hi
+    }
+
+    /// The step of size `h` from `here` ran into `obstacle`: finds the last
+    /// free instant within it, emits the events up to there, and collides
+    /// (with the first obstacle met, which bisection may find to be another).
+    fn locate_collision<I: Integrator<Sys>>(
+        &mut self,
+        integrator: &I,
+        here: &mut Point<Sys::State>,
+        h: f64,
+        mut obstacle: ObstacleId,
+    ) -> Outcome {
+        let (mut lo, mut hi) = (0.0, h);
+        while hi - lo > EVENT_TIME_TOLERANCE {
+            let mid = 0.5 * (lo + hi);
+            match self.free_state_within(integrator, mid) {
+                Ok(()) => lo = mid,
+                Err(id) => {
+                    obstacle = id;
+                    hi = mid;
+                }
+            }
+        }
+        if let Some(last_free) = self.point_within(integrator, here, lo) {
+            if let Some(outcome) = self.finish_step(integrator, here, last_free) {
+                return outcome;
+            }
+        }
+        self.collide(here, obstacle)
+    }
+
+    /// Whether the state `tau` into the step and every stage leading to it
+    /// lie outside all obstacles.
+    fn free_state_within<I: Integrator<Sys>>(
+        &mut self,
+        integrator: &I,
+        tau: f64,
+    ) -> Result<(), ObstacleId> {
+        let y = integrator.state_within(self.sys, tau, &mut self.stats)?;
+        self.stats.evaluations += 1;
+        self.sys.rate(&y).map(|_| ())
+    }
+
+    fn collide(&mut self, here: &Point<Sys::State>, obstacle: ObstacleId) -> Outcome {
+        self.emit_event(EventKind::Collision { obstacle }, here);
+        Outcome::Collision {
+            obstacle,
+            name: self.obstacle_name(obstacle),
+            t: here.t,
+            position: here.position,
+        }
+    }
+
+    fn numerical_error(&self, reason: NumericalIssue, here: &Point<Sys::State>) -> Outcome {
+        Outcome::NumericalError {
+            reason,
+            t: here.t,
+            position: here.position,
+        }
+    }
+
+    fn obstacle_name(&self, obstacle: ObstacleId) -> String {
+        match obstacle {
+            ObstacleId::Ellipse(l) => self
+                .scenario
+                .obstacles
+                .get(l)
+                .map_or_else(|| format!("#{l}"), |o| o.display_name(l)),
+            ObstacleId::Link => "link".to_owned(),
+            ObstacleId::MaxExtension => "max_extension".to_owned(),
+        }
+    }
+
+    fn sample(&self, here: &Point<Sys::State>) -> Sample {
+        let gain = self.sys.gain();
+        Sample {
+            t: here.t,
+            position: here.position,
+            joints: self.sys.joints(&here.y),
+            lyapunov: 0.5 * here.distance * here.distance,
+            lyapunov_rate: law::lyapunov_rate(
+                here.position,
+                self.sys.target(),
+                gain,
+                here.eval.sum,
+            ),
+            epsilon: law::turning_angle(here.eval.sum),
+            speed: gain * here.distance,
+            min_r: here.eval.min_r,
+        }
+    }
+
+    fn emit_sample(&mut self, here: &Point<Sys::State>) {
+        if self.wants_steps {
+            let sample = self.sample(here);
+            self.observer.step(&sample);
+        }
+    }
+
+    fn emit_event(&mut self, kind: EventKind, at: &Point<Sys::State>) {
+        let event = Event {
+            kind,
+            sample: self.sample(at),
+        };
+        self.observer.event(&event);
+    }
+
+    fn summary(&self, outcome: Outcome, here: &Point<Sys::State>, wall_time: f64) -> Summary {
+        let clearance = match self.closest {
+            Some(c) => Clearance {
+                min_r: Some(c.min_r),
+                obstacle: Some(c.obstacle),
+                name: Some(self.obstacle_name(c.obstacle)),
+                t: Some(c.t),
+                position: Some(c.position),
+                gap: self.sys.gap(c.position, c.obstacle),
+            },
+            None => Clearance {
+                min_r: None,
+                obstacle: None,
+                name: None,
+                t: None,
+                position: None,
+                gap: None,
+            },
+        };
+        Summary {
+            scenario: self.scenario.name.clone(),
+            robot: self.scenario.robot.kind_name().to_owned(),
+            solver: self.scenario.solver.method_name().to_owned(),
+            outcome,
+            time_to_target: self.time_to_target,
+            final_time: here.t,
+            final_position: here.position,
+            final_distance: here.distance,
+            stats: self.stats,
+            path_length: self.path_length,
+            clearance,
+            audit: self.audit.clone().finish(),
+            wall_time,
+        }
+    }
+}

@@ -1,0 +1,129 @@
+//! What a run produces: samples of the state, events, and exactly one outcome.
+
+use serde::Serialize;
+
+use crate::dynamics::ObstacleId;
+use crate::model::Vec2;
+
+/// The state of a run at one instant, as observers see it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Sample {
+    pub t: f64,
+    /// The point mass, or the arm's end-effector.
+    pub position: Vec2,
+    /// `(r, θ)` for the RP arm.
+    pub joints: Option<(f64, f64)>,
+    /// `L = ½ ‖x − e‖²`.
+    pub lyapunov: f64,
+    /// The analytic `dL/dt = −v ‖x − e‖ / √(1 + S²)` of Theorem 2.
+    pub lyapunov_rate: f64,
+    /// The turning angle `ε = atan S`, eq. (5).
+    pub epsilon: f64,
+    /// `v = |v0| ‖x − e‖ / ‖x(0) − e‖`, eq. (2): the robot's speed `‖u‖`.
+    pub speed: f64,
+    /// The smallest `R_l` among obstacles whose sensing zone contains the
+    /// point; `+∞` (JSON `null`) when it is in none.
+    pub min_r: f64,
+}
+
+/// Something that happened at a located instant.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Event {
+    pub kind: EventKind,
+    /// The state at the event (time located to 1e-9).
+    pub sample: Sample,
+}
+
+impl Event {
+    pub fn t(&self) -> f64 {
+        self.sample.t
+    }
+    pub fn position(&self) -> Vec2 {
+        self.sample.position
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum EventKind {
+    /// `‖x − e‖ ≤ r_t`, the target disk of Definition 1.
+    EnteredTarget,
+    /// `‖x − e‖ ≤ tolerance`: the run ends converged.
+    Converged,
+    EnteredSensingZone {
+        obstacle: ObstacleId,
+    },
+    LeftSensingZone {
+        obstacle: ObstacleId,
+    },
+    /// `β_l` changed sign inside the sensing zone; `beta` is the new value.
+    BetaSwitched {
+        obstacle: ObstacleId,
+        beta: i8,
+    },
+    /// The robot reached an obstacle (`R_l ≤ 0`, or `r ≤ 0` for the arm).
+    Collision {
+        obstacle: ObstacleId,
+    },
+    /// The robot crossed the workspace boundary outwards.
+    LeftWorkspace,
+}
+
+/// Why a run could not be integrated further.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NumericalIssue {
+    /// The state or the vector field became NaN or infinite.
+    NotFinite,
+    /// dopri5's step size fell below the floor.
+    StepUnderflow,
+    /// The hard cap on integrator steps was reached before `t_max`.
+    StepLimit,
+}
+
+/// How a run ended: exactly one per run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Outcome {
+    /// `‖x − e‖ ≤ tolerance` at time `t`.
+    Converged { t: f64 },
+    /// The robot hit `obstacle` (named as in the source) at `t`, `position`.
+    Collision {
+        obstacle: ObstacleId,
+        name: String,
+        t: f64,
+        position: Vec2,
+    },
+    /// The distance to the target stopped falling meaningfully while the
+    /// robot was held by `nearest`.
+    Stalled {
+        t: f64,
+        position: Vec2,
+        nearest: ObstacleId,
+        name: String,
+    },
+    /// `t_max` reached first.
+    Timeout { t: f64 },
+    NumericalError {
+        reason: NumericalIssue,
+        t: f64,
+        position: Vec2,
+    },
+}
+
+impl Outcome {
+    pub fn is_converged(&self) -> bool {
+        matches!(self, Outcome::Converged { .. })
+    }
+
+    /// `converged`, `collision`, `stalled`, `timeout` or `numerical_error`.
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            Outcome::Converged { .. } => "converged",
+            Outcome::Collision { .. } => "collision",
+            Outcome::Stalled { .. } => "stalled",
+            Outcome::Timeout { .. } => "timeout",
+            Outcome::NumericalError { .. } => "numerical_error",
+        }
+    }
+}

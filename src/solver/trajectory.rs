@@ -1,0 +1,104 @@
+//! The trajectory as CSV: an observer, so a long run is written as it goes.
+
+use std::io::{self, BufWriter, Write};
+
+use super::observer::Observer;
+use super::outcome::{Event, Sample};
+use super::summary::Summary;
+use crate::model::{Robot, Scenario};
+
+/// Writes `t,x,y,L,dL_dt,eps,speed,min_R` (plus `r,theta` for the arm) for
+/// the first sample, every `every`-th step, every event, and the last sample.
+/// Numbers are printed in Rust's shortest round-trip form; `min_R` is `inf`
+/// outside every sensing zone.
+pub struct TrajectoryCsv<W: Write> {
+    out: BufWriter<W>,
+    every: u64,
+    steps: u64,
+    /// The latest sample not yet written, so the final state always is.
+    unwritten: Option<Sample>,
+    error: Option<io::Error>,
+}
+
+impl<W: Write> TrajectoryCsv<W> {
+    /// `every` ≥ 1 (0 is taken as 1).
+    pub fn new(out: W, every: u64) -> Self {
+        TrajectoryCsv {
+            out: BufWriter::new(out),
+            every: every.max(1),
+            steps: 0,
+            unwritten: None,
+            error: None,
+        }
+    }
+
+    /// Flushes and reports the first write error, if any.
+    pub fn close(mut self) -> io::Result<()> {
+        if let Some(error) = self.error.take() {
+            return Err(error);
+        }
+        self.out.flush()
+    }
+
+    fn write(&mut self, result: impl FnOnce(&mut BufWriter<W>) -> io::Result<()>) {
+        if self.error.is_none() {
+            if let Err(error) = result(&mut self.out) {
+                self.error = Some(error);
+            }
+        }
+    }
+
+    fn write_sample(&mut self, sample: &Sample) {
+        self.write(|out| {
+            write!(
+                out,
+                "{},{},{},{},{},{},{},{}",
+                sample.t,
+                sample.position.x,
+                sample.position.y,
+                sample.lyapunov,
+                sample.lyapunov_rate,
+                sample.epsilon,
+                sample.speed,
+                sample.min_r
+            )?;
+            if let Some((r, theta)) = sample.joints {
+                write!(out, ",{r},{theta}")?;
+            }
+            writeln!(out)
+        });
+    }
+}
+
+impl<W: Write> Observer for TrajectoryCsv<W> {
+    fn start(&mut self, scenario: &Scenario) {
+        let arm = matches!(scenario.robot, Robot::RpArm(_));
+        self.write(|out| {
+            write!(out, "t,x,y,L,dL_dt,eps,speed,min_R")?;
+            if arm {
+                write!(out, ",r,theta")?;
+            }
+            writeln!(out)
+        });
+    }
+
+    fn step(&mut self, sample: &Sample) {
+        if self.steps % self.every == 0 {
+            self.write_sample(sample);
+            self.unwritten = None;
+        } else {
+            self.unwritten = Some(*sample);
+        }
+        self.steps += 1;
+    }
+
+    fn event(&mut self, event: &Event) {
+        self.write_sample(&event.sample);
+    }
+
+    fn finish(&mut self, _summary: &Summary) {
+        if let Some(last) = self.unwritten.take() {
+            self.write_sample(&last);
+        }
+    }
+}
