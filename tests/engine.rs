@@ -110,3 +110,9 @@ fn arm_joint_space_follows_the_cartesian_law_without_its_link_obstacle() {
         );
     }
 }
+
+#[path = "engine/law.rs"]
+mod law;
+
+#[path = "engine/runs.rs"]
+mod runs;
