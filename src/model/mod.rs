@@ -1,5 +1,172 @@
 //! The validated scenario model and the compiler that produces it.
+//!
+//! ```text
+//! bytes → UTF-8 text → syntax::parse → lower (names, constants, loops,
+//!       sweeps, defaults) → validate (ranges, geometry) → ScenarioFile
+//! ```
+//!
+//! The entry points:
+//! - [`compile`]`(name, bytes)` and [`compile_with`]`(name, bytes,
+//!   &options)` give a [`Compiled`] (the [`ScenarioFile`] and its warnings)
+//!   or the file's errors as [`Diagnostics`];
+//! - [`CompileOptions::with_overrides`] reads `--set NAME=VALUE` strings;
+//! - [`render_plain`] renders diagnostics as fixed-width text without
+//!   colour (snapshots, logs); [`eprint_diagnostics`] prints them to stderr
+//!   exactly as `navsim check` does (fancy on a terminal, plain otherwise,
+//!   `NO_COLOR` honoured): every front-end reports through it.
+//!
+//! Limits, each reported as a diagnostic rather than a crash:
+//! [`MAX_FILE_BYTES`], [`crate::syntax::MAX_NESTING`], [`MAX_OBSTACLES`],
+//! [`MAX_LOOP_ITERATIONS`], [`MAX_UNROLLED_ITEMS`], [`MAX_SWEEP_INSTANCES`].
 
+mod diagnostics;
+mod eval;
+mod geometry;
+mod lower;
+mod overrides;
+mod properties;
+mod render;
 mod scenario;
+mod sweep;
+mod validate;
 
+use std::sync::Arc;
+
+pub use diagnostics::{Diagnostic, Diagnostics};
+pub use eval::Value;
+pub use geometry::{ellipses_overlap, Ellipse};
+pub use lower::{MAX_LOOP_ITERATIONS, MAX_OBSTACLES, MAX_UNROLLED_ITEMS};
+pub use overrides::{CompileOptions, Override, OVERRIDES_SOURCE_NAME};
+pub use render::{eprint_diagnostics, render_plain};
 pub use scenario::*;
+pub use sweep::MAX_SWEEP_INSTANCES;
+
+use crate::syntax::{self, ast, SyntaxError, SyntaxErrorKind};
+
+/// The largest file navsim reads, in bytes.
+pub const MAX_FILE_BYTES: usize = 64 * 1024 * 1024;
+
+/// A file that compiled: its scenarios and any warnings.
+#[derive(Debug, Clone)]
+pub struct Compiled {
+    pub file: ScenarioFile,
+    /// Warnings only; empty when there are none.
+    pub warnings: Diagnostics,
+}
+
+/// Compiles the file `name` (used in messages) with text `bytes`.
+pub fn compile(name: &str, bytes: &[u8]) -> Result<Compiled, Diagnostics> {
+    compile_with(name, bytes, &CompileOptions::default())
+}
+
+/// [`compile`] with overrides. Diagnostics about the overrides themselves
+/// point into the `--set` text rather than the file.
+pub fn compile_with(
+    name: &str,
+    bytes: &[u8],
+    options: &CompileOptions,
+) -> Result<Compiled, Diagnostics> {
+    let fail = |text: Arc<str>, d: Diagnostic| Err(Diagnostics::new(name, text, vec![d]));
+    if bytes.len() > MAX_FILE_BYTES {
+        return fail(
+            Arc::from(""),
+            diagnostics::file_too_large(bytes.len(), MAX_FILE_BYTES),
+        );
+    }
+    let text: Arc<str> = match std::str::from_utf8(bytes) {
+        Ok(text) => Arc::from(text),
+        Err(error) => {
+            let lossy = String::from_utf8_lossy(bytes);
+            let offset = error.valid_up_to();
+            return fail(
+                Arc::from(lossy.as_ref()),
+                diagnostics::invalid_utf8(offset, '\u{FFFD}'.len_utf8()),
+            );
+        }
+    };
+    let file = match syntax::parse(&text) {
+        Ok(file) => file,
+        Err(error) => {
+            let d = syntax_diagnostic(&error, error.span);
+            return fail(text, d);
+        }
+    };
+    options.check_names(&file)?;
+    let mut found = Vec::new();
+    let scenarios = scenarios(&file, text.len(), options, &mut found);
+    let (errors, warnings): (Vec<Diagnostic>, Vec<Diagnostic>) =
+        found.into_iter().partition(Diagnostic::is_error);
+    let errors = Diagnostics::new(name, text.clone(), errors);
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    Ok(Compiled {
+        file: ScenarioFile { scenarios },
+        warnings: Diagnostics::new(name, text, warnings),
+    })
+}
+
+fn scenarios(
+    file: &ast::File,
+    text_len: usize,
+    options: &CompileOptions,
+    found: &mut Vec<Diagnostic>,
+) -> Vec<Scenario> {
+    lower::duplicate_names(file, found);
+    let file_scope = lower::file_scope(file, options, found);
+    let decls: Vec<&ast::ScenarioDecl> = file
+        .items
+        .iter()
+        .filter_map(|item| match item {
+            ast::TopItem::Scenario(decl) => Some(decl),
+            ast::TopItem::Let(_) => None,
+        })
+        .collect();
+    if decls.is_empty() {
+        found.push(diagnostics::no_scenario(text_len));
+    }
+    let mut scenarios = Vec::new();
+    for decl in decls {
+        let Some(sweeps) = sweep::sweeps(decl, &file_scope, found) else {
+            continue;
+        };
+        for instance in sweep::instances(&sweeps) {
+            let mut scope = file_scope.clone();
+            let Some(lowered) = lower::scenario(decl, &mut scope, &instance, options, found) else {
+                continue;
+            };
+            let mut report = |d| found.push(d);
+            let Some(workspace) = validate::check(&lowered, decl.span, &mut report) else {
+                continue;
+            };
+            scenarios.push(Scenario {
+                name: sweep::instance_name(&decl.name.text, &instance),
+                sweep: instance,
+                robot: lowered.robot,
+                target: lowered.target,
+                d_max: lowered.d_max,
+                obstacles: lowered.obstacles,
+                workspace,
+                solver: lowered.solver,
+                span: decl.span,
+            });
+        }
+    }
+    scenarios
+}
+
+/// The closest of `candidates` to `word`, when close enough to be a typo
+/// (the same rule as every `did you mean` of the compiler).
+pub fn closest_name<'a>(word: &str, candidates: &[&'a str]) -> Option<&'a str> {
+    diagnostics::closest(word, candidates.iter().copied())
+}
+
+/// The diagnostic of a syntax error, labelled at `span`.
+fn syntax_diagnostic(error: &SyntaxError, span: Span) -> Diagnostic {
+    match &error.kind {
+        SyntaxErrorKind::TooDeep => diagnostics::nesting_too_deep(span, syntax::MAX_NESTING),
+        SyntaxErrorKind::Unexpected { expected, found } => {
+            diagnostics::syntax_error(span, expected, found, error.opened)
+        }
+    }
+}

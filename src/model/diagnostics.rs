@@ -1,0 +1,784 @@
+//! Every diagnostic the compiler can report, each a named constructor.
+//!
+//! A [`Diagnostic`] is one finding: a code (`navsim::…`), a message, a
+//! primary label at the fault, secondary labels for context ("first defined
+//! here"), and help phrased as an instruction. [`Diagnostics`] holds all the
+//! findings of one file of one severity, with the file's text, and shows
+//! them through miette's `related`, sorted by position.
+
+use std::fmt;
+use std::sync::Arc;
+
+use miette::{LabeledSpan, NamedSource, Severity, SourceCode};
+
+use super::Span;
+
+/// One finding in a file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Diagnostic {
+    /// `navsim::unknown_property` and so on; stable, for scripts and tests.
+    pub code: &'static str,
+    pub severity: Severity,
+    pub message: String,
+    /// The primary label first, then secondary ones.
+    pub labels: Vec<(Span, String)>,
+    pub help: Option<String>,
+}
+
+impl Diagnostic {
+    fn error(code: &'static str, message: impl Into<String>) -> Self {
+        Diagnostic {
+            code,
+            severity: Severity::Error,
+            message: message.into(),
+            labels: Vec::new(),
+            help: None,
+        }
+    }
+
+    fn warning(code: &'static str, message: impl Into<String>) -> Self {
+        Diagnostic {
+            severity: Severity::Warning,
+            ..Diagnostic::error(code, message)
+        }
+    }
+
+    fn label(mut self, span: Span, text: impl Into<String>) -> Self {
+        self.labels.push((span, text.into()));
+        self
+    }
+
+    fn help(mut self, text: impl Into<String>) -> Self {
+        self.help = Some(text.into());
+        self
+    }
+
+    /// Replaces the help text.
+    pub fn with_help(self, text: impl Into<String>) -> Self {
+        self.help(text)
+    }
+
+    /// The primary label's span (or an empty span at 0).
+    pub fn primary_span(&self) -> Span {
+        self.labels.first().map_or_else(Span::default, |l| l.0)
+    }
+
+    pub fn is_error(&self) -> bool {
+        self.severity == Severity::Error
+    }
+}
+
+impl fmt::Display for Diagnostic {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for Diagnostic {}
+
+impl miette::Diagnostic for Diagnostic {
+    fn code<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
+        Some(Box::new(self.code))
+    }
+    fn severity(&self) -> Option<Severity> {
+        Some(self.severity)
+    }
+    fn help<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
+        self.help
+            .as_ref()
+            .map(|h| Box::new(h) as Box<dyn fmt::Display>)
+    }
+    fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
+        let labels = self.labels.iter().enumerate().map(|(i, (span, text))| {
+            let label = Some(text.clone()).filter(|t| !t.is_empty());
+            if i == 0 {
+                LabeledSpan::new_primary_with_span(label, *span)
+            } else {
+                LabeledSpan::new_with_span(label, *span)
+            }
+        });
+        Some(Box::new(labels))
+    }
+}
+
+/// All the findings of one severity in one file, with the file's text.
+#[derive(Debug, Clone)]
+pub struct Diagnostics {
+    source: NamedSource<Arc<str>>,
+    text: Arc<str>,
+    items: Vec<Diagnostic>,
+}
+
+impl Diagnostics {
+    /// Collects `items` for the file `name` with text `text`, sorted by
+    /// position, without repeats (a loop body reports its fault once).
+    pub fn new(name: &str, text: Arc<str>, mut items: Vec<Diagnostic>) -> Self {
+        items.sort_by_key(|d| (d.primary_span().start, d.primary_span().end));
+        let mut seen = std::collections::HashSet::new();
+        items.retain(|d| {
+            d.code != ALREADY_REPORTED && seen.insert((d.code, d.primary_span(), d.message.clone()))
+        });
+        Diagnostics {
+            source: NamedSource::new(name, text.clone()).with_language("navsim"),
+            text,
+            items,
+        }
+    }
+
+    /// The file name the diagnostics refer to.
+    pub fn name(&self) -> &str {
+        self.source.name()
+    }
+    /// The text the spans point into (invalid UTF-8 replaced by `U+FFFD`).
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+    pub fn items(&self) -> &[Diagnostic] {
+        &self.items
+    }
+    pub fn len(&self) -> usize {
+        self.items.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.items.is_empty()
+    }
+    pub fn has_errors(&self) -> bool {
+        self.items.iter().any(Diagnostic::is_error)
+    }
+    /// The codes in report order, for tests and scripts.
+    pub fn codes(&self) -> Vec<&'static str> {
+        self.items.iter().map(|d| d.code).collect()
+    }
+}
+
+impl fmt::Display for Diagnostics {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let errors = self.items.iter().filter(|d| d.is_error()).count();
+        let warnings = self.items.len() - errors;
+        let mut parts = Vec::new();
+        if errors > 0 {
+            parts.push(plural(errors, "error"));
+        }
+        if warnings > 0 {
+            parts.push(plural(warnings, "warning"));
+        }
+        write!(f, "{}: {}", self.name(), parts.join(" and "))
+    }
+}
+
+fn plural(count: usize, noun: &str) -> String {
+    if count == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{count} {noun}s")
+    }
+}
+
+impl std::error::Error for Diagnostics {}
+
+impl miette::Diagnostic for Diagnostics {
+    fn severity(&self) -> Option<Severity> {
+        Some(if self.has_errors() {
+            Severity::Error
+        } else {
+            Severity::Warning
+        })
+    }
+    fn source_code(&self) -> Option<&dyn SourceCode> {
+        Some(&self.source)
+    }
+    fn related<'a>(&'a self) -> Option<Box<dyn Iterator<Item = &'a dyn miette::Diagnostic> + 'a>> {
+        Some(Box::new(
+            self.items.iter().map(|d| d as &dyn miette::Diagnostic),
+        ))
+    }
+}
+
+/// The closest of `candidates` to `word`, when it is close enough to be a
+/// likely typo.
+pub fn closest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let limit = (word.chars().count() / 3).max(1);
+    candidates
+        .into_iter()
+        .map(|c| (strsim::damerau_levenshtein(word, c), c))
+        .filter(|&(distance, c)| distance <= limit && c != word)
+        .min_by_key(|&(distance, _)| distance)
+        .map(|(_, c)| c)
+}
+
+fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<String> {
+    closest(word, candidates).map(|c| format!("did you mean `{c}`?"))
+}
+
+/// `a`, `a or b`, `a, b or c`.
+pub fn one_of(words: &[&str]) -> String {
+    match words {
+        [] => String::new(),
+        [only] => (*only).to_owned(),
+        [init @ .., last] => format!("{} or {last}", init.join(", ")),
+    }
+}
+
+fn quoted_list(words: &[&str]) -> String {
+    let quoted: Vec<String> = words.iter().map(|w| format!("`{w}`")).collect();
+    let refs: Vec<&str> = quoted.iter().map(String::as_str).collect();
+    one_of(&refs)
+}
+
+// ---------------------------------------------------------------- input --
+
+/// The code of [`already_reported`], which [`Diagnostics::new`] drops.
+const ALREADY_REPORTED: &str = "navsim::already_reported";
+
+/// A use of a name whose definition failed and was reported already: it
+/// stops evaluation without a second, confusing message.
+pub fn already_reported(span: Span) -> Diagnostic {
+    Diagnostic::error(ALREADY_REPORTED, "").label(span, "")
+}
+
+pub fn syntax_error(
+    span: Span,
+    expected: &[String],
+    found: &str,
+    opened: Option<Span>,
+) -> Diagnostic {
+    let refs: Vec<&str> = expected.iter().map(String::as_str).collect();
+    let message = if refs.is_empty() {
+        format!("unexpected {found}")
+    } else {
+        format!("expected {}, found {found}", one_of(&refs))
+    };
+    let label = if refs.is_empty() {
+        "not expected here".to_owned()
+    } else {
+        format!("expected {}", one_of(&refs))
+    };
+    let diagnostic = Diagnostic::error("navsim::syntax", message).label(span, label);
+    match opened {
+        Some(open) => diagnostic
+            .label(open, "opened here")
+            .help("close every bracket that is opened"),
+        None => diagnostic,
+    }
+}
+
+pub fn nesting_too_deep(span: Span, limit: usize) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::nesting_too_deep",
+        format!("brackets nest deeper than {limit} levels"),
+    )
+    .label(span, format!("this bracket is level {}", limit + 1))
+    .help("simplify the expression: use `let` for intermediate values")
+}
+
+pub fn file_too_large(size: usize, limit: usize) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::file_too_large",
+        format!("the file is {size} bytes; navsim reads files up to {limit} bytes"),
+    )
+    .help("generate repeated obstacles with a `for` loop instead of writing them out")
+}
+
+pub fn invalid_utf8(offset: usize, width: usize) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::invalid_utf8",
+        format!("the file is not valid UTF-8: bad byte at offset {offset}"),
+    )
+    .label(Span::new(offset, offset + width), "not UTF-8")
+    .help("save the file as UTF-8")
+}
+
+pub fn no_scenario(end: usize) -> Diagnostic {
+    Diagnostic::error("navsim::no_scenario", "the file holds no scenario")
+        .label(Span::new(end, end), "the file ends here")
+        .help("add a `scenario \"name\" { … }` block with a robot, a target and `d_max`")
+}
+
+// ---------------------------------------------------------------- names --
+
+pub fn unknown_block(span: Span, kind: &str, context: &str, known: &[&str]) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::unknown_block",
+        format!("unknown block `{kind}` in {context}"),
+    )
+    .label(span, "unknown block")
+    .help(
+        did_you_mean(kind, known.iter().copied())
+            .unwrap_or_else(|| format!("{context} may hold {}", quoted_list(known))),
+    )
+}
+
+pub fn misplaced_block(span: Span, kind: &str, context: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::misplaced_block",
+        format!("a `{kind}` block can't stand in {context}"),
+    )
+    .label(span, "not allowed here")
+    .help(format!("move `{kind}` to the scenario's body"))
+}
+
+pub fn misplaced_item(span: Span, what: &str, context: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::misplaced_item",
+        format!("{what} can't stand in {context}"),
+    )
+    .label(span, "not allowed here")
+    .help(format!(
+        "{context} holds only properties; move this to the scenario's body"
+    ))
+}
+
+pub fn unknown_robot_kind(span: Span, kind: &str, known: &[&str]) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::unknown_robot_kind",
+        format!("unknown robot kind `{kind}`"),
+    )
+    .label(span, "unknown robot kind")
+    .help(
+        did_you_mean(kind, known.iter().copied())
+            .unwrap_or_else(|| format!("write one of {}", quoted_list(known))),
+    )
+}
+
+pub fn unknown_solver_method(span: Span, method: &str, known: &[&str]) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::unknown_solver_method",
+        format!("unknown solver method `{method}`"),
+    )
+    .label(span, "unknown method")
+    .help(
+        did_you_mean(method, known.iter().copied())
+            .unwrap_or_else(|| format!("write one of {}", quoted_list(known))),
+    )
+}
+
+/// `robot { … }` or `solver { … }` without the word that picks its kind.
+pub fn missing_block_kind(span: Span, block: &str, known: &[&str]) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::missing_kind",
+        format!("`{block}` needs a kind: {}", quoted_list(known)),
+    )
+    .label(span, "kind missing here")
+    .help(format!("write `{block} {} {{ … }}`", known[0]))
+}
+
+pub fn unexpected_argument(span: Span, block: &str, what: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::unexpected_argument",
+        format!("`{block}` takes no {what}"),
+    )
+    .label(span, format!("remove this {what}"))
+    .help(format!("write `{block} {{ … }}`"))
+}
+
+pub fn unknown_property(span: Span, property: &str, context: &str, known: &[&str]) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::unknown_property",
+        format!("unknown property `{property}` in {context}"),
+    )
+    .label(span, "unknown property")
+    .help(
+        did_you_mean(property, known.iter().copied())
+            .unwrap_or_else(|| format!("{context} has the properties {}", quoted_list(known))),
+    )
+}
+
+pub fn unknown_name<'a>(
+    span: Span,
+    name: &str,
+    in_scope: impl IntoIterator<Item = &'a str>,
+) -> Diagnostic {
+    Diagnostic::error("navsim::unknown_name", format!("unknown name `{name}`"))
+        .label(span, "not defined")
+        .help(
+            did_you_mean(name, in_scope)
+                .unwrap_or_else(|| format!("define it first with `let {name} = …`")),
+        )
+}
+
+pub fn unknown_function(span: Span, name: &str, known: &[&str]) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::unknown_function",
+        format!("unknown function `{name}`"),
+    )
+    .label(span, "unknown function")
+    .help(
+        did_you_mean(name, known.iter().copied())
+            .unwrap_or_else(|| format!("the functions are {}", quoted_list(known))),
+    )
+}
+
+pub fn wrong_argument_count(
+    span: Span,
+    function: &str,
+    expected: &str,
+    found: usize,
+) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::argument_count",
+        format!("`{function}` takes {expected}, but {found} were given"),
+    )
+    .label(span, format!("{found} arguments"))
+    .help(format!("call `{function}` with {expected}"))
+}
+
+// ------------------------------------------------- missing and duplicate --
+
+pub fn missing_property(
+    block_span: Span,
+    block: &str,
+    property: &str,
+    example: &str,
+) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::missing_property",
+        format!("`{block}` needs `{property}`"),
+    )
+    .label(block_span, format!("`{property}` missing"))
+    .help(format!("add `{property} = {example}`"))
+}
+
+pub fn missing_robot(scenario_span: Span, scenario: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::missing_robot",
+        format!("scenario \"{scenario}\" has no robot"),
+    )
+    .label(scenario_span, "no `robot` block in this scenario")
+    .help("add `robot point_mass { start = (x, y) }`")
+}
+
+pub fn missing_target(scenario_span: Span, scenario: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::missing_target",
+        format!("scenario \"{scenario}\" has no target"),
+    )
+    .label(scenario_span, "no `target` block in this scenario")
+    .help("add `target { center = (x, y) }`")
+}
+
+pub fn missing_d_max(scenario_span: Span, scenario: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::missing_d_max",
+        format!("scenario \"{scenario}\" does not set `d_max`"),
+    )
+    .label(scenario_span, "`d_max` missing")
+    .help("add `d_max = 1`: the sensing margin around every obstacle")
+}
+
+pub fn duplicate_property(second: Span, first: Span, property: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::duplicate_property",
+        format!("`{property}` is set twice"),
+    )
+    .label(second, "set again here")
+    .label(first, "first set here")
+    .help(format!("remove one of the two `{property}`"))
+}
+
+pub fn duplicate_block(second: Span, first: Span, block: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::duplicate_block",
+        format!("a scenario has at most one `{block}`"),
+    )
+    .label(second, "second one here")
+    .label(first, "first defined here")
+    .help(format!(
+        "remove one `{block}` block (a `for` loop repeats what is inside it)"
+    ))
+}
+
+pub fn duplicate_scenario(second: Span, first: Span, name: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::duplicate_scenario",
+        format!("two scenarios are named \"{name}\""),
+    )
+    .label(second, "second one here")
+    .label(first, "first defined here")
+    .help("give every scenario of a file its own name")
+}
+
+pub fn empty_scenario_name(span: Span) -> Diagnostic {
+    Diagnostic::error("navsim::empty_name", "a scenario's name can't be empty")
+        .label(span, "empty name")
+        .help("write a name between the quotes, e.g. `scenario \"fig1\"`")
+}
+
+// ---------------------------------------------------------------- values --
+
+pub fn wrong_type(span: Span, expected: &str, found: &str, context: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::wrong_type",
+        format!("{context} must be {expected}, not {found}"),
+    )
+    .label(span, format!("this is {found}"))
+    .help(if expected == "a number" {
+        "write a single number, e.g. `1.5`".to_owned()
+    } else {
+        "write a pair, e.g. `(1.5, 2)`".to_owned()
+    })
+}
+
+pub fn invalid_operands(op_span: Span, op: &str, left: &str, right: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::invalid_operands",
+        format!("`{op}` can't combine {left} and {right}"),
+    )
+    .label(op_span, format!("{left} {op} {right}"))
+    .help("pairs add to pairs and scale by numbers; everything else takes numbers")
+}
+
+pub fn non_finite(span: Span, value: f64) -> Diagnostic {
+    let what = if value.is_nan() {
+        "not a number".to_owned()
+    } else {
+        format!("{value}")
+    };
+    Diagnostic::error(
+        "navsim::non_finite",
+        format!("this value is not finite ({what})"),
+    )
+    .label(span, "evaluates to a non-finite value")
+    .help("check for a division by zero, a huge exponent or a function outside its domain")
+}
+
+pub fn out_of_range(span: Span, what: &str, requirement: &str, value: f64) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::out_of_range",
+        format!("{what} must be {requirement}, but it is {value}"),
+    )
+    .label(span, format!("must be {requirement}"))
+    .help(format!("give {what} a value {requirement}"))
+}
+
+pub fn empty_workspace(span: Span, axis: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::empty_workspace",
+        format!("the workspace's `min.{axis}` is not below its `max.{axis}`"),
+    )
+    .label(span, "empty workspace")
+    .help("make `min` the lower-left corner and `max` the upper-right one")
+}
+
+pub fn non_integer_range(span: Span, value: f64) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::non_integer_range",
+        format!("a `for` range runs over integers, but this bound is {value}"),
+    )
+    .label(span, "not an integer")
+    .help("use integer bounds and scale inside the loop, e.g. `x = 0.5 * i`")
+}
+
+pub fn empty_range(span: Span, start: f64, end: f64) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::empty_range",
+        format!("the range {start}..{end} is empty"),
+    )
+    .label(span, "runs zero times")
+    .help("the end of a `for` range is excluded: write `A..B` with B > A")
+}
+
+pub fn range_too_large(span: Span, count: f64, limit: usize) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::range_too_large",
+        format!("this loop would run {count} times; the limit is {limit}"),
+    )
+    .label(span, "too many iterations")
+    .help("shrink the range")
+}
+
+pub fn unrolling_too_large(span: Span, limit: usize) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::unrolling_too_large",
+        format!("unrolling the loops of this scenario takes more than {limit} iterations"),
+    )
+    .label(span, "nested loops here multiply")
+    .help("shrink the ranges of the nested loops")
+}
+
+pub fn too_many_obstacles(span: Span, limit: usize) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::too_many_obstacles",
+        format!("this scenario has more than {limit} obstacles"),
+    )
+    .label(
+        span,
+        format!("obstacle number {} comes from here", limit + 1),
+    )
+    .help("shrink the loops that generate obstacles")
+}
+
+// ---------------------------------------------------------------- sweeps --
+
+pub fn duplicate_sweep(second: Span, first: Span, name: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::duplicate_sweep",
+        format!("`{name}` is swept twice"),
+    )
+    .label(second, "swept again here")
+    .label(first, "first swept here")
+    .help("sweep each name once; list all its values in one `sweep`")
+}
+
+pub fn empty_sweep(span: Span) -> Diagnostic {
+    Diagnostic::error("navsim::empty_sweep", "this sweep has no values")
+        .label(span, "no values")
+        .help("give at least one value, e.g. `[0.5, 1, 2]` or `0.5..2 step 0.5`")
+}
+
+pub fn too_many_instances(span: Span, limit: usize) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::too_many_instances",
+        format!("the sweeps of this scenario make more than {limit} instances"),
+    )
+    .label(span, "the product of the sweeps passes the limit here")
+    .help("sweep fewer values, or split the sweep over several scenarios")
+}
+
+// ------------------------------------------------------------- overrides --
+
+pub fn malformed_override(span: Span) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::malformed_override",
+        "an override must look like `NAME=VALUE`",
+    )
+    .label(span, "no `=` here")
+    .help("write e.g. `--set d_max=2` or `--set solver.dt=0.001`")
+}
+
+pub fn unknown_override(span: Span, name: &str, candidates: &[String]) -> Diagnostic {
+    let refs: Vec<&str> = candidates.iter().map(String::as_str).collect();
+    Diagnostic::error(
+        "navsim::unknown_override",
+        format!("`--set {name}` names neither a file-level `let` nor a scenario property"),
+    )
+    .label(span, "unknown name")
+    .help(did_you_mean(name, refs.iter().copied()).unwrap_or_else(|| {
+        "override a top-level `let` by its name, or a property such as `d_max`, `robot.speed` or `solver.dt`".to_owned()
+    }))
+}
+
+pub fn override_not_applicable(span: Span, path: &str, block: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::override_not_applicable",
+        format!("`--set {path}` does not apply to {block}"),
+    )
+    .label(span, format!("this {block} has no such property"))
+    .help("drop the override for this file, or change the block's kind")
+}
+
+// -------------------------------------------------------------- geometry --
+
+pub fn start_inside_obstacle(
+    start: Span,
+    obstacle: Span,
+    name: &str,
+    inflated: bool,
+) -> Diagnostic {
+    let what = if inflated {
+        format!("obstacle {name}, inflated by the robot's radius")
+    } else {
+        format!("obstacle {name}")
+    };
+    Diagnostic::error(
+        "navsim::start_inside_obstacle",
+        format!("the robot starts inside {what}"),
+    )
+    .label(start, "start is here")
+    .label(obstacle, "this obstacle contains it")
+    .help("move the start, or shrink or move the obstacle")
+}
+
+pub fn target_inside_obstacle(target: Span, obstacle: Span, name: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::target_inside_obstacle",
+        format!("the target's centre lies inside obstacle {name}"),
+    )
+    .label(target, "target centre is here")
+    .label(obstacle, "this obstacle contains it")
+    .help("move the target into free space")
+}
+
+pub fn start_at_target(start: Span, target: Span) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::start_at_target",
+        "the robot starts at the target's centre",
+    )
+    .label(start, "start")
+    .label(target, "target centre")
+    .help("the control law is undefined at the target: move the start away from it")
+}
+
+pub fn inside_link_disk(point: Span, link: Span, which: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::inside_link_disk",
+        format!("the arm's {which} lies inside the disk swept by its first link"),
+    )
+    .label(point, format!("{which} is here"))
+    .label(link, "the link's length")
+    .help(format!(
+        "an RP arm reaches only points farther from the origin than its link: move the {which} out, or shorten `link`"
+    ))
+}
+
+pub fn beyond_reach(point: Span, max_extension: Span, which: &str, needed: f64) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::beyond_reach",
+        format!("the arm's {which} is beyond its reach: it needs an extension of {needed:.6}"),
+    )
+    .label(point, format!("{which} is here"))
+    .label(max_extension, "the arm extends at most this far")
+    .help(format!(
+        "raise `max_extension` above {needed:.6} or move the {which}"
+    ))
+}
+
+// -------------------------------------------------------------- warnings --
+
+pub fn obstacles_overlap(
+    second: Span,
+    first: Span,
+    names: (&str, &str),
+    inflated: bool,
+) -> Diagnostic {
+    let how = if inflated {
+        " once inflated by the robot's radius"
+    } else {
+        ""
+    };
+    Diagnostic::warning(
+        "navsim::obstacles_overlap",
+        format!("obstacles {} and {} overlap{how}", names.0, names.1),
+    )
+    .label(second, "this obstacle")
+    .label(first, "overlaps this one")
+    .help("the paper's Assumption 1 wants free space between obstacles: move them apart")
+}
+
+pub fn more_overlaps(scenario: Span, count: usize) -> Diagnostic {
+    Diagnostic::warning(
+        "navsim::obstacles_overlap",
+        format!("{count} more pairs of obstacles overlap"),
+    )
+    .label(scenario, "in this scenario")
+    .help("the first pairs are reported above; move the obstacles apart")
+}
+
+pub fn target_in_sensing_zone(target: Span, obstacle: Span, name: &str) -> Diagnostic {
+    Diagnostic::warning(
+        "navsim::target_in_sensing_zone",
+        format!("the target's centre lies inside the sensing zone of obstacle {name}"),
+    )
+    .label(target, "target centre")
+    .label(obstacle, "sensing zone of this obstacle")
+    .help("the robot turns away from obstacles near the target; lower `d_max` or move the target")
+}
+
+pub fn outside_workspace(point: Span, workspace: Span, which: &str) -> Diagnostic {
+    Diagnostic::warning(
+        "navsim::outside_workspace",
+        format!("the {which} lies outside the workspace"),
+    )
+    .label(point, which.to_owned())
+    .label(workspace, "the workspace")
+    .help(format!("enlarge the workspace or move the {which}"))
+}

@@ -1,0 +1,305 @@
+//! Constant evaluation of expressions.
+//!
+//! Values are numbers or pairs. Angles become radians here (`30deg`), names
+//! resolve through a [`Scope`] of `let`, `for` and `sweep` bindings, and the
+//! result is checked finite wherever it is used (see `lower.rs`).
+
+use super::diagnostics::{self as diag, Diagnostic};
+use super::Span;
+use crate::syntax::ast::{AngleUnit, BinaryOp, Expr, ExprKind};
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Value {
+    Number(f64),
+    Pair(f64, f64),
+}
+
+impl Value {
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            Value::Number(_) => "a number",
+            Value::Pair(..) => "a pair",
+        }
+    }
+    pub fn is_finite(&self) -> bool {
+        match *self {
+            Value::Number(x) => x.is_finite(),
+            Value::Pair(x, y) => x.is_finite() && y.is_finite(),
+        }
+    }
+    /// The first non-finite component, for the message.
+    pub fn non_finite_component(&self) -> f64 {
+        match *self {
+            Value::Number(x) => x,
+            Value::Pair(x, y) => {
+                if x.is_finite() {
+                    y
+                } else {
+                    x
+                }
+            }
+        }
+    }
+}
+
+/// Names in scope, innermost last; lookups search from the end so inner
+/// bindings shadow outer ones.
+#[derive(Debug, Clone, Default)]
+pub struct Scope {
+    /// `None` marks a name whose definition failed (and was reported).
+    bindings: Vec<(String, Option<Value>)>,
+}
+
+/// Names the language predefines; a `let` may shadow them.
+const CONSTANTS: &[(&str, f64)] = &[("pi", std::f64::consts::PI), ("tau", std::f64::consts::TAU)];
+
+impl Scope {
+    pub fn bind(&mut self, name: &str, value: Value) {
+        self.bindings.push((name.to_owned(), Some(value)));
+    }
+    /// Binds a name whose definition failed, so uses of it stay quiet.
+    pub fn poison(&mut self, name: &str) {
+        self.bindings.push((name.to_owned(), None));
+    }
+    /// A mark to [`Scope::truncate`] back to when a loop body ends.
+    pub fn mark(&self) -> usize {
+        self.bindings.len()
+    }
+    pub fn truncate(&mut self, mark: usize) {
+        self.bindings.truncate(mark);
+    }
+    /// `Some(None)` for a poisoned name.
+    fn lookup(&self, name: &str) -> Option<Option<Value>> {
+        self.bindings
+            .iter()
+            .rev()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| *v)
+            .or_else(|| {
+                CONSTANTS
+                    .iter()
+                    .find(|(n, _)| *n == name)
+                    .map(|&(_, v)| Some(Value::Number(v)))
+            })
+    }
+    fn names(&self) -> impl Iterator<Item = &str> {
+        self.bindings
+            .iter()
+            .map(|(n, _)| n.as_str())
+            .chain(CONSTANTS.iter().map(|(n, _)| *n))
+    }
+}
+
+/// The functions of the language and how many arguments each takes
+/// (`None`: one or more).
+const FUNCTIONS: &[(&str, Option<usize>)] = &[
+    ("sqrt", Some(1)),
+    ("sin", Some(1)),
+    ("cos", Some(1)),
+    ("tan", Some(1)),
+    ("asin", Some(1)),
+    ("acos", Some(1)),
+    ("atan", Some(1)),
+    ("atan2", Some(2)),
+    ("abs", Some(1)),
+    ("exp", Some(1)),
+    ("ln", Some(1)),
+    ("hypot", Some(2)),
+    ("floor", Some(1)),
+    ("ceil", Some(1)),
+    ("round", Some(1)),
+    ("min", None),
+    ("max", None),
+];
+
+pub fn function_names() -> Vec<&'static str> {
+    FUNCTIONS.iter().map(|(n, _)| *n).collect()
+}
+
+/// Evaluates `expr`; the error is the first fault found.
+pub fn evaluate(expr: &Expr, scope: &Scope) -> Result<Value, Diagnostic> {
+    match &expr.kind {
+        ExprKind::Number { value, unit } => Ok(Value::Number(match unit {
+            Some(AngleUnit::Degrees) => value.to_radians(),
+            _ => *value,
+        })),
+        ExprKind::Variable(name) => match scope.lookup(name) {
+            Some(Some(value)) => Ok(value),
+            Some(None) => Err(diag::already_reported(expr.span)),
+            None => Err(diag::unknown_name(expr.span, name, scope.names())),
+        },
+        ExprKind::Pair(x, y) => Ok(Value::Pair(
+            number(x, scope, "a pair's component")?,
+            number(y, scope, "a pair's component")?,
+        )),
+        ExprKind::Negate(inner) => Ok(match evaluate(inner, scope)? {
+            Value::Number(x) => Value::Number(-x),
+            Value::Pair(x, y) => Value::Pair(-x, -y),
+        }),
+        ExprKind::Chain { first, rest } => {
+            let mut acc = evaluate(first, scope)?;
+            for link in rest {
+                let right = evaluate(&link.operand, scope)?;
+                acc = binary(link.op, link.op_span, acc, right)?;
+            }
+            Ok(acc)
+        }
+        ExprKind::Power { base, exponents } => {
+            let mut acc: Option<f64> = None;
+            for exponent in exponents.iter().rev() {
+                let value = number(&exponent.operand, scope, "an exponent")?;
+                let raised = acc.map_or(value, |rest| value.powf(rest));
+                acc = Some(if exponent.negated { -raised } else { raised });
+            }
+            let base = number(base, scope, "the base of `^`")?;
+            Ok(Value::Number(base.powf(acc.unwrap_or(1.0))))
+        }
+        ExprKind::Call {
+            function,
+            arguments,
+        } => call(&function.text, function.span, expr.span, arguments, scope),
+    }
+}
+
+/// Evaluates `expr` and requires a number.
+pub fn number(expr: &Expr, scope: &Scope, context: &str) -> Result<f64, Diagnostic> {
+    match evaluate(expr, scope)? {
+        Value::Number(x) => Ok(x),
+        other => Err(diag::wrong_type(
+            expr.span,
+            "a number",
+            other.type_name(),
+            context,
+        )),
+    }
+}
+
+fn binary(op: BinaryOp, span: Span, left: Value, right: Value) -> Result<Value, Diagnostic> {
+    use Value::{Number as N, Pair as P};
+    Ok(match (op, left, right) {
+        (BinaryOp::Add, N(a), N(b)) => N(a + b),
+        (BinaryOp::Subtract, N(a), N(b)) => N(a - b),
+        (BinaryOp::Multiply, N(a), N(b)) => N(a * b),
+        (BinaryOp::Divide, N(a), N(b)) => N(a / b),
+        (BinaryOp::Add, P(a, b), P(c, d)) => P(a + c, b + d),
+        (BinaryOp::Subtract, P(a, b), P(c, d)) => P(a - c, b - d),
+        (BinaryOp::Multiply, P(a, b), N(k)) | (BinaryOp::Multiply, N(k), P(a, b)) => {
+            P(a * k, b * k)
+        }
+        (BinaryOp::Divide, P(a, b), N(k)) => P(a / k, b / k),
+        _ => {
+            return Err(diag::invalid_operands(
+                span,
+                op.symbol(),
+                left.type_name(),
+                right.type_name(),
+            ))
+        }
+    })
+}
+
+fn call(
+    name: &str,
+    name_span: Span,
+    span: Span,
+    arguments: &[Expr],
+    scope: &Scope,
+) -> Result<Value, Diagnostic> {
+    let Some(&(_, arity)) = FUNCTIONS.iter().find(|(n, _)| *n == name) else {
+        return Err(diag::unknown_function(name_span, name, &function_names()));
+    };
+    let count_ok = match arity {
+        Some(n) => arguments.len() == n,
+        None => !arguments.is_empty(),
+    };
+    if !count_ok {
+        let expected = match arity {
+            Some(1) => "1 argument".to_owned(),
+            Some(n) => format!("{n} arguments"),
+            None => "at least 1 argument".to_owned(),
+        };
+        return Err(diag::wrong_argument_count(
+            span,
+            name,
+            &expected,
+            arguments.len(),
+        ));
+    }
+    let context = format!("an argument of `{name}`");
+    let args = arguments
+        .iter()
+        .map(|a| number(a, scope, &context))
+        .collect::<Result<Vec<f64>, _>>()?;
+    let x = args[0];
+    Ok(Value::Number(match name {
+        "sqrt" => x.sqrt(),
+        "sin" => x.sin(),
+        "cos" => x.cos(),
+        "tan" => x.tan(),
+        "asin" => x.asin(),
+        "acos" => x.acos(),
+        "atan" => x.atan(),
+        "atan2" => x.atan2(args[1]),
+        "abs" => x.abs(),
+        "exp" => x.exp(),
+        "ln" => x.ln(),
+        "hypot" => x.hypot(args[1]),
+        "floor" => x.floor(),
+        "ceil" => x.ceil(),
+        "round" => x.round(),
+        "min" => args.iter().copied().fold(f64::INFINITY, f64::min),
+        _ => args.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn eval(text: &str) -> Result<Value, Diagnostic> {
+        let source = format!("let x = {text}");
+        let file = crate::syntax::parse(&source).expect("test expression parses");
+        let crate::syntax::ast::TopItem::Let(binding) = &file.items[0] else {
+            panic!("a let");
+        };
+        evaluate(&binding.value, &Scope::default())
+    }
+
+    #[test]
+    fn precedence_follows_mathematics() {
+        assert_eq!(eval("1 + 2 * 3 ^ 2"), Ok(Value::Number(19.0)));
+        assert_eq!(eval("-2 ^ 2"), Ok(Value::Number(-4.0)));
+        assert_eq!(eval("2 ^ 3 ^ 2"), Ok(Value::Number(512.0)));
+        assert_eq!(eval("2 ^ -1"), Ok(Value::Number(0.5)));
+        assert_eq!(eval("8 / 2 / 2"), Ok(Value::Number(2.0)));
+        assert_eq!(eval("- - 3"), Ok(Value::Number(3.0)));
+    }
+
+    #[test]
+    fn angles_become_radians() {
+        assert_eq!(eval("180deg"), Ok(Value::Number(std::f64::consts::PI)));
+        assert_eq!(eval("0.5rad"), Ok(Value::Number(0.5)));
+    }
+
+    #[test]
+    fn pairs_add_and_scale() {
+        assert_eq!(eval("(1, 2) + 2 * (1, 1)"), Ok(Value::Pair(3.0, 4.0)));
+        assert_eq!(
+            eval("(1, 2) * (1, 1)").map_err(|d| d.code),
+            Err("navsim::invalid_operands")
+        );
+    }
+
+    #[test]
+    fn functions_check_their_arity() {
+        assert_eq!(eval("max(1, 5, 3)"), Ok(Value::Number(5.0)));
+        assert_eq!(
+            eval("atan2(1)").map_err(|d| d.code),
+            Err("navsim::argument_count")
+        );
+        assert_eq!(
+            eval("sqr(1)").map_err(|d| d.code),
+            Err("navsim::unknown_function")
+        );
+    }
+}

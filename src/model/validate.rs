@@ -1,0 +1,176 @@
+//! Validation of a lowered scenario's geometry, and the default workspace.
+//!
+//! Errors: the robot starting inside an (inflated) obstacle or at the
+//! target, the target inside an obstacle, and the arm's reach. Warnings:
+//! overlapping obstacles (the paper's Assumption 1), the target inside a
+//! sensing zone, start or target outside the workspace.
+
+use super::diagnostics::{self as diag, Diagnostic};
+use super::geometry::{self, Ellipse};
+use super::lower::Lowered;
+use super::{Obstacle, Robot, Span, Vec2, Workspace};
+
+/// At most this many overlapping pairs are reported one by one; the rest
+/// are counted in one more warning.
+pub const MAX_OVERLAP_REPORTS: usize = 20;
+/// At most this many "target inside a sensing zone" warnings per scenario.
+pub const MAX_SENSING_REPORTS: usize = 20;
+
+fn body(obstacle: &Obstacle) -> Ellipse {
+    Ellipse {
+        center: obstacle.center,
+        semi_axes: obstacle.semi_axes,
+        angle: obstacle.angle,
+    }
+}
+
+/// Checks `scenario`'s geometry; returns its workspace (the written one, or
+/// the default) when there is no error.
+pub fn check(
+    scenario: &Lowered,
+    scenario_span: Span,
+    report: &mut dyn FnMut(Diagnostic),
+) -> Option<Workspace> {
+    let mut errors = 0;
+    let mut error = |d: Diagnostic, report: &mut dyn FnMut(Diagnostic)| {
+        errors += 1;
+        report(d);
+    };
+    let start = scenario.robot.start();
+    let radius = scenario.robot.radius();
+    let target = scenario.target.center;
+    let (start_span, target_span) = (scenario.robot_spans.start, scenario.target_span);
+    if start == target {
+        error(diag::start_at_target(start_span, target_span), report);
+    }
+    for (index, obstacle) in scenario.obstacles.iter().enumerate() {
+        let inflated = body(obstacle).grown(radius);
+        if inflated.contains(start) {
+            let name = obstacle.display_name(index);
+            error(
+                diag::start_inside_obstacle(start_span, obstacle.span, &name, radius > 0.0),
+                report,
+            );
+        }
+        if inflated.contains(target) {
+            let name = obstacle.display_name(index);
+            error(
+                diag::target_inside_obstacle(target_span, obstacle.span, &name),
+                report,
+            );
+        }
+    }
+    if let Robot::RpArm(arm) = &scenario.robot {
+        for (point, which, span) in [
+            (start, "start", start_span),
+            (target, "target", target_span),
+        ] {
+            let distance = point.norm();
+            if distance <= arm.link {
+                error(
+                    diag::inside_link_disk(span, scenario.robot_spans.link, which),
+                    report,
+                );
+            } else if let Some(max) = arm.max_extension {
+                if distance - arm.link > max {
+                    let needed = distance - arm.link;
+                    error(
+                        diag::beyond_reach(span, scenario.robot_spans.max_extension, which, needed),
+                        report,
+                    );
+                }
+            }
+        }
+    }
+    if errors > 0 {
+        return None;
+    }
+    warn_overlaps(scenario, scenario_span, report);
+    warn_sensing_zones(scenario, report);
+    let workspace = match &scenario.workspace {
+        Some((workspace, span)) => {
+            for (point, which, point_span) in [
+                (start, "start", start_span),
+                (target, "target", target_span),
+            ] {
+                if !workspace.contains(point) {
+                    report(diag::outside_workspace(point_span, *span, which));
+                }
+            }
+            workspace.clone()
+        }
+        None => default_workspace(scenario),
+    };
+    Some(workspace)
+}
+
+fn warn_overlaps(scenario: &Lowered, scenario_span: Span, report: &mut dyn FnMut(Diagnostic)) {
+    let radius = scenario.robot.radius();
+    let ellipses: Vec<Ellipse> = scenario
+        .obstacles
+        .iter()
+        .map(|o| body(o).grown(radius))
+        .collect();
+    let pairs = geometry::overlapping_pairs(&ellipses);
+    for &(i, j) in pairs.iter().take(MAX_OVERLAP_REPORTS) {
+        let (first, second) = (&scenario.obstacles[i], &scenario.obstacles[j]);
+        let names = (first.display_name(i), second.display_name(j));
+        report(diag::obstacles_overlap(
+            second.span,
+            first.span,
+            (&names.0, &names.1),
+            radius > 0.0,
+        ));
+    }
+    if pairs.len() > MAX_OVERLAP_REPORTS {
+        report(diag::more_overlaps(
+            scenario_span,
+            pairs.len() - MAX_OVERLAP_REPORTS,
+        ));
+    }
+}
+
+fn warn_sensing_zones(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) {
+    let radius = scenario.robot.radius();
+    let target = scenario.target.center;
+    let inside = scenario.obstacles.iter().enumerate().filter(|(_, o)| {
+        body(o)
+            .grown(radius + o.effective_d_max(scenario.d_max))
+            .contains(target)
+    });
+    for (index, obstacle) in inside.take(MAX_SENSING_REPORTS) {
+        report(diag::target_in_sensing_zone(
+            scenario.target_span,
+            obstacle.span,
+            &obstacle.display_name(index),
+        ));
+    }
+}
+
+/// The bounding box of the start, the target disk, the obstacles' sensing
+/// zones (and, for the arm, its base and link disk), grown on every side by
+/// a tenth of its larger side, and by at least 1.
+pub fn default_workspace(scenario: &Lowered) -> Workspace {
+    let mut lo = scenario.robot.start();
+    let mut hi = lo;
+    let mut include = |center: Vec2, half: Vec2| {
+        lo = lo.inf(&(center - half));
+        hi = hi.sup(&(center + half));
+    };
+    let target = &scenario.target;
+    include(target.center, Vec2::repeat(target.radius));
+    if let Robot::RpArm(arm) = &scenario.robot {
+        include(Vec2::zeros(), Vec2::repeat(arm.link));
+    }
+    let radius = scenario.robot.radius();
+    for obstacle in &scenario.obstacles {
+        let zone = body(obstacle).grown(radius + obstacle.effective_d_max(scenario.d_max));
+        include(zone.center, zone.half_extent());
+    }
+    let margin = (0.1 * (hi - lo).max()).max(1.0);
+    Workspace {
+        min: lo.add_scalar(-margin),
+        max: hi.add_scalar(margin),
+        explicit: false,
+    }
+}
