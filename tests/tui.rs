@@ -12,3 +12,7 @@ mod keys;
 mod scale;
 #[path = "tui/screen.rs"]
 mod screen;
+#[path = "tui/playback.rs"]
+mod playback;
+#[path = "tui/tmux.rs"]
+mod tmux;

@@ -59,7 +59,9 @@ impl LogPanel<'_> {
                 }
                 None if tick < 0 => break,
                 _ => {
-                    let point = self.trace.points_until(tick_time).last();
+                    // Sample times are sums of steps: 4.999999999 counts as 5.
+                    let slack = 1e-9 * tick_time.abs().max(1.0);
+                    let point = self.trace.points_until(tick_time + slack).last();
                     // Sparse samples can serve several ticks: show each once.
                     if let Some(point) =
                         point.filter(|p| !last_cadence.is_some_and(|l| std::ptr::eq(l, *p)))

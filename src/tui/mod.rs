@@ -8,6 +8,7 @@
 //! times and get the same frame every time.
 
 mod app;
+mod feed;
 mod help;
 mod keys;
 mod log;
@@ -26,6 +27,7 @@ mod workspace;
 use std::io;
 
 pub use app::{App, Launcher, Mode, Session};
+pub use feed::{engine_launcher, simulate_to_feed, EngineFeed};
 pub use keys::KEYS;
 pub use log::LogPanel;
 pub use lyapunov::LyapunovPanel;

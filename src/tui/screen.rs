@@ -29,18 +29,22 @@ impl Widget for &App {
             Constraint::Length(2),
         ])
         .areas(area);
-        let [workspace, lyapunov] =
-            Layout::horizontal([Constraint::Percentage(58), Constraint::Percentage(42)]).areas(top);
         let session = self.session();
         let clock = session.playback.clock;
         let theme = &self.theme;
-        WorkspacePanel {
+        let workspace_panel = WorkspacePanel {
             scenario: &session.scenario,
             trace: &session.trace,
             clock,
             theme,
-        }
-        .render(workspace, buf);
+        };
+        // As wide as the world needs, within limits that keep the charts readable.
+        let width = workspace_panel
+            .preferred_width(top.height)
+            .clamp(top.width * 2 / 5, top.width * 7 / 10);
+        let [workspace, lyapunov] =
+            Layout::horizontal([Constraint::Length(width), Constraint::Fill(1)]).areas(top);
+        workspace_panel.render(workspace, buf);
         LyapunovPanel {
             trace: &session.trace,
             clock,

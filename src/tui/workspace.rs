@@ -12,7 +12,7 @@ use ratatui::widgets::{Block, Widget};
 
 use crate::model::{Robot, Scenario, Vec2};
 
-use super::scale::{nice_step, tick_label, ticks, Viewport};
+use super::scale::{nice_step, tick_label, ticks, Viewport, DOTS_PER_CELL};
 use super::shapes::{Cross, Disk, EllipseOutline, Polyline};
 use super::theme::Theme;
 use super::trace::{Trace, TracePoint};
@@ -89,8 +89,24 @@ impl WorkspacePanel<'_> {
         if let Robot::RpArm(arm) = &self.scenario.robot {
             include(Vec2::zeros(), arm.link);
         }
+        // The whole run, not just what is shown, so the view never jumps.
+        for point in self.trace.points() {
+            include(point.position, 0.0);
+        }
         let margin = (max - min) * MARGIN;
         (min - margin, max + margin)
+    }
+
+    /// The panel width, in columns, at which the world fills a panel of
+    /// `height` rows exactly: wider only adds empty margins.
+    pub fn preferred_width(&self, height: u16) -> u16 {
+        let (min, max) = self.world_rect();
+        let span = max - min;
+        // Borders, axis rows and label gutter, as laid out by `AxesFrame`.
+        let canvas_rows = f64::from(height.saturating_sub(4));
+        let dots_wide = canvas_rows * f64::from(DOTS_PER_CELL.1) * span.x / span.y.max(f64::MIN_POSITIVE);
+        let columns = (dots_wide / f64::from(DOTS_PER_CELL.0)).ceil();
+        (columns.min(f64::from(u16::MAX - 10)) as u16).saturating_add(8)
     }
 
     fn paint(&self, ctx: &mut Context, viewport: &Viewport) {

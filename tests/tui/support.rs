@@ -185,3 +185,10 @@ pub fn snapshot(name: &str, value: &str) {
     settings.set_prepend_module_to_snapshot(false);
     settings.bind(|| insta::assert_snapshot!(format!("tui_{name}"), value));
 }
+
+/// An app whose runs are simulated by the real engine on this thread, so
+/// every frame is the same on every machine.
+pub fn engine_app(file_label: &str, scenarios: Vec<Scenario>) -> App {
+    let launcher: Launcher = Box::new(navsim::tui::simulate_to_feed);
+    App::new(file_label, scenarios, 0, Theme::plain(), launcher)
+}
