@@ -8,11 +8,9 @@ mod support;
 mod frames;
 #[path = "tui/keys.rs"]
 mod keys;
+#[path = "tui/playback.rs"]
+mod playback;
 #[path = "tui/scale.rs"]
 mod scale;
 #[path = "tui/screen.rs"]
 mod screen;
-#[path = "tui/playback.rs"]
-mod playback;
-#[path = "tui/tmux.rs"]
-mod tmux;

@@ -91,7 +91,11 @@ impl EngineFeed {
 
     fn name(&self, obstacle: ObstacleId) -> String {
         match obstacle {
-            ObstacleId::Ellipse(l) => self.names.get(l).cloned().unwrap_or_else(|| format!("#{l}")),
+            ObstacleId::Ellipse(l) => self
+                .names
+                .get(l)
+                .cloned()
+                .unwrap_or_else(|| format!("#{l}")),
             ObstacleId::Link => "the arm's link".into(),
             ObstacleId::MaxExtension => "the arm's extension limit".into(),
         }
@@ -112,13 +116,17 @@ impl EngineFeed {
             EventKind::BetaSwitched { obstacle, beta } => {
                 let turn = if beta > 0 { "left" } else { "right" };
                 (
-                    format!("β of {} switched to {beta:+} (turns {turn})", self.name(obstacle)),
+                    format!(
+                        "β of {} switched to {beta:+} (turns {turn})",
+                        self.name(obstacle)
+                    ),
                     Severity::Info,
                 )
             }
-            EventKind::Collision { obstacle } => {
-                (format!("collision with {}", self.name(obstacle)), Severity::Problem)
-            }
+            EventKind::Collision { obstacle } => (
+                format!("collision with {}", self.name(obstacle)),
+                Severity::Problem,
+            ),
             EventKind::LeftWorkspace => ("left the workspace".into(), Severity::Problem),
         }
     }
@@ -126,7 +134,9 @@ impl EngineFeed {
 
 impl Observer for EngineFeed {
     fn step(&mut self, sample: &Sample) {
-        let due = self.last_bucket.is_none_or(|last| self.bucket_of(sample.t) > last);
+        let due = self
+            .last_bucket
+            .is_none_or(|last| self.bucket_of(sample.t) > last);
         if due {
             self.send_sample(sample);
         } else {
@@ -150,8 +160,12 @@ impl Observer for EngineFeed {
         self.flush_pending();
         let (outcome, severity) = match &summary.outcome {
             Outcome::Converged { .. } => ("converged".to_string(), Severity::Success),
-            Outcome::Collision { name, .. } => (format!("collision with {name}"), Severity::Problem),
-            Outcome::Stalled { name, .. } => (format!("stalled, held by {name}"), Severity::Problem),
+            Outcome::Collision { name, .. } => {
+                (format!("collision with {name}"), Severity::Problem)
+            }
+            Outcome::Stalled { name, .. } => {
+                (format!("stalled, held by {name}"), Severity::Problem)
+            }
             Outcome::Timeout { .. } => ("timeout: t_max reached".to_string(), Severity::Problem),
             Outcome::NumericalError { reason, .. } => {
                 (format!("numerical error ({reason:?})"), Severity::Problem)

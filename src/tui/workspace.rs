@@ -104,7 +104,8 @@ impl WorkspacePanel<'_> {
         let span = max - min;
         // Borders, axis rows and label gutter, as laid out by `AxesFrame`.
         let canvas_rows = f64::from(height.saturating_sub(4));
-        let dots_wide = canvas_rows * f64::from(DOTS_PER_CELL.1) * span.x / span.y.max(f64::MIN_POSITIVE);
+        let dots_wide =
+            canvas_rows * f64::from(DOTS_PER_CELL.1) * span.x / span.y.max(f64::MIN_POSITIVE);
         let columns = (dots_wide / f64::from(DOTS_PER_CELL.0)).ceil();
         (columns.min(f64::from(u16::MAX - 10)) as u16).saturating_add(8)
     }

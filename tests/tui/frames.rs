@@ -1,11 +1,12 @@
 //! Whole frames and single panels drawn into `TestBackend` at fixed
 //! playback times.
 
-use navsim::tui::App;
+use navsim::tui::{App, MIN_SIZE};
 use ratatui::backend::TestBackend;
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use ratatui::Terminal;
 
-use crate::support::{rows, snapshot, two_scenario_app};
+use crate::support::{engine_app, example, rows, snapshot, two_scenario_app};
 
 pub fn frame(app: &App, width: u16, height: u16) -> String {
     let mut terminal = Terminal::new(TestBackend::new(width, height)).expect("test backend");
@@ -22,32 +23,39 @@ fn straight_run_at_t30_whole_frame() {
     snapshot("straight_run_t30_100x32", &frame(&app, 100, 32));
 }
 
-#[test]
-fn preview_engine() {
-    let mut s = crate::support::point_mass("fig1", (5.0, 5.0), (25.0, 25.0), vec![
-        crate::support::circle("a", (10.0, 10.5), 2.0),
-        crate::support::circle("big", (15.0, 14.0), 2.0),
-        crate::support::circle("c", (20.0, 21.0), 1.5),
-    ]);
-    s.obstacles[0].semi_axes = navsim::model::Vec2::new(2.0, 1.0);
-    s.obstacles[1].semi_axes = navsim::model::Vec2::new(1.0, 2.0);
-    s.obstacles[1].angle = 0.6;
-    s.target.radius = 0.5;
-    let mut app = crate::support::engine_app("fig1.nav", vec![s]);
-    for t in [20.0, 60.0, 1000.0] {
-        app.seek(t);
-        println!("{}", frame(&app, 120, 40));
+/// The three instants every example is shown at: the start, a moment in
+/// the thick of the obstacles, and the end.
+fn at_start_middle_end(name: &str, file: &str, middle: f64) {
+    let mut app = engine_app(file, example(file));
+    for (label, time) in [("start", 0.0), ("middle", middle), ("end", f64::INFINITY)] {
+        app.seek(time);
+        snapshot(&format!("{name}_{label}_120x40"), &frame(&app, 120, 40));
     }
 }
 
 #[test]
-fn preview_arm() {
-    let mut s = crate::support::point_mass("fig4", (4.3, 8.4), (-9.3, -1.9), vec![]);
-    s.robot = navsim::model::Robot::RpArm(navsim::model::RpArm { link: 3.0, start: navsim::model::Vec2::new(4.3, 8.4), speed: 1.0, max_extension: None });
-    s.workspace = navsim::model::Workspace { min: navsim::model::Vec2::new(-12.0, -6.0), max: navsim::model::Vec2::new(8.0, 10.0), explicit: false };
-    let mut app = crate::support::engine_app("fig4.nav", vec![s]);
-    for t in [0.0, 12.0, 1000.0] {
-        app.seek(t);
-        println!("{}", frame(&app, 120, 40));
-    }
+fn fig1_frames() {
+    at_start_middle_end("fig1", "fig1.nav", 25.0);
+}
+
+#[test]
+fn fig4_frames() {
+    at_start_middle_end("fig4", "fig4_rp_arm.nav", 10.0);
+}
+
+#[test]
+fn fig1_at_the_smallest_size_and_with_the_help_open() {
+    let mut app = engine_app("fig1.nav", example("fig1.nav"));
+    app.seek(25.0);
+    snapshot("fig1_middle_60x18", &frame(&app, MIN_SIZE.0, MIN_SIZE.1));
+    app.handle_key(KeyEvent::new(KeyCode::Char('?'), KeyModifiers::NONE));
+    snapshot("fig1_help_100x30", &frame(&app, 100, 30));
+}
+
+#[test]
+fn linear_scale_frame() {
+    let mut app = engine_app("fig1.nav", example("fig1.nav"));
+    app.handle_key(KeyEvent::new(KeyCode::Char('l'), KeyModifiers::NONE));
+    app.seek(25.0);
+    snapshot("fig1_linear_middle_100x30", &frame(&app, 100, 30));
 }

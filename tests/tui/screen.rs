@@ -93,3 +93,43 @@ fn circles_are_drawn_round_at_any_panel_shape() {
         );
     }
 }
+
+#[test]
+fn the_plain_theme_draws_no_colour_and_the_coloured_one_does() {
+    use navsim::tui::App;
+    use ratatui::style::Color;
+    let colours = |theme: Theme| {
+        let scenarios = crate::support::example("fig1.nav");
+        let mut app = App::new(
+            "fig1.nav",
+            scenarios,
+            0,
+            theme,
+            Box::new(navsim::tui::simulate_to_feed),
+        );
+        app.seek(30.0);
+        let mut terminal = Terminal::new(TestBackend::new(120, 40)).expect("test backend");
+        terminal
+            .draw(|f| f.render_widget(&app, f.area()))
+            .expect("draw");
+        let buffer = terminal.backend().buffer().clone();
+        let text = rows(&buffer).join("\n");
+        let coloured = buffer
+            .content()
+            .iter()
+            .filter(|cell| cell.fg != Color::Reset || cell.bg != Color::Reset)
+            .count();
+        (text, coloured)
+    };
+    let (plain_text, plain_coloured) = colours(Theme::plain());
+    let (coloured_text, coloured_cells) = colours(Theme::colored());
+    assert_eq!(plain_coloured, 0, "NO_COLOR: no cell has a colour");
+    assert!(
+        coloured_cells > 100,
+        "the colour theme colours the drawing ({coloured_cells} cells)"
+    );
+    assert_eq!(
+        plain_text, coloured_text,
+        "the same layout and glyphs either way"
+    );
+}

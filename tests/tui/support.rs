@@ -192,3 +192,15 @@ pub fn engine_app(file_label: &str, scenarios: Vec<Scenario>) -> App {
     let launcher: Launcher = Box::new(navsim::tui::simulate_to_feed);
     App::new(file_label, scenarios, 0, Theme::plain(), launcher)
 }
+
+/// The scenarios of an example file, compiled by the real front end.
+pub fn example(file: &str) -> Vec<Scenario> {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("examples")
+        .join(file);
+    let bytes = std::fs::read(&path).expect("the example exists");
+    match navsim::model::compile(file, &bytes) {
+        Ok(compiled) => compiled.file.scenarios,
+        Err(diagnostics) => panic!("{file} compiles: {diagnostics:?}"),
+    }
+}
