@@ -2,5 +2,9 @@
 
 #[path = "batch/gen.rs"]
 mod gen;
+#[path = "batch/plot.rs"]
+mod plot;
+#[path = "batch/run.rs"]
+mod run;
 #[path = "batch/support.rs"]
 mod support;

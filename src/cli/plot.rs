@@ -1,11 +1,92 @@
-//! `navsim plot`.
+//! `navsim plot`: draw a publication-style SVG figure of a run.
+
+use std::path::PathBuf;
 
 use super::Exit;
+use crate::model::{self, Scenario};
 
 #[derive(Debug, clap::Args)]
-pub struct PlotArgs {}
+#[command(
+    after_help = "Examples:\n  navsim plot examples/fig1.nav -o fig1.svg\n  navsim plot sweeps.nav --scenario 'fig1[d_max=2]' -o fig1_d2.svg"
+)]
+pub struct PlotArgs {
+    /// The scenario file (- for stdin).
+    #[arg(value_name = "FILE")]
+    file: PathBuf,
+    /// Which scenario of the file to draw (required when it holds several).
+    #[arg(long, value_name = "NAME")]
+    scenario: Option<String>,
+    /// Where to write the SVG.
+    #[arg(short = 'o', long = "output", value_name = "OUT.svg")]
+    output: PathBuf,
+}
 
-pub fn run(_args: PlotArgs) -> Exit {
-    eprintln!("navsim plot: not built yet");
-    Exit::Usage
+pub fn run(args: PlotArgs) -> Exit {
+    let input = crate::batch::read_input(&args.file);
+    let name = input.name;
+    let bytes = match input.bytes {
+        Ok(bytes) => bytes,
+        Err(error) => {
+            eprintln!("navsim plot: cannot read {name}: {error}");
+            return Exit::Usage;
+        }
+    };
+    let compiled = match model::compile(&name, &bytes) {
+        Ok(compiled) => compiled,
+        Err(diagnostics) => {
+            model::eprint_diagnostics(&diagnostics);
+            return Exit::Invalid;
+        }
+    };
+    if !compiled.warnings.is_empty() {
+        model::eprint_diagnostics(&compiled.warnings);
+    }
+    let scenario = match choose(&compiled.file.scenarios, args.scenario.as_deref()) {
+        Ok(scenario) => scenario,
+        Err(message) => {
+            eprintln!("navsim plot: {name}: {message}");
+            return Exit::Usage;
+        }
+    };
+    let figure = match crate::plot::plot(scenario) {
+        Ok(figure) => figure,
+        Err(message) => {
+            eprintln!("navsim plot: cannot draw {}: {message}", scenario.name);
+            return Exit::Usage;
+        }
+    };
+    if let Err(error) = crate::batch::write_atomically(&args.output, figure.svg.as_bytes()) {
+        eprintln!(
+            "navsim plot: cannot write {}: {error}",
+            args.output.display()
+        );
+        return Exit::Usage;
+    }
+    eprintln!(
+        "navsim plot: {}: {}; wrote {}",
+        scenario.name,
+        crate::batch::outcome_in_words(&figure.summary),
+        args.output.display()
+    );
+    Exit::Success
+}
+
+/// The scenario named `wanted`, or the only one of the file.
+fn choose<'a>(scenarios: &'a [Scenario], wanted: Option<&str>) -> Result<&'a Scenario, String> {
+    let names: Vec<&str> = scenarios.iter().map(|s| s.name.as_str()).collect();
+    match (wanted, scenarios) {
+        (None, [only]) => Ok(only),
+        (None, _) => Err(format!(
+            "it holds {} scenarios ({}); pick one with --scenario",
+            scenarios.len(),
+            names.join(", ")
+        )),
+        (Some(wanted), _) => scenarios
+            .iter()
+            .find(|scenario| scenario.name == wanted)
+            .ok_or_else(|| match model::closest_name(wanted, &names) {
+                Some(close) => format!("no scenario `{wanted}`; did you mean `{close}`?"),
+                None => format!("no scenario `{wanted}`; it has {}", names.join(", ")),
+            }),
+    }
 }

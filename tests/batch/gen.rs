@@ -219,3 +219,27 @@ fn gen_rejects_bad_counts_with_a_usage_error() {
     assert_eq!(output.status.code(), Some(2));
     assert!(stderr(&output).contains("empty"), "{}", stderr(&output));
 }
+
+#[test]
+fn every_generated_file_compiles_without_warnings_to_the_generated_model() {
+    for (robot, obstacles) in [(RobotKind::PointMass, "0..=15"), (RobotKind::RpArm, "4")] {
+        let settings = settings(robot, obstacles);
+        for index in 0..settings.count {
+            let generated = generate(&settings, index).expect("generates");
+            let compiled = navsim::model::compile(&generated.file_name, generated.text.as_bytes())
+                .unwrap_or_else(|errors| {
+                    panic!(
+                        "{}:\n{}",
+                        generated.text,
+                        navsim::model::render_plain(&errors)
+                    )
+                });
+            assert!(
+                compiled.warnings.is_empty(),
+                "{}",
+                navsim::model::render_plain(&compiled.warnings)
+            );
+            assert_eq!(compiled.file.scenarios, [generated.scenario]);
+        }
+    }
+}

@@ -1,0 +1,190 @@
+//! One result row per run (or per invalid file), as every output writes it.
+
+use serde::ser::SerializeMap;
+use serde::{Serialize, Serializer};
+
+use super::plan::{Entry, Invalid, Run};
+use crate::model::{SolverSettings, SweepValue, Vec2};
+use crate::solver::{Outcome, Summary};
+
+/// The version written into every row, so a result can be traced back.
+pub const NAVSIM_VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// How a row ended: the run's outcome, or why there was no run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    Converged,
+    Collision,
+    Stalled,
+    Timeout,
+    NumericalError,
+    /// The engine panicked: a navsim bug, reported instead of aborting the batch.
+    InternalError,
+    /// The file did not compile or could not be read.
+    Invalid,
+}
+
+impl Status {
+    pub fn name(self) -> &'static str {
+        match self {
+            Status::Converged => "converged",
+            Status::Collision => "collision",
+            Status::Stalled => "stalled",
+            Status::Timeout => "timeout",
+            Status::NumericalError => "numerical_error",
+            Status::InternalError => "internal_error",
+            Status::Invalid => "invalid",
+        }
+    }
+
+    fn of(outcome: &Outcome) -> Status {
+        match outcome {
+            Outcome::Converged { .. } => Status::Converged,
+            Outcome::Collision { .. } => Status::Collision,
+            Outcome::Stalled { .. } => Status::Stalled,
+            Outcome::Timeout { .. } => Status::Timeout,
+            Outcome::NumericalError { .. } => Status::NumericalError,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct Row {
+    /// Position in the whole run list (0-based), whatever the shard, so the
+    /// JSONL files of a sharded batch can be put back in order.
+    pub run: usize,
+    pub file: String,
+    /// `None` for an invalid file.
+    pub scenario: Option<String>,
+    #[serde(serialize_with = "sweep_as_object")]
+    pub sweep: Vec<SweepValue>,
+    pub status: Status,
+    /// The outcome in words, or the first diagnostic of an invalid file.
+    pub detail: String,
+    pub robot: Option<&'static str>,
+    /// The integrator and its settings, as `{"method": "rk4", "dt": …}`.
+    pub solver: Option<SolverSettings>,
+    /// Everything the engine reports about the run.
+    pub summary: Option<Summary>,
+    /// [`super::plan::scenario_hash`] of the compiled scenario.
+    pub scenario_hash: Option<String>,
+    pub navsim_version: &'static str,
+}
+
+impl Row {
+    pub fn finished(run_index: usize, run: &Run, summary: Summary) -> Row {
+        let status = Status::of(&summary.outcome);
+        let detail = outcome_in_words(&summary);
+        Row::of_run(run_index, run, status, detail, Some(summary))
+    }
+
+    pub fn crashed(run_index: usize, run: &Run, message: &str) -> Row {
+        let detail = format!("internal error (please report): {message}");
+        Row::of_run(run_index, run, Status::InternalError, detail, None)
+    }
+
+    pub fn invalid(run_index: usize, invalid: &Invalid) -> Row {
+        Row {
+            run: run_index,
+            file: invalid.file.clone(),
+            scenario: None,
+            sweep: Vec::new(),
+            status: Status::Invalid,
+            detail: invalid.problem.summary(),
+            robot: None,
+            solver: None,
+            summary: None,
+            scenario_hash: None,
+            navsim_version: NAVSIM_VERSION,
+        }
+    }
+
+    fn of_run(
+        run_index: usize,
+        run: &Run,
+        status: Status,
+        detail: String,
+        summary: Option<Summary>,
+    ) -> Row {
+        Row {
+            run: run_index,
+            file: run.file.clone(),
+            scenario: Some(run.scenario.name.clone()),
+            sweep: run.scenario.sweep.clone(),
+            status,
+            detail,
+            robot: Some(run.scenario.robot.kind_name()),
+            solver: Some(run.scenario.solver.clone()),
+            summary,
+            scenario_hash: Some(run.hash.clone()),
+            navsim_version: NAVSIM_VERSION,
+        }
+    }
+
+    /// The scenario column of tables: the instance name, or `-` for an invalid file.
+    pub fn scenario_label(&self) -> &str {
+        self.scenario.as_deref().unwrap_or("-")
+    }
+
+    /// `d_max=2;speed=0.5`, the sweep values in one cell.
+    pub fn sweep_label(&self) -> String {
+        self.sweep
+            .iter()
+            .map(|value| format!("{}={}", value.name, value.value))
+            .collect::<Vec<_>>()
+            .join(";")
+    }
+}
+
+/// The file and scenario columns an entry's row will have.
+pub fn entry_label(entry: &Entry) -> (&str, &str) {
+    match entry {
+        Entry::Run(run) => (&run.file, &run.scenario.name),
+        Entry::Invalid(invalid) => (&invalid.file, "-"),
+    }
+}
+
+/// The outcome in one line of words: `hit #2 at t = 3.100, (4.000, 5.000)`.
+pub fn outcome_in_words(summary: &Summary) -> String {
+    match &summary.outcome {
+        Outcome::Converged { t } => format!("converged at t = {t:.3}"),
+        Outcome::Collision {
+            name, t, position, ..
+        } => format!("hit {name} at t = {t:.3}, {}", point(*position)),
+        Outcome::Stalled {
+            t, position, name, ..
+        } => format!("stalled by {name} at t = {t:.3}, {}", point(*position)),
+        Outcome::Timeout { t } => format!(
+            "t_max = {t} reached {:.3} from the target",
+            summary.final_distance
+        ),
+        Outcome::NumericalError {
+            reason,
+            t,
+            position,
+        } => {
+            let reason = serde_json::to_value(reason)
+                .ok()
+                .and_then(|value| value.as_str().map(str::to_string))
+                .unwrap_or_default();
+            format!(
+                "numerical error ({reason}) at t = {t:.3}, {}",
+                point(*position)
+            )
+        }
+    }
+}
+
+fn point(position: Vec2) -> String {
+    format!("({:.3}, {:.3})", position.x, position.y)
+}
+
+/// The sweep values as one JSON object, in declaration order.
+fn sweep_as_object<S: Serializer>(sweep: &[SweepValue], serializer: S) -> Result<S::Ok, S::Error> {
+    let mut map = serializer.serialize_map(Some(sweep.len()))?;
+    for value in sweep {
+        map.serialize_entry(&value.name, &value.value)?;
+    }
+    map.end()
+}

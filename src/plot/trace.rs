@@ -1,0 +1,132 @@
+//! A bounded, evenly downsampled record of a run, for drawing.
+
+use crate::model::Vec2;
+use crate::solver::{Observer, Sample};
+
+/// One kept instant of a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TracePoint {
+    pub t: f64,
+    pub position: Vec2,
+    /// `(r, θ)` for the RP arm.
+    pub joints: Option<(f64, f64)>,
+    /// `L = ½‖x − e‖²`.
+    pub lyapunov: f64,
+}
+
+/// Keeps every `stride`-th sample; whenever `capacity` is reached it drops
+/// every other kept sample and doubles the stride. So a run of any length
+/// is held in at most `capacity` points spread evenly over its steps, and
+/// the last sample is always kept so the figure ends where the run did.
+#[derive(Debug, Clone)]
+pub struct Trace {
+    points: Vec<TracePoint>,
+    capacity: usize,
+    stride: usize,
+    seen: usize,
+    last: Option<TracePoint>,
+}
+
+impl Trace {
+    /// Default capacity: far more points than a figure's pixels can show.
+    pub const DEFAULT_CAPACITY: usize = 4096;
+
+    pub fn with_capacity(capacity: usize) -> Trace {
+        Trace {
+            points: Vec::with_capacity(capacity),
+            capacity: capacity.max(2),
+            stride: 1,
+            seen: 0,
+            last: None,
+        }
+    }
+
+    pub fn push(&mut self, point: TracePoint) {
+        if self.seen % self.stride == 0 {
+            if self.points.len() == self.capacity {
+                self.halve();
+            }
+            if self.seen % self.stride == 0 {
+                self.points.push(point);
+            }
+        }
+        self.seen += 1;
+        self.last = Some(point);
+    }
+
+    /// The kept points in time order, ending with the last sample pushed.
+    pub fn points(&self) -> Vec<TracePoint> {
+        let mut points = self.points.clone();
+        if let Some(last) = self.last {
+            if points.last() != Some(&last) {
+                points.push(last);
+            }
+        }
+        points
+    }
+
+    fn halve(&mut self) {
+        let mut index = 0;
+        self.points.retain(|_| {
+            index += 1;
+            index % 2 == 1
+        });
+        self.stride *= 2;
+    }
+}
+
+/// The engine streams every accepted step (the first and last included) into the trace.
+impl Observer for Trace {
+    fn step(&mut self, sample: &Sample) {
+        self.push(TracePoint {
+            t: sample.t,
+            position: sample.position,
+            joints: sample.joints,
+            lyapunov: sample.lyapunov,
+        });
+    }
+}
+
+impl Default for Trace {
+    fn default() -> Self {
+        Trace::with_capacity(Trace::DEFAULT_CAPACITY)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn point(t: f64) -> TracePoint {
+        TracePoint {
+            t,
+            position: Vec2::new(t, 0.0),
+            joints: None,
+            lyapunov: 1.0,
+        }
+    }
+
+    #[test]
+    fn a_long_run_is_kept_evenly_within_capacity_and_ends_with_its_last_sample() {
+        let mut trace = Trace::with_capacity(64);
+        (0..10_000).for_each(|i| trace.push(point(i as f64)));
+        let points = trace.points();
+        assert!(points.len() <= 65, "{}", points.len());
+        assert!(points.len() >= 32, "{}", points.len());
+        assert_eq!(points.first().map(|p| p.t), Some(0.0));
+        assert_eq!(points.last().map(|p| p.t), Some(9999.0));
+        let gaps: Vec<f64> = points.windows(2).map(|w| w[1].t - w[0].t).collect();
+        let stride = gaps[0];
+        assert!(
+            gaps[..gaps.len() - 1].iter().all(|&gap| gap == stride),
+            "{gaps:?}"
+        );
+    }
+
+    #[test]
+    fn a_short_run_is_kept_whole() {
+        let mut trace = Trace::with_capacity(64);
+        (0..10).for_each(|i| trace.push(point(i as f64)));
+        assert_eq!(trace.points().len(), 10);
+    }
+}
