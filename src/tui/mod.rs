@@ -1,1 +1,69 @@
 //! The live terminal UI of `navsim run`: playback of a run as braille plots.
+//!
+//! The simulation runs on its own thread and streams [`Feed`] messages; the
+//! [`App`] keeps them in a [`Trace`] per scenario and plays them back at a
+//! chosen speed, drawing about 30 frames a second. The panels are widgets of
+//! their own (`workspace`, `lyapunov`, `log`, `status`), each drawing one
+//! playback instant, so tests draw them into ratatui's `TestBackend` at fixed
+//! times and get the same frame every time.
+
+mod app;
+mod feed;
+mod help;
+mod keys;
+mod log;
+mod lyapunov;
+mod number;
+mod playback;
+mod scale;
+mod screen;
+mod shapes;
+mod status;
+mod terminal;
+mod theme;
+mod trace;
+mod workspace;
+
+use std::io;
+
+pub use app::{App, Launcher, Mode, Session};
+pub use feed::{engine_launcher, simulate_to_feed, EngineFeed};
+pub use keys::KEYS;
+pub use log::LogPanel;
+pub use lyapunov::LyapunovPanel;
+pub use number::sci;
+pub use playback::{Playback, FRAMES_PER_SECOND, SPEEDS};
+pub use scale::{nice_step, tick_label, ticks, Viewport, DOTS_PER_CELL};
+pub use screen::{TooSmall, MIN_SIZE};
+pub use status::StatusBar;
+pub use terminal::{run_loop, Crossterm, EventSource, TerminalGuard};
+pub use theme::Theme;
+pub use trace::{Feed, Severity, Trace, TraceEnd, TraceEvent, TracePoint};
+pub use workspace::WorkspacePanel;
+
+use crate::model::ScenarioFile;
+
+/// Shows the scenarios of `file` in the terminal, starting with `first`,
+/// until the user quits. The terminal is restored however this ends.
+pub fn run(
+    file_label: &str,
+    file: ScenarioFile,
+    first: usize,
+    launcher: Launcher,
+) -> io::Result<()> {
+    if file.scenarios.is_empty() {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            "the file holds no scenario",
+        ));
+    }
+    let mut app = App::new(
+        file_label,
+        file.scenarios,
+        first,
+        Theme::from_env(),
+        launcher,
+    );
+    let mut guard = TerminalGuard::enter()?;
+    run_loop(&mut guard.terminal, &mut app, &mut Crossterm::new())
+}

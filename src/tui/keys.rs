@@ -1,0 +1,28 @@
+//! The key list, shared by the help overlay, the status bar and the docs.
+
+/// Every key binding and what it does, in the order the help shows them.
+pub const KEYS: [(&str, &str); 11] = [
+    ("space", "pause / resume (at the end: play again)"),
+    ("+ / -", "playback speed up / down"),
+    ("← / →", "step back / forward (pauses)"),
+    ("Home / End", "jump to the start / the end"),
+    ("r", "restart the playback"),
+    ("l", "toggle log / linear scale of L(t)"),
+    ("Tab / n", "next scenario of the file"),
+    ("Shift-Tab / p", "previous scenario"),
+    ("?", "this help (any key closes it)"),
+    ("q / Esc", "quit"),
+    ("Ctrl-C", "quit"),
+];
+
+/// The short reminder in the status bar.
+pub const KEY_HINTS: [(&str, &str); 8] = [
+    ("space", "pause"),
+    ("+/-", "speed"),
+    ("←/→", "step"),
+    ("Home/End", "jump"),
+    ("r", "restart"),
+    ("l", "log/lin"),
+    ("Tab", "scenario"),
+    ("?", "help"),
+];

@@ -1,0 +1,335 @@
+//! The workspace panel: obstacles, sensing zones, target, start, the
+//! trajectory so far and the robot, on a braille canvas with equal x/y scale
+//! and tick-labelled axes.
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::style::{Color, Style};
+use ratatui::symbols::Marker;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::canvas::{Canvas, Context};
+use ratatui::widgets::{Block, Widget};
+
+use crate::model::{Robot, Scenario, Vec2};
+
+use super::scale::{nice_step, tick_label, ticks, Viewport, DOTS_PER_CELL};
+use super::shapes::{Cross, Disk, EllipseOutline, Polyline};
+use super::theme::Theme;
+use super::trace::{Trace, TracePoint};
+
+/// Sensing zones are dashed: one dot in this many is painted.
+const SENSING_DASH: usize = 3;
+/// The world rectangle is widened by this fraction of its size on each side.
+const MARGIN: f64 = 0.04;
+
+/// The workspace at one playback instant.
+pub struct WorkspacePanel<'a> {
+    pub scenario: &'a Scenario,
+    pub trace: &'a Trace,
+    pub clock: f64,
+    pub theme: &'a Theme,
+}
+
+impl Widget for &WorkspacePanel<'_> {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        let block = Block::bordered()
+            .title(Line::styled(
+                format!(" Workspace · {} ", self.scenario.name),
+                self.theme.strong(),
+            ))
+            .title_bottom(self.legend());
+        let inner = block.inner(area);
+        block.render(area, buf);
+        let (min, max) = self.world_rect();
+        // Label widths depend on the ticks, and the ticks on the canvas size:
+        // a first guess of the gutter is refined once.
+        let mut gutter = 4;
+        for _ in 0..2 {
+            let Some(frame) = AxesFrame::new(inner, gutter, min, max) else {
+                return;
+            };
+            let needed = frame
+                .y_labels()
+                .iter()
+                .map(|(_, l)| l.len())
+                .max()
+                .unwrap_or(1) as u16
+                + 1;
+            if needed == gutter {
+                break;
+            }
+            gutter = needed;
+        }
+        let Some(frame) = AxesFrame::new(inner, gutter, min, max) else {
+            return;
+        };
+        frame.render_axes(buf, self.theme);
+        Canvas::default()
+            .marker(Marker::Braille)
+            .x_bounds(frame.viewport.x_bounds)
+            .y_bounds(frame.viewport.y_bounds)
+            .paint(|ctx| self.paint(ctx, &frame.viewport))
+            .render(frame.canvas, buf);
+    }
+}
+
+impl WorkspacePanel<'_> {
+    /// What must be visible: the workspace, start, target and, for the
+    /// arm, its base.
+    fn world_rect(&self) -> (Vec2, Vec2) {
+        let ws = &self.scenario.workspace;
+        let mut min = ws.min;
+        let mut max = ws.max;
+        let mut include = |p: Vec2, reach: f64| {
+            min = min.inf(&(p - Vec2::repeat(reach)));
+            max = max.sup(&(p + Vec2::repeat(reach)));
+        };
+        include(self.scenario.robot.start(), 0.0);
+        include(self.scenario.target.center, self.scenario.target.radius);
+        if let Robot::RpArm(arm) = &self.scenario.robot {
+            include(Vec2::zeros(), arm.link);
+        }
+        // The whole run, not just what is shown, so the view never jumps.
+        for point in self.trace.points() {
+            include(point.position, 0.0);
+        }
+        let margin = (max - min) * MARGIN;
+        (min - margin, max + margin)
+    }
+
+    /// The panel width, in columns, at which the world fills a panel of
+    /// `height` rows exactly: wider only adds empty margins.
+    pub fn preferred_width(&self, height: u16) -> u16 {
+        let (min, max) = self.world_rect();
+        let span = max - min;
+        // Borders, axis rows and label gutter, as laid out by `AxesFrame`.
+        let canvas_rows = f64::from(height.saturating_sub(4));
+        let dots_wide =
+            canvas_rows * f64::from(DOTS_PER_CELL.1) * span.x / span.y.max(f64::MIN_POSITIVE);
+        let columns = (dots_wide / f64::from(DOTS_PER_CELL.0)).ceil();
+        (columns.min(f64::from(u16::MAX - 10)) as u16).saturating_add(8)
+    }
+
+    fn paint(&self, ctx: &mut Context, viewport: &Viewport) {
+        let theme = self.theme;
+        let dot = viewport.units_per_dot().0;
+        let scenario = self.scenario;
+        if scenario.workspace.explicit {
+            let (lo, hi) = (scenario.workspace.min, scenario.workspace.max);
+            let corners = [lo, Vec2::new(hi.x, lo.y), hi, Vec2::new(lo.x, hi.y), lo];
+            ctx.draw(&Polyline {
+                points: &corners,
+                color: theme.workspace_edge,
+            });
+        }
+        let inflation = scenario.robot.radius();
+        for obstacle in &scenario.obstacles {
+            let sensing = inflation + obstacle.effective_d_max(scenario.d_max);
+            ctx.draw(&EllipseOutline {
+                center: obstacle.center,
+                semi_axes: obstacle.semi_axes.add_scalar(sensing),
+                angle: obstacle.angle,
+                dash: SENSING_DASH,
+                color: theme.sensing_zone,
+            });
+        }
+        for obstacle in &scenario.obstacles {
+            ctx.draw(&EllipseOutline {
+                center: obstacle.center,
+                semi_axes: obstacle.semi_axes,
+                angle: obstacle.angle,
+                dash: 1,
+                color: theme.obstacle,
+            });
+        }
+        if let Robot::RpArm(arm) = &scenario.robot {
+            // The artificial obstacle of Section VIII.B and its sensing zone.
+            let circle = |radius: f64, dash, color| EllipseOutline {
+                center: Vec2::zeros(),
+                semi_axes: Vec2::repeat(radius),
+                angle: 0.0,
+                dash,
+                color,
+            };
+            ctx.draw(&circle(
+                arm.link + scenario.d_max,
+                SENSING_DASH,
+                theme.sensing_zone,
+            ));
+            ctx.draw(&circle(arm.link, 1, theme.arm_disk));
+        }
+        self.paint_target(ctx, dot);
+        let shown = self.trace.points_until(self.clock);
+        let path = thin_path(shown, dot * 0.5);
+        ctx.draw(&Polyline {
+            points: &path,
+            color: theme.trajectory,
+        });
+        ctx.draw(&EllipseOutline {
+            center: scenario.robot.start(),
+            semi_axes: Vec2::repeat(dot * 1.5),
+            angle: 0.0,
+            dash: 1,
+            color: theme.start,
+        });
+        let current = self.trace.point_at(self.clock);
+        let position = current.map_or(scenario.robot.start(), |p| p.position);
+        if let Robot::RpArm(arm) = &scenario.robot {
+            let theta = current
+                .and_then(|p| p.joints)
+                .map_or_else(|| arm.initial_joints().1, |(_, theta)| theta);
+            let elbow = Vec2::new(theta.cos(), theta.sin()) * arm.link;
+            ctx.draw(&Polyline {
+                points: &[Vec2::zeros(), elbow],
+                color: theme.revolute_link,
+            });
+            ctx.draw(&Polyline {
+                points: &[elbow, position],
+                color: theme.prismatic_link,
+            });
+        }
+        ctx.draw(&Disk {
+            center: position,
+            radius: scenario.robot.radius().max(dot * 1.2),
+            color: theme.robot,
+        });
+    }
+
+    fn paint_target(&self, ctx: &mut Context, dot: f64) {
+        let target = &self.scenario.target;
+        if target.radius < dot * 2.0 {
+            ctx.draw(&Disk {
+                center: target.center,
+                radius: target.radius,
+                color: self.theme.target,
+            });
+        } else {
+            ctx.draw(&EllipseOutline {
+                center: target.center,
+                semi_axes: Vec2::repeat(target.radius),
+                angle: 0.0,
+                dash: 1,
+                color: self.theme.target,
+            });
+        }
+        ctx.draw(&Cross {
+            center: target.center,
+            arm: 1,
+            color: self.theme.target_centre,
+        });
+    }
+
+    fn legend(&self) -> Line<'static> {
+        let theme = self.theme;
+        let mut spans = vec![
+            Span::styled(" ◯ obstacle ", theme.fg(theme.obstacle)),
+            Span::styled("┄ sensing ", theme.fg(theme.sensing_zone)),
+            Span::styled("● target ", theme.fg(theme.target)),
+            Span::styled("○ start ", theme.fg(theme.start)),
+            Span::styled("─ path ", theme.fg(theme.trajectory)),
+        ];
+        if matches!(self.scenario.robot, Robot::RpArm(_)) {
+            spans.push(Span::styled("╱ links ", theme.fg(theme.revolute_link)));
+        }
+        Line::from(spans)
+    }
+}
+
+/// The positions of `points`, skipping those closer than `spacing` to the
+/// last one kept (the last is always kept), so long runs stay cheap to draw.
+fn thin_path(points: &[TracePoint], spacing: f64) -> Vec<Vec2> {
+    let mut path: Vec<Vec2> = Vec::new();
+    for point in points {
+        if path
+            .last()
+            .is_none_or(|last| (point.position - last).norm() >= spacing)
+        {
+            path.push(point.position);
+        }
+    }
+    if let (Some(last), Some(kept)) = (points.last(), path.last()) {
+        if last.position != *kept {
+            path.push(last.position);
+        }
+    }
+    path
+}
+
+/// The canvas inside the axes: a gutter of y labels on the left, the x axis
+/// and its labels in the two bottom rows.
+struct AxesFrame {
+    canvas: Rect,
+    viewport: Viewport,
+    step: f64,
+}
+
+impl AxesFrame {
+    fn new(inner: Rect, gutter: u16, min: Vec2, max: Vec2) -> Option<AxesFrame> {
+        let canvas = Rect {
+            x: inner.x + gutter + 1,
+            y: inner.y,
+            width: inner.width.checked_sub(gutter + 2)?,
+            height: inner.height.checked_sub(2)?,
+        };
+        let viewport = Viewport::fit(min, max, canvas.width, canvas.height)?;
+        // One step for both axes keeps the tick grid square like the scale.
+        let x_span = viewport.x_bounds[1] - viewport.x_bounds[0];
+        let y_span = viewport.y_bounds[1] - viewport.y_bounds[0];
+        let step = nice_step(
+            (x_span / (f64::from(canvas.width) / 10.0).max(1.0))
+                .max(y_span / (f64::from(canvas.height) / 3.0).max(1.0)),
+        );
+        Some(AxesFrame {
+            canvas,
+            viewport,
+            step,
+        })
+    }
+
+    fn ticks(&self, bounds: [f64; 2]) -> Vec<f64> {
+        ticks(bounds[0], bounds[1], self.step)
+    }
+
+    fn y_labels(&self) -> Vec<(u16, String)> {
+        self.ticks(self.viewport.y_bounds)
+            .into_iter()
+            .filter_map(|y| Some((self.viewport.row_of(y)?, tick_label(y, self.step))))
+            .collect()
+    }
+
+    fn render_axes(&self, buf: &mut Buffer, theme: &Theme) {
+        let style = theme.dimmed();
+        let axis_x = self.canvas.x - 1;
+        let axis_y = self.canvas.bottom();
+        for row in self.canvas.y..axis_y {
+            buf.set_string(axis_x, row, "│", style);
+        }
+        for (row, label) in self.y_labels() {
+            let y = self.canvas.y + row;
+            buf.set_string(axis_x, y, "┤", style);
+            let x = axis_x.saturating_sub(label.len() as u16 + 1);
+            buf.set_string(x, y, &label, Style::default());
+        }
+        buf.set_string(axis_x, axis_y, "└", style);
+        for col in self.canvas.x..self.canvas.right() {
+            buf.set_string(col, axis_y, "─", style);
+        }
+        // Labels left to right, each skipped if it would touch the previous.
+        let mut free_from = self.canvas.x;
+        for x in self.ticks(self.viewport.x_bounds) {
+            let Some(col) = self.viewport.column_of(x) else {
+                continue;
+            };
+            let col = self.canvas.x + col;
+            buf.set_string(col, axis_y, "┬", style);
+            let label = tick_label(x, self.step);
+            let start = col
+                .saturating_sub(label.len() as u16 / 2)
+                .max(self.canvas.x - 1);
+            if start >= free_from && start + label.len() as u16 <= self.canvas.right() + 1 {
+                buf.set_string(start, axis_y + 1, &label, Style::default().fg(Color::Reset));
+                free_from = start + label.len() as u16 + 1;
+            }
+        }
+    }
+}

@@ -1,0 +1,16 @@
+//! The terminal UI: scale mapping, key handling, layout, frames drawn into
+//! ratatui's `TestBackend`, and the real binary under tmux.
+
+#[path = "tui/support.rs"]
+mod support;
+
+#[path = "tui/frames.rs"]
+mod frames;
+#[path = "tui/keys.rs"]
+mod keys;
+#[path = "tui/playback.rs"]
+mod playback;
+#[path = "tui/scale.rs"]
+mod scale;
+#[path = "tui/screen.rs"]
+mod screen;
