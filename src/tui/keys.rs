@@ -15,8 +15,8 @@ pub const KEYS: [(&str, &str); 11] = [
     ("Ctrl-C", "quit"),
 ];
 
-/// The short reminder in the status bar.
-pub const KEY_HINTS: [(&str, &str); 8] = [
+/// The short reminder in the status bar (`?` and `q` are always added).
+pub const KEY_HINTS: [(&str, &str); 7] = [
     ("space", "pause"),
     ("+/-", "speed"),
     ("←/→", "step"),
@@ -24,5 +24,4 @@ pub const KEY_HINTS: [(&str, &str); 8] = [
     ("r", "restart"),
     ("l", "log/lin"),
     ("Tab", "scenario"),
-    ("?", "help"),
 ];

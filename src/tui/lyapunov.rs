@@ -62,7 +62,11 @@ impl LyapunovPanel<'_> {
         Chart::new(vec![dataset])
             .block(block)
             .x_axis(self.time_axis())
-            .y_axis(Axis::default().bounds(axis.bounds).labels(axis.labels))
+            .y_axis(
+                Axis::default()
+                    .bounds(axis.bounds)
+                    .labels(fit_labels(axis.labels, chart_rows(area))),
+            )
             .render(area, buf);
     }
 
@@ -87,9 +91,14 @@ impl LyapunovPanel<'_> {
             .graph_type(GraphType::Line)
             .style(theme.fg(theme.epsilon))
             .data(&data);
+        // Three labels need three rows; fewer rows would overprint them.
+        let labels = fit_labels(
+            ["-π/2", "0", "π/2"].map(String::from).to_vec(),
+            chart_rows(area),
+        );
         let y_axis = Axis::default()
             .bounds([-FRAC_PI_2, FRAC_PI_2])
-            .labels(["-π/2", "0", "π/2"]);
+            .labels(labels);
         Chart::new(vec![dataset])
             .block(Block::bordered().title(title))
             .x_axis(self.time_axis())
@@ -125,6 +134,19 @@ impl LyapunovPanel<'_> {
 /// Rows of the plotting area inside the chart's border and x axis.
 fn chart_rows(area: Rect) -> u16 {
     area.height.saturating_sub(4)
+}
+
+/// The labels if each gets a row of its own, else just the two ends, or
+/// none: the chart spreads labels evenly and would overprint them.
+fn fit_labels(mut labels: Vec<String>, rows: u16) -> Vec<String> {
+    match usize::from(rows) {
+        0 | 1 => Vec::new(),
+        rows if rows < labels.len() => {
+            labels.drain(1..labels.len() - 1);
+            labels
+        }
+        _ => labels,
+    }
 }
 
 /// A y axis for `L`: bounds, labels, and the map from `L` to chart units.

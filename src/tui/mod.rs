@@ -44,26 +44,17 @@ pub use workspace::WorkspacePanel;
 use crate::model::ScenarioFile;
 
 /// Shows the scenarios of `file` in the terminal, starting with `first`,
-/// until the user quits. The terminal is restored however this ends.
-pub fn run(
-    file_label: &str,
-    file: ScenarioFile,
-    first: usize,
-    launcher: Launcher,
-) -> io::Result<()> {
+/// each simulated on a background thread, until the user quits. The
+/// terminal is restored however this ends.
+pub fn run(file_label: &str, file: ScenarioFile, first: usize) -> io::Result<()> {
     if file.scenarios.is_empty() {
         return Err(io::Error::new(
             io::ErrorKind::InvalidInput,
             "the file holds no scenario",
         ));
     }
-    let mut app = App::new(
-        file_label,
-        file.scenarios,
-        first,
-        Theme::from_env(),
-        launcher,
-    );
+    let theme = Theme::from_env();
+    let mut app = App::new(file_label, file.scenarios, first, theme, engine_launcher());
     let mut guard = TerminalGuard::enter()?;
     run_loop(&mut guard.terminal, &mut app, &mut Crossterm::new())
 }

@@ -18,18 +18,19 @@ pub struct StatusBar<'a> {
 
 impl Widget for &StatusBar<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
-        Paragraph::new(vec![self.state_line(), self.key_line()]).render(area, buf);
+        let width = usize::from(area.width);
+        Paragraph::new(vec![self.state_line(width), self.key_line(width)]).render(area, buf);
     }
 }
 
 impl StatusBar<'_> {
-    fn state_line(&self) -> Line<'static> {
+    /// The state, dropping the least useful parts when `width` is short.
+    fn state_line(&self, width: usize) -> Line<'static> {
         let app = self.app;
         let theme = &app.theme;
         let session = app.session();
         let scenario = &session.scenario;
         let (index, count) = app.position();
-        let separator = || Span::styled(" │ ", theme.dimmed());
         let scenario_name = if count > 1 {
             format!("{} ({}/{count})", scenario.name, index + 1)
         } else {
@@ -41,23 +42,7 @@ impl StatusBar<'_> {
             Mode::Quit => "quitting",
         };
         let end = session.trace.latest_time();
-        let mut spans = vec![
-            Span::styled(format!(" {}", app.file_label), theme.strong()),
-            separator(),
-            Span::raw(scenario_name),
-            separator(),
-            Span::raw(scenario.robot.kind_name()),
-            separator(),
-            Span::raw(scenario.solver.method_name()),
-            separator(),
-            Span::raw(format!("t={:.2}/{end:.2}", session.playback.clock)),
-            separator(),
-            Span::raw(format!("×{}", session.playback.speed())),
-            separator(),
-            Span::raw(mode),
-            separator(),
-        ];
-        spans.push(match session.trace.end() {
+        let outcome = match session.trace.end() {
             None => Span::styled("computing…", theme.dimmed()),
             Some(end) => {
                 let color = match end.severity {
@@ -70,15 +55,63 @@ impl StatusBar<'_> {
                     Style::default().fg(color).add_modifier(Modifier::BOLD),
                 )
             }
-        });
+        };
+        // (importance, part): parts of importance 2 go first when short of room.
+        let mut parts = vec![
+            (1, Span::styled(app.file_label.clone(), theme.strong())),
+            (0, Span::raw(scenario_name)),
+            (2, Span::raw(scenario.robot.kind_name())),
+            (2, Span::raw(scenario.solver.method_name())),
+            (
+                0,
+                Span::raw(format!("t={:.2}/{end:.2}", session.playback.clock)),
+            ),
+            (0, Span::raw(format!("×{}", session.playback.speed()))),
+            (0, Span::raw(mode)),
+            (0, outcome),
+        ];
+        let separator = " │ ";
+        let length = |parts: &[(u8, Span)]| {
+            let separators = parts.len().saturating_sub(1) * separator.chars().count();
+            1 + separators + parts.iter().map(|(_, s)| s.width()).sum::<usize>()
+        };
+        for importance in [2, 1] {
+            while length(&parts) > width {
+                let Some(drop) = parts.iter().rposition(|(i, _)| *i == importance) else {
+                    break;
+                };
+                parts.remove(drop);
+            }
+        }
+        let mut spans = vec![Span::raw(" ")];
+        for (k, (_, part)) in parts.into_iter().enumerate() {
+            if k > 0 {
+                spans.push(Span::styled(separator, theme.dimmed()));
+            }
+            spans.push(part);
+        }
         Line::from(spans)
     }
 
-    fn key_line(&self) -> Line<'static> {
+    /// The key reminder; help and quit stay when the others do not fit.
+    fn key_line(&self, width: usize) -> Line<'static> {
         let theme = &self.app.theme;
+        let hint_width =
+            |(key, action): &(&str, &str)| key.chars().count() + action.chars().count() + 3;
+        let always = [("?", "help"), ("q", "quit")];
+        let mut room = width.saturating_sub(1 + always.iter().map(hint_width).sum::<usize>());
+        let mut hints: Vec<(&str, &str)> = Vec::new();
+        for hint in KEY_HINTS {
+            if hint_width(&hint) > room {
+                break;
+            }
+            room -= hint_width(&hint);
+            hints.push(hint);
+        }
+        hints.extend(always);
         let mut spans = vec![Span::raw(" ")];
-        for (key, action) in KEY_HINTS.iter().chain([("q", "quit")].iter()) {
-            spans.push(Span::styled(*key, theme.strong()));
+        for (key, action) in hints {
+            spans.push(Span::styled(key, theme.strong()));
             spans.push(Span::styled(format!(" {action}  "), theme.dimmed()));
         }
         Line::from(spans)

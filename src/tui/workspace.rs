@@ -37,7 +37,7 @@ impl Widget for &WorkspacePanel<'_> {
                 format!(" Workspace · {} ", self.scenario.name),
                 self.theme.strong(),
             ))
-            .title_bottom(self.legend());
+            .title_bottom(self.legend(area.width));
         let inner = block.inner(area);
         block.render(area, buf);
         let (min, max) = self.world_rect();
@@ -219,18 +219,30 @@ impl WorkspacePanel<'_> {
         });
     }
 
-    fn legend(&self) -> Line<'static> {
+    /// As many legend entries as fit in `width` columns of border.
+    fn legend(&self, width: u16) -> Line<'static> {
         let theme = self.theme;
-        let mut spans = vec![
-            Span::styled(" ◯ obstacle ", theme.fg(theme.obstacle)),
-            Span::styled("┄ sensing ", theme.fg(theme.sensing_zone)),
-            Span::styled("● target ", theme.fg(theme.target)),
-            Span::styled("○ start ", theme.fg(theme.start)),
-            Span::styled("─ path ", theme.fg(theme.trajectory)),
+        let mut entries = vec![
+            ("◯ obstacle", theme.obstacle),
+            ("┄ sensing", theme.sensing_zone),
+            ("● target", theme.target),
+            ("○ start", theme.start),
+            ("─ path", theme.trajectory),
         ];
         if matches!(self.scenario.robot, Robot::RpArm(_)) {
-            spans.push(Span::styled("╱ links ", theme.fg(theme.revolute_link)));
+            entries.push(("╱ links", theme.revolute_link));
         }
+        let mut room = usize::from(width.saturating_sub(3));
+        let mut spans = Vec::new();
+        for (text, color) in entries {
+            let needed = text.chars().count() + 1;
+            if needed > room {
+                break;
+            }
+            room -= needed;
+            spans.push(Span::styled(format!(" {text}"), theme.fg(color)));
+        }
+        spans.push(Span::raw(" "));
         Line::from(spans)
     }
 }

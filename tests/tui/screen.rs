@@ -133,3 +133,18 @@ fn the_plain_theme_draws_no_colour_and_the_coloured_one_does() {
         "the same layout and glyphs either way"
     );
 }
+
+#[test]
+fn a_narrow_status_bar_keeps_time_speed_mode_and_outcome() {
+    let buffer = draw_app(MIN_SIZE.0, 20);
+    let lines = rows(&buffer);
+    let status = &lines[lines.len() - 2];
+    for part in ["t=0.00/100.00", "×", "▶ playing", "converged"] {
+        assert!(status.contains(part), "{part:?} missing from {status:?}");
+    }
+    let keys = &lines[lines.len() - 1];
+    assert!(
+        keys.contains("? help") && keys.contains("q quit"),
+        "{keys:?}"
+    );
+}
