@@ -219,10 +219,44 @@ pub fn one_of(words: &[&str]) -> String {
     }
 }
 
+/// `a`, `a and b`, `a, b and c`.
+fn all_of(words: &[&str]) -> String {
+    match words {
+        [] => String::new(),
+        [only] => (*only).to_owned(),
+        [init @ .., last] => format!("{} and {last}", init.join(", ")),
+    }
+}
+
+fn quoted(words: &[&str]) -> Vec<String> {
+    words.iter().map(|w| format!("`{w}`")).collect()
+}
+
 fn quoted_list(words: &[&str]) -> String {
-    let quoted: Vec<String> = words.iter().map(|w| format!("`{w}`")).collect();
+    let quoted = quoted(words);
     let refs: Vec<&str> = quoted.iter().map(String::as_str).collect();
     one_of(&refs)
+}
+
+fn quoted_all(words: &[&str]) -> String {
+    let quoted = quoted(words);
+    let refs: Vec<&str> = quoted.iter().map(String::as_str).collect();
+    all_of(&refs)
+}
+
+/// `a` or `an` before a word shown in backticks.
+fn article(word: &str) -> &'static str {
+    if word.starts_with(['a', 'e', 'i', 'o', 'u']) {
+        "an"
+    } else {
+        "a"
+    }
+}
+
+/// A number for a message: at most 6 decimals, no trailing zeros.
+fn short(x: f64) -> String {
+    let rounded = (x * 1e6).round() / 1e6;
+    format!("{rounded}")
 }
 
 // ---------------------------------------------------------------- input --
@@ -311,10 +345,19 @@ pub fn unknown_block(span: Span, kind: &str, context: &str, known: &[&str]) -> D
 pub fn misplaced_block(span: Span, kind: &str, context: &str) -> Diagnostic {
     Diagnostic::error(
         "navsim::misplaced_block",
-        format!("a `{kind}` block can't stand in {context}"),
+        format!("{} `{kind}` block can't stand in {context}", article(kind)),
     )
     .label(span, "not allowed here")
     .help(format!("move `{kind}` to the scenario's body"))
+}
+
+pub fn sweep_in_loop(span: Span) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::misplaced_item",
+        "a `sweep` can't stand in a `for` loop",
+    )
+    .label(span, "not allowed here")
+    .help("put `sweep` at the top level of the scenario's body")
 }
 
 pub fn misplaced_item(span: Span, what: &str, context: &str) -> Diagnostic {
@@ -379,7 +422,7 @@ pub fn unknown_property(span: Span, property: &str, context: &str, known: &[&str
     .label(span, "unknown property")
     .help(
         did_you_mean(property, known.iter().copied())
-            .unwrap_or_else(|| format!("{context} has the properties {}", quoted_list(known))),
+            .unwrap_or_else(|| format!("{context} has the properties {}", quoted_all(known))),
     )
 }
 
@@ -723,7 +766,10 @@ pub fn inside_link_disk(point: Span, link: Span, which: &str) -> Diagnostic {
 pub fn beyond_reach(point: Span, max_extension: Span, which: &str, needed: f64) -> Diagnostic {
     Diagnostic::error(
         "navsim::beyond_reach",
-        format!("the arm's {which} is beyond its reach: it needs an extension of {needed:.6}"),
+        format!(
+            "the arm's {which} is beyond its reach: it needs an extension of {}",
+            short(needed)
+        ),
     )
     .label(point, format!("{which} is here"))
     .label(max_extension, "the arm extends at most this far")

@@ -119,8 +119,12 @@ pub fn scenario(
         unrolled_items: 0,
         loop_depth: 0,
     };
-    let mut sweeps = sweep_values.iter();
-    let completed = builder.body(&decl.body, scope, &mut sweeps);
+    // A swept name is visible in the whole scenario, wherever its `sweep`
+    // stands.
+    for swept in sweep_values {
+        scope.bind(&swept.name, Value::Number(swept.value));
+    }
+    let completed = builder.body(&decl.body, scope);
     builder.finish(decl, completed.is_ok())
 }
 
@@ -129,12 +133,7 @@ impl Builder<'_> {
         self.diagnostics.push(diagnostic);
     }
 
-    fn body<'v>(
-        &mut self,
-        body: &Body,
-        scope: &mut Scope,
-        sweeps: &mut impl Iterator<Item = &'v SweepValue>,
-    ) -> Result<(), Stop> {
+    fn body(&mut self, body: &Body, scope: &mut Scope) -> Result<(), Stop> {
         for item in &body.items {
             self.unrolled_items += 1;
             if self.unrolled_items > MAX_UNROLLED_ITEMS {
@@ -144,7 +143,7 @@ impl Builder<'_> {
                 ));
                 return Err(Stop::Scenario);
             }
-            match self.item(item, scope, sweeps) {
+            match self.item(item, scope) {
                 Ok(()) | Err(Stop::Item) => {}
                 Err(Stop::Scenario) => return Err(Stop::Scenario),
             }
@@ -152,12 +151,7 @@ impl Builder<'_> {
         Ok(())
     }
 
-    fn item<'v>(
-        &mut self,
-        item: &Item,
-        scope: &mut Scope,
-        sweeps: &mut impl Iterator<Item = &'v SweepValue>,
-    ) -> Result<(), Stop> {
+    fn item(&mut self, item: &Item, scope: &mut Scope) -> Result<(), Stop> {
         match item {
             Item::Let(binding) => {
                 self.bind_let(binding, scope);
@@ -165,19 +159,12 @@ impl Builder<'_> {
             }
             Item::Sweep(sweep) => {
                 if self.loop_depth > 0 {
-                    self.report(diag::misplaced_item(
-                        sweep.span,
-                        "a `sweep`",
-                        "a `for` loop",
-                    ));
+                    self.report(diag::sweep_in_loop(sweep.span));
                     return Err(Stop::Item);
-                }
-                if let Some(swept) = sweeps.next() {
-                    scope.bind(&swept.name, Value::Number(swept.value));
                 }
                 Ok(())
             }
-            Item::For(for_loop) => self.unroll(for_loop, scope, sweeps),
+            Item::For(for_loop) => self.unroll(for_loop, scope),
             Item::Property(property) => {
                 self.scenario_property(property, scope);
                 Ok(())
@@ -203,12 +190,7 @@ impl Builder<'_> {
         }
     }
 
-    fn unroll<'v>(
-        &mut self,
-        for_loop: &ast::ForLoop,
-        scope: &mut Scope,
-        sweeps: &mut impl Iterator<Item = &'v SweepValue>,
-    ) -> Result<(), Stop> {
+    fn unroll(&mut self, for_loop: &ast::ForLoop, scope: &mut Scope) -> Result<(), Stop> {
         let start = self.loop_bound(&for_loop.start, scope)?;
         let end = self.loop_bound(&for_loop.end, scope)?;
         let range_span = Span::new(for_loop.start.span.start, for_loop.end.span.end);
@@ -233,7 +215,7 @@ impl Builder<'_> {
         while i < end {
             let mark = scope.mark();
             scope.bind(&for_loop.variable.text, Value::Number(i));
-            result = self.body(&for_loop.body, scope, sweeps);
+            result = self.body(&for_loop.body, scope);
             scope.truncate(mark);
             if result.is_err() {
                 break;

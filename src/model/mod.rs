@@ -93,7 +93,7 @@ pub fn compile_with(
     };
     options.check_names(&file)?;
     let mut found = Vec::new();
-    let scenarios = scenarios(&file, text.len(), options, &mut found);
+    let scenarios = scenarios(&file, text.trim_end().len(), options, &mut found);
     let (errors, warnings): (Vec<Diagnostic>, Vec<Diagnostic>) =
         found.into_iter().partition(Diagnostic::is_error);
     let errors = Diagnostics::new(name, text.clone(), errors);
@@ -108,7 +108,7 @@ pub fn compile_with(
 
 fn scenarios(
     file: &ast::File,
-    text_len: usize,
+    end_of_text: usize,
     options: &CompileOptions,
     found: &mut Vec<Diagnostic>,
 ) -> Vec<Scenario> {
@@ -123,7 +123,7 @@ fn scenarios(
         })
         .collect();
     if decls.is_empty() {
-        found.push(diagnostics::no_scenario(text_len));
+        found.push(diagnostics::no_scenario(end_of_text));
     }
     let mut scenarios = Vec::new();
     for decl in decls {

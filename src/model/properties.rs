@@ -47,6 +47,9 @@ pub struct Properties<'b> {
     context: String,
     known: &'static [&'static str],
     written: Vec<Option<Written>>,
+    /// Known names that an unknown one was reported as a likely typo of:
+    /// their absence is not reported a second time.
+    suggested: Vec<&'static str>,
 }
 
 impl<'b> Properties<'b> {
@@ -60,6 +63,7 @@ impl<'b> Properties<'b> {
         report: &mut dyn FnMut(Diagnostic),
     ) -> Self {
         let mut written: Vec<Option<Written>> = vec![None; known.len()];
+        let mut suggested: Vec<&'static str> = Vec::new();
         for item in &block.body.items {
             let property = match item {
                 Item::Property(property) => property,
@@ -86,6 +90,7 @@ impl<'b> Properties<'b> {
             };
             let name = property.name.text.as_str();
             let Some(index) = known.iter().position(|k| *k == name) else {
+                suggested.extend(diag::closest(name, known.iter().copied()));
                 report(diag::unknown_property(
                     property.name.span,
                     name,
@@ -123,6 +128,7 @@ impl<'b> Properties<'b> {
             context,
             known,
             written,
+            suggested,
         }
     }
 
@@ -274,9 +280,12 @@ impl<'b> Properties<'b> {
     }
 
     fn missing(&self, name: &str, example: &str, report: &mut dyn FnMut(Diagnostic)) {
+        if self.suggested.contains(&name) {
+            return;
+        }
         report(diag::missing_property(
             self.block.header_span(),
-            &self.block.kind.text,
+            &self.context,
             name,
             example,
         ));

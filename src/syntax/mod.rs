@@ -87,6 +87,14 @@ fn syntax_error(source: &str, error: &pest::error::Error<Rule>) -> SyntaxError {
     };
     let expected = expected_names(positives);
     let (found, span) = token_at(source, offset);
+    // The end of the file is shown just after its last visible character,
+    // so the label has a line to stand on.
+    let span = if offset >= source.trim_end().len() {
+        let end = source.trim_end().len();
+        Span::new(end, end)
+    } else {
+        span
+    };
     let closes_bracket = positives.iter().any(|r| {
         matches!(
             r,
@@ -116,6 +124,19 @@ fn innermost_open_bracket(source: &str, offset: usize) -> Option<Span> {
 /// and without repeats.
 fn expected_names(positives: &[Rule]) -> Vec<String> {
     let mut names: Vec<&'static str> = positives.iter().filter_map(|&r| human_name(r)).collect();
+    if names.is_empty() {
+        // pest reports nothing at the very start of a file.
+        names = vec!["`let`", "`scenario`"];
+    }
+    if names.contains(&"`for`") {
+        // Inside a body: what a user writes there is a property or a block.
+        names.retain(|n| !matches!(*n, "`let`" | "`for`" | "`sweep`" | "a name"));
+        names.extend(["a property", "a block"]);
+    }
+    if names.contains(&"`=`") && names.contains(&"`{`") {
+        // After a name in a body: `name = value` or `name … { … }`.
+        names = vec!["`=`", "`{`"];
+    }
     names.sort_by_key(|name| EXPECTATION_ORDER.iter().position(|n| n == name));
     names.dedup();
     names.into_iter().map(str::to_owned).collect()

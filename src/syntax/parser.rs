@@ -14,9 +14,18 @@ use crate::model::Span;
 #[grammar = "../grammar/navsim.pest"]
 pub struct NavParser;
 
+/// The pair's span without trailing white space or comments: pest lets a
+/// rule's span run over the blanks it skipped looking for an optional
+/// continuation, so the end is taken from the last token inside it.
 fn span_of(pair: &Pair<'_, Rule>) -> Span {
-    let span = pair.as_span();
-    Span::new(span.start(), span.end())
+    let start = pair.as_span().start();
+    let end = pair
+        .clone()
+        .into_inner()
+        .flatten()
+        .next_back()
+        .map_or_else(|| pair.as_span().end(), |last| last.as_span().end());
+    Span::new(start, end.max(start))
 }
 
 /// The next inner pair; the grammar guarantees it exists.
