@@ -116,3 +116,9 @@ mod law;
 
 #[path = "engine/runs.rs"]
 mod runs;
+
+#[path = "engine/examples.rs"]
+mod examples;
+
+#[path = "engine/cli.rs"]
+mod cli;

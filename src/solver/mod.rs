@@ -29,6 +29,7 @@ mod driver;
 mod integrator;
 mod observer;
 mod outcome;
+mod report;
 mod rk4;
 mod summary;
 mod trajectory;
@@ -37,6 +38,7 @@ pub use audit::{Audit, Rise};
 pub use driver::EVENT_TIME_TOLERANCE;
 pub use observer::{Observer, Recorder};
 pub use outcome::{Event, EventKind, NumericalIssue, Outcome, Sample};
+pub use report::Sig;
 pub use summary::{Clearance, Stats, Summary};
 pub use trajectory::TrajectoryCsv;
 

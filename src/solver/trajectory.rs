@@ -9,14 +9,17 @@ use crate::model::{Robot, Scenario};
 
 /// Writes `t,x,y,L,dL_dt,eps,speed,min_R` (plus `r,theta` for the arm) for
 /// the first sample, every `every`-th step, every event, and the last sample.
-/// Numbers are printed in Rust's shortest round-trip form; `min_R` is `inf`
-/// outside every sensing zone.
+/// Numbers are printed in Rust's shortest round-trip form (exponent for very
+/// small or large values); `min_R` is `inf` outside every sensing zone. An
+/// event at the very state of the row before it (a collision at the last
+/// free point) is not repeated.
 pub struct TrajectoryCsv<W: Write> {
     out: BufWriter<W>,
     every: u64,
     steps: u64,
     /// The latest sample not yet written, so the final state always is.
     unwritten: Option<Sample>,
+    last_written: Option<Sample>,
     error: Option<io::Error>,
 }
 
@@ -28,6 +31,7 @@ impl<W: Write> TrajectoryCsv<W> {
             every: every.max(1),
             steps: 0,
             unwritten: None,
+            last_written: None,
             error: None,
         }
     }
@@ -49,10 +53,14 @@ impl<W: Write> TrajectoryCsv<W> {
     }
 
     fn write_sample(&mut self, sample: &Sample) {
+        if self.last_written.as_ref() == Some(sample) {
+            return;
+        }
+        self.last_written = Some(*sample);
         self.write(|out| {
             write!(
                 out,
-                "{},{},{},{},{},{},{},{}",
+                "{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
                 sample.t,
                 sample.position.x,
                 sample.position.y,
@@ -63,7 +71,7 @@ impl<W: Write> TrajectoryCsv<W> {
                 sample.min_r
             )?;
             if let Some((r, theta)) = sample.joints {
-                write!(out, ",{r},{theta}")?;
+                write!(out, ",{r:?},{theta:?}")?;
             }
             writeln!(out)
         });
