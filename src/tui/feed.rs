@@ -145,8 +145,10 @@ impl Observer for EngineFeed {
     }
 
     fn event(&mut self, event: &Event) {
-        // The state up to the event goes first, so the log stays in time order.
+        // The state up to the event goes first, so the trace stays in time
+        // order, then the state at the event itself.
         self.flush_pending();
+        self.send_sample(&event.sample);
         let (text, severity) = self.describe(&event.kind);
         let at = event.position();
         self.send(Feed::Event(TraceEvent {

@@ -55,6 +55,16 @@ fn the_engine_feed_is_thinned_ordered_and_ends_with_the_outcome() {
         last.t,
         end.final_time
     );
+    for event in feed.iter().filter_map(|m| match m {
+        Feed::Event(e) => Some(e),
+        _ => None,
+    }) {
+        assert!(
+            trace.points().iter().any(|p| p.t == event.t),
+            "the state at the event at t = {} is kept",
+            event.t
+        );
+    }
     let events: Vec<&str> = feed
         .iter()
         .filter_map(|m| match m {
