@@ -78,6 +78,7 @@ pub fn run(config: &BatchConfig, interrupt: Arc<AtomicBool>) -> Result<Report, B
         BatchError::Overrides
     })?;
     let plan = plan::plan(inputs::collect(&config.paths)?, &options);
+    reject_unknown_overrides(&plan)?;
     for (positions, warnings) in &plan.warnings {
         if positions
             .clone()
@@ -134,6 +135,35 @@ pub fn run(config: &BatchConfig, interrupt: Arc<AtomicBool>) -> Result<Report, B
         ending,
         wall_time: started.elapsed(),
     })
+}
+
+/// A `--set` name that some file has no `let` or property for is a usage
+/// error of the whole batch, not one invalid row per file: report it once,
+/// with the files it does not apply to, and run nothing.
+fn reject_unknown_overrides(plan: &plan::Plan) -> Result<(), BatchError> {
+    let unknown: Vec<&plan::Invalid> = plan
+        .entries
+        .iter()
+        .filter_map(|entry| match entry {
+            Entry::Invalid(invalid) if invalid.is_override_error() => Some(invalid),
+            _ => None,
+        })
+        .collect();
+    let Some(first) = unknown.first() else {
+        return Ok(());
+    };
+    first.report();
+    let files: Vec<&str> = unknown
+        .iter()
+        .map(|invalid| invalid.file.as_str())
+        .collect();
+    eprintln!(
+        "navsim batch: --set does not apply to {} file{}: {}",
+        files.len(),
+        if files.len() == 1 { "" } else { "s" },
+        files.join(", ")
+    );
+    Err(BatchError::Overrides)
 }
 
 /// A sink and the name its errors give.

@@ -35,6 +35,11 @@ pub enum Problem {
 }
 
 impl Invalid {
+    /// Whether the file failed because a `--set` name means nothing in it.
+    pub fn is_override_error(&self) -> bool {
+        matches!(&self.problem, Problem::Diagnostics(d) if d.name() == model::OVERRIDES_SOURCE_NAME)
+    }
+
     /// Prints why the file is invalid to stderr, as `navsim check` would.
     pub fn report(&self) {
         match &self.problem {

@@ -313,3 +313,45 @@ fn ctrl_c_writes_the_rows_that_finished_and_exits_130() {
         "the temporary file was renamed into place"
     );
 }
+
+#[test]
+fn every_sweep_instance_is_a_row_carrying_its_values() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let swept = quick_scenario("swept", 3.0)
+        .replace(
+            "{\n  robot",
+            "{\n  sweep m in [0.5, 1.5]\n  sweep s in [1, 2]\n  robot",
+        )
+        .replace("start = (0, 0)", "start = (0, 0)  speed = s")
+        .replace("d_max = 1", "d_max = m");
+    write(dir.path(), "sweep.nav", &swept);
+    let output = navsim(
+        dir.path(),
+        &[
+            "batch",
+            "sweep.nav",
+            "--out",
+            "rows.jsonl",
+            "--csv",
+            "rows.csv",
+        ],
+    );
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let rows = jsonl_rows(&dir.path().join("rows.jsonl"));
+    let names: Vec<&str> = rows
+        .iter()
+        .map(|row| row["scenario"].as_str().unwrap_or(""))
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "swept[m=0.5,s=1]",
+            "swept[m=0.5,s=2]",
+            "swept[m=1.5,s=1]",
+            "swept[m=1.5,s=2]"
+        ]
+    );
+    assert_eq!(rows[1]["sweep"], serde_json::json!({"m": 0.5, "s": 2.0}));
+    let csv = std::fs::read_to_string(dir.path().join("rows.csv")).expect("the CSV was written");
+    assert!(csv.contains(",m=1.5;s=1,"), "{csv}");
+}
