@@ -29,6 +29,7 @@
 //!   and may carry their own `d_max`. With `r_p = 0` and no rotation the
 //!   formulas above are exactly the paper's.
 
+use super::grid::{ZoneForm, ZoneGrid};
 use crate::model::{Obstacle, Vec2};
 
 /// Obstacles are processed in fixed groups of this many, so that the
@@ -67,7 +68,15 @@ pub struct ObstacleField {
     body_xx: Vec<Lane>,
     body_xy: Vec<Lane>,
     body_yy: Vec<Lane>,
+    /// Which obstacles' zones may contain a point, for fields large enough
+    /// that looking up beats scanning; `None` means the plain scan.
+    index: Option<ZoneGrid>,
 }
+
+/// Fields with at least this many obstacles get a [`ZoneGrid`]. Below it the
+/// vectorised scan of every obstacle is as fast (measured, see
+/// `docs/performance.md`).
+const INDEX_MIN_OBSTACLES: usize = 32;
 
 /// What the control law needs from the obstacles at one point.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -121,6 +130,22 @@ fn mix(id: u64) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)
+}
+
+impl FieldSum {
+    /// The sum over no obstacles.
+    const EMPTY: FieldSum = FieldSum {
+        sum: 0.0,
+        inside: None,
+        detail: ZoneDetail {
+            min_r: f64::INFINITY,
+            nearest: None,
+            zones: ZoneKey {
+                members: 0,
+                turning_right: 0,
+            },
+        },
+    };
 }
 
 impl Default for ZoneDetail {
@@ -195,6 +220,7 @@ impl ObstacleField {
             body_xx: vec![[1.0; LANES]; groups],
             body_xy: vec![[0.0; LANES]; groups],
             body_yy: vec![[1.0; LANES]; groups],
+            index: None,
         };
         for (l, obstacle) in obstacles.iter().enumerate() {
             let (g, j) = (l / LANES, l % LANES);
@@ -215,7 +241,61 @@ impl ObstacleField {
                 .shapes
                 .push((obstacle.center, Vec2::new(a, b), obstacle.angle));
         }
+        if field.len >= INDEX_MIN_OBSTACLES {
+            field.index = Some(ZoneGrid::new(&field.zone_forms()));
+        }
         field
+    }
+
+    /// The same field without its spatial index: every evaluation scans all
+    /// obstacles. The reference the index is tested against.
+    pub fn without_index(mut self) -> Self {
+        self.index = None;
+        self
+    }
+
+    fn zone_forms(&self) -> Vec<ZoneForm> {
+        (0..self.len)
+            .map(|l| {
+                let (g, j) = (l / LANES, l % LANES);
+                ZoneForm {
+                    center: Vec2::new(self.center_x[g][j], self.center_y[g][j]),
+                    xx: self.zone_xx[g][j],
+                    xy: self.zone_xy[g][j],
+                    yy: self.zone_yy[g][j],
+                }
+            })
+            .collect()
+    }
+
+    /// Visits, ascending and without repeats, every obstacle whose sensing
+    /// zone may contain `p` or `q`: all obstacles whose zone status or `β`
+    /// can differ between the two points (outside both zones an obstacle has
+    /// no events). Without an index, that is every obstacle.
+    pub fn for_each_near_either(&self, p: Vec2, q: Vec2, mut visit: impl FnMut(usize)) {
+        let Some(index) = &self.index else {
+            (0..self.len).for_each(visit);
+            return;
+        };
+        let (mut a, mut b) = (
+            index.candidates(p).peekable(),
+            index.candidates(q).peekable(),
+        );
+        loop {
+            let next = match (a.peek(), b.peek()) {
+                (Some(&x), Some(&y)) if x == y => {
+                    b.next();
+                    a.next()
+                }
+                (Some(&x), Some(&y)) if y < x => b.next(),
+                (Some(_), _) => a.next(),
+                (None, _) => b.next(),
+            };
+            match next {
+                Some(l) => visit(l),
+                None => return,
+            }
+        }
     }
 
     /// The number of obstacles `q`.
@@ -241,18 +321,44 @@ impl ObstacleField {
         self.sum_over_zones::<true>(p, e)
     }
 
+    #[inline]
+    fn sum_over_zones<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
+        match &self.index {
+            Some(index) => self.sum_over_candidates::<FULL>(index, p, e),
+            None => self.sum_over_all::<FULL>(p, e),
+        }
+    }
+
+    /// The sum over the index's candidates at `p`: they include every
+    /// obstacle with `D_l < 1` there and come in increasing index, so the
+    /// same terms are added in the same order as by [`Self::sum_over_all`],
+    /// and the result is the same to the last bit.
+    #[inline]
+    fn sum_over_candidates<const FULL: bool>(
+        &self,
+        index: &ZoneGrid,
+        p: Vec2,
+        e: Vec2,
+    ) -> FieldSum {
+        let mut acc = FieldSum::EMPTY;
+        for l in index.candidates(p) {
+            let (g, j) = (l / LANES, l % LANES);
+            let d = self.zone_value(g, j, p);
+            if d < 1.0 {
+                self.add_term::<FULL>(&mut acc, g, j, d, p, e);
+            }
+        }
+        acc
+    }
+
     /// The plain sum over all obstacles: every group's sensing-zone test is
     /// computed branch-free, and only the rare obstacles whose zone contains
     /// `p` take the scalar path of [`Self::add_term`]. Any faster variant
     /// (a spatial index) must visit the in-zone obstacles in increasing index
     /// so the floating-point sum is the same.
     #[inline]
-    fn sum_over_zones<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
-        let mut acc = FieldSum {
-            sum: 0.0,
-            inside: None,
-            detail: ZoneDetail::default(),
-        };
+    fn sum_over_all<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
+        let mut acc = FieldSum::EMPTY;
         let groups = self
             .center_x
             .iter()
@@ -308,6 +414,17 @@ impl ObstacleField {
         }
     }
 
+    /// `D_l` of obstacle `(g, j)` at `p`, with the very operations of the
+    /// vectorised scan in [`Self::sum_over_all`], so both agree to the bit.
+    #[inline]
+    fn zone_value(&self, g: usize, j: usize, p: Vec2) -> f64 {
+        let dx = p.x - self.center_x[g][j];
+        let dy = p.y - self.center_y[g][j];
+        self.zone_xx[g][j] * (dx * dx)
+            + self.zone_xy[g][j] * (dx * dy)
+            + self.zone_yy[g][j] * (dy * dy)
+    }
+
     /// `R_l` for offset `d = x − o_l` of obstacle `(g, j)`.
     fn body_value(&self, g: usize, j: usize, d: Vec2) -> f64 {
         self.body_xx[g][j] * (d.x * d.x)
@@ -320,11 +437,8 @@ impl ObstacleField {
     pub fn probe(&self, l: usize, p: Vec2, e: Vec2) -> Probe {
         let (g, j) = (l / LANES, l % LANES);
         let d = Vec2::new(p.x - self.center_x[g][j], p.y - self.center_y[g][j]);
-        let zone = self.zone_xx[g][j] * (d.x * d.x)
-            + self.zone_xy[g][j] * (d.x * d.y)
-            + self.zone_yy[g][j] * (d.y * d.y);
         Probe {
-            zone: zone - 1.0,
+            zone: self.zone_value(g, j, p) - 1.0,
             side: side(d, e - p),
             body: self.body_value(g, j, d),
         }

@@ -101,6 +101,15 @@ pub trait System {
     /// Every obstacle, artificial ones included, for event scans.
     fn obstacles(&self) -> Vec<ObstacleId>;
 
+    /// Appends to `out` the obstacles that can have an event between states
+    /// `a` and `b` (those whose sensing zone may contain either end), in the
+    /// order of [`obstacles`](Self::obstacles). The default is all of them;
+    /// systems with a spatial index return only the nearby ones, so an event
+    /// scan costs the same with 10 obstacles as with 100 000.
+    fn obstacles_near(&self, _a: &Self::State, _b: &Self::State, out: &mut Vec<ObstacleId>) {
+        out.extend(self.obstacles());
+    }
+
     /// `D − 1`, `f` and `R` of one obstacle at state `y`.
     fn probe(&self, y: &Self::State, obstacle: ObstacleId) -> Probe;
 

@@ -25,6 +25,15 @@ impl PointMassSystem {
             field: ObstacleField::new(&scenario.obstacles, robot.radius, scenario.d_max),
         }
     }
+
+    /// The same system summing over every obstacle at every evaluation: the
+    /// reference its spatial index is tested against.
+    pub fn without_index(self) -> Self {
+        PointMassSystem {
+            field: self.field.without_index(),
+            ..self
+        }
+    }
 }
 
 impl System for PointMassSystem {
@@ -69,6 +78,11 @@ impl System for PointMassSystem {
 
     fn obstacles(&self) -> Vec<ObstacleId> {
         (0..self.field.len()).map(ObstacleId::Ellipse).collect()
+    }
+
+    fn obstacles_near(&self, a: &Vec2, b: &Vec2, out: &mut Vec<ObstacleId>) {
+        self.field
+            .for_each_near_either(*a, *b, |l| out.push(ObstacleId::Ellipse(l)));
     }
 
     fn probe(&self, y: &Vec2, obstacle: ObstacleId) -> Probe {

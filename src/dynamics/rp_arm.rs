@@ -101,6 +101,13 @@ impl RpArmSystem {
         ]
     }
 
+    /// The artificial obstacles this arm has, in event-scan order.
+    fn artificial_ids(&self) -> impl Iterator<Item = ObstacleId> {
+        let link = self.link_obstacle.then_some(ObstacleId::Link);
+        let max_extension = self.max_extension.map(|_| ObstacleId::MaxExtension);
+        link.into_iter().chain(max_extension)
+    }
+
     /// Joint rates (6) from the end-effector velocity `u`.
     fn joint_rates(&self, y: &Vector2<f64>, u: Vec2) -> Vector2<f64> {
         let (s, c) = y.y.sin_cos();
@@ -187,13 +194,15 @@ impl System for RpArmSystem {
 
     fn obstacles(&self) -> Vec<ObstacleId> {
         let mut ids: Vec<_> = (0..self.field.len()).map(ObstacleId::Ellipse).collect();
-        ids.extend(
-            self.artificial_terms(&self.initial)
-                .into_iter()
-                .flatten()
-                .map(|(id, _)| id),
-        );
+        ids.extend(self.artificial_ids());
         ids
+    }
+
+    fn obstacles_near(&self, a: &Vector2<f64>, b: &Vector2<f64>, out: &mut Vec<ObstacleId>) {
+        let (pa, pb) = (self.position(a), self.position(b));
+        self.field
+            .for_each_near_either(pa, pb, |l| out.push(ObstacleId::Ellipse(l)));
+        out.extend(self.artificial_ids());
     }
 
     fn probe(&self, y: &Vector2<f64>, obstacle: ObstacleId) -> Probe {

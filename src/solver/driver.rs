@@ -73,7 +73,8 @@ pub(crate) struct Driver<'a, Sys: System, O: Observer> {
     audit: Auditor,
     closest: Option<Closest>,
     stall: StallWatch,
-    obstacles: Vec<ObstacleId>,
+    /// Reused buffer for the obstacles an event scan probes.
+    nearby: Vec<ObstacleId>,
     pending: Vec<(f64, EventKind)>,
 }
 
@@ -108,7 +109,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
                 since_t: 0.0,
                 since_distance: initial_distance,
             },
-            obstacles: sys.obstacles(),
+            nearby: Vec::new(),
             pending: Vec::new(),
         }
     }
@@ -317,7 +318,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
     }
 
     /// Sensing-zone entries and exits and `β` switches, found by probing
-    /// every obstacle at both ends of the step.
+    /// every obstacle near the step at both of its ends.
     fn find_zone_events<I: Integrator<Sys>>(
         &mut self,
         integrator: &I,
@@ -325,8 +326,10 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         to: &Point<Sys::State>,
     ) {
         let h = to.t - from.t;
-        for index in 0..self.obstacles.len() {
-            let obstacle = self.obstacles[index];
+        let mut nearby = std::mem::take(&mut self.nearby);
+        nearby.clear();
+        self.sys.obstacles_near(&from.y, &to.y, &mut nearby);
+        for &obstacle in &nearby {
             let before = self.sys.probe(&from.y, obstacle);
             let after = self.sys.probe(&to.y, obstacle);
             let (was_in, is_in) = (before.zone < 0.0, after.zone < 0.0);
@@ -355,6 +358,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
                 ));
             }
         }
+        self.nearby = nearby;
     }
 
     /// The first offset into the current step of size `h` at which `reached`

@@ -1,0 +1,95 @@
+//! The spatial index changes no bit: evaluations and whole runs with the
+//! index equal those of the plain sum over every obstacle.
+
+use navsim::dynamics::{ObstacleField, PointMassSystem};
+use navsim::gen::{generate, GenSettings, ObstacleCount};
+use navsim::model::{Robot, Scenario, Vec2};
+use navsim::solver::{simulate_system, Limits, Recorder};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// A generated scenario with `count` obstacles, each turned by a random
+/// angle and every third given its own `d_max`, so the index sees rotated
+/// boxes and per-obstacle margins.
+fn crowded(count: usize, seed: u64) -> Scenario {
+    let settings = GenSettings {
+        seed,
+        obstacles: ObstacleCount {
+            min: count,
+            max: count,
+        },
+        ..GenSettings::default()
+    };
+    let mut scenario = generate(&settings, 0)
+        .expect("the default density fits")
+        .scenario;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    for (l, obstacle) in scenario.obstacles.iter_mut().enumerate() {
+        obstacle.angle = rng.gen_range(-4.0..4.0);
+        if l % 3 == 0 {
+            obstacle.d_max = Some(rng.gen_range(0.1..3.0));
+        }
+    }
+    scenario
+}
+
+fn point_mass(scenario: &Scenario) -> &navsim::model::PointMass {
+    match &scenario.robot {
+        Robot::PointMass(robot) => robot,
+        Robot::RpArm(_) => panic!("gen makes point masses by default"),
+    }
+}
+
+#[test]
+fn field_evaluations_are_bit_identical_with_and_without_the_index() {
+    let scenario = crowded(300, 7);
+    let radius = 0.3;
+    let indexed = ObstacleField::new(&scenario.obstacles, radius, scenario.d_max);
+    let plain = indexed.clone().without_index();
+    let e = scenario.target.center;
+    let side = scenario.workspace.max - scenario.workspace.min;
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let mut in_some_zone = 0;
+    for _ in 0..20_000 {
+        let p = scenario.workspace.min
+            + Vec2::new(rng.gen::<f64>() * side.x, rng.gen::<f64>() * side.y);
+        let (a, b) = (indexed.accumulate_full(p, e), plain.accumulate_full(p, e));
+        assert_eq!(a.sum.to_bits(), b.sum.to_bits(), "S differs at {p:?}");
+        assert_eq!(a.inside, b.inside, "inside differs at {p:?}");
+        assert_eq!(a.detail.min_r.to_bits(), b.detail.min_r.to_bits());
+        assert_eq!(
+            (a.detail.nearest, a.detail.zones),
+            (b.detail.nearest, b.detail.zones)
+        );
+        assert_eq!(indexed.accumulate(p, e), plain.accumulate(p, e));
+        in_some_zone += usize::from(a.detail.nearest.is_some());
+    }
+    assert!(
+        in_some_zone > 1000,
+        "the probes should often be in a zone: {in_some_zone}"
+    );
+}
+
+/// Everything a run produced, as text: `{:?}` prints each f64 so that it
+/// reads back to the same bits, so equal text means equal runs.
+fn run_text(system: &PointMassSystem, scenario: &Scenario) -> String {
+    let mut recorder = Recorder::default();
+    let mut summary = simulate_system(system, scenario, &Limits::default(), &mut recorder);
+    summary.wall_time = 0.0;
+    format!("{:?}\n{:?}\n{summary:?}", recorder.samples, recorder.events)
+}
+
+#[test]
+fn whole_runs_are_bit_identical_with_and_without_the_index() {
+    for seed in 0..3 {
+        let scenario = crowded(150, seed);
+        let indexed = PointMassSystem::new(point_mass(&scenario), &scenario);
+        let plain = indexed.clone().without_index();
+        let (a, b) = (run_text(&indexed, &scenario), run_text(&plain, &scenario));
+        assert!(a.len() > 1000, "the run should have produced samples");
+        assert!(
+            a == b,
+            "seed {seed}: the indexed run differs from the plain one"
+        );
+    }
+}

@@ -1,0 +1,60 @@
+//! What every hardening test checks about a run.
+
+use navsim::solver::{Event, Observer, Sample, Summary};
+
+/// Counts samples and fails on the first NaN in a sample or an event.
+#[derive(Debug, Default)]
+pub struct NoNan {
+    pub samples: u64,
+}
+
+fn assert_no_nan(sample: &Sample, what: &str) {
+    let values = [
+        sample.t,
+        sample.position.x,
+        sample.position.y,
+        sample.lyapunov,
+        sample.lyapunov_rate,
+        sample.epsilon,
+        sample.speed,
+        sample.min_r,
+    ];
+    assert!(
+        !values.iter().any(|v| v.is_nan()),
+        "NaN in {what}: {sample:?}"
+    );
+    if let Some((r, theta)) = sample.joints {
+        assert!(
+            !r.is_nan() && !theta.is_nan(),
+            "NaN joints in {what}: {sample:?}"
+        );
+    }
+}
+
+impl Observer for NoNan {
+    fn step(&mut self, sample: &Sample) {
+        self.samples += 1;
+        assert_no_nan(sample, "a sample");
+    }
+    fn event(&mut self, event: &Event) {
+        assert_no_nan(&event.sample, "an event");
+    }
+}
+
+/// The summary's numbers are all defined (±∞ only where documented).
+pub fn assert_summary_defined(summary: &Summary) {
+    let numbers = [
+        summary.final_time,
+        summary.final_position.x,
+        summary.final_position.y,
+        summary.final_distance,
+        summary.path_length,
+    ];
+    assert!(
+        numbers.iter().all(|v| v.is_finite()),
+        "non-finite summary of {}: {summary:?}",
+        summary.scenario
+    );
+    let json = serde_json::to_string(summary).expect("a summary serialises");
+    assert!(!json.contains("NaN"), "NaN in {json}");
+}
