@@ -14,3 +14,5 @@ mod playback;
 mod scale;
 #[path = "tui/screen.rs"]
 mod screen;
+#[path = "tui/tmux.rs"]
+mod tmux;

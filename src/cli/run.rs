@@ -64,29 +64,37 @@ pub fn choose_mode(headless: bool, trajectory_to_stdout: bool, stdout_is_termina
 }
 
 pub fn run(args: RunArgs) -> Exit {
-    let scenario = match load(&args) {
-        Ok(scenario) => scenario,
-        Err(exit) => return exit,
-    };
     let to_stdout = args
         .trajectory
         .as_deref()
         .is_some_and(|p| p.as_os_str() == "-");
-    match choose_mode(args.headless, to_stdout, io::stdout().is_terminal()) {
-        Mode::Headless => headless(&args, &scenario),
-        Mode::Interactive => interactive(&args, &scenario),
+    let mode = choose_mode(args.headless, to_stdout, io::stdout().is_terminal());
+    // Compiled before the terminal view opens, so diagnostics print normally.
+    let (name, mut scenarios, index) = match load(&args, mode) {
+        Ok(loaded) => loaded,
+        Err(exit) => return exit,
+    };
+    match mode {
+        Mode::Headless => headless(&args, &scenarios.swap_remove(index)),
+        Mode::Interactive => interactive(&name, scenarios, index),
     }
 }
 
-/// The live view. Until the terminal front end exists, a run on a terminal
-/// prints its summary like a headless one.
-fn interactive(args: &RunArgs, scenario: &Scenario) -> Exit {
-    headless(args, scenario)
+/// The live view of every scenario of the file, starting with `first`.
+fn interactive(name: &str, scenarios: Vec<Scenario>, first: usize) -> Exit {
+    match crate::tui::run(name, scenarios, first) {
+        Ok(()) => Exit::Success,
+        Err(error) => {
+            eprintln!("navsim: the terminal view failed: {error}");
+            Exit::Usage
+        }
+    }
 }
 
 /// Compiles the file and selects the scenario, reporting problems the way
-/// `navsim check` does.
-fn load(args: &RunArgs) -> Result<Scenario, Exit> {
+/// `navsim check` does. The terminal view shows every scenario (`Tab`
+/// switches), so it needs no `--scenario` to start.
+fn load(args: &RunArgs, mode: Mode) -> Result<(String, Vec<Scenario>, usize), Exit> {
     let (name, bytes) = read_input(&args.file).map_err(|message| {
         eprintln!("navsim: {message}");
         Exit::Usage
@@ -96,7 +104,7 @@ fn load(args: &RunArgs) -> Result<Scenario, Exit> {
         Exit::Invalid
     })?;
     model::eprint_diagnostics(&compiled.warnings);
-    let mut scenarios = compiled.file.scenarios;
+    let scenarios = compiled.file.scenarios;
     let names: Vec<&str> = scenarios.iter().map(|s| s.name.as_str()).collect();
     let index = match &args.scenario {
         Some(wanted) => names.iter().position(|n| n == wanted).ok_or_else(|| {
@@ -109,7 +117,7 @@ fn load(args: &RunArgs) -> Result<Scenario, Exit> {
             );
             Exit::Usage
         })?,
-        None if names.len() == 1 => 0,
+        None if names.len() == 1 || (mode == Mode::Interactive && !names.is_empty()) => 0,
         None if names.is_empty() => {
             eprintln!("navsim: {name} declares no scenario");
             return Err(Exit::Invalid);
@@ -123,7 +131,7 @@ fn load(args: &RunArgs) -> Result<Scenario, Exit> {
             return Err(Exit::Usage);
         }
     };
-    Ok(scenarios.swap_remove(index))
+    Ok((name, scenarios, index))
 }
 
 fn headless(args: &RunArgs, scenario: &Scenario) -> Exit {

@@ -41,20 +41,20 @@ pub use theme::Theme;
 pub use trace::{Feed, Severity, Trace, TraceEnd, TraceEvent, TracePoint};
 pub use workspace::WorkspacePanel;
 
-use crate::model::ScenarioFile;
+use crate::model::Scenario;
 
-/// Shows the scenarios of `file` in the terminal, starting with `first`,
+/// Shows `scenarios` in the terminal, starting with `first`,
 /// each simulated on a background thread, until the user quits. The
 /// terminal is restored however this ends.
-pub fn run(file_label: &str, file: ScenarioFile, first: usize) -> io::Result<()> {
-    if file.scenarios.is_empty() {
+pub fn run(file_label: &str, scenarios: Vec<Scenario>, first: usize) -> io::Result<()> {
+    if scenarios.is_empty() {
         return Err(io::Error::new(
             io::ErrorKind::InvalidInput,
             "the file holds no scenario",
         ));
     }
     let theme = Theme::from_env();
-    let mut app = App::new(file_label, file.scenarios, first, theme, engine_launcher());
+    let mut app = App::new(file_label, scenarios, first, theme, engine_launcher());
     let mut guard = TerminalGuard::enter()?;
     run_loop(&mut guard.terminal, &mut app, &mut Crossterm::new())
 }

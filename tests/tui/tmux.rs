@@ -18,15 +18,31 @@ impl Tmux {
             println!("skipped: tmux is not installed");
             return None;
         }
-        let tmux = Tmux { socket: format!("navsim-tui-{name}-{}", std::process::id()) };
+        let tmux = Tmux {
+            socket: format!("navsim-tui-{name}-{}", std::process::id()),
+        };
         // The shell keeps the pane open after navsim exits, so its status and
-        // the restored screen can be read.
-        let script = format!("{command}; echo \"navsim exited with $?\"; sleep 60");
-        let status = tmux
-            .run(&["new-session", "-d", "-x", "120", "-y", "40", "sh", "-c", &script])
-            .status;
-        assert!(status.success(), "tmux new-session failed");
+        // the restored screen can be read; it waits for a go, so that the
+        // recording starts before navsim writes anything.
+        let script = format!("read go; {command}; echo \"navsim exited with $?\"; sleep 60");
+        let size = ["-x", "120", "-y", "40"];
+        let mut args = vec!["new-session", "-d"];
+        args.extend(size);
+        args.extend(["sh", "-c", &script]);
+        assert!(tmux.run(&args).status.success(), "tmux new-session failed");
+        let record = format!("cat > {}", tmux.recording().display());
+        assert!(tmux.run(&["pipe-pane", "-o", &record]).status.success());
+        tmux.send(&["Enter"]);
         Some(tmux)
+    }
+
+    /// Every byte the pane received, escape sequences included.
+    fn recording(&self) -> std::path::PathBuf {
+        std::env::temp_dir().join(format!("{}.out", self.socket))
+    }
+
+    fn recorded(&self) -> String {
+        String::from_utf8_lossy(&std::fs::read(self.recording()).unwrap_or_default()).into_owned()
     }
 
     fn run(&self, args: &[&str]) -> Output {
@@ -69,11 +85,19 @@ impl Tmux {
 impl Drop for Tmux {
     fn drop(&mut self) {
         let _ = self.run(&["kill-server"]);
+        let _ = std::fs::remove_file(self.recording());
     }
 }
 
+const ENTER_ALTERNATE_SCREEN: &str = "\x1b[?1049h";
+const LEAVE_ALTERNATE_SCREEN: &str = "\x1b[?1049l";
+
 fn has_braille(screen: &str) -> bool {
-    screen.chars().filter(|c| ('\u{2801}'..='\u{28FF}').contains(c)).count() > 20
+    screen
+        .chars()
+        .filter(|c| ('\u{2801}'..='\u{28FF}').contains(c))
+        .count()
+        > 20
 }
 
 fn navsim_run(file: &str) -> String {
@@ -85,39 +109,115 @@ fn navsim_run(file: &str) -> String {
 /// A cadence line of the log: `t  L  dL/dt  ε  x  y`, six numbers.
 fn has_cadence_line(screen: &str) -> bool {
     screen.lines().any(|line| {
-        let fields: Vec<&str> = line.trim_matches(|c: char| c == '│' || c.is_whitespace()).split_whitespace().collect();
+        let fields: Vec<&str> = line
+            .trim_matches(|c: char| c == '│' || c.is_whitespace())
+            .split_whitespace()
+            .collect();
         fields.len() == 6 && (fields[1].contains("e+") || fields[1].contains("e-"))
     })
 }
 
 #[test]
 fn fig1_plays_in_a_real_terminal_and_q_restores_it() {
-    let Some(tmux) = Tmux::start("q", &navsim_run("examples/fig1.nav")) else { return };
+    let Some(tmux) = Tmux::start("q", &navsim_run("examples/fig1.nav")) else {
+        return;
+    };
     let screen = tmux.wait_for(20, |s| has_braille(s) && has_cadence_line(s));
     assert!(has_braille(&screen), "braille plots on screen:\n{screen}");
-    assert!(has_cadence_line(&screen), "the Lyapunov log is written:\n{screen}");
-    assert!(screen.contains("Lyapunov") && screen.contains("fig1"), "{screen}");
-    assert!(tmux.alternate_screen_on(), "the UI draws on the alternate screen");
+    assert!(
+        has_cadence_line(&screen),
+        "the Lyapunov log is written:\n{screen}"
+    );
+    assert!(
+        screen.contains("Lyapunov") && screen.contains("fig1"),
+        "{screen}"
+    );
+    assert!(
+        tmux.alternate_screen_on(),
+        "the UI draws on the alternate screen"
+    );
     tmux.send(&["?"]);
     let help = tmux.wait_for(5, |s| s.contains("Keys"));
-    assert!(help.contains("toggle log / linear"), "the help overlay:\n{help}");
-    tmux.send(&["Escape", "End"]);
+    assert!(
+        help.contains("toggle log / linear"),
+        "the help overlay:\n{help}"
+    );
+    // Separate sends: Escape right before a key's escape sequence would read
+    // as Alt+key.
+    tmux.send(&["Escape"]);
+    let closed = tmux.wait_for(5, |s| !s.contains("Keys"));
+    assert!(
+        !closed.contains("Keys"),
+        "Escape closes the help:\n{closed}"
+    );
+    tmux.send(&["End"]);
     let end = tmux.wait_for(10, |s| s.contains("converged at ("));
-    assert!(end.contains("converged at ("), "End shows the end of the run:\n{end}");
+    assert!(
+        end.contains("converged at ("),
+        "End shows the end of the run:\n{end}"
+    );
     tmux.send(&["q"]);
     let after = tmux.wait_for(10, |s| s.contains("navsim exited with"));
-    assert!(after.contains("navsim exited with 0"), "q exits with status 0:\n{after}");
+    assert!(
+        after.contains("navsim exited with 0"),
+        "q exits with status 0:\n{after}"
+    );
     assert!(!tmux.alternate_screen_on(), "the alternate screen is left");
-    assert!(!has_braille(&after), "the UI is gone from the screen:\n{after}");
+    let bytes = tmux.recorded();
+    let left = bytes
+        .rfind(LEAVE_ALTERNATE_SCREEN)
+        .expect("navsim left the alternate screen");
+    assert!(bytes
+        .find(ENTER_ALTERNATE_SCREEN)
+        .is_some_and(|entered| entered < left));
+    assert!(
+        !has_braille(&after),
+        "the UI is gone from the screen:\n{after}"
+    );
 }
 
 #[test]
 fn ctrl_c_restores_the_terminal_too() {
-    let Some(tmux) = Tmux::start("ctrl-c", &navsim_run("examples/fig4_rp_arm.nav")) else { return };
+    let Some(tmux) = Tmux::start("ctrl-c", &navsim_run("examples/fig4_rp_arm.nav")) else {
+        return;
+    };
     let screen = tmux.wait_for(20, has_braille);
     assert!(has_braille(&screen), "{screen}");
     tmux.send(&["C-c"]);
     let after = tmux.wait_for(10, |s| s.contains("navsim exited with"));
     assert!(after.contains("navsim exited with 0"), "{after}");
     assert!(!tmux.alternate_screen_on());
+}
+
+#[test]
+fn an_invalid_file_prints_diagnostics_and_never_enters_the_alternate_screen() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let bad = dir.path().join("bad.nav");
+    std::fs::write(
+        &bad,
+        "scenario \"bad\" { robot point_mass { start = (1, 1) } }\n",
+    )
+    .expect("write");
+    let command = format!("{} run {}", env!("CARGO_BIN_EXE_navsim"), bad.display());
+    let Some(tmux) = Tmux::start("invalid", &command) else {
+        return;
+    };
+    let after = tmux.wait_for(10, |s| s.contains("navsim exited with"));
+    assert!(
+        after.contains("navsim exited with 1"),
+        "an invalid file exits with 1:\n{after}"
+    );
+    assert!(
+        after.contains("bad.nav"),
+        "the diagnostics name the file:\n{after}"
+    );
+    let bytes = tmux.recorded();
+    assert!(
+        bytes.contains("bad.nav"),
+        "the recording holds the diagnostics: {bytes:?}"
+    );
+    assert!(
+        !bytes.contains(ENTER_ALTERNATE_SCREEN),
+        "never entered the alternate screen: {bytes:?}"
+    );
 }
