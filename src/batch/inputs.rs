@@ -74,15 +74,6 @@ fn nav_files_below(dir: &Path, found: &mut Vec<PathBuf>) {
     }
 }
 
-/// One file, or standard input for `-`.
-pub fn read(path: &Path) -> Input {
-    if path.as_os_str() == "-" {
-        read_stdin()
-    } else {
-        read_file(path)
-    }
-}
-
 fn read_file(path: &Path) -> Input {
     Input {
         name: path.display().to_string(),

@@ -23,7 +23,6 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 pub use atomic::{write_atomically, AtomicFile};
 pub use execute::Ending;
-pub use inputs::{read as read_input, Input};
 pub use plan::{scenario_hash, Shard};
 pub use row::{outcome_in_words, Row, Status, NAVSIM_VERSION};
 pub use sinks::Tally;

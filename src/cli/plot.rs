@@ -22,12 +22,10 @@ pub struct PlotArgs {
 }
 
 pub fn run(args: PlotArgs) -> Exit {
-    let input = crate::batch::read_input(&args.file);
-    let name = input.name;
-    let bytes = match input.bytes {
-        Ok(bytes) => bytes,
-        Err(error) => {
-            eprintln!("navsim plot: cannot read {name}: {error}");
+    let (name, bytes) = match super::check::read_input(&args.file) {
+        Ok(input) => input,
+        Err(message) => {
+            eprintln!("navsim plot: {message}");
             return Exit::Usage;
         }
     };
