@@ -24,6 +24,7 @@ pub struct GenArgs {
     /// Directory to write into (created if missing).
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
+    /// The robot of every scenario.
     #[arg(long, value_enum, default_value = "point_mass")]
     robot: RobotKind,
     /// Side of the square workspace [default: 30, or 10·√K for more than 9 obstacles].
