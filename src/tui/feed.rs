@@ -9,7 +9,7 @@ use crate::model::Scenario;
 use crate::solver::{simulate, Event, EventKind, Observer, Outcome, Sample, Summary};
 
 use super::app::Launcher;
-use super::trace::{Feed, Severity, TraceEnd, TraceEvent, TracePoint};
+use super::trace::{Feed, Severity, TraceEnd, TraceEvent};
 
 /// At most about this many samples are kept per run: plenty for a screen a
 /// few hundred dots wide, and a bounded memory whatever `dt` and `t_max`.
@@ -80,7 +80,7 @@ impl EngineFeed {
     fn send_sample(&mut self, sample: &Sample) {
         self.last_bucket = Some(self.bucket_of(sample.t));
         self.pending = None;
-        self.send(Feed::Point(point(sample)));
+        self.send(Feed::Point(*sample));
     }
 
     fn flush_pending(&mut self) {
@@ -190,17 +190,5 @@ impl Observer for EngineFeed {
             severity,
             final_time: summary.final_time,
         }));
-    }
-}
-
-fn point(sample: &Sample) -> TracePoint {
-    TracePoint {
-        t: sample.t,
-        position: sample.position,
-        joints: sample.joints,
-        lyapunov: sample.lyapunov,
-        lyapunov_rate: sample.lyapunov_rate,
-        epsilon: sample.epsilon,
-        speed: sample.speed,
     }
 }

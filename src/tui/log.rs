@@ -9,7 +9,8 @@ use ratatui::widgets::{Block, Paragraph, Widget};
 
 use super::number::sci;
 use super::theme::Theme;
-use super::trace::{Severity, Trace, TraceEvent, TracePoint};
+use super::trace::{Severity, Trace, TraceEvent};
+use crate::solver::Sample;
 
 /// The log up to one playback instant.
 pub struct LogPanel<'a> {
@@ -21,7 +22,7 @@ pub struct LogPanel<'a> {
 }
 
 enum Entry<'a> {
-    Cadence(&'a TracePoint),
+    Cadence(&'a Sample),
     Event(&'a TraceEvent),
 }
 
@@ -49,7 +50,7 @@ impl LogPanel<'_> {
             -1
         };
         let mut entries = Vec::with_capacity(count);
-        let mut last_cadence: Option<&TracePoint> = None;
+        let mut last_cadence: Option<&Sample> = None;
         while entries.len() < count {
             let tick_time = self.interval * tick as f64;
             match events.peek() {
@@ -96,7 +97,7 @@ impl LogPanel<'_> {
 }
 
 /// `t  L  dL/dt  ε  x  y` of one sample.
-fn cadence_line(point: &TracePoint) -> String {
+fn cadence_line(point: &Sample) -> String {
     columns([
         format!("{:.3}", point.t),
         sci(point.lyapunov, 4),

@@ -11,7 +11,8 @@ use ratatui::widgets::{Axis, Block, Chart, Dataset, GraphType, Widget};
 
 use super::number::sci;
 use super::theme::Theme;
-use super::trace::{Trace, TracePoint};
+use super::trace::Trace;
+use crate::solver::Sample;
 
 /// `L(t)` and `ε(t)` up to one playback instant.
 pub struct LyapunovPanel<'a> {
@@ -118,7 +119,7 @@ impl LyapunovPanel<'_> {
     }
 
     /// The samples up to the clock, at most a few per braille dot column.
-    fn shown(&self, area: Rect) -> impl Iterator<Item = &TracePoint> {
+    fn shown(&self, area: Rect) -> impl Iterator<Item = &Sample> {
         let points = self.trace.points_until(self.clock);
         let columns = usize::from(area.width) * 2 * 2;
         let stride = (self.trace.points().len() / columns.max(1)).max(1);

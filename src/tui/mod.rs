@@ -38,7 +38,7 @@ pub use screen::{TooSmall, MIN_SIZE};
 pub use status::StatusBar;
 pub use terminal::{run_loop, Crossterm, EventSource, TerminalGuard};
 pub use theme::Theme;
-pub use trace::{Feed, Severity, Trace, TraceEnd, TraceEvent, TracePoint};
+pub use trace::{Feed, Severity, Trace, TraceEnd, TraceEvent};
 pub use workspace::WorkspacePanel;
 
 use crate::model::Scenario;

@@ -4,26 +4,10 @@
 //! The UI never integrates anything itself. It receives [`Feed`] messages
 //! (from the engine adapter in [`super::feed`], or from a test) and keeps them
 //! in a [`Trace`], which answers "what had happened by simulated time `t`?".
+//! Samples are the engine's own; events and the outcome arrive phrased for
+//! the screen.
 
-use crate::model::Vec2;
-
-/// The state of the run at one instant, as the UI needs it.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TracePoint {
-    pub t: f64,
-    /// The point mass, or the arm's end-effector.
-    pub position: Vec2,
-    /// The arm's joint state `(r, θ)`; `None` for the point mass.
-    pub joints: Option<(f64, f64)>,
-    /// `L = ½‖x − e‖²`.
-    pub lyapunov: f64,
-    /// `dL/dt` along the trajectory.
-    pub lyapunov_rate: f64,
-    /// The turning angle `ε` (radians).
-    pub epsilon: f64,
-    /// `‖u‖`.
-    pub speed: f64,
-}
+use crate::solver::Sample;
 
 /// How much attention an engine event deserves in the log.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -56,7 +40,7 @@ pub struct TraceEnd {
 /// One message from the simulation thread.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Feed {
-    Point(TracePoint),
+    Point(Sample),
     Event(TraceEvent),
     Finished(TraceEnd),
 }
@@ -64,7 +48,7 @@ pub enum Feed {
 /// Everything received so far for one scenario.
 #[derive(Debug, Clone, Default)]
 pub struct Trace {
-    points: Vec<TracePoint>,
+    points: Vec<Sample>,
     events: Vec<TraceEvent>,
     end: Option<TraceEnd>,
 }
@@ -88,7 +72,7 @@ impl Trace {
         }
     }
 
-    pub fn points(&self) -> &[TracePoint] {
+    pub fn points(&self) -> &[Sample] {
         &self.points
     }
 
@@ -110,12 +94,12 @@ impl Trace {
     }
 
     /// The samples with `t ≤ time`.
-    pub fn points_until(&self, time: f64) -> &[TracePoint] {
+    pub fn points_until(&self, time: f64) -> &[Sample] {
         &self.points[..self.points.partition_point(|p| p.t <= time)]
     }
 
     /// The sample shown at `time`: the last one not after it.
-    pub fn point_at(&self, time: f64) -> Option<&TracePoint> {
+    pub fn point_at(&self, time: f64) -> Option<&Sample> {
         self.points_until(time)
             .last()
             .or_else(|| self.points.first())

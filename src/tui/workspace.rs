@@ -15,7 +15,8 @@ use crate::model::{Robot, Scenario, Vec2};
 use super::scale::{nice_step, tick_label, ticks, Viewport, DOTS_PER_CELL};
 use super::shapes::{Cross, Disk, EllipseOutline, Polyline};
 use super::theme::Theme;
-use super::trace::{Trace, TracePoint};
+use super::trace::Trace;
+use crate::solver::Sample;
 
 /// Sensing zones are dashed: one dot in this many is painted.
 const SENSING_DASH: usize = 3;
@@ -249,7 +250,7 @@ impl WorkspacePanel<'_> {
 
 /// The positions of `points`, skipping those closer than `spacing` to the
 /// last one kept (the last is always kept), so long runs stay cheap to draw.
-fn thin_path(points: &[TracePoint], spacing: f64) -> Vec<Vec2> {
+fn thin_path(points: &[Sample], spacing: f64) -> Vec<Vec2> {
     let mut path: Vec<Vec2> = Vec::new();
     for point in points {
         if path

@@ -1,12 +1,18 @@
 //! Whole frames and single panels drawn into `TestBackend` at fixed
 //! playback times.
 
-use navsim::tui::{App, MIN_SIZE};
+use navsim::model::{Robot, Vec2};
+use navsim::tui::{
+    App, LogPanel, LyapunovPanel, StatusBar, Theme, Trace, WorkspacePanel, MIN_SIZE,
+};
 use ratatui::backend::TestBackend;
+use ratatui::buffer::Buffer;
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use ratatui::layout::Rect;
+use ratatui::widgets::Widget;
 use ratatui::Terminal;
 
-use crate::support::{engine_app, example, rows, snapshot, two_scenario_app};
+use crate::support::{circle, engine_app, example, point_mass, rows, snapshot, two_scenario_app};
 
 pub fn frame(app: &App, width: u16, height: u16) -> String {
     let mut terminal = Terminal::new(TestBackend::new(width, height)).expect("test backend");
@@ -58,4 +64,84 @@ fn linear_scale_frame() {
     app.handle_key(KeyEvent::new(KeyCode::Char('l'), KeyModifiers::NONE));
     app.seek(25.0);
     snapshot("fig1_linear_middle_100x30", &frame(&app, 100, 30));
+}
+
+/// One panel of fig1 at t = 25, alone in a buffer of its own.
+fn panel(
+    name: &str,
+    width: u16,
+    height: u16,
+    draw: impl Fn(&navsim::tui::Session, &Theme, Rect, &mut Buffer),
+) {
+    let mut app = engine_app("fig1.nav", example("fig1.nav"));
+    app.seek(25.0);
+    let mut buffer = Buffer::empty(Rect::new(0, 0, width, height));
+    draw(app.session(), &app.theme, buffer.area, &mut buffer);
+    snapshot(name, &rows(&buffer).join("\n"));
+}
+
+#[test]
+fn each_panel_alone() {
+    panel("panel_workspace_80x30", 80, 30, |s, theme, area, buf| {
+        let clock = s.playback.clock;
+        WorkspacePanel {
+            scenario: &s.scenario,
+            trace: &s.trace,
+            clock,
+            theme,
+        }
+        .render(area, buf);
+    });
+    panel("panel_lyapunov_60x24", 60, 24, |s, theme, area, buf| {
+        let clock = s.playback.clock;
+        LyapunovPanel {
+            trace: &s.trace,
+            clock,
+            log_scale: true,
+            theme,
+        }
+        .render(area, buf);
+    });
+    panel("panel_log_80x10", 80, 10, |s, theme, area, buf| {
+        let (clock, interval) = (s.playback.clock, s.playback.log_interval);
+        LogPanel {
+            trace: &s.trace,
+            clock,
+            interval,
+            theme,
+        }
+        .render(area, buf);
+    });
+    let mut app = engine_app("fig1.nav", example("fig1.nav"));
+    app.seek(25.0);
+    let mut buffer = Buffer::empty(Rect::new(0, 0, 110, 2));
+    StatusBar { app: &app }.render(buffer.area, &mut buffer);
+    snapshot("panel_status_110x2", &rows(&buffer).join("\n"));
+}
+
+/// A rotated ellipse and a robot of radius 1, which fig1 does not have.
+#[test]
+fn rotated_obstacle_and_robot_disk() {
+    let mut scenario = point_mass(
+        "rotated",
+        (5.0, 5.0),
+        (25.0, 25.0),
+        vec![circle("tilted", (15.0, 15.0), 1.0)],
+    );
+    scenario.obstacles[0].semi_axes = Vec2::new(8.0, 1.5);
+    scenario.obstacles[0].angle = std::f64::consts::FRAC_PI_4;
+    if let Robot::PointMass(robot) = &mut scenario.robot {
+        robot.radius = 1.0;
+    }
+    let trace = Trace::default();
+    let theme = Theme::plain();
+    let panel = WorkspacePanel {
+        scenario: &scenario,
+        trace: &trace,
+        clock: 0.0,
+        theme: &theme,
+    };
+    let mut buffer = Buffer::empty(Rect::new(0, 0, 70, 30));
+    panel.render(buffer.area, &mut buffer);
+    snapshot("panel_workspace_rotated_70x30", &rows(&buffer).join("\n"));
 }

@@ -6,7 +6,8 @@ use navsim::model::{
     Obstacle, ObstacleShape, PointMass, Robot, Scenario, SolverSettings, Span, Target, Vec2,
     Workspace,
 };
-use navsim::tui::{App, Feed, Launcher, Severity, Theme, TraceEnd, TraceEvent, TracePoint};
+use navsim::solver::Sample;
+use navsim::tui::{App, Feed, Launcher, Severity, Theme, TraceEnd, TraceEvent};
 use ratatui::buffer::Buffer;
 
 pub fn circle(label: &str, center: (f64, f64), radius: f64) -> Obstacle {
@@ -66,7 +67,7 @@ pub fn straight_run(scenario: &Scenario, dt: f64, t_end: f64) -> Vec<Feed> {
             let t = k as f64 * dt;
             let offset = (start - target) * (-rate * t).exp();
             let lyapunov = 0.5 * offset.norm_squared();
-            Feed::Point(TracePoint {
+            Feed::Point(Sample {
                 t,
                 position: target + offset,
                 joints: None,
@@ -74,6 +75,7 @@ pub fn straight_run(scenario: &Scenario, dt: f64, t_end: f64) -> Vec<Feed> {
                 lyapunov_rate: -2.0 * rate * lyapunov,
                 epsilon: 0.0,
                 speed: rate * offset.norm(),
+                min_r: f64::INFINITY,
             })
         })
         .collect();
