@@ -58,6 +58,7 @@ const FAR_AWAY: f64 = 1e150;
 #[derive(Debug, Clone)]
 pub struct ObstacleField {
     len: usize,
+    kernel: Kernel,
     /// Centre, inflated semi-axes and rotation, for Euclidean gaps.
     shapes: Vec<(Vec2, Vec2, f64)>,
     center_x: Vec<Lane>,
@@ -89,6 +90,34 @@ pub struct FieldSum {
     pub inside: Option<usize>,
     /// Only filled by [`ObstacleField::accumulate_full`]:
     pub detail: ZoneDetail,
+}
+
+/// Which instruction set evaluates the sensing-zone tests. Every kernel
+/// runs the same Rust code with the same operations in the same order (no
+/// fused multiply-add is formed), so they agree to the last bit; the wider
+/// ones only do more lanes per instruction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kernel {
+    Portable,
+    #[cfg(target_arch = "x86_64")]
+    Avx2,
+    #[cfg(target_arch = "x86_64")]
+    Avx512,
+}
+
+impl Kernel {
+    fn detect() -> Kernel {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                return Kernel::Avx512;
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                return Kernel::Avx2;
+            }
+        }
+        Kernel::Portable
+    }
 }
 
 /// Per-point information the solver uses for events and clearance; computed
@@ -211,6 +240,7 @@ impl ObstacleField {
         let groups = obstacles.len().div_ceil(LANES);
         let mut field = ObstacleField {
             len: obstacles.len(),
+            kernel: Kernel::detect(),
             shapes: Vec::with_capacity(obstacles.len()),
             center_x: vec![[FAR_AWAY; LANES]; groups],
             center_y: vec![[FAR_AWAY; LANES]; groups],
@@ -325,8 +355,42 @@ impl ObstacleField {
     fn sum_over_zones<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
         match &self.index {
             Some(index) => self.sum_over_candidates::<FULL>(index, p, e),
-            None => self.sum_over_all::<FULL>(p, e),
+            None => self.sum_over_all_with_kernel::<FULL>(p, e),
         }
+    }
+
+    /// The same field evaluated with the portable kernel only, whatever the
+    /// CPU offers (the results are identical: see [`Kernel`]).
+    pub fn with_portable_kernel(mut self) -> Self {
+        self.kernel = Kernel::Portable;
+        self
+    }
+
+    #[inline]
+    fn sum_over_all_with_kernel<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
+        match self.kernel {
+            Kernel::Portable => self.sum_over_all::<FULL>(p, e),
+            // SAFETY: `Kernel::detect` chose these only where the CPU has
+            // the features.
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx2 => unsafe { self.sum_over_all_avx2::<FULL>(p, e) },
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx512 => unsafe { self.sum_over_all_avx512::<FULL>(p, e) },
+        }
+    }
+
+    /// [`Self::sum_over_all`] compiled for AVX2 (four lanes per instruction).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn sum_over_all_avx2<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
+        self.sum_over_all::<FULL>(p, e)
+    }
+
+    /// [`Self::sum_over_all`] compiled for AVX-512 (a whole group per instruction).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn sum_over_all_avx512<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
+        self.sum_over_all::<FULL>(p, e)
     }
 
     /// The sum over the index's candidates at `p`: they include every
@@ -356,7 +420,7 @@ impl ObstacleField {
     /// `p` take the scalar path of [`Self::add_term`]. Any faster variant
     /// (a spatial index) must visit the in-zone obstacles in increasing index
     /// so the floating-point sum is the same.
-    #[inline]
+    #[inline(always)]
     fn sum_over_all<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
         let mut acc = FieldSum::EMPTY;
         let groups = self
@@ -462,10 +526,13 @@ pub fn turning_angle(sum: f64) -> f64 {
     sum.atan()
 }
 
-/// `cos ε = 1/√(1 + S²)`, guarded against overflow of `S²`.
+/// `cos ε = 1/√(1 + S²)`, guarded against overflow of `S²`; exactly 1
+/// without the square root outside every sensing zone.
 #[inline]
 pub fn cos_turning_angle(sum: f64) -> f64 {
-    if sum.abs() < HUGE_SUM {
+    if sum == 0.0 {
+        1.0
+    } else if sum.abs() < HUGE_SUM {
         1.0 / (1.0 + sum * sum).sqrt()
     } else {
         1.0 / sum.abs()
@@ -481,7 +548,7 @@ pub fn cos_turning_angle(sum: f64) -> f64 {
 /// ```
 ///
 /// with `k = |v0| / ‖x(0) − e‖`. This is `v (cos(ξ + ε), sin(ξ + ε))` exactly.
-#[inline]
+#[inline(always)]
 pub fn velocity(x: Vec2, e: Vec2, gain: f64, sum: f64) -> Vec2 {
     let g = e - x;
     let scale = gain * cos_turning_angle(sum);

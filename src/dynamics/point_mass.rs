@@ -55,7 +55,7 @@ impl System for PointMassSystem {
         self.gain
     }
 
-    #[inline]
+    #[inline(always)]
     fn rate(&self, y: &Vec2) -> Result<Vec2, ObstacleId> {
         let field = self.field.accumulate(*y, self.target);
         match field.inside {
@@ -64,6 +64,7 @@ impl System for PointMassSystem {
         }
     }
 
+    #[inline(always)]
     fn evaluate(&self, y: &Vec2) -> Evaluation<Vec2> {
         let field = self.field.accumulate_full(*y, self.target);
         Evaluation {

@@ -31,7 +31,7 @@ pub struct Rise {
 #[derive(Debug, Clone)]
 pub(crate) struct Auditor {
     previous: f64,
-    /// `‖e‖`, for the rounding floor.
+    /// `‖e‖₁`, for the rounding floor.
     target_norm: f64,
     audit: Audit,
 }
@@ -40,7 +40,7 @@ impl Auditor {
     pub(crate) fn new(initial_lyapunov: f64, target: Vec2, initial_rate: f64) -> Self {
         Auditor {
             previous: initial_lyapunov,
-            target_norm: target.norm(),
+            target_norm: target.lp_norm(1),
             audit: Audit {
                 monotonic: true,
                 rises: 0,
@@ -50,14 +50,18 @@ impl Auditor {
         }
     }
 
-    /// Records `L` at the end of a step. A rise counts when it exceeds what
-    /// rounding the position to the nearest double can do to `L`,
-    /// `4 ε ‖x − e‖ (‖x‖ + ‖e‖)`: below that the sign of a difference of two
-    /// computed `L` means nothing.
-    pub(crate) fn record(&mut self, t: f64, position: Vec2, lyapunov: f64) {
+    /// Records `L = ½ distance²` at the end of a step. A rise counts when it
+    /// exceeds what rounding the position to the nearest double can do to
+    /// `L`, bounded by `4 ε ‖x − e‖ (‖x‖₁ + ‖e‖₁)`: below that the sign of a
+    /// difference of two computed `L` means nothing.
+    pub(crate) fn record(&mut self, t: f64, position: Vec2, distance: f64) {
+        let lyapunov = 0.5 * distance * distance;
         let rise = lyapunov - self.previous;
-        let distance = (2.0 * lyapunov).sqrt();
-        let floor = 4.0 * f64::EPSILON * distance * (position.norm() + self.target_norm);
+        self.previous = lyapunov;
+        if rise <= 0.0 {
+            return;
+        }
+        let floor = 4.0 * f64::EPSILON * distance * (position.lp_norm(1) + self.target_norm);
         if rise > floor {
             self.audit.monotonic = false;
             self.audit.rises += 1;
@@ -74,7 +78,6 @@ impl Auditor {
                 });
             }
         }
-        self.previous = lyapunov;
     }
 
     pub(crate) fn record_rate(&mut self, rate: f64) {

@@ -262,14 +262,8 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
 
     /// Audit and clearance bookkeeping for an accepted point.
     fn record(&mut self, here: &Point<Sys::State>) {
-        self.audit
-            .record(here.t, here.position, 0.5 * here.distance * here.distance);
-        self.audit.record_rate(law::lyapunov_rate(
-            here.position,
-            self.sys.target(),
-            self.sys.gain(),
-            here.eval.sum,
-        ));
+        self.audit.record(here.t, here.position, here.distance);
+        self.audit.record_rate(self.lyapunov_rate(here));
         if let Some(obstacle) = here.eval.nearest {
             if self.closest.is_none_or(|c| here.eval.min_r < c.min_r) {
                 self.closest = Some(Closest {
@@ -451,6 +445,11 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             ObstacleId::Link => "link".to_owned(),
             ObstacleId::MaxExtension => "max_extension".to_owned(),
         }
+    }
+
+    /// The analytic `dL/dt = −k ‖x − e‖² cos ε` of Theorem 2.
+    fn lyapunov_rate(&self, here: &Point<Sys::State>) -> f64 {
+        -self.sys.gain() * here.distance * here.distance * law::cos_turning_angle(here.eval.sum)
     }
 
     fn sample(&self, here: &Point<Sys::State>) -> Sample {

@@ -38,7 +38,7 @@ impl<St> Rk4<St> {
 impl<St: crate::dynamics::State> Rk4<St> {
     /// One rk4 step of size `h` from `y` with slope `k1`; fails when a stage
     /// lands inside an obstacle, where the field is undefined.
-    #[inline]
+    #[inline(always)]
     fn step<Sys: System<State = St>>(sys: &Sys, y: &St, k1: &St, h: f64) -> Result<St, ObstacleId> {
         let half = 0.5 * h;
         let k2 = sys.rate(&(*y + *k1 * half))?;

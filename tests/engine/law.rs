@@ -98,6 +98,20 @@ proptest! {
     }
 }
 
+proptest! {
+    #[test]
+    fn every_kernel_gives_the_same_bits(
+        obstacles in proptest::collection::vec(obstacle(), 0..40),
+        x in point(),
+        e in point(),
+    ) {
+        let fast = ObstacleField::new(&obstacles, 0.3, 1.5);
+        let portable = fast.clone().with_portable_kernel();
+        prop_assert_eq!(fast.accumulate(x, e), portable.accumulate(x, e));
+        prop_assert_eq!(fast.accumulate_full(x, e), portable.accumulate_full(x, e));
+    }
+}
+
 #[test]
 fn the_paper_s_printed_u2_is_not_the_trigonometric_form() {
     // At x = (0, 0), e = (1, 1), S = 1: (4) gives u pointing along (0, 1)·v√2·…
