@@ -78,10 +78,14 @@ impl LyapunovPanel<'_> {
             || "–".to_string(),
             |p| format!("ε = {:+.3} rad · ‖u‖ = {:.3} ", p.epsilon, p.speed),
         );
-        let title = Line::from(vec![
-            Span::styled(" Turning ", theme.strong()),
-            Span::raw(values),
-        ]);
+        // The name goes first when the border is too short for it all.
+        let name = " Turning ";
+        let room = usize::from(area.width.saturating_sub(2));
+        let title = if name.len() + values.chars().count() <= room {
+            Line::from(vec![Span::styled(name, theme.strong()), Span::raw(values)])
+        } else {
+            Line::from(vec![Span::raw(" "), Span::raw(values)])
+        };
         let data: Vec<(f64, f64)> = self
             .shown(area)
             .filter(|p| p.epsilon.is_finite())
@@ -111,10 +115,16 @@ impl LyapunovPanel<'_> {
     /// grows from the left as playback advances.
     fn time_axis(&self) -> Axis<'static> {
         let end = self.trace.latest_time().max(f64::MIN_POSITIVE);
+        // About three significant digits, so short runs keep their midpoint.
+        let decimals = match end {
+            e if e >= 100.0 => 0,
+            e if e >= 1.0 => 1,
+            _ => 2,
+        };
         Axis::default().bounds([0.0, end]).labels([
             "0".to_string(),
-            format!("{:.0}", end / 2.0),
-            format!("t={end:.0}"),
+            format!("{:.decimals$}", end / 2.0),
+            format!("t={end:.decimals$}"),
         ])
     }
 
