@@ -158,6 +158,14 @@ impl WorkspacePanel<'_> {
                 theme.sensing_zone,
             ));
             ctx.draw(&circle(arm.link, 1, theme.arm_disk));
+            // The reach limit `r ≤ r_max` is an artificial obstacle too,
+            // sensed from `d_max` inside it.
+            if let Some(max_extension) = arm.max_extension {
+                let reach = arm.link + max_extension;
+                let sensed_from = (reach - scenario.d_max).max(arm.link);
+                ctx.draw(&circle(sensed_from, SENSING_DASH, theme.sensing_zone));
+                ctx.draw(&circle(reach, 1, theme.arm_disk));
+            }
         }
         self.paint_target(ctx, dot);
         let shown = self.trace.points_until(self.clock);

@@ -145,3 +145,23 @@ fn rotated_obstacle_and_robot_disk() {
     panel.render(buffer.area, &mut buffer);
     snapshot("panel_workspace_rotated_70x30", &rows(&buffer).join("\n"));
 }
+
+/// An arm with a reach limit draws it as a second artificial obstacle.
+#[test]
+fn arm_reach_limit() {
+    let mut scenario = example("fig4_rp_arm.nav").remove(0);
+    if let Robot::RpArm(arm) = &mut scenario.robot {
+        arm.max_extension = Some(8.0);
+    }
+    let trace = Trace::default();
+    let theme = Theme::plain();
+    let panel = WorkspacePanel {
+        scenario: &scenario,
+        trace: &trace,
+        clock: 0.0,
+        theme: &theme,
+    };
+    let mut buffer = Buffer::empty(Rect::new(0, 0, 70, 30));
+    panel.render(buffer.area, &mut buffer);
+    snapshot("panel_workspace_arm_reach_70x30", &rows(&buffer).join("\n"));
+}
