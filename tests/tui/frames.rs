@@ -133,17 +133,7 @@ fn rotated_obstacle_and_robot_disk() {
     if let Robot::PointMass(robot) = &mut scenario.robot {
         robot.radius = 1.0;
     }
-    let trace = Trace::default();
-    let theme = Theme::plain();
-    let panel = WorkspacePanel {
-        scenario: &scenario,
-        trace: &trace,
-        clock: 0.0,
-        theme: &theme,
-    };
-    let mut buffer = Buffer::empty(Rect::new(0, 0, 70, 30));
-    panel.render(buffer.area, &mut buffer);
-    snapshot("panel_workspace_rotated_70x30", &rows(&buffer).join("\n"));
+    workspace_alone_70x30("panel_workspace_rotated_70x30", &scenario);
 }
 
 /// An arm with a reach limit draws it as a second artificial obstacle.
@@ -153,15 +143,20 @@ fn arm_reach_limit() {
     if let Robot::RpArm(arm) = &mut scenario.robot {
         arm.max_extension = Some(8.0);
     }
+    workspace_alone_70x30("panel_workspace_arm_reach_70x30", &scenario);
+}
+
+/// The workspace panel of `scenario` before its run, at 70×30.
+fn workspace_alone_70x30(name: &str, scenario: &navsim::model::Scenario) {
     let trace = Trace::default();
     let theme = Theme::plain();
     let panel = WorkspacePanel {
-        scenario: &scenario,
+        scenario,
         trace: &trace,
         clock: 0.0,
         theme: &theme,
     };
     let mut buffer = Buffer::empty(Rect::new(0, 0, 70, 30));
     panel.render(buffer.area, &mut buffer);
-    snapshot("panel_workspace_arm_reach_70x30", &rows(&buffer).join("\n"));
+    snapshot(name, &rows(&buffer).join("\n"));
 }
