@@ -12,12 +12,13 @@ pub struct Input {
     pub bytes: Result<Vec<u8>, String>,
 }
 
-/// What the command line named that does not exist.
+/// A path on the command line that names no scenario file.
 #[derive(Debug, thiserror::Error)]
-#[error("{path}: {error}")]
-pub struct MissingInput {
-    pub path: String,
-    pub error: io::Error,
+pub enum MissingInput {
+    #[error("{path}: {error}")]
+    Unreadable { path: String, error: io::Error },
+    #[error("{path}: no .nav files below this directory")]
+    EmptyDirectory { path: String },
 }
 
 /// The display name of standard input.
@@ -37,13 +38,18 @@ pub fn collect(paths: &[PathBuf]) -> Result<Vec<Input>, MissingInput> {
             }
             continue;
         }
-        let metadata = std::fs::metadata(path).map_err(|error| MissingInput {
+        let metadata = std::fs::metadata(path).map_err(|error| MissingInput::Unreadable {
             path: path.display().to_string(),
             error,
         })?;
         if metadata.is_dir() {
             let mut found = Vec::new();
             nav_files_below(path, &mut found);
+            if found.is_empty() {
+                return Err(MissingInput::EmptyDirectory {
+                    path: path.display().to_string(),
+                });
+            }
             found.sort();
             inputs.extend(found.iter().map(|file| read_file(file)));
         } else {

@@ -258,6 +258,32 @@ fn three_shards_cover_every_run_exactly_once() {
 }
 
 #[test]
+fn paths_that_name_no_scenario_are_usage_errors() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    std::fs::create_dir(dir.path().join("empty")).expect("an empty directory");
+    let empty = navsim(dir.path(), &["batch", "empty"]);
+    assert_eq!(empty.status.code(), Some(2));
+    assert!(
+        stderr(&empty).contains("no .nav files"),
+        "{}",
+        stderr(&empty)
+    );
+    let missing = navsim(dir.path(), &["batch", "missing.nav"]);
+    assert_eq!(missing.status.code(), Some(2));
+    assert!(
+        stderr(&missing).contains("missing.nav"),
+        "{}",
+        stderr(&missing)
+    );
+    write(dir.path(), "ok.nav", &quick_scenario("ok", 3.0));
+    let unwritable = navsim(
+        dir.path(),
+        &["batch", "ok.nav", "--out", "no/such/dir/rows.jsonl"],
+    );
+    assert_eq!(unwritable.status.code(), Some(2), "{}", stderr(&unwritable));
+}
+
+#[test]
 fn a_run_that_fails_exits_3_unless_failures_are_allowed() {
     let dir = tempfile::tempdir().expect("a temporary directory");
     write(dir.path(), "wall.nav", WALL_SCENARIO);
