@@ -161,6 +161,32 @@ pub fn evaluate(expr: &Expr, scope: &Scope) -> Result<Value, Diagnostic> {
     }
 }
 
+/// Evaluates `expr` and requires every component to be finite.
+pub fn finite(expr: &Expr, scope: &Scope) -> Result<Value, Diagnostic> {
+    let value = evaluate(expr, scope)?;
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(diag::non_finite(expr.span, value.non_finite_component()))
+    }
+}
+
+/// Evaluates a `let` into `scope`; a failure is reported and the name
+/// poisoned, so its uses stay quiet.
+pub fn bind_let(
+    binding: &crate::syntax::ast::Let,
+    scope: &mut Scope,
+    report: &mut dyn FnMut(Diagnostic),
+) {
+    match finite(&binding.value, scope) {
+        Ok(value) => scope.bind(&binding.name.text, value),
+        Err(d) => {
+            report(d);
+            scope.poison(&binding.name.text);
+        }
+    }
+}
+
 /// Evaluates `expr` and requires a number.
 pub fn number(expr: &Expr, scope: &Scope, context: &str) -> Result<f64, Diagnostic> {
     match evaluate(expr, scope)? {

@@ -154,7 +154,7 @@ impl Builder<'_> {
     fn item(&mut self, item: &Item, scope: &mut Scope) -> Result<(), Stop> {
         match item {
             Item::Let(binding) => {
-                self.bind_let(binding, scope);
+                eval::bind_let(binding, scope, &mut |d| self.diagnostics.push(d));
                 Ok(())
             }
             Item::Sweep(sweep) => {
@@ -170,23 +170,6 @@ impl Builder<'_> {
                 Ok(())
             }
             Item::Block(block) => self.block(block, scope),
-        }
-    }
-
-    fn bind_let(&mut self, binding: &ast::Let, scope: &mut Scope) {
-        match eval::evaluate(&binding.value, scope) {
-            Ok(value) if value.is_finite() => scope.bind(&binding.name.text, value),
-            Ok(value) => {
-                self.report(diag::non_finite(
-                    binding.value.span,
-                    value.non_finite_component(),
-                ));
-                scope.poison(&binding.name.text);
-            }
-            Err(d) => {
-                self.report(d);
-                scope.poison(&binding.name.text);
-            }
         }
     }
 
@@ -727,20 +710,7 @@ pub fn file_scope(
             scope.bind(&binding.name.text, value);
             continue;
         }
-        match eval::evaluate(&binding.value, &scope) {
-            Ok(value) if value.is_finite() => scope.bind(&binding.name.text, value),
-            Ok(value) => {
-                diagnostics.push(diag::non_finite(
-                    binding.value.span,
-                    value.non_finite_component(),
-                ));
-                scope.poison(&binding.name.text);
-            }
-            Err(d) => {
-                diagnostics.push(d);
-                scope.poison(&binding.name.text);
-            }
-        }
+        eval::bind_let(binding, &mut scope, &mut |d| diagnostics.push(d));
     }
     scope
 }

@@ -103,15 +103,8 @@ impl<'b> Properties<'b> {
                 report(diag::duplicate_property(property.span, first.span, name));
                 continue;
             }
-            let value = match eval::evaluate(&property.value, scope) {
-                Ok(value) if value.is_finite() => Some(value),
-                Ok(value) => {
-                    report(diag::non_finite(
-                        property.value.span,
-                        value.non_finite_component(),
-                    ));
-                    None
-                }
+            let value = match eval::finite(&property.value, scope) {
+                Ok(value) => Some(value),
                 Err(d) => {
                     report(d);
                     None

@@ -40,24 +40,21 @@ pub struct SyntaxError {
 
 /// Parses a whole file.
 pub fn parse(source: &str) -> Result<ast::File, SyntaxError> {
-    if let Scan::TooDeep(span) = nesting::scan(source, source.len()) {
-        return Err(SyntaxError {
-            kind: SyntaxErrorKind::TooDeep,
-            span,
-            opened: None,
-        });
-    }
-    match NavParser::parse(Rule::file, source) {
-        Ok(mut pairs) => {
-            let file = pairs.next().expect("a successful parse yields the file");
-            Ok(parser::file(file))
-        }
-        Err(error) => Err(syntax_error(source, &error)),
-    }
+    parse_rule(source, Rule::file, parser::file)
 }
 
 /// Parses one expression alone (the value of a `--set`).
 pub fn parse_expression(source: &str) -> Result<ast::Expr, SyntaxError> {
+    parse_rule(source, Rule::standalone_expr, parser::standalone_expr)
+}
+
+/// Bounds the nesting first, then parses `source` as `rule` and builds the
+/// tree with `build`.
+fn parse_rule<T>(
+    source: &str,
+    rule: Rule,
+    build: fn(pest::iterators::Pair<'_, Rule>) -> T,
+) -> Result<T, SyntaxError> {
     if let Scan::TooDeep(span) = nesting::scan(source, source.len()) {
         return Err(SyntaxError {
             kind: SyntaxErrorKind::TooDeep,
@@ -65,13 +62,10 @@ pub fn parse_expression(source: &str) -> Result<ast::Expr, SyntaxError> {
             opened: None,
         });
     }
-    match NavParser::parse(Rule::standalone_expr, source) {
-        Ok(mut pairs) => {
-            let whole = pairs
-                .next()
-                .expect("a successful parse yields the expression");
-            Ok(parser::standalone_expr(whole))
-        }
+    match NavParser::parse(rule, source) {
+        Ok(mut pairs) => Ok(build(
+            pairs.next().expect("a successful parse yields one pair"),
+        )),
         Err(error) => Err(syntax_error(source, &error)),
     }
 }
@@ -133,6 +127,10 @@ fn expected_names(positives: &[Rule]) -> Vec<String> {
         names.retain(|n| !matches!(*n, "`let`" | "`for`" | "`sweep`" | "a name"));
         names.extend(["a property", "a block"]);
     }
+    if names.contains(&"an expression") {
+        // The beginnings of an expression, said once.
+        names.retain(|n| !matches!(*n, "a name" | "`(`"));
+    }
     if names.contains(&"`=`") && names.contains(&"`{`") {
         // After a name in a body: `name = value` or `name … { … }`.
         names = vec!["`=`", "`{`"];
@@ -180,17 +178,12 @@ fn human_name(rule: Rule) -> Option<&'static str> {
         Rule::name => "a name",
         Rule::string | Rule::quote => "a label in double quotes",
         Rule::expr
-        | Rule::product
-        | Rule::unary
-        | Rule::power
-        | Rule::exponent
         | Rule::call
         | Rule::variable
         | Rule::parenthesised
         | Rule::number
-        | Rule::numeral
         | Rule::minus => "an expression",
-        Rule::add_op | Rule::mul_op | Rule::caret => "an operator",
+        Rule::binary_op => "an operator",
         Rule::equals => "`=`",
         Rule::open_brace | Rule::body => "`{`",
         Rule::close_brace => "`}`",

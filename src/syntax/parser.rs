@@ -14,18 +14,12 @@ use crate::model::Span;
 #[grammar = "../grammar/navsim.pest"]
 pub struct NavParser;
 
-/// The pair's span without trailing white space or comments: pest lets a
-/// rule's span run over the blanks it skipped looking for an optional
-/// continuation, so the end is taken from the last token inside it.
+/// The pair's span. A rule that ends in an expression would carry the
+/// blanks and comments that pest skipped looking for another operator;
+/// those rules take their end from the expression instead (see [`expr`]).
 fn span_of(pair: &Pair<'_, Rule>) -> Span {
-    let start = pair.as_span().start();
-    let end = pair
-        .clone()
-        .into_inner()
-        .flatten()
-        .next_back()
-        .map_or_else(|| pair.as_span().end(), |last| last.as_span().end());
-    Span::new(start, end.max(start))
+    let span = pair.as_span();
+    Span::new(span.start(), span.end())
 }
 
 /// The next inner pair; the grammar guarantees it exists.
@@ -54,7 +48,6 @@ fn is_punctuation(rule: Rule) -> bool {
             | Rule::range_dots
             | Rule::quote
             | Rule::closing_quote
-            | Rule::caret
             | Rule::kw_let
             | Rule::kw_scenario
             | Rule::kw_for
@@ -97,11 +90,23 @@ fn label(pair: Pair<'_, Rule>) -> Label {
 }
 
 fn let_binding(pair: Pair<'_, Rule>) -> Let {
+    let (span, name, value) = span_and_two(pair);
+    let (name, value) = (ident(name), expr(value));
+    Let {
+        span: Span::new(span.start, value.span.end),
+        name,
+        value,
+    }
+}
+
+/// The span and the two meaningful children of `pair` (a `let`, a
+/// property or a scenario).
+fn span_and_two(pair: Pair<'_, Rule>) -> (Span, Pair<'_, Rule>, Pair<'_, Rule>) {
     let span = span_of(&pair);
     let mut inner = meaningful(pair);
-    let name = ident(next_of(&mut inner, "let_binding"));
-    let value = expr(next_of(&mut inner, "let_binding"));
-    Let { name, value, span }
+    let first = next_of(&mut inner, "a let, property or scenario");
+    let second = next_of(&mut inner, "a let, property or scenario");
+    (span, first, second)
 }
 
 fn next_of<'i>(pairs: &mut impl Iterator<Item = Pair<'i, Rule>>, rule: &str) -> Pair<'i, Rule> {
@@ -111,11 +116,12 @@ fn next_of<'i>(pairs: &mut impl Iterator<Item = Pair<'i, Rule>>, rule: &str) -> 
 }
 
 fn scenario(pair: Pair<'_, Rule>) -> ScenarioDecl {
-    let span = span_of(&pair);
-    let mut inner = meaningful(pair);
-    let name = label(next_of(&mut inner, "scenario"));
-    let body = body(next_of(&mut inner, "scenario"));
-    ScenarioDecl { name, body, span }
+    let (span, name, body_pair) = span_and_two(pair);
+    ScenarioDecl {
+        name: label(name),
+        body: body(body_pair),
+        span,
+    }
 }
 
 fn body(pair: Pair<'_, Rule>) -> Body {
@@ -140,11 +146,13 @@ fn item(pair: Pair<'_, Rule>) -> Item {
 }
 
 fn property(pair: Pair<'_, Rule>) -> Property {
-    let span = span_of(&pair);
-    let mut inner = meaningful(pair);
-    let name = ident(next_of(&mut inner, "property"));
-    let value = expr(next_of(&mut inner, "property"));
-    Property { name, value, span }
+    let (_, name, value) = span_and_two(pair);
+    let (name, value) = (ident(name), expr(value));
+    Property {
+        span: Span::new(name.span.start, value.span.end),
+        name,
+        value,
+    }
 }
 
 fn block(pair: Pair<'_, Rule>) -> Block {
@@ -205,33 +213,125 @@ fn sweep(pair: Pair<'_, Rule>) -> Sweep {
         }
         other => unreachable!("a sweep holds a list or a range, not {other:?}"),
     };
+    let end = match &values {
+        SweepValues::List { span, .. } => span.end,
+        SweepValues::Range { step, .. } => step.span.end,
+    };
+    let span = Span::new(span.start, end);
     Sweep { name, values, span }
 }
 
-/// `expr` and `product`: a flat chain of operands joined by operators.
+/// One operand of a flat expression: its unary minus signs and its atom.
+struct Operand {
+    minus_count: usize,
+    /// From the first minus sign (or the atom) to the end of the atom.
+    span: Span,
+    atom: Expr,
+}
+
+/// `expr`: operands and binary operators, to a tree with the precedence of
+/// mathematics, built by splitting the flat list level by level (no
+/// recursion per operator).
 fn expr(pair: Pair<'_, Rule>) -> Expr {
-    let span = span_of(&pair);
-    let mut inner = pair.into_inner();
-    let first = operand(next(&mut inner, "expression"));
+    let mut operands: Vec<Operand> = Vec::new();
+    let mut operators: Vec<(char, Span)> = Vec::new();
+    let mut minus_count = 0;
+    let mut minus_start = None;
+    for p in pair.into_inner() {
+        match p.as_rule() {
+            Rule::minus => {
+                minus_count += 1;
+                minus_start.get_or_insert(p.as_span().start());
+            }
+            Rule::binary_op => {
+                let op = p.as_str().chars().next().unwrap_or('+');
+                operators.push((op, span_of(&p)));
+            }
+            _ => {
+                let atom = atom(p);
+                let start = minus_start.take().unwrap_or(atom.span.start);
+                operands.push(Operand {
+                    minus_count,
+                    span: Span::new(start, atom.span.end),
+                    atom,
+                });
+                minus_count = 0;
+            }
+        }
+    }
+    if operators.is_empty() {
+        return power(operands);
+    }
+    sum(operands, &operators)
+}
+
+/// A binary operator as written and where.
+type Operator = (char, Span);
+
+/// One part of a split chain: its operands, the operators between them, and
+/// the operator before the part (none for the first).
+type Part<T> = (Vec<T>, Vec<Operator>, Option<Operator>);
+
+/// Splits `operands` (joined by `operators`, one fewer) where `is_split`
+/// holds, giving each part's operands and operators and the operator before
+/// each part but the first.
+fn split<T>(
+    operands: Vec<T>,
+    operators: &[(char, Span)],
+    is_split: fn(char) -> bool,
+) -> Vec<Part<T>> {
+    let mut parts = Vec::new();
+    let mut current = (Vec::new(), Vec::new(), None);
+    for (i, operand) in operands.into_iter().enumerate() {
+        if i > 0 {
+            let op = operators[i - 1];
+            if is_split(op.0) {
+                let finished = std::mem::replace(&mut current, (Vec::new(), Vec::new(), Some(op)));
+                parts.push(finished);
+            } else {
+                current.1.push(op);
+            }
+        }
+        current.0.push(operand);
+    }
+    parts.push(current);
+    parts
+}
+
+fn sum(operands: Vec<Operand>, operators: &[(char, Span)]) -> Expr {
+    let terms = split(operands, operators, |op| op == '+' || op == '-')
+        .into_iter()
+        .map(|(operands, operators, before)| (product(operands, &operators), before));
+    chain(terms)
+}
+
+fn product(operands: Vec<Operand>, operators: &[(char, Span)]) -> Expr {
+    let factors = split(operands, operators, |op| op == '*' || op == '/')
+        .into_iter()
+        .map(|(operands, _, before)| (power(operands), before));
+    chain(factors)
+}
+
+/// Joins parts with the operators before them into a [`ExprKind::Chain`]
+/// (or returns the only part).
+fn chain(parts: impl Iterator<Item = (Expr, Option<(char, Span)>)>) -> Expr {
+    let mut first: Option<Expr> = None;
     let mut rest = Vec::new();
-    while let Some(op_pair) = inner.next() {
-        let op = match op_pair.as_str() {
-            "+" => BinaryOp::Add,
-            "-" => BinaryOp::Subtract,
-            "*" => BinaryOp::Multiply,
-            _ => BinaryOp::Divide,
-        };
-        let op_span = span_of(&op_pair);
-        let operand = operand(next(&mut inner, "expression"));
-        rest.push(Operation {
-            op,
-            op_span,
-            operand,
-        });
+    for (part, before) in parts {
+        match (&first, before) {
+            (Some(_), Some((op, op_span))) => rest.push(Operation {
+                op: binary_op(op),
+                op_span,
+                operand: part,
+            }),
+            _ => first = Some(part),
+        }
     }
-    if rest.is_empty() {
+    let first = first.expect("a chain has a first part");
+    let Some(last) = rest.last() else {
         return first;
-    }
+    };
+    let span = Span::new(first.span.start, last.operand.span.end);
     Expr {
         kind: ExprKind::Chain {
             first: Box::new(first),
@@ -241,68 +341,46 @@ fn expr(pair: Pair<'_, Rule>) -> Expr {
     }
 }
 
-/// Whatever may stand between operators of a chain.
-fn operand(pair: Pair<'_, Rule>) -> Expr {
-    match pair.as_rule() {
-        Rule::product | Rule::expr => expr(pair),
-        Rule::unary => signed(pair),
-        Rule::power => power(pair),
-        _ => atom(pair),
+fn binary_op(op: char) -> BinaryOp {
+    match op {
+        '+' => BinaryOp::Add,
+        '-' => BinaryOp::Subtract,
+        '*' => BinaryOp::Multiply,
+        _ => BinaryOp::Divide,
     }
 }
 
-/// `unary` and `exponent`: minus signs, then an operand.
-fn signed(pair: Pair<'_, Rule>) -> Expr {
-    let span = span_of(&pair);
-    let mut minus_count = 0usize;
-    let mut operand_pair = None;
-    for p in pair.into_inner() {
-        if p.as_rule() == Rule::minus {
-            minus_count += 1;
-        } else {
-            operand_pair = Some(p);
+/// Operands joined by `^`: the first one's signs negate the whole power
+/// (`-2^2` is `-4`), later ones' signs belong to their exponent.
+fn power(operands: Vec<Operand>) -> Expr {
+    let mut operands = operands.into_iter();
+    let base = operands.next().expect("a power has a base");
+    let exponents: Vec<Exponent> = operands
+        .map(|o| Exponent {
+            negated: o.minus_count % 2 == 1,
+            operand: o.atom,
+        })
+        .collect();
+    let end = exponents
+        .last()
+        .map_or(base.atom.span.end, |e| e.operand.span.end);
+    let unsigned = if exponents.is_empty() {
+        base.atom
+    } else {
+        Expr {
+            span: Span::new(base.atom.span.start, end),
+            kind: ExprKind::Power {
+                base: Box::new(base.atom),
+                exponents,
+            },
         }
-    }
-    let inner = operand(operand_pair.expect("grammar guarantees an operand after minus signs"));
-    if minus_count % 2 == 0 {
-        return inner;
+    };
+    if base.minus_count % 2 == 0 {
+        return unsigned;
     }
     Expr {
-        kind: ExprKind::Negate(Box::new(inner)),
-        span,
-    }
-}
-
-fn power(pair: Pair<'_, Rule>) -> Expr {
-    let span = span_of(&pair);
-    let mut inner = meaningful(pair);
-    let base = atom(next_of(&mut inner, "power"));
-    let exponents: Vec<Exponent> = inner.map(exponent).collect();
-    if exponents.is_empty() {
-        return base;
-    }
-    Expr {
-        kind: ExprKind::Power {
-            base: Box::new(base),
-            exponents,
-        },
-        span,
-    }
-}
-
-fn exponent(pair: Pair<'_, Rule>) -> Exponent {
-    let mut minus_count = 0usize;
-    let mut operand_pair = None;
-    for p in pair.into_inner() {
-        if p.as_rule() == Rule::minus {
-            minus_count += 1;
-        } else {
-            operand_pair = Some(p);
-        }
-    }
-    Exponent {
-        negated: minus_count % 2 == 1,
-        operand: atom(operand_pair.expect("grammar guarantees an exponent's operand")),
+        kind: ExprKind::Negate(Box::new(unsigned)),
+        span: Span::new(base.span.start, end),
     }
 }
 
@@ -337,18 +415,17 @@ fn atom(pair: Pair<'_, Rule>) -> Expr {
 }
 
 fn number(pair: Pair<'_, Rule>) -> ExprKind {
-    let mut inner = pair.into_inner();
-    let numeral = next(&mut inner, "number");
-    let digits: String = numeral.as_str().chars().filter(|&c| c != '_').collect();
+    let text = pair.as_str();
+    let (numeral, unit) = if let Some(numeral) = text.strip_suffix("deg") {
+        (numeral, Some(AngleUnit::Degrees))
+    } else if let Some(numeral) = text.strip_suffix("rad") {
+        (numeral, Some(AngleUnit::Radians))
+    } else {
+        (text, None)
+    };
+    let digits: String = numeral.chars().filter(|&c| c != '_').collect();
     let value = digits
         .parse::<f64>()
         .expect("grammar guarantees a numeral Rust can read");
-    let unit = inner.next().map(|u| {
-        if u.as_str() == "deg" {
-            AngleUnit::Degrees
-        } else {
-            AngleUnit::Radians
-        }
-    });
     ExprKind::Number { value, unit }
 }
