@@ -7,5 +7,7 @@
 mod edges;
 #[path = "hardening/index.rs"]
 mod index;
+#[path = "hardening/soak.rs"]
+mod soak;
 #[path = "hardening/support.rs"]
 mod support;
