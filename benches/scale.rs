@@ -1,0 +1,94 @@
+//! Scale benchmarks for issue 6: an rk4 step in a field of 100 000
+//! obstacles over a 1000×1000 workspace against a step among 10, and
+//! compiling the 100 000-obstacle file (spatial index included).
+//!
+//! `cargo bench --bench scale`. Both fields come from `navsim gen`'s library
+//! with the same density settings, so the robot meets obstacles at the
+//! same rate in both; the step figure is the run's time over its steps.
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use navsim::dynamics::PointMassSystem;
+use navsim::gen::{generate, GenSettings, Generated, ObstacleCount};
+use navsim::model::{Robot, Scenario, SolverSettings};
+use navsim::solver::{simulate, simulate_system, Limits};
+
+/// Steps per measured run: long enough to cross many sensing zones.
+const STEPS: u64 = 20_000;
+
+/// `count` obstacles scattered over a `side`×`side` workspace, semi-axes
+/// 0.1–0.6, `d_max` 0.4: for 100 000 over 1000×1000, about a fifth of the
+/// area lies in sensing zones.
+fn field(count: usize, side: f64) -> Generated {
+    let settings = GenSettings {
+        seed: 3,
+        obstacles: ObstacleCount {
+            min: count,
+            max: count,
+        },
+        workspace: Some(side),
+        d_max: 0.4,
+        gap: 0.1,
+        semi_axes: (0.1, 0.6),
+        ..GenSettings::default()
+    };
+    generate(&settings, 0).expect("the field fits its workspace")
+}
+
+/// The generated scenario, run for [`STEPS`] rk4 steps of 0.01 without
+/// stopping at the target.
+fn fixed_steps(mut scenario: Scenario) -> Scenario {
+    scenario.solver = SolverSettings::Rk4 {
+        dt: 0.01,
+        t_max: STEPS as f64 * 0.01,
+        tolerance: 1e-300,
+    };
+    scenario
+}
+
+fn rk4_step_by_field_size(c: &mut Criterion) {
+    let mut group = c.benchmark_group("rk4_step_in_field");
+    group.measurement_time(Duration::from_secs(5));
+    for (count, side) in [(10, 32.0), (100_000, 1000.0)] {
+        let scenario = fixed_steps(field(count, side).scenario);
+        let steps = simulate(&scenario, &mut ()).stats.steps;
+        group.throughput(Throughput::Elements(steps));
+        group.bench_with_input(BenchmarkId::new("indexed", count), &scenario, |b, s| {
+            b.iter(|| simulate(black_box(s), &mut ()))
+        });
+        if count > 1000 {
+            let Robot::PointMass(robot) = &scenario.robot else {
+                unreachable!("gen makes point masses by default")
+            };
+            let plain = PointMassSystem::new(robot, &scenario).without_index();
+            group.sample_size(10);
+            group.bench_with_input(BenchmarkId::new("plain", count), &scenario, |b, s| {
+                b.iter(|| simulate_system(&plain, black_box(s), &Limits::default(), &mut ()))
+            });
+        }
+    }
+    group.finish();
+}
+
+fn compile_large_field(c: &mut Criterion) {
+    let text = field(100_000, 1000.0).text;
+    let mut group = c.benchmark_group("compile");
+    group.sample_size(10);
+    group.bench_function("100k_obstacles_with_index", |b| {
+        b.iter(|| {
+            let compiled = navsim::model::compile("field.nav", black_box(text.as_bytes()))
+                .expect("gen output compiles");
+            let scenario = &compiled.file.scenarios[0];
+            let Robot::PointMass(robot) = &scenario.robot else {
+                unreachable!("gen makes point masses by default")
+            };
+            PointMassSystem::new(robot, scenario)
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, rk4_step_by_field_size, compile_large_field);
+criterion_main!(benches);
