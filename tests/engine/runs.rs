@@ -155,3 +155,47 @@ fn zone_events_come_in_pairs_in_time_order() {
         }
     }
 }
+
+#[test]
+fn the_stall_watch_reports_the_place_and_the_obstacle_holding_the_robot() {
+    use navsim::dynamics::ObstacleId;
+    use navsim::solver::{simulate_with, Limits};
+    // Demanding 99 % progress per free-space time constant (free space gives
+    // 63 %) flags the first window that ends inside a sensing zone.
+    let strict = Limits {
+        stall_progress: 0.99,
+        ..Limits::default()
+    };
+    // The target lies in the sensing zone of an obstacle next to it.
+    let mut obstacle = ellipse(v(25.0, 22.0), 1.0, 1.0);
+    obstacle.d_max = Some(2.5);
+    let scenario = point_mass(
+        v(5.0, 5.0),
+        v(25.0, 25.0),
+        vec![obstacle],
+        rk4(0.01, 400.0, 1e-3),
+    );
+    let summary = simulate_with(&scenario, &strict, &mut ());
+    let Outcome::Stalled {
+        position,
+        nearest,
+        t,
+        ..
+    } = summary.outcome
+    else {
+        panic!("{:?}", summary.outcome);
+    };
+    assert_eq!(nearest, ObstacleId::Ellipse(0));
+    let probe = navsim::dynamics::ObstacleField::new(&scenario.obstacles, 0.0, scenario.d_max)
+        .probe(0, position, scenario.target.center);
+    assert!(probe.zone < 0.0, "stalled outside the zone at {position}");
+    // Windows are one time constant ‖x(0) − e‖/|v0| long; the first two end
+    // before the robot reaches the zone.
+    let time_constant = (v(5.0, 5.0) - v(25.0, 25.0)).norm();
+    assert!(
+        t >= 2.0 * time_constant && t < 3.0 * time_constant + 0.05,
+        "t = {t}"
+    );
+    // With the default limits the same scenario converges.
+    assert!(simulate(&scenario, &mut ()).outcome.is_converged());
+}
