@@ -41,6 +41,25 @@ pub fn run(args: CheckArgs) -> Exit {
     exit
 }
 
+/// Reads and compiles one file for a subcommand, printing its diagnostics
+/// and warnings as `check` does; the error is the exit status to return.
+pub(super) fn load(path: &std::path::Path) -> Result<model::Compiled, Exit> {
+    let (name, bytes) = read_input(path).map_err(|message| {
+        eprintln!("navsim: {message}");
+        Exit::Usage
+    })?;
+    match model::compile(&name, &bytes) {
+        Ok(compiled) => {
+            model::eprint_diagnostics(&compiled.warnings);
+            Ok(compiled)
+        }
+        Err(diagnostics) => {
+            model::eprint_diagnostics(&diagnostics);
+            Err(Exit::Invalid)
+        }
+    }
+}
+
 /// Reads a file, or standard input for `-`; the name is what diagnostics
 /// call it.
 pub(super) fn read_input(path: &std::path::Path) -> Result<(String, Vec<u8>), String> {

@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use super::check::read_input;
+use super::check::load;
 use super::Exit;
 use crate::model::{self, ScenarioFile};
 
@@ -27,21 +27,10 @@ pub struct CompileArgs {
 }
 
 pub fn run(args: CompileArgs) -> Exit {
-    let (name, bytes) = match read_input(&args.file) {
-        Ok(input) => input,
-        Err(message) => {
-            eprintln!("navsim: {message}");
-            return Exit::Usage;
-        }
-    };
-    let compiled = match model::compile(&name, &bytes) {
+    let compiled = match load(&args.file) {
         Ok(compiled) => compiled,
-        Err(diagnostics) => {
-            model::eprint_diagnostics(&diagnostics);
-            return Exit::Invalid;
-        }
+        Err(exit) => return exit,
     };
-    model::eprint_diagnostics(&compiled.warnings);
     let mut file = compiled.file;
     if let Some(wanted) = &args.scenario {
         match select(file, wanted) {
