@@ -15,7 +15,8 @@ pub use nesting::MAX_NESTING;
 
 use crate::model::Span;
 use nesting::Scan;
-use parser::{NavParser, Rule};
+use parser::named::{NamedParser, Rule};
+use parser::NavParser;
 
 /// Why a file could not be parsed.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -40,20 +41,26 @@ pub struct SyntaxError {
 
 /// Parses a whole file.
 pub fn parse(source: &str) -> Result<ast::File, SyntaxError> {
-    parse_rule(source, Rule::file, parser::file)
+    parse_rule(source, (parser::Rule::file, Rule::file), parser::file)
 }
 
 /// Parses one expression alone (the value of a `--set`).
 pub fn parse_expression(source: &str) -> Result<ast::Expr, SyntaxError> {
-    parse_rule(source, Rule::standalone_expr, parser::standalone_expr)
+    parse_rule(
+        source,
+        (parser::Rule::standalone_expr, Rule::standalone_expr),
+        parser::standalone_expr,
+    )
 }
 
-/// Bounds the nesting first, then parses `source` as `rule` and builds the
-/// tree with `build`.
+/// Bounds the nesting first, then parses `source` as `rule` (the same rule
+/// of the fast and of the named grammar) and builds the tree with `build`.
+/// Only a failed parse is repeated with the named grammar, whose error
+/// names the punctuation it expected.
 fn parse_rule<T>(
     source: &str,
-    rule: Rule,
-    build: fn(pest::iterators::Pair<'_, Rule>) -> T,
+    (rule, named_rule): (parser::Rule, Rule),
+    build: fn(pest::iterators::Pair<'_, parser::Rule>) -> T,
 ) -> Result<T, SyntaxError> {
     if let Scan::TooDeep(span) = nesting::scan(source, source.len()) {
         return Err(SyntaxError {
@@ -66,7 +73,10 @@ fn parse_rule<T>(
         Ok(mut pairs) => Ok(build(
             pairs.next().expect("a successful parse yields one pair"),
         )),
-        Err(error) => Err(syntax_error(source, &error)),
+        Err(_) => match NamedParser::parse(named_rule, source) {
+            Err(error) => Err(syntax_error(source, &error)),
+            Ok(_) => unreachable!("silent punctuation does not change the language"),
+        },
     }
 }
 

@@ -4,15 +4,29 @@
 //! not match what its rule promises is a bug in this file, never a user
 //! error: such places use `expect` with the rule they rely on.
 
-use pest::iterators::{Pair, Pairs};
+use pest::iterators::Pair;
 use pest_derive::Parser;
 
 use super::ast::*;
 use crate::model::Span;
 
+/// The grammar with silent punctuation: what every file is parsed with.
 #[derive(Parser)]
 #[grammar = "../grammar/navsim.pest"]
+#[grammar = "../grammar/punctuation_fast.pest"]
 pub struct NavParser;
+
+/// The same grammar with punctuation as named tokens, only to explain a
+/// failed parse (see `grammar/navsim.pest`); its `Rule` names what a syntax
+/// error expected.
+pub mod named {
+    use pest_derive::Parser;
+
+    #[derive(Parser)]
+    #[grammar = "../grammar/navsim.pest"]
+    #[grammar = "../grammar/punctuation_named.pest"]
+    pub struct NamedParser;
+}
 
 /// The pair's span. A rule that ends in an expression would carry the
 /// blanks and comments that pest skipped looking for another operator;
@@ -22,14 +36,8 @@ fn span_of(pair: &Pair<'_, Rule>) -> Span {
     Span::new(span.start(), span.end())
 }
 
-/// The next inner pair; the grammar guarantees it exists.
-fn next<'i>(pairs: &mut Pairs<'i, Rule>, rule: &str) -> Pair<'i, Rule> {
-    pairs
-        .next()
-        .unwrap_or_else(|| panic!("grammar guarantees a child of `{rule}`"))
-}
-
-/// Inner pairs without the punctuation tokens, which carry no meaning here.
+/// Inner pairs without the keywords, which carry no meaning here
+/// (punctuation is silent in this grammar and makes no pairs).
 fn meaningful(pair: Pair<'_, Rule>) -> impl Iterator<Item = Pair<'_, Rule>> {
     pair.into_inner().filter(|p| !is_punctuation(p.as_rule()))
 }
@@ -37,18 +45,7 @@ fn meaningful(pair: Pair<'_, Rule>) -> impl Iterator<Item = Pair<'_, Rule>> {
 fn is_punctuation(rule: Rule) -> bool {
     matches!(
         rule,
-        Rule::equals
-            | Rule::open_brace
-            | Rule::close_brace
-            | Rule::open_paren
-            | Rule::close_paren
-            | Rule::open_bracket
-            | Rule::close_bracket
-            | Rule::comma
-            | Rule::range_dots
-            | Rule::quote
-            | Rule::closing_quote
-            | Rule::kw_let
+        Rule::kw_let
             | Rule::kw_scenario
             | Rule::kw_for
             | Rule::kw_in
@@ -125,12 +122,10 @@ fn scenario(pair: Pair<'_, Rule>) -> ScenarioDecl {
 }
 
 fn body(pair: Pair<'_, Rule>) -> Body {
-    let mut inner = pair.into_inner();
-    let open = span_of(&next(&mut inner, "body"));
-    let items = inner
-        .filter(|p| !is_punctuation(p.as_rule()))
-        .map(item)
-        .collect();
+    // A body starts with its `{` (no blanks are skipped before a rule's first token).
+    let start = pair.as_span().start();
+    let open = Span::new(start, start + 1);
+    let items = meaningful(pair).map(item).collect();
     Body { items, open }
 }
 
