@@ -418,9 +418,12 @@ fn number(pair: Pair<'_, Rule>) -> ExprKind {
     } else {
         (text, None)
     };
-    let digits: String = numeral.chars().filter(|&c| c != '_').collect();
-    let value = digits
-        .parse::<f64>()
-        .expect("grammar guarantees a numeral Rust can read");
+    // Only a numeral with `_` separators needs a copy without them.
+    let parsed = if numeral.contains('_') {
+        numeral.replace('_', "").parse::<f64>()
+    } else {
+        numeral.parse::<f64>()
+    };
+    let value = parsed.expect("grammar guarantees a numeral Rust can read");
     ExprKind::Number { value, unit }
 }
