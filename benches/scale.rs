@@ -13,7 +13,7 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Through
 use navsim::dynamics::PointMassSystem;
 use navsim::gen::{generate, GenSettings, Generated, ObstacleCount};
 use navsim::model::{Robot, Scenario, SolverSettings};
-use navsim::solver::{simulate, simulate_system, Limits};
+use navsim::solver::{simulate_system, Limits};
 
 /// Steps per measured run: long enough to cross many sensing zones.
 const STEPS: u64 = 20_000;
@@ -48,24 +48,36 @@ fn fixed_steps(mut scenario: Scenario) -> Scenario {
     scenario
 }
 
+fn system(scenario: &Scenario) -> PointMassSystem {
+    let Robot::PointMass(robot) = &scenario.robot else {
+        unreachable!("gen makes point masses by default")
+    };
+    PointMassSystem::new(robot, scenario)
+}
+
+/// The runs exclude setup (the field and its index are built once), so the
+/// figure is the cost of the steps alone.
 fn rk4_step_by_field_size(c: &mut Criterion) {
     let mut group = c.benchmark_group("rk4_step_in_field");
     group.measurement_time(Duration::from_secs(5));
-    for (count, side) in [(10, 32.0), (100_000, 1000.0)] {
+    let limits = Limits::default();
+    for (count, side) in [(10, 10.0), (10, 32.0), (100_000, 1000.0)] {
         let scenario = fixed_steps(field(count, side).scenario);
-        let steps = simulate(&scenario, &mut ()).stats.steps;
+        let indexed = system(&scenario);
+        let steps = simulate_system(&indexed, &scenario, &limits, &mut ())
+            .stats
+            .steps;
         group.throughput(Throughput::Elements(steps));
-        group.bench_with_input(BenchmarkId::new("indexed", count), &scenario, |b, s| {
-            b.iter(|| simulate(black_box(s), &mut ()))
-        });
+        group.bench_with_input(
+            BenchmarkId::new("indexed", format!("{count}_over_{side}")),
+            &scenario,
+            |b, s| b.iter(|| simulate_system(&indexed, black_box(s), &limits, &mut ())),
+        );
         if count > 1000 {
-            let Robot::PointMass(robot) = &scenario.robot else {
-                unreachable!("gen makes point masses by default")
-            };
-            let plain = PointMassSystem::new(robot, &scenario).without_index();
+            let plain = indexed.clone().without_index();
             group.sample_size(10);
             group.bench_with_input(BenchmarkId::new("plain", count), &scenario, |b, s| {
-                b.iter(|| simulate_system(&plain, black_box(s), &Limits::default(), &mut ()))
+                b.iter(|| simulate_system(&plain, black_box(s), &limits, &mut ()))
             });
         }
     }
@@ -76,16 +88,16 @@ fn compile_large_field(c: &mut Criterion) {
     let text = field(100_000, 1000.0).text;
     let mut group = c.benchmark_group("compile");
     group.sample_size(10);
+    let compile = || {
+        navsim::model::compile("field.nav", black_box(text.as_bytes()))
+            .expect("gen output compiles")
+    };
     group.bench_function("100k_obstacles_with_index", |b| {
-        b.iter(|| {
-            let compiled = navsim::model::compile("field.nav", black_box(text.as_bytes()))
-                .expect("gen output compiles");
-            let scenario = &compiled.file.scenarios[0];
-            let Robot::PointMass(robot) = &scenario.robot else {
-                unreachable!("gen makes point masses by default")
-            };
-            PointMassSystem::new(robot, scenario)
-        })
+        b.iter(|| system(&compile().file.scenarios[0]))
+    });
+    let scenario = compile().file.scenarios.swap_remove(0);
+    group.bench_function("100k_obstacles_index_only", |b| {
+        b.iter(|| system(black_box(&scenario)))
     });
     group.finish();
 }
