@@ -97,15 +97,23 @@ fn trajectory_to_stdout_is_csv_and_the_summary_moves_to_stderr() {
     assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
     let csv = stdout(&output);
     let mut lines = csv.lines();
-    assert_eq!(lines.next(), Some("t,x,y,L,dL_dt,eps,speed,min_R"));
-    let rows: Vec<Vec<f64>> = lines
+    assert_eq!(lines.next(), Some("t,x,y,L,dL_dt,eps,speed,min_R,event"));
+    let (rows, events): (Vec<Vec<f64>>, Vec<&str>) = lines
         .map(|line| {
-            line.split(',')
-                .map(|f| f.parse().expect("a number"))
-                .collect()
+            let (numbers, event) = line.rsplit_once(',').expect("an event column");
+            let numbers = numbers.split(',').map(|f| f.parse().expect("a number"));
+            (numbers.collect(), event)
         })
-        .collect();
+        .unzip();
     assert!(rows.iter().all(|r| r.len() == 8));
+    let named: Vec<&str> = events.iter().copied().filter(|e| !e.is_empty()).collect();
+    assert!(named.contains(&"entered_zone:1"), "{named:?}");
+    assert!(named.contains(&"entered_target"), "{named:?}");
+    assert_eq!(
+        named.last(),
+        Some(&"converged"),
+        "the run ends on its outcome"
+    );
     // Every 1000th of about 29 700 steps, plus the zone and target events,
     // plus the last row at the located convergence time.
     assert!((30..60).contains(&rows.len()), "{} rows", rows.len());
@@ -131,9 +139,10 @@ fn the_arm_trajectory_has_joint_columns() {
     ]);
     assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
     let csv = stdout(&output);
-    assert!(csv.starts_with("t,x,y,L,dL_dt,eps,speed,min_R,r,theta\n"));
+    assert!(csv.starts_with("t,x,y,L,dL_dt,eps,speed,min_R,r,theta,event\n"));
     for line in csv.lines().skip(1) {
-        let fields: Vec<f64> = line
+        let (numbers, _event) = line.rsplit_once(',').expect("an event column");
+        let fields: Vec<f64> = numbers
             .split(',')
             .map(|f| f.parse().expect("a number"))
             .collect();
