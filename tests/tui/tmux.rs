@@ -45,6 +45,20 @@ impl Tmux {
         String::from_utf8_lossy(&std::fs::read(self.recording()).unwrap_or_default()).into_owned()
     }
 
+    /// The recording once it holds `needle`, or as it is after `seconds`:
+    /// `pipe-pane` copies through a `cat` of its own, so the file can lag
+    /// behind the screen on a loaded machine.
+    fn recorded_through(&self, seconds: u64, needle: &str) -> String {
+        let deadline = Instant::now() + Duration::from_secs(seconds);
+        loop {
+            let bytes = self.recorded();
+            if bytes.contains(needle) || Instant::now() > deadline {
+                return bytes;
+            }
+            sleep(Duration::from_millis(100));
+        }
+    }
+
     fn run(&self, args: &[&str]) -> Output {
         Command::new("tmux")
             .args(["-L", &self.socket, "-f", "/dev/null"])
@@ -137,7 +151,7 @@ fn fig1_plays_in_a_real_terminal_and_q_restores_it() {
         "the UI draws on the alternate screen"
     );
     tmux.send(&["?"]);
-    let help = tmux.wait_for(5, |s| s.contains("Keys"));
+    let help = tmux.wait_for(15, |s| s.contains("Keys"));
     assert!(
         help.contains("toggle log / linear"),
         "the help overlay:\n{help}"
@@ -145,25 +159,25 @@ fn fig1_plays_in_a_real_terminal_and_q_restores_it() {
     // Separate sends: Escape right before a key's escape sequence would read
     // as Alt+key.
     tmux.send(&["Escape"]);
-    let closed = tmux.wait_for(5, |s| !s.contains("Keys"));
+    let closed = tmux.wait_for(15, |s| !s.contains("Keys"));
     assert!(
         !closed.contains("Keys"),
         "Escape closes the help:\n{closed}"
     );
     tmux.send(&["End"]);
-    let end = tmux.wait_for(10, |s| s.contains("converged at ("));
+    let end = tmux.wait_for(30, |s| s.contains("converged at ("));
     assert!(
         end.contains("converged at ("),
         "End shows the end of the run:\n{end}"
     );
     tmux.send(&["q"]);
-    let after = tmux.wait_for(10, |s| s.contains("navsim exited with"));
+    let after = tmux.wait_for(30, |s| s.contains("navsim exited with"));
     assert!(
         after.contains("navsim exited with 0"),
         "q exits with status 0:\n{after}"
     );
     assert!(!tmux.alternate_screen_on(), "the alternate screen is left");
-    let bytes = tmux.recorded();
+    let bytes = tmux.recorded_through(30, "navsim exited with");
     let left = bytes
         .rfind(LEAVE_ALTERNATE_SCREEN)
         .expect("navsim left the alternate screen");
@@ -184,7 +198,7 @@ fn ctrl_c_restores_the_terminal_too() {
     let screen = tmux.wait_for(20, has_braille);
     assert!(has_braille(&screen), "{screen}");
     tmux.send(&["C-c"]);
-    let after = tmux.wait_for(10, |s| s.contains("navsim exited with"));
+    let after = tmux.wait_for(30, |s| s.contains("navsim exited with"));
     assert!(after.contains("navsim exited with 0"), "{after}");
     assert!(!tmux.alternate_screen_on());
 }
@@ -202,7 +216,7 @@ fn an_invalid_file_prints_diagnostics_and_never_enters_the_alternate_screen() {
     let Some(tmux) = Tmux::start("invalid", &command) else {
         return;
     };
-    let after = tmux.wait_for(10, |s| s.contains("navsim exited with"));
+    let after = tmux.wait_for(30, |s| s.contains("navsim exited with"));
     assert!(
         after.contains("navsim exited with 1"),
         "an invalid file exits with 1:\n{after}"
@@ -211,7 +225,7 @@ fn an_invalid_file_prints_diagnostics_and_never_enters_the_alternate_screen() {
         after.contains("bad.nav"),
         "the diagnostics name the file:\n{after}"
     );
-    let bytes = tmux.recorded();
+    let bytes = tmux.recorded_through(30, "navsim exited with");
     assert!(
         bytes.contains("bad.nav"),
         "the recording holds the diagnostics: {bytes:?}"
