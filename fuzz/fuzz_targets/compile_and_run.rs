@@ -41,16 +41,7 @@ struct FiniteSamples;
 
 impl Observer for FiniteSamples {
     fn step(&mut self, sample: &Sample) {
-        let values = [
-            sample.t,
-            sample.position.x,
-            sample.position.y,
-            sample.lyapunov,
-            sample.lyapunov_rate,
-            sample.epsilon,
-            sample.speed,
-            sample.min_r,
-        ];
+        let values = sample.values();
         assert!(!values.iter().any(|v| v.is_nan()), "NaN in {sample:?}");
     }
 }

@@ -26,6 +26,23 @@ pub struct Sample {
     pub min_r: f64,
 }
 
+impl Sample {
+    /// The numbers of a trajectory row, in the CSV header's order:
+    /// `t, x, y, L, dL_dt, eps, speed, min_R` (the arm's joints apart).
+    pub fn values(&self) -> [f64; 8] {
+        [
+            self.t,
+            self.position.x,
+            self.position.y,
+            self.lyapunov,
+            self.lyapunov_rate,
+            self.epsilon,
+            self.speed,
+            self.min_r,
+        ]
+    }
+}
+
 /// Something that happened at a located instant.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Event {

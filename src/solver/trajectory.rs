@@ -64,18 +64,11 @@ impl<W: Write> TrajectoryCsv<W> {
     fn write_row(&mut self, sample: &Sample, event: &str) {
         self.last_written = Some(*sample);
         self.write(|out| {
-            write!(
-                out,
-                "{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
-                sample.t,
-                sample.position.x,
-                sample.position.y,
-                sample.lyapunov,
-                sample.lyapunov_rate,
-                sample.epsilon,
-                sample.speed,
-                sample.min_r
-            )?;
+            let [first, rest @ ..] = sample.values();
+            write!(out, "{first:?}")?;
+            for value in rest {
+                write!(out, ",{value:?}")?;
+            }
             if let Some((r, theta)) = sample.joints {
                 write!(out, ",{r:?},{theta:?}")?;
             }

@@ -9,16 +9,7 @@ pub struct NoNan {
 }
 
 fn assert_no_nan(sample: &Sample, what: &str) {
-    let values = [
-        sample.t,
-        sample.position.x,
-        sample.position.y,
-        sample.lyapunov,
-        sample.lyapunov_rate,
-        sample.epsilon,
-        sample.speed,
-        sample.min_r,
-    ];
+    let values = sample.values();
     assert!(
         !values.iter().any(|v| v.is_nan()),
         "NaN in {what}: {sample:?}"
