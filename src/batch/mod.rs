@@ -76,7 +76,13 @@ pub fn run(config: &BatchConfig, interrupt: Arc<AtomicBool>) -> Result<Report, B
         model::eprint_diagnostics(&diagnostics);
         BatchError::Overrides
     })?;
-    let plan = plan::plan(inputs::collect(&config.paths)?, &options);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(config.jobs)
+        .thread_name(|index| format!("navsim-batch-{index}"))
+        .build()?;
+    // Compiling honours `--jobs` too: the plan runs on the batch's own pool.
+    let inputs = inputs::collect(&config.paths)?;
+    let plan = pool.install(|| plan::plan(inputs, &options));
     reject_unknown_overrides(&plan)?;
     for (positions, warnings) in &plan.warnings {
         if positions
@@ -97,10 +103,6 @@ pub fn run(config: &BatchConfig, interrupt: Arc<AtomicBool>) -> Result<Report, B
             invalid.report();
         }
     }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(config.jobs)
-        .thread_name(|index| format!("navsim-batch-{index}"))
-        .build()?;
     let mut outputs = open_outputs(config, &work)?;
     let progress = progress_bar(work.len() as u64);
     let mut tally = Tally::default();
