@@ -75,16 +75,21 @@ pub struct Plan {
     pub warnings: Vec<(std::ops::Range<usize>, Diagnostics)>,
 }
 
-/// Compiles every input (in parallel) and lists its runs in input order.
+/// A compiled file: its scenarios, each with its [`scenario_hash`], and
+/// its warnings.
+type Hashed = (Vec<(Scenario, String)>, Diagnostics);
+
+/// Compiles and hashes every input (in parallel, so that no serial stage
+/// holds the workers up) and lists its runs in input order.
 pub fn plan(inputs: Vec<Input>, options: &CompileOptions) -> Plan {
-    let compiled: Vec<(String, Result<model::Compiled, Problem>)> = inputs
+    let compiled: Vec<(String, Result<Hashed, Problem>)> = inputs
         .into_par_iter()
         .map(|input| {
             let result = match &input.bytes {
                 Err(error) => Err(Problem::Unreadable(error.clone())),
-                Ok(bytes) => {
-                    model::compile_with(&input.name, bytes, options).map_err(Problem::Diagnostics)
-                }
+                Ok(bytes) => model::compile_with(&input.name, bytes, options)
+                    .map(hashed)
+                    .map_err(Problem::Diagnostics),
             };
             (input.name, result)
         })
@@ -96,24 +101,37 @@ pub fn plan(inputs: Vec<Input>, options: &CompileOptions) -> Plan {
     for (file, result) in compiled {
         match result {
             Err(problem) => plan.entries.push(Entry::Invalid(Invalid { file, problem })),
-            Ok(compiled) => {
+            Ok((scenarios, warnings)) => {
                 let start = plan.entries.len();
-                let end = start + compiled.file.scenarios.len();
-                if !compiled.warnings.is_empty() {
-                    plan.warnings.push((start..end, compiled.warnings));
+                let end = start + scenarios.len();
+                if !warnings.is_empty() {
+                    plan.warnings.push((start..end, warnings));
                 }
                 plan.entries
-                    .extend(compiled.file.scenarios.into_iter().map(|scenario| {
+                    .extend(scenarios.into_iter().map(|(scenario, hash)| {
                         Entry::Run(Run {
                             file: file.clone(),
-                            hash: scenario_hash(&scenario),
                             scenario,
+                            hash,
                         })
                     }));
             }
         }
     }
     plan
+}
+
+fn hashed(compiled: model::Compiled) -> Hashed {
+    let scenarios = compiled
+        .file
+        .scenarios
+        .into_iter()
+        .map(|scenario| {
+            let hash = scenario_hash(&scenario);
+            (scenario, hash)
+        })
+        .collect();
+    (scenarios, compiled.warnings)
 }
 
 /// A 64-bit FNV-1a hash (16 hex digits) of the compiled scenario as JSON,
