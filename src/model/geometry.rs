@@ -2,8 +2,6 @@
 //! bounding boxes and a sound overlap test, plus a uniform grid so that the
 //! overlap warning costs about linear time in the number of obstacles.
 
-use std::collections::HashMap;
-
 use super::Vec2;
 
 /// An ellipse `{p : |R(-angle)(p - center) / axes| ≤ 1}`.
@@ -143,7 +141,11 @@ pub fn overlapping_pairs(ellipses: &[Ellipse]) -> Vec<(usize, usize)> {
         .collect();
     let cell = grid_cell_size(ellipses);
     let cell_of = |v: f64| (v / cell).floor() as i64;
-    let mut grid: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+    // One (cell, ellipse) entry per cell a box covers, sorted by cell: the
+    // members of a cell are then a run of the list. (A map of cells to
+    // lists cost an allocation per cell, a third of compiling 100 000
+    // obstacles.)
+    let mut entries: Vec<((i64, i64), usize)> = Vec::with_capacity(boxes.len());
     let mut large = Vec::new();
     for (i, (lo, hi)) in boxes.iter().enumerate() {
         let (x0, x1, y0, y1) = (cell_of(lo.x), cell_of(hi.x), cell_of(lo.y), cell_of(hi.y));
@@ -154,18 +156,20 @@ pub fn overlapping_pairs(ellipses: &[Ellipse]) -> Vec<(usize, usize)> {
         }
         for cx in x0..=x1 {
             for cy in y0..=y1 {
-                grid.entry((cx, cy)).or_default().push(i);
+                entries.push(((cx, cy), i));
             }
         }
     }
+    entries.sort_unstable();
     let boxes_meet = |i: usize, j: usize| {
         let (a, b) = (&boxes[i], &boxes[j]);
         a.0.x <= b.1.x && b.0.x <= a.1.x && a.0.y <= b.1.y && b.0.y <= a.1.y
     };
     let mut pairs = Vec::new();
-    for (&(cx, cy), members) in &grid {
-        for (k, &i) in members.iter().enumerate() {
-            for &j in &members[k + 1..] {
+    for members in entries.chunk_by(|a, b| a.0 == b.0) {
+        let (cx, cy) = members[0].0;
+        for (k, &(_, i)) in members.iter().enumerate() {
+            for &(_, j) in &members[k + 1..] {
                 if !boxes_meet(i, j) {
                     continue;
                 }

@@ -4,10 +4,18 @@
 //! [`SyntaxError`]: a syntax error stops the file, because what follows it
 //! can't be trusted. Everything else (unknown names, types, ranges) is left
 //! to `crate::model`, which can report many errors at once.
+//!
+//! ```text
+//! text → nesting pre-scan → reader (fast path, same tree) ─────────────→ File
+//!                              └ gives up → pest, fast grammar → builder → File
+//!                                             └ fails → pest, named grammar → SyntaxError
+//! ```
 
 pub mod ast;
+mod expression;
 mod nesting;
 mod parser;
+mod reader;
 
 use pest::Parser as _;
 
@@ -39,8 +47,18 @@ pub struct SyntaxError {
     pub opened: Option<Span>,
 }
 
-/// Parses a whole file.
+/// Parses a whole file: with the hand-written [`reader`] when it can,
+/// with pest otherwise (see the module docs). Both give the same tree.
 pub fn parse(source: &str) -> Result<ast::File, SyntaxError> {
+    bound_nesting(source)?;
+    match reader::read(source) {
+        Some(file) => Ok(file),
+        None => parse_with_pest(source),
+    }
+}
+
+/// [`parse`] without the reader: pest alone.
+fn parse_with_pest(source: &str) -> Result<ast::File, SyntaxError> {
     parse_rule(source, (parser::Rule::file, Rule::file), parser::file)
 }
 
@@ -62,13 +80,7 @@ fn parse_rule<T>(
     (rule, named_rule): (parser::Rule, Rule),
     build: fn(pest::iterators::Pair<'_, parser::Rule>) -> T,
 ) -> Result<T, SyntaxError> {
-    if let Scan::TooDeep(span) = nesting::scan(source, source.len()) {
-        return Err(SyntaxError {
-            kind: SyntaxErrorKind::TooDeep,
-            span,
-            opened: None,
-        });
-    }
+    bound_nesting(source)?;
     match NavParser::parse(rule, source) {
         Ok(mut pairs) => Ok(build(
             pairs.next().expect("a successful parse yields one pair"),
@@ -77,6 +89,19 @@ fn parse_rule<T>(
             Err(error) => Err(syntax_error(source, &error)),
             Ok(_) => unreachable!("silent punctuation does not change the language"),
         },
+    }
+}
+
+/// Refuses brackets nested deeper than [`MAX_NESTING`], before any
+/// recursive parser sees them.
+fn bound_nesting(source: &str) -> Result<(), SyntaxError> {
+    match nesting::scan(source, source.len()) {
+        Scan::TooDeep(span) => Err(SyntaxError {
+            kind: SyntaxErrorKind::TooDeep,
+            span,
+            opened: None,
+        }),
+        Scan::Open(_) => Ok(()),
     }
 }
 

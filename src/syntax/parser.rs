@@ -8,6 +8,7 @@ use pest::iterators::Pair;
 use pest_derive::Parser;
 
 use super::ast::*;
+use super::expression::{self, Operand, Operator};
 use crate::model::Span;
 
 /// The grammar with silent punctuation: what every file is parsed with.
@@ -216,20 +217,11 @@ fn sweep(pair: Pair<'_, Rule>) -> Sweep {
     Sweep { name, values, span }
 }
 
-/// One operand of a flat expression: its unary minus signs and its atom.
-struct Operand {
-    minus_count: usize,
-    /// From the first minus sign (or the atom) to the end of the atom.
-    span: Span,
-    atom: Expr,
-}
-
-/// `expr`: operands and binary operators, to a tree with the precedence of
-/// mathematics, built by splitting the flat list level by level (no
-/// recursion per operator).
+/// `expr`: its operands and binary operators, as a tree (see
+/// [`expression::build`]).
 fn expr(pair: Pair<'_, Rule>) -> Expr {
     let mut operands: Vec<Operand> = Vec::new();
-    let mut operators: Vec<(char, Span)> = Vec::new();
+    let mut operators: Vec<Operator> = Vec::new();
     let mut minus_count = 0;
     let mut minus_start = None;
     for p in pair.into_inner() {
@@ -254,135 +246,13 @@ fn expr(pair: Pair<'_, Rule>) -> Expr {
             }
         }
     }
-    if operators.is_empty() {
-        return power(operands);
-    }
-    sum(operands, &operators)
-}
-
-/// A binary operator as written and where.
-type Operator = (char, Span);
-
-/// One part of a split chain: its operands, the operators between them, and
-/// the operator before the part (none for the first).
-type Part<T> = (Vec<T>, Vec<Operator>, Option<Operator>);
-
-/// Splits `operands` (joined by `operators`, one fewer) where `is_split`
-/// holds, giving each part's operands and operators and the operator before
-/// each part but the first.
-fn split<T>(
-    operands: Vec<T>,
-    operators: &[(char, Span)],
-    is_split: fn(char) -> bool,
-) -> Vec<Part<T>> {
-    let mut parts = Vec::new();
-    let mut current = (Vec::new(), Vec::new(), None);
-    for (i, operand) in operands.into_iter().enumerate() {
-        if i > 0 {
-            let op = operators[i - 1];
-            if is_split(op.0) {
-                let finished = std::mem::replace(&mut current, (Vec::new(), Vec::new(), Some(op)));
-                parts.push(finished);
-            } else {
-                current.1.push(op);
-            }
-        }
-        current.0.push(operand);
-    }
-    parts.push(current);
-    parts
-}
-
-fn sum(operands: Vec<Operand>, operators: &[(char, Span)]) -> Expr {
-    let terms = split(operands, operators, |op| op == '+' || op == '-')
-        .into_iter()
-        .map(|(operands, operators, before)| (product(operands, &operators), before));
-    chain(terms)
-}
-
-fn product(operands: Vec<Operand>, operators: &[(char, Span)]) -> Expr {
-    let factors = split(operands, operators, |op| op == '*' || op == '/')
-        .into_iter()
-        .map(|(operands, _, before)| (power(operands), before));
-    chain(factors)
-}
-
-/// Joins parts with the operators before them into a [`ExprKind::Chain`]
-/// (or returns the only part).
-fn chain(parts: impl Iterator<Item = (Expr, Option<(char, Span)>)>) -> Expr {
-    let mut first: Option<Expr> = None;
-    let mut rest = Vec::new();
-    for (part, before) in parts {
-        match (&first, before) {
-            (Some(_), Some((op, op_span))) => rest.push(Operation {
-                op: binary_op(op),
-                op_span,
-                operand: part,
-            }),
-            _ => first = Some(part),
-        }
-    }
-    let first = first.expect("a chain has a first part");
-    let Some(last) = rest.last() else {
-        return first;
-    };
-    let span = Span::new(first.span.start, last.operand.span.end);
-    Expr {
-        kind: ExprKind::Chain {
-            first: Box::new(first),
-            rest,
-        },
-        span,
-    }
-}
-
-fn binary_op(op: char) -> BinaryOp {
-    match op {
-        '+' => BinaryOp::Add,
-        '-' => BinaryOp::Subtract,
-        '*' => BinaryOp::Multiply,
-        _ => BinaryOp::Divide,
-    }
-}
-
-/// Operands joined by `^`: the first one's signs negate the whole power
-/// (`-2^2` is `-4`), later ones' signs belong to their exponent.
-fn power(operands: Vec<Operand>) -> Expr {
-    let mut operands = operands.into_iter();
-    let base = operands.next().expect("a power has a base");
-    let exponents: Vec<Exponent> = operands
-        .map(|o| Exponent {
-            negated: o.minus_count % 2 == 1,
-            operand: o.atom,
-        })
-        .collect();
-    let end = exponents
-        .last()
-        .map_or(base.atom.span.end, |e| e.operand.span.end);
-    let unsigned = if exponents.is_empty() {
-        base.atom
-    } else {
-        Expr {
-            span: Span::new(base.atom.span.start, end),
-            kind: ExprKind::Power {
-                base: Box::new(base.atom),
-                exponents,
-            },
-        }
-    };
-    if base.minus_count % 2 == 0 {
-        return unsigned;
-    }
-    Expr {
-        kind: ExprKind::Negate(Box::new(unsigned)),
-        span: Span::new(base.span.start, end),
-    }
+    expression::build(operands, &operators)
 }
 
 fn atom(pair: Pair<'_, Rule>) -> Expr {
     let span = span_of(&pair);
     let kind = match pair.as_rule() {
-        Rule::number => number(pair),
+        Rule::number => expression::number(pair.as_str()),
         Rule::variable => ExprKind::Variable(pair.as_str().to_owned()),
         Rule::call => {
             let mut inner = meaningful(pair);
@@ -407,23 +277,4 @@ fn atom(pair: Pair<'_, Rule>) -> Expr {
         other => unreachable!("an atom is a number, call, variable or bracket, not {other:?}"),
     };
     Expr { kind, span }
-}
-
-fn number(pair: Pair<'_, Rule>) -> ExprKind {
-    let text = pair.as_str();
-    let (numeral, unit) = if let Some(numeral) = text.strip_suffix("deg") {
-        (numeral, Some(AngleUnit::Degrees))
-    } else if let Some(numeral) = text.strip_suffix("rad") {
-        (numeral, Some(AngleUnit::Radians))
-    } else {
-        (text, None)
-    };
-    // Only a numeral with `_` separators needs a copy without them.
-    let parsed = if numeral.contains('_') {
-        numeral.replace('_', "").parse::<f64>()
-    } else {
-        numeral.parse::<f64>()
-    };
-    let value = parsed.expect("grammar guarantees a numeral Rust can read");
-    ExprKind::Number { value, unit }
 }
