@@ -154,10 +154,13 @@ pub fn evaluate(expr: &Expr, scope: &Scope) -> Result<Value, Diagnostic> {
             let base = number(base, scope, "the base of `^`")?;
             Ok(Value::Number(base.powf(acc.unwrap_or(1.0))))
         }
-        ExprKind::Call {
-            function,
-            arguments,
-        } => call(&function.text, function.span, expr.span, arguments, scope),
+        ExprKind::Call(c) => call(
+            &c.function.text,
+            c.function.span,
+            expr.span,
+            &c.arguments,
+            scope,
+        ),
     }
 }
 

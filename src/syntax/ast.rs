@@ -66,8 +66,10 @@ pub struct Body {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Item {
     Let(Let),
-    For(ForLoop),
-    Sweep(Sweep),
+    // Boxed: loops and sweeps are rare and three expressions big; unboxed
+    // they made every item (a property, an obstacle) twice its size.
+    For(Box<ForLoop>),
+    Sweep(Box<Sweep>),
     Property(Property),
     Block(Block),
 }
@@ -183,10 +185,8 @@ pub enum ExprKind {
         unit: Option<AngleUnit>,
     },
     Variable(String),
-    Call {
-        function: Ident,
-        arguments: Vec<Expr>,
-    },
+    /// Boxed, so that an expression is half the size: calls are rare.
+    Call(Box<Call>),
     Pair(Box<Expr>, Box<Expr>),
     /// `first op operand op operand …`, evaluated left to right.
     Chain {
@@ -200,6 +200,13 @@ pub enum ExprKind {
         base: Box<Expr>,
         exponents: Vec<Exponent>,
     },
+}
+
+/// `function(arguments…)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Call {
+    pub function: Ident,
+    pub arguments: Vec<Expr>,
 }
 
 /// One `^ -? operand` of a power; a sign here applies after the rest of the

@@ -133,8 +133,8 @@ fn body(pair: Pair<'_, Rule>) -> Body {
 fn item(pair: Pair<'_, Rule>) -> Item {
     match pair.as_rule() {
         Rule::let_binding => Item::Let(let_binding(pair)),
-        Rule::for_loop => Item::For(for_loop(pair)),
-        Rule::sweep => Item::Sweep(sweep(pair)),
+        Rule::for_loop => Item::For(Box::new(for_loop(pair))),
+        Rule::sweep => Item::Sweep(Box::new(sweep(pair))),
         Rule::property => Item::Property(property(pair)),
         Rule::block => Item::Block(block(pair)),
         other => unreachable!("a body holds items, not {other:?}"),
@@ -258,10 +258,10 @@ fn atom(pair: Pair<'_, Rule>) -> Expr {
             let mut inner = meaningful(pair);
             let function = ident(next_of(&mut inner, "call"));
             let arguments = inner.map(expr).collect();
-            ExprKind::Call {
+            ExprKind::Call(Box::new(Call {
                 function,
                 arguments,
-            }
+            }))
         }
         Rule::parenthesised => {
             let mut parts: Vec<Expr> = meaningful(pair).map(expr).collect();

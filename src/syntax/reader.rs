@@ -190,8 +190,8 @@ impl<'s> Reader<'s> {
         let start = word.span.start;
         Some(match word.text.as_str() {
             "let" => Item::Let(self.let_binding(start)?),
-            "for" => Item::For(self.for_loop(start)?),
-            "sweep" => Item::Sweep(self.sweep(start)?),
+            "for" => Item::For(Box::new(self.for_loop(start)?)),
+            "sweep" => Item::Sweep(Box::new(self.sweep(start)?)),
             _ if self.peek() == Some(b'=') => {
                 self.pos += 1;
                 let value = self.expr()?;
@@ -363,10 +363,10 @@ impl<'s> Reader<'s> {
         }
         Some(Expr {
             span: Span::new(function.span.start, self.pos),
-            kind: ExprKind::Call {
+            kind: ExprKind::Call(Box::new(Call {
                 function,
                 arguments,
-            },
+            })),
         })
     }
 
