@@ -4,7 +4,7 @@
 //! Data flows one way through the stages, each a module with one job:
 //!
 //! ```text
-//! syntax   (pest grammar → syntax tree with byte spans)
+//! syntax   (pest grammar, and a hand-written reader of it for speed → syntax tree with byte spans)
 //!   → model    (name resolution, constant evaluation, validation → typed Scenario, diagnostics)
 //!   → dynamics (the paper's control laws as vector fields)
 //!   → solver   (integrators, events, outcomes, Lyapunov audit, observers)
