@@ -423,6 +423,38 @@ fn a_malformed_override_is_reported_at_its_text() {
     assert_spans_valid(&d);
 }
 
+/// A scenario without a `solver` block (or `d_max`) takes `--set solver.…`
+/// (and `--set d_max`) checked as if it had written them: no override is
+/// ignored or taken unchecked.
+#[test]
+fn overrides_of_defaults_are_checked_like_written_properties() {
+    const BARE: &str =
+        "scenario \"a\" { robot point_mass { start = (1, 1) } target { center = (9, 9) } }";
+    let compiled = compile_with_sets(BARE, &["d_max=2", "solver.dt=0.02"]).expect("valid");
+    let scenario = &compiled.file.scenarios[0];
+    assert_eq!(scenario.d_max, 2.0);
+    assert!(
+        matches!(scenario.solver, model::SolverSettings::Rk4 { dt, .. } if dt == 0.02),
+        "{:?}",
+        scenario.solver
+    );
+    for (sets, code) in [
+        (&["d_max=1", "solver.dt=0"][..], "navsim::out_of_range"),
+        (
+            &["d_max=1", "solver.rtol=1e-6"],
+            "navsim::override_not_applicable",
+        ),
+        (&["d_max=1", "solver.t_max=(1, 2)"], "navsim::wrong_type"),
+        (&["d_max=(1, 2)"], "navsim::wrong_type"),
+        (&["d_max=0"], "navsim::out_of_range"),
+        (&[], "navsim::missing_d_max"),
+    ] {
+        let d = compile_with_sets(BARE, sets).expect_err("a bad or missing value");
+        assert_eq!(d.codes(), vec![code], "{sets:?}");
+        assert_spans_valid(&d);
+    }
+}
+
 #[test]
 fn an_out_of_range_override_is_an_error() {
     let d = compile_with_sets(OVERRIDE_FILE, &["d_max=-1"]).expect_err("negative");

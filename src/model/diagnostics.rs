@@ -459,9 +459,22 @@ pub fn wrong_argument_count(
 ) -> Diagnostic {
     Diagnostic::error(
         "navsim::argument_count",
-        format!("`{function}` takes {expected}, but {found} were given"),
+        format!(
+            "`{function}` takes {expected}, but {}",
+            match found {
+                0 => "none was given".to_owned(),
+                1 => "1 was given".to_owned(),
+                n => format!("{n} were given"),
+            }
+        ),
     )
-    .label(span, format!("{found} arguments"))
+    .label(
+        span,
+        match found {
+            1 => "1 argument".to_owned(),
+            n => format!("{n} arguments"),
+        },
+    )
     .help(format!("call `{function}` with {expected}"))
 }
 
@@ -705,8 +718,8 @@ pub fn override_not_applicable(span: Span, path: &str, block: &str) -> Diagnosti
         "navsim::override_not_applicable",
         format!("`--set {path}` does not apply to {block}"),
     )
-    .label(span, format!("this {block} has no such property"))
-    .help("drop the override for this file, or change the block's kind")
+    .label(span, format!("{block} has no such property"))
+    .help("drop the override for this file, or write a block of a kind that has this property")
 }
 
 // -------------------------------------------------------------- geometry --
@@ -774,7 +787,8 @@ pub fn beyond_reach(point: Span, max_extension: Span, which: &str, needed: f64) 
     .label(point, format!("{which} is here"))
     .label(max_extension, "the arm extends at most this far")
     .help(format!(
-        "raise `max_extension` above {needed:.6} or move the {which}"
+        "raise `max_extension` above {} or move the {which}",
+        short(needed)
     ))
 }
 

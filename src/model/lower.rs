@@ -15,7 +15,7 @@ use super::{
     CompileOptions, Obstacle, ObstacleShape, PointMass, Robot, RpArm, SolverSettings, Span,
     SweepValue, Target, Vec2, Workspace,
 };
-use crate::syntax::ast::{self, Block, BlockArgument, Body, Item};
+use crate::syntax::ast::{self, Block, BlockArgument, Body, Ident, Item};
 
 /// The most obstacles one scenario may have after unrolling.
 pub const MAX_OBSTACLES: usize = 1_000_000;
@@ -258,31 +258,21 @@ impl Builder<'_> {
             Some(value) => Ok(value),
             None => eval::evaluate(&property.value, scope),
         };
-        let d_max = match value {
-            Ok(Value::Number(x)) if x.is_finite() && x > 0.0 => Some(x),
-            Ok(Value::Number(x)) if !x.is_finite() => {
-                self.report(diag::non_finite(property.value.span, x));
-                None
-            }
-            Ok(Value::Number(x)) => {
-                self.report(diag::out_of_range(property.value.span, "`d_max`", "> 0", x));
-                None
-            }
-            Ok(other) => {
-                self.report(diag::wrong_type(
-                    property.value.span,
-                    "a number",
-                    other.type_name(),
-                    "`d_max`",
-                ));
-                None
-            }
-            Err(d) => {
-                self.report(d);
-                None
-            }
-        };
+        let d_max = self.checked_d_max(value, property.value.span);
         self.d_max = Some((d_max, property.span));
+    }
+
+    /// `d_max` must be a finite number > 0; what is wrong is reported at `span`.
+    fn checked_d_max(&mut self, value: Result<Value, Diagnostic>, span: Span) -> Option<f64> {
+        let diagnostic = match value {
+            Ok(Value::Number(x)) if x.is_finite() && x > 0.0 => return Some(x),
+            Ok(Value::Number(x)) if !x.is_finite() => diag::non_finite(span, x),
+            Ok(Value::Number(x)) => diag::out_of_range(span, "`d_max`", "> 0", x),
+            Ok(other) => diag::wrong_type(span, "a number", other.type_name(), "`d_max`"),
+            Err(d) => d,
+        };
+        self.report(diagnostic);
+        None
     }
 
     fn block(&mut self, block: &Block, scope: &Scope) -> Result<(), Stop> {
@@ -520,18 +510,23 @@ impl Builder<'_> {
 
     fn solver_block(&mut self, block: &Block, scope: &Scope) -> Option<SolverSettings> {
         let method = self.block_kind(block, "solver", SOLVER_METHODS)?;
+        self.solver_settings(block, method, format!("`solver {method}`"), scope)
+    }
+
+    /// The settings of a `solver METHOD` block; `context` names it in messages.
+    fn solver_settings(
+        &mut self,
+        block: &Block,
+        method: &str,
+        context: String,
+        scope: &Scope,
+    ) -> Option<SolverSettings> {
         let known = if method == "rk4" {
             RK4_PROPERTIES
         } else {
             DOPRI5_PROPERTIES
         };
-        let props = self.properties(
-            block,
-            Some("solver"),
-            format!("`solver {method}`"),
-            known,
-            scope,
-        );
+        let props = self.properties(block, Some("solver"), context, known, scope);
         let mut report = |d| self.diagnostics.push(d);
         let defaults = SolverSettings::default();
         let t_max = props.number_or("t_max", Range::Positive, defaults.t_max(), &mut report);
@@ -628,8 +623,19 @@ impl Builder<'_> {
             if self.target.is_none() {
                 self.report(diag::missing_target(header, name));
             }
-            if self.d_max.is_none() && self.options.property_override("d_max").is_none() {
-                self.report(diag::missing_d_max(header, name));
+            if self.d_max.is_none() {
+                // `--set d_max=…` may stand in for a missing `d_max`.
+                match self.options.property_override("d_max") {
+                    Some(value) => {
+                        let d_max = self.checked_d_max(Ok(value), header);
+                        self.d_max = Some((d_max, header));
+                    }
+                    None => self.report(diag::missing_d_max(header, name)),
+                }
+            }
+            if self.solver.is_none() {
+                let solver = self.default_solver(header);
+                self.solver = Some((solver, header));
             }
         }
         if self.diagnostics[self.errors_before..]
@@ -638,21 +644,14 @@ impl Builder<'_> {
         {
             return None;
         }
-        let default_solver = self.default_solver();
         let (robot, robot_spans) = self.robot?.0?;
         let (target, target_span) = self.target?.0?;
-        let d_max = match self.d_max {
-            Some((value, _)) => value?,
-            None => self.options.property_override_number("d_max")?,
-        };
+        let d_max = self.d_max?.0?;
         let workspace = match self.workspace {
             Some((workspace, span)) => Some((workspace?, span)),
             None => None,
         };
-        let solver = match self.solver {
-            Some((solver, _)) => solver?,
-            None => default_solver,
-        };
+        let solver = self.solver?.0?;
         Some(Lowered {
             robot,
             robot_spans,
@@ -665,19 +664,24 @@ impl Builder<'_> {
         })
     }
 
-    /// The default solver, with any `--set solver.…` applied.
-    fn default_solver(&self) -> SolverSettings {
-        let defaults = SolverSettings::default();
-        let get = |name: &str, default: f64| {
-            self.options
-                .property_override_number(&format!("solver.{name}"))
-                .unwrap_or(default)
+    /// A scenario without a `solver` block gets `solver rk4 {}` with its
+    /// defaults, read as if written at the scenario's header (`header`), so
+    /// that `--set solver.…` is checked exactly as for a written block.
+    fn default_solver(&mut self, header: Span) -> Option<SolverSettings> {
+        let unwritten = Block {
+            kind: Ident {
+                text: "solver".to_owned(),
+                span: header,
+            },
+            argument: None,
+            body: Body {
+                items: Vec::new(),
+                open: header,
+            },
+            span: header,
         };
-        SolverSettings::Rk4 {
-            dt: get("dt", 0.01),
-            t_max: get("t_max", defaults.t_max()),
-            tolerance: get("tolerance", defaults.tolerance()),
-        }
+        let context = "the default `solver rk4`";
+        self.solver_settings(&unwritten, "rk4", context.to_owned(), &Scope::default())
     }
 }
 

@@ -78,13 +78,6 @@ impl CompileOptions {
             .map(|o| o.value)
     }
 
-    pub(super) fn property_override_number(&self, path: &str) -> Option<f64> {
-        match self.property_override(path)? {
-            Value::Number(x) => Some(x),
-            Value::Pair(..) => None,
-        }
-    }
-
     pub(super) fn let_override(&self, name: &str) -> Option<Value> {
         self.property_override(name)
     }
