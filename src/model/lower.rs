@@ -71,6 +71,9 @@ pub struct Lowered {
     pub target_span: Span,
     pub d_max: f64,
     pub obstacles: Vec<Obstacle>,
+    /// Each obstacle's block header (`ellipse "big"`), for labels that
+    /// should not quote the whole block.
+    pub obstacle_headers: Vec<Span>,
     pub workspace: Option<(Workspace, Span)>,
     pub solver: SolverSettings,
 }
@@ -92,6 +95,7 @@ struct Builder<'a> {
     workspace: Option<(Option<Workspace>, Span)>,
     solver: Option<(Option<SolverSettings>, Span)>,
     obstacles: Vec<Obstacle>,
+    obstacle_headers: Vec<Span>,
     unrolled_items: usize,
     loop_depth: usize,
 }
@@ -116,6 +120,7 @@ pub fn scenario(
         workspace: None,
         solver: None,
         obstacles: Vec::new(),
+        obstacle_headers: Vec::new(),
         unrolled_items: 0,
         loop_depth: 0,
     };
@@ -308,6 +313,7 @@ impl Builder<'_> {
                         return Err(Stop::Scenario);
                     }
                     self.obstacles.push(obstacle);
+                    self.obstacle_headers.push(block.header_span());
                 }
             }
             kind => {
@@ -659,6 +665,7 @@ impl Builder<'_> {
             target_span,
             d_max,
             obstacles: self.obstacles,
+            obstacle_headers: self.obstacle_headers,
             workspace,
             solver,
         })

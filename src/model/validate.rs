@@ -48,14 +48,19 @@ pub fn check(
         if inflated.contains(start) {
             let name = obstacle.display_name(index);
             error(
-                diag::start_inside_obstacle(start_span, obstacle.span, &name, radius > 0.0),
+                diag::start_inside_obstacle(
+                    start_span,
+                    scenario.obstacle_headers[index],
+                    &name,
+                    radius > 0.0,
+                ),
                 report,
             );
         }
         if inflated.contains(target) {
             let name = obstacle.display_name(index);
             error(
-                diag::target_inside_obstacle(target_span, obstacle.span, &name),
+                diag::target_inside_obstacle(target_span, scenario.obstacle_headers[index], &name),
                 report,
             );
         }
@@ -116,8 +121,8 @@ fn warn_overlaps(scenario: &Lowered, scenario_span: Span, report: &mut dyn FnMut
         let (first, second) = (&scenario.obstacles[i], &scenario.obstacles[j]);
         let names = (first.display_name(i), second.display_name(j));
         report(diag::obstacles_overlap(
-            second.span,
-            first.span,
+            scenario.obstacle_headers[j],
+            scenario.obstacle_headers[i],
             (&names.0, &names.1),
             radius > 0.0,
         ));
@@ -141,7 +146,7 @@ fn warn_sensing_zones(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) {
     for (index, obstacle) in inside.take(MAX_SENSING_REPORTS) {
         report(diag::target_in_sensing_zone(
             scenario.target_span,
-            obstacle.span,
+            scenario.obstacle_headers[index],
             &obstacle.display_name(index),
         ));
     }

@@ -57,6 +57,17 @@ pub fn parse(source: &str) -> Result<ast::File, SyntaxError> {
     }
 }
 
+/// For `fuzz/` (cargo-fuzz builds with `--cfg fuzzing`): panics if the
+/// reader gives a tree and pest a different one.
+#[cfg(fuzzing)]
+pub fn assert_reader_agrees_with_pest(source: &str) {
+    if bound_nesting(source).is_ok() {
+        if let Some(tree) = reader::read(source) {
+            assert_eq!(Ok(tree), parse_with_pest(source));
+        }
+    }
+}
+
 /// [`parse`] without the reader: pest alone.
 fn parse_with_pest(source: &str) -> Result<ast::File, SyntaxError> {
     parse_rule(source, (parser::Rule::file, Rule::file), parser::file)
