@@ -7,6 +7,8 @@
 mod edges;
 #[path = "hardening/index.rs"]
 mod index;
+#[path = "hardening/regressions.rs"]
+mod regressions;
 #[path = "hardening/soak.rs"]
 mod soak;
 #[path = "hardening/support.rs"]

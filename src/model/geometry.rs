@@ -149,7 +149,13 @@ pub fn overlapping_pairs(ellipses: &[Ellipse]) -> Vec<(usize, usize)> {
     let mut large = Vec::new();
     for (i, (lo, hi)) in boxes.iter().enumerate() {
         let (x0, x1, y0, y1) = (cell_of(lo.x), cell_of(hi.x), cell_of(lo.y), cell_of(hi.y));
-        let cells = (x1 - x0 + 1).saturating_mul(y1 - y0 + 1);
+        // A huge ellipse's cells saturate at the ends of i64, where the
+        // count itself would overflow: such an ellipse is large.
+        let cells_across = |first: i64, last: i64| last.checked_sub(first)?.checked_add(1);
+        let cells = match (cells_across(x0, x1), cells_across(y0, y1)) {
+            (Some(columns), Some(rows)) => columns.saturating_mul(rows),
+            _ => i64::MAX,
+        };
         if cells > MAX_CELLS_PER_ELLIPSE {
             large.push(i);
             continue;
