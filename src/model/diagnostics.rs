@@ -254,7 +254,13 @@ fn article(word: &str) -> &'static str {
 }
 
 /// A number for a message: at most 6 decimals, no trailing zeros.
+/// A number as a message shows it: to six decimals, or in scientific
+/// notation when it is too small or too large for that (`1e-300`, not three
+/// hundred zeros).
 fn short(x: f64) -> String {
+    if x != 0.0 && !(1e-4..1e9).contains(&x.abs()) {
+        return format!("{x:e}");
+    }
     let rounded = (x * 1e6).round() / 1e6;
     format!("{rounded}")
 }
@@ -600,7 +606,7 @@ pub fn non_finite(span: Span, value: f64) -> Diagnostic {
 pub fn out_of_range(span: Span, what: &str, requirement: &str, value: f64) -> Diagnostic {
     Diagnostic::error(
         "navsim::out_of_range",
-        format!("{what} must be {requirement}, but it is {value}"),
+        format!("{what} must be {requirement}, but it is {}", short(value)),
     )
     .label(span, format!("must be {requirement}"))
     .help(format!("give {what} a value {requirement}"))

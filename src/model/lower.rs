@@ -598,10 +598,10 @@ impl Builder<'_> {
         let center = props.required_pair("center", Range::Any, "(0, 0)", &mut report);
         let d_max = props.number("d_max", Range::Positive, &mut report);
         let (semi_axes, angle) = if is_circle {
-            let radius = props.required_number("radius", Range::Positive, "1", &mut report);
+            let radius = props.required_number("radius", Range::ObstacleSize, "1", &mut report);
             (radius.map(|r| (r, r)), Ok(0.0))
         } else {
-            let axes = props.required_pair("axes", Range::Positive, "(2, 1)", &mut report);
+            let axes = props.required_pair("axes", Range::ObstacleSize, "(2, 1)", &mut report);
             (axes, props.number_or("angle", Range::Any, 0.0, &mut report))
         };
         Some(Obstacle {

@@ -13,7 +13,14 @@ pub enum Range {
     Any,
     Positive,
     NonNegative,
+    /// A semi-axis or radius of an obstacle: at least [`MIN_OBSTACLE_SIZE`].
+    ObstacleSize,
 }
+
+/// The smallest semi-axis an obstacle may have. The control law evaluates
+/// `1/a²`, which overflows to infinity below about 1.5e-154 and turns the
+/// run into NaN; this bound keeps well clear of that.
+pub const MIN_OBSTACLE_SIZE: f64 = 1e-150;
 
 impl Range {
     fn admits(self, x: f64) -> bool {
@@ -21,12 +28,18 @@ impl Range {
             Range::Any => true,
             Range::Positive => x > 0.0,
             Range::NonNegative => x >= 0.0,
+            Range::ObstacleSize => x >= MIN_OBSTACLE_SIZE,
         }
     }
-    fn requirement(self) -> &'static str {
+    /// What a rejected value `x` should have been.
+    fn requirement(self, x: f64) -> &'static str {
         match self {
             Range::Any => "finite",
             Range::Positive => "> 0",
+            Range::ObstacleSize if x <= 0.0 => "> 0",
+            Range::ObstacleSize => {
+                "≥ 1e-150 (navsim computes 1/a², which overflows below 1.5e-154)"
+            }
             Range::NonNegative => "≥ 0",
         }
     }
@@ -179,7 +192,7 @@ impl<'b> Properties<'b> {
                 report(diag::out_of_range(
                     written.value_span,
                     &context,
-                    range.requirement(),
+                    range.requirement(x),
                     x,
                 ));
                 Err(())
@@ -216,7 +229,7 @@ impl<'b> Properties<'b> {
                         report(diag::out_of_range(
                             written.value_span,
                             &what,
-                            range.requirement(),
+                            range.requirement(component),
                             component,
                         ));
                         return Err(());

@@ -123,8 +123,9 @@ fn f64_edges_give_a_diagnostic_or_a_defined_finite_outcome() {
             ran += 1;
         }
     }
-    // All but the start inside a 1e300 ellipse compile today; if validation
-    // grows to reject more of them, they still count as handled.
+    // The tiny axes (below 1e-150) and the start inside a 1e300 ellipse are
+    // diagnostics today, the rest run; if validation grows to reject more of
+    // them, they still count as handled.
     assert!(
         ran >= 8,
         "only {ran} edge scenarios ran: the test lost its teeth"
