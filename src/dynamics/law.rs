@@ -48,7 +48,7 @@ const HUGE_SUM: f64 = 1e150;
 const FAR_AWAY: f64 = 1e150;
 
 /// The `q` ellipses of a scenario, inflated and precomputed for fast
-/// evaluation, stored as structure-of-arrays in groups of [`LANES`].
+/// evaluation, stored as structure-of-arrays in groups of `LANES`.
 ///
 /// For each obstacle both ellipses (the inflated body and its sensing zone)
 /// are stored as the quadratic form `Q(d) = xx·dx² + xy·dx·dy + yy·dy²` of the
@@ -360,7 +360,7 @@ impl ObstacleField {
     }
 
     /// The same field evaluated with the portable kernel only, whatever the
-    /// CPU offers (the results are identical: see [`Kernel`]).
+    /// CPU offers (the results are identical: see `Kernel`).
     pub fn with_portable_kernel(mut self) -> Self {
         self.kernel = Kernel::Portable;
         self

@@ -13,7 +13,7 @@
 //! ```
 //!
 //! * [`simulate`] runs one scenario with the integrator its `solver` block
-//!   names ([`SolverSettings`](crate::model::SolverSettings)) and returns a
+//!   names ([`SolverSettings`]) and returns a
 //!   [`Summary`] (serde-serialisable, as `navsim batch` writes it).
 //! * An [`Observer`] receives the run as a stream: [`Observer::start`], a
 //!   [`Sample`] per accepted step ([`Observer::step`]), each located

@@ -11,7 +11,7 @@ use crate::model::{Robot, Scenario};
 /// Writes `t,x,y,L,dL_dt,eps,speed,min_R` (plus `r,theta` for the arm) and
 /// a last `event` column, for the first sample, every `every`-th step, every
 /// event, and the last sample. Step rows leave `event` empty; an event row
-/// names what happened (see [`event_label`]), so a script can find the
+/// names what happened (see `event_label`), so a script can find the
 /// located instants without matching times. Numbers are printed in Rust's
 /// shortest round-trip form (exponent for very small or large values);
 /// `min_R` is `inf` outside every sensing zone. A step row at the very state

@@ -47,7 +47,7 @@ pub struct SyntaxError {
     pub opened: Option<Span>,
 }
 
-/// Parses a whole file: with the hand-written [`reader`] when it can,
+/// Parses a whole file: with the hand-written reader (`reader.rs`) when it can,
 /// with pest otherwise (see the module docs). Both give the same tree.
 pub fn parse(source: &str) -> Result<ast::File, SyntaxError> {
     bound_nesting(source)?;

@@ -27,7 +27,7 @@ pub struct Playback {
 
 impl Playback {
     /// Paced from a rough length of the run, so that it plays in about
-    /// [`TARGET_PLAYBACK_SECONDS`] and the log gets about a hundred lines.
+    /// `TARGET_PLAYBACK_SECONDS` and the log gets about a hundred lines.
     pub fn for_scenario(scenario: &Scenario) -> Playback {
         let duration = expected_duration(scenario);
         Playback {
