@@ -3,7 +3,7 @@
 use navsim::gen::{generate, GenSettings, ObstacleCount, RobotKind};
 use navsim::model::{Obstacle, Robot, Scenario, Vec2};
 
-use crate::support::{in_snapshot_dir, navsim, stderr};
+use crate::support::{assert_stderr_contains, in_snapshot_dir, navsim, stderr};
 
 fn settings(robot: RobotKind, obstacles: &str) -> GenSettings {
     GenSettings {
@@ -217,7 +217,7 @@ fn gen_rejects_bad_counts_with_a_usage_error() {
         ],
     );
     assert_eq!(output.status.code(), Some(2));
-    assert!(stderr(&output).contains("empty"), "{}", stderr(&output));
+    assert_stderr_contains(&output, "empty");
 }
 
 #[test]

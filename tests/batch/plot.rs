@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use navsim::model::{compile, Scenario};
 
-use crate::support::{crate_dir, navsim, quick_scenario, stderr, write};
+use crate::support::{assert_stderr_contains, crate_dir, navsim, quick_scenario, stderr, write};
 
 fn parse(svg: &str) -> roxmltree::Document<'_> {
     roxmltree::Document::parse(svg).unwrap_or_else(|error| panic!("not well-formed SVG: {error}"))
@@ -89,20 +89,12 @@ fn plot_needs_a_scenario_name_when_a_file_has_several_and_suggests_one() {
     write(dir.path(), "two.nav", &two);
     let ambiguous = navsim(dir.path(), &["plot", "two.nav", "-o", "x.svg"]);
     assert_eq!(ambiguous.status.code(), Some(2));
-    assert!(
-        stderr(&ambiguous).contains("first, second"),
-        "{}",
-        stderr(&ambiguous)
-    );
+    assert_stderr_contains(&ambiguous, "first, second");
     let typo = navsim(
         dir.path(),
         &["plot", "two.nav", "--scenario", "secnd", "-o", "x.svg"],
     );
-    assert!(
-        stderr(&typo).contains("did you mean `second`"),
-        "{}",
-        stderr(&typo)
-    );
+    assert_stderr_contains(&typo, "did you mean `second`");
     let chosen = navsim(
         dir.path(),
         &["plot", "two.nav", "--scenario", "second", "-o", "x.svg"],

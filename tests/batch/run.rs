@@ -6,8 +6,8 @@ use std::path::Path;
 use serde_json::Value;
 
 use crate::support::{
-    crate_dir, in_snapshot_dir, jsonl_rows, navsim, navsim_with_stdin, quick_scenario, stderr,
-    stdout, write, WALL_SCENARIO,
+    assert_stderr_contains, crate_dir, in_snapshot_dir, jsonl_rows, navsim, navsim_with_stdin,
+    quick_scenario, stderr, stdout, write, WALL_SCENARIO,
 };
 
 /// A directory of small scenarios: `count` files of `per_file` scenarios each.
@@ -134,11 +134,9 @@ fn an_invalid_file_gets_diagnostics_and_a_row_while_the_rest_still_runs() {
         &["batch", "in", "--out", "rows.jsonl", "--csv", "rows.csv"],
     );
     assert_eq!(output.status.code(), Some(1), "{}", stderr(&output));
-    assert!(stderr(&output).contains("in/b.nav"), "{}", stderr(&output));
-    assert!(
-        stderr(&output).contains("strat"),
-        "the diagnostic names the bad property"
-    );
+    assert_stderr_contains(&output, "in/b.nav");
+    // The diagnostic names the bad property.
+    assert_stderr_contains(&output, "strat");
     let rows = jsonl_rows(&dir.path().join("rows.jsonl"));
     let statuses: Vec<&str> = rows
         .iter()
@@ -205,11 +203,7 @@ fn set_with_an_unknown_name_or_a_bad_value_is_an_error() {
     quick_batch(dir.path(), 1, 1);
     let unknown = navsim(dir.path(), &["batch", "in", "--set", "dmax=2"]);
     assert_ne!(unknown.status.code(), Some(0));
-    assert!(
-        stderr(&unknown).contains("d_max"),
-        "did you mean: {}",
-        stderr(&unknown)
-    );
+    assert_stderr_contains(&unknown, "d_max");
     let malformed = navsim(dir.path(), &["batch", "in", "--set", "d_max"]);
     assert_eq!(malformed.status.code(), Some(2), "{}", stderr(&malformed));
     let not_a_number = navsim(dir.path(), &["batch", "in", "--set", "d_max=(("]);
@@ -263,18 +257,10 @@ fn paths_that_name_no_scenario_are_usage_errors() {
     std::fs::create_dir(dir.path().join("empty")).expect("an empty directory");
     let empty = navsim(dir.path(), &["batch", "empty"]);
     assert_eq!(empty.status.code(), Some(2));
-    assert!(
-        stderr(&empty).contains("no .nav files"),
-        "{}",
-        stderr(&empty)
-    );
+    assert_stderr_contains(&empty, "no .nav files");
     let missing = navsim(dir.path(), &["batch", "missing.nav"]);
     assert_eq!(missing.status.code(), Some(2));
-    assert!(
-        stderr(&missing).contains("missing.nav"),
-        "{}",
-        stderr(&missing)
-    );
+    assert_stderr_contains(&missing, "missing.nav");
     write(dir.path(), "ok.nav", &quick_scenario("ok", 3.0));
     let unwritable = navsim(
         dir.path(),

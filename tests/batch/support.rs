@@ -18,6 +18,12 @@ pub fn stderr(output: &Output) -> String {
     String::from_utf8_lossy(&output.stderr).into_owned()
 }
 
+/// Fails, showing the whole stderr, unless it contains `text`.
+pub fn assert_stderr_contains(output: &Output, text: &str) {
+    let stderr = stderr(output);
+    assert!(stderr.contains(text), "stderr lacks {text:?}:\n{stderr}");
+}
+
 /// Snapshots of this test binary live in `tests/snapshots/`, like every area's.
 pub fn in_snapshot_dir(assertions: impl FnOnce()) {
     let mut settings = insta::Settings::clone_current();
