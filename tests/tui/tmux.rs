@@ -84,6 +84,17 @@ impl Tmux {
     }
 
     /// Waits up to `seconds` for the screen to satisfy `ready`.
+    /// Waits for the shell's "navsim exited with N" line and checks N is
+    /// `code`; the screen then.
+    fn assert_exits_with(&self, code: i32, why: &str) -> String {
+        let after = self.wait_for(30, |s| s.contains("navsim exited with"));
+        assert!(
+            after.contains(&format!("navsim exited with {code}")),
+            "{why}:\n{after}"
+        );
+        after
+    }
+
     fn wait_for(&self, seconds: u64, ready: impl Fn(&str) -> bool) -> String {
         let deadline = Instant::now() + Duration::from_secs(seconds);
         loop {
@@ -171,11 +182,7 @@ fn fig1_plays_in_a_real_terminal_and_q_restores_it() {
         "End shows the end of the run:\n{end}"
     );
     tmux.send(&["q"]);
-    let after = tmux.wait_for(30, |s| s.contains("navsim exited with"));
-    assert!(
-        after.contains("navsim exited with 0"),
-        "q exits with status 0:\n{after}"
-    );
+    let after = tmux.assert_exits_with(0, "q exits with status 0");
     assert!(!tmux.alternate_screen_on(), "the alternate screen is left");
     let bytes = tmux.recorded_through(30, "navsim exited with");
     let left = bytes
@@ -198,8 +205,7 @@ fn ctrl_c_restores_the_terminal_too() {
     let screen = tmux.wait_for(20, has_braille);
     assert!(has_braille(&screen), "{screen}");
     tmux.send(&["C-c"]);
-    let after = tmux.wait_for(30, |s| s.contains("navsim exited with"));
-    assert!(after.contains("navsim exited with 0"), "{after}");
+    tmux.assert_exits_with(0, "Ctrl-C exits with status 0");
     assert!(!tmux.alternate_screen_on());
 }
 
@@ -216,11 +222,7 @@ fn an_invalid_file_prints_diagnostics_and_never_enters_the_alternate_screen() {
     let Some(tmux) = Tmux::start("invalid", &command) else {
         return;
     };
-    let after = tmux.wait_for(30, |s| s.contains("navsim exited with"));
-    assert!(
-        after.contains("navsim exited with 1"),
-        "an invalid file exits with 1:\n{after}"
-    );
+    let after = tmux.assert_exits_with(1, "an invalid file exits with 1");
     assert!(
         after.contains("bad.nav"),
         "the diagnostics name the file:\n{after}"
