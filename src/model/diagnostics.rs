@@ -253,7 +253,6 @@ fn article(word: &str) -> &'static str {
     }
 }
 
-/// A number for a message: at most 6 decimals, no trailing zeros.
 /// A number as a message shows it: to six decimals, or in scientific
 /// notation when it is too small or too large for that (`1e-300`, not three
 /// hundred zeros).

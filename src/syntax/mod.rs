@@ -68,13 +68,15 @@ pub fn assert_reader_agrees_with_pest(source: &str) {
     }
 }
 
-/// [`parse`] without the reader: pest alone.
+/// [`parse`] without the reader: pest alone, on text whose nesting
+/// [`bound_nesting`] has already accepted.
 fn parse_with_pest(source: &str) -> Result<ast::File, SyntaxError> {
     parse_rule(source, (parser::Rule::file, Rule::file), parser::file)
 }
 
 /// Parses one expression alone (the value of a `--set`).
 pub fn parse_expression(source: &str) -> Result<ast::Expr, SyntaxError> {
+    bound_nesting(source)?;
     parse_rule(
         source,
         (parser::Rule::standalone_expr, Rule::standalone_expr),
@@ -82,8 +84,8 @@ pub fn parse_expression(source: &str) -> Result<ast::Expr, SyntaxError> {
     )
 }
 
-/// Bounds the nesting first, then parses `source` as `rule` (the same rule
-/// of the fast and of the named grammar) and builds the tree with `build`.
+/// Parses `source` (nesting already bounded) as `rule` (the same rule of
+/// the fast and of the named grammar) and builds the tree with `build`.
 /// Only a failed parse is repeated with the named grammar, whose error
 /// names the punctuation it expected.
 fn parse_rule<T>(
@@ -91,7 +93,6 @@ fn parse_rule<T>(
     (rule, named_rule): (parser::Rule, Rule),
     build: fn(pest::iterators::Pair<'_, parser::Rule>) -> T,
 ) -> Result<T, SyntaxError> {
-    bound_nesting(source)?;
     match NavParser::parse(rule, source) {
         Ok(mut pairs) => Ok(build(
             pairs.next().expect("a successful parse yields one pair"),

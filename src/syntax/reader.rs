@@ -84,6 +84,16 @@ impl<'s> Reader<'s> {
 
     /// `name`: a letter or `_`, then letters, digits and `_`.
     fn name(&mut self) -> Option<Ident> {
+        let (text, span) = self.word()?;
+        Some(Ident {
+            text: text.to_owned(),
+            span,
+        })
+    }
+
+    /// The text and span of the `name` that comes next, not yet copied:
+    /// keywords are compared, not kept.
+    fn word(&mut self) -> Option<(&'s str, Span)> {
         let first = self.peek()?;
         if !(first.is_ascii_alphabetic() || first == b'_') {
             return None;
@@ -94,15 +104,12 @@ impl<'s> Reader<'s> {
             .position(|&b| !continues_name(b))
             .map_or(self.bytes.len(), |n| start + n);
         self.pos = end;
-        Some(Ident {
-            text: self.text[start..end].to_owned(),
-            span: Span::new(start, end),
-        })
+        Some((&self.text[start..end], Span::new(start, end)))
     }
 
-    /// A keyword (`kw_let`, …): the name that comes next must be `word`.
-    fn keyword(&mut self, word: &str) -> Option<()> {
-        (self.name()?.text == word).then_some(())
+    /// A keyword (`kw_let`, …): the name that comes next must be `keyword`.
+    fn keyword(&mut self, keyword: &str) -> Option<()> {
+        (self.word()?.0 == keyword).then_some(())
     }
 
     /// `string`: a label in double quotes, on one line.
@@ -131,11 +138,10 @@ impl<'s> Reader<'s> {
                 None => return Some(items),
                 Some(b',' | b';') => self.pos += 1,
                 Some(_) => {
-                    let start = self.pos;
-                    let word = self.name()?;
-                    items.push(match word.text.as_str() {
-                        "let" => TopItem::Let(self.let_binding(start)?),
-                        "scenario" => TopItem::Scenario(self.scenario(start)?),
+                    let (word, span) = self.word()?;
+                    items.push(match word {
+                        "let" => TopItem::Let(self.let_binding(span.start)?),
+                        "scenario" => TopItem::Scenario(self.scenario(span.start)?),
                         _ => return None,
                     });
                 }
@@ -186,22 +192,28 @@ impl<'s> Reader<'s> {
     /// back to a property or block named like the keyword, which is left
     /// to pest.
     fn body_item(&mut self) -> Option<Item> {
-        let word = self.name()?;
-        let start = word.span.start;
-        Some(match word.text.as_str() {
+        let (word, span) = self.word()?;
+        let start = span.start;
+        Some(match word {
             "let" => Item::Let(self.let_binding(start)?),
             "for" => Item::For(Box::new(self.for_loop(start)?)),
             "sweep" => Item::Sweep(Box::new(self.sweep(start)?)),
-            _ if self.peek() == Some(b'=') => {
+            _ => {
+                let name = Ident {
+                    text: word.to_owned(),
+                    span,
+                };
+                if self.peek() != Some(b'=') {
+                    return Some(Item::Block(self.block(name)?));
+                }
                 self.pos += 1;
                 let value = self.expr()?;
                 Item::Property(Property {
                     span: Span::new(start, value.span.end),
-                    name: word,
+                    name,
                     value,
                 })
             }
-            _ => Item::Block(self.block(word)?),
         })
     }
 
