@@ -13,9 +13,8 @@ use navsim::model::{
     Obstacle, ObstacleShape, PointMass, Robot, Scenario, SolverSettings, Span, Target, Vec2,
     Workspace,
 };
+use navsim::gen::RandomStream;
 use navsim::solver::simulate;
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 
 fn ellipse(center: Vec2, a: f64, b: f64) -> Obstacle {
     Obstacle {
@@ -32,16 +31,16 @@ fn ellipse(center: Vec2, a: f64, b: f64) -> Obstacle {
 /// `q` obstacles as in `qN.nav`: one near the path from (5, 5) to (25, 25),
 /// the others 100–1000 units away; `steps` rk4 steps of 1e-4, never converging.
 fn workload(q: usize, steps: u64) -> Scenario {
-    let mut rng = ChaCha8Rng::seed_from_u64(q as u64);
+    let mut random = RandomStream::new(q as u64, 0);
     let mut obstacles = vec![ellipse(Vec2::new(12.0, 12.9), 1.0, 0.6)];
     while obstacles.len() < q {
-        let radius = rng.gen_range(100.0..1000.0);
-        let angle = rng.gen_range(0.0..std::f64::consts::TAU);
+        let radius = random.in_range(100.0..1000.0);
+        let angle = random.in_range(0.0..std::f64::consts::TAU);
         let center = Vec2::new(radius * f64::cos(angle), radius * f64::sin(angle));
         obstacles.push(ellipse(
             center,
-            rng.gen_range(0.5..2.0),
-            rng.gen_range(0.5..2.0),
+            random.in_range(0.5..2.0),
+            random.in_range(0.5..2.0),
         ));
     }
     Scenario {

@@ -5,6 +5,8 @@ use std::path::Path;
 
 use navsim::model::{self, CompileOptions, Compiled, Diagnostics};
 
+#[path = "language/check_paths.rs"]
+mod check_paths;
 #[path = "language/cli.rs"]
 mod cli;
 #[path = "language/random_input.rs"]

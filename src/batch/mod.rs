@@ -8,7 +8,7 @@
 
 mod atomic;
 mod execute;
-mod inputs;
+pub mod inputs;
 mod plan;
 mod row;
 mod sinks;

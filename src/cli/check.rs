@@ -1,44 +1,110 @@
-//! `navsim check FILE…`: compile files and report every diagnostic.
+//! `navsim check PATH…`: compile files and report every diagnostic.
 
 use std::path::PathBuf;
 
 use super::Exit;
+use crate::batch::inputs::{self, Input};
 use crate::model;
 
 #[derive(Debug, clap::Args)]
+#[command(after_help = "\
+Every path is checked, whatever fails before it. Exit status: the worst of all files,
+0 all valid, 1 some file invalid (or has warnings, with --deny-warnings), 2 some path
+unreadable or not a scenario file.
+
+Examples:
+  navsim check examples/
+  navsim check a.nav b.nav --deny-warnings
+  navsim gen --count 3 --obstacles 4 --seed 1 --out g && navsim check g --quiet")]
 pub struct CheckArgs {
-    /// Scenario files to check; `-` reads standard input.
-    #[arg(required = true, value_name = "FILE")]
-    files: Vec<PathBuf>,
+    /// Scenario files, directories (every .nav file below) or - for stdin.
+    #[arg(required = true, value_name = "PATH")]
+    paths: Vec<PathBuf>,
     /// Treat warnings as errors (exit 1 when any file has one).
     #[arg(long)]
     deny_warnings: bool,
+    /// Print nothing for a valid file (by default one line on stdout, such as
+    /// `fig1.nav: ok, 1 scenario, 6 obstacles`, terminal or not).
+    #[arg(long, short = 'q')]
+    quiet: bool,
 }
 
 pub fn run(args: CheckArgs) -> Exit {
-    let mut exit = Exit::Success;
-    for path in &args.files {
-        let (name, bytes) = match read_input(path) {
-            Ok(input) => input,
-            Err(message) => {
-                eprintln!("navsim: {message}");
-                return Exit::Usage;
+    let mut worst = Exit::Success;
+    for input in inputs::each(&args.paths) {
+        let exit = match input {
+            Ok(input) => check(input, &args),
+            Err(missing) => {
+                eprintln!("navsim check: {missing}");
+                Exit::Usage
             }
         };
-        match model::compile(&name, &bytes) {
-            Ok(compiled) => {
-                model::eprint_diagnostics(&compiled.warnings);
-                if args.deny_warnings && !compiled.warnings.is_empty() {
-                    exit = Exit::Invalid;
-                }
+        worst = worse(worst, exit);
+    }
+    worst
+}
+
+/// Compiles one input, prints its diagnostics (and, unless quiet, its
+/// summary line) and says how it went.
+fn check(input: Input, args: &CheckArgs) -> Exit {
+    let bytes = match input.bytes {
+        Ok(bytes) => bytes,
+        Err(error) => {
+            eprintln!("navsim check: cannot read {}: {error}", input.name);
+            return Exit::Usage;
+        }
+    };
+    match model::compile(&input.name, &bytes) {
+        Ok(compiled) => {
+            model::eprint_diagnostics(&compiled.warnings);
+            if args.deny_warnings && !compiled.warnings.is_empty() {
+                return Exit::Invalid;
             }
-            Err(diagnostics) => {
-                model::eprint_diagnostics(&diagnostics);
-                exit = Exit::Invalid;
+            if !args.quiet {
+                println!("{}: ok, {}", input.name, summary(&compiled));
             }
+            Exit::Success
+        }
+        Err(diagnostics) => {
+            model::eprint_diagnostics(&diagnostics);
+            Exit::Invalid
         }
     }
-    exit
+}
+
+/// `1 scenario, 6 obstacles`, `3 scenarios, 4 obstacles each`,
+/// `2 scenarios, 1–5 obstacles`, then the warnings if any.
+fn summary(compiled: &model::Compiled) -> String {
+    let scenarios = &compiled.file.scenarios;
+    let counts = scenarios.iter().map(|scenario| scenario.obstacles.len());
+    let (fewest, most) = (counts.clone().min().unwrap_or(0), counts.max().unwrap_or(0));
+    let obstacles = match (scenarios.len(), fewest == most) {
+        (1, _) => plural(most, "obstacle"),
+        (_, true) => format!("{} each", plural(most, "obstacle")),
+        (_, false) => format!("{fewest}–{most} obstacles"),
+    };
+    let mut line = format!("{}, {obstacles}", plural(scenarios.len(), "scenario"));
+    if !compiled.warnings.is_empty() {
+        line += &format!(", {}", plural(compiled.warnings.len(), "warning"));
+    }
+    line
+}
+
+fn plural(count: usize, noun: &str) -> String {
+    match count {
+        1 => format!("1 {noun}"),
+        _ => format!("{count} {noun}s"),
+    }
+}
+
+/// The exit status of a command that checked two things: the higher code
+/// (a path that could not be read outranks an invalid file).
+fn worse(a: Exit, b: Exit) -> Exit {
+    if (b as u8) > (a as u8) {
+        b
+    } else {
+        a
+    }
 }
 
 /// Reads and compiles one file for a subcommand, printing its diagnostics
@@ -60,15 +126,12 @@ pub(super) fn load(path: &std::path::Path) -> Result<model::Compiled, Exit> {
     }
 }
 
-/// Reads a file, or standard input for `-`; the name is what diagnostics
-/// call it.
+/// Reads a file, or standard input for `-`, with the size limit of
+/// [`inputs::read`]; the name is what diagnostics call it.
 pub(super) fn read_input(path: &std::path::Path) -> Result<(String, Vec<u8>), String> {
-    if path.as_os_str() == "-" {
-        let mut bytes = Vec::new();
-        std::io::Read::read_to_end(&mut std::io::stdin(), &mut bytes)
-            .map_err(|e| format!("cannot read standard input: {e}"))?;
-        return Ok(("<stdin>".to_owned(), bytes));
+    let Input { name, bytes } = inputs::read(path);
+    match bytes {
+        Ok(bytes) => Ok((name, bytes)),
+        Err(error) => Err(format!("cannot read {name}: {error}")),
     }
-    let bytes = std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    Ok((path.display().to_string(), bytes))
 }

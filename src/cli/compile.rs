@@ -45,7 +45,7 @@ pub fn run(args: CompileArgs) -> Exit {
         Format::Json => serde_json::to_string_pretty(&file)
             .map(|t| t + "\n")
             .map_err(|e| e.to_string()),
-        Format::Yaml => serde_yaml::to_string(&file).map_err(|e| e.to_string()),
+        Format::Yaml => serde_norway::to_string(&file).map_err(|e| e.to_string()),
     };
     match text {
         Ok(text) => {

@@ -1,6 +1,6 @@
 //! `navsim gen`: write random valid scenario files.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 
@@ -21,9 +21,14 @@ pub struct GenArgs {
     /// Seed: the same seed writes the same files on every machine.
     #[arg(long)]
     seed: u64,
-    /// Directory to write into (created if missing).
+    /// Directory to write into: created if missing; refused if it holds
+    /// anything, unless --force.
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
+    /// Write into a directory that is not empty, first removing the
+    /// `gen_*.nav` files of an earlier run (other files stay).
+    #[arg(long)]
+    force: bool,
     /// The robot of every scenario.
     #[arg(long, value_enum, default_value = "point_mass")]
     robot: RobotKind,
@@ -41,8 +46,8 @@ pub fn run(args: GenArgs) -> Exit {
         workspace: args.workspace,
         ..GenSettings::default()
     };
-    if let Err(error) = std::fs::create_dir_all(&args.out) {
-        eprintln!("navsim gen: cannot create {}: {error}", args.out.display());
+    if let Err(message) = prepare_out(&args.out, args.force) {
+        eprintln!("navsim gen: {message}");
         return Exit::Usage;
     }
     let written = (0..settings.count).into_par_iter().try_for_each(|index| {
@@ -66,4 +71,41 @@ pub fn run(args: GenArgs) -> Exit {
             Exit::Usage
         }
     }
+}
+
+/// Makes `out` ready to receive a run's files: created if missing; if it
+/// holds anything, refused, or with `force` cleared of earlier `gen_*.nav`
+/// files, so that no file of an earlier, larger run survives among the new
+/// ones looking like part of them.
+fn prepare_out(out: &Path, force: bool) -> Result<(), String> {
+    let shown = out.display();
+    std::fs::create_dir_all(out).map_err(|error| format!("cannot create {shown}: {error}"))?;
+    let entries: Vec<PathBuf> = std::fs::read_dir(out)
+        .and_then(|entries| entries.map(|entry| Ok(entry?.path())).collect())
+        .map_err(|error| format!("cannot list {shown}: {error}"))?;
+    if entries.is_empty() {
+        return Ok(());
+    }
+    if !force {
+        return Err(format!(
+            "{shown} is not empty ({} entr{}); choose a new directory, or pass --force \
+             to replace the gen_*.nav files of an earlier run",
+            entries.len(),
+            if entries.len() == 1 { "y" } else { "ies" }
+        ));
+    }
+    for path in entries.iter().filter(|path| is_generated_file(path)) {
+        std::fs::remove_file(path)
+            .map_err(|error| format!("cannot remove {}: {error}", path.display()))?;
+    }
+    Ok(())
+}
+
+/// `gen_*.nav`, the names `gen` writes (see [`GenSettings::file_name`]).
+fn is_generated_file(path: &Path) -> bool {
+    let generated_name = path
+        .file_name()
+        .and_then(|name| name.to_str())
+        .is_some_and(|name| name.starts_with("gen_") && name.ends_with(".nav"));
+    generated_name && path.is_file()
 }

@@ -1,12 +1,13 @@
 //! The paper's control laws as vector fields: one file per robot kind.
 //!
-//! [`law`] holds the control law and the obstacle field, written to read like
-//! the paper. Each robot is a [`System`]: a state, the map from state to the
+//! [`law`] holds the control law, written to read like the paper, and
+//! [`field`] the obstacle field it sums over (storage, SIMD, spatial index). Each robot is a [`System`]: a state, the map from state to the
 //! Cartesian point the law steers, and the vector field. The integrators in
 //! [`crate::solver`] only ever see this trait, so a new robot kind (a
 //! unicycle, say) is one new file implementing it.
 
 mod ellipse;
+pub mod field;
 pub mod grid;
 pub mod law;
 mod point_mass;
@@ -20,7 +21,7 @@ use serde::Serialize;
 
 use crate::model::Vec2;
 pub use ellipse::distance_to_ellipse;
-pub use law::{ObstacleField, Probe, ZoneKey};
+pub use field::{ObstacleField, Probe, ZoneKey};
 pub use point_mass::PointMassSystem;
 pub use rp_arm::RpArmSystem;
 

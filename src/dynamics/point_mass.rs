@@ -2,7 +2,8 @@
 
 use nalgebra::Vector2;
 
-use super::law::{self, ObstacleField, Probe};
+use super::field::{ObstacleField, Probe};
+use super::law;
 use super::{Evaluation, ObstacleId, System};
 use crate::model::{PointMass, Scenario, Vec2};
 

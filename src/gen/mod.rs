@@ -4,10 +4,10 @@
 //! scenario: the typed [`Scenario`] and the `.nav` text that compiles to it.
 //! Each index draws from its own ChaCha stream of the seed, so file `i` is
 //! the same whatever the count, the thread that made it, or the machine:
-//! sampling uses only the portable `rand` distributions and IEEE arithmetic
-//! (no transcendental functions decide anything), and every number is
-//! rounded to a short decimal before any check, so the text and the model
-//! agree exactly.
+//! sampling uses only navsim's own mapping from the stream to numbers
+//! ([`RandomStream`]) and IEEE arithmetic (no transcendental functions
+//! decide anything), and every number is rounded to a short decimal before
+//! any check, so the text and the model agree exactly.
 //!
 //! # What "valid" means here (our reading of Assumption 1)
 //! Every obstacle is an ellipse whose sensing zone (semi-axes `a + d_max`,
@@ -19,20 +19,18 @@
 //! robot starts and ends outside every sensing zone, and there is always a
 //! corridor at least `gap` wide between any two zones.
 
+mod draw;
 mod nav_text;
 mod placement;
 
 use std::fmt;
 use std::str::FromStr;
 
-use rand::Rng;
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
-
 use crate::model::{
     Obstacle, ObstacleShape, PointMass, Robot, RpArm, Scenario, SolverSettings, Target, Vec2,
     Workspace,
 };
+pub use draw::RandomStream;
 use placement::DiskGrid;
 
 /// The most obstacles one file may hold, the language's own limit.
@@ -199,9 +197,8 @@ pub enum GenError {
 /// Generates file `index` of the run described by `settings`.
 pub fn generate(settings: &GenSettings, index: usize) -> Result<Generated, GenError> {
     check_settings(settings)?;
-    let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
-    rng.set_stream(index as u64);
-    let layout = Layout::sample(settings, index, &mut rng)?;
+    let mut random = RandomStream::new(settings.seed, index as u64);
+    let layout = Layout::sample(settings, index, &mut random)?;
     let mut scenario = layout.scenario(settings.scenario_name(index));
     let text = nav_text::render(&header(settings, index), &mut scenario);
     Ok(Generated {
@@ -262,7 +259,7 @@ impl Layout {
     fn sample(
         settings: &GenSettings,
         index: usize,
-        rng: &mut ChaCha8Rng,
+        random: &mut RandomStream,
     ) -> Result<Layout, GenError> {
         let side = settings.workspace_side();
         let (min, max) = match settings.robot {
@@ -272,7 +269,7 @@ impl Layout {
         let mut sampler = Sampler {
             settings,
             index,
-            rng,
+            random,
             min,
             max,
             // The arm's base and link, as a disk everything keeps clear of.
@@ -289,8 +286,8 @@ impl Layout {
         };
         let (start, target) = sampler.start_and_target()?;
         let count = sampler
-            .rng
-            .gen_range(settings.obstacles.min..=settings.obstacles.max);
+            .random
+            .count(settings.obstacles.min..=settings.obstacles.max);
         let obstacles = (0..count)
             .map(|_| sampler.obstacle())
             .collect::<Result<Vec<_>, _>>()?;
@@ -373,7 +370,7 @@ fn time_limit(straight_travel_time: f64) -> f64 {
 struct Sampler<'a> {
     settings: &'a GenSettings,
     index: usize,
-    rng: &'a mut ChaCha8Rng,
+    random: &'a mut RandomStream,
     min: Vec2,
     max: Vec2,
     base_keep_out: Option<f64>,
@@ -406,10 +403,10 @@ impl Sampler<'_> {
         let d_max = self.settings.d_max;
         let obstacle = self.retry("an obstacle", |s| {
             let semi_axes = Vec2::new(
-                round_to(s.rng.gen_range(smallest..=largest), 100.0),
-                round_to(s.rng.gen_range(smallest..=largest), 100.0),
+                round_to(s.random.in_closed_range(smallest..=largest), 100.0),
+                round_to(s.random.in_closed_range(smallest..=largest), 100.0),
             );
-            let angle = round_to(s.rng.gen_range(0.0..std::f64::consts::PI), 1000.0);
+            let angle = round_to(s.random.in_range(0.0..std::f64::consts::PI), 1000.0);
             let radius = semi_axes.x.max(semi_axes.y) + d_max;
             let center = s.point_inside(radius);
             let clear = s.keeps_clear(center, radius) && s.grid.fits(center, radius);
@@ -424,15 +421,15 @@ impl Sampler<'_> {
     /// rounded to hundredths (so it may fall outside; callers check the fit).
     fn point_inside(&mut self, radius: f64) -> Vec2 {
         let inset = radius + self.settings.gap;
-        let coordinate = |rng: &mut ChaCha8Rng, low: f64, high: f64| {
+        let coordinate = |random: &mut RandomStream, low: f64, high: f64| {
             if low < high {
-                round_to(rng.gen_range(low..high), 100.0)
+                round_to(random.in_range(low..high), 100.0)
             } else {
                 f64::NAN // no room: every check against NaN fails
             }
         };
-        let x = coordinate(self.rng, self.min.x + inset, self.max.x - inset);
-        let y = coordinate(self.rng, self.min.y + inset, self.max.y - inset);
+        let x = coordinate(self.random, self.min.x + inset, self.max.x - inset);
+        let y = coordinate(self.random, self.min.y + inset, self.max.y - inset);
         Vec2::new(x, y)
     }
 

@@ -310,10 +310,11 @@ pub fn nesting_too_deep(span: Span, limit: usize) -> Diagnostic {
     .help("simplify the expression: use `let` for intermediate values")
 }
 
-pub fn file_too_large(size: usize, limit: usize) -> Diagnostic {
+/// Readers stop one byte past the limit, so the size beyond it is unknown.
+pub fn file_too_large(limit: usize) -> Diagnostic {
     Diagnostic::error(
         "navsim::file_too_large",
-        format!("the file is {size} bytes; navsim reads files up to {limit} bytes"),
+        format!("the file is larger than {limit} bytes, the most navsim reads"),
     )
     .help("generate repeated obstacles with a `for` loop instead of writing them out")
 }

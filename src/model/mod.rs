@@ -70,7 +70,7 @@ pub fn compile_with(
     if bytes.len() > MAX_FILE_BYTES {
         return fail(
             Arc::from(""),
-            diagnostics::file_too_large(bytes.len(), MAX_FILE_BYTES),
+            diagnostics::file_too_large(MAX_FILE_BYTES),
         );
     }
     let text: Arc<str> = match std::str::from_utf8(bytes) {

@@ -243,3 +243,109 @@ fn every_generated_file_compiles_without_warnings_to_the_generated_model() {
         }
     }
 }
+
+/// The files `navsim gen` wrote, for several seeds and settings, before it
+/// drew its numbers through its own mapping from the ChaCha stream instead
+/// of `rand`'s distributions: each section of the golden file is one
+/// command's output, file by file, and must come out byte for byte again.
+#[test]
+fn gen_writes_the_golden_files_again() {
+    let golden_path = crate::support::crate_dir().join("tests/fixtures/gen/golden.txt");
+    let golden = std::fs::read_to_string(&golden_path).expect("the golden file exists");
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let mut sections = 0;
+    for (index, section) in golden.split("=== navsim gen ").skip(1).enumerate() {
+        let (command, expected) = section.split_once('\n').expect("a command line");
+        let out = format!("out{index}");
+        let mut args = vec!["gen"];
+        args.extend(command.split_whitespace());
+        args.extend(["--out", &out]);
+        let output = navsim(dir.path(), &args);
+        assert!(output.status.success(), "{command}: {}", stderr(&output));
+        assert_eq!(
+            written_files(&dir.path().join(&out)),
+            expected,
+            "navsim gen {command}"
+        );
+        sections += 1;
+    }
+    assert_eq!(sections, 6, "every section of the golden file was checked");
+}
+
+/// The files of `dir` in name order, each as `--- NAME` and its text.
+fn written_files(dir: &std::path::Path) -> String {
+    let mut names: Vec<_> = std::fs::read_dir(dir)
+        .expect("gen wrote the directory")
+        .map(|entry| entry.expect("an entry").file_name())
+        .collect();
+    names.sort();
+    names
+        .iter()
+        .map(|name| {
+            let text = std::fs::read_to_string(dir.join(name)).expect("a written file");
+            format!("--- {}\n{text}", name.to_string_lossy())
+        })
+        .collect()
+}
+
+fn gen_into(dir: &std::path::Path, count: &str, extra: &[&str]) -> std::process::Output {
+    let mut args = vec![
+        "gen",
+        "--count",
+        count,
+        "--obstacles",
+        "2",
+        "--seed",
+        "9",
+        "--out",
+        "g",
+    ];
+    args.extend(extra);
+    navsim(dir, &args)
+}
+
+fn names_in(dir: &std::path::Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .expect("a directory")
+        .map(|entry| entry.expect("an entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn gen_refuses_a_directory_that_is_not_empty() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    assert!(gen_into(dir.path(), "50", &[]).status.success());
+    let before = std::fs::read_to_string(dir.path().join("g/gen_0000.nav")).expect("file 0");
+    let output = gen_into(dir.path(), "3", &[]);
+    assert_eq!(output.status.code(), Some(2));
+    assert_stderr_contains(&output, "not empty");
+    assert_stderr_contains(&output, "--force");
+    assert_eq!(names_in(&dir.path().join("g")).len(), 50, "nothing was removed");
+    let after = std::fs::read_to_string(dir.path().join("g/gen_0000.nav")).expect("file 0");
+    assert_eq!(before, after, "nothing was overwritten");
+}
+
+#[test]
+fn gen_force_replaces_the_files_of_an_earlier_run_and_keeps_the_others() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    assert!(gen_into(dir.path(), "50", &[]).status.success());
+    std::fs::write(dir.path().join("g/notes.txt"), "mine").expect("a note");
+    std::fs::create_dir(dir.path().join("g/runs")).expect("a subdirectory");
+    let output = gen_into(dir.path(), "3", &["--force"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert_eq!(
+        names_in(&dir.path().join("g")),
+        ["gen_0000.nav", "gen_0001.nav", "gen_0002.nav", "notes.txt", "runs"]
+    );
+}
+
+#[test]
+fn gen_writes_into_an_empty_directory_that_exists() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    std::fs::create_dir(dir.path().join("g")).expect("an empty directory");
+    let output = gen_into(dir.path(), "2", &[]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert_eq!(names_in(&dir.path().join("g")).len(), 2);
+}

@@ -2,11 +2,9 @@
 //! index equal those of the plain sum over every obstacle.
 
 use navsim::dynamics::{ObstacleField, PointMassSystem};
-use navsim::gen::{generate, GenSettings, ObstacleCount};
+use navsim::gen::{generate, GenSettings, ObstacleCount, RandomStream};
 use navsim::model::{Robot, Scenario, Vec2};
 use navsim::solver::{simulate_system, Limits, Recorder};
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 
 /// A generated scenario with `count` obstacles, each turned by a random
 /// angle and every third given its own `d_max`, so the index sees rotated
@@ -23,11 +21,11 @@ fn crowded(count: usize, seed: u64) -> Scenario {
     let mut scenario = generate(&settings, 0)
         .expect("the default density fits")
         .scenario;
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut random = RandomStream::new(seed, 0);
     for (l, obstacle) in scenario.obstacles.iter_mut().enumerate() {
-        obstacle.angle = rng.gen_range(-4.0..4.0);
+        obstacle.angle = random.in_range(-4.0..4.0);
         if l % 3 == 0 {
-            obstacle.d_max = Some(rng.gen_range(0.1..3.0));
+            obstacle.d_max = Some(random.in_range(0.1..3.0));
         }
     }
     scenario
@@ -48,11 +46,11 @@ fn field_evaluations_are_bit_identical_with_and_without_the_index() {
     let plain = indexed.clone().without_index();
     let e = scenario.target.center;
     let side = scenario.workspace.max - scenario.workspace.min;
-    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let mut random = RandomStream::new(1, 0);
     let mut in_some_zone = 0;
     for _ in 0..20_000 {
         let p = scenario.workspace.min
-            + Vec2::new(rng.gen::<f64>() * side.x, rng.gen::<f64>() * side.y);
+            + Vec2::new(random.unit() * side.x, random.unit() * side.y);
         let (a, b) = (indexed.accumulate_full(p, e), plain.accumulate_full(p, e));
         assert_eq!(a.sum.to_bits(), b.sum.to_bits(), "S differs at {p:?}");
         assert_eq!(a.inside, b.inside, "inside differs at {p:?}");

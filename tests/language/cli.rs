@@ -125,7 +125,7 @@ fn compile_prints_the_model_as_json_or_yaml() {
     );
     assert_eq!(code(&yaml), 0);
     let file: navsim::model::ScenarioFile =
-        serde_yaml::from_slice(&yaml.stdout).expect("YAML model");
+        serde_norway::from_slice(&yaml.stdout).expect("YAML model");
     assert_eq!(file.scenarios[0].robot.kind_name(), "rp_arm");
 }
 

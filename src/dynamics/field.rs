@@ -1,0 +1,484 @@
+//! The obstacle field the control law sums over: the `q` ellipses of a
+//! scenario, inflated and precomputed as quadratic forms, stored as
+//! structure-of-arrays in groups of `LANES`, scanned with the widest SIMD
+//! kernel the CPU has (or through a [`ZoneGrid`] for large fields), and the
+//! index plumbing between an obstacle `l` and its group and lane.
+//!
+//! The law's equations themselves live in [`super::law`]; this file only
+//! decides which obstacles contribute a term at a point, in which order
+//! (increasing `l`, so every path gives the same sum to the last bit), and
+//! what the solver needs besides (`min R_l`, the zone fingerprint, probes).
+
+use super::grid::{ZoneForm, ZoneGrid};
+use super::law;
+use crate::model::{Obstacle, Vec2};
+
+/// Obstacles are processed in fixed groups of this many, so that the
+/// sensing-zone test of one group compiles to vector instructions.
+const LANES: usize = 8;
+
+type Lane = [f64; LANES];
+
+/// Where padding lanes put their (non-existent) obstacle: far enough that no
+/// robot position comes within a sensing zone, small enough that squaring the
+/// offset stays finite.
+const FAR_AWAY: f64 = 1e150;
+
+/// The `q` ellipses of a scenario, inflated and precomputed for fast
+/// evaluation, stored as structure-of-arrays in groups of `LANES`.
+///
+/// For each obstacle both ellipses (the inflated body and its sensing zone)
+/// are stored as the quadratic form `Q(d) = xx·dx² + xy·dx·dy + yy·dy²` of the
+/// offset `d = x − o_l`, which is the paper's `(dx/a)² + (dy/b)²` after the
+/// rotation into the ellipse's frame. For an axis-aligned ellipse `xy = 0` and
+/// the form is bit for bit the paper's expression with reciprocals.
+#[derive(Debug, Clone)]
+pub struct ObstacleField {
+    len: usize,
+    kernel: Kernel,
+    /// Centre, inflated semi-axes and rotation, for Euclidean gaps.
+    shapes: Vec<(Vec2, Vec2, f64)>,
+    center_x: Vec<Lane>,
+    center_y: Vec<Lane>,
+    zone_xx: Vec<Lane>,
+    zone_xy: Vec<Lane>,
+    zone_yy: Vec<Lane>,
+    body_xx: Vec<Lane>,
+    body_xy: Vec<Lane>,
+    body_yy: Vec<Lane>,
+    /// Which obstacles' zones may contain a point, for fields large enough
+    /// that looking up beats scanning; `None` means the plain scan.
+    index: Option<ZoneGrid>,
+}
+
+/// Fields with at least this many obstacles get a [`ZoneGrid`]. Below it the
+/// vectorised scan of every obstacle is as fast (measured, see
+/// `docs/performance.md`).
+const INDEX_MIN_OBSTACLES: usize = 32;
+
+/// What the control law needs from the obstacles at one point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FieldSum {
+    /// `S = Σ α_l β_l / R_l` over the obstacles whose sensing zone contains
+    /// the point, summed in increasing obstacle index.
+    pub sum: f64,
+    /// The first obstacle (lowest index) with `R_l ≤ 0`: the point is inside
+    /// it and the law is undefined there.
+    pub inside: Option<usize>,
+    /// Only filled by [`ObstacleField::accumulate_full`]:
+    pub detail: ZoneDetail,
+}
+
+/// Which instruction set evaluates the sensing-zone tests. Every kernel
+/// runs the same Rust code with the same operations in the same order (no
+/// fused multiply-add is formed), so they agree to the last bit; the wider
+/// ones only do more lanes per instruction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kernel {
+    Portable,
+    #[cfg(target_arch = "x86_64")]
+    Avx2,
+    #[cfg(target_arch = "x86_64")]
+    Avx512,
+}
+
+impl Kernel {
+    fn detect() -> Kernel {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                return Kernel::Avx512;
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                return Kernel::Avx2;
+            }
+        }
+        Kernel::Portable
+    }
+}
+
+/// Per-point information the solver uses for events and clearance; computed
+/// once per step, not at every stage.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ZoneDetail {
+    /// The smallest `R_l` among obstacles whose sensing zone contains the
+    /// point (`+∞` when there is none), and which obstacle it is.
+    pub min_r: f64,
+    pub nearest: Option<usize>,
+    /// A fingerprint of the set of sensing zones containing the point, and of
+    /// the sign of `β_l` in each: when either changes between two steps, the
+    /// solver scans the obstacles to find and locate the events.
+    pub zones: ZoneKey,
+}
+
+/// Order-independent fingerprint of (obstacle, β) pairs, see [`ZoneDetail`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct ZoneKey {
+    pub members: u64,
+    pub turning_right: u64,
+}
+
+impl ZoneKey {
+    /// Adds obstacle `id` with indicator `beta` to the fingerprint.
+    pub fn insert(&mut self, id: u64, beta: f64) {
+        let h = mix(id);
+        self.members = self.members.wrapping_add(h);
+        if beta < 0.0 {
+            self.turning_right = self.turning_right.wrapping_add(h);
+        }
+    }
+}
+
+/// A 64-bit mixer (splitmix64's finaliser), so that distinct sets of small
+/// indices give distinct sums with overwhelming probability.
+fn mix(id: u64) -> u64 {
+    let mut z = id.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+impl FieldSum {
+    /// The sum over no obstacles.
+    const EMPTY: FieldSum = FieldSum {
+        sum: 0.0,
+        inside: None,
+        detail: ZoneDetail {
+            min_r: f64::INFINITY,
+            nearest: None,
+            zones: ZoneKey {
+                members: 0,
+                turning_right: 0,
+            },
+        },
+    };
+}
+
+impl Default for ZoneDetail {
+    fn default() -> Self {
+        ZoneDetail {
+            min_r: f64::INFINITY,
+            nearest: None,
+            zones: ZoneKey::default(),
+        }
+    }
+}
+
+/// The three quantities of one obstacle at one point, for event location.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Probe {
+    /// `D_l − 1`: negative inside the sensing zone.
+    pub zone: f64,
+    /// `f_l`: `β_l = +1` when `f_l ≤ 0`.
+    pub side: f64,
+    /// `R_l`: non-positive inside the obstacle.
+    pub body: f64,
+}
+
+struct QuadraticForm {
+    xx: f64,
+    xy: f64,
+    yy: f64,
+}
+
+impl QuadraticForm {
+    /// `(u/a)² + (w/b)²` with `(u, w)` the offset rotated by `−angle`.
+    fn ellipse(a: f64, b: f64, angle: f64) -> Self {
+        let (s, c) = angle.sin_cos();
+        let (ia2, ib2) = (1.0 / (a * a), 1.0 / (b * b));
+        QuadraticForm {
+            xx: c * c * ia2 + s * s * ib2,
+            xy: 2.0 * c * s * (ia2 - ib2),
+            yy: s * s * ia2 + c * c * ib2,
+        }
+    }
+}
+
+impl ObstacleField {
+    /// Precomputes the field of `obstacles` for a robot of radius
+    /// `robot_radius`, with `d_max` as the sensing margin unless an obstacle
+    /// overrides it.
+    pub fn new(obstacles: &[Obstacle], robot_radius: f64, d_max: f64) -> Self {
+        let groups = obstacles.len().div_ceil(LANES);
+        let mut field = ObstacleField {
+            len: obstacles.len(),
+            kernel: Kernel::detect(),
+            shapes: Vec::with_capacity(obstacles.len()),
+            center_x: vec![[FAR_AWAY; LANES]; groups],
+            center_y: vec![[FAR_AWAY; LANES]; groups],
+            zone_xx: vec![[1.0; LANES]; groups],
+            zone_xy: vec![[0.0; LANES]; groups],
+            zone_yy: vec![[1.0; LANES]; groups],
+            body_xx: vec![[1.0; LANES]; groups],
+            body_xy: vec![[0.0; LANES]; groups],
+            body_yy: vec![[1.0; LANES]; groups],
+            index: None,
+        };
+        for (l, obstacle) in obstacles.iter().enumerate() {
+            let (g, j) = (l / LANES, l % LANES);
+            let a = obstacle.semi_axes.x + robot_radius;
+            let b = obstacle.semi_axes.y + robot_radius;
+            let margin = obstacle.effective_d_max(d_max);
+            let body = QuadraticForm::ellipse(a, b, obstacle.angle);
+            let zone = QuadraticForm::ellipse(a + margin, b + margin, obstacle.angle);
+            field.center_x[g][j] = obstacle.center.x;
+            field.center_y[g][j] = obstacle.center.y;
+            field.zone_xx[g][j] = zone.xx;
+            field.zone_xy[g][j] = zone.xy;
+            field.zone_yy[g][j] = zone.yy;
+            field.body_xx[g][j] = body.xx;
+            field.body_xy[g][j] = body.xy;
+            field.body_yy[g][j] = body.yy;
+            field
+                .shapes
+                .push((obstacle.center, Vec2::new(a, b), obstacle.angle));
+        }
+        if field.len >= INDEX_MIN_OBSTACLES {
+            field.index = Some(ZoneGrid::new(&field.zone_forms()));
+        }
+        field
+    }
+
+    /// The same field without its spatial index: every evaluation scans all
+    /// obstacles. The reference the index is tested against.
+    pub fn without_index(mut self) -> Self {
+        self.index = None;
+        self
+    }
+
+    fn zone_forms(&self) -> Vec<ZoneForm> {
+        (0..self.len)
+            .map(|l| {
+                let (g, j) = (l / LANES, l % LANES);
+                ZoneForm {
+                    center: Vec2::new(self.center_x[g][j], self.center_y[g][j]),
+                    xx: self.zone_xx[g][j],
+                    xy: self.zone_xy[g][j],
+                    yy: self.zone_yy[g][j],
+                }
+            })
+            .collect()
+    }
+
+    /// Visits, ascending and without repeats, every obstacle whose sensing
+    /// zone may contain `p` or `q`: all obstacles whose zone status or `β`
+    /// can differ between the two points (outside both zones an obstacle has
+    /// no events). Without an index, that is every obstacle.
+    pub fn for_each_near_either(&self, p: Vec2, q: Vec2, mut visit: impl FnMut(usize)) {
+        let Some(index) = &self.index else {
+            (0..self.len).for_each(visit);
+            return;
+        };
+        let (mut a, mut b) = (
+            index.candidates(p).peekable(),
+            index.candidates(q).peekable(),
+        );
+        loop {
+            let next = match (a.peek(), b.peek()) {
+                (Some(&x), Some(&y)) if x == y => {
+                    b.next();
+                    a.next()
+                }
+                (Some(&x), Some(&y)) if y < x => b.next(),
+                (Some(_), _) => a.next(),
+                (None, _) => b.next(),
+            };
+            match next {
+                Some(l) => visit(l),
+                None => return,
+            }
+        }
+    }
+
+    /// The number of obstacles `q`.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// `S` at `p` for target `e`, and whether `p` is inside an obstacle: what
+    /// an integrator stage needs.
+    #[inline]
+    pub fn accumulate(&self, p: Vec2, e: Vec2) -> FieldSum {
+        self.sum_over_zones::<false>(p, e)
+    }
+
+    /// As [`accumulate`](Self::accumulate), plus the [`ZoneDetail`] the
+    /// solver needs once per step.
+    #[inline]
+    pub fn accumulate_full(&self, p: Vec2, e: Vec2) -> FieldSum {
+        self.sum_over_zones::<true>(p, e)
+    }
+
+    #[inline]
+    fn sum_over_zones<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
+        match &self.index {
+            Some(index) => self.sum_over_candidates::<FULL>(index, p, e),
+            None => self.sum_over_all_with_kernel::<FULL>(p, e),
+        }
+    }
+
+    /// The same field evaluated with the portable kernel only, whatever the
+    /// CPU offers (the results are identical: see `Kernel`).
+    pub fn with_portable_kernel(mut self) -> Self {
+        self.kernel = Kernel::Portable;
+        self
+    }
+
+    #[inline]
+    fn sum_over_all_with_kernel<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
+        match self.kernel {
+            Kernel::Portable => self.sum_over_all::<FULL>(p, e),
+            // SAFETY: `Kernel::detect` chose these only where the CPU has
+            // the features.
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx2 => unsafe { self.sum_over_all_avx2::<FULL>(p, e) },
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx512 => unsafe { self.sum_over_all_avx512::<FULL>(p, e) },
+        }
+    }
+
+    /// [`Self::sum_over_all`] compiled for AVX2 (four lanes per instruction).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn sum_over_all_avx2<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
+        self.sum_over_all::<FULL>(p, e)
+    }
+
+    /// [`Self::sum_over_all`] compiled for AVX-512 (a whole group per instruction).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn sum_over_all_avx512<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
+        self.sum_over_all::<FULL>(p, e)
+    }
+
+    /// The sum over the index's candidates at `p`: they include every
+    /// obstacle with `D_l < 1` there and come in increasing index, so the
+    /// same terms are added in the same order as by [`Self::sum_over_all`],
+    /// and the result is the same to the last bit.
+    #[inline]
+    fn sum_over_candidates<const FULL: bool>(
+        &self,
+        index: &ZoneGrid,
+        p: Vec2,
+        e: Vec2,
+    ) -> FieldSum {
+        let mut acc = FieldSum::EMPTY;
+        for l in index.candidates(p) {
+            let (g, j) = (l / LANES, l % LANES);
+            let d = self.zone_value(g, j, p);
+            if d < 1.0 {
+                self.add_term::<FULL>(&mut acc, g, j, d, p, e);
+            }
+        }
+        acc
+    }
+
+    /// The plain sum over all obstacles: every group's sensing-zone test is
+    /// computed branch-free, and only the rare obstacles whose zone contains
+    /// `p` take the scalar path of [`Self::add_term`]. Any faster variant
+    /// (a spatial index) must visit the in-zone obstacles in increasing index
+    /// so the floating-point sum is the same.
+    #[inline(always)]
+    fn sum_over_all<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
+        let mut acc = FieldSum::EMPTY;
+        let groups = self
+            .center_x
+            .iter()
+            .zip(&self.center_y)
+            .zip(&self.zone_xx)
+            .zip(&self.zone_xy)
+            .zip(&self.zone_yy);
+        for (g, ((((cx, cy), xx), xy), yy)) in groups.enumerate() {
+            let mut zone = [0.0; LANES];
+            for j in 0..LANES {
+                let dx = p.x - cx[j];
+                let dy = p.y - cy[j];
+                zone[j] = xx[j] * (dx * dx) + xy[j] * (dx * dy) + yy[j] * (dy * dy);
+            }
+            let any_in_zone = zone.iter().fold(false, |any, &d| any | (d < 1.0));
+            if any_in_zone {
+                for (j, &d) in zone.iter().enumerate() {
+                    if d < 1.0 {
+                        self.add_term::<FULL>(&mut acc, g, j, d, p, e);
+                    }
+                }
+            }
+        }
+        acc
+    }
+
+    /// Adds `α_l β_l / R_l` of obstacle `(g, j)`, whose sensing-zone value
+    /// is `d = D_l < 1`.
+    #[cold]
+    fn add_term<const FULL: bool>(
+        &self,
+        acc: &mut FieldSum,
+        g: usize,
+        j: usize,
+        d: f64,
+        p: Vec2,
+        e: Vec2,
+    ) {
+        let l = g * LANES + j;
+        let offset = Vec2::new(p.x - self.center_x[g][j], p.y - self.center_y[g][j]);
+        let r = self.body_value(g, j, offset);
+        if r <= 0.0 && acc.inside.is_none() {
+            acc.inside = Some(l);
+        }
+        let b = law::beta(law::side(offset, e - p));
+        acc.sum += law::avoidance_term(d, b, r);
+        if FULL {
+            if r < acc.detail.min_r {
+                acc.detail.min_r = r;
+                acc.detail.nearest = Some(l);
+            }
+            acc.detail.zones.insert(l as u64, b);
+        }
+    }
+
+    /// `D_l` of obstacle `(g, j)` at `p`, with the very operations of the
+    /// vectorised scan in [`Self::sum_over_all`], so both agree to the bit.
+    #[inline]
+    fn zone_value(&self, g: usize, j: usize, p: Vec2) -> f64 {
+        let dx = p.x - self.center_x[g][j];
+        let dy = p.y - self.center_y[g][j];
+        self.zone_xx[g][j] * (dx * dx)
+            + self.zone_xy[g][j] * (dx * dy)
+            + self.zone_yy[g][j] * (dy * dy)
+    }
+
+    /// `R_l` for offset `d = x − o_l` of obstacle `(g, j)`.
+    fn body_value(&self, g: usize, j: usize, d: Vec2) -> f64 {
+        self.body_xx[g][j] * (d.x * d.x)
+            + self.body_xy[g][j] * (d.x * d.y)
+            + self.body_yy[g][j] * (d.y * d.y)
+            - 1.0
+    }
+
+    /// `D_l − 1`, `f_l` and `R_l` of obstacle `l` at `p`.
+    pub fn probe(&self, l: usize, p: Vec2, e: Vec2) -> Probe {
+        let (g, j) = (l / LANES, l % LANES);
+        let d = Vec2::new(p.x - self.center_x[g][j], p.y - self.center_y[g][j]);
+        Probe {
+            zone: self.zone_value(g, j, p) - 1.0,
+            side: law::side(d, e - p),
+            body: self.body_value(g, j, d),
+        }
+    }
+}
+
+impl ObstacleField {
+    /// The Euclidean distance from `p` to the inflated obstacle `l`
+    /// (0 inside it).
+    pub fn gap(&self, l: usize, p: Vec2) -> Option<f64> {
+        let &(center, axes, angle) = self.shapes.get(l)?;
+        let (s, c) = angle.sin_cos();
+        let d = p - center;
+        let local = Vec2::new(c * d.x + s * d.y, -s * d.x + c * d.y);
+        Some(super::ellipse::distance_to_ellipse(local, axes.x, axes.y))
+    }
+}
