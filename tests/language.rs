@@ -5,10 +5,27 @@ use std::path::Path;
 
 use navsim::model::{self, CompileOptions, Compiled, Diagnostics};
 
+/// `insta::assert_snapshot!` into `tests/snapshots/` with the others, for
+/// the tests in `tests/language/`.
+macro_rules! assert_rendered {
+    ($text:expr) => {
+        insta::with_settings!(
+            { snapshot_path => concat!(env!("CARGO_MANIFEST_DIR"), "/tests/snapshots") },
+            { insta::assert_snapshot!($text) }
+        )
+    };
+}
+
 #[path = "language/cli.rs"]
 mod cli;
+#[path = "language/overrides.rs"]
+mod overrides;
 #[path = "language/random_input.rs"]
 mod random_input;
+#[path = "language/schema.rs"]
+mod schema;
+#[path = "language/set_flag.rs"]
+mod set_flag;
 
 /// Compiles a file from disk under its bare file name, so rendered
 /// diagnostics do not depend on where the repository lives.

@@ -32,10 +32,8 @@ pub struct BatchArgs {
     /// Write a Markdown table of the runs to FILE.
     #[arg(long, value_name = "FILE")]
     markdown: Option<PathBuf>,
-    /// Override a top-level `let` or a scenario property in every scenario
-    /// (d_max=2, solver.dt=0.001, robot.speed=0.5); repeatable.
-    #[arg(long = "set", value_name = "NAME=VALUE")]
-    sets: Vec<String>,
+    #[command(flatten)]
+    overrides: super::overrides::SetArgs,
     /// Run only the K-th (1..=N) of N interleaved slices of the run list.
     #[arg(long, value_name = "K/N")]
     shard: Option<Shard>,
@@ -51,7 +49,7 @@ pub fn run(args: BatchArgs) -> Exit {
         jsonl: args.out,
         csv: args.csv,
         markdown: args.markdown,
-        sets: args.sets,
+        sets: args.overrides.sets,
         shard: args.shard.unwrap_or(Shard::WHOLE),
     };
     let interrupt = Arc::new(AtomicBool::new(false));

@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use super::overrides::{exit_for, SetArgs};
 use super::Exit;
 use crate::model;
 
@@ -13,9 +14,15 @@ pub struct CheckArgs {
     /// Treat warnings as errors (exit 1 when any file has one).
     #[arg(long)]
     deny_warnings: bool,
+    #[command(flatten)]
+    overrides: SetArgs,
 }
 
 pub fn run(args: CheckArgs) -> Exit {
+    let options = match args.overrides.options() {
+        Ok(options) => options,
+        Err(exit) => return exit,
+    };
     let mut exit = Exit::Success;
     for path in &args.files {
         let (name, bytes) = match read_input(path) {
@@ -25,7 +32,7 @@ pub fn run(args: CheckArgs) -> Exit {
                 return Exit::Usage;
             }
         };
-        match model::compile(&name, &bytes) {
+        match model::compile_with(&name, &bytes, &options) {
             Ok(compiled) => {
                 model::eprint_diagnostics(&compiled.warnings);
                 if args.deny_warnings && !compiled.warnings.is_empty() {
@@ -34,7 +41,9 @@ pub fn run(args: CheckArgs) -> Exit {
             }
             Err(diagnostics) => {
                 model::eprint_diagnostics(&diagnostics);
-                exit = Exit::Invalid;
+                if exit != Exit::Usage {
+                    exit = exit_for(&diagnostics);
+                }
             }
         }
     }
@@ -43,19 +52,20 @@ pub fn run(args: CheckArgs) -> Exit {
 
 /// Reads and compiles one file for a subcommand, printing its diagnostics
 /// and warnings as `check` does; the error is the exit status to return.
-pub(super) fn load(path: &std::path::Path) -> Result<model::Compiled, Exit> {
+pub(super) fn load(path: &std::path::Path, overrides: &SetArgs) -> Result<model::Compiled, Exit> {
+    let options = overrides.options()?;
     let (name, bytes) = read_input(path).map_err(|message| {
         eprintln!("navsim: {message}");
         Exit::Usage
     })?;
-    match model::compile(&name, &bytes) {
+    match model::compile_with(&name, &bytes, &options) {
         Ok(compiled) => {
             model::eprint_diagnostics(&compiled.warnings);
             Ok(compiled)
         }
         Err(diagnostics) => {
             model::eprint_diagnostics(&diagnostics);
-            Err(Exit::Invalid)
+            Err(exit_for(&diagnostics))
         }
     }
 }

@@ -4,6 +4,7 @@
 use std::path::PathBuf;
 
 use super::check::load;
+use super::overrides::SetArgs;
 use super::Exit;
 use crate::model::{self, ScenarioFile};
 
@@ -24,10 +25,12 @@ pub struct CompileArgs {
     /// Output format.
     #[arg(long, value_enum, default_value = "json")]
     format: Format,
+    #[command(flatten)]
+    overrides: SetArgs,
 }
 
 pub fn run(args: CompileArgs) -> Exit {
-    let compiled = match load(&args.file) {
+    let compiled = match load(&args.file, &args.overrides) {
         Ok(compiled) => compiled,
         Err(exit) => return exit,
     };

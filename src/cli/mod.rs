@@ -9,6 +9,7 @@ mod batch;
 mod check;
 mod compile;
 mod gen;
+mod overrides;
 mod plot;
 mod run;
 

@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use super::overrides::{exit_for, SetArgs};
 use super::Exit;
 use crate::model::{self, Scenario};
 
@@ -19,6 +20,8 @@ pub struct PlotArgs {
     /// Where to write the SVG.
     #[arg(short = 'o', long = "output", value_name = "OUT.svg")]
     output: PathBuf,
+    #[command(flatten)]
+    overrides: SetArgs,
 }
 
 pub fn run(args: PlotArgs) -> Exit {
@@ -29,11 +32,15 @@ pub fn run(args: PlotArgs) -> Exit {
             return Exit::Usage;
         }
     };
-    let compiled = match model::compile(&name, &bytes) {
+    let options = match args.overrides.options() {
+        Ok(options) => options,
+        Err(exit) => return exit,
+    };
+    let compiled = match model::compile_with(&name, &bytes, &options) {
         Ok(compiled) => compiled,
         Err(diagnostics) => {
             model::eprint_diagnostics(&diagnostics);
-            return Exit::Invalid;
+            return exit_for(&diagnostics);
         }
     };
     if !compiled.warnings.is_empty() {

@@ -11,6 +11,7 @@ use std::io::{self, IsTerminal, Write};
 use std::path::PathBuf;
 
 use super::check::read_input;
+use super::overrides::{exit_for, SetArgs};
 use super::Exit;
 use crate::model::{self, Scenario};
 use crate::solver::{simulate, Summary, TrajectoryCsv};
@@ -36,6 +37,8 @@ pub struct RunArgs {
     /// How to print the summary.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
+    #[command(flatten)]
+    overrides: SetArgs,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -99,9 +102,10 @@ fn load(args: &RunArgs, mode: Mode) -> Result<(String, Vec<Scenario>, usize), Ex
         eprintln!("navsim: {message}");
         Exit::Usage
     })?;
-    let compiled = model::compile(&name, &bytes).map_err(|diagnostics| {
+    let options = args.overrides.options()?;
+    let compiled = model::compile_with(&name, &bytes, &options).map_err(|diagnostics| {
         model::eprint_diagnostics(&diagnostics);
-        Exit::Invalid
+        exit_for(&diagnostics)
     })?;
     model::eprint_diagnostics(&compiled.warnings);
     let scenarios = compiled.file.scenarios;

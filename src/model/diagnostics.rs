@@ -23,6 +23,29 @@ pub struct Diagnostic {
     /// The primary label first, then secondary ones.
     pub labels: Vec<(Span, String)>,
     pub help: Option<String>,
+    /// Findings shown under this one, each maybe in a text of its own: the
+    /// place in the file that a `--set` error concerns.
+    pub notes: Vec<Diagnostic>,
+    /// The text the labels point into when it is not the one of the
+    /// enclosing [`Diagnostics`] (a note about the file under a `--set`
+    /// error).
+    pub source: Option<OwnSource>,
+}
+
+/// A named text a diagnostic's labels point into.
+#[derive(Debug, Clone)]
+pub struct OwnSource(NamedSource<Arc<str>>);
+
+impl OwnSource {
+    pub fn new(name: &str, text: Arc<str>) -> Self {
+        OwnSource(NamedSource::new(name, text).with_language("navsim"))
+    }
+}
+
+impl PartialEq for OwnSource {
+    fn eq(&self, other: &Self) -> bool {
+        self.0.name() == other.0.name() && self.0.inner() == other.0.inner()
+    }
 }
 
 impl Diagnostic {
@@ -33,6 +56,8 @@ impl Diagnostic {
             message: message.into(),
             labels: Vec::new(),
             help: None,
+            notes: Vec::new(),
+            source: None,
         }
     }
 
@@ -56,6 +81,14 @@ impl Diagnostic {
     /// Replaces the help text.
     pub fn with_help(self, text: impl Into<String>) -> Self {
         self.help(text)
+    }
+
+    /// The same diagnostic with its labels pointing into `source`.
+    pub fn in_source(self, source: OwnSource) -> Self {
+        Diagnostic {
+            source: Some(source),
+            ..self
+        }
     }
 
     /// The primary label's span (or an empty span at 0).
@@ -87,6 +120,17 @@ impl miette::Diagnostic for Diagnostic {
         self.help
             .as_ref()
             .map(|h| Box::new(h) as Box<dyn fmt::Display>)
+    }
+    fn source_code(&self) -> Option<&dyn SourceCode> {
+        self.source.as_ref().map(|s| &s.0 as &dyn SourceCode)
+    }
+    fn related<'a>(&'a self) -> Option<Box<dyn Iterator<Item = &'a dyn miette::Diagnostic> + 'a>> {
+        if self.notes.is_empty() {
+            return None;
+        }
+        Some(Box::new(
+            self.notes.iter().map(|d| d as &dyn miette::Diagnostic),
+        ))
     }
     fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
         let labels = self.labels.iter().enumerate().map(|(i, (span, text))| {
@@ -718,13 +762,82 @@ pub fn unknown_override(span: Span, name: &str, candidates: &[String]) -> Diagno
     }))
 }
 
-pub fn override_not_applicable(span: Span, path: &str, block: &str) -> Diagnostic {
+/// A note about the file under a `--set` error, labelled at `span`; its
+/// source is set with [`Diagnostic::in_source`] where the file is known.
+pub fn file_note(span: Span, message: &str, label: &str) -> Diagnostic {
+    Diagnostic {
+        severity: Severity::Advice,
+        ..Diagnostic::error("navsim::note", message)
+    }
+    .label(span, label)
+}
+
+/// Attaches `note` under `diagnostic`.
+pub fn with_note(mut diagnostic: Diagnostic, note: Diagnostic) -> Diagnostic {
+    diagnostic.notes.push(note);
+    diagnostic
+}
+
+pub fn override_defeats_sweep(span: Span, path: &str, swept: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::override_defeats_sweep",
+        format!(
+            "`--set {path}` defeats the sweep of `{swept}`: every instance would run with this value while named after `{swept}`"
+        ),
+    )
+    .label(span, format!("replaces a value that varies with `{swept}`"))
+    .help(format!(
+        "to run one value of the sweep, override the swept name: `--set {swept}=VALUE`"
+    ))
+}
+
+pub fn swept_override_is_not_a_number(span: Span, name: &str, found: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::wrong_type",
+        format!("`--set {name}` pins a swept name, which takes a number, not {found}"),
+    )
+    .label(span, format!("this is {found}"))
+    .help("write a single number, e.g. `1.5`")
+}
+
+/// `--set PATH=VALUE` that fits no block of a file: the note shows it.
+pub fn override_not_applicable_to(span: Span, path: &str, block: &str) -> Diagnostic {
     Diagnostic::error(
         "navsim::override_not_applicable",
         format!("`--set {path}` does not apply to {block}"),
     )
     .label(span, format!("{block} has no such property"))
     .help("drop the override for this file, or write a block of a kind that has this property")
+}
+
+// ----------------------------------------------------------------- units --
+
+pub fn angle_unit_on_quantity(
+    span: Span,
+    property: &str,
+    unit: &str,
+    quantity: &str,
+) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::wrong_unit",
+        format!("`{property}` is a {quantity}, but this value is written in `{unit}`"),
+    )
+    .label(span, format!("`{unit}` is an angle's unit"))
+    .help(format!(
+        "remove `{unit}`: only angles take `deg` or `rad`; `{property}` is a plain number"
+    ))
+}
+
+pub fn angle_looks_like_degrees(span: Span, property: &str, radians: f64) -> Diagnostic {
+    let written = short(radians);
+    Diagnostic::warning(
+        "navsim::angle_in_radians",
+        format!("`{property}` is {written} radians, more than a full turn"),
+    )
+    .label(span, "read as radians")
+    .help(format!(
+        "did you mean `{written}deg`? Angles without a unit are radians; write `{written}rad` to keep radians"
+    ))
 }
 
 // -------------------------------------------------------------- geometry --

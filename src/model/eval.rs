@@ -164,6 +164,44 @@ pub fn evaluate(expr: &Expr, scope: &Scope) -> Result<Value, Diagnostic> {
     }
 }
 
+/// The unit suffixes written in `expr` (`30deg`), with the span of each
+/// suffix, outside function arguments: an argument is a quantity of its
+/// own (`sin(30deg)` is a pure number).
+pub fn written_units(expr: &Expr) -> Vec<(AngleUnit, Span)> {
+    let mut units = Vec::new();
+    collect_units(expr, &mut units);
+    units
+}
+
+fn collect_units(expr: &Expr, units: &mut Vec<(AngleUnit, Span)>) {
+    match &expr.kind {
+        ExprKind::Number {
+            unit: Some(unit), ..
+        } => {
+            // The suffix ends the literal: `deg` and `rad` are three bytes.
+            let start = expr.span.end.saturating_sub(3).max(expr.span.start);
+            units.push((*unit, Span::new(start, expr.span.end)));
+        }
+        ExprKind::Number { unit: None, .. } | ExprKind::Variable(_) | ExprKind::Call(_) => {}
+        ExprKind::Pair(x, y) => {
+            collect_units(x, units);
+            collect_units(y, units);
+        }
+        ExprKind::Negate(inner) => collect_units(inner, units),
+        ExprKind::Chain { first, rest } => {
+            collect_units(first, units);
+            rest.iter()
+                .for_each(|link| collect_units(&link.operand, units));
+        }
+        ExprKind::Power { base, exponents } => {
+            collect_units(base, units);
+            exponents
+                .iter()
+                .for_each(|e| collect_units(&e.operand, units));
+        }
+    }
+}
+
 /// Evaluates `expr` and requires every component to be finite.
 pub fn finite(expr: &Expr, scope: &Scope) -> Result<Value, Diagnostic> {
     let value = evaluate(expr, scope)?;

@@ -27,6 +27,7 @@ mod overrides;
 mod properties;
 mod render;
 mod scenario;
+pub mod schema;
 mod sweep;
 mod validate;
 
@@ -91,9 +92,20 @@ pub fn compile_with(
             return fail(text, d);
         }
     };
-    options.check_names(&file)?;
+    options.check(&file)?;
     let mut found = Vec::new();
-    let scenarios = scenarios(&file, text.trim_end().len(), options, &mut found);
+    let mut override_problems = Vec::new();
+    let scenarios = scenarios(
+        &file,
+        text.trim_end().len(),
+        options,
+        &mut found,
+        &mut override_problems,
+    );
+    if !override_problems.is_empty() {
+        overrides::notes_in_file(&mut override_problems, name, &text);
+        return Err(options.diagnostics(override_problems));
+    }
     let (errors, warnings): (Vec<Diagnostic>, Vec<Diagnostic>) =
         found.into_iter().partition(Diagnostic::is_error);
     let errors = Diagnostics::new(name, text.clone(), errors);
@@ -111,6 +123,7 @@ fn scenarios(
     end_of_text: usize,
     options: &CompileOptions,
     found: &mut Vec<Diagnostic>,
+    override_problems: &mut Vec<Diagnostic>,
 ) -> Vec<Scenario> {
     lower::duplicate_names(file, found);
     let file_scope = lower::file_scope(file, options, found);
@@ -127,14 +140,24 @@ fn scenarios(
     }
     let mut scenarios = Vec::new();
     for decl in decls {
-        let Some(sweeps) = sweep::sweeps(decl, &file_scope, found) else {
+        let Some(sweeps) = sweep::sweeps(decl, &file_scope, options, found) else {
             continue;
         };
+        let mut replaced = Vec::new();
         for instance in sweep::instances(&sweeps) {
             let mut scope = file_scope.clone();
-            let Some(lowered) = lower::scenario(decl, &mut scope, &instance, options, found) else {
+            let lowered = lower::scenario(
+                decl,
+                &mut scope,
+                &instance,
+                options,
+                found,
+                override_problems,
+            );
+            let Some(lowered) = lowered else {
                 continue;
             };
+            replaced.push((instance.clone(), lowered.replaced.clone()));
             let mut report = |d| found.push(d);
             let Some(workspace) = validate::check(&lowered, decl.span, &mut report) else {
                 continue;
@@ -151,6 +174,7 @@ fn scenarios(
                 span: decl.span,
             });
         }
+        override_problems.extend(sweep::defeated(&sweeps, &replaced, options));
     }
     scenarios
 }

@@ -1,17 +1,23 @@
-//! Compile-time overrides, `navsim batch --set NAME=VALUE`.
+//! Compile-time overrides, `navsim … --set NAME=VALUE`.
 //!
-//! `NAME` is a file-level `let` or a scenario property: `d_max`, or
-//! `block.property` for the scenario's `robot`, `target`, `workspace` and
-//! `solver` (`solver.dt`, `robot.speed`, …). `VALUE` is an expression of the
-//! language evaluated without names other than constants (`30deg`,
+//! `NAME` is a file-level `let`, a swept name (which pins the sweep to the
+//! one value), or a scenario property: `d_max`, or `block.property` for the
+//! scenario's `robot`, `target`, `workspace` and `solver` (`solver.dt`,
+//! `robot.speed`, …; the schema lists them). `VALUE` is an expression of
+//! the language evaluated without names other than constants (`30deg`,
 //! `(1, 2)`, `1e-3`). An override replaces what the file writes, or supplies
 //! it when the file leaves it to its default, in every scenario of a file.
+//!
+//! Every diagnostic about an override points into the overrides' own text
+//! (the `--set` arguments joined by spaces, source name `--set`), with a
+//! note into the file where the file is involved.
 
 use std::sync::Arc;
 
-use super::diagnostics::{self as diag, Diagnostic, Diagnostics};
+use super::diagnostics::{self as diag, Diagnostic, Diagnostics, OwnSource};
 use super::eval::{self, Scope, Value};
-use super::lower::OVERRIDABLE_BLOCKS;
+use super::properties;
+use super::schema;
 use super::Span;
 use crate::syntax::{self, ast};
 
@@ -20,8 +26,19 @@ use crate::syntax::{self, ast};
 pub struct Override {
     pub name: String,
     pub value: Value,
-    /// Where `NAME` stands in [`CompileOptions::overrides_text`].
+    /// The value as written, for the unit checks.
+    expr: ast::Expr,
+    /// Where `NAME` and `VALUE` stand in [`CompileOptions::overrides_text`];
+    /// `expr`'s spans are relative to `value_span.start`.
     name_span: Span,
+    value_span: Span,
+}
+
+impl Override {
+    /// `NAME=VALUE` in the overrides' text.
+    fn span(&self) -> Span {
+        Span::new(self.name_span.start, self.value_span.end)
+    }
 }
 
 /// What `compile_with` may change about a file; the default changes nothing.
@@ -30,7 +47,7 @@ pub struct CompileOptions {
     overrides: Vec<Override>,
     /// The overrides as one line of text (`d_max=2 solver.dt=1e-3`), the
     /// source their diagnostics point into.
-    overrides_text: String,
+    overrides_text: Arc<str>,
 }
 
 /// The name diagnostics about overrides give their source.
@@ -41,7 +58,8 @@ impl CompileOptions {
     /// value that does not parse or evaluate) come as diagnostics whose
     /// source is the overrides joined by spaces, named `--set`.
     pub fn with_overrides<S: AsRef<str>>(sets: &[S]) -> Result<Self, Diagnostics> {
-        let text = sets.iter().map(AsRef::as_ref).collect::<Vec<_>>().join(" ");
+        let text: Arc<str> =
+            Arc::from(sets.iter().map(AsRef::as_ref).collect::<Vec<_>>().join(" "));
         let mut overrides = Vec::new();
         let mut problems = Vec::new();
         let mut offset = 0;
@@ -53,92 +71,167 @@ impl CompileOptions {
             }
             offset += set.len() + 1;
         }
-        if !problems.is_empty() {
-            return Err(Diagnostics::new(
-                OVERRIDES_SOURCE_NAME,
-                Arc::from(text),
-                problems,
-            ));
-        }
-        Ok(CompileOptions {
+        let options = CompileOptions {
             overrides,
             overrides_text: text,
-        })
+        };
+        if !problems.is_empty() {
+            return Err(options.diagnostics(problems));
+        }
+        Ok(options)
     }
 
     pub fn overrides(&self) -> &[Override] {
         &self.overrides
     }
 
+    /// `items`, pointing into the overrides' text, as one set.
+    pub(super) fn diagnostics(&self, items: Vec<Diagnostic>) -> Diagnostics {
+        Diagnostics::new(OVERRIDES_SOURCE_NAME, self.overrides_text.clone(), items)
+    }
+
+    fn find(&self, name: &str) -> Option<&Override> {
+        self.overrides.iter().rev().find(|o| o.name == name)
+    }
+
     pub(super) fn property_override(&self, path: &str) -> Option<Value> {
-        self.overrides
-            .iter()
-            .rev()
-            .find(|o| o.name == path)
-            .map(|o| o.value)
+        self.find(path).map(|o| o.value)
     }
 
     pub(super) fn let_override(&self, name: &str) -> Option<Value> {
         self.property_override(name)
     }
 
-    /// The `block.property` overrides for `block` that are not among `known`.
+    /// The number a swept name is pinned to (checked a number by
+    /// [`CompileOptions::check`]).
+    pub(super) fn sweep_override(&self, name: &str) -> Option<f64> {
+        match self.find(name)?.value {
+            Value::Number(x) => Some(x),
+            Value::Pair(..) => None,
+        }
+    }
+
+    /// Where the override of `name` stands in the overrides' text.
+    pub(super) fn span_of(&self, name: &str) -> Option<Span> {
+        self.find(name).map(Override::span)
+    }
+
+    /// The overrides for `block`'s kind that `block` lacks, with the span
+    /// of each `NAME=VALUE`.
     pub(super) fn inapplicable<'a>(
         &'a self,
-        block: &'a str,
-        known: &'a [&str],
-    ) -> impl Iterator<Item = &'a str> + 'a {
+        block: &'a schema::Block,
+    ) -> impl Iterator<Item = (&'a str, Span)> + 'a {
         self.overrides.iter().filter_map(move |o| {
             let (prefix, property) = o.name.split_once('.')?;
-            (prefix == block && !known.contains(&property)).then_some(o.name.as_str())
+            (prefix == block.kind && block.property(property).is_none())
+                .then_some((o.name.as_str(), o.span()))
         })
     }
 
-    /// Checks every override's name against `file`: a file-level `let`,
-    /// `d_max`, or a property of an overridable block.
-    pub(super) fn check_names(&self, file: &ast::File) -> Result<(), Diagnostics> {
+    /// Checks every override against `file` and the schema: its name must
+    /// be a file-level `let`, a swept name or a property path, and a
+    /// property's value must have the property's type, range and unit.
+    pub(super) fn check(&self, file: &ast::File) -> Result<(), Diagnostics> {
         if self.overrides.is_empty() {
             return Ok(());
         }
-        let candidates = candidates(file);
-        let problems: Vec<Diagnostic> = self
-            .overrides
-            .iter()
-            .filter(|o| !candidates.contains(&o.name))
-            .map(|o| diag::unknown_override(o.name_span, &o.name, &candidates))
-            .collect();
+        let lets = file_lets(file);
+        let swept = swept_names(file);
+        let mut candidates: Vec<String> = lets.clone();
+        candidates.extend(swept.iter().cloned());
+        candidates.extend(schema::override_paths());
+        let mut problems = Vec::new();
+        for o in &self.overrides {
+            let targets = schema::overridden(&o.name);
+            if targets.is_empty() {
+                if lets.contains(&o.name) {
+                    continue;
+                }
+                if swept.contains(&o.name) {
+                    if let Value::Pair(..) = o.value {
+                        problems.push(diag::swept_override_is_not_a_number(
+                            o.value_span,
+                            &o.name,
+                            o.value.type_name(),
+                        ));
+                    }
+                    continue;
+                }
+                problems.push(diag::unknown_override(o.name_span, &o.name, &candidates));
+                continue;
+            }
+            problems.extend(self.value_problems(o, &targets));
+        }
         if problems.is_empty() {
             Ok(())
         } else {
-            Err(Diagnostics::new(
-                OVERRIDES_SOURCE_NAME,
-                Arc::from(self.overrides_text.as_str()),
-                problems,
-            ))
+            Err(self.diagnostics(problems))
         }
+    }
+
+    /// What is wrong with `o`'s value for the properties it reaches (the
+    /// variants that share a name share its type, range and unit; the
+    /// first finding of each is enough).
+    fn value_problems(
+        &self,
+        o: &Override,
+        targets: &[(&schema::Block, &'static schema::Property)],
+    ) -> Vec<Diagnostic> {
+        let mut found: Vec<Diagnostic> = Vec::new();
+        for (_, spec) in targets {
+            let units = properties::check_units(spec, &o.expr, o.value, o.value_span.start);
+            let mut problems: Vec<Diagnostic> = units;
+            if let Err(d) = properties::check_value(spec, o.value, o.value_span) {
+                problems.push(d);
+            }
+            for d in problems {
+                if !found.iter().any(|f| f.code == d.code) {
+                    found.push(d);
+                }
+            }
+        }
+        found
     }
 }
 
-/// Every name `--set` accepts for `file`.
-fn candidates(file: &ast::File) -> Vec<String> {
-    let mut names: Vec<String> = file
-        .items
+/// The names of the file-level `let`s.
+fn file_lets(file: &ast::File) -> Vec<String> {
+    file.items
         .iter()
         .filter_map(|item| match item {
             ast::TopItem::Let(binding) => Some(binding.name.text.clone()),
             ast::TopItem::Scenario(_) => None,
         })
-        .collect();
-    names.push("d_max".to_owned());
-    for (block, property_lists) in OVERRIDABLE_BLOCKS {
-        for property in property_lists.iter().flat_map(|list| list.iter()) {
-            let path = format!("{block}.{property}");
-            if !names.contains(&path) {
-                names.push(path);
-            }
-        }
+        .collect()
+}
+
+/// The names swept at the top of some scenario.
+fn swept_names(file: &ast::File) -> Vec<String> {
+    file.items
+        .iter()
+        .filter_map(|item| match item {
+            ast::TopItem::Scenario(decl) => Some(decl),
+            ast::TopItem::Let(_) => None,
+        })
+        .flat_map(|decl| decl.body.items.iter())
+        .filter_map(|item| match item {
+            ast::Item::Sweep(sweep) => Some(sweep.name.text.clone()),
+            _ => None,
+        })
+        .collect()
+}
+
+/// Gives the notes of override diagnostics found while lowering the file
+/// `name` (text `text`) that file as their source.
+pub(super) fn notes_in_file(items: &mut [Diagnostic], name: &str, text: &Arc<str>) {
+    let source = OwnSource::new(name, text.clone());
+    for d in items {
+        d.notes = std::mem::take(&mut d.notes)
+            .into_iter()
+            .map(|note| note.in_source(source.clone()))
+            .collect();
     }
-    names
 }
 
 fn parse_one(set: &str, offset: usize) -> Result<Override, Diagnostic> {
@@ -152,26 +245,36 @@ fn parse_one(set: &str, offset: usize) -> Result<Override, Diagnostic> {
     let name = written_name.trim();
     let name_start = offset + (written_name.len() - written_name.trim_start().len());
     let value_offset = offset + equals + 1;
+    let value_span = Span::new(value_offset, value_offset + value_text.len());
     let expr = syntax::parse_expression(value_text).map_err(|e| {
-        let span = Span::new(e.span.start + value_offset, e.span.end + value_offset);
-        super::syntax_diagnostic(&e, span)
+        let shifted = super::SyntaxError {
+            span: shift_span(e.span, value_offset),
+            opened: e.opened.map(|open| shift_span(open, value_offset)),
+            ..e
+        };
+        super::syntax_diagnostic(&shifted, shifted.span)
     })?;
     let value = eval::evaluate(&expr, &Scope::default()).map_err(|d| shift(d, value_offset))?;
     if !value.is_finite() {
-        let span = Span::new(value_offset, value_offset + value_text.len());
-        return Err(diag::non_finite(span, value.non_finite_component()));
+        return Err(diag::non_finite(value_span, value.non_finite_component()));
     }
     Ok(Override {
         name: name.to_owned(),
         value,
+        expr,
         name_span: Span::new(name_start, name_start + name.len()),
+        value_span,
     })
+}
+
+fn shift_span(span: Span, offset: usize) -> Span {
+    Span::new(span.start + offset, span.end + offset)
 }
 
 /// Moves a diagnostic about the value text to its place in the whole line.
 fn shift(mut d: Diagnostic, offset: usize) -> Diagnostic {
     for (span, _) in &mut d.labels {
-        *span = Span::new(span.start + offset, span.end + offset);
+        *span = shift_span(*span, offset);
     }
     d
 }

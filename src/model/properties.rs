@@ -1,49 +1,12 @@
-//! Reading the properties of one leaf block (`target`, `ellipse`, …):
-//! unknown and repeated names, types, finiteness and ranges, each reported
-//! at the text it concerns.
+//! Reading the properties of one leaf block (`target`, `ellipse`, …)
+//! against its [`schema::Block`]: unknown and repeated names, types, units,
+//! finiteness, ranges and defaults, each reported at the text it concerns.
 
 use super::diagnostics::{self as diag, Diagnostic};
 use super::eval::{self, Scope, Value};
+use super::schema::{self, DefaultValue, Unit, ValueType};
 use super::Span;
-use crate::syntax::ast::{Block, Item};
-
-/// What a numeric property must satisfy.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Range {
-    Any,
-    Positive,
-    NonNegative,
-    /// A semi-axis or radius of an obstacle: at least [`MIN_OBSTACLE_SIZE`].
-    ObstacleSize,
-}
-
-/// The smallest semi-axis an obstacle may have. The control law evaluates
-/// `1/a²`, which overflows to infinity below about 1.5e-154 and turns the
-/// run into NaN; this bound keeps well clear of that.
-pub const MIN_OBSTACLE_SIZE: f64 = 1e-150;
-
-impl Range {
-    fn admits(self, x: f64) -> bool {
-        match self {
-            Range::Any => true,
-            Range::Positive => x > 0.0,
-            Range::NonNegative => x >= 0.0,
-            Range::ObstacleSize => x >= MIN_OBSTACLE_SIZE,
-        }
-    }
-    /// What a rejected value `x` should have been.
-    fn requirement(self, x: f64) -> &'static str {
-        match self {
-            Range::Any => "finite",
-            Range::Positive => "> 0",
-            Range::ObstacleSize if x <= 0.0 => "> 0",
-            Range::ObstacleSize => {
-                "≥ 1e-150 (navsim computes 1/a², which overflows below 1.5e-154)"
-            }
-            Range::NonNegative => "≥ 0",
-        }
-    }
-}
+use crate::syntax::ast::{AngleUnit, Block, Expr, Item};
 
 /// A property as written: its value (absent when evaluating it failed and
 /// was reported), the span of the value and of the whole `name = value`.
@@ -54,11 +17,11 @@ pub struct Written {
     pub span: Span,
 }
 
-/// The properties of one block, read and checked against the names it knows.
+/// The properties of one block, read and checked against its schema.
 pub struct Properties<'b> {
     block: &'b Block,
+    schema: &'static schema::Block,
     context: String,
-    known: &'static [&'static str],
     written: Vec<Option<Written>>,
     /// Known names that an unknown one was reported as a likely typo of:
     /// their absence is not reported a second time.
@@ -67,14 +30,15 @@ pub struct Properties<'b> {
 
 impl<'b> Properties<'b> {
     /// Reads `block`'s properties; `context` names the block in messages
-    /// ("`target`"). Anything that is not a known property is reported.
+    /// ("`target`"). Anything that is not a property of `schema` is reported.
     pub fn read(
         block: &'b Block,
+        schema: &'static schema::Block,
         context: String,
-        known: &'static [&'static str],
         scope: &Scope,
         report: &mut dyn FnMut(Diagnostic),
     ) -> Self {
+        let known = schema.property_names();
         let mut written: Vec<Option<Written>> = vec![None; known.len()];
         let mut suggested: Vec<&'static str> = Vec::new();
         for item in &block.body.items {
@@ -108,7 +72,7 @@ impl<'b> Properties<'b> {
                     property.name.span,
                     name,
                     &context,
-                    known,
+                    &known,
                 ));
                 continue;
             };
@@ -116,13 +80,8 @@ impl<'b> Properties<'b> {
                 report(diag::duplicate_property(property.span, first.span, name));
                 continue;
             }
-            let value = match eval::finite(&property.value, scope) {
-                Ok(value) => Some(value),
-                Err(d) => {
-                    report(d);
-                    None
-                }
-            };
+            let spec = &schema.properties[index];
+            let value = evaluate(&property.value, spec, scope, report);
             written[index] = Some(Written {
                 value,
                 value_span: property.value.span,
@@ -131,8 +90,8 @@ impl<'b> Properties<'b> {
         }
         Properties {
             block,
+            schema,
             context,
-            known,
             written,
             suggested,
         }
@@ -143,10 +102,15 @@ impl<'b> Properties<'b> {
         &self.context
     }
 
+    pub fn schema(&self) -> &'static schema::Block {
+        self.schema
+    }
+
     fn index(&self, name: &str) -> usize {
-        self.known
+        self.schema
+            .properties
             .iter()
-            .position(|k| *k == name)
+            .position(|p| p.name == name)
             .unwrap_or_else(|| panic!("`{name}` is not a property of {}", self.context))
     }
 
@@ -155,16 +119,21 @@ impl<'b> Properties<'b> {
         self.written[self.index(name)].as_ref()
     }
 
-    /// Replaces (or supplies) a property's value, for `--set` overrides; the
-    /// value is checked like a written one, at `span`.
-    pub fn override_value(&mut self, name: &str, value: Value, span: Span) {
+    /// Replaces (or supplies) a property's value, for `--set` overrides
+    /// (checked against the schema already); returns the value it replaced.
+    pub fn override_value(&mut self, name: &str, value: Value) -> Option<Value> {
         let index = self.index(name);
-        let prop_span = self.written[index].as_ref().map_or(span, |w| w.span);
+        let header = self.block.header_span();
+        let (replaced, value_span, span) = match &self.written[index] {
+            Some(w) => (w.value, w.value_span, w.span),
+            None => (None, header, header),
+        };
         self.written[index] = Some(Written {
             value: Some(value),
-            value_span: span,
-            span: prop_span,
+            value_span,
+            span,
         });
+        replaced
     }
 
     /// The span to point at for this property: its value if written, else
@@ -174,126 +143,162 @@ impl<'b> Properties<'b> {
             .map_or_else(|| self.block.header_span(), |w| w.value_span)
     }
 
-    /// `Ok(None)` when absent; `Err(())` when present but wrong (reported).
+    /// The value as written, checked against its type and range; `Ok(None)`
+    /// when absent; `Err(())` when present but wrong (reported).
+    fn checked(&self, name: &str, report: &mut dyn FnMut(Diagnostic)) -> Result<Option<Value>, ()> {
+        let Some(written) = self.written(name) else {
+            return Ok(None);
+        };
+        let spec = &self.schema.properties[self.index(name)];
+        match written.value {
+            None => Err(()),
+            Some(value) => match check_value(spec, value, written.value_span) {
+                Ok(()) => Ok(Some(value)),
+                Err(d) => {
+                    report(d);
+                    Err(())
+                }
+            },
+        }
+    }
+
+    /// What an unwritten property is: its default, or its absence reported
+    /// when it is required.
+    fn unwritten(&self, name: &str, report: &mut dyn FnMut(Diagnostic)) -> Result<Option<f64>, ()> {
+        match self.schema.properties[self.index(name)].default {
+            DefaultValue::Value(x) => Ok(Some(x)),
+            DefaultValue::Absent { .. } => Ok(None),
+            DefaultValue::Required { example } => {
+                if !self.suggested.contains(&name) {
+                    report(diag::missing_property(
+                        self.block.header_span(),
+                        &self.context,
+                        name,
+                        example,
+                    ));
+                }
+                Err(())
+            }
+        }
+    }
+
+    /// A number property: as written, else its default (`None` when the
+    /// schema says absent is meaningful); `Err(())` when reported.
     pub fn number(
         &self,
         name: &str,
-        range: Range,
         report: &mut dyn FnMut(Diagnostic),
     ) -> Result<Option<f64>, ()> {
-        let Some(written) = self.written(name) else {
-            return Ok(None);
-        };
-        let context = format!("`{name}`");
-        match written.value {
-            None => Err(()),
-            Some(Value::Number(x)) if range.admits(x) => Ok(Some(x)),
-            Some(Value::Number(x)) => {
-                report(diag::out_of_range(
-                    written.value_span,
-                    &context,
-                    range.requirement(x),
-                    x,
-                ));
-                Err(())
-            }
-            Some(other) => {
-                report(diag::wrong_type(
-                    written.value_span,
-                    "a number",
-                    other.type_name(),
-                    &context,
-                ));
-                Err(())
-            }
+        match self.checked(name, report)? {
+            Some(Value::Number(x)) => Ok(Some(x)),
+            // The schema's type was checked: a number property holds a number.
+            Some(Value::Pair(..)) => Err(()),
+            None => self.unwritten(name, report),
         }
     }
 
-    /// Like [`Properties::number`] for a pair, each component in `range`.
-    pub fn pair(
+    /// A number property that has a default or is required.
+    pub fn number_or_default(
         &self,
         name: &str,
-        range: Range,
-        report: &mut dyn FnMut(Diagnostic),
-    ) -> Result<Option<(f64, f64)>, ()> {
-        let Some(written) = self.written(name) else {
-            return Ok(None);
-        };
-        let context = format!("`{name}`");
-        match written.value {
-            None => Err(()),
-            Some(Value::Pair(x, y)) => {
-                for component in [x, y] {
-                    if !range.admits(component) {
-                        let what = format!("each component of `{name}`");
-                        report(diag::out_of_range(
-                            written.value_span,
-                            &what,
-                            range.requirement(component),
-                            component,
-                        ));
-                        return Err(());
-                    }
-                }
-                Ok(Some((x, y)))
-            }
-            Some(other) => {
-                report(diag::wrong_type(
-                    written.value_span,
-                    "a pair",
-                    other.type_name(),
-                    &context,
-                ));
-                Err(())
-            }
-        }
-    }
-
-    /// A number with a default.
-    pub fn number_or(
-        &self,
-        name: &str,
-        range: Range,
-        default: f64,
         report: &mut dyn FnMut(Diagnostic),
     ) -> Result<f64, ()> {
-        self.number(name, range, report)
-            .map(|x| x.unwrap_or(default))
+        self.number(name, report)?.ok_or(())
     }
 
-    /// A required number: its absence is reported.
-    pub fn required_number(
-        &self,
-        name: &str,
-        range: Range,
-        example: &str,
-        report: &mut dyn FnMut(Diagnostic),
-    ) -> Result<f64, ()> {
-        self.number(name, range, report)?
-            .ok_or_else(|| self.missing(name, example, report))
-    }
-
-    /// A required pair: its absence is reported.
-    pub fn required_pair(
-        &self,
-        name: &str,
-        range: Range,
-        example: &str,
-        report: &mut dyn FnMut(Diagnostic),
-    ) -> Result<(f64, f64), ()> {
-        self.pair(name, range, report)?
-            .ok_or_else(|| self.missing(name, example, report))
-    }
-
-    fn missing(&self, name: &str, example: &str, report: &mut dyn FnMut(Diagnostic)) {
-        if self.suggested.contains(&name) {
-            return;
+    /// A pair property (pairs are required or absent).
+    pub fn pair(&self, name: &str, report: &mut dyn FnMut(Diagnostic)) -> Result<(f64, f64), ()> {
+        match self.checked(name, report)? {
+            Some(Value::Pair(x, y)) => Ok((x, y)),
+            Some(Value::Number(_)) => Err(()),
+            None => self.unwritten(name, report).and(Err(())),
         }
-        report(diag::missing_property(
-            self.block.header_span(),
-            &self.context,
-            name,
-            example,
-        ));
+    }
+}
+
+/// Checks `value` against `spec`'s type and range; the diagnostic labels
+/// `span` (in the file, or in the `--set` line for an override).
+pub fn check_value(spec: &schema::Property, value: Value, span: Span) -> Result<(), Diagnostic> {
+    let context = format!("`{}`", spec.name);
+    let components = match (spec.value_type, value) {
+        (ValueType::Number, Value::Number(x)) => vec![x],
+        (ValueType::Pair, Value::Pair(x, y)) => vec![x, y],
+        (expected, found) => {
+            return Err(diag::wrong_type(
+                span,
+                expected.name(),
+                found.type_name(),
+                &context,
+            ))
+        }
+    };
+    let what = match spec.value_type {
+        ValueType::Number => context,
+        ValueType::Pair => format!("each component of `{}`", spec.name),
+    };
+    match components.into_iter().find(|&x| !spec.range.admits(x)) {
+        Some(x) => Err(diag::out_of_range(
+            span,
+            &what,
+            spec.range.requirement(x),
+            x,
+        )),
+        None => Ok(()),
+    }
+}
+
+/// Evaluates a property's value and checks the units written in it against
+/// the property's quantity (`deg` only on angles; a bare angle above 2π is
+/// most likely meant in degrees). `None` when something was reported.
+pub fn evaluate(
+    expr: &Expr,
+    spec: &schema::Property,
+    scope: &Scope,
+    report: &mut dyn FnMut(Diagnostic),
+) -> Option<Value> {
+    let value = match eval::finite(expr, scope) {
+        Ok(value) => value,
+        Err(d) => {
+            report(d);
+            return None;
+        }
+    };
+    let mut found = check_units(spec, expr, value, 0);
+    let failed = found.iter().any(Diagnostic::is_error);
+    found.drain(..).for_each(&mut *report);
+    (!failed).then_some(value)
+}
+
+/// The unit findings of `expr` (whose spans are shifted by `offset`, for an
+/// override's text) as the value of `spec`.
+pub fn check_units(
+    spec: &schema::Property,
+    expr: &Expr,
+    value: Value,
+    offset: usize,
+) -> Vec<Diagnostic> {
+    let units = eval::written_units(expr);
+    let shift = |span: Span| Span::new(span.start + offset, span.end + offset);
+    if spec.unit != Unit::Angle {
+        return units
+            .into_iter()
+            .map(|(unit, span)| {
+                let written = match unit {
+                    AngleUnit::Degrees => "deg",
+                    AngleUnit::Radians => "rad",
+                };
+                diag::angle_unit_on_quantity(shift(span), spec.name, written, spec.unit.name())
+            })
+            .collect();
+    }
+    match value {
+        Value::Number(x) if units.is_empty() && x.abs() > std::f64::consts::TAU => {
+            vec![diag::angle_looks_like_degrees(
+                shift(expr.span),
+                spec.name,
+                x,
+            )]
+        }
+        _ => Vec::new(),
     }
 }

@@ -236,14 +236,17 @@ pub enum SolverSettings {
 impl Default for SolverSettings {
     fn default() -> Self {
         SolverSettings::Rk4 {
-            dt: 0.01,
-            t_max: 1000.0,
-            tolerance: 1e-3,
+            dt: SolverSettings::DEFAULT_DT,
+            t_max: SolverSettings::DEFAULT_T_MAX,
+            tolerance: SolverSettings::DEFAULT_TOLERANCE,
         }
     }
 }
 
 impl SolverSettings {
+    pub const DEFAULT_DT: f64 = 0.01;
+    pub const DEFAULT_T_MAX: f64 = 1000.0;
+    pub const DEFAULT_TOLERANCE: f64 = 1e-3;
     pub const DEFAULT_RTOL: f64 = 1e-8;
     pub const DEFAULT_ATOL: f64 = 1e-10;
 

@@ -4,25 +4,41 @@
 //! instances are their product, in declaration order with the last sweep
 //! varying fastest, and each is lowered like a scenario of its own with the
 //! names bound at the place of their `sweep`.
+//!
+//! `--set NAME=VALUE` on a swept name pins its sweep to that one value; a
+//! `--set` of a property whose written value varies with a sweep is an
+//! error ([`defeated`]): every instance would run with the override while
+//! its name promised the swept value.
 
 use super::diagnostics::{self as diag, Diagnostic};
-use super::eval::{self, Scope};
-use super::{Span, SweepValue};
+use super::eval::{self, Scope, Value};
+use super::{CompileOptions, Span, SweepValue};
 use crate::syntax::ast::{self, Item, SweepValues};
 
 /// The most instances one scenario's sweeps may produce.
 pub const MAX_SWEEP_INSTANCES: usize = 100_000;
 
+/// One `sweep NAME in …` and its values.
+#[derive(Debug, Clone)]
+pub struct Swept {
+    pub name: String,
+    pub values: Vec<f64>,
+    /// The swept name in its `sweep`, for labels.
+    pub span: Span,
+}
+
 /// The values of every sweep of `decl`, in order (empty when it has none);
 /// `None` when something was reported. Sweep values may use file-level
-/// names and the scenario's `let`s above them, not other swept names.
+/// names and the scenario's `let`s above them, not other swept names; a
+/// sweep pinned by `--set` has the one value.
 pub fn sweeps(
     decl: &ast::ScenarioDecl,
     file_scope: &Scope,
+    options: &CompileOptions,
     diagnostics: &mut Vec<Diagnostic>,
-) -> Option<Vec<(String, Vec<f64>)>> {
+) -> Option<Vec<Swept>> {
     let mut scope = file_scope.clone();
-    let mut sweeps: Vec<(String, Vec<f64>, Span)> = Vec::new();
+    let mut sweeps: Vec<Swept> = Vec::new();
     let mut ok = true;
     let mut instances: usize = 1;
     for item in &decl.body.items {
@@ -33,16 +49,17 @@ pub fn sweeps(
                 Err(_) => scope.poison(&binding.name.text),
             },
             Item::Sweep(sweep) => {
-                if let Some((_, _, first)) = sweeps.iter().find(|s| s.0 == sweep.name.text) {
+                if let Some(first) = sweeps.iter().find(|s| s.name == sweep.name.text) {
                     diagnostics.push(diag::duplicate_sweep(
                         sweep.name.span,
-                        *first,
+                        first.span,
                         &sweep.name.text,
                     ));
                     ok = false;
                     continue;
                 }
-                match values(sweep, &scope) {
+                let pinned = options.sweep_override(&sweep.name.text).map(|x| vec![x]);
+                match pinned.map_or_else(|| values(sweep, &scope), Ok) {
                     Ok(values) => {
                         instances = instances.saturating_mul(values.len());
                         if instances > MAX_SWEEP_INSTANCES {
@@ -50,7 +67,11 @@ pub fn sweeps(
                                 .push(diag::too_many_instances(sweep.span, MAX_SWEEP_INSTANCES));
                             return None;
                         }
-                        sweeps.push((sweep.name.text.clone(), values, sweep.name.span));
+                        sweeps.push(Swept {
+                            name: sweep.name.text.clone(),
+                            values,
+                            span: sweep.name.span,
+                        });
                     }
                     Err(d) => {
                         diagnostics.push(d);
@@ -61,18 +82,13 @@ pub fn sweeps(
             _ => {}
         }
     }
-    ok.then(|| {
-        sweeps
-            .into_iter()
-            .map(|(name, values, _)| (name, values))
-            .collect()
-    })
+    ok.then_some(sweeps)
 }
 
 /// Every combination of the sweeps' values, the last sweep fastest.
-pub fn instances(sweeps: &[(String, Vec<f64>)]) -> Vec<Vec<SweepValue>> {
+pub fn instances(sweeps: &[Swept]) -> Vec<Vec<SweepValue>> {
     let mut instances = vec![Vec::new()];
-    for (name, values) in sweeps {
+    for Swept { name, values, .. } in sweeps {
         instances = instances
             .into_iter()
             .flat_map(|prefix: Vec<SweepValue>| {
@@ -88,6 +104,49 @@ pub fn instances(sweeps: &[(String, Vec<f64>)]) -> Vec<Vec<SweepValue>> {
             .collect();
     }
     instances
+}
+
+/// The values each lowered instance's `--set` properties replaced.
+pub type Replaced = (Vec<SweepValue>, Vec<(String, Option<Value>)>);
+
+/// An error for each `--set` property whose replaced (written) value
+/// differs between two instances: the override defeats the sweep that
+/// makes it differ. It points at the override, with a note at the sweep.
+pub fn defeated(
+    sweeps: &[Swept],
+    replaced: &[Replaced],
+    options: &CompileOptions,
+) -> Vec<Diagnostic> {
+    let Some(((first_instance, first_values), rest)) = replaced.split_first() else {
+        return Vec::new();
+    };
+    let mut found = Vec::new();
+    for (index, (path, written)) in first_values.iter().enumerate() {
+        let differing = rest
+            .iter()
+            .find(|(_, values)| values.get(index).map(|v| &v.1) != Some(written));
+        let Some((instance, _)) = differing else {
+            continue;
+        };
+        let varied = first_instance
+            .iter()
+            .zip(instance)
+            .position(|(a, b)| a.value != b.value);
+        let (Some(varied), Some(span)) = (varied, options.span_of(path)) else {
+            continue;
+        };
+        let sweep = &sweeps[varied];
+        let note = diag::file_note(
+            sweep.span,
+            &format!("`{path}` varies with the sweep of `{}`", sweep.name),
+            "the instances are named after this sweep",
+        );
+        found.push(diag::with_note(
+            diag::override_defeats_sweep(span, path, &sweep.name),
+            note,
+        ));
+    }
+    found
 }
 
 /// `fig1[d=0.5,speed=2]`, or just `fig1` without sweeps.

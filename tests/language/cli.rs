@@ -3,7 +3,7 @@
 use std::io::Write;
 use std::process::{Command, Output, Stdio};
 
-fn navsim(args: &[&str], stdin: Option<&str>) -> Output {
+pub(super) fn navsim(args: &[&str], stdin: Option<&str>) -> Output {
     let mut child = Command::new(env!("CARGO_BIN_EXE_navsim"))
         .args(args)
         .env_remove("NO_COLOR")
@@ -24,7 +24,7 @@ fn navsim(args: &[&str], stdin: Option<&str>) -> Output {
     child.wait_with_output().expect("navsim finishes")
 }
 
-fn code(output: &Output) -> i32 {
+pub(super) fn code(output: &Output) -> i32 {
     output.status.code().expect("exit code")
 }
 

@@ -1,0 +1,611 @@
+//! Lowering: syntax tree → typed scenarios.
+//!
+//! This file is the walk: it goes through each scenario's body in order
+//! with a [`Scope`], evaluating `let`s, unrolling `for` loops and binding
+//! the values of one sweep instance, reads every block's properties
+//! against the schema (`schema.rs`) with the `--set` overrides applied, and
+//! hands them to the block's builder, one file per block kind beside this
+//! one. Geometry is checked afterwards, in `validate.rs`, on scenarios that
+//! lowered without error.
+
+mod obstacle;
+mod robot;
+mod solver;
+mod target;
+mod workspace;
+
+use std::collections::HashMap;
+
+use super::diagnostics::{self as diag, Diagnostic};
+use super::eval::{self, Scope, Value};
+use super::properties::{self, Properties};
+use super::schema;
+use super::{
+    CompileOptions, Obstacle, Robot, SolverSettings, Span, SweepValue, Target, Vec2, Workspace,
+};
+use crate::syntax::ast::{self, Block, BlockArgument, Body, Ident, Item};
+
+/// The most obstacles one scenario may have after unrolling.
+pub const MAX_OBSTACLES: usize = 1_000_000;
+/// The most iterations one `for` loop may run.
+pub const MAX_LOOP_ITERATIONS: usize = 1_000_000;
+/// The most items unrolling may visit in one scenario, over all its loops.
+pub const MAX_UNROLLED_ITEMS: usize = 4_000_000;
+
+/// Where a builder reports what is wrong.
+type Report<'r> = &'r mut dyn FnMut(Diagnostic);
+
+/// Where the robot's and target's values came from, for geometry labels.
+#[derive(Debug, Clone, Copy)]
+pub struct RobotSpans {
+    pub start: Span,
+    pub link: Span,
+    pub max_extension: Span,
+}
+
+/// A scenario that lowered without error, with the spans validation needs.
+#[derive(Debug, Clone)]
+pub struct Lowered {
+    /// Each `--set` property path applied, with the value it replaced
+    /// (`None` where the file left it to its default): the sweep check
+    /// compares these across instances.
+    pub replaced: Vec<(String, Option<Value>)>,
+    pub robot: Robot,
+    pub robot_spans: RobotSpans,
+    pub target: Target,
+    pub target_span: Span,
+    pub d_max: f64,
+    pub obstacles: Vec<Obstacle>,
+    /// Each obstacle's block header (`ellipse "big"`), for labels that
+    /// should not quote the whole block.
+    pub obstacle_headers: Vec<Span>,
+    pub workspace: Option<(Workspace, Span)>,
+    pub solver: SolverSettings,
+}
+
+/// Something already reported stops the current item; unrolling limits stop
+/// the whole scenario.
+enum Stop {
+    Item,
+    Scenario,
+}
+
+struct Builder<'a> {
+    options: &'a CompileOptions,
+    diagnostics: &'a mut Vec<Diagnostic>,
+    /// Problems of the overrides with this file, pointing into `--set`.
+    override_problems: &'a mut Vec<Diagnostic>,
+    replaced: Vec<(String, Option<Value>)>,
+    errors_before: usize,
+    d_max: Option<(Option<f64>, Span)>,
+    robot: Option<(Option<(Robot, RobotSpans)>, Span)>,
+    target: Option<(Option<(Target, Span)>, Span)>,
+    workspace: Option<(Option<Workspace>, Span)>,
+    solver: Option<(Option<SolverSettings>, Span)>,
+    obstacles: Vec<Obstacle>,
+    obstacle_headers: Vec<Span>,
+    unrolled_items: usize,
+    loop_depth: usize,
+}
+
+/// Lowers one scenario body in `scope` (the file's lets and this instance's
+/// sweep values); `None` when something was reported (into `diagnostics`,
+/// or into `override_problems` for a `--set` that does not fit the file).
+pub fn scenario(
+    decl: &ast::ScenarioDecl,
+    scope: &mut Scope,
+    sweep_values: &[SweepValue],
+    options: &CompileOptions,
+    diagnostics: &mut Vec<Diagnostic>,
+    override_problems: &mut Vec<Diagnostic>,
+) -> Option<Lowered> {
+    let errors_before = diagnostics.len();
+    let override_problems_before = override_problems.len();
+    let mut builder = Builder {
+        options,
+        diagnostics,
+        override_problems,
+        replaced: Vec::new(),
+        errors_before,
+        d_max: None,
+        robot: None,
+        target: None,
+        workspace: None,
+        solver: None,
+        obstacles: Vec::new(),
+        obstacle_headers: Vec::new(),
+        unrolled_items: 0,
+        loop_depth: 0,
+    };
+    // A swept name is visible in the whole scenario, wherever its `sweep`
+    // stands.
+    for swept in sweep_values {
+        scope.bind(&swept.name, Value::Number(swept.value));
+    }
+    let completed = builder.body(&decl.body, scope);
+    let lowered = builder.finish(decl, completed.is_ok());
+    lowered.filter(|_| override_problems.len() == override_problems_before)
+}
+
+impl Builder<'_> {
+    fn report(&mut self, diagnostic: Diagnostic) {
+        self.diagnostics.push(diagnostic);
+    }
+
+    fn body(&mut self, body: &Body, scope: &mut Scope) -> Result<(), Stop> {
+        for item in &body.items {
+            self.unrolled_items += 1;
+            if self.unrolled_items > MAX_UNROLLED_ITEMS {
+                self.report(diag::unrolling_too_large(
+                    item_span(item),
+                    MAX_UNROLLED_ITEMS,
+                ));
+                return Err(Stop::Scenario);
+            }
+            match self.item(item, scope) {
+                Ok(()) | Err(Stop::Item) => {}
+                Err(Stop::Scenario) => return Err(Stop::Scenario),
+            }
+        }
+        Ok(())
+    }
+
+    fn item(&mut self, item: &Item, scope: &mut Scope) -> Result<(), Stop> {
+        match item {
+            Item::Let(binding) => {
+                eval::bind_let(binding, scope, &mut |d| self.diagnostics.push(d));
+                Ok(())
+            }
+            Item::Sweep(sweep) => {
+                if self.loop_depth > 0 {
+                    self.report(diag::sweep_in_loop(sweep.span));
+                    return Err(Stop::Item);
+                }
+                Ok(())
+            }
+            Item::For(for_loop) => self.unroll(for_loop, scope),
+            Item::Property(property) => {
+                self.scenario_property(property, scope);
+                Ok(())
+            }
+            Item::Block(block) => self.block(block, scope),
+        }
+    }
+
+    fn unroll(&mut self, for_loop: &ast::ForLoop, scope: &mut Scope) -> Result<(), Stop> {
+        let start = self.loop_bound(&for_loop.start, scope)?;
+        let end = self.loop_bound(&for_loop.end, scope)?;
+        let range_span = Span::new(for_loop.start.span.start, for_loop.end.span.end);
+        if end <= start {
+            self.report(diag::empty_range(range_span, start, end));
+            return Err(Stop::Item);
+        }
+        let count = end - start;
+        if count > MAX_LOOP_ITERATIONS as f64 {
+            self.report(diag::range_too_large(
+                range_span,
+                count,
+                MAX_LOOP_ITERATIONS,
+            ));
+            return Err(Stop::Item);
+        }
+        self.loop_depth += 1;
+        let mut result = Ok(());
+        // Bounds are integers below 2^53 in magnitude here, so counting in
+        // f64 is exact.
+        let mut i = start;
+        while i < end {
+            let mark = scope.mark();
+            scope.bind(&for_loop.variable.text, Value::Number(i));
+            result = self.body(&for_loop.body, scope);
+            scope.truncate(mark);
+            if result.is_err() {
+                break;
+            }
+            i += 1.0;
+        }
+        self.loop_depth -= 1;
+        result
+    }
+
+    fn loop_bound(&mut self, expr: &ast::Expr, scope: &Scope) -> Result<f64, Stop> {
+        let value = eval::number(expr, scope, "a `for` bound").map_err(|d| {
+            self.report(d);
+            Stop::Item
+        })?;
+        if !value.is_finite() {
+            self.report(diag::non_finite(expr.span, value));
+            return Err(Stop::Item);
+        }
+        if value.fract() != 0.0 || value.abs() > 9.0e15 {
+            self.report(diag::non_integer_range(expr.span, value));
+            return Err(Stop::Item);
+        }
+        Ok(value)
+    }
+
+    fn scenario_property(&mut self, property: &ast::Property, scope: &Scope) {
+        let name = property.name.text.as_str();
+        let own = scenario_schema();
+        let Some(spec) = own.property(name) else {
+            self.report(unknown_scenario_property(property, &own.property_names()));
+            return;
+        };
+        if let Some((_, first)) = self.d_max {
+            self.report(diag::duplicate_property(property.span, first, name));
+            return;
+        }
+        let mut report = |d| self.diagnostics.push(d);
+        let written = properties::evaluate(&property.value, spec, scope, &mut report);
+        let value = match self.options.property_override(name) {
+            Some(value) => {
+                self.replaced.push((own.override_path(name), written));
+                Some(value)
+            }
+            None => written,
+        };
+        let d_max = value.and_then(|value| self.number_in_range(spec, value, property.value.span));
+        self.d_max = Some((d_max, property.span));
+    }
+
+    /// `value` as a number of `spec`'s range; what is wrong is reported at
+    /// `span`.
+    fn number_in_range(
+        &mut self,
+        spec: &schema::Property,
+        value: Value,
+        span: Span,
+    ) -> Option<f64> {
+        match (properties::check_value(spec, value, span), value) {
+            (Ok(()), Value::Number(x)) => Some(x),
+            (Err(d), _) => {
+                self.report(d);
+                None
+            }
+            (Ok(()), Value::Pair(..)) => None,
+        }
+    }
+
+    fn block(&mut self, block: &Block, scope: &Scope) -> Result<(), Stop> {
+        match block.kind.text.as_str() {
+            "robot" => {
+                if self.once("robot", self.robot.as_ref().map(|r| r.1), block) {
+                    let robot = self.build(block, scope, |props, report| {
+                        match props.schema().variant() {
+                            Some("rp_arm") => robot::rp_arm(props, report),
+                            _ => robot::point_mass(props, report),
+                        }
+                    });
+                    self.robot = Some((robot, block.header_span()));
+                }
+            }
+            "target" => {
+                if self.once("target", self.target.as_ref().map(|r| r.1), block) {
+                    let target = self.build(block, scope, target::target);
+                    self.target = Some((target, block.header_span()));
+                }
+            }
+            "workspace" => {
+                if self.once("workspace", self.workspace.as_ref().map(|r| r.1), block) {
+                    let workspace = self.build(block, scope, workspace::workspace);
+                    self.workspace = Some((workspace, block.span));
+                }
+            }
+            "solver" => {
+                if self.once("solver", self.solver.as_ref().map(|r| r.1), block) {
+                    let solver = self.build(block, scope, solver_settings);
+                    self.solver = Some((solver, block.header_span()));
+                }
+            }
+            "ellipse" | "circle" => {
+                let label = match &block.argument {
+                    Some(BlockArgument::Label(label)) => Some(label.text.clone()),
+                    _ => None,
+                };
+                let span = block.span;
+                let obstacle = self.build(block, scope, |props, report| {
+                    if props.schema().kind == "circle" {
+                        obstacle::circle(props, label, span, report)
+                    } else {
+                        obstacle::ellipse(props, label, span, report)
+                    }
+                });
+                if let Some(obstacle) = obstacle {
+                    if self.obstacles.len() == MAX_OBSTACLES {
+                        self.report(diag::too_many_obstacles(block.header_span(), MAX_OBSTACLES));
+                        return Err(Stop::Scenario);
+                    }
+                    self.obstacles.push(obstacle);
+                    self.obstacle_headers.push(block.header_span());
+                }
+            }
+            kind => {
+                let diagnostic = if kind == schema::SCENARIO {
+                    diag::misplaced_block(block.header_span(), kind, "a scenario")
+                } else {
+                    diag::unknown_block(
+                        block.kind.span,
+                        kind,
+                        "a scenario",
+                        &schema::scenario_block_kinds(),
+                    )
+                };
+                self.report(diagnostic);
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether this is the first block of its kind; reports a second one.
+    fn once(&mut self, kind: &str, first: Option<Span>, block: &Block) -> bool {
+        match first {
+            Some(first) => {
+                self.report(diag::duplicate_block(block.header_span(), first, kind));
+                false
+            }
+            None => true,
+        }
+    }
+
+    /// The schema of `block`: its variant's for kinds that take one
+    /// (reported when missing or unknown); reports an argument on a block
+    /// that takes none.
+    fn schema_of(&mut self, block: &Block) -> Option<&'static schema::Block> {
+        let kind = block.kind.text.as_str();
+        let variants = schema::variants(kind);
+        if variants.is_empty() {
+            let spec = schema::block(kind, None)?;
+            self.check_argument(block, spec);
+            return Some(spec);
+        }
+        match &block.argument {
+            Some(BlockArgument::Word(word)) if variants.contains(&word.text.as_str()) => {
+                schema::block(kind, Some(&word.text))
+            }
+            Some(BlockArgument::Word(word)) => {
+                self.report(if kind == "robot" {
+                    diag::unknown_robot_kind(word.span, &word.text, &variants)
+                } else {
+                    diag::unknown_solver_method(word.span, &word.text, &variants)
+                });
+                None
+            }
+            Some(BlockArgument::Label(label)) => {
+                self.report(diag::missing_block_kind(label.span, kind, &variants));
+                None
+            }
+            None => {
+                self.report(diag::missing_block_kind(block.kind.span, kind, &variants));
+                None
+            }
+        }
+    }
+
+    /// Reports an argument the block's schema does not take.
+    fn check_argument(&mut self, block: &Block, spec: &schema::Block) {
+        let kind = &block.kind.text;
+        match (&block.argument, spec.argument) {
+            (Some(BlockArgument::Label(label)), schema::Argument::None) => {
+                self.report(diag::unexpected_argument(label.span, kind, "label"));
+            }
+            (Some(BlockArgument::Word(word)), schema::Argument::None) => {
+                self.report(diag::unexpected_argument(word.span, kind, "kind"));
+            }
+            (Some(BlockArgument::Word(word)), schema::Argument::Label) => self.report(
+                diag::unexpected_argument(word.span, kind, "kind").with_help(format!(
+                    "write a label in double quotes: `{kind} \"{}\" {{ … }}`",
+                    word.text
+                )),
+            ),
+            _ => {}
+        }
+    }
+
+    /// Reads a block's properties against `spec` and applies its `--set`
+    /// overrides; `context` names the block in messages.
+    fn properties<'b>(
+        &mut self,
+        block: &'b Block,
+        spec: &'static schema::Block,
+        context: String,
+        scope: &Scope,
+    ) -> Properties<'b> {
+        let mut report = |d| self.diagnostics.push(d);
+        let mut properties = Properties::read(block, spec, context, scope, &mut report);
+        if !spec.overridable {
+            return properties;
+        }
+        for (path, span) in self.options.inapplicable(spec) {
+            let note = diag::file_note(
+                block.header_span(),
+                &format!("{} is written here", properties.context()),
+                "this block",
+            );
+            let problem = diag::override_not_applicable_to(span, path, properties.context());
+            self.override_problems.push(diag::with_note(problem, note));
+        }
+        for property in spec.properties {
+            let path = spec.override_path(property.name);
+            if let Some(value) = self.options.property_override(&path) {
+                let replaced = properties.override_value(property.name, value);
+                self.replaced.push((path, replaced));
+            }
+        }
+        properties
+    }
+
+    /// Reads `block` against its schema and builds it with `build`.
+    fn build<T>(
+        &mut self,
+        block: &Block,
+        scope: &Scope,
+        build: impl FnOnce(&Properties, Report) -> Option<T>,
+    ) -> Option<T> {
+        let spec = self.schema_of(block)?;
+        let props = self.properties(block, spec, spec.title(), scope);
+        build(&props, &mut |d| self.diagnostics.push(d))
+    }
+
+    fn finish(mut self, decl: &ast::ScenarioDecl, completed: bool) -> Option<Lowered> {
+        let header = Span::new(decl.span.start, decl.name.span.end);
+        let name = decl.name.text.as_str();
+        if completed {
+            if self.robot.is_none() {
+                self.report(diag::missing_robot(header, name));
+            }
+            if self.target.is_none() {
+                self.report(diag::missing_target(header, name));
+            }
+            if self.d_max.is_none() {
+                // `--set d_max=…` may stand in for a missing `d_max`.
+                let own = scenario_schema();
+                match self.options.property_override("d_max") {
+                    Some(value) => {
+                        self.replaced.push(("d_max".to_owned(), None));
+                        let spec = own.property("d_max")?;
+                        let d_max = self.number_in_range(spec, value, header);
+                        self.d_max = Some((d_max, header));
+                    }
+                    None => self.report(diag::missing_d_max(header, name)),
+                }
+            }
+            if self.solver.is_none() {
+                let solver = self.default_solver(header);
+                self.solver = Some((solver, header));
+            }
+        }
+        if self.diagnostics[self.errors_before..]
+            .iter()
+            .any(Diagnostic::is_error)
+        {
+            return None;
+        }
+        let (robot, robot_spans) = self.robot?.0?;
+        let (target, target_span) = self.target?.0?;
+        let d_max = self.d_max?.0?;
+        let workspace = match self.workspace {
+            Some((workspace, span)) => Some((workspace?, span)),
+            None => None,
+        };
+        let solver = self.solver?.0?;
+        Some(Lowered {
+            replaced: self.replaced,
+            robot,
+            robot_spans,
+            target,
+            target_span,
+            d_max,
+            obstacles: self.obstacles,
+            obstacle_headers: self.obstacle_headers,
+            workspace,
+            solver,
+        })
+    }
+
+    /// A scenario without a `solver` block gets `solver rk4 {}` with its
+    /// defaults, read as if written at the scenario's header (`header`), so
+    /// that `--set solver.…` is checked exactly as for a written block.
+    fn default_solver(&mut self, header: Span) -> Option<SolverSettings> {
+        let unwritten = Block {
+            kind: Ident {
+                text: "solver".to_owned(),
+                span: header,
+            },
+            argument: None,
+            body: Body {
+                items: Vec::new(),
+                open: header,
+            },
+            span: header,
+        };
+        let spec = schema::block("solver", Some("rk4"))?;
+        let context = "the default `solver rk4`".to_owned();
+        let props = self.properties(&unwritten, spec, context, &Scope::default());
+        solver::rk4(&props, &mut |d| self.diagnostics.push(d))
+    }
+}
+
+/// The scenario's own properties.
+fn scenario_schema() -> &'static schema::Block {
+    schema::block(schema::SCENARIO, None).unwrap_or(&schema::BLOCKS[0])
+}
+
+/// A property the scenario does not have; a block's name written as a
+/// property (`robot = …`) gets a hint at the block.
+fn unknown_scenario_property(property: &ast::Property, known: &[&str]) -> Diagnostic {
+    let name = property.name.text.as_str();
+    let kinds = schema::scenario_block_kinds();
+    let mut candidates: Vec<&str> = known.to_vec();
+    candidates.extend(&kinds);
+    let diagnostic = diag::unknown_property(property.name.span, name, "a scenario", known);
+    match diag::closest(name, candidates.iter().copied()) {
+        Some(block) if kinds.contains(&block) => {
+            diagnostic.with_help(format!("did you mean the block `{block} {{ … }}`?"))
+        }
+        _ => diagnostic,
+    }
+}
+
+/// A `solver` block's settings, built by its method's builder.
+fn solver_settings(props: &Properties, report: Report) -> Option<SolverSettings> {
+    match props.schema().variant() {
+        Some("dopri5") => solver::dopri5(props, report),
+        _ => solver::rk4(props, report),
+    }
+}
+
+fn vec2((x, y): (f64, f64)) -> Vec2 {
+    Vec2::new(x, y)
+}
+
+fn item_span(item: &Item) -> Span {
+    match item {
+        Item::Let(l) => l.span,
+        Item::For(f) => f.span,
+        Item::Sweep(s) => s.span,
+        Item::Property(p) => p.span,
+        Item::Block(b) => b.header_span(),
+    }
+}
+
+/// Evaluates the file-level `let`s in order (with `--set` overrides).
+pub fn file_scope(
+    file: &ast::File,
+    options: &CompileOptions,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> Scope {
+    let mut scope = Scope::default();
+    for item in &file.items {
+        let ast::TopItem::Let(binding) = item else {
+            continue;
+        };
+        if let Some(value) = options.let_override(&binding.name.text) {
+            scope.bind(&binding.name.text, value);
+            continue;
+        }
+        eval::bind_let(binding, &mut scope, &mut |d| diagnostics.push(d));
+    }
+    scope
+}
+
+/// Reports scenarios that share a name.
+pub fn duplicate_names(file: &ast::File, diagnostics: &mut Vec<Diagnostic>) {
+    let mut seen: HashMap<&str, Span> = HashMap::new();
+    for item in &file.items {
+        let ast::TopItem::Scenario(decl) = item else {
+            continue;
+        };
+        if decl.name.text.is_empty() {
+            diagnostics.push(diag::empty_scenario_name(decl.name.span));
+        }
+        if let Some(first) = seen.get(decl.name.text.as_str()) {
+            diagnostics.push(diag::duplicate_scenario(
+                decl.name.span,
+                *first,
+                &decl.name.text,
+            ));
+        } else {
+            seen.insert(&decl.name.text, decl.name.span);
+        }
+    }
+}

@@ -1,0 +1,76 @@
+//! `--set` on `check`, `compile`, `run` and `plot`, through the real binary:
+//! the same semantics and diagnostics as on `batch`.
+
+use super::cli::{code, navsim};
+
+const FIG1: &str = "examples/fig1.nav";
+
+fn stderr(output: &std::process::Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+/// A bad `--set` is a usage error (exit 2) whose diagnostic quotes the
+/// `--set` text, on every subcommand that compiles a file.
+#[test]
+fn a_bad_override_is_a_usage_error_quoting_the_override_on_every_subcommand() {
+    let plot_out = tempfile::tempdir().expect("a temporary directory");
+    let svg = plot_out.path().join("fig1.svg");
+    let svg = svg.to_str().expect("a UTF-8 path");
+    for command in [
+        vec!["check", FIG1],
+        vec!["compile", FIG1],
+        vec!["run", "--headless", FIG1],
+        vec!["plot", FIG1, "-o", svg],
+    ] {
+        for bad in ["d_max=-1", "d_max=((", "dmax=2"] {
+            let mut args = command.clone();
+            args.extend(["--set", bad]);
+            let output = navsim(&args, None);
+            let text = stderr(&output);
+            assert_eq!(code(&output), 2, "{args:?}: {text}");
+            assert!(text.contains(&format!("[--set:1:")), "{args:?}: {text}");
+            assert!(text.contains(bad), "{args:?}: {text}");
+        }
+    }
+}
+
+#[test]
+fn compile_applies_an_override() {
+    let output = navsim(&["compile", FIG1, "--set", "d_max=2.5"], None);
+    assert_eq!(code(&output), 0, "{}", stderr(&output));
+    let model: serde_json::Value = serde_json::from_slice(&output.stdout).expect("JSON");
+    assert_eq!(model["scenarios"][0]["d_max"], 2.5);
+}
+
+#[test]
+fn check_and_run_apply_an_override() {
+    let output = navsim(&["check", FIG1, "--set", "robot.speed=2"], None);
+    assert_eq!(code(&output), 0, "{}", stderr(&output));
+    // Ten simulated seconds are too few to cross the field: the override
+    // of `t_max` is what makes this run stop early.
+    let output = navsim(
+        &[
+            "run",
+            "--headless",
+            FIG1,
+            "--set",
+            "solver.t_max=10",
+            "--format",
+            "json",
+        ],
+        None,
+    );
+    assert_eq!(code(&output), 3, "{}", stderr(&output));
+    let summary = String::from_utf8_lossy(&output.stdout);
+    assert!(summary.contains("timeout"), "{summary}");
+}
+
+#[test]
+fn plot_applies_an_override() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let svg = dir.path().join("fig1.svg");
+    let svg = svg.to_str().expect("a UTF-8 path");
+    let output = navsim(&["plot", FIG1, "-o", svg, "--set", "solver.t_max=10"], None);
+    assert_eq!(code(&output), 0, "{}", stderr(&output));
+    assert!(std::fs::metadata(svg).is_ok_and(|m| m.len() > 0));
+}
