@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use super::overrides::{exit_for, SetArgs};
 use super::Exit;
 use crate::batch::inputs::{self, Input};
 use crate::model;
@@ -27,13 +28,19 @@ pub struct CheckArgs {
     /// `fig1.nav: ok, 1 scenario, 6 obstacles`, terminal or not).
     #[arg(long, short = 'q')]
     quiet: bool,
+    #[command(flatten)]
+    overrides: SetArgs,
 }
 
 pub fn run(args: CheckArgs) -> Exit {
+    let options = match args.overrides.options() {
+        Ok(options) => options,
+        Err(exit) => return exit,
+    };
     let mut worst = Exit::Success;
     for input in inputs::each(&args.paths) {
         let exit = match input {
-            Ok(input) => check(input, &args),
+            Ok(input) => check(input, &args, &options),
             Err(missing) => {
                 eprintln!("navsim check: {missing}");
                 Exit::Usage
@@ -46,7 +53,7 @@ pub fn run(args: CheckArgs) -> Exit {
 
 /// Compiles one input, prints its diagnostics (and, unless quiet, its
 /// summary line) and says how it went.
-fn check(input: Input, args: &CheckArgs) -> Exit {
+fn check(input: Input, args: &CheckArgs, options: &model::CompileOptions) -> Exit {
     let bytes = match input.bytes {
         Ok(bytes) => bytes,
         Err(error) => {
@@ -54,7 +61,7 @@ fn check(input: Input, args: &CheckArgs) -> Exit {
             return Exit::Usage;
         }
     };
-    match model::compile(&input.name, &bytes) {
+    match model::compile_with(&input.name, &bytes, options) {
         Ok(compiled) => {
             model::eprint_diagnostics(&compiled.warnings);
             if args.deny_warnings && !compiled.warnings.is_empty() {
@@ -67,7 +74,7 @@ fn check(input: Input, args: &CheckArgs) -> Exit {
         }
         Err(diagnostics) => {
             model::eprint_diagnostics(&diagnostics);
-            Exit::Invalid
+            exit_for(&diagnostics)
         }
     }
 }
@@ -109,19 +116,20 @@ fn worse(a: Exit, b: Exit) -> Exit {
 
 /// Reads and compiles one file for a subcommand, printing its diagnostics
 /// and warnings as `check` does; the error is the exit status to return.
-pub(super) fn load(path: &std::path::Path) -> Result<model::Compiled, Exit> {
+pub(super) fn load(path: &std::path::Path, overrides: &SetArgs) -> Result<model::Compiled, Exit> {
+    let options = overrides.options()?;
     let (name, bytes) = read_input(path).map_err(|message| {
         eprintln!("navsim: {message}");
         Exit::Usage
     })?;
-    match model::compile(&name, &bytes) {
+    match model::compile_with(&name, &bytes, &options) {
         Ok(compiled) => {
             model::eprint_diagnostics(&compiled.warnings);
             Ok(compiled)
         }
         Err(diagnostics) => {
             model::eprint_diagnostics(&diagnostics);
-            Err(Exit::Invalid)
+            Err(exit_for(&diagnostics))
         }
     }
 }
