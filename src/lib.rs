@@ -19,6 +19,7 @@ pub mod cli;
 pub mod dynamics;
 pub mod gen;
 pub mod model;
+pub mod number;
 pub mod plot;
 pub mod solver;
 pub mod syntax;

@@ -69,7 +69,7 @@ fn convergence_is_located_within_the_step() {
         .filter(|e| e.kind == EventKind::Converged)
         .collect();
     assert_eq!(converged.len(), 1);
-    assert!(summary.clearance.min_r.is_some());
+    assert!(summary.clearance.is_some());
     assert!(summary.audit.monotonic, "{:?}", summary.audit);
 }
 

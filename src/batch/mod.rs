@@ -24,7 +24,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 pub use atomic::{write_atomically, AtomicFile};
 pub use execute::Ending;
 pub use plan::{scenario_hash, Shard};
-pub use row::{outcome_in_words, Row, Status, NAVSIM_VERSION};
+pub use row::{Row, Status, NAVSIM_VERSION};
 pub use sinks::Tally;
 
 use crate::model::{self, CompileOptions};

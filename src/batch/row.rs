@@ -4,7 +4,7 @@ use serde::ser::SerializeMap;
 use serde::{Serialize, Serializer};
 
 use super::plan::{Entry, Invalid, Run};
-use crate::model::{SolverSettings, SweepValue, Vec2};
+use crate::model::{SolverSettings, SweepValue};
 use crate::solver::{Outcome, Summary};
 
 /// The version written into every row, so a result can be traced back.
@@ -60,10 +60,12 @@ pub struct Row {
     #[serde(serialize_with = "sweep_as_object")]
     pub sweep: Vec<SweepValue>,
     pub status: Status,
-    /// The outcome in words, or the first diagnostic of an invalid file.
+    /// The outcome in words (as `navsim run` prints it) and any warning
+    /// about the run, or the first diagnostic of an invalid file.
     pub detail: String,
     pub robot: Option<&'static str>,
-    /// The integrator and its settings, as `{"method": "rk4", "dt": …}`.
+    /// The integrator and its settings, as `{"method": "rk4", "dt": …}`
+    /// (the summary's `solver` too; here also for rows without a summary).
     pub solver: Option<SolverSettings>,
     /// Everything the engine reports about the run.
     pub summary: Option<Summary>,
@@ -75,7 +77,7 @@ pub struct Row {
 impl Row {
     pub fn finished(run_index: usize, run: &Run, summary: Summary) -> Row {
         let status = Status::of(&summary.outcome);
-        let detail = outcome_in_words(&summary);
+        let detail = detail_of(&summary);
         Row::of_run(run_index, run, status, detail, Some(summary))
     }
 
@@ -145,39 +147,13 @@ pub fn entry_label(entry: &Entry) -> (&str, &str) {
     }
 }
 
-/// The outcome in one line of words: `hit #2 at t = 3.100, (4.000, 5.000)`.
-pub fn outcome_in_words(summary: &Summary) -> String {
-    match &summary.outcome {
-        Outcome::Converged { t } => format!("converged at t = {t:.3}"),
-        Outcome::Collision {
-            name, t, position, ..
-        } => format!("hit {name} at t = {t:.3}, {}", point(*position)),
-        Outcome::Stalled {
-            t, position, name, ..
-        } => format!("stalled by {name} at t = {t:.3}, {}", point(*position)),
-        Outcome::Timeout { t } => format!(
-            "t_max = {t} reached {:.3} from the target",
-            summary.final_distance
-        ),
-        Outcome::NumericalError {
-            reason,
-            t,
-            position,
-        } => {
-            let reason = serde_json::to_value(reason)
-                .ok()
-                .and_then(|value| value.as_str().map(str::to_string))
-                .unwrap_or_default();
-            format!(
-                "numerical error ({reason}) at t = {t:.3}, {}",
-                point(*position)
-            )
-        }
+/// `collision with "wall" at t = 2.9149, (1.03913, -0.994586)`, then
+/// `; warning: left the workspace at …` when the robot did.
+fn detail_of(summary: &Summary) -> String {
+    match summary.workspace_warning() {
+        Some(warning) => format!("{}; warning: {warning}", summary.outcome),
+        None => summary.outcome.to_string(),
     }
-}
-
-fn point(position: Vec2) -> String {
-    format!("({:.3}, {:.3})", position.x, position.y)
 }
 
 /// The sweep values as one JSON object, in declaration order.

@@ -155,6 +155,8 @@ struct FlatRow<'a> {
     path_length: Option<f64>,
     min_clearance_r: Option<f64>,
     clearance_gap: Option<f64>,
+    /// When the robot first left a written workspace (empty if it did not).
+    left_workspace_t: Option<f64>,
     lyapunov_monotonic: Option<bool>,
     lyapunov_rises: Option<u64>,
     lyapunov_largest_rise: Option<f64>,
@@ -192,8 +194,11 @@ impl<'a> FlatRow<'a> {
             rejected: summary.map(|s| s.stats.rejected),
             evaluations: summary.map(|s| s.stats.evaluations),
             path_length: summary.map(|s| s.path_length),
-            min_clearance_r: summary.and_then(|s| s.clearance.min_r),
-            clearance_gap: summary.and_then(|s| s.clearance.gap),
+            min_clearance_r: summary.and_then(|s| s.clearance.as_ref()).map(|c| c.min_r),
+            clearance_gap: summary
+                .and_then(|s| s.clearance.as_ref())
+                .and_then(|c| c.gap),
+            left_workspace_t: summary.and_then(|s| s.left_workspace).map(|exit| exit.t),
             lyapunov_monotonic: summary.map(|s| s.audit.monotonic),
             lyapunov_rises: summary.map(|s| s.audit.rises),
             lyapunov_largest_rise: summary
@@ -241,7 +246,11 @@ fn cells(row: &Row) -> [String; 12] {
         summary.map_or_else(dash, |s| format!("{:.2e}", s.final_distance)),
         summary.map_or_else(dash, |s| s.stats.steps.to_string()),
         number(summary.map(|s| s.path_length)),
-        number(summary.and_then(|s| s.clearance.gap)),
+        number(
+            summary
+                .and_then(|s| s.clearance.as_ref())
+                .and_then(|c| c.gap),
+        ),
         summary.map_or_else(dash, |s| {
             if s.audit.monotonic {
                 "yes".to_string()

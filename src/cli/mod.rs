@@ -11,6 +11,7 @@ mod compile;
 mod gen;
 mod plot;
 mod run;
+pub mod trajectory;
 
 /// Exit statuses shared by every subcommand.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

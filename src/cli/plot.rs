@@ -63,7 +63,7 @@ pub fn run(args: PlotArgs) -> Exit {
     eprintln!(
         "navsim plot: {}: {}; wrote {}",
         scenario.name,
-        crate::batch::outcome_in_words(&figure.summary),
+        figure.summary.outcome,
         args.output.display()
     );
     Exit::Success

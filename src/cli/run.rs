@@ -1,19 +1,22 @@
 //! `navsim run FILE [--scenario NAME] [--headless] [--trajectory PATH|-]
-//! [--every N] [--format text|json]`.
+//! [--every N | --every-t DT] [--format text|json]`.
 //!
 //! [`run`] compiles the file, picks the scenario, then [`choose_mode`]
 //! decides between the live terminal view and a headless run that prints
-//! the summary. Exit codes: 0 converged, 1 invalid input, 2 usage or I/O
-//! error, 3 ran but did not converge.
+//! the summary. An output flag only a headless run writes (`--trajectory`,
+//! `--format`) implies `--headless`; `--every` and `--every-t` thin the
+//! trajectory and so need `--trajectory`. Exit codes: 0 converged, 1 invalid
+//! input, 2 usage or I/O error, 3 ran but did not converge.
 
 use std::fs::File;
 use std::io::{self, IsTerminal, Write};
 use std::path::PathBuf;
 
 use super::check::read_input;
+use super::trajectory::TrajectoryCsv;
 use super::Exit;
 use crate::model::{self, Scenario};
-use crate::solver::{simulate, Summary, TrajectoryCsv};
+use crate::solver::{simulate, Sampling, Summary};
 
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
@@ -27,15 +30,30 @@ pub struct RunArgs {
     #[arg(long)]
     headless: bool,
     /// Write the trajectory as CSV to PATH, or to standard output with `-`
-    /// (the summary then goes to standard error).
+    /// (the summary then goes to standard error). Implies --headless.
     #[arg(long, value_name = "PATH|-")]
     trajectory: Option<PathBuf>,
-    /// Write every N-th step to the trajectory (events and the last state always).
-    #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
-    every: u64,
-    /// How to print the summary.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    format: Format,
+    /// Write every N-th solver step to the trajectory (events and the last
+    /// state always).
+    #[arg(long, value_name = "N", requires = "trajectory", value_parser = clap::value_parser!(u64).range(1..))]
+    every: Option<u64>,
+    /// Write the trajectory at t = 0, DT, 2·DT, … (interpolated with the
+    /// solver's dense output), instead of at the solver's steps (events and
+    /// the last state always).
+    #[arg(long, value_name = "DT", requires = "trajectory", conflicts_with = "every", value_parser = positive_time)]
+    every_t: Option<f64>,
+    /// How to print the summary (default text). Implies --headless.
+    #[arg(long, value_enum)]
+    format: Option<Format>,
+}
+
+/// `--every-t`: a positive, finite time.
+fn positive_time(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(dt) if dt.is_finite() && dt > 0.0 => Ok(dt),
+        Ok(_) => Err("must be a positive time, e.g. 0.1".to_owned()),
+        Err(error) => Err(format!("{error}: expected a number, e.g. 0.1")),
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -53,22 +71,39 @@ pub enum Mode {
     Headless,
 }
 
-/// Interactive only on a terminal, without `--headless`, and when standard
-/// output is not carrying the trajectory.
-pub fn choose_mode(headless: bool, trajectory_to_stdout: bool, stdout_is_terminal: bool) -> Mode {
-    if headless || trajectory_to_stdout || !stdout_is_terminal {
+/// Interactive only on a terminal, without `--headless`, and when no output
+/// only a headless run writes (a trajectory, a summary format) was asked
+/// for: such a flag implies `--headless`, never silently does nothing.
+pub fn choose_mode(headless: bool, headless_output: bool, stdout_is_terminal: bool) -> Mode {
+    if headless || headless_output || !stdout_is_terminal {
         Mode::Headless
     } else {
         Mode::Interactive
     }
 }
 
+impl RunArgs {
+    fn asks_for_headless_output(&self) -> bool {
+        self.trajectory.is_some() || self.format.is_some()
+    }
+
+    fn trajectory_to_stdout(&self) -> bool {
+        self.trajectory
+            .as_deref()
+            .is_some_and(|p| p.as_os_str() == "-")
+    }
+
+    fn sampling(&self) -> Sampling {
+        self.every_t.map_or(Sampling::Steps, Sampling::Uniform)
+    }
+}
+
 pub fn run(args: RunArgs) -> Exit {
-    let to_stdout = args
-        .trajectory
-        .as_deref()
-        .is_some_and(|p| p.as_os_str() == "-");
-    let mode = choose_mode(args.headless, to_stdout, io::stdout().is_terminal());
+    let mode = choose_mode(
+        args.headless,
+        args.asks_for_headless_output(),
+        io::stdout().is_terminal(),
+    );
     // Compiled before the terminal view opens, so diagnostics print normally.
     let (name, mut scenarios, index) = match load(&args, mode) {
         Ok(loaded) => loaded,
@@ -113,7 +148,7 @@ fn load(args: &RunArgs, mode: Mode) -> Result<(String, Vec<Scenario>, usize), Ex
                 .unwrap_or_default();
             eprintln!(
                 "navsim: {name} has no scenario \"{wanted}\"{hint}; it has: {}",
-                names.join(", ")
+                listed(&names)
             );
             Exit::Usage
         })?,
@@ -126,19 +161,46 @@ fn load(args: &RunArgs, mode: Mode) -> Result<(String, Vec<Scenario>, usize), Ex
             eprintln!(
                 "navsim: {name} has {} scenarios; choose one with --scenario NAME: {}",
                 names.len(),
-                names.join(", ")
+                listed(&names)
             );
+            if args.format == Some(Format::Json) {
+                print_json(&serde_json::json!({ "file": name, "scenarios": names }));
+            }
             return Err(Exit::Usage);
         }
     };
     Ok((name, scenarios, index))
 }
 
+/// At most this many scenario names in a message.
+const LISTED_NAMES: usize = 10;
+
+/// `a, b, c` — or the first [`LISTED_NAMES`] and `… and 9990 more`, with
+/// where the whole list is.
+fn listed(names: &[&str]) -> String {
+    if names.len() <= LISTED_NAMES {
+        return names.join(", ");
+    }
+    format!(
+        "{}, … and {} more (--format json prints them all)",
+        names[..LISTED_NAMES].join(", "),
+        names.len() - LISTED_NAMES
+    )
+}
+
+/// Pretty JSON and a newline on standard output.
+fn print_json(value: &impl serde::Serialize) {
+    match serde_json::to_string_pretty(value) {
+        Ok(json) => println!("{json}"),
+        Err(error) => eprintln!("navsim: cannot write JSON: {error}"),
+    }
+}
+
 fn headless(args: &RunArgs, scenario: &Scenario) -> Exit {
     let summary = match &args.trajectory {
         None => simulate(scenario, &mut ()),
         Some(path) if path.as_os_str() == "-" => {
-            match simulate_to_csv(scenario, io::stdout().lock(), args.every) {
+            match simulate_to_csv(scenario, io::stdout().lock(), args) {
                 Ok(summary) => summary,
                 Err(error) => return io_error("standard output", &error),
             }
@@ -148,13 +210,13 @@ fn headless(args: &RunArgs, scenario: &Scenario) -> Exit {
                 Ok(file) => file,
                 Err(error) => return io_error(&path.display().to_string(), &error),
             };
-            match simulate_to_csv(scenario, file, args.every) {
+            match simulate_to_csv(scenario, file, args) {
                 Ok(summary) => summary,
                 Err(error) => return io_error(&path.display().to_string(), &error),
             }
         }
     };
-    let report = match args.format {
+    let report = match args.format.unwrap_or(Format::Text) {
         Format::Text => summary.to_string(),
         Format::Json => match serde_json::to_string_pretty(&summary) {
             Ok(json) => json + "\n",
@@ -164,11 +226,7 @@ fn headless(args: &RunArgs, scenario: &Scenario) -> Exit {
             }
         },
     };
-    let written = if args
-        .trajectory
-        .as_deref()
-        .is_some_and(|p| p.as_os_str() == "-")
-    {
+    let written = if args.trajectory_to_stdout() {
         io::stderr().write_all(report.as_bytes())
     } else {
         io::stdout().write_all(report.as_bytes())
@@ -185,8 +243,8 @@ fn headless(args: &RunArgs, scenario: &Scenario) -> Exit {
     }
 }
 
-fn simulate_to_csv(scenario: &Scenario, out: impl Write, every: u64) -> io::Result<Summary> {
-    let mut csv = TrajectoryCsv::new(out, every);
+fn simulate_to_csv(scenario: &Scenario, out: impl Write, args: &RunArgs) -> io::Result<Summary> {
+    let mut csv = TrajectoryCsv::new(out, args.every.unwrap_or(1), args.sampling());
     let summary = simulate(scenario, &mut csv);
     csv.close()?;
     Ok(summary)
@@ -195,4 +253,28 @@ fn simulate_to_csv(scenario: &Scenario, out: impl Write, every: u64) -> io::Resu
 fn io_error(what: &str, error: &io::Error) -> Exit {
     eprintln!("navsim: cannot write {what}: {error}");
     Exit::Usage
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_output_only_a_headless_run_writes_implies_headless() {
+        let on_a_terminal = true;
+        assert_eq!(choose_mode(false, false, on_a_terminal), Mode::Interactive);
+        assert_eq!(choose_mode(false, true, on_a_terminal), Mode::Headless);
+        assert_eq!(choose_mode(true, false, on_a_terminal), Mode::Headless);
+        assert_eq!(choose_mode(false, false, !on_a_terminal), Mode::Headless);
+    }
+
+    #[test]
+    fn long_scenario_lists_are_cut_with_a_count() {
+        let names: Vec<String> = (0..10_000).map(|i| format!("s[i={i}]")).collect();
+        let names: Vec<&str> = names.iter().map(String::as_str).collect();
+        let text = listed(&names);
+        assert!(text.len() < 200, "{text}");
+        assert!(text.ends_with("… and 9990 more (--format json prints them all)"), "{text}");
+        assert_eq!(listed(&names[..3]), "s[i=0], s[i=1], s[i=2]");
+    }
 }

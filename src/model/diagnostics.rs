@@ -12,6 +12,7 @@ use std::sync::Arc;
 use miette::{LabeledSpan, NamedSource, Severity, SourceCode};
 
 use super::Span;
+use crate::number::Sig;
 
 /// One finding in a file.
 #[derive(Debug, Clone, PartialEq)]
@@ -253,15 +254,11 @@ fn article(word: &str) -> &'static str {
     }
 }
 
-/// A number as a message shows it: to six decimals, or in scientific
+/// A number as a message shows it: six significant digits, in scientific
 /// notation when it is too small or too large for that (`1e-300`, not three
 /// hundred zeros).
 fn short(x: f64) -> String {
-    if x != 0.0 && !(1e-4..1e9).contains(&x.abs()) {
-        return format!("{x:e}");
-    }
-    let rounded = (x * 1e6).round() / 1e6;
-    format!("{rounded}")
+    Sig(x).to_string()
 }
 
 // ---------------------------------------------------------------- input --
@@ -836,6 +833,25 @@ pub fn target_in_sensing_zone(target: Span, obstacle: Span, name: &str) -> Diagn
     .label(target, "target centre")
     .label(obstacle, "sensing zone of this obstacle")
     .help("the robot turns away from obstacles near the target; lower `d_max` or move the target")
+}
+
+pub fn too_many_steps(solver: Span, dt: f64, t_max: f64, cap: u64) -> Diagnostic {
+    Diagnostic::warning(
+        "navsim::too_many_steps",
+        format!(
+            "rk4 with dt = {} needs {} steps to reach t_max = {}, more than the solver's cap of {}",
+            short(dt),
+            short(t_max / dt),
+            short(t_max),
+            short(cap as f64)
+        ),
+    )
+    .label(solver, "this solver")
+    .help(format!(
+        "raise `dt` or lower `t_max` so that t_max / dt stays below {}: otherwise the run ends in a `step_limit` numerical error at t = {}",
+        short(cap as f64),
+        short(cap as f64 * dt)
+    ))
 }
 
 pub fn outside_workspace(point: Span, workspace: Span, which: &str) -> Diagnostic {

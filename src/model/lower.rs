@@ -76,6 +76,8 @@ pub struct Lowered {
     pub obstacle_headers: Vec<Span>,
     pub workspace: Option<(Workspace, Span)>,
     pub solver: SolverSettings,
+    /// The `solver` block (the scenario's header when it has none).
+    pub solver_span: Span,
 }
 
 /// Something already reported stops the current item; unrolling limits stop
@@ -657,7 +659,8 @@ impl Builder<'_> {
             Some((workspace, span)) => Some((workspace?, span)),
             None => None,
         };
-        let solver = self.solver?.0?;
+        let (solver, solver_span) = self.solver?;
+        let solver = solver?;
         Some(Lowered {
             robot,
             robot_spans,
@@ -668,6 +671,7 @@ impl Builder<'_> {
             obstacle_headers: self.obstacle_headers,
             workspace,
             solver,
+            solver_span,
         })
     }
 

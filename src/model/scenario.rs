@@ -246,6 +246,9 @@ impl Default for SolverSettings {
 impl SolverSettings {
     pub const DEFAULT_RTOL: f64 = 1e-8;
     pub const DEFAULT_ATOL: f64 = 1e-10;
+    /// The solver's default cap on integrator steps (`solver::Limits`),
+    /// here so that validation can warn when `t_max / dt` exceeds it.
+    pub const MAX_STEPS: u64 = 100_000_000;
 
     pub fn t_max(&self) -> f64 {
         match self {

@@ -3,12 +3,13 @@
 //! Errors: the robot starting inside an (inflated) obstacle or at the
 //! target, the target inside an obstacle, and the arm's reach. Warnings:
 //! overlapping obstacles (the paper's Assumption 1), the target inside a
-//! sensing zone, start or target outside the workspace.
+//! sensing zone, start or target outside the workspace, more rk4 steps than
+//! the solver's cap.
 
 use super::diagnostics::{self as diag, Diagnostic};
 use super::geometry::{self, Ellipse};
 use super::lower::Lowered;
-use super::{Obstacle, Robot, Span, Vec2, Workspace};
+use super::{Obstacle, Robot, SolverSettings, Span, Vec2, Workspace};
 
 /// At most this many overlapping pairs are reported one by one; the rest
 /// are counted in one more warning.
@@ -92,6 +93,7 @@ pub fn check(
     }
     warn_overlaps(scenario, scenario_span, report);
     warn_sensing_zones(scenario, report);
+    warn_step_cap(scenario, report);
     let workspace = match &scenario.workspace {
         Some((workspace, span)) => {
             for (point, which, point_span) in [
@@ -149,6 +151,21 @@ fn warn_sensing_zones(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) {
             scenario.obstacle_headers[index],
             &obstacle.display_name(index),
         ));
+    }
+}
+
+/// rk4 takes `t_max / dt` steps to reach `t_max`: more than the solver's
+/// cap means the run ends in a `step_limit` error, possibly after minutes.
+fn warn_step_cap(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) {
+    if let SolverSettings::Rk4 { dt, t_max, .. } = scenario.solver {
+        if t_max / dt > SolverSettings::MAX_STEPS as f64 {
+            report(diag::too_many_steps(
+                scenario.solver_span,
+                dt,
+                t_max,
+                SolverSettings::MAX_STEPS,
+            ));
+        }
     }
 }
 

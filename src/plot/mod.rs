@@ -22,7 +22,7 @@ pub struct Figure {
 pub fn plot(scenario: &Scenario) -> Result<Figure, String> {
     let mut trace = Trace::default();
     let summary = solver::simulate(scenario, &mut trace);
-    let outcome = crate::batch::outcome_in_words(&summary);
+    let outcome = summary.outcome.to_string();
     let svg = render(scenario, &trace.points(), &Caption { outcome: &outcome })?;
     Ok(Figure { svg, summary })
 }

@@ -5,9 +5,10 @@ use std::time::Instant;
 
 use super::audit::Auditor;
 use super::integrator::{Advance, Integrator};
-use super::observer::Observer;
+use super::names::ObstacleNames;
+use super::observer::{Observer, Sampling};
 use super::outcome::{Event, EventKind, NumericalIssue, Outcome, Sample};
-use super::summary::{Clearance, Stats, Summary};
+use super::summary::{Clearance, Stats, Summary, WorkspaceExit};
 use super::Limits;
 use crate::dynamics::law::{self, beta};
 use crate::dynamics::{Evaluation, ObstacleId, State, System};
@@ -61,15 +62,35 @@ impl StallWatch {
     }
 }
 
+/// Where the uniform samples of [`Sampling::Uniform`] stand.
+#[derive(Debug, Clone, Copy)]
+struct UniformClock {
+    interval: f64,
+    /// The index `k` of the next sample time `k · interval`.
+    next: u64,
+}
+
+impl UniformClock {
+    fn next_time(&self) -> f64 {
+        self.next as f64 * self.interval
+    }
+}
+
 pub(crate) struct Driver<'a, Sys: System, O: Observer> {
     sys: &'a Sys,
     scenario: &'a Scenario,
+    names: ObstacleNames,
     observer: &'a mut O,
     wants_steps: bool,
+    /// `None` when samples follow the accepted steps.
+    uniform: Option<UniformClock>,
+    /// The time of the last sample sent, so no instant is sent twice.
+    last_sample_t: Option<f64>,
     max_steps: u64,
     stats: Stats,
     path_length: f64,
     time_to_target: Option<f64>,
+    left_workspace: Option<WorkspaceExit>,
     audit: Auditor,
     closest: Option<Closest>,
     stall: StallWatch,
@@ -87,15 +108,26 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
     ) -> Self {
         let start = sys.position(&sys.initial_state());
         let initial_distance = (start - sys.target()).norm();
+        let uniform = match observer.sampling() {
+            // `t = 0` is sent before the first step.
+            Sampling::Uniform(interval) if interval > 0.0 => {
+                Some(UniformClock { interval, next: 1 })
+            }
+            Sampling::Uniform(_) | Sampling::Steps => None,
+        };
         Driver {
             sys,
             scenario,
+            names: ObstacleNames::new(scenario),
             wants_steps: observer.wants_steps(),
+            uniform,
+            last_sample_t: None,
             observer,
             max_steps: limits.max_steps,
             stats: Stats::default(),
             path_length: 0.0,
             time_to_target: None,
+            left_workspace: None,
             audit: Auditor::new(
                 law::lyapunov(start, sys.target()),
                 sys.target(),
@@ -124,6 +156,8 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         self.record(&here);
         self.emit_sample(&here);
         let outcome = self.integrate(integrator, &mut here);
+        // Uniform samples end on a grid time; the final state comes last.
+        self.emit_sample(&here);
         let summary = self.summary(outcome, &here, started.elapsed().as_secs_f64());
         self.observer.finish(&summary);
         summary
@@ -138,7 +172,6 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             return self.collide(here, obstacle);
         }
         if here.distance <= self.scenario.target.radius {
-            self.time_to_target = Some(0.0);
             self.emit_event(EventKind::EnteredTarget, here);
         }
         if here.distance <= self.scenario.solver.tolerance() {
@@ -167,14 +200,16 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
                         return outcome;
                     }
                     if last {
-                        return Outcome::Timeout { t: here.t };
+                        return Outcome::Timeout {
+                            t: here.t,
+                            distance: here.distance,
+                        };
                     }
                     if let Some(nearest) = self.stall.stalled(here) {
                         return Outcome::Stalled {
+                            obstacle: self.names.get(nearest),
                             t: here.t,
                             position: here.position,
-                            nearest,
-                            name: self.obstacle_name(nearest),
                         };
                     }
                 }
@@ -208,7 +243,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
     ) -> Option<Outcome> {
         self.find_events(integrator, here, &next);
         if self.pending.is_empty() {
-            self.advance_to(here, next);
+            self.advance_to(integrator, here, next);
             return None;
         }
         self.pending.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -223,18 +258,16 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         let mut last_point = next;
         for &(tau, kind) in &pending {
             let at = self.point_within(integrator, here, tau).unwrap_or(next);
-            if kind == EventKind::EnteredTarget && self.time_to_target.is_none() {
-                self.time_to_target = Some(at.t);
-            }
+            self.emit_uniform_samples(integrator, here, &at);
             self.emit_event(kind, &at);
             last_point = at;
         }
         self.pending = pending;
         if converged_at.is_some() {
-            self.advance_to(here, last_point);
+            self.advance_to(integrator, here, last_point);
             return Some(Outcome::Converged { t: here.t });
         }
-        self.advance_to(here, next);
+        self.advance_to(integrator, here, next);
         None
     }
 
@@ -253,11 +286,52 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         Some(self.point(here.t + tau, y, eval))
     }
 
-    fn advance_to(&mut self, here: &mut Point<Sys::State>, next: Point<Sys::State>) {
+    /// Moves from `here` to `next` within the current step, sending the
+    /// samples on the way.
+    fn advance_to<I: Integrator<Sys>>(
+        &mut self,
+        integrator: &I,
+        here: &mut Point<Sys::State>,
+        next: Point<Sys::State>,
+    ) {
+        self.emit_uniform_samples(integrator, here, &next);
         self.path_length += (next.position - here.position).norm();
         *here = next;
         self.record(here);
-        self.emit_sample(here);
+        if self.uniform.is_none() {
+            self.emit_sample(here);
+        }
+    }
+
+    /// The uniform samples due after `from` up to `to` (both in the current
+    /// step), from the integrator's dense output; `to` itself when it falls
+    /// on a sample time. Sampling is output, not work: it is not counted in
+    /// the run's statistics.
+    fn emit_uniform_samples<I: Integrator<Sys>>(
+        &mut self,
+        integrator: &I,
+        from: &Point<Sys::State>,
+        to: &Point<Sys::State>,
+    ) {
+        if !self.wants_steps {
+            return;
+        }
+        while let Some(t) = self.uniform.map(|clock| clock.next_time()) {
+            if t > to.t {
+                break;
+            }
+            if let Some(clock) = &mut self.uniform {
+                clock.next += 1;
+            }
+            if t == to.t {
+                self.emit_sample(to);
+            } else if let Ok(y) =
+                integrator.state_within(self.sys, t - from.t, &mut Stats::default())
+            {
+                let eval = self.sys.evaluate(&y);
+                self.emit_sample(&self.point(t, y, eval));
+            }
+        }
     }
 
     /// Audit and clearance bookkeeping for an accepted point.
@@ -420,8 +494,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
     fn collide(&mut self, here: &Point<Sys::State>, obstacle: ObstacleId) -> Outcome {
         self.emit_event(EventKind::Collision { obstacle }, here);
         Outcome::Collision {
-            obstacle,
-            name: self.obstacle_name(obstacle),
+            obstacle: self.names.get(obstacle),
             t: here.t,
             position: here.position,
         }
@@ -432,18 +505,6 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             reason,
             t: here.t,
             position: here.position,
-        }
-    }
-
-    fn obstacle_name(&self, obstacle: ObstacleId) -> String {
-        match obstacle {
-            ObstacleId::Ellipse(l) => self
-                .scenario
-                .obstacles
-                .get(l)
-                .map_or_else(|| format!("#{l}"), |o| o.display_name(l)),
-            ObstacleId::Link => "link".to_owned(),
-            ObstacleId::MaxExtension => "max_extension".to_owned(),
         }
     }
 
@@ -472,13 +533,29 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
     }
 
     fn emit_sample(&mut self, here: &Point<Sys::State>) {
-        if self.wants_steps {
+        if self.wants_steps && self.last_sample_t != Some(here.t) {
+            self.last_sample_t = Some(here.t);
             let sample = self.sample(here);
             self.observer.step(&sample);
         }
     }
 
+    /// Sends the event, noting in the summary what it changes there.
     fn emit_event(&mut self, kind: EventKind, at: &Point<Sys::State>) {
+        match kind {
+            EventKind::EnteredTarget if self.time_to_target.is_none() => {
+                self.time_to_target = Some(at.t);
+            }
+            EventKind::LeftWorkspace
+                if self.scenario.workspace.explicit && self.left_workspace.is_none() =>
+            {
+                self.left_workspace = Some(WorkspaceExit {
+                    t: at.t,
+                    position: at.position,
+                });
+            }
+            _ => {}
+        }
         let event = Event {
             kind,
             sample: self.sample(at),
@@ -487,29 +564,19 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
     }
 
     fn summary(&self, outcome: Outcome, here: &Point<Sys::State>, wall_time: f64) -> Summary {
-        let clearance = match self.closest {
-            Some(c) => Clearance {
-                min_r: Some(c.min_r),
-                obstacle: Some(c.obstacle),
-                name: Some(self.obstacle_name(c.obstacle)),
-                t: Some(c.t),
-                position: Some(c.position),
-                gap: self.sys.gap(c.position, c.obstacle),
-            },
-            None => Clearance {
-                min_r: None,
-                obstacle: None,
-                name: None,
-                t: None,
-                position: None,
-                gap: None,
-            },
-        };
+        let clearance = self.closest.map(|c| Clearance {
+            min_r: c.min_r,
+            obstacle: self.names.get(c.obstacle),
+            t: c.t,
+            position: c.position,
+            gap: self.sys.gap(c.position, c.obstacle),
+        });
         Summary {
             scenario: self.scenario.name.clone(),
             robot: self.scenario.robot.kind_name().to_owned(),
-            solver: self.scenario.solver.method_name().to_owned(),
+            solver: self.scenario.solver.clone(),
             outcome,
+            left_workspace: self.left_workspace,
             time_to_target: self.time_to_target,
             final_time: here.t,
             final_position: here.position,

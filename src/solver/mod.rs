@@ -19,7 +19,12 @@
 //!   [`Sample`] per accepted step ([`Observer::step`]), each located
 //!   [`Event`] in time order, and the [`Summary`] ([`Observer::finish`]).
 //!   `()` observes nothing, `(A, B)` feeds two observers, `&mut O` works,
-//!   [`Recorder`] keeps everything in memory, [`TrajectoryCsv`] writes CSV.
+//!   [`Recorder`] keeps everything in memory (the trajectory CSV is a
+//!   front-end's observer: `cli::trajectory`). [`Observer::sampling`] asks
+//!   for samples at uniform times instead of at the accepted steps.
+//! * Outputs name obstacles through one map, [`ObstacleNames`], as an
+//!   [`ObstacleRef`]; [`Outcome`], [`NumericalIssue`] and [`ObstacleRef`]
+//!   each have the one `Display` every front-end prints.
 //! * Every run ends with exactly one [`Outcome`]; nothing loops forever
 //!   ([`Limits::max_steps`]).
 
@@ -27,20 +32,19 @@ mod audit;
 mod dopri5;
 mod driver;
 mod integrator;
+mod names;
 mod observer;
 mod outcome;
 mod report;
 mod rk4;
 mod summary;
-mod trajectory;
 
 pub use audit::{Audit, Rise};
 pub use driver::EVENT_TIME_TOLERANCE;
-pub use observer::{Observer, Recorder};
-pub use outcome::{Event, EventKind, NumericalIssue, Outcome, Sample};
-pub use report::Sig;
-pub use summary::{Clearance, Stats, Summary};
-pub use trajectory::TrajectoryCsv;
+pub use names::{ObstacleKind, ObstacleNames, ObstacleRef};
+pub use observer::{Observer, Recorder, Sampling};
+pub use outcome::{Event, EventKind, Headline, NumericalIssue, Outcome, Sample};
+pub use summary::{Clearance, Stats, Summary, WorkspaceExit};
 
 use crate::dynamics::{PointMassSystem, RpArmSystem, System};
 use crate::model::{Robot, Scenario, SolverSettings};
@@ -52,8 +56,9 @@ use rk4::Rk4;
 #[derive(Debug, Clone, PartialEq)]
 pub struct Limits {
     /// Hard cap on integrator steps, accepted plus rejected, after which the
-    /// run ends as `numerical_error` (`step_limit`). Default 100 000 000:
-    /// ten times the largest benchmark, a few minutes at most.
+    /// run ends as `numerical_error` (`step_limit`). Default
+    /// [`SolverSettings::MAX_STEPS`] (10⁸: ten times the largest benchmark,
+    /// a few minutes at most), which `navsim check` warns about in advance.
     pub max_steps: u64,
     /// Length of the stall window, in free-space time constants
     /// `‖x(0) − e‖ / |v0|` (in free space the distance falls by a factor `e`
@@ -72,7 +77,7 @@ pub struct Limits {
 impl Default for Limits {
     fn default() -> Self {
         Limits {
-            max_steps: 100_000_000,
+            max_steps: SolverSettings::MAX_STEPS,
             stall_window: 1.0,
             stall_progress: 1e-3,
             min_step: 1e-10,

@@ -8,16 +8,49 @@ use super::outcome::{Event, Sample};
 use super::summary::Summary;
 use crate::model::Scenario;
 
+/// When [`Observer::step`] is called.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Sampling {
+    /// After every accepted step (the default): the integrator's own grid,
+    /// uneven for dopri5.
+    #[default]
+    Steps,
+    /// At `t = 0, dt, 2·dt, …` (`k·dt`, not a running sum), with states from
+    /// the integrator's dense output (dopri5's interpolant, rk4's step of the
+    /// shorter size), and at the end. Sampling does not count as work in
+    /// [`super::Stats`].
+    Uniform(f64),
+}
+
+impl Sampling {
+    /// What two observers watching one run get: uniform samples win over
+    /// steps (an observer that wants uniform times must get them), and of
+    /// two intervals the finer.
+    fn either(self, other: Sampling) -> Sampling {
+        match (self, other) {
+            (Sampling::Uniform(a), Sampling::Uniform(b)) => Sampling::Uniform(a.min(b)),
+            (Sampling::Uniform(dt), _) | (_, Sampling::Uniform(dt)) => Sampling::Uniform(dt),
+            (Sampling::Steps, Sampling::Steps) => Sampling::Steps,
+        }
+    }
+}
+
 pub trait Observer {
     /// False when [`step`](Self::step) ignores its samples: the solver then
     /// skips building them (the summary is computed either way).
     fn wants_steps(&self) -> bool {
         true
     }
+    /// When [`step`](Self::step) is called: see [`Sampling`].
+    fn sampling(&self) -> Sampling {
+        Sampling::Steps
+    }
     fn start(&mut self, _scenario: &Scenario) {}
-    /// After every accepted step, and once at `t = 0` and at the end.
+    /// Once at `t = 0`, then as [`sampling`](Self::sampling) says, and once
+    /// at the end (never twice for one instant).
     fn step(&mut self, _sample: &Sample) {}
-    /// Each located event, in time order, before the sample of its step.
+    /// Each located event, in time order with the samples: after the
+    /// samples before it, before those after it.
     fn event(&mut self, _event: &Event) {}
     fn finish(&mut self, _summary: &Summary) {}
 }
@@ -32,6 +65,9 @@ impl Observer for () {
 impl<O: Observer + ?Sized> Observer for &mut O {
     fn wants_steps(&self) -> bool {
         (**self).wants_steps()
+    }
+    fn sampling(&self) -> Sampling {
+        (**self).sampling()
     }
     fn start(&mut self, scenario: &Scenario) {
         (**self).start(scenario)
@@ -50,6 +86,9 @@ impl<O: Observer + ?Sized> Observer for &mut O {
 impl<A: Observer, B: Observer> Observer for (A, B) {
     fn wants_steps(&self) -> bool {
         self.0.wants_steps() || self.1.wants_steps()
+    }
+    fn sampling(&self) -> Sampling {
+        self.0.sampling().either(self.1.sampling())
     }
     fn start(&mut self, scenario: &Scenario) {
         self.0.start(scenario);

@@ -1,9 +1,13 @@
 //! What a run produces: samples of the state, events, and exactly one outcome.
 
+use std::fmt::{self, Display, Formatter};
+
 use serde::Serialize;
 
+use super::names::ObstacleRef;
 use crate::dynamics::ObstacleId;
 use crate::model::Vec2;
+use crate::number::{Sig, SigPoint};
 
 /// The state of a run at one instant, as observers see it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -44,7 +48,7 @@ impl Sample {
 }
 
 /// Something that happened at a located instant.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Event {
     pub kind: EventKind,
     /// The state at the event (time located to 1e-9).
@@ -60,8 +64,7 @@ impl Event {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum EventKind {
     /// `‖x − e‖ ≤ r_t`, the target disk of Definition 1.
     EnteredTarget,
@@ -86,6 +89,34 @@ pub enum EventKind {
     LeftWorkspace,
 }
 
+impl EventKind {
+    /// `entered_target`, `converged`, `entered_sensing_zone`,
+    /// `left_sensing_zone`, `beta_switched`, `collision`, `left_workspace`:
+    /// the trajectory CSV's `event` column.
+    pub fn name(&self) -> &'static str {
+        match self {
+            EventKind::EnteredTarget => "entered_target",
+            EventKind::Converged => "converged",
+            EventKind::EnteredSensingZone { .. } => "entered_sensing_zone",
+            EventKind::LeftSensingZone { .. } => "left_sensing_zone",
+            EventKind::BetaSwitched { .. } => "beta_switched",
+            EventKind::Collision { .. } => "collision",
+            EventKind::LeftWorkspace => "left_workspace",
+        }
+    }
+
+    /// The obstacle the event is about, if any.
+    pub fn obstacle(&self) -> Option<ObstacleId> {
+        match *self {
+            EventKind::EnteredSensingZone { obstacle }
+            | EventKind::LeftSensingZone { obstacle }
+            | EventKind::BetaSwitched { obstacle, .. }
+            | EventKind::Collision { obstacle } => Some(obstacle),
+            EventKind::EnteredTarget | EventKind::Converged | EventKind::LeftWorkspace => None,
+        }
+    }
+}
+
 /// Why a run could not be integrated further.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -94,8 +125,19 @@ pub enum NumericalIssue {
     NotFinite,
     /// dopri5's step size fell below the floor.
     StepUnderflow,
-    /// The hard cap on integrator steps was reached before `t_max`.
+    /// The hard cap on integrator steps ([`super::Limits::max_steps`]) was
+    /// reached before `t_max`.
     StepLimit,
+}
+
+impl Display for NumericalIssue {
+    fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            NumericalIssue::NotFinite => "the state became NaN or infinite",
+            NumericalIssue::StepUnderflow => "the step size fell below the floor",
+            NumericalIssue::StepLimit => "the hard cap on steps was reached",
+        })
+    }
 }
 
 /// How a run ended: exactly one per run.
@@ -104,23 +146,21 @@ pub enum NumericalIssue {
 pub enum Outcome {
     /// `‖x − e‖ ≤ tolerance` at time `t`.
     Converged { t: f64 },
-    /// The robot hit `obstacle` (named as in the source) at `t`, `position`.
+    /// The robot hit `obstacle` at `t`, `position`.
     Collision {
-        obstacle: ObstacleId,
-        name: String,
+        obstacle: ObstacleRef,
         t: f64,
         position: Vec2,
     },
     /// The distance to the target stopped falling meaningfully while the
-    /// robot was held by `nearest`.
+    /// robot was held by `obstacle`, the nearest one.
     Stalled {
+        obstacle: ObstacleRef,
         t: f64,
         position: Vec2,
-        nearest: ObstacleId,
-        name: String,
     },
-    /// `t_max` reached first.
-    Timeout { t: f64 },
+    /// `t_max` reached first, `distance` from the target.
+    Timeout { t: f64, distance: f64 },
     NumericalError {
         reason: NumericalIssue,
         t: f64,
@@ -141,6 +181,49 @@ impl Outcome {
             Outcome::Stalled { .. } => "stalled",
             Outcome::Timeout { .. } => "timeout",
             Outcome::NumericalError { .. } => "numerical_error",
+        }
+    }
+}
+
+/// The outcome without its time and place: `collision with "wall"`.
+pub struct Headline<'a>(&'a Outcome);
+
+impl Outcome {
+    /// What happened, without when and where: for a status line that shows
+    /// the time already. The full [`Display`] starts with it.
+    pub fn headline(&self) -> Headline<'_> {
+        Headline(self)
+    }
+}
+
+impl Display for Headline<'_> {
+    fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
+        match self.0 {
+            Outcome::Converged { .. } => f.write_str("converged"),
+            Outcome::Collision { obstacle, .. } => write!(f, "collision with {obstacle}"),
+            Outcome::Stalled { obstacle, .. } => write!(f, "stalled by {obstacle}"),
+            Outcome::Timeout { .. } => f.write_str("timeout"),
+            Outcome::NumericalError { reason, .. } => write!(f, "numerical error ({reason})"),
+        }
+    }
+}
+
+/// The outcome in one line, as every front-end shows it: the
+/// [`headline`](Outcome::headline), then when and where —
+/// `collision with "wall" at t = 2.9149, (1.03913, -0.994586)`.
+impl Display for Outcome {
+    fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
+        write!(f, "{} at t = ", self.headline())?;
+        match self {
+            Outcome::Converged { t } => write!(f, "{}", Sig(*t)),
+            Outcome::Timeout { t, distance } => {
+                write!(f, "{} (t_max), {} from the target", Sig(*t), Sig(*distance))
+            }
+            Outcome::Collision { t, position, .. }
+            | Outcome::Stalled { t, position, .. }
+            | Outcome::NumericalError { t, position, .. } => {
+                write!(f, "{}, {}", Sig(*t), SigPoint(*position))
+            }
         }
     }
 }

@@ -1,73 +1,82 @@
-//! The text form of a [`Summary`], as `navsim run` prints it.
+//! The text form of a [`Summary`], as `navsim run` prints it: one row per
+//! fact, numbers as [`Sig`], the outcome in its one wording
+//! ([`Outcome`]'s `Display`) and a note on what it means or what to change.
 
 use std::fmt::{self, Display, Formatter};
 
 use super::outcome::{NumericalIssue, Outcome};
 use super::summary::Summary;
-use crate::model::Vec2;
+use crate::model::SolverSettings;
+use crate::number::{Sig, SigPoint};
 
-/// A number to 6 significant digits, without trailing zeros.
-pub struct Sig(pub f64);
-
-impl Display for Sig {
-    fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
-        let x = self.0;
-        if x == 0.0 || !x.is_finite() {
-            return write!(f, "{x}");
-        }
-        let magnitude = x.abs().log10().floor();
-        if !(-4.0..6.0).contains(&magnitude) {
-            return write!(f, "{x:.5e}");
-        }
-        let decimals = (5.0 - magnitude).max(0.0) as usize;
-        let text = format!("{x:.decimals$}");
-        let text = if text.contains('.') {
-            text.trim_end_matches('0').trim_end_matches('.')
-        } else {
-            &text
+impl Summary {
+    /// What the outcome means for the paper's claims, or what to change to
+    /// get further; `None` for a convergence.
+    pub fn note(&self) -> Option<String> {
+        let note = match &self.outcome {
+            Outcome::Converged { .. } => return None,
+            Outcome::Collision { .. } => {
+                "the paper's promise of collision-free convergence fails here".to_owned()
+            }
+            Outcome::Stalled { .. } => "the distance to the target stopped falling, a trap the paper's stability claim does not foresee".to_owned(),
+            Outcome::Timeout { .. } => format!(
+                "raise `t_max` (now {}) to let the run go on",
+                Sig(self.solver.t_max())
+            ),
+            Outcome::NumericalError { reason, .. } => numerical_advice(*reason, &self.solver),
         };
-        f.write_str(text)
+        Some(note)
+    }
+
+    /// The warning about leaving a written workspace, if the robot did.
+    pub fn workspace_warning(&self) -> Option<String> {
+        self.left_workspace.map(|exit| {
+            format!(
+                "left the workspace at t = {}, {}",
+                Sig(exit.t),
+                SigPoint(exit.position)
+            )
+        })
     }
 }
 
-struct Point(Vec2);
-
-impl Display for Point {
-    fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
-        write!(f, "({}, {})", Sig(self.0.x), Sig(self.0.y))
-    }
-}
-
-fn describe_outcome(outcome: &Outcome) -> String {
-    match outcome {
-        Outcome::Converged { t } => format!("converged at t = {}", Sig(*t)),
-        Outcome::Collision {
-            name, t, position, ..
-        } => format!(
-            "collision with {name} at t = {}, {}: the paper's promise of collision-free convergence fails here",
-            Sig(*t),
-            Point(*position)
+/// What to change after a numerical error, in the solver's own terms.
+fn numerical_advice(reason: NumericalIssue, solver: &SolverSettings) -> String {
+    match (reason, solver) {
+        (NumericalIssue::StepLimit, SolverSettings::Rk4 { dt, t_max, .. }) => format!(
+            "rk4 needs t_max / dt = {} steps: raise `dt` or lower `t_max`",
+            Sig(t_max / dt)
         ),
-        Outcome::Stalled {
-            name, t, position, ..
-        } => format!(
-            "stalled at {} by {name} (t = {}): the distance to the target stopped falling, a trap the paper's stability claim does not foresee",
-            Point(*position),
-            Sig(*t)
-        ),
-        Outcome::Timeout { t } => format!("timeout: t_max = {} reached before converging", Sig(*t)),
-        Outcome::NumericalError {
-            reason,
-            t,
-            position,
-        } => {
-            let why = match reason {
-                NumericalIssue::NotFinite => "the state became NaN or infinite",
-                NumericalIssue::StepUnderflow => "the step size fell below the floor",
-                NumericalIssue::StepLimit => "the hard cap on steps was reached",
-            };
-            format!("numerical error at t = {}, {}: {why}", Sig(*t), Point(*position))
+        (NumericalIssue::StepLimit, SolverSettings::Dopri5 { .. }) => {
+            "loosen `rtol` / `atol` or lower `t_max`".to_owned()
         }
+        (NumericalIssue::StepUnderflow, _) => {
+            "loosen `rtol` / `atol`, or use `solver rk4`".to_owned()
+        }
+        (NumericalIssue::NotFinite, SolverSettings::Rk4 { .. }) => "lower `dt`".to_owned(),
+        (NumericalIssue::NotFinite, SolverSettings::Dopri5 { .. }) => {
+            "tighten `rtol` / `atol`".to_owned()
+        }
+    }
+}
+
+/// `rk4, dt = 0.01, t_max = 100, tolerance = 0.001`.
+struct Settings<'a>(&'a SolverSettings);
+
+impl Display for Settings<'_> {
+    fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
+        match self.0 {
+            SolverSettings::Rk4 { dt, .. } => write!(f, "rk4, dt = {}", Sig(*dt))?,
+            SolverSettings::Dopri5 { rtol, atol, .. } => {
+                write!(f, "dopri5, rtol = {}, atol = {}", Sig(*rtol), Sig(*atol))?
+            }
+        }
+        write!(
+            f,
+            ", t_max = {}, tolerance = {}",
+            Sig(self.0.t_max()),
+            Sig(self.0.tolerance())
+        )
     }
 }
 
@@ -77,8 +86,14 @@ impl Display for Summary {
             |f: &mut Formatter<'_>, key: &str, value: &dyn Display| writeln!(f, "{key:<16}{value}");
         row(f, "scenario", &self.scenario)?;
         row(f, "robot", &self.robot)?;
-        row(f, "solver", &self.solver)?;
-        row(f, "outcome", &describe_outcome(&self.outcome))?;
+        row(f, "solver", &Settings(&self.solver))?;
+        row(f, "outcome", &self.outcome)?;
+        if let Some(note) = self.note() {
+            row(f, "note", &note)?;
+        }
+        if let Some(warning) = self.workspace_warning() {
+            row(f, "warning", &warning)?;
+        }
         let target = match self.time_to_target {
             Some(t) => format!("{} (entered the target disk)", Sig(t)),
             None => "never entered the target disk".to_owned(),
@@ -90,7 +105,7 @@ impl Display for Summary {
             "final position",
             &format!(
                 "{}, distance {} from the target",
-                Point(self.final_position),
+                SigPoint(self.final_position),
                 Sig(self.final_distance)
             ),
         )?;
@@ -104,26 +119,21 @@ impl Display for Summary {
             ),
         )?;
         row(f, "path length", &Sig(self.path_length))?;
-        let clearance = &self.clearance;
-        let clearance_text = match (
-            clearance.min_r,
-            &clearance.name,
-            clearance.t,
-            clearance.position,
-        ) {
-            (Some(r), Some(name), Some(t), Some(p)) => {
+        let clearance_text = match &self.clearance {
+            Some(clearance) => {
                 let gap = clearance
                     .gap
                     .map(|g| format!(", Euclidean gap {}", Sig(g)))
                     .unwrap_or_default();
                 format!(
-                    "min R = {} to {name} at t = {}, {}{gap}",
-                    Sig(r),
-                    Sig(t),
-                    Point(p)
+                    "min R = {} to {} at t = {}, {}{gap}",
+                    Sig(clearance.min_r),
+                    clearance.obstacle,
+                    Sig(clearance.t),
+                    SigPoint(clearance.position)
                 )
             }
-            _ => "never entered a sensing zone".to_owned(),
+            None => "never entered a sensing zone".to_owned(),
         };
         row(f, "clearance", &clearance_text)?;
         let audit = &self.audit;
@@ -137,7 +147,7 @@ impl Display for Summary {
                 audit.rises,
                 Sig(rise.amount),
                 Sig(rise.t),
-                Point(rise.position)
+                SigPoint(rise.position)
             ),
         };
         row(f, "lyapunov", &audit_text)?;

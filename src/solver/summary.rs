@@ -1,21 +1,25 @@
 //! The record of a finished run, as printed by `navsim run` and written by
-//! `navsim batch`.
+//! `navsim batch`: one schema for both (documented in docs/engine.md).
 
 use serde::Serialize;
 
 use super::audit::Audit;
+use super::names::ObstacleRef;
 use super::outcome::Outcome;
-use crate::dynamics::ObstacleId;
-use crate::model::Vec2;
+use crate::model::{SolverSettings, Vec2};
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Summary {
     pub scenario: String,
     /// `point_mass` or `rp_arm`.
     pub robot: String,
-    /// `rk4` or `dopri5`.
-    pub solver: String,
+    /// The integrator and all its settings: `{"method": "rk4", "dt": …}`.
+    pub solver: SolverSettings,
     pub outcome: Outcome,
+    /// When and where the robot first left a written `workspace`: a warning,
+    /// not an outcome (the law does not know the workspace, so the run goes
+    /// on). `None` when it stayed inside, or when the workspace was derived.
+    pub left_workspace: Option<WorkspaceExit>,
     /// When the robot first entered the target disk (radius `r_t`).
     pub time_to_target: Option<f64>,
     pub final_time: f64,
@@ -25,10 +29,19 @@ pub struct Summary {
     pub stats: Stats,
     /// Length of the polyline through the accepted steps.
     pub path_length: f64,
-    pub clearance: Clearance,
+    /// `None` when the robot never entered a sensing zone: outside every
+    /// zone the law does not look at obstacles.
+    pub clearance: Option<Clearance>,
     pub audit: Audit,
     /// Seconds spent integrating (not compiling or printing).
     pub wall_time: f64,
+}
+
+/// When the robot crossed the workspace boundary outwards, and where.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct WorkspaceExit {
+    pub t: f64,
+    pub position: Vec2,
 }
 
 /// Integrator work.
@@ -45,13 +58,12 @@ pub struct Stats {
 pub struct Clearance {
     /// The minimum over time and obstacles of `R_l` (for the arm's artificial
     /// obstacles: the distance measure `r`, `r_max − r`), over the obstacles
-    /// whose sensing zone the robot was in. `None` when it never entered one:
-    /// outside every sensing zone the law does not look at obstacles.
-    pub min_r: Option<f64>,
-    pub obstacle: Option<ObstacleId>,
-    pub name: Option<String>,
-    pub t: Option<f64>,
-    pub position: Option<Vec2>,
-    /// The Euclidean distance from that position to the (inflated) obstacle.
+    /// whose sensing zone the robot was in.
+    pub min_r: f64,
+    pub obstacle: ObstacleRef,
+    pub t: f64,
+    pub position: Vec2,
+    /// The Euclidean distance from that position to the (inflated) obstacle
+    /// (`None` for the arm's artificial obstacles).
     pub gap: Option<f64>,
 }

@@ -4,9 +4,10 @@
 use std::sync::mpsc::{self, Receiver, Sender};
 use std::thread;
 
-use crate::dynamics::ObstacleId;
 use crate::model::Scenario;
-use crate::solver::{simulate, Event, EventKind, Observer, Outcome, Sample, Summary};
+use crate::solver::{
+    simulate, Event, EventKind, ObstacleNames, Observer, Outcome, Sample, Summary,
+};
 
 use super::app::Launcher;
 use super::trace::{Feed, Severity, TraceEnd, TraceEvent};
@@ -41,7 +42,7 @@ pub fn simulate_to_feed(scenario: &Scenario) -> Receiver<Feed> {
 /// Sends a thinned stream of samples, every event, and the outcome.
 pub struct EngineFeed {
     sender: Sender<Feed>,
-    names: Vec<String>,
+    names: ObstacleNames,
     /// Samples are kept one per time bucket of this length.
     bucket: f64,
     last_bucket: Option<i64>,
@@ -53,12 +54,7 @@ impl EngineFeed {
     pub fn new(scenario: &Scenario, sender: Sender<Feed>) -> EngineFeed {
         EngineFeed {
             sender,
-            names: scenario
-                .obstacles
-                .iter()
-                .enumerate()
-                .map(|(index, obstacle)| obstacle.display_name(index))
-                .collect(),
+            names: ObstacleNames::new(scenario),
             bucket: scenario.solver.t_max() / MAX_SAMPLES,
             last_bucket: None,
             pending: None,
@@ -89,28 +85,16 @@ impl EngineFeed {
         }
     }
 
-    fn name(&self, obstacle: ObstacleId) -> String {
-        match obstacle {
-            ObstacleId::Ellipse(l) => self
-                .names
-                .get(l)
-                .cloned()
-                .unwrap_or_else(|| format!("#{l}")),
-            ObstacleId::Link => "the arm's link".into(),
-            ObstacleId::MaxExtension => "the arm's extension limit".into(),
-        }
-    }
-
     fn describe(&self, kind: &EventKind) -> (String, Severity) {
         match *kind {
             EventKind::EnteredTarget => ("entered the target disk".into(), Severity::Success),
             EventKind::Converged => ("converged".into(), Severity::Success),
             EventKind::EnteredSensingZone { obstacle } => (
-                format!("entered the sensing zone of {}", self.name(obstacle)),
+                format!("entered the sensing zone of {}", self.names.get(obstacle)),
                 Severity::Info,
             ),
             EventKind::LeftSensingZone { obstacle } => (
-                format!("left the sensing zone of {}", self.name(obstacle)),
+                format!("left the sensing zone of {}", self.names.get(obstacle)),
                 Severity::Info,
             ),
             EventKind::BetaSwitched { obstacle, beta } => {
@@ -118,13 +102,13 @@ impl EngineFeed {
                 (
                     format!(
                         "β of {} switched to {beta:+} (turns {turn})",
-                        self.name(obstacle)
+                        self.names.get(obstacle)
                     ),
                     Severity::Info,
                 )
             }
             EventKind::Collision { obstacle } => (
-                format!("collision with {}", self.name(obstacle)),
+                format!("collision with {}", self.names.get(obstacle)),
                 Severity::Problem,
             ),
             EventKind::LeftWorkspace => ("left the workspace".into(), Severity::Problem),
@@ -160,35 +144,35 @@ impl Observer for EngineFeed {
 
     fn finish(&mut self, summary: &Summary) {
         self.flush_pending();
-        let (outcome, severity) = match &summary.outcome {
-            Outcome::Converged { .. } => ("converged".to_string(), Severity::Success),
-            Outcome::Collision { name, .. } => {
-                (format!("collision with {name}"), Severity::Problem)
-            }
-            Outcome::Stalled { name, .. } => {
-                (format!("stalled, held by {name}"), Severity::Problem)
-            }
-            Outcome::Timeout { .. } => ("timeout: t_max reached".to_string(), Severity::Problem),
-            Outcome::NumericalError { reason, .. } => {
-                (format!("numerical error ({reason:?})"), Severity::Problem)
-            }
-        };
         // Events already announce convergence and collisions; the other
-        // endings get their line in the log here.
+        // endings get their line in the log here, in the engine's words.
         if matches!(
             summary.outcome,
             Outcome::Stalled { .. } | Outcome::Timeout { .. } | Outcome::NumericalError { .. }
         ) {
             self.send(Feed::Event(TraceEvent {
                 t: summary.final_time,
-                text: outcome.clone(),
-                severity,
+                text: summary.outcome.to_string(),
+                severity: Severity::Problem,
             }));
         }
-        self.send(Feed::Finished(TraceEnd {
-            outcome,
-            severity,
-            final_time: summary.final_time,
-        }));
+        self.send(Feed::Finished(ending(summary)));
+    }
+}
+
+/// The status bar's account of how the run ended: the outcome's headline
+/// (the time is on the bar already), and the warning about leaving a
+/// written workspace, which makes even a convergence a problem to look at.
+fn ending(summary: &Summary) -> TraceEnd {
+    let headline = summary.outcome.headline().to_string();
+    let (outcome, severity) = match summary.workspace_warning() {
+        Some(warning) => (format!("{headline}; {warning}"), Severity::Problem),
+        None if summary.outcome.is_converged() => (headline, Severity::Success),
+        None => (headline, Severity::Problem),
+    };
+    TraceEnd {
+        outcome,
+        severity,
+        final_time: summary.final_time,
     }
 }

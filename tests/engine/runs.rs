@@ -88,7 +88,7 @@ fn a_trap_ends_at_the_wall_never_converged() {
             assert!((position.y + 1.0).abs() < 0.05, "{position}");
             assert!((position - v(0.0, 3.0)).norm() <= (start - v(0.0, 3.0)).norm());
             assert!(
-                summary.clearance.min_r.is_some_and(|r| r < 1e-6),
+                summary.clearance.as_ref().is_some_and(|c| c.min_r < 1e-6),
                 "{:?}",
                 summary.clearance
             );
@@ -158,7 +158,6 @@ fn zone_events_come_in_pairs_in_time_order() {
 
 #[test]
 fn the_stall_watch_reports_the_place_and_the_obstacle_holding_the_robot() {
-    use navsim::dynamics::ObstacleId;
     use navsim::solver::{simulate_with, Limits};
     // Demanding 99 % progress per free-space time constant (free space gives
     // 63 %) flags the first window that ends inside a sensing zone.
@@ -178,14 +177,13 @@ fn the_stall_watch_reports_the_place_and_the_obstacle_holding_the_robot() {
     let summary = simulate_with(&scenario, &strict, &mut ());
     let Outcome::Stalled {
         position,
-        nearest,
+        obstacle,
         t,
-        ..
     } = summary.outcome
     else {
         panic!("{:?}", summary.outcome);
     };
-    assert_eq!(nearest, ObstacleId::Ellipse(0));
+    assert_eq!((obstacle.index, obstacle.name.as_str()), (Some(0), "#0"));
     let probe = navsim::dynamics::ObstacleField::new(&scenario.obstacles, 0.0, scenario.d_max)
         .probe(0, position, scenario.target.center);
     assert!(probe.zone < 0.0, "stalled outside the zone at {position}");

@@ -1,0 +1,187 @@
+//! The trajectory as CSV (`navsim run --trajectory`): an observer, so a long
+//! run is written as it goes.
+//!
+//! Columns `t,x,y,L,dL_dt,eps,speed,min_R`, `r,theta` for the arm, then
+//! `event,obstacle,beta`. One row per instant: the first sample, every
+//! `every`-th sample, every event, and the last state. `min_R` is empty
+//! outside every sensing zone. An event row names the event
+//! ([`EventKind::name`]), the obstacle as messages name it (its label,
+//! `#index`, `link`, `max_extension`; see [`ObstacleNames`]) and, for
+//! `beta_switched`, the new `β` (`+1`, `-1`); other rows leave them empty.
+//! Events at one instant share its row, their entries joined by `;`.
+//! Numbers are written in their shortest round-trip form.
+
+use std::io::{self, Write};
+
+use serde::Serialize;
+
+use crate::model::{Robot, Scenario};
+use crate::solver::{Event, EventKind, ObstacleNames, Observer, Sample, Sampling, Summary};
+
+/// The trajectory CSV writer: `every` thins the samples, `sampling` says
+/// what a sample is (an accepted step, or a uniform time).
+pub struct TrajectoryCsv<W: Write> {
+    out: csv::Writer<W>,
+    sampling: Sampling,
+    every: u64,
+    samples: u64,
+    names: Option<ObstacleNames>,
+    /// The latest instant not yet written, so events at the same time join
+    /// it and the final state is always written.
+    pending: Option<Row>,
+    error: Option<csv::Error>,
+}
+
+/// One instant, with the events located at it.
+struct Row {
+    sample: Sample,
+    events: Vec<EventCells>,
+    /// False for a sample skipped by `every`: written only if it is the last.
+    due: bool,
+}
+
+struct EventCells {
+    event: &'static str,
+    obstacle: String,
+    beta: String,
+}
+
+/// A CSV cell: a number (empty when absent) or text.
+#[derive(Serialize)]
+#[serde(untagged)]
+enum Cell<'a> {
+    Number(Option<f64>),
+    Text(&'a str),
+}
+
+impl<W: Write> TrajectoryCsv<W> {
+    /// Every `every`-th sample (0 is taken as 1) of those `sampling` asks for.
+    pub fn new(out: W, every: u64, sampling: Sampling) -> Self {
+        TrajectoryCsv {
+            out: csv::Writer::from_writer(out),
+            sampling,
+            every: every.max(1),
+            samples: 0,
+            names: None,
+            pending: None,
+            error: None,
+        }
+    }
+
+    /// Flushes and reports the first write error, if any.
+    pub fn close(mut self) -> io::Result<()> {
+        if let Some(error) = self.error.take() {
+            return Err(io::Error::other(error));
+        }
+        self.out.flush()
+    }
+
+    fn keep(&mut self, result: csv::Result<()>) {
+        if let (Err(error), None) = (result, &self.error) {
+            self.error = Some(error);
+        }
+    }
+
+    /// Makes `row` the pending one, writing the one before it if it is due.
+    fn replace_pending(&mut self, row: Row) {
+        if let Some(previous) = self.pending.replace(row) {
+            if previous.due {
+                self.write_row(&previous);
+            }
+        }
+    }
+
+    fn write_row(&mut self, row: &Row) {
+        let sample = &row.sample;
+        let mut cells: Vec<Cell> = sample
+            .values()
+            .iter()
+            .map(|&value| Cell::Number(Some(value).filter(|v| v.is_finite())))
+            .collect();
+        if let Some((r, theta)) = sample.joints {
+            cells.extend([Cell::Number(Some(r)), Cell::Number(Some(theta))]);
+        }
+        let joined = |cell: fn(&EventCells) -> &str| {
+            row.events.iter().map(cell).collect::<Vec<_>>().join(";")
+        };
+        let (event, obstacle, beta) = (
+            joined(|e| e.event),
+            joined(|e| &e.obstacle),
+            joined(|e| &e.beta),
+        );
+        cells.extend([
+            Cell::Text(&event),
+            Cell::Text(&obstacle),
+            Cell::Text(&beta),
+        ]);
+        let result = self.out.serialize(cells);
+        self.keep(result);
+    }
+
+    fn cells_of(&self, kind: &EventKind) -> EventCells {
+        let obstacle = match (&self.names, kind.obstacle()) {
+            (Some(names), Some(id)) => names.get(id).name,
+            _ => String::new(),
+        };
+        let beta = match kind {
+            EventKind::BetaSwitched { beta, .. } => format!("{beta:+}"),
+            _ => String::new(),
+        };
+        EventCells {
+            event: kind.name(),
+            obstacle,
+            beta,
+        }
+    }
+}
+
+impl<W: Write> Observer for TrajectoryCsv<W> {
+    fn sampling(&self) -> Sampling {
+        self.sampling
+    }
+
+    fn start(&mut self, scenario: &Scenario) {
+        self.names = Some(ObstacleNames::new(scenario));
+        let mut header = vec!["t", "x", "y", "L", "dL_dt", "eps", "speed", "min_R"];
+        if matches!(scenario.robot, Robot::RpArm(_)) {
+            header.extend(["r", "theta"]);
+        }
+        header.extend(["event", "obstacle", "beta"]);
+        let result = self.out.write_record(header);
+        self.keep(result);
+    }
+
+    fn step(&mut self, sample: &Sample) {
+        let due = self.samples % self.every == 0;
+        self.samples += 1;
+        match &mut self.pending {
+            Some(row) if row.sample.t == sample.t => row.due |= due,
+            _ => self.replace_pending(Row {
+                sample: *sample,
+                events: Vec::new(),
+                due,
+            }),
+        }
+    }
+
+    fn event(&mut self, event: &Event) {
+        let cells = self.cells_of(&event.kind);
+        match &mut self.pending {
+            Some(row) if row.sample.t == event.t() => {
+                row.events.push(cells);
+                row.due = true;
+            }
+            _ => self.replace_pending(Row {
+                sample: event.sample,
+                events: vec![cells],
+                due: true,
+            }),
+        }
+    }
+
+    fn finish(&mut self, _summary: &Summary) {
+        if let Some(last) = self.pending.take() {
+            self.write_row(&last);
+        }
+    }
+}
