@@ -274,7 +274,10 @@ mod tests {
         let names: Vec<&str> = names.iter().map(String::as_str).collect();
         let text = listed(&names);
         assert!(text.len() < 200, "{text}");
-        assert!(text.ends_with("… and 9990 more (--format json prints them all)"), "{text}");
+        assert!(
+            text.ends_with("… and 9990 more (--format json prints them all)"),
+            "{text}"
+        );
         assert_eq!(listed(&names[..3]), "s[i=0], s[i=1], s[i=2]");
     }
 }

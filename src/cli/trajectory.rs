@@ -16,7 +16,7 @@ use std::io::{self, Write};
 use serde::Serialize;
 
 use crate::model::{Robot, Scenario};
-use crate::solver::{Event, EventKind, ObstacleNames, Observer, Sample, Sampling, Summary};
+use crate::solver::{Event, EventKind, Observer, ObstacleNames, Sample, Sampling, Summary};
 
 /// The trajectory CSV writer: `every` thins the samples, `sampling` says
 /// what a sample is (an accepted step, or a uniform time).
@@ -109,11 +109,7 @@ impl<W: Write> TrajectoryCsv<W> {
             joined(|e| &e.obstacle),
             joined(|e| &e.beta),
         );
-        cells.extend([
-            Cell::Text(&event),
-            Cell::Text(&obstacle),
-            Cell::Text(&beta),
-        ]);
+        cells.extend([Cell::Text(&event), Cell::Text(&obstacle), Cell::Text(&beta)]);
         let result = self.out.serialize(cells);
         self.keep(result);
     }

@@ -116,16 +116,29 @@ mod tests {
     #[test]
     fn labels_are_quoted_in_messages_and_bare_in_names() {
         let shelf = names().get(ObstacleId::Ellipse(0));
-        assert_eq!((shelf.to_string(), shelf.name.as_str()), ("\"shelf\"".to_owned(), "shelf"));
+        assert_eq!(
+            (shelf.to_string(), shelf.name.as_str()),
+            ("\"shelf\"".to_owned(), "shelf")
+        );
         let pillar = names().get(ObstacleId::Ellipse(1));
-        assert_eq!((pillar.to_string(), pillar.kind), ("#1".to_owned(), ObstacleKind::Circle));
+        assert_eq!(
+            (pillar.to_string(), pillar.kind),
+            ("#1".to_owned(), ObstacleKind::Circle)
+        );
         let link = names().get(ObstacleId::Link);
-        assert_eq!((link.to_string(), link.name.as_str()), ("the arm's link".to_owned(), "link"));
+        assert_eq!(
+            (link.to_string(), link.name.as_str()),
+            ("the arm's link".to_owned(), "link")
+        );
     }
 
     #[test]
     fn every_obstacle_serialises_as_the_same_object() {
-        for id in [ObstacleId::Ellipse(0), ObstacleId::Link, ObstacleId::MaxExtension] {
+        for id in [
+            ObstacleId::Ellipse(0),
+            ObstacleId::Link,
+            ObstacleId::MaxExtension,
+        ] {
             let value = serde_json::to_value(names().get(id)).expect("serialises");
             let keys: Vec<&str> = value
                 .as_object()

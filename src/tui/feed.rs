@@ -6,7 +6,7 @@ use std::thread;
 
 use crate::model::Scenario;
 use crate::solver::{
-    simulate, Event, EventKind, ObstacleNames, Observer, Outcome, Sample, Summary,
+    simulate, Event, EventKind, Observer, ObstacleNames, Outcome, Sample, Summary,
 };
 
 use super::app::Launcher;
@@ -174,5 +174,45 @@ fn ending(summary: &Summary) -> TraceEnd {
         outcome,
         severity,
         final_time: summary.final_time,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ending_of(source: &str) -> TraceEnd {
+        let compiled = crate::model::compile("test.nav", source.as_bytes()).expect("compiles");
+        let feed: Vec<Feed> = simulate_to_feed(&compiled.file.scenarios[0])
+            .iter()
+            .collect();
+        match feed.last() {
+            Some(Feed::Finished(end)) => end.clone(),
+            other => panic!("the feed ends with {other:?}"),
+        }
+    }
+
+    #[test]
+    fn leaving_a_written_workspace_shows_in_the_status_as_a_problem() {
+        let end = ending_of(include_str!(
+            "../../tests/fixtures/runs/leaves_workspace.nav"
+        ));
+        assert_eq!(
+            end.outcome,
+            "converged; left the workspace at t = 6.09896, (4.08185, 1)"
+        );
+        assert_eq!(end.severity, Severity::Problem);
+    }
+
+    #[test]
+    fn the_status_shows_the_outcome_headline_in_the_engine_words() {
+        let end = ending_of(include_str!("../../examples/trap.nav"));
+        assert_eq!(end.outcome, "collision with \"wall\"");
+        assert_eq!(end.severity, Severity::Problem);
+        let end = ending_of(include_str!("../../examples/fig1.nav"));
+        assert_eq!(
+            (end.outcome.as_str(), end.severity),
+            ("converged", Severity::Success)
+        );
     }
 }

@@ -367,3 +367,40 @@ fn every_sweep_instance_is_a_row_carrying_its_values() {
     let csv = std::fs::read_to_string(dir.path().join("rows.csv")).expect("the CSV was written");
     assert!(csv.contains(",m=1.5;s=1,"), "{csv}");
 }
+
+#[test]
+fn a_row_says_when_the_robot_left_its_workspace_and_carries_one_solver_schema() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let fixture = crate_dir().join("tests/fixtures/runs/leaves_workspace.nav");
+    let fixture = fixture.to_str().expect("UTF-8 path");
+    let output = navsim(
+        dir.path(),
+        &["batch", fixture, "--out", "rows.jsonl", "--csv", "rows.csv"],
+    );
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let rows = jsonl_rows(&dir.path().join("rows.jsonl"));
+    let row = &rows[0];
+    assert_eq!(
+        field(row, "status"),
+        "converged",
+        "a warning, not an outcome"
+    );
+    let detail = field(row, "detail").as_str().expect("a detail");
+    assert!(
+        detail.contains("; warning: left the workspace at t = 6.09896, (4.08185, 1)"),
+        "{detail}"
+    );
+    let summary = field(row, "summary");
+    assert!(summary["left_workspace"]["t"].is_number(), "{summary}");
+    // `run --format json` and batch rows write the same summary.
+    assert_eq!(field(row, "solver"), &summary["solver"]);
+    let mut reader = csv::Reader::from_path(dir.path().join("rows.csv")).expect("the CSV");
+    let header = reader.headers().expect("a header").clone();
+    let column = header
+        .iter()
+        .position(|name| name == "left_workspace_t")
+        .expect("a left_workspace_t column");
+    let record = reader.records().next().expect("a record").expect("parses");
+    let t: f64 = record[column].parse().expect("a time");
+    assert!((t - 6.09896).abs() < 1e-5, "{t}");
+}

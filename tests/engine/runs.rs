@@ -197,3 +197,84 @@ fn the_stall_watch_reports_the_place_and_the_obstacle_holding_the_robot() {
     // With the default limits the same scenario converges.
     assert!(simulate(&scenario, &mut ()).outcome.is_converged());
 }
+
+#[test]
+fn a_step_limit_says_what_to_change_and_a_timeout_suggests_t_max() {
+    use navsim::solver::{simulate_with, Limits, NumericalIssue};
+    let few_steps = Limits {
+        max_steps: 1000,
+        ..Limits::default()
+    };
+    let scenario = point_mass(v(5.0, 5.0), v(25.0, 25.0), vec![], rk4(0.001, 400.0, 1e-3));
+    let summary = simulate_with(&scenario, &few_steps, &mut ());
+    assert!(
+        matches!(
+            summary.outcome,
+            Outcome::NumericalError {
+                reason: NumericalIssue::StepLimit,
+                ..
+            }
+        ),
+        "{:?}",
+        summary.outcome
+    );
+    let note = summary.note().expect("a note");
+    assert_eq!(
+        note,
+        "rk4 needs t_max / dt = 400000 steps: raise `dt` or lower `t_max`"
+    );
+    assert!(summary
+        .to_string()
+        .contains(&format!("note            {note}")));
+    let short = point_mass(v(5.0, 5.0), v(25.0, 25.0), vec![], rk4(0.01, 2.0, 1e-3));
+    let summary = simulate(&short, &mut ());
+    assert!(
+        matches!(summary.outcome, Outcome::Timeout { .. }),
+        "{:?}",
+        summary.outcome
+    );
+    assert_eq!(
+        summary.note().as_deref(),
+        Some("raise `t_max` (now 2) to let the run go on")
+    );
+    assert!(summary
+        .outcome
+        .to_string()
+        .starts_with("timeout at t = 2 (t_max), "));
+}
+
+#[test]
+fn uniform_sampling_changes_what_observers_see_not_the_run() {
+    use navsim::solver::{Observer, Sample, Sampling};
+    /// Records sample times, asking for uniform ones.
+    struct Every(f64, Vec<f64>);
+    impl Observer for Every {
+        fn sampling(&self) -> Sampling {
+            Sampling::Uniform(self.0)
+        }
+        fn step(&mut self, sample: &Sample) {
+            self.1.push(sample.t);
+        }
+    }
+    for solver in [rk4(0.01, 400.0, 1e-3), dopri5(1e-8, 1e-10, 400.0, 1e-3)] {
+        let scenario = point_mass(
+            v(5.0, 5.0),
+            v(25.0, 25.0),
+            vec![ellipse(v(15.0, 15.0), 3.5, 2.0)],
+            solver,
+        );
+        let mut every = Every(0.25, Vec::new());
+        let sampled = simulate(&scenario, &mut every);
+        let plain = simulate(&scenario, &mut Recorder::default());
+        assert_eq!(
+            sampled.stats, plain.stats,
+            "sampling is not counted as work"
+        );
+        assert_eq!(sampled.outcome, plain.outcome);
+        let (last, grid) = every.1.split_last().expect("samples");
+        for (k, t) in grid.iter().enumerate() {
+            assert_eq!(*t, 0.25 * k as f64, "sample {k}");
+        }
+        assert_eq!(*last, plain.final_time, "the final state ends the samples");
+    }
+}
