@@ -12,6 +12,7 @@ mod gen;
 mod overrides;
 mod plot;
 mod run;
+pub mod trajectory;
 
 /// Exit statuses shared by every subcommand.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
