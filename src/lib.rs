@@ -11,9 +11,12 @@
 //!   → front-ends: cli, tui, batch, gen, plot
 //! ```
 //!
+//! [`atomic_file`] is the one output helper the front-ends share.
+//!
 //! No stage reaches back: the solver never sees syntax, the front-ends never
 //! evaluate the control law themselves.
 
+pub mod atomic_file;
 pub mod batch;
 pub mod cli;
 pub mod dynamics;

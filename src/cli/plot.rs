@@ -1,13 +1,15 @@
-//! `navsim plot`: draw a publication-style SVG figure of a run.
+//! `navsim plot`: draw a publication-style figure of a run, as SVG or PNG.
 
 use std::path::PathBuf;
 
 use super::Exit;
+use crate::atomic_file::write_atomically;
 use crate::model::{self, Scenario};
+use crate::plot::Format;
 
 #[derive(Debug, clap::Args)]
 #[command(
-    after_help = "Examples:\n  navsim plot examples/fig1.nav -o fig1.svg\n  navsim plot sweeps.nav --scenario 'fig1[d_max=2]' -o fig1_d2.svg"
+    after_help = "Examples:\n  navsim plot examples/fig1.nav -o fig1.svg\n  navsim plot examples/trap.nav -o trap.png\n  navsim plot sweeps.nav --scenario 'fig1[d_max=2]' -o fig1_d2.svg"
 )]
 pub struct PlotArgs {
     /// The scenario file (- for stdin).
@@ -16,12 +18,19 @@ pub struct PlotArgs {
     /// Which scenario of the file to draw (required when it holds several).
     #[arg(long, value_name = "NAME")]
     scenario: Option<String>,
-    /// Where to write the SVG.
-    #[arg(short = 'o', long = "output", value_name = "OUT.svg")]
+    /// Where to write the figure; its extension picks the format: `.svg` or `.png`.
+    #[arg(short = 'o', long = "output", value_name = "OUT.svg|OUT.png")]
     output: PathBuf,
 }
 
 pub fn run(args: PlotArgs) -> Exit {
+    let format = match Format::from_path(&args.output) {
+        Ok(format) => format,
+        Err(message) => {
+            eprintln!("navsim plot: {}: {message}", args.output.display());
+            return Exit::Usage;
+        }
+    };
     let (name, bytes) = match super::check::read_input(&args.file) {
         Ok(input) => input,
         Err(message) => {
@@ -46,14 +55,14 @@ pub fn run(args: PlotArgs) -> Exit {
             return Exit::Usage;
         }
     };
-    let figure = match crate::plot::plot(scenario) {
+    let figure = match crate::plot::plot(scenario, format) {
         Ok(figure) => figure,
         Err(message) => {
             eprintln!("navsim plot: cannot draw {}: {message}", scenario.name);
             return Exit::Usage;
         }
     };
-    if let Err(error) = crate::batch::write_atomically(&args.output, figure.svg.as_bytes()) {
+    if let Err(error) = write_atomically(&args.output, &figure.bytes) {
         eprintln!(
             "navsim plot: cannot write {}: {error}",
             args.output.display()
@@ -63,7 +72,7 @@ pub fn run(args: PlotArgs) -> Exit {
     eprintln!(
         "navsim plot: {}: {}; wrote {}",
         scenario.name,
-        crate::batch::outcome_in_words(&figure.summary),
+        crate::plot::headline(&figure.summary),
         args.output.display()
     );
     Exit::Success

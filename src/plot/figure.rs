@@ -1,91 +1,118 @@
 //! The figure itself: the workspace with the trajectory on the left, `L(t)`
-//! on a log axis on the right, drawn by plotters into an SVG string.
+//! on a log axis on the right, drawn by plotters into SVG text or PNG pixels.
 
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
+use super::font::{self, FAMILY};
+use super::format::{encode_png, Format};
+use super::legend::{self, Entry, Ink, Swatch, SOLID};
+use super::obstacles::{self, Ellipse, OBSTACLE_FILL};
 use super::trace::TracePoint;
-use crate::model::{Obstacle, Robot, Scenario, Vec2};
+use super::view::{thin, View};
+use crate::model::{Robot, Scenario, Vec2};
+use crate::solver::{Outcome, Summary};
 
 /// Pixel size of the whole figure.
-const WIDTH: u32 = 1100;
-const HEIGHT: u32 = 520;
+const SIZE: (u32, u32) = (1100, 520);
 /// Width of the workspace panel (the rest holds `L(t)`).
 const MAP_WIDTH: u32 = 540;
 const MARGIN: u32 = 12;
 const CAPTION_FONT: u32 = 18;
 const X_LABEL_AREA: u32 = 42;
 const Y_LABEL_AREA: u32 = 56;
-const FONT: &str = "sans-serif";
-/// Vertices of the polygons that stand for ellipses.
-const ELLIPSE_VERTICES: usize = 120;
+/// Vertices of the target disk and the arm's reach.
+const CIRCLE_VERTICES: usize = 120;
 /// How many instants the RP arm is drawn at.
 const ARM_POSES: usize = 5;
 
-const OBSTACLE_FILL: RGBColor = RGBColor(150, 150, 150);
-const ZONE_STROKE: RGBColor = RGBColor(90, 90, 90);
 const PATH: RGBColor = RGBColor(31, 119, 180);
 const START: RGBColor = RGBColor(44, 160, 44);
 const TARGET: RGBColor = RGBColor(214, 39, 40);
 const ARM: RGBColor = RGBColor(255, 127, 14);
 
-type Failure = DrawingAreaErrorKind<std::io::Error>;
+type Failure<DB> = DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>;
+type MapChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
-/// What the figure shows besides the scenario and its trajectory.
-pub struct Caption<'a> {
-    /// The run's outcome, as `converged` or `collision with #2 at t = 3.1`.
-    pub outcome: &'a str,
-}
-
-/// The SVG text of the figure of `scenario` along `points`.
-pub fn render(
+/// The figure of `scenario` along `points`, encoded as `format`.
+pub(super) fn render(
     scenario: &Scenario,
     points: &[TracePoint],
-    caption: &Caption<'_>,
-) -> Result<String, String> {
-    let mut svg = String::new();
-    draw(&mut svg, scenario, points, caption).map_err(|error| error.to_string())?;
-    Ok(svg)
+    summary: &Summary,
+    format: Format,
+) -> Result<Vec<u8>, String> {
+    font::ensure_registered()?;
+    let failed = |error: String| format!("cannot draw: {error}");
+    match format {
+        Format::Svg => {
+            let mut svg = String::new();
+            draw(
+                SVGBackend::with_string(&mut svg, SIZE),
+                scenario,
+                points,
+                summary,
+            )
+            .map_err(failed)?;
+            Ok(svg.into_bytes())
+        }
+        Format::Png => {
+            let mut rgb = vec![0; SIZE.0 as usize * SIZE.1 as usize * 3];
+            draw(
+                BitMapBackend::with_buffer(&mut rgb, SIZE),
+                scenario,
+                points,
+                summary,
+            )
+            .map_err(failed)?;
+            encode_png(&rgb, SIZE)
+        }
+    }
 }
 
-fn draw(
-    svg: &mut String,
+fn draw<DB: DrawingBackend>(
+    backend: DB,
     scenario: &Scenario,
     points: &[TracePoint],
-    caption: &Caption<'_>,
-) -> Result<(), Failure> {
-    let root = SVGBackend::with_string(svg, (WIDTH, HEIGHT)).into_drawing_area();
-    root.fill(&WHITE)?;
-    let (map, lyapunov) = root.split_horizontally(MAP_WIDTH);
-    draw_map(&map, scenario, points, caption)?;
-    draw_lyapunov(&lyapunov, points)?;
-    root.present()
+    summary: &Summary,
+) -> Result<(), String> {
+    let root = backend.into_drawing_area();
+    let drawn = root.fill(&WHITE).and_then(|()| {
+        let (map, lyapunov) = root.split_horizontally(MAP_WIDTH);
+        draw_map(&map, scenario, points, summary)?;
+        draw_lyapunov(&lyapunov, points)?;
+        root.present()
+    });
+    drawn.map_err(|error| error.to_string())
 }
 
-fn draw_map(
-    area: &DrawingArea<SVGBackend<'_>, Shift>,
+fn draw_map<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
     scenario: &Scenario,
     points: &[TracePoint],
-    caption: &Caption<'_>,
-) -> Result<(), Failure> {
-    let (x_range, y_range) = equal_scale_view(scenario, points, area.dim_in_pixel());
-    let title = format!("{}: {}", scenario.name, caption.outcome);
+    summary: &Summary,
+) -> Result<(), Failure<DB>> {
+    let view = equal_scale_view(scenario, points, area.dim_in_pixel());
+    let title = format!("{}: {}", scenario.name, super::headline(summary));
     let mut chart = ChartBuilder::on(area)
-        .caption(title, (FONT, CAPTION_FONT))
+        .caption(title, (FAMILY, CAPTION_FONT))
         .margin(MARGIN)
         .x_label_area_size(X_LABEL_AREA)
         .y_label_area_size(Y_LABEL_AREA)
-        .build_cartesian_2d(x_range, y_range)?;
+        .build_cartesian_2d(view.x.clone(), view.y.clone())?;
     chart
         .configure_mesh()
         .disable_mesh()
         .x_desc("x")
         .y_desc("y")
-        .axis_desc_style((FONT, 15))
-        .label_style((FONT, 12))
+        .axis_desc_style((FAMILY, 15))
+        .label_style((FAMILY, 12))
         .draw()?;
+    let (width, height) = chart.plotting_area().dim_in_pixel();
+    let view = view.with_size((f64::from(width), f64::from(height)));
+    let mut ink = Ink::new(view.size);
+    let mut entries = Vec::new();
 
     let workspace = &scenario.workspace;
     chart.draw_series(std::iter::once(Rectangle::new(
@@ -95,110 +122,199 @@ fn draw_map(
         ],
         BLACK.mix(0.3).stroke_width(1),
     )))?;
-    for obstacle in &scenario.obstacles {
-        let d_max = obstacle.effective_d_max(scenario.d_max);
-        let inflation = scenario.robot.radius();
-        let body = ellipse_outline(obstacle, inflation);
-        chart.draw_series(std::iter::once(Polygon::new(
-            body.clone(),
-            OBSTACLE_FILL.filled(),
-        )))?;
-        chart.draw_series(std::iter::once(PathElement::new(
-            body,
-            BLACK.stroke_width(1),
-        )))?;
-        let zone = ellipse_outline(obstacle, inflation + d_max);
-        chart.draw_series(std::iter::once(DashedPathElement::new(
-            zone,
-            5,
-            4,
-            ZONE_STROKE.stroke_width(1),
-        )))?;
-    }
+    let density = obstacles::draw(chart.plotting_area(), scenario, &view, &mut ink)?;
+    draw_density(&chart, &density, &mut entries)?;
     if let Robot::RpArm(arm) = &scenario.robot {
-        draw_arm(&mut chart, arm.link, points)?;
+        draw_arm(&chart, arm.link, points, &view, &mut ink, &mut entries)?;
     }
-    draw_target_and_start(&mut chart, scenario)?;
-    let path = points
-        .iter()
-        .map(|point| (point.position.x, point.position.y));
-    chart
-        .draw_series(LineSeries::new(path, PATH.stroke_width(2)))?
-        .label("trajectory")
-        .legend(|(x, y)| PathElement::new([(x, y), (x + 18, y)], PATH.stroke_width(2)));
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.4))
-        .label_font((FONT, 12))
-        .draw()
+    draw_target_and_start(&chart, scenario, &view, &mut ink, &mut entries)?;
+    draw_path(&chart, points, &view, &mut ink, &mut entries)?;
+    draw_outcome(&chart, &summary.outcome, &view, &mut ink, &mut entries)?;
+    legend::draw(&chart.plotting_area().strip_coord_spec(), &entries, &ink)?;
+    Ok(())
 }
 
-type MapChart<'a, 'b> =
-    ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
-
-fn draw_target_and_start(chart: &mut MapChart<'_, '_>, scenario: &Scenario) -> Result<(), Failure> {
-    let target = &scenario.target;
-    let disk = circle_outline(target.center, target.radius);
-    chart.draw_series(std::iter::once(Polygon::new(
-        disk,
-        TARGET.mix(0.35).filled(),
-    )))?;
-    let (x, y) = (target.center.x, target.center.y);
-    chart
-        .draw_series(std::iter::once(Cross::new(
-            (x, y),
-            6,
-            TARGET.stroke_width(2),
-        )))?
-        .label("target")
-        .legend(|(x, y)| Cross::new((x + 9, y), 5, TARGET.stroke_width(2)));
-    let start = scenario.robot.start();
-    chart
-        .draw_series(std::iter::once(Circle::new(
-            (start.x, start.y),
-            5,
-            START.filled(),
-        )))?
-        .label("start")
-        .legend(|(x, y)| Circle::new((x + 9, y), 4, START.filled()));
+/// The obstacles too small to draw, as shaded cells.
+fn draw_density<DB: DrawingBackend>(
+    chart: &MapChart<'_, DB>,
+    density: &super::density::Density,
+    entries: &mut Vec<Entry>,
+) -> Result<(), Failure<DB>> {
+    if density.count() == 0 {
+        return Ok(());
+    }
+    let pixels = chart.plotting_area().strip_coord_spec();
+    for run in density.runs() {
+        pixels.draw(&Rectangle::new(
+            [run.top_left, run.bottom_right],
+            OBSTACLE_FILL.mix(run.opacity).filled(),
+        ))?;
+    }
+    entries.push(Entry {
+        label: format!("{} obstacles too small to draw, as density", density.count()),
+        swatch: Swatch::Square(OBSTACLE_FILL),
+    });
     Ok(())
+}
+
+fn draw_target_and_start<DB: DrawingBackend>(
+    chart: &MapChart<'_, DB>,
+    scenario: &Scenario,
+    view: &View,
+    ink: &mut Ink,
+    entries: &mut Vec<Entry>,
+) -> Result<(), Failure<DB>> {
+    let area = chart.plotting_area();
+    let target = &scenario.target;
+    let disk = Ellipse::circle(target.center, target.radius);
+    disk.mark(view, ink, SOLID);
+    area.draw(&Polygon::new(
+        disk.outline(CIRCLE_VERTICES),
+        TARGET.mix(0.35).filled(),
+    ))?;
+    place(
+        chart,
+        Swatch::Cross(TARGET),
+        target.center,
+        "target",
+        view,
+        ink,
+        entries,
+    )?;
+    place(
+        chart,
+        Swatch::Dot(START),
+        scenario.robot.start(),
+        "start",
+        view,
+        ink,
+        entries,
+    )
+}
+
+/// Draws `swatch` at `at`, marks it, and gives it a legend line.
+fn place<DB: DrawingBackend>(
+    chart: &MapChart<'_, DB>,
+    swatch: Swatch,
+    at: Vec2,
+    label: &str,
+    view: &View,
+    ink: &mut Ink,
+    entries: &mut Vec<Entry>,
+) -> Result<(), Failure<DB>> {
+    swatch.draw(chart.plotting_area(), (at.x, at.y))?;
+    let (x, y) = view.to_pixel(at);
+    ink.mark_segment((x - 8.0, y), (x + 8.0, y), SOLID);
+    ink.mark_segment((x, y - 8.0), (x, y + 8.0), SOLID);
+    entries.push(Entry {
+        label: label.to_owned(),
+        swatch,
+    });
+    Ok(())
+}
+
+/// The path through every kept point but those on the pixel of the one before.
+fn draw_path<DB: DrawingBackend>(
+    chart: &MapChart<'_, DB>,
+    points: &[TracePoint],
+    view: &View,
+    ink: &mut Ink,
+    entries: &mut Vec<Entry>,
+) -> Result<(), Failure<DB>> {
+    let path = thin(
+        points
+            .iter()
+            .filter(|point| point.position.iter().all(|c| c.is_finite()))
+            .map(|point| (point.position.x, point.position.y)),
+        |&(x, y)| chart.backend_coord(&(x, y)),
+    );
+    for pair in path.windows(2) {
+        let pixel = |(x, y): (f64, f64)| view.to_pixel(Vec2::new(x, y));
+        ink.mark_segment(pixel(pair[0]), pixel(pair[1]), SOLID);
+    }
+    chart
+        .plotting_area()
+        .draw(&PathElement::new(path, PATH.stroke_width(2)))?;
+    entries.push(Entry {
+        label: "trajectory".to_owned(),
+        swatch: Swatch::Line(PATH, 2),
+    });
+    Ok(())
+}
+
+/// Where a run that did not converge ended: the collision or the stall.
+fn draw_outcome<DB: DrawingBackend>(
+    chart: &MapChart<'_, DB>,
+    outcome: &Outcome,
+    view: &View,
+    ink: &mut Ink,
+    entries: &mut Vec<Entry>,
+) -> Result<(), Failure<DB>> {
+    match outcome {
+        Outcome::Collision { name, position, .. } => place(
+            chart,
+            Swatch::Collision,
+            *position,
+            &format!("collision with {name}"),
+            view,
+            ink,
+            entries,
+        ),
+        Outcome::Stalled { name, position, .. } => place(
+            chart,
+            Swatch::Stall,
+            *position,
+            &format!("stalled by {name}"),
+            view,
+            ink,
+            entries,
+        ),
+        Outcome::Converged { .. } | Outcome::Timeout { .. } | Outcome::NumericalError { .. } => {
+            Ok(())
+        }
+    }
 }
 
 /// The arm at a few evenly spaced kept instants: the revolute link from the
 /// base, then the prismatic link out to the end-effector; the link's disk
 /// (the arm's artificial obstacle) dashed.
-fn draw_arm(chart: &mut MapChart<'_, '_>, link: f64, points: &[TracePoint]) -> Result<(), Failure> {
-    let reach = circle_outline(Vec2::zeros(), link);
-    chart.draw_series(std::iter::once(DashedPathElement::new(
-        reach,
+fn draw_arm<DB: DrawingBackend>(
+    chart: &MapChart<'_, DB>,
+    link: f64,
+    points: &[TracePoint],
+    view: &View,
+    ink: &mut Ink,
+    entries: &mut Vec<Entry>,
+) -> Result<(), Failure<DB>> {
+    let area = chart.plotting_area();
+    area.draw(&DashedPathElement::new(
+        Ellipse::circle(Vec2::zeros(), link).outline(CIRCLE_VERTICES),
         3,
         4,
         ARM.mix(0.6).stroke_width(1),
-    )))?;
+    ))?;
     let poses: Vec<(f64, f64)> = arm_pose_indices(points)
         .into_iter()
         .filter_map(|index| points[index].joints)
         .collect();
     for (r, theta) in &poses {
         let (sin, cos) = theta.sin_cos();
-        let elbow = (link * cos, link * sin);
-        let tip = ((link + r) * cos, (link + r) * sin);
-        chart.draw_series(std::iter::once(PathElement::new(
-            [(0.0, 0.0), elbow],
-            BLACK.stroke_width(3),
-        )))?;
-        chart.draw_series(std::iter::once(PathElement::new(
-            [elbow, tip],
-            ARM.stroke_width(3),
-        )))?;
+        let elbow = Vec2::new(link * cos, link * sin);
+        let tip = elbow * ((link + r) / link);
+        for (from, to, color) in [(Vec2::zeros(), elbow, BLACK), (elbow, tip, ARM)] {
+            area.draw(&PathElement::new(
+                [(from.x, from.y), (to.x, to.y)],
+                color.stroke_width(3),
+            ))?;
+            ink.mark_segment(view.to_pixel(from), view.to_pixel(to), SOLID);
+        }
     }
     if !poses.is_empty() {
-        chart
-            .draw_series(std::iter::once(Circle::new((0.0, 0.0), 4, BLACK.filled())))?
-            .label(format!("arm at {} instants", poses.len()))
-            .legend(|(x, y)| PathElement::new([(x, y), (x + 18, y)], ARM.stroke_width(3)));
+        area.draw(&Circle::new((0.0, 0.0), 4, BLACK.filled()))?;
+        entries.push(Entry {
+            label: format!("arm at {} instants", poses.len()),
+            swatch: Swatch::Line(ARM, 3),
+        });
     }
     Ok(())
 }
@@ -224,10 +340,10 @@ fn arm_pose_indices(points: &[TracePoint]) -> Vec<usize> {
     indices
 }
 
-fn draw_lyapunov(
-    area: &DrawingArea<SVGBackend<'_>, Shift>,
+fn draw_lyapunov<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
     points: &[TracePoint],
-) -> Result<(), Failure> {
+) -> Result<(), Failure<DB>> {
     let curve: Vec<(f64, f64)> = points
         .iter()
         .filter(|point| point.lyapunov > 0.0 && point.lyapunov.is_finite())
@@ -245,7 +361,7 @@ fn draw_lyapunov(
         (low / 2.0, high * 2.0)
     };
     let mut chart = ChartBuilder::on(area)
-        .caption("Lyapunov function L(t) = ½‖x − e‖²", (FONT, CAPTION_FONT))
+        .caption("Lyapunov function L(t) = ½‖x − e‖²", (FAMILY, CAPTION_FONT))
         .margin(MARGIN)
         .x_label_area_size(X_LABEL_AREA)
         .y_label_area_size(Y_LABEL_AREA + 8)
@@ -257,21 +373,17 @@ fn draw_lyapunov(
         .x_desc("t")
         .y_desc("L(t)")
         .y_label_formatter(&|value| format!("{value:.0e}"))
-        .axis_desc_style((FONT, 15))
-        .label_style((FONT, 12))
+        .axis_desc_style((FAMILY, 15))
+        .label_style((FAMILY, 12))
         .draw()?;
+    let curve = thin(curve, |point| chart.backend_coord(point));
     chart.draw_series(LineSeries::new(curve, PATH.stroke_width(2)))?;
     Ok(())
 }
 
-/// Data ranges covering the workspace and the path with one scale on both
-/// axes: the shorter side is widened until a unit is as many pixels across
-/// as up, so circles look round.
-fn equal_scale_view(
-    scenario: &Scenario,
-    points: &[TracePoint],
-    (width, height): (u32, u32),
-) -> (std::ops::Range<f64>, std::ops::Range<f64>) {
+/// The map's equal-scale view of the workspace and the path, over the
+/// plotting area the chart's margins and label areas leave.
+fn equal_scale_view(scenario: &Scenario, points: &[TracePoint], (width, height): (u32, u32)) -> View {
     let workspace = &scenario.workspace;
     let (min, max) = points
         .iter()
@@ -285,39 +397,46 @@ fn equal_scale_view(
         });
     let plot_width = f64::from(width - 2 * MARGIN - Y_LABEL_AREA);
     let plot_height = f64::from(height - 2 * MARGIN - X_LABEL_AREA - CAPTION_FONT - 8);
-    let span = max - min;
-    let scale = (span.x / plot_width)
-        .max(span.y / plot_height)
-        .max(f64::EPSILON);
-    let center = (min + max) / 2.0;
-    let half = Vec2::new(plot_width, plot_height) * scale / 2.0;
-    (
-        center.x - half.x..center.x + half.x,
-        center.y - half.y..center.y + half.y,
-    )
+    View::equal_scale(min, max, (plot_width, plot_height))
 }
 
-/// The outline of `obstacle` with both semi-axes grown by `grow`, rotated.
-fn ellipse_outline(obstacle: &Obstacle, grow: f64) -> Vec<(f64, f64)> {
-    let (sin, cos) = obstacle.angle.sin_cos();
-    let a = obstacle.semi_axes.x + grow;
-    let b = obstacle.semi_axes.y + grow;
-    outline(|phi| {
-        let (along, across) = (a * phi.cos(), b * phi.sin());
-        (
-            obstacle.center.x + cos * along - sin * across,
-            obstacle.center.y + sin * along + cos * across,
-        )
-    })
-}
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solver::{simulate_with, Limits};
 
-fn circle_outline(center: Vec2, radius: f64) -> Vec<(f64, f64)> {
-    outline(|phi| (center.x + radius * phi.cos(), center.y + radius * phi.sin()))
-}
+    /// The target lies in the sensing zone of an obstacle beside it, and
+    /// demanding 99 % progress per time constant flags the stall there (as
+    /// the engine's stall test does).
+    const HELD_NEAR_THE_TARGET: &str = r#"scenario "held" {
+  workspace { min = (0, 0)  max = (30, 30) }
+  robot point_mass { start = (5, 5) }
+  target { center = (25, 25)  radius = 0.5 }
+  d_max = 1
+  ellipse "post" { center = (25, 22)  axes = (1, 1)  d_max = 2.5 }
+  solver rk4 { dt = 0.01  t_max = 400  tolerance = 1e-3 }
+}"#;
 
-/// A closed polygon: the first vertex repeated at the end.
-fn outline(at: impl Fn(f64) -> (f64, f64)) -> Vec<(f64, f64)> {
-    (0..=ELLIPSE_VERTICES)
-        .map(|i| at(std::f64::consts::TAU * i as f64 / ELLIPSE_VERTICES as f64))
-        .collect()
+    #[test]
+    fn a_stall_is_marked_where_it_happened_and_named_in_the_legend() {
+        let compiled = crate::model::compile("held.nav", HELD_NEAR_THE_TARGET.as_bytes())
+            .expect("the scenario compiles");
+        let scenario = &compiled.file.scenarios[0];
+        let strict = Limits {
+            stall_progress: 0.99,
+            ..Limits::default()
+        };
+        let mut trace = super::super::Trace::for_scenario(scenario);
+        let summary = simulate_with(scenario, &strict, &mut trace);
+        assert_eq!(summary.outcome.kind_name(), "stalled");
+        let svg = render(scenario, &trace.points(), &summary, Format::Svg).expect("it draws");
+        let svg = String::from_utf8(svg).expect("SVG is text");
+        assert!(svg.contains("stalled by \"post\""), "a legend line");
+        let stall_squares = svg
+            .split("<rect")
+            .skip(1)
+            .filter(|rest| rest.split('>').next().is_some_and(|tag| tag.contains("#9467BD")))
+            .count();
+        assert_eq!(stall_squares, 2, "the marker on the map and in the legend");
+    }
 }

@@ -1,28 +1,51 @@
-//! `navsim plot`: publication-style SVG figures of a run, like the paper's
-//! Figs. 1, 2 and 4, through plotters' SVG backend alone (text is left to
-//! the SVG viewer's fonts, so no font files are needed to draw).
+//! `navsim plot`: publication-style figures of a run, like the paper's
+//! Figs. 1, 2 and 4, through plotters: SVG (text left to the viewer's fonts)
+//! or PNG (text drawn from the embedded DejaVu Sans, so no system font is
+//! needed).
+//!
+//! What cannot be seen is not written: obstacles smaller than a pixel or two
+//! merge into a density raster, and path points closer than a pixel are
+//! thinned, so a figure's size follows its pixels, not the scenario's.
 
+mod density;
 mod figure;
+mod font;
+mod format;
+mod legend;
+mod obstacles;
 mod trace;
+mod view;
 
-pub use figure::{render, Caption};
+pub use format::Format;
 pub use trace::{Trace, TracePoint};
 
 use crate::model::Scenario;
-use crate::solver::{self, Summary};
+use crate::solver::{self, Outcome, Sig, Summary};
 
-/// A drawn run: the SVG text and the engine's summary of the run.
+/// A drawn run: the encoded figure and the engine's summary of the run.
 #[derive(Debug, Clone)]
 pub struct Figure {
-    pub svg: String,
+    pub bytes: Vec<u8>,
     pub summary: Summary,
 }
 
 /// Simulates `scenario`, keeping a downsampled trace, and draws it.
-pub fn plot(scenario: &Scenario) -> Result<Figure, String> {
-    let mut trace = Trace::default();
+pub fn plot(scenario: &Scenario, format: Format) -> Result<Figure, String> {
+    let mut trace = Trace::for_scenario(scenario);
     let summary = solver::simulate(scenario, &mut trace);
-    let outcome = crate::batch::outcome_in_words(&summary);
-    let svg = render(scenario, &trace.points(), &Caption { outcome: &outcome })?;
-    Ok(Figure { svg, summary })
+    let bytes = figure::render(scenario, &trace.points(), &summary, format)?;
+    Ok(Figure { bytes, summary })
+}
+
+/// The run in a few words, for the figure's title and the CLI's report:
+/// `converged at t = 12.3`.
+pub fn headline(summary: &Summary) -> String {
+    let t = match summary.outcome {
+        Outcome::Converged { t }
+        | Outcome::Collision { t, .. }
+        | Outcome::Stalled { t, .. }
+        | Outcome::Timeout { t }
+        | Outcome::NumericalError { t, .. } => t,
+    };
+    format!("{} at t = {}", summary.outcome.kind_name(), Sig(t))
 }

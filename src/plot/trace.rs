@@ -1,6 +1,6 @@
 //! A bounded, evenly downsampled record of a run, for drawing.
 
-use crate::model::Vec2;
+use crate::model::{Scenario, SolverSettings, Vec2};
 use crate::solver::{Observer, Sample};
 
 /// One kept instant of a run.
@@ -25,11 +25,30 @@ pub struct Trace {
     stride: usize,
     seen: usize,
     last: Option<TracePoint>,
+    /// Interpolated samples asked for inside each solver step.
+    within_step: usize,
 }
 
 impl Trace {
-    /// Default capacity: far more points than a figure's pixels can show.
-    pub const DEFAULT_CAPACITY: usize = 4096;
+    /// Default capacity: far more points than a figure's pixels can show,
+    /// even with [`Trace::DOPRI5_SAMPLES_WITHIN_STEP`] per step.
+    pub const DEFAULT_CAPACITY: usize = 32_768;
+    /// dopri5's steps are long where the path bends gently, and its chords
+    /// show as kinks: its dense output fills each step with this many points.
+    pub const DOPRI5_SAMPLES_WITHIN_STEP: usize = 8;
+
+    /// The trace a figure of `scenario` needs: rk4's steps are short enough
+    /// to draw as they are, dopri5's are filled from its dense output.
+    pub fn for_scenario(scenario: &Scenario) -> Trace {
+        let within_step = match scenario.solver {
+            SolverSettings::Rk4 { .. } => 0,
+            SolverSettings::Dopri5 { .. } => Trace::DOPRI5_SAMPLES_WITHIN_STEP,
+        };
+        Trace {
+            within_step,
+            ..Trace::default()
+        }
+    }
 
     pub fn with_capacity(capacity: usize) -> Trace {
         Trace {
@@ -38,6 +57,7 @@ impl Trace {
             stride: 1,
             seen: 0,
             last: None,
+            within_step: 0,
         }
     }
 
@@ -75,8 +95,12 @@ impl Trace {
     }
 }
 
-/// The engine streams every accepted step (the first and last included) into the trace.
+/// The engine streams every accepted step (the first and last included),
+/// and the samples asked for within it, into the trace.
 impl Observer for Trace {
+    fn samples_within_step(&self) -> usize {
+        self.within_step
+    }
     fn step(&mut self, sample: &Sample) {
         self.push(TracePoint {
             t: sample.t,

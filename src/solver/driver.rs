@@ -66,6 +66,7 @@ pub(crate) struct Driver<'a, Sys: System, O: Observer> {
     scenario: &'a Scenario,
     observer: &'a mut O,
     wants_steps: bool,
+    samples_within_step: usize,
     max_steps: u64,
     stats: Stats,
     path_length: f64,
@@ -91,6 +92,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             sys,
             scenario,
             wants_steps: observer.wants_steps(),
+            samples_within_step: observer.samples_within_step(),
             observer,
             max_steps: limits.max_steps,
             stats: Stats::default(),
@@ -208,7 +210,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
     ) -> Option<Outcome> {
         self.find_events(integrator, here, &next);
         if self.pending.is_empty() {
-            self.advance_to(here, next);
+            self.advance_to(integrator, here, next);
             return None;
         }
         self.pending.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -231,10 +233,10 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         }
         self.pending = pending;
         if converged_at.is_some() {
-            self.advance_to(here, last_point);
+            self.advance_to(integrator, here, last_point);
             return Some(Outcome::Converged { t: here.t });
         }
-        self.advance_to(here, next);
+        self.advance_to(integrator, here, next);
         None
     }
 
@@ -253,11 +255,38 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         Some(self.point(here.t + tau, y, eval))
     }
 
-    fn advance_to(&mut self, here: &mut Point<Sys::State>, next: Point<Sys::State>) {
+    fn advance_to<I: Integrator<Sys>>(
+        &mut self,
+        integrator: &I,
+        here: &mut Point<Sys::State>,
+        next: Point<Sys::State>,
+    ) {
+        self.emit_samples_within(integrator, here, next.t);
         self.path_length += (next.position - here.position).norm();
         *here = next;
         self.record(here);
         self.emit_sample(here);
+    }
+
+    /// The observer's evenly spaced interpolated samples strictly between
+    /// `here` and `t_next`, which lie within the current step.
+    fn emit_samples_within<I: Integrator<Sys>>(
+        &mut self,
+        integrator: &I,
+        here: &Point<Sys::State>,
+        t_next: f64,
+    ) {
+        if !self.wants_steps {
+            return;
+        }
+        let count = self.samples_within_step;
+        let h = t_next - here.t;
+        for i in 1..=count {
+            let tau = h * i as f64 / (count + 1) as f64;
+            if let Some(within) = self.point_within(integrator, here, tau) {
+                self.emit_sample(&within);
+            }
+        }
     }
 
     /// Audit and clearance bookkeeping for an accepted point.

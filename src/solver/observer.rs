@@ -14,8 +14,16 @@ pub trait Observer {
     fn wants_steps(&self) -> bool {
         true
     }
+    /// How many extra samples [`step`](Self::step) gets inside each
+    /// accepted step, evenly spaced in time and interpolated (dopri5's dense
+    /// output, rk4 re-stepped from the step's start), so a drawing of long
+    /// dopri5 steps follows the curve instead of their chords. Default 0.
+    fn samples_within_step(&self) -> usize {
+        0
+    }
     fn start(&mut self, _scenario: &Scenario) {}
-    /// After every accepted step, and once at `t = 0` and at the end.
+    /// After every accepted step (and the samples within it), and once at
+    /// `t = 0` and at the end.
     fn step(&mut self, _sample: &Sample) {}
     /// Each located event, in time order, before the sample of its step.
     fn event(&mut self, _event: &Event) {}
@@ -32,6 +40,9 @@ impl Observer for () {
 impl<O: Observer + ?Sized> Observer for &mut O {
     fn wants_steps(&self) -> bool {
         (**self).wants_steps()
+    }
+    fn samples_within_step(&self) -> usize {
+        (**self).samples_within_step()
     }
     fn start(&mut self, scenario: &Scenario) {
         (**self).start(scenario)
@@ -50,6 +61,9 @@ impl<O: Observer + ?Sized> Observer for &mut O {
 impl<A: Observer, B: Observer> Observer for (A, B) {
     fn wants_steps(&self) -> bool {
         self.0.wants_steps() || self.1.wants_steps()
+    }
+    fn samples_within_step(&self) -> usize {
+        self.0.samples_within_step().max(self.1.samples_within_step())
     }
     fn start(&mut self, scenario: &Scenario) {
         self.0.start(scenario);

@@ -1,0 +1,147 @@
+//! The obstacles on the map: each inflated body filled, its sensing zone
+//! dashed and its label written, with outlines as fine as their size on
+//! screen needs; those too small to see merge into the density raster.
+
+use plotters::coord::types::RangedCoordf64;
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::density::Density;
+use super::font::FAMILY;
+use super::legend::{Ink, FAINT, SOLID};
+use super::view::View;
+use crate::model::{Obstacle, Scenario, Vec2};
+
+pub(super) const OBSTACLE_FILL: RGBColor = RGBColor(150, 150, 150);
+const ZONE_STROKE: RGBColor = RGBColor(90, 90, 90);
+const LABEL: RGBColor = RGBColor(20, 20, 20);
+const LABEL_FONT: u32 = 12;
+/// An obstacle whose inflated body is narrower than this many pixels across
+/// is merged into the density raster instead of drawn.
+const SMALLEST_DRAWN: f64 = 2.0;
+/// A label is written on an obstacle at least this many pixels across.
+const SMALLEST_LABELLED: f64 = 6.0;
+/// Outline vertices: about one per this many pixels of perimeter, within bounds.
+const PIXELS_PER_VERTEX: f64 = 3.0;
+const MIN_VERTICES: usize = 12;
+const MAX_VERTICES: usize = 120;
+
+/// Draws every obstacle of `scenario` that is large enough, marks them in
+/// `ink`, and returns the rest merged into a density raster.
+pub(super) fn draw<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    scenario: &Scenario,
+    view: &View,
+    ink: &mut Ink,
+) -> Result<Density, DrawingAreaErrorKind<DB::ErrorType>> {
+    let mut density = Density::new(view.size);
+    let inflation = scenario.robot.radius();
+    let scale = view.pixels_per_unit();
+    for obstacle in &scenario.obstacles {
+        let body = Ellipse::of(obstacle, inflation);
+        let across = 2.0 * body.a.max(body.b) * scale;
+        if across < SMALLEST_DRAWN {
+            let area_in_pixels = std::f64::consts::PI * body.a * body.b * scale * scale;
+            let at = view.to_pixel(obstacle.center);
+            density.add(at, area_in_pixels);
+            ink.mark(at, SOLID);
+            continue;
+        }
+        let zone = Ellipse::of(obstacle, inflation + obstacle.effective_d_max(scenario.d_max));
+        zone.mark(view, ink, FAINT);
+        body.mark(view, ink, SOLID);
+        let vertices = vertices_for(&zone, scale);
+        let outline = body.outline(vertices);
+        area.draw(&Polygon::new(outline.clone(), OBSTACLE_FILL.filled()))?;
+        area.draw(&PathElement::new(outline, BLACK.stroke_width(1)))?;
+        area.draw(&DashedPathElement::new(
+            zone.outline(vertices),
+            5,
+            4,
+            ZONE_STROKE.stroke_width(1),
+        ))?;
+        if let Some(label) = obstacle.label.as_deref().filter(|_| across >= SMALLEST_LABELLED) {
+            let style = TextStyle::from((FAMILY, LABEL_FONT).into_font())
+                .color(&LABEL)
+                .pos(Pos::new(HPos::Center, VPos::Center));
+            area.draw(&Text::new(
+                label,
+                (obstacle.center.x, obstacle.center.y),
+                &style,
+            ))?;
+        }
+    }
+    Ok(density)
+}
+
+/// Enough vertices for the outline of `zone` to look smooth at `scale`
+/// pixels per unit.
+fn vertices_for(zone: &Ellipse, scale: f64) -> usize {
+    let perimeter = std::f64::consts::TAU * zone.a.max(zone.b) * scale;
+    ((perimeter / PIXELS_PER_VERTEX).ceil() as usize).clamp(MIN_VERTICES, MAX_VERTICES)
+}
+
+/// A rotated ellipse in data units.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Ellipse {
+    pub(super) center: Vec2,
+    pub(super) a: f64,
+    pub(super) b: f64,
+    pub(super) angle: f64,
+}
+
+impl Ellipse {
+    /// `obstacle` with both semi-axes grown by `grow`.
+    pub(super) fn of(obstacle: &Obstacle, grow: f64) -> Ellipse {
+        Ellipse {
+            center: obstacle.center,
+            a: obstacle.semi_axes.x + grow,
+            b: obstacle.semi_axes.y + grow,
+            angle: obstacle.angle,
+        }
+    }
+
+    pub(super) fn circle(center: Vec2, radius: f64) -> Ellipse {
+        Ellipse {
+            center,
+            a: radius,
+            b: radius,
+            angle: 0.0,
+        }
+    }
+
+    /// A closed polygon of `vertices` points, the first repeated at the end.
+    pub(super) fn outline(&self, vertices: usize) -> Vec<(f64, f64)> {
+        let (sin, cos) = self.angle.sin_cos();
+        (0..=vertices)
+            .map(|i| {
+                let phi = std::f64::consts::TAU * i as f64 / vertices as f64;
+                let (along, across) = (self.a * phi.cos(), self.b * phi.sin());
+                (
+                    self.center.x + cos * along - sin * across,
+                    self.center.y + sin * along + cos * across,
+                )
+            })
+            .collect()
+    }
+
+    pub(super) fn contains(&self, p: Vec2) -> bool {
+        let (sin, cos) = self.angle.sin_cos();
+        let d = p - self.center;
+        let (along, across) = (cos * d.x + sin * d.y, -sin * d.x + cos * d.y);
+        (along / self.a).powi(2) + (across / self.b).powi(2) <= 1.0
+    }
+
+    /// Marks in `ink` the cells whose centres lie inside, and the centre's cell.
+    pub(super) fn mark(&self, view: &View, ink: &mut Ink, weight: f64) {
+        let reach = self.a.max(self.b);
+        let corner = Vec2::new(reach, reach);
+        let (left, top) = view.to_pixel(self.center + Vec2::new(-corner.x, corner.y));
+        let (right, bottom) = view.to_pixel(self.center + Vec2::new(corner.x, -corner.y));
+        ink.mark_region((left, top), (right, bottom), weight, |pixel| {
+            self.contains(view.to_data(pixel))
+        });
+        ink.mark(view.to_pixel(self.center), weight);
+    }
+}
