@@ -321,7 +321,8 @@ fn traced(scenario: &Scenario) -> Vec<Vec2> {
 
 /// dopri5 at loose tolerances takes long steps; drawn as chords they stray
 /// from the path a fine rk4 run traces. The dense output keeps the drawn
-/// line within a hundredth of a unit (a sixth of a pixel in fig1).
+/// line within 0.005 units (a thirteenth of a pixel in fig1); the chords
+/// stray 0.017.
 #[test]
 fn a_dopri5_path_is_drawn_along_the_curve_not_through_its_chords() {
     let bytes = std::fs::read(crate_dir().join("examples/dopri5.nav")).expect("the example");
@@ -347,7 +348,7 @@ fn a_dopri5_path_is_drawn_along_the_curve_not_through_its_chords() {
         .iter()
         .map(|&p| distance_to(p, &drawn))
         .fold(0.0, f64::max);
-    assert!(worst < 0.01, "the drawn path strays {worst} from the curve");
+    assert!(worst < 0.005, "the drawn path strays {worst} from the curve");
 }
 
 /// A field of 20 000 obstacles once made a 40 MB SVG, one polygon of 121
