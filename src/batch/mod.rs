@@ -20,9 +20,9 @@ use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-pub use crate::atomic_file::{write_atomically, AtomicFile};
 /// Kept under its old name so the sinks' imports stay as they were.
 use crate::atomic_file as atomic;
+pub use crate::atomic_file::{write_atomically, AtomicFile};
 pub use execute::Ending;
 pub use plan::{scenario_hash, Shard};
 pub use row::{outcome_in_words, Row, Status, NAVSIM_VERSION};

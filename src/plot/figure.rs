@@ -151,7 +151,10 @@ fn draw_density<DB: DrawingBackend>(
         ))?;
     }
     entries.push(Entry {
-        label: format!("{} obstacles too small to draw, as density", density.count()),
+        label: format!(
+            "{} obstacles too small to draw, as density",
+            density.count()
+        ),
         swatch: Swatch::Square(OBSTACLE_FILL),
     });
     Ok(())
@@ -383,7 +386,11 @@ fn draw_lyapunov<DB: DrawingBackend>(
 
 /// The map's equal-scale view of the workspace and the path, over the
 /// plotting area the chart's margins and label areas leave.
-fn equal_scale_view(scenario: &Scenario, points: &[TracePoint], (width, height): (u32, u32)) -> View {
+fn equal_scale_view(
+    scenario: &Scenario,
+    points: &[TracePoint],
+    (width, height): (u32, u32),
+) -> View {
     let workspace = &scenario.workspace;
     let (min, max) = points
         .iter()
@@ -435,7 +442,11 @@ mod tests {
         let stall_squares = svg
             .split("<rect")
             .skip(1)
-            .filter(|rest| rest.split('>').next().is_some_and(|tag| tag.contains("#9467BD")))
+            .filter(|rest| {
+                rest.split('>')
+                    .next()
+                    .is_some_and(|tag| tag.contains("#9467BD"))
+            })
             .count();
         assert_eq!(stall_squares, 2, "the marker on the map and in the legend");
     }

@@ -14,8 +14,8 @@ const DEJAVU_SANS: &[u8] = include_bytes!("fonts/DejaVuSans.ttf");
 /// measures text with it for every backend and draws it for bitmaps.
 pub(super) fn ensure_registered() -> Result<(), String> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
-    let valid = *REGISTERED
-        .get_or_init(|| register_font(FAMILY, FontStyle::Normal, DEJAVU_SANS).is_ok());
+    let valid =
+        *REGISTERED.get_or_init(|| register_font(FAMILY, FontStyle::Normal, DEJAVU_SANS).is_ok());
     if valid {
         Ok(())
     } else {

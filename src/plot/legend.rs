@@ -135,9 +135,8 @@ impl Swatch {
     ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
         let origin = EmptyElement::at(at);
         match self {
-            Swatch::Line(color, width) => area.draw(
-                &(origin + PathElement::new([(-10, 0), (10, 0)], color.stroke_width(width))),
-            ),
+            Swatch::Line(color, width) => area
+                .draw(&(origin + PathElement::new([(-10, 0), (10, 0)], color.stroke_width(width)))),
             Swatch::Cross(color) => {
                 area.draw(&(origin + Cross::new((0, 0), 6, color.stroke_width(2))))
             }
@@ -176,7 +175,10 @@ pub(super) fn draw<DB: DrawingBackend>(
     let font = (FAMILY, FONT_SIZE).into_font();
     let text_width = entries
         .iter()
-        .map(|entry| font.box_size(&entry.label).map_or(0, |(width, _)| width as i32))
+        .map(|entry| {
+            font.box_size(&entry.label)
+                .map_or(0, |(width, _)| width as i32)
+        })
         .max()
         .unwrap_or(0);
     let size = (

@@ -48,7 +48,10 @@ pub(super) fn draw<DB: DrawingBackend>(
             ink.mark(at, SOLID);
             continue;
         }
-        let zone = Ellipse::of(obstacle, inflation + obstacle.effective_d_max(scenario.d_max));
+        let zone = Ellipse::of(
+            obstacle,
+            inflation + obstacle.effective_d_max(scenario.d_max),
+        );
         zone.mark(view, ink, FAINT);
         body.mark(view, ink, SOLID);
         let vertices = vertices_for(&zone, scale);
@@ -61,7 +64,11 @@ pub(super) fn draw<DB: DrawingBackend>(
             4,
             ZONE_STROKE.stroke_width(1),
         ))?;
-        if let Some(label) = obstacle.label.as_deref().filter(|_| across >= SMALLEST_LABELLED) {
+        if let Some(label) = obstacle
+            .label
+            .as_deref()
+            .filter(|_| across >= SMALLEST_LABELLED)
+        {
             let style = TextStyle::from((FAMILY, LABEL_FONT).into_font())
                 .color(&LABEL)
                 .pos(Pos::new(HPos::Center, VPos::Center));

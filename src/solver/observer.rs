@@ -63,7 +63,9 @@ impl<A: Observer, B: Observer> Observer for (A, B) {
         self.0.wants_steps() || self.1.wants_steps()
     }
     fn samples_within_step(&self) -> usize {
-        self.0.samples_within_step().max(self.1.samples_within_step())
+        self.0
+            .samples_within_step()
+            .max(self.1.samples_within_step())
     }
     fn start(&mut self, scenario: &Scenario) {
         self.0.start(scenario);

@@ -204,7 +204,10 @@ fn a_collision_is_marked_and_named_and_obstacle_labels_are_drawn() {
         .count();
     assert_eq!(marker_rings, 2, "the marker on the map and in the legend");
     let fig1 = example_svg("examples/fig1.nav");
-    assert!(texts_of(&fig1).contains(&"big".to_owned()), "fig1 labels `big`");
+    assert!(
+        texts_of(&fig1).contains(&"big".to_owned()),
+        "fig1 labels `big`"
+    );
 }
 
 fn texts_of(svg: &str) -> Vec<String> {
@@ -255,11 +258,13 @@ fn the_legend_covers_no_obstacle_target_or_path_where_a_free_spot_exists() {
         let document = parse(&svg);
         let [min, max] = legend_box(&document);
         let in_box = |&(x, y): &(f64, f64)| x >= min.0 && x <= max.0 && y >= min.1 && y <= max.1;
-        let obstacles_and_target: Vec<Vec<(f64, f64)>> = elements(&document, "polygon")
-            .map(points_of)
-            .collect();
+        let obstacles_and_target: Vec<Vec<(f64, f64)>> =
+            elements(&document, "polygon").map(points_of).collect();
         for ring in &obstacles_and_target {
-            assert!(!ring.iter().any(in_box), "{example}: the legend covers {ring:?}");
+            assert!(
+                !ring.iter().any(in_box),
+                "{example}: the legend covers {ring:?}"
+            );
             let corners = [min, max, (min.0, max.1), (max.0, min.1)];
             assert!(
                 !corners.iter().any(|&corner| inside_polygon(corner, ring)),
@@ -271,7 +276,10 @@ fn the_legend_covers_no_obstacle_target_or_path_where_a_free_spot_exists() {
             .map(points_of)
             .expect("the trajectory");
         let covered: Vec<_> = path.iter().filter(|point| in_box(point)).collect();
-        assert!(covered.is_empty(), "{example}: the legend covers the path at {covered:?}");
+        assert!(
+            covered.is_empty(),
+            "{example}: the legend covers the path at {covered:?}"
+        );
     }
 }
 
@@ -280,24 +288,42 @@ fn a_png_output_is_a_png_of_the_figure_size_and_other_extensions_are_refused() {
     let dir = tempfile::tempdir().expect("a temporary directory");
     let png = navsim(
         crate_dir(),
-        &["plot", "examples/fig1.nav", "-o", &out(dir.path(), "fig1.png")],
+        &[
+            "plot",
+            "examples/fig1.nav",
+            "-o",
+            &out(dir.path(), "fig1.png"),
+        ],
     );
     assert_eq!(png.status.code(), Some(0), "{}", stderr(&png));
     let bytes = std::fs::read(dir.path().join("fig1.png")).expect("the PNG was written");
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "PNG magic bytes");
     assert_eq!(&bytes[12..16], b"IHDR");
-    let be = |at: usize| u32::from_be_bytes([bytes[at], bytes[at + 1], bytes[at + 2], bytes[at + 3]]);
+    let be =
+        |at: usize| u32::from_be_bytes([bytes[at], bytes[at + 1], bytes[at + 2], bytes[at + 3]]);
     assert_eq!((be(16), be(20)), (1100, 520), "width and height");
-    assert!(bytes.len() > 20_000, "text and lines were drawn: {} bytes", bytes.len());
+    assert!(
+        bytes.len() > 20_000,
+        "text and lines were drawn: {} bytes",
+        bytes.len()
+    );
 
     for refused in ["fig1.jpg", "fig1"] {
         let output = navsim(
             crate_dir(),
             &["plot", "examples/fig1.nav", "-o", &out(dir.path(), refused)],
         );
-        assert_eq!(output.status.code(), Some(2), "{refused}: {}", stderr(&output));
+        assert_eq!(
+            output.status.code(),
+            Some(2),
+            "{refused}: {}",
+            stderr(&output)
+        );
         assert_stderr_contains(&output, "`.svg` or `.png`");
-        assert!(!dir.path().join(refused).exists(), "{refused} was not written");
+        assert!(
+            !dir.path().join(refused).exists(),
+            "{refused} was not written"
+        );
     }
 }
 
@@ -348,7 +374,10 @@ fn a_dopri5_path_is_drawn_along_the_curve_not_through_its_chords() {
         .iter()
         .map(|&p| distance_to(p, &drawn))
         .fold(0.0, f64::max);
-    assert!(worst < 0.005, "the drawn path strays {worst} from the curve");
+    assert!(
+        worst < 0.005,
+        "the drawn path strays {worst} from the curve"
+    );
 }
 
 /// A field of 20 000 obstacles once made a 40 MB SVG, one polygon of 121
@@ -379,7 +408,9 @@ fn a_big_field_plots_within_a_size_budget() {
     let svg = String::from_utf8(figure.bytes).expect("SVG is text");
     let texts = texts_of(&svg);
     assert!(
-        texts.iter().any(|text| text.starts_with("20000 obstacles too small to draw")),
+        texts
+            .iter()
+            .any(|text| text.starts_with("20000 obstacles too small to draw")),
         "{texts:?}"
     );
 }
