@@ -84,6 +84,9 @@ pub(crate) struct Driver<'a, Sys: System, O: Observer> {
     wants_steps: bool,
     /// `None` when samples follow the accepted steps.
     uniform: Option<UniformClock>,
+    /// Interpolated samples sent inside each accepted step
+    /// ([`Sampling::StepsAndWithin`]).
+    samples_within_step: usize,
     /// The time of the last sample sent, so no instant is sent twice.
     last_sample_t: Option<f64>,
     max_steps: u64,
@@ -113,7 +116,11 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             Sampling::Uniform(interval) if interval > 0.0 => {
                 Some(UniformClock { interval, next: 1 })
             }
-            Sampling::Uniform(_) | Sampling::Steps => None,
+            Sampling::Uniform(_) | Sampling::Steps | Sampling::StepsAndWithin(_) => None,
+        };
+        let samples_within_step = match observer.sampling() {
+            Sampling::StepsAndWithin(count) => count,
+            Sampling::Uniform(_) | Sampling::Steps => 0,
         };
         Driver {
             sys,
@@ -121,6 +128,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             names: ObstacleNames::new(scenario),
             wants_steps: observer.wants_steps(),
             uniform,
+            samples_within_step,
             last_sample_t: None,
             observer,
             max_steps: limits.max_steps,
@@ -295,6 +303,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         next: Point<Sys::State>,
     ) {
         self.emit_uniform_samples(integrator, here, &next);
+        self.emit_samples_within(integrator, here, next.t);
         self.path_length += (next.position - here.position).norm();
         *here = next;
         self.record(here);
@@ -325,13 +334,47 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             }
             if t == to.t {
                 self.emit_sample(to);
-            } else if let Ok(y) =
-                integrator.state_within(self.sys, t - from.t, &mut Stats::default())
-            {
-                let eval = self.sys.evaluate(&y);
-                self.emit_sample(&self.point(t, y, eval));
+            } else if let Some(sample) = self.interpolated(integrator, from, t) {
+                self.emit_sample(&sample);
             }
         }
+    }
+
+    /// The observer's evenly spaced interpolated samples strictly between
+    /// `here` and `t_next`, which lie within the current step.
+    fn emit_samples_within<I: Integrator<Sys>>(
+        &mut self,
+        integrator: &I,
+        here: &Point<Sys::State>,
+        t_next: f64,
+    ) {
+        if !self.wants_steps {
+            return;
+        }
+        let count = self.samples_within_step;
+        let h = t_next - here.t;
+        for i in 1..=count {
+            let t = here.t + h * i as f64 / (count + 1) as f64;
+            if let Some(within) = self.interpolated(integrator, here, t) {
+                self.emit_sample(&within);
+            }
+        }
+    }
+
+    /// The state at `t` within the current step, from the integrator's dense
+    /// output. Sampling is output, not work: it is not counted in the run's
+    /// statistics.
+    fn interpolated<I: Integrator<Sys>>(
+        &self,
+        integrator: &I,
+        from: &Point<Sys::State>,
+        t: f64,
+    ) -> Option<Point<Sys::State>> {
+        let y = integrator
+            .state_within(self.sys, t - from.t, &mut Stats::default())
+            .ok()?;
+        let eval = self.sys.evaluate(&y);
+        Some(self.point(t, y, eval))
     }
 
     /// Audit and clearance bookkeeping for an accepted point.

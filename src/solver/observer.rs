@@ -20,6 +20,10 @@ pub enum Sampling {
     /// shorter size), and at the end. Sampling does not count as work in
     /// [`super::Stats`].
     Uniform(f64),
+    /// After every accepted step, and `n` more samples evenly spaced inside
+    /// it, interpolated from the dense output (so a drawing of dopri5's long
+    /// steps follows the curve, not their chords).
+    StepsAndWithin(usize),
 }
 
 impl Sampling {
@@ -30,6 +34,11 @@ impl Sampling {
         match (self, other) {
             (Sampling::Uniform(a), Sampling::Uniform(b)) => Sampling::Uniform(a.min(b)),
             (Sampling::Uniform(dt), _) | (_, Sampling::Uniform(dt)) => Sampling::Uniform(dt),
+            (Sampling::StepsAndWithin(a), Sampling::StepsAndWithin(b)) => {
+                Sampling::StepsAndWithin(a.max(b))
+            }
+            (Sampling::StepsAndWithin(n), Sampling::Steps)
+            | (Sampling::Steps, Sampling::StepsAndWithin(n)) => Sampling::StepsAndWithin(n),
             (Sampling::Steps, Sampling::Steps) => Sampling::Steps,
         }
     }
