@@ -8,6 +8,8 @@ mod support;
 mod frames;
 #[path = "tui/keys.rs"]
 mod keys;
+#[path = "tui/log.rs"]
+mod log;
 #[path = "tui/playback.rs"]
 mod playback;
 #[path = "tui/scale.rs"]

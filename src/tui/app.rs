@@ -133,12 +133,13 @@ impl App {
         }
         let ctrl_c = key.modifiers.contains(KeyModifiers::CONTROL)
             && matches!(key.code, KeyCode::Char('c' | 'C'));
-        if ctrl_c || key.code == KeyCode::Char('q') {
+        if ctrl_c {
             self.mode = Mode::Quit;
             return;
         }
         if let Mode::Help { resume_playing } = self.mode {
-            // Any other key closes the help, Esc included.
+            // Any key closes the help, as it says: `q` and Esc included,
+            // so a reader leaving the help does not leave the program.
             self.mode = if resume_playing {
                 Mode::Playing
             } else {
@@ -147,7 +148,7 @@ impl App {
             return;
         }
         match key.code {
-            KeyCode::Esc => self.mode = Mode::Quit,
+            KeyCode::Char('q') | KeyCode::Esc => self.mode = Mode::Quit,
             KeyCode::Char(' ') => self.toggle_pause(),
             KeyCode::Char('+' | '=') => self.playback_mut().faster(),
             KeyCode::Char('-' | '_') => self.playback_mut().slower(),

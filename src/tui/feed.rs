@@ -11,9 +11,24 @@ use crate::solver::{simulate, Event, EventKind, Observer, Outcome, Sample, Summa
 use super::app::Launcher;
 use super::trace::{Feed, Severity, TraceEnd, TraceEvent};
 
-/// At most about this many samples are kept per run: plenty for a screen a
-/// few hundred dots wide, and a bounded memory whatever `dt` and `t_max`.
-const MAX_SAMPLES: f64 = 50_000.0;
+/// At most this many samples are kept per run: plenty for a screen a few
+/// hundred dots wide, and a bounded memory whatever `dt` and `t_max`.
+const MAX_SAMPLES: f64 = 100_000.0;
+
+/// The length of a sample bucket: the smallest power of ten that keeps at
+/// most [`MAX_SAMPLES`] up to `t_max`. A power of ten divides the round
+/// times the log promises (its cadence is 1, 2 or 5 × 10^k), so the samples
+/// at those times are kept; `t_max / MAX_SAMPLES` itself (0.06 for
+/// `t_max = 3000`) put the log's rows at 7.98 and 9.96 instead of 8 and 10.
+fn bucket_length(t_max: f64) -> f64 {
+    let exponent = (t_max / MAX_SAMPLES).log10().ceil() as i32;
+    // `1 / 10^k` is the double nearest to 10^-k; `powi(-k)` may not be.
+    if exponent < 0 {
+        1.0 / 10f64.powi(-exponent)
+    } else {
+        10f64.powi(exponent)
+    }
+}
 
 /// Each scenario simulated on a thread of its own, streamed to the UI.
 pub fn engine_launcher() -> Launcher {
@@ -59,7 +74,7 @@ impl EngineFeed {
                 .enumerate()
                 .map(|(index, obstacle)| obstacle.display_name(index))
                 .collect(),
-            bucket: scenario.solver.t_max() / MAX_SAMPLES,
+            bucket: bucket_length(scenario.solver.t_max()),
             last_bucket: None,
             pending: None,
         }

@@ -210,6 +210,18 @@ fn q_esc_and_ctrl_c_quit() {
     }
     let (mut app, _) = two_scenario_app();
     app.handle_key(char_key('?'));
+    app.handle_key(KeyEvent::new(KeyCode::Char('c'), KeyModifiers::CONTROL));
+    assert!(app.should_quit(), "Ctrl-C quits from the help too");
+}
+
+/// The help says any key closes it: `q` there closes the help, and only a
+/// second `q` quits.
+#[test]
+fn q_in_the_help_closes_the_help_and_a_second_q_quits() {
+    let (mut app, _) = two_scenario_app();
+    app.handle_key(char_key('?'));
     app.handle_key(char_key('q'));
-    assert!(app.should_quit(), "q quits from the help too");
+    assert_eq!(app.mode(), Mode::Playing, "q closes the help");
+    app.handle_key(char_key('q'));
+    assert!(app.should_quit(), "q outside the help quits");
 }

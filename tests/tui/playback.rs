@@ -28,7 +28,12 @@ fn fig1_like() -> navsim::model::Scenario {
 
 #[test]
 fn the_engine_feed_is_thinned_ordered_and_ends_with_the_outcome() {
-    let scenario = fig1_like();
+    let mut scenario = fig1_like();
+    scenario.solver = navsim::model::SolverSettings::Rk4 {
+        dt: 0.001,
+        t_max: 1000.0,
+        tolerance: 1e-3,
+    };
     let feed: Vec<Feed> = simulate_to_feed(&scenario).into_iter().collect();
     let times: Vec<f64> = feed
         .iter()
@@ -40,9 +45,9 @@ fn the_engine_feed_is_thinned_ordered_and_ends_with_the_outcome() {
         .collect();
     assert!(times.windows(2).all(|w| w[0] <= w[1] + 1e-9), "time order");
     let points = feed.iter().filter(|m| matches!(m, Feed::Point(_))).count();
-    // rk4 at dt = 0.01 up to ≈ 293 s is ≈ 29 300 steps; t_max 1000 over at
-    // most 50 000 samples keeps one per 0.02 s.
-    assert!((10_000..=16_000).contains(&points), "{points} samples kept");
+    // rk4 at dt = 0.001 up to ≈ 293 s is ≈ 293 000 steps; t_max 1000 over
+    // at most 100 000 samples keeps one per 0.01 s.
+    assert!((28_000..=31_000).contains(&points), "{points} samples kept");
     let Some(Feed::Finished(end)) = feed.last() else {
         panic!("ends with the outcome")
     };
