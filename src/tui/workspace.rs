@@ -280,6 +280,8 @@ fn thin_path(points: &[Sample], spacing: f64) -> Vec<Vec2> {
 /// and its labels in the two bottom rows.
 struct AxesFrame {
     canvas: Rect,
+    /// The first column x labels may use: the gutter is free on their row.
+    label_left: u16,
     viewport: Viewport,
     step: f64,
 }
@@ -302,6 +304,7 @@ impl AxesFrame {
         );
         Some(AxesFrame {
             canvas,
+            label_left: inner.x,
             viewport,
             step,
         })
@@ -335,8 +338,10 @@ impl AxesFrame {
         for col in self.canvas.x..self.canvas.right() {
             buf.set_string(col, axis_y, "─", style);
         }
-        // Labels left to right, each skipped if it would touch the previous.
-        let mut free_from = self.canvas.x;
+        // Labels left to right, centred under their tick where there is room,
+        // each skipped if it would touch the previous. A tick in the first
+        // column has its label reach into the gutter.
+        let mut free_from = self.label_left;
         for x in self.ticks(self.viewport.x_bounds) {
             let Some(col) = self.viewport.column_of(x) else {
                 continue;
@@ -344,12 +349,14 @@ impl AxesFrame {
             let col = self.canvas.x + col;
             buf.set_string(col, axis_y, "┬", style);
             let label = tick_label(x, self.step);
+            let width = label.len() as u16;
             let start = col
-                .saturating_sub(label.len() as u16 / 2)
-                .max(self.canvas.x - 1);
-            if start >= free_from && start + label.len() as u16 <= self.canvas.right() + 1 {
+                .saturating_sub(width / 2)
+                .min((self.canvas.right() + 1).saturating_sub(width))
+                .max(self.label_left);
+            if start >= free_from && start + width <= self.canvas.right() + 1 {
                 buf.set_string(start, axis_y + 1, &label, Style::default().fg(Color::Reset));
-                free_from = start + label.len() as u16 + 1;
+                free_from = start + width + 1;
             }
         }
     }

@@ -148,3 +148,60 @@ fn a_narrow_status_bar_keeps_time_speed_mode_and_outcome() {
         "{keys:?}"
     );
 }
+
+/// The columns of every `┬` on the workspace's x axis that has no label
+/// under it (a digit within three columns).
+fn unlabelled_x_ticks(rows: &[String]) -> Vec<usize> {
+    let grid: Vec<Vec<char>> = rows.iter().map(|r| r.chars().collect()).collect();
+    let Some(axis) = grid
+        .iter()
+        .position(|r| r.contains(&'└') && r.contains(&'┬'))
+    else {
+        return Vec::new();
+    };
+    let labels = &grid[axis + 1];
+    (0..grid[axis].len())
+        .filter(|&c| grid[axis][c] == '┬')
+        .filter(|&c| {
+            !(c.saturating_sub(3)..=c + 3).any(|k| labels.get(k).is_some_and(char::is_ascii_digit))
+        })
+        .collect()
+}
+
+/// At some sizes the arm's leftmost tick fell in the canvas's first column,
+/// and its label (which would start one column left, under the corner) was
+/// dropped; the rightmost one could be dropped likewise at the right edge.
+#[test]
+fn every_x_tick_of_the_arm_view_has_a_label_at_every_size() {
+    let scenario = crate::support::example("fig4_rp_arm.nav").remove(0);
+    let trace = Trace::from_feed(navsim::tui::simulate_to_feed(&scenario));
+    let theme = Theme::plain();
+    let panel = WorkspacePanel {
+        scenario: &scenario,
+        trace: &trace,
+        clock: f64::INFINITY,
+        theme: &theme,
+    };
+    // Whole screens where the leftmost label was missing.
+    let mut app = crate::support::engine_app("fig4_rp_arm.nav", vec![scenario.clone()]);
+    app.seek(f64::INFINITY);
+    for (width, height) in [(85, 18), (118, 21), (138, 24), (153, 33)] {
+        let screen = crate::frames::frame(&app, width, height);
+        let rows: Vec<String> = screen.lines().map(String::from).collect();
+        let missing = unlabelled_x_ticks(&rows);
+        assert!(missing.is_empty(), "{width}×{height}: {missing:?}\n{screen}");
+    }
+    for width in 20..=100 {
+        for height in (12..=42).step_by(3) {
+            let mut buffer = Buffer::empty(Rect::new(0, 0, width, height));
+            panel.render(buffer.area, &mut buffer);
+            let rows = rows(&buffer);
+            let missing = unlabelled_x_ticks(&rows);
+            assert!(
+                missing.is_empty(),
+                "{width}×{height}: ticks at columns {missing:?} have no label\n{}",
+                rows.join("\n")
+            );
+        }
+    }
+}
