@@ -18,3 +18,5 @@ mod scale;
 mod screen;
 #[path = "tui/tmux.rs"]
 mod tmux;
+#[path = "tui/warnings.rs"]
+mod warnings;

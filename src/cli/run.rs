@@ -70,19 +70,25 @@ pub fn run(args: RunArgs) -> Exit {
         .is_some_and(|p| p.as_os_str() == "-");
     let mode = choose_mode(args.headless, to_stdout, io::stdout().is_terminal());
     // Compiled before the terminal view opens, so diagnostics print normally.
-    let (name, mut scenarios, index) = match load(&args, mode) {
+    let (name, mut scenarios, index, warnings) = match load(&args, mode) {
         Ok(loaded) => loaded,
         Err(exit) => return exit,
     };
     match mode {
         Mode::Headless => headless(&args, &scenarios.swap_remove(index)),
-        Mode::Interactive => interactive(&name, scenarios, index),
+        Mode::Interactive => interactive(&name, scenarios, index, &warnings),
     }
 }
 
-/// The live view of every scenario of the file, starting with `first`.
-fn interactive(name: &str, scenarios: Vec<Scenario>, first: usize) -> Exit {
-    match crate::tui::run(name, scenarios, first) {
+/// The live view of every scenario of the file, starting with `first`;
+/// the view shows the `warnings` too, which it would otherwise hide.
+fn interactive(
+    name: &str,
+    scenarios: Vec<Scenario>,
+    first: usize,
+    warnings: &model::Diagnostics,
+) -> Exit {
+    match crate::tui::run(name, scenarios, first, warnings) {
         Ok(()) => Exit::Success,
         Err(error) => {
             eprintln!("navsim: the terminal view failed: {error}");
@@ -94,7 +100,9 @@ fn interactive(name: &str, scenarios: Vec<Scenario>, first: usize) -> Exit {
 /// Compiles the file and selects the scenario, reporting problems the way
 /// `navsim check` does. The terminal view shows every scenario (`Tab`
 /// switches), so it needs no `--scenario` to start.
-fn load(args: &RunArgs, mode: Mode) -> Result<(String, Vec<Scenario>, usize), Exit> {
+type Loaded = (String, Vec<Scenario>, usize, model::Diagnostics);
+
+fn load(args: &RunArgs, mode: Mode) -> Result<Loaded, Exit> {
     let (name, bytes) = read_input(&args.file).map_err(|message| {
         eprintln!("navsim: {message}");
         Exit::Usage
@@ -131,7 +139,7 @@ fn load(args: &RunArgs, mode: Mode) -> Result<(String, Vec<Scenario>, usize), Ex
             return Err(Exit::Usage);
         }
     };
-    Ok((name, scenarios, index))
+    Ok((name, scenarios, index, compiled.warnings))
 }
 
 fn headless(args: &RunArgs, scenario: &Scenario) -> Exit {

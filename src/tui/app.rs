@@ -11,6 +11,7 @@ use crate::model::Scenario;
 use super::playback::Playback;
 use super::theme::Theme;
 use super::trace::{Feed, Severity, Trace, TraceEnd};
+use super::warnings::CompileWarning;
 
 /// What the UI is doing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -21,6 +22,8 @@ pub enum Mode {
     Paused,
     /// The key list is shown over a paused playback.
     Help { resume_playing: bool },
+    /// The file's compile warnings are shown over a paused playback.
+    Warnings { resume_playing: bool },
     /// The loop should end.
     Quit,
 }
@@ -50,6 +53,8 @@ pub struct App {
     pub log_scale: bool,
     pub theme: Theme,
     launcher: Launcher,
+    /// The file's compile warnings (`w` shows them).
+    warnings: Vec<CompileWarning>,
 }
 
 impl App {
@@ -80,9 +85,20 @@ impl App {
             log_scale: true,
             theme,
             launcher,
+            warnings: Vec::new(),
         };
         app.launch_current();
         app
+    }
+
+    /// The app with the file's compile warnings to show.
+    pub fn with_warnings(mut self, warnings: Vec<CompileWarning>) -> App {
+        self.warnings = warnings;
+        self
+    }
+
+    pub fn warnings(&self) -> &[CompileWarning] {
+        &self.warnings
     }
 
     pub fn mode(&self) -> Mode {
@@ -137,9 +153,9 @@ impl App {
             self.mode = Mode::Quit;
             return;
         }
-        if let Mode::Help { resume_playing } = self.mode {
-            // Any key closes the help, as it says: `q` and Esc included,
-            // so a reader leaving the help does not leave the program.
+        if let Mode::Help { resume_playing } | Mode::Warnings { resume_playing } = self.mode {
+            // Any key closes an overlay, as the help says: `q` and Esc
+            // included, so a reader leaving it does not leave the program.
             self.mode = if resume_playing {
                 Mode::Playing
             } else {
@@ -168,6 +184,11 @@ impl App {
             KeyCode::BackTab | KeyCode::Char('p') => self.switch(self.sessions.len() - 1),
             KeyCode::Char('?') => {
                 self.mode = Mode::Help {
+                    resume_playing: self.mode == Mode::Playing,
+                }
+            }
+            KeyCode::Char('w') if !self.warnings.is_empty() => {
+                self.mode = Mode::Warnings {
                     resume_playing: self.mode == Mode::Playing,
                 }
             }

@@ -1,7 +1,7 @@
 //! The key list, shared by the help overlay, the status bar and the docs.
 
 /// Every key binding and what it does, in the order the help shows them.
-pub const KEYS: [(&str, &str); 11] = [
+pub const KEYS: [(&str, &str); 12] = [
     ("space", "pause / resume (at the end: play again)"),
     ("+ / -", "playback speed up / down"),
     ("← / →", "step back / forward (pauses)"),
@@ -11,6 +11,7 @@ pub const KEYS: [(&str, &str); 11] = [
     ("Tab / n", "next scenario of the file"),
     ("Shift-Tab / p", "previous scenario"),
     ("?", "this help (any key closes it)"),
+    ("w", "the file's compile warnings, if any"),
     ("q / Esc", "quit"),
     ("Ctrl-C", "quit"),
 ];

@@ -26,14 +26,85 @@ enum Entry<'a> {
     Event(&'a TraceEvent),
 }
 
+/// How the six columns are printed: their widths and decimals.
+#[derive(Debug, Clone, Copy)]
+struct Columns {
+    widths: [usize; 6],
+    time_decimals: usize,
+    lyapunov_decimals: usize,
+    angle_decimals: usize,
+    position_decimals: usize,
+}
+
+impl Columns {
+    const FULL: Columns = Columns {
+        widths: [9, 11, 11, 8, 10, 10],
+        time_decimals: 3,
+        lyapunov_decimals: 4,
+        angle_decimals: 4,
+        position_decimals: 4,
+    };
+    /// Fewer decimals, so that all six columns fit the smallest screen
+    /// (the full line is 64 columns; at 60×18 the panel has 58 inside and
+    /// `y` was cut off).
+    const COMPACT: Columns = Columns {
+        widths: [8, 9, 10, 7, 9, 9],
+        time_decimals: 2,
+        lyapunov_decimals: 2,
+        angle_decimals: 3,
+        position_decimals: 3,
+    };
+
+    /// The full columns if they fit in `width`, the compact ones otherwise.
+    fn fitting(width: usize) -> Columns {
+        if Columns::FULL.line_width() <= width {
+            Columns::FULL
+        } else {
+            Columns::COMPACT
+        }
+    }
+
+    fn line_width(&self) -> usize {
+        self.widths.iter().sum::<usize>() + self.widths.len() - 1
+    }
+
+    /// The cells right-aligned in their columns, one space apart.
+    fn join(&self, cells: [String; 6]) -> String {
+        let padded: Vec<String> = cells
+            .iter()
+            .zip(self.widths)
+            .map(|(cell, width)| format!("{cell:>width$}"))
+            .collect();
+        padded.join(" ")
+    }
+
+    fn time(&self, t: f64) -> String {
+        format!("{t:>width$.decimals$}", width = self.widths[0], decimals = self.time_decimals)
+    }
+
+    /// `t  L  dL/dt  ε  x  y` of one sample.
+    fn sample(&self, point: &Sample) -> String {
+        let position = |v: f64| format!("{v:.decimals$}", decimals = self.position_decimals);
+        self.join([
+            self.time(point.t),
+            sci(point.lyapunov, self.lyapunov_decimals),
+            sci(point.lyapunov_rate, self.lyapunov_decimals),
+            format!("{:+.decimals$}", point.epsilon, decimals = self.angle_decimals),
+            position(point.position.x),
+            position(point.position.y),
+        ])
+    }
+}
+
 impl Widget for &LogPanel<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let block = Block::bordered().title(Line::styled(" Log ", self.theme.strong()));
-        let rows = usize::from(block.inner(area).height);
-        let header = columns(["t", "L", "dL/dt", "ε", "x", "y"].map(String::from));
+        let inner = block.inner(area);
+        let columns = Columns::fitting(usize::from(inner.width));
+        let header = columns.join(["t", "L", "dL/dt", "ε", "x", "y"].map(String::from));
         let mut lines = vec![Line::styled(header, self.theme.dimmed())];
-        let entries = self.newest(rows.saturating_sub(1));
-        lines.extend(entries.iter().rev().map(|entry| self.line(entry)));
+        let entries = self.newest(usize::from(inner.height).saturating_sub(1));
+        lines.extend(entries.iter().rev().map(|entry| self.line(entry, &columns)));
         Paragraph::new(lines).block(block).render(area, buf);
     }
 }
@@ -77,10 +148,10 @@ impl LogPanel<'_> {
         entries
     }
 
-    fn line(&self, entry: &Entry) -> Line<'static> {
+    fn line(&self, entry: &Entry, columns: &Columns) -> Line<'static> {
         let theme = self.theme;
         match entry {
-            Entry::Cadence(point) => Line::raw(cadence_line(point)),
+            Entry::Cadence(point) => Line::raw(columns.sample(point)),
             Entry::Event(event) => {
                 let color = match event.severity {
                     Severity::Info => theme.accent,
@@ -88,27 +159,10 @@ impl LogPanel<'_> {
                     Severity::Problem => theme.problem,
                 };
                 Line::from(vec![
-                    Span::raw(format!("{:>9.3}  ", event.t)),
+                    Span::raw(format!("{}  ", columns.time(event.t))),
                     Span::styled(format!("▸ {}", event.text), Style::default().fg(color)),
                 ])
             }
         }
     }
-}
-
-/// `t  L  dL/dt  ε  x  y` of one sample.
-fn cadence_line(point: &Sample) -> String {
-    columns([
-        format!("{:.3}", point.t),
-        sci(point.lyapunov, 4),
-        sci(point.lyapunov_rate, 4),
-        format!("{:+.4}", point.epsilon),
-        format!("{:.4}", point.position.x),
-        format!("{:.4}", point.position.y),
-    ])
-}
-
-/// Six right-aligned columns, shared by the header and the lines.
-fn columns([t, l, rate, epsilon, x, y]: [String; 6]) -> String {
-    format!("{t:>9} {l:>11} {rate:>11} {epsilon:>8} {x:>10} {y:>10}")
 }

@@ -22,6 +22,7 @@ mod status;
 mod terminal;
 mod theme;
 mod trace;
+mod warnings;
 mod workspace;
 
 use std::io;
@@ -39,14 +40,21 @@ pub use status::StatusBar;
 pub use terminal::{run_loop, Crossterm, EventSource, TerminalGuard};
 pub use theme::Theme;
 pub use trace::{Feed, Severity, Trace, TraceEnd, TraceEvent};
+pub use warnings::{CompileWarning, WarningsOverlay};
 pub use workspace::WorkspacePanel;
 
-use crate::model::Scenario;
+use crate::model::{Diagnostics, Scenario};
 
 /// Shows `scenarios` in the terminal, starting with `first`,
-/// each simulated on a background thread, until the user quits. The
-/// terminal is restored however this ends.
-pub fn run(file_label: &str, scenarios: Vec<Scenario>, first: usize) -> io::Result<()> {
+/// each simulated on a background thread, until the user quits; the
+/// file's compile `warnings` are counted in the status bar and listed by
+/// `w`. The terminal is restored however this ends.
+pub fn run(
+    file_label: &str,
+    scenarios: Vec<Scenario>,
+    first: usize,
+    warnings: &Diagnostics,
+) -> io::Result<()> {
     if scenarios.is_empty() {
         return Err(io::Error::new(
             io::ErrorKind::InvalidInput,
@@ -54,7 +62,8 @@ pub fn run(file_label: &str, scenarios: Vec<Scenario>, first: usize) -> io::Resu
         ));
     }
     let theme = Theme::from_env();
-    let mut app = App::new(file_label, scenarios, first, theme, engine_launcher());
+    let mut app = App::new(file_label, scenarios, first, theme, engine_launcher())
+        .with_warnings(CompileWarning::from_diagnostics(warnings));
     let mut guard = TerminalGuard::enter()?;
     run_loop(&mut guard.terminal, &mut app, &mut Crossterm::new())
 }

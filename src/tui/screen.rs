@@ -11,6 +11,7 @@ use super::help::HelpOverlay;
 use super::log::LogPanel;
 use super::lyapunov::LyapunovPanel;
 use super::status::StatusBar;
+use super::warnings::WarningsOverlay;
 use super::workspace::WorkspacePanel;
 
 /// The smallest terminal the layout fits in, `(columns, rows)`.
@@ -60,8 +61,15 @@ impl Widget for &App {
         }
         .render(log, buf);
         StatusBar { app: self }.render(status, buf);
-        if matches!(self.mode(), Mode::Help { .. }) {
-            HelpOverlay { theme }.render(area, buf);
+        match self.mode() {
+            Mode::Help { .. } => HelpOverlay { theme }.render(area, buf),
+            Mode::Warnings { .. } => WarningsOverlay {
+                warnings: self.warnings(),
+                file_label: &self.file_label,
+                theme,
+            }
+            .render(area, buf),
+            Mode::Playing | Mode::Paused | Mode::Quit => {}
         }
     }
 }

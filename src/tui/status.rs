@@ -38,7 +38,7 @@ impl StatusBar<'_> {
         };
         let mode = match app.mode() {
             Mode::Playing => "▶ playing",
-            Mode::Paused | Mode::Help { .. } => "‖ paused",
+            Mode::Paused | Mode::Help { .. } | Mode::Warnings { .. } => "‖ paused",
             Mode::Quit => "quitting",
         };
         let end = session.trace.latest_time();
@@ -70,6 +70,10 @@ impl StatusBar<'_> {
             (0, Span::raw(mode)),
             (0, outcome),
         ];
+        if let Some(count) = self.warning_count() {
+            let style = theme.fg(theme.warning).add_modifier(Modifier::BOLD);
+            parts.push((0, Span::styled(count, style)));
+        }
         let separator = " │ ";
         let length = |parts: &[(u8, Span)]| {
             let separators = parts.len().saturating_sub(1) * separator.chars().count();
@@ -93,12 +97,26 @@ impl StatusBar<'_> {
         Line::from(spans)
     }
 
-    /// The key reminder; help and quit stay when the others do not fit.
+    /// `⚠ 2 warnings (w)` when the file compiled with warnings.
+    fn warning_count(&self) -> Option<String> {
+        match self.app.warnings().len() {
+            0 => None,
+            1 => Some("⚠ 1 warning (w)".into()),
+            n => Some(format!("⚠ {n} warnings (w)")),
+        }
+    }
+
+    /// The key reminder; help, the warnings and quit stay when the others
+    /// do not fit.
     fn key_line(&self, width: usize) -> Line<'static> {
         let theme = &self.app.theme;
         let hint_width =
             |(key, action): &(&str, &str)| key.chars().count() + action.chars().count() + 3;
-        let always = [("?", "help"), ("q", "quit")];
+        let mut always = vec![("?", "help")];
+        if !self.app.warnings().is_empty() {
+            always.push(("w", "warnings"));
+        }
+        always.push(("q", "quit"));
         let mut room = width.saturating_sub(1 + always.iter().map(hint_width).sum::<usize>());
         let mut hints: Vec<(&str, &str)> = Vec::new();
         for hint in KEY_HINTS {

@@ -2,7 +2,7 @@
 //! column readable at the smallest screen.
 
 use navsim::model::SolverSettings;
-use navsim::tui::{simulate_to_feed, LogPanel, Theme, Trace};
+use navsim::tui::{simulate_to_feed, LogPanel, Theme, Trace, MIN_SIZE};
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::widgets::Widget;
@@ -51,5 +51,25 @@ fn an_arm_run_with_a_long_t_max_logs_at_round_times() {
         ["0.000", "2.000", "4.000", "6.000", "8.000", "10.000"],
         "{}",
         rows.join("\n")
+    );
+}
+
+/// At 60×18 the log's line was 64 columns in a panel of 58: `y` was cut off.
+/// The compact columns keep all six, and the last one is the sample's `y`.
+#[test]
+fn every_column_fits_the_smallest_screen() {
+    let scenario = example("fig1.nav").remove(0);
+    let trace = Trace::from_feed(simulate_to_feed(&scenario));
+    let rows = log_rows(&trace, 25.0, 5.0, MIN_SIZE.0, 6);
+    let header: Vec<&str> = rows[1].trim_matches('│').split_whitespace().collect();
+    assert_eq!(header, ["t", "L", "dL/dt", "ε", "x", "y"], "{rows:#?}");
+    let last = rows[rows.len() - 2].trim_matches('│');
+    let fields: Vec<&str> = last.split_whitespace().collect();
+    let shown = trace.points_until(25.0).last().expect("a sample");
+    let y: f64 = fields[5].parse().expect("y is a number");
+    assert!(
+        fields.len() == 6 && (y - shown.position.y).abs() < 5e-4,
+        "y = {} in {last:?}",
+        shown.position.y
     );
 }
