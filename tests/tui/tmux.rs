@@ -237,3 +237,53 @@ fn an_invalid_file_prints_diagnostics_and_never_enters_the_alternate_screen() {
         "never entered the alternate screen: {bytes:?}"
     );
 }
+
+/// The help says any key closes it: `q` there closes the help and the
+/// program keeps running; a second `q` quits.
+#[test]
+fn q_in_the_help_closes_the_help_and_a_second_q_quits() {
+    let Some(tmux) = Tmux::start("help-q", &navsim_run("examples/fig1.nav")) else {
+        return;
+    };
+    let screen = tmux.wait_for(20, has_braille);
+    assert!(has_braille(&screen), "{screen}");
+    tmux.send(&["?"]);
+    let help = tmux.wait_for(15, |s| s.contains("Keys"));
+    assert!(help.contains("any key closes it"), "the help:\n{help}");
+    tmux.send(&["q"]);
+    let closed = tmux.wait_for(15, |s| !s.contains("Keys"));
+    assert!(
+        has_braille(&closed) && !closed.contains("Keys") && !closed.contains("navsim exited"),
+        "q closed the help and the view is still up:\n{closed}"
+    );
+    assert!(tmux.alternate_screen_on(), "still in the view");
+    tmux.send(&["q"]);
+    tmux.assert_exits_with(0, "the second q quits");
+}
+
+/// A file with warnings: they are printed before the view opens (and stay
+/// on the normal screen), counted in the status bar, and `w` lists them.
+#[test]
+fn compile_warnings_are_shown_inside_the_view() {
+    let command = navsim_run("tests/fixtures/warnings/outside_workspace.nav");
+    let Some(tmux) = Tmux::start("warnings", &command) else {
+        return;
+    };
+    let screen = tmux.wait_for(20, |s| s.contains("warnings (w)"));
+    assert!(screen.contains("⚠ 2 warnings (w)"), "the count:\n{screen}");
+    tmux.send(&["w"]);
+    let listed = tmux.wait_for(15, |s| s.contains("compile warnings"));
+    assert!(
+        listed.contains("the start lies outside the workspace"),
+        "the list:\n{listed}"
+    );
+    tmux.send(&["q"]);
+    let closed = tmux.wait_for(15, |s| !s.contains("compile warnings"));
+    assert!(!closed.contains("compile warnings"), "{closed}");
+    tmux.send(&["q"]);
+    let after = tmux.assert_exits_with(0, "q quits");
+    assert!(
+        after.contains("the start lies outside the workspace"),
+        "the printed warnings are on the screen after the view:\n{after}"
+    );
+}
