@@ -76,7 +76,7 @@ impl Widget for &WorkspacePanel<'_> {
 
 impl WorkspacePanel<'_> {
     /// What must be visible: the workspace, start, target and, for the
-    /// arm, its base.
+    /// arm, the circles around its base.
     fn world_rect(&self) -> (Vec2, Vec2) {
         let ws = &self.scenario.workspace;
         let mut min = ws.min;
@@ -88,7 +88,10 @@ impl WorkspacePanel<'_> {
         include(self.scenario.robot.start(), 0.0);
         include(self.scenario.target.center, self.scenario.target.radius);
         if let Robot::RpArm(arm) = &self.scenario.robot {
-            include(Vec2::zeros(), arm.link);
+            // The circles drawn around the base: the link's disk with its
+            // sensing ring, and the reach limit (which was clipped).
+            let reach = arm.max_extension.map_or(0.0, |extension| arm.link + extension);
+            include(Vec2::zeros(), (arm.link + self.scenario.d_max).max(reach));
         }
         // The whole run, not just what is shown, so the view never jumps.
         for point in self.trace.points() {

@@ -136,18 +136,37 @@ fn rotated_obstacle_and_robot_disk() {
     workspace_alone_70x30("panel_workspace_rotated_70x30", &scenario);
 }
 
-/// An arm with a reach limit draws it as a second artificial obstacle.
+/// An arm with a reach limit draws it as a second artificial obstacle,
+/// whole: the view was sized for the link alone and cut the limit's circle
+/// at the canvas edges.
 #[test]
 fn arm_reach_limit() {
     let mut scenario = example("fig4_rp_arm.nav").remove(0);
     if let Robot::RpArm(arm) = &mut scenario.robot {
         arm.max_extension = Some(8.0);
     }
-    workspace_alone_70x30("panel_workspace_arm_reach_70x30", &scenario);
+    let panel = workspace_alone_70x30("panel_workspace_arm_reach_70x30", &scenario);
+    let canvas_edges: Vec<(usize, String)> = panel
+        .iter()
+        .enumerate()
+        .filter_map(|(row, line)| {
+            let cells: Vec<char> = line.chars().collect();
+            let axis = cells.iter().position(|&c| c == '│' || c == '┤')?;
+            let axis = axis + 1 + cells[axis + 1..].iter().position(|&c| c == '│' || c == '┤')?;
+            let (first, last) = (cells.get(axis + 1)?, cells.get(cells.len() - 3)?);
+            let is_dot = |c: &char| ('\u{2801}'..='\u{28FF}').contains(c);
+            (is_dot(first) || is_dot(last)).then(|| (row, line.clone()))
+        })
+        .collect();
+    assert!(
+        canvas_edges.is_empty(),
+        "the drawing touches the canvas edge: {canvas_edges:#?}"
+    );
 }
 
-/// The workspace panel of `scenario` before its run, at 70×30.
-fn workspace_alone_70x30(name: &str, scenario: &navsim::model::Scenario) {
+/// The workspace panel of `scenario` before its run, at 70×30, snapshotted
+/// as `name`; its rows.
+fn workspace_alone_70x30(name: &str, scenario: &navsim::model::Scenario) -> Vec<String> {
     let trace = Trace::default();
     let theme = Theme::plain();
     let panel = WorkspacePanel {
@@ -158,5 +177,7 @@ fn workspace_alone_70x30(name: &str, scenario: &navsim::model::Scenario) {
     };
     let mut buffer = Buffer::empty(Rect::new(0, 0, 70, 30));
     panel.render(buffer.area, &mut buffer);
-    snapshot(name, &rows(&buffer).join("\n"));
+    let rows = rows(&buffer);
+    snapshot(name, &rows.join("\n"));
+    rows
 }
