@@ -70,9 +70,12 @@ impl StatusBar<'_> {
             (0, Span::raw(mode)),
             (0, outcome),
         ];
-        if let Some(count) = self.warning_count() {
-            let style = theme.fg(theme.warning).add_modifier(Modifier::BOLD);
-            parts.push((0, Span::styled(count, style)));
+        let warnings = app.warnings().len();
+        let warning_style = theme.fg(theme.warning).add_modifier(Modifier::BOLD);
+        if warnings > 0 {
+            let plural = if warnings == 1 { "" } else { "s" };
+            let count = format!("⚠ {warnings} warning{plural} (w)");
+            parts.push((0, Span::styled(count, warning_style)));
         }
         let separator = " │ ";
         let length = |parts: &[(u8, Span)]| {
@@ -87,6 +90,14 @@ impl StatusBar<'_> {
                 parts.remove(drop);
             }
         }
+        // The count goes last; when even the essentials are too wide, it
+        // shrinks rather than being cut off at the edge (the key line still
+        // says `w warnings`).
+        if warnings > 0 && length(&parts) > width {
+            if let Some((_, count)) = parts.last_mut() {
+                *count = Span::styled(format!("⚠ {warnings}"), warning_style);
+            }
+        }
         let mut spans = vec![Span::raw(" ")];
         for (k, (_, part)) in parts.into_iter().enumerate() {
             if k > 0 {
@@ -95,15 +106,6 @@ impl StatusBar<'_> {
             spans.push(part);
         }
         Line::from(spans)
-    }
-
-    /// `⚠ 2 warnings (w)` when the file compiled with warnings.
-    fn warning_count(&self) -> Option<String> {
-        match self.app.warnings().len() {
-            0 => None,
-            1 => Some("⚠ 1 warning (w)".into()),
-            n => Some(format!("⚠ {n} warnings (w)")),
-        }
     }
 
     /// The key reminder; help, the warnings and quit stay when the others

@@ -2,7 +2,7 @@
 //! full screen opens, which then hides them, so the status bar counts them
 //! and `w` lists them.
 
-use navsim::tui::{CompileWarning, Mode};
+use navsim::tui::{CompileWarning, Mode, MIN_SIZE};
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
 use crate::frames::frame;
@@ -78,6 +78,23 @@ fn a_warning_is_located_at_its_label() {
             warning.column
         );
     }
+}
+
+/// At the smallest size the count was cut off at the right edge.
+#[test]
+fn the_count_stays_visible_at_the_smallest_size() {
+    let file = "outside_workspace.nav";
+    let (scenarios, warnings) = fixture(file);
+    let count = warnings.len();
+    let app = engine_app(file, scenarios).with_warnings(warnings);
+    let screen = frame(&app, MIN_SIZE.0, MIN_SIZE.1);
+    let status = screen.lines().nth(usize::from(MIN_SIZE.1) - 2).expect("a status line");
+    assert!(
+        status.trim_end().ends_with(&format!("converged │ ⚠ {count}")),
+        "{status:?}"
+    );
+    let keys = screen.lines().last().expect("a key line");
+    assert!(keys.contains("w warnings"), "{keys:?}");
 }
 
 #[test]
