@@ -79,7 +79,11 @@ impl Columns {
     }
 
     fn time(&self, t: f64) -> String {
-        format!("{t:>width$.decimals$}", width = self.widths[0], decimals = self.time_decimals)
+        format!(
+            "{t:>width$.decimals$}",
+            width = self.widths[0],
+            decimals = self.time_decimals
+        )
     }
 
     /// `t  L  dL/dt  ε  x  y` of one sample.
@@ -89,7 +93,11 @@ impl Columns {
             self.time(point.t),
             sci(point.lyapunov, self.lyapunov_decimals),
             sci(point.lyapunov_rate, self.lyapunov_decimals),
-            format!("{:+.decimals$}", point.epsilon, decimals = self.angle_decimals),
+            format!(
+                "{:+.decimals$}",
+                point.epsilon,
+                decimals = self.angle_decimals
+            ),
             position(point.position.x),
             position(point.position.y),
         ])

@@ -92,14 +92,20 @@ impl Widget for &WarningsOverlay<'_> {
         let width = (widest + 4).min(usize::from(area.width.saturating_sub(4)));
         let inner_width = width.saturating_sub(2).max(1);
         // Wrapped lines, counted as if every row were filled.
-        let rows: usize = lines.iter().map(|l| l.width().div_ceil(inner_width).max(1)).sum();
+        let rows: usize = lines
+            .iter()
+            .map(|l| l.width().div_ceil(inner_width).max(1))
+            .sum();
         let height = (rows + 2).min(usize::from(area.height.saturating_sub(2)));
         let popup = area.centered(
             Constraint::Length(width as u16),
             Constraint::Length(height as u16),
         );
         let count = self.warnings.len();
-        let title = format!(" {count} compile warning{} ", if count == 1 { "" } else { "s" });
+        let title = format!(
+            " {count} compile warning{} ",
+            if count == 1 { "" } else { "s" }
+        );
         Clear.render(popup, buf);
         Paragraph::new(lines)
             .wrap(Wrap { trim: false })

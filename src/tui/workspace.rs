@@ -90,7 +90,9 @@ impl WorkspacePanel<'_> {
         if let Robot::RpArm(arm) = &self.scenario.robot {
             // The circles drawn around the base: the link's disk with its
             // sensing ring, and the reach limit (which was clipped).
-            let reach = arm.max_extension.map_or(0.0, |extension| arm.link + extension);
+            let reach = arm
+                .max_extension
+                .map_or(0.0, |extension| arm.link + extension);
             include(Vec2::zeros(), (arm.link + self.scenario.d_max).max(reach));
         }
         // The whole run, not just what is shown, so the view never jumps.

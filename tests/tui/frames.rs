@@ -152,7 +152,11 @@ fn arm_reach_limit() {
         .filter_map(|(row, line)| {
             let cells: Vec<char> = line.chars().collect();
             let axis = cells.iter().position(|&c| c == '│' || c == '┤')?;
-            let axis = axis + 1 + cells[axis + 1..].iter().position(|&c| c == '│' || c == '┤')?;
+            let axis = axis
+                + 1
+                + cells[axis + 1..]
+                    .iter()
+                    .position(|&c| c == '│' || c == '┤')?;
             let (first, last) = (cells.get(axis + 1)?, cells.get(cells.len() - 3)?);
             let is_dot = |c: &char| ('\u{2801}'..='\u{28FF}').contains(c);
             (is_dot(first) || is_dot(last)).then(|| (row, line.clone()))

@@ -189,7 +189,10 @@ fn every_x_tick_of_the_arm_view_has_a_label_at_every_size() {
         let screen = crate::frames::frame(&app, width, height);
         let rows: Vec<String> = screen.lines().map(String::from).collect();
         let missing = unlabelled_x_ticks(&rows);
-        assert!(missing.is_empty(), "{width}×{height}: {missing:?}\n{screen}");
+        assert!(
+            missing.is_empty(),
+            "{width}×{height}: {missing:?}\n{screen}"
+        );
     }
     for width in 20..=100 {
         for height in (12..=42).step_by(3) {

@@ -57,7 +57,11 @@ fn the_status_bar_counts_the_warnings_and_w_lists_them_until_any_key() {
     );
     snapshot("warnings_outside_workspace_100x30", &overlay);
     app.handle_key(key('q'));
-    assert_eq!(app.mode(), Mode::Playing, "q closes the list, it does not quit");
+    assert_eq!(
+        app.mode(),
+        Mode::Playing,
+        "q closes the list, it does not quit"
+    );
 }
 
 /// The location is the primary label's line and column in the file.
@@ -88,9 +92,14 @@ fn the_count_stays_visible_at_the_smallest_size() {
     let count = warnings.len();
     let app = engine_app(file, scenarios).with_warnings(warnings);
     let screen = frame(&app, MIN_SIZE.0, MIN_SIZE.1);
-    let status = screen.lines().nth(usize::from(MIN_SIZE.1) - 2).expect("a status line");
+    let status = screen
+        .lines()
+        .nth(usize::from(MIN_SIZE.1) - 2)
+        .expect("a status line");
     assert!(
-        status.trim_end().ends_with(&format!("converged │ ⚠ {count}")),
+        status
+            .trim_end()
+            .ends_with(&format!("converged │ ⚠ {count}")),
         "{status:?}"
     );
     let keys = screen.lines().last().expect("a key line");
