@@ -11,6 +11,7 @@ use crate::model::Scenario;
 use super::playback::Playback;
 use super::theme::Theme;
 use super::trace::{Feed, Severity, Trace, TraceEnd};
+use super::warnings::CompileWarning;
 
 /// What the UI is doing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -21,6 +22,8 @@ pub enum Mode {
     Paused,
     /// The key list is shown over a paused playback.
     Help { resume_playing: bool },
+    /// The file's compile warnings are shown over a paused playback.
+    Warnings { resume_playing: bool },
     /// The loop should end.
     Quit,
 }
@@ -50,6 +53,8 @@ pub struct App {
     pub log_scale: bool,
     pub theme: Theme,
     launcher: Launcher,
+    /// The file's compile warnings (`w` shows them).
+    warnings: Vec<CompileWarning>,
 }
 
 impl App {
@@ -80,9 +85,20 @@ impl App {
             log_scale: true,
             theme,
             launcher,
+            warnings: Vec::new(),
         };
         app.launch_current();
         app
+    }
+
+    /// The app with the file's compile warnings to show.
+    pub fn with_warnings(mut self, warnings: Vec<CompileWarning>) -> App {
+        self.warnings = warnings;
+        self
+    }
+
+    pub fn warnings(&self) -> &[CompileWarning] {
+        &self.warnings
     }
 
     pub fn mode(&self) -> Mode {
@@ -133,12 +149,13 @@ impl App {
         }
         let ctrl_c = key.modifiers.contains(KeyModifiers::CONTROL)
             && matches!(key.code, KeyCode::Char('c' | 'C'));
-        if ctrl_c || key.code == KeyCode::Char('q') {
+        if ctrl_c {
             self.mode = Mode::Quit;
             return;
         }
-        if let Mode::Help { resume_playing } = self.mode {
-            // Any other key closes the help, Esc included.
+        if let Mode::Help { resume_playing } | Mode::Warnings { resume_playing } = self.mode {
+            // Any key closes an overlay, as the help says: `q` and Esc
+            // included, so a reader leaving it does not leave the program.
             self.mode = if resume_playing {
                 Mode::Playing
             } else {
@@ -147,7 +164,7 @@ impl App {
             return;
         }
         match key.code {
-            KeyCode::Esc => self.mode = Mode::Quit,
+            KeyCode::Char('q') | KeyCode::Esc => self.mode = Mode::Quit,
             KeyCode::Char(' ') => self.toggle_pause(),
             KeyCode::Char('+' | '=') => self.playback_mut().faster(),
             KeyCode::Char('-' | '_') => self.playback_mut().slower(),
@@ -167,6 +184,11 @@ impl App {
             KeyCode::BackTab | KeyCode::Char('p') => self.switch(self.sessions.len() - 1),
             KeyCode::Char('?') => {
                 self.mode = Mode::Help {
+                    resume_playing: self.mode == Mode::Playing,
+                }
+            }
+            KeyCode::Char('w') if !self.warnings.is_empty() => {
+                self.mode = Mode::Warnings {
                     resume_playing: self.mode == Mode::Playing,
                 }
             }

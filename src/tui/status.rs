@@ -38,7 +38,7 @@ impl StatusBar<'_> {
         };
         let mode = match app.mode() {
             Mode::Playing => "▶ playing",
-            Mode::Paused | Mode::Help { .. } => "‖ paused",
+            Mode::Paused | Mode::Help { .. } | Mode::Warnings { .. } => "‖ paused",
             Mode::Quit => "quitting",
         };
         let end = session.trace.latest_time();
@@ -70,6 +70,13 @@ impl StatusBar<'_> {
             (0, Span::raw(mode)),
             (0, outcome),
         ];
+        let warnings = app.warnings().len();
+        let warning_style = theme.fg(theme.warning).add_modifier(Modifier::BOLD);
+        if warnings > 0 {
+            let plural = if warnings == 1 { "" } else { "s" };
+            let count = format!("⚠ {warnings} warning{plural} (w)");
+            parts.push((0, Span::styled(count, warning_style)));
+        }
         let separator = " │ ";
         let length = |parts: &[(u8, Span)]| {
             let separators = parts.len().saturating_sub(1) * separator.chars().count();
@@ -83,6 +90,14 @@ impl StatusBar<'_> {
                 parts.remove(drop);
             }
         }
+        // The count goes last; when even the essentials are too wide, it
+        // shrinks rather than being cut off at the edge (the key line still
+        // says `w warnings`).
+        if warnings > 0 && length(&parts) > width {
+            if let Some((_, count)) = parts.last_mut() {
+                *count = Span::styled(format!("⚠ {warnings}"), warning_style);
+            }
+        }
         let mut spans = vec![Span::raw(" ")];
         for (k, (_, part)) in parts.into_iter().enumerate() {
             if k > 0 {
@@ -93,12 +108,17 @@ impl StatusBar<'_> {
         Line::from(spans)
     }
 
-    /// The key reminder; help and quit stay when the others do not fit.
+    /// The key reminder; help, the warnings and quit stay when the others
+    /// do not fit.
     fn key_line(&self, width: usize) -> Line<'static> {
         let theme = &self.app.theme;
         let hint_width =
             |(key, action): &(&str, &str)| key.chars().count() + action.chars().count() + 3;
-        let always = [("?", "help"), ("q", "quit")];
+        let mut always = vec![("?", "help")];
+        if !self.app.warnings().is_empty() {
+            always.push(("w", "warnings"));
+        }
+        always.push(("q", "quit"));
         let mut room = width.saturating_sub(1 + always.iter().map(hint_width).sum::<usize>());
         let mut hints: Vec<(&str, &str)> = Vec::new();
         for hint in KEY_HINTS {
