@@ -13,7 +13,8 @@ use super::obstacles::{self, Ellipse, OBSTACLE_FILL};
 use super::trace::TracePoint;
 use super::view::{thin, View};
 use crate::model::{Robot, Scenario, Vec2};
-use crate::solver::{Outcome, Sig, Summary};
+use crate::number::Sig;
+use crate::solver::{Outcome, Summary};
 
 /// Pixel size of the whole figure.
 const SIZE: (u32, u32) = (1100, 520);
@@ -95,7 +96,12 @@ fn draw_map<DB: DrawingBackend>(
 ) -> Result<(), Failure<DB>> {
     let view = equal_scale_view(scenario, points, area.dim_in_pixel());
     let outcome = &summary.outcome;
-    let title = format!("{}: {} at t = {}", scenario.name, outcome.headline(), Sig(outcome.t()));
+    let title = format!(
+        "{}: {} at t = {}",
+        scenario.name,
+        outcome.headline(),
+        Sig(outcome.t())
+    );
     let mut chart = ChartBuilder::on(area)
         .caption(title, (FAMILY, CAPTION_FONT))
         .margin(MARGIN)
@@ -255,20 +261,24 @@ fn draw_outcome<DB: DrawingBackend>(
     entries: &mut Vec<Entry>,
 ) -> Result<(), Failure<DB>> {
     match outcome {
-        Outcome::Collision { name, position, .. } => place(
+        Outcome::Collision {
+            obstacle, position, ..
+        } => place(
             chart,
             Swatch::Collision,
             *position,
-            &format!("collision with {name}"),
+            &format!("collision with {obstacle}"),
             view,
             ink,
             entries,
         ),
-        Outcome::Stalled { name, position, .. } => place(
+        Outcome::Stalled {
+            obstacle, position, ..
+        } => place(
             chart,
             Swatch::Stall,
             *position,
-            &format!("stalled by {name}"),
+            &format!("stalled by {obstacle}"),
             view,
             ink,
             entries,

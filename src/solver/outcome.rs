@@ -169,6 +169,17 @@ pub enum Outcome {
 }
 
 impl Outcome {
+    /// When the run ended.
+    pub fn t(&self) -> f64 {
+        match *self {
+            Outcome::Converged { t }
+            | Outcome::Collision { t, .. }
+            | Outcome::Stalled { t, .. }
+            | Outcome::Timeout { t, .. }
+            | Outcome::NumericalError { t, .. } => t,
+        }
+    }
+
     pub fn is_converged(&self) -> bool {
         matches!(self, Outcome::Converged { .. })
     }

@@ -140,7 +140,11 @@ fn an_endless_standard_input_stops_at_the_size_limit() {
         while stdin.write_all(&chunk).is_ok() {}
     });
     let started = Instant::now();
-    while child.try_wait().expect("navsim can be waited for").is_none() {
+    while child
+        .try_wait()
+        .expect("navsim can be waited for")
+        .is_none()
+    {
         if started.elapsed() > Duration::from_secs(60) {
             child.kill().expect("navsim can be stopped");
             panic!("navsim still reading an endless stdin after a minute");
