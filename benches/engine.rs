@@ -9,11 +9,11 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use navsim::gen::RandomStream;
 use navsim::model::{
     Obstacle, ObstacleShape, PointMass, Robot, Scenario, SolverSettings, Span, Target, Vec2,
     Workspace,
 };
-use navsim::gen::RandomStream;
 use navsim::solver::simulate;
 
 fn ellipse(center: Vec2, a: f64, b: f64) -> Obstacle {

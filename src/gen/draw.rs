@@ -1,8 +1,9 @@
 //! Random numbers for `gen`: one ChaCha8 stream of a seed, mapped to floats
 //! and integers here rather than by the `rand` crate, so that a seed writes
 //! the same files whatever `rand`'s next release changes in its
-//! distributions. Only the generator itself (`rand_chacha`) comes from
-//! outside, and its stream is fixed by the ChaCha specification.
+//! distributions. Only the generator itself comes from outside:
+//! `rand_chacha`, whose output for a seed is kept stable across releases
+//! (the golden file below would show otherwise).
 //!
 //! The mappings are the ones `rand` 0.8 used when the first files were
 //! generated (`tests/fixtures/gen/golden.txt` pins their output):

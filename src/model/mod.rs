@@ -68,10 +68,7 @@ pub fn compile_with(
 ) -> Result<Compiled, Diagnostics> {
     let fail = |text: Arc<str>, d: Diagnostic| Err(Diagnostics::new(name, text, vec![d]));
     if bytes.len() > MAX_FILE_BYTES {
-        return fail(
-            Arc::from(""),
-            diagnostics::file_too_large(MAX_FILE_BYTES),
-        );
+        return fail(Arc::from(""), diagnostics::file_too_large(MAX_FILE_BYTES));
     }
     let text: Arc<str> = match std::str::from_utf8(bytes) {
         Ok(text) => Arc::from(text),

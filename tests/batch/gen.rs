@@ -307,7 +307,13 @@ fn gen_into(dir: &std::path::Path, count: &str, extra: &[&str]) -> std::process:
 fn names_in(dir: &std::path::Path) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(dir)
         .expect("a directory")
-        .map(|entry| entry.expect("an entry").file_name().to_string_lossy().into_owned())
+        .map(|entry| {
+            entry
+                .expect("an entry")
+                .file_name()
+                .to_string_lossy()
+                .into_owned()
+        })
         .collect();
     names.sort();
     names
@@ -322,7 +328,11 @@ fn gen_refuses_a_directory_that_is_not_empty() {
     assert_eq!(output.status.code(), Some(2));
     assert_stderr_contains(&output, "not empty");
     assert_stderr_contains(&output, "--force");
-    assert_eq!(names_in(&dir.path().join("g")).len(), 50, "nothing was removed");
+    assert_eq!(
+        names_in(&dir.path().join("g")).len(),
+        50,
+        "nothing was removed"
+    );
     let after = std::fs::read_to_string(dir.path().join("g/gen_0000.nav")).expect("file 0");
     assert_eq!(before, after, "nothing was overwritten");
 }
@@ -337,7 +347,13 @@ fn gen_force_replaces_the_files_of_an_earlier_run_and_keeps_the_others() {
     assert!(output.status.success(), "{}", stderr(&output));
     assert_eq!(
         names_in(&dir.path().join("g")),
-        ["gen_0000.nav", "gen_0001.nav", "gen_0002.nav", "notes.txt", "runs"]
+        [
+            "gen_0000.nav",
+            "gen_0001.nav",
+            "gen_0002.nav",
+            "notes.txt",
+            "runs"
+        ]
     );
 }
 

@@ -49,8 +49,7 @@ fn field_evaluations_are_bit_identical_with_and_without_the_index() {
     let mut random = RandomStream::new(1, 0);
     let mut in_some_zone = 0;
     for _ in 0..20_000 {
-        let p = scenario.workspace.min
-            + Vec2::new(random.unit() * side.x, random.unit() * side.y);
+        let p = scenario.workspace.min + Vec2::new(random.unit() * side.x, random.unit() * side.y);
         let (a, b) = (indexed.accumulate_full(p, e), plain.accumulate_full(p, e));
         assert_eq!(a.sum.to_bits(), b.sum.to_bits(), "S differs at {p:?}");
         assert_eq!(a.inside, b.inside, "inside differs at {p:?}");

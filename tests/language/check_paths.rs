@@ -7,14 +7,21 @@ use std::path::Path;
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-/// `navsim check ARGS…` in `dir`, stdin closed, no colour.
-fn check(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_navsim"))
+/// `navsim check ARGS…` in `dir`, without colour.
+fn check_command(dir: &Path, args: &[&str]) -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_navsim"));
+    command
         .arg("check")
         .args(args)
         .current_dir(dir)
+        .env("NO_COLOR", "1");
+    command
+}
+
+/// `navsim check ARGS…` in `dir` with stdin closed, run to the end.
+fn check(dir: &Path, args: &[&str]) -> Output {
+    check_command(dir, args)
         .stdin(Stdio::null())
-        .env("NO_COLOR", "1")
         .output()
         .expect("navsim runs")
 }
@@ -26,6 +33,7 @@ fn text(bytes: &[u8]) -> String {
 const VALID: &str = "scenario \"a\" {
   robot point_mass { start = (0, 0) }
   target { center = (10, 0) }
+  d_max = 1
   ellipse { center = (5, 3)  axes = (1, 1) }
   ellipse { center = (5, -3)  axes = (1, 1) }
 }
@@ -34,6 +42,7 @@ const VALID: &str = "scenario \"a\" {
 const INVALID: &str = "scenario \"b\" {
   robot point_mass { start = (0, 0) }
   target { center = (10, 0) }
+  d_max = 1
   ellipse { center = (5, 3)  axes = (1, 1)  colour = 2 }
 }
 ";
@@ -125,12 +134,10 @@ fn quiet_prints_nothing_for_valid_files() {
 /// the size limit and report it, in seconds rather than when memory runs out.
 #[test]
 fn an_endless_standard_input_stops_at_the_size_limit() {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_navsim"))
-        .args(["check", "-"])
+    let mut child = check_command(Path::new("."), &["-"])
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
-        .env("NO_COLOR", "1")
         .spawn()
         .expect("navsim starts");
     let mut stdin = child.stdin.take().expect("a stdin pipe");
@@ -140,7 +147,11 @@ fn an_endless_standard_input_stops_at_the_size_limit() {
         while stdin.write_all(&chunk).is_ok() {}
     });
     let started = Instant::now();
-    while child.try_wait().expect("navsim can be waited for").is_none() {
+    while child
+        .try_wait()
+        .expect("navsim can be waited for")
+        .is_none()
+    {
         if started.elapsed() > Duration::from_secs(60) {
             child.kill().expect("navsim can be stopped");
             panic!("navsim still reading an endless stdin after a minute");
