@@ -23,13 +23,14 @@ pub struct Diagnostic {
     /// The primary label first, then secondary ones.
     pub labels: Vec<(Span, String)>,
     pub help: Option<String>,
-    /// Findings shown under this one, each maybe in a text of its own: the
-    /// place in the file that a `--set` error concerns.
-    pub notes: Vec<Diagnostic>,
+    /// A finding shown under this one, maybe in a text of its own: the
+    /// place in the file that a `--set` error concerns. (Boxed, like
+    /// `source`, so that a `Diagnostic` stays small in every `Result`.)
+    pub note: Option<Box<Diagnostic>>,
     /// The text the labels point into when it is not the one of the
     /// enclosing [`Diagnostics`] (a note about the file under a `--set`
     /// error).
-    pub source: Option<OwnSource>,
+    pub source: Option<Box<OwnSource>>,
 }
 
 /// A named text a diagnostic's labels point into.
@@ -56,7 +57,7 @@ impl Diagnostic {
             message: message.into(),
             labels: Vec::new(),
             help: None,
-            notes: Vec::new(),
+            note: None,
             source: None,
         }
     }
@@ -86,7 +87,7 @@ impl Diagnostic {
     /// The same diagnostic with its labels pointing into `source`.
     pub fn in_source(self, source: OwnSource) -> Self {
         Diagnostic {
-            source: Some(source),
+            source: Some(Box::new(source)),
             ..self
         }
     }
@@ -122,15 +123,11 @@ impl miette::Diagnostic for Diagnostic {
             .map(|h| Box::new(h) as Box<dyn fmt::Display>)
     }
     fn source_code(&self) -> Option<&dyn SourceCode> {
-        self.source.as_ref().map(|s| &s.0 as &dyn SourceCode)
+        self.source.as_deref().map(|s| &s.0 as &dyn SourceCode)
     }
     fn related<'a>(&'a self) -> Option<Box<dyn Iterator<Item = &'a dyn miette::Diagnostic> + 'a>> {
-        if self.notes.is_empty() {
-            return None;
-        }
-        Some(Box::new(
-            self.notes.iter().map(|d| d as &dyn miette::Diagnostic),
-        ))
+        let note = self.note.as_deref()?;
+        Some(Box::new(std::iter::once(note as &dyn miette::Diagnostic)))
     }
     fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
         let labels = self.labels.iter().enumerate().map(|(i, (span, text))| {
@@ -773,9 +770,11 @@ pub fn file_note(span: Span, message: &str, label: &str) -> Diagnostic {
 }
 
 /// Attaches `note` under `diagnostic`.
-pub fn with_note(mut diagnostic: Diagnostic, note: Diagnostic) -> Diagnostic {
-    diagnostic.notes.push(note);
-    diagnostic
+pub fn with_note(diagnostic: Diagnostic, note: Diagnostic) -> Diagnostic {
+    Diagnostic {
+        note: Some(Box::new(note)),
+        ..diagnostic
+    }
 }
 
 pub fn override_defeats_sweep(span: Span, path: &str, swept: &str) -> Diagnostic {

@@ -227,10 +227,10 @@ fn swept_names(file: &ast::File) -> Vec<String> {
 pub(super) fn notes_in_file(items: &mut [Diagnostic], name: &str, text: &Arc<str>) {
     let source = OwnSource::new(name, text.clone());
     for d in items {
-        d.notes = std::mem::take(&mut d.notes)
-            .into_iter()
-            .map(|note| note.in_source(source.clone()))
-            .collect();
+        d.note = d
+            .note
+            .take()
+            .map(|note| Box::new(note.in_source(source.clone())));
     }
 }
 

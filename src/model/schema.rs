@@ -198,6 +198,7 @@ impl Block {
 /// The kind word of the scenario's own properties.
 pub const SCENARIO: &str = "scenario";
 
+/// One row of the table: name, type, unit, range, default, doc.
 const fn property(
     name: &'static str,
     value_type: ValueType,
@@ -217,52 +218,24 @@ const fn property(
 }
 
 use DefaultValue::{Absent, Required, Value};
+use Range::{Any, NonNegative, ObstacleSize, Positive};
+use Unit::{Angle, Length, Speed, Time};
 use ValueType::{Number, Pair};
 
-const SPEED: Property = property(
-    "speed",
-    Number,
-    Unit::Speed,
-    Range::Positive,
-    Value(1.0),
-    "the initial speed `|v0|`",
-);
-const T_MAX: Property = property(
-    "t_max",
-    Number,
-    Unit::Time,
-    Range::Positive,
-    Value(SolverSettings::DEFAULT_T_MAX),
-    "the simulated time limit",
-);
-const TOLERANCE: Property = property(
-    "tolerance",
-    Number,
-    Unit::Length,
-    Range::Positive,
-    Value(SolverSettings::DEFAULT_TOLERANCE),
-    "the distance from the target centre that counts as converged",
-);
-const OBSTACLE_CENTER: Property = property(
-    "center",
-    Pair,
-    Unit::Length,
-    Range::Any,
-    Required { example: "(0, 0)" },
-    "the obstacle's centre",
-);
-const OBSTACLE_D_MAX: Property = property(
-    "d_max",
-    Number,
-    Unit::Length,
-    Range::Positive,
-    Absent {
-        meaning: "the scenario's",
-    },
-    "this obstacle's own sensing margin",
-);
+// The table is kept one property a line, so that it reads as a table.
+#[rustfmt::skip]
+const SPEED: Property = property("speed", Number, Speed, Positive, Value(1.0), "the initial speed `|v0|`");
+#[rustfmt::skip]
+const T_MAX: Property = property("t_max", Number, Time, Positive, Value(SolverSettings::DEFAULT_T_MAX), "the simulated time limit");
+#[rustfmt::skip]
+const TOLERANCE: Property = property("tolerance", Number, Length, Positive, Value(SolverSettings::DEFAULT_TOLERANCE), "the distance from the target centre that counts as converged");
+#[rustfmt::skip]
+const OBSTACLE_CENTER: Property = property("center", Pair, Length, Any, Required { example: "(0, 0)" }, "the obstacle's centre");
+#[rustfmt::skip]
+const OBSTACLE_D_MAX: Property = property("d_max", Number, Length, Positive, Absent { meaning: "the scenario's" }, "this obstacle's own sensing margin");
 
 /// Every block of the language, in the order the docs present them.
+#[rustfmt::skip]
 pub const BLOCKS: &[Block] = &[
     Block {
         kind: SCENARIO,
@@ -270,14 +243,9 @@ pub const BLOCKS: &[Block] = &[
         overridable: true,
         doc: "The scenario's own property. A scenario also holds exactly one `robot` and one \
               `target`, any number of obstacles, and optionally a `workspace` and a `solver`.",
-        properties: &[property(
-            "d_max",
-            Number,
-            Unit::Length,
-            Range::Positive,
-            Required { example: "1" },
-            "the sensing margin of Definition 3, the paper's control parameter",
-        )],
+        properties: &[
+            property("d_max", Number, Length, Positive, Required { example: "1" }, "the sensing margin of Definition 3, the paper's control parameter"),
+        ],
     },
     Block {
         kind: "robot",
@@ -286,23 +254,9 @@ pub const BLOCKS: &[Block] = &[
         doc: "A disk-shaped point mass. Obstacles are inflated by `radius`: semi-axes \
               `a + r_p`, `b + r_p`.",
         properties: &[
-            property(
-                "start",
-                Pair,
-                Unit::Length,
-                Range::Any,
-                Required { example: "(0, 0)" },
-                "the start position",
-            ),
+            property("start", Pair, Length, Any, Required { example: "(0, 0)" }, "the start position"),
             SPEED,
-            property(
-                "radius",
-                Number,
-                Unit::Length,
-                Range::NonNegative,
-                Value(0.0),
-                "the protective radius `r_p`",
-            ),
+            property("radius", Number, Length, NonNegative, Value(0.0), "the protective radius `r_p`"),
         ],
     },
     Block {
@@ -311,31 +265,10 @@ pub const BLOCKS: &[Block] = &[
         overridable: true,
         doc: "The planar RP manipulator of Section VIII, anchored at the origin.",
         properties: &[
-            property(
-                "link",
-                Number,
-                Unit::Length,
-                Range::Positive,
-                Required { example: "5" },
-                "the length `ℓ` of the revolute first link",
-            ),
-            property(
-                "start",
-                Pair,
-                Unit::Length,
-                Range::Any,
-                Required { example: "(0, 0)" },
-                "the end-effector's start; must lie outside the link's disk",
-            ),
+            property("link", Number, Length, Positive, Required { example: "5" }, "the length `ℓ` of the revolute first link"),
+            property("start", Pair, Length, Any, Required { example: "(0, 0)" }, "the end-effector's start; must lie outside the link's disk"),
             SPEED,
-            property(
-                "max_extension",
-                Number,
-                Unit::Length,
-                Range::Positive,
-                Absent { meaning: "none" },
-                "an upper bound on the prismatic extension `r`",
-            ),
+            property("max_extension", Number, Length, Positive, Absent { meaning: "none" }, "an upper bound on the prismatic extension `r`"),
         ],
     },
     Block {
@@ -344,22 +277,8 @@ pub const BLOCKS: &[Block] = &[
         overridable: true,
         doc: "The target disk.",
         properties: &[
-            property(
-                "center",
-                Pair,
-                Unit::Length,
-                Range::Any,
-                Required { example: "(0, 0)" },
-                "the equilibrium point `e`",
-            ),
-            property(
-                "radius",
-                Number,
-                Unit::Length,
-                Range::Positive,
-                Value(0.1),
-                "the target disk's radius",
-            ),
+            property("center", Pair, Length, Any, Required { example: "(0, 0)" }, "the equilibrium point `e`"),
+            property("radius", Number, Length, Positive, Value(0.1), "the target disk's radius"),
         ],
     },
     Block {
@@ -371,22 +290,8 @@ pub const BLOCKS: &[Block] = &[
               refused up front.)",
         properties: &[
             OBSTACLE_CENTER,
-            property(
-                "axes",
-                Pair,
-                Unit::Length,
-                Range::ObstacleSize,
-                Required { example: "(2, 1)" },
-                "the semi-axes `(a, b)`",
-            ),
-            property(
-                "angle",
-                Number,
-                Unit::Angle,
-                Range::Any,
-                Value(0.0),
-                "the rotation of the `a` axis from the x axis (0 is the paper's case)",
-            ),
+            property("axes", Pair, Length, ObstacleSize, Required { example: "(2, 1)" }, "the semi-axes `(a, b)`"),
+            property("angle", Number, Angle, Any, Value(0.0), "the rotation of the `a` axis from the x axis (0 is the paper's case)"),
             OBSTACLE_D_MAX,
         ],
     },
@@ -397,14 +302,7 @@ pub const BLOCKS: &[Block] = &[
         doc: "A fixed circular obstacle.",
         properties: &[
             OBSTACLE_CENTER,
-            property(
-                "radius",
-                Number,
-                Unit::Length,
-                Range::ObstacleSize,
-                Required { example: "1" },
-                "the circle's radius",
-            ),
+            property("radius", Number, Length, ObstacleSize, Required { example: "1" }, "the circle's radius"),
             OBSTACLE_D_MAX,
         ],
     },
@@ -417,24 +315,8 @@ pub const BLOCKS: &[Block] = &[
               every obstacle's sensing zone (and, for the arm, the disk of its link), grown \
               on every side by a tenth of its larger side and by at least 1.",
         properties: &[
-            property(
-                "min",
-                Pair,
-                Unit::Length,
-                Range::Any,
-                Required { example: "(0, 0)" },
-                "the lower-left corner",
-            ),
-            property(
-                "max",
-                Pair,
-                Unit::Length,
-                Range::Any,
-                Required {
-                    example: "(10, 10)",
-                },
-                "the upper-right corner",
-            ),
+            property("min", Pair, Length, Any, Required { example: "(0, 0)" }, "the lower-left corner"),
+            property("max", Pair, Length, Any, Required { example: "(10, 10)" }, "the upper-right corner"),
         ],
     },
     Block {
@@ -444,14 +326,7 @@ pub const BLOCKS: &[Block] = &[
         doc: "The classical fixed-step fourth-order Runge–Kutta scheme the paper uses; the \
               default: a scenario without a `solver` block runs `rk4` with these defaults.",
         properties: &[
-            property(
-                "dt",
-                Number,
-                Unit::Time,
-                Range::Positive,
-                Value(SolverSettings::DEFAULT_DT),
-                "the fixed step",
-            ),
+            property("dt", Number, Time, Positive, Value(SolverSettings::DEFAULT_DT), "the fixed step"),
             T_MAX,
             TOLERANCE,
         ],
@@ -462,22 +337,8 @@ pub const BLOCKS: &[Block] = &[
         overridable: true,
         doc: "Dormand–Prince 5(4) with error control.",
         properties: &[
-            property(
-                "rtol",
-                Number,
-                Unit::None,
-                Range::Positive,
-                Value(SolverSettings::DEFAULT_RTOL),
-                "the relative tolerance of a step",
-            ),
-            property(
-                "atol",
-                Number,
-                Unit::Length,
-                Range::Positive,
-                Value(SolverSettings::DEFAULT_ATOL),
-                "the absolute tolerance of a step",
-            ),
+            property("rtol", Number, Unit::None, Positive, Value(SolverSettings::DEFAULT_RTOL), "the relative tolerance of a step"),
+            property("atol", Number, Length, Positive, Value(SolverSettings::DEFAULT_ATOL), "the absolute tolerance of a step"),
             T_MAX,
             TOLERANCE,
         ],

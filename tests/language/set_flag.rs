@@ -28,7 +28,7 @@ fn a_bad_override_is_a_usage_error_quoting_the_override_on_every_subcommand() {
             let output = navsim(&args, None);
             let text = stderr(&output);
             assert_eq!(code(&output), 2, "{args:?}: {text}");
-            assert!(text.contains(&format!("[--set:1:")), "{args:?}: {text}");
+            assert!(text.contains("[--set:1:"), "{args:?}: {text}");
             assert!(text.contains(bad), "{args:?}: {text}");
         }
     }

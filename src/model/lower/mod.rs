@@ -304,11 +304,7 @@ impl Builder<'_> {
                 };
                 let span = block.span;
                 let obstacle = self.build(block, scope, |props, report| {
-                    if props.schema().kind == "circle" {
-                        obstacle::circle(props, label, span, report)
-                    } else {
-                        obstacle::ellipse(props, label, span, report)
-                    }
+                    obstacle::obstacle(props, label, span, report)
                 });
                 if let Some(obstacle) = obstacle {
                     if self.obstacles.len() == MAX_OBSTACLES {
