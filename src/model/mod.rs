@@ -10,6 +10,8 @@
 //!   &options)` give a [`Compiled`] (the [`ScenarioFile`] and its warnings)
 //!   or the file's errors as [`Diagnostics`];
 //! - [`CompileOptions::with_overrides`] reads `--set NAME=VALUE` strings;
+//! - [`schema`] is the table of every block and property (type, unit,
+//!   range, default, doc) that lowering, `--set` and the docs read;
 //! - [`render_plain`] renders diagnostics as fixed-width text without
 //!   colour (snapshots, logs); [`eprint_diagnostics`] prints them to stderr
 //!   exactly as `navsim check` does (fancy on a terminal, plain otherwise,

@@ -74,3 +74,45 @@ fn plot_applies_an_override() {
     assert_eq!(code(&output), 0, "{}", stderr(&output));
     assert!(std::fs::metadata(svg).is_ok_and(|m| m.len() > 0));
 }
+
+/// The defect of issue 10, item 3: `batch --set d_max=3` on `d_max = d`
+/// with `d` swept ran every instance with 3 under the names `d=0.5`, ….
+#[test]
+fn batch_refuses_an_override_that_defeats_a_sweep_and_pins_a_swept_name() {
+    let sweep = "examples/sweep_dmax.nav";
+    let output = navsim(&["batch", sweep, "--set", "d_max=3"], None);
+    let text = stderr(&output);
+    assert_eq!(code(&output), 2, "{text}");
+    assert!(text.contains("navsim::override_defeats_sweep"), "{text}");
+    assert!(
+        text.contains("sweep d in [0.5, 1, 1.5]"),
+        "the note quotes the sweep: {text}"
+    );
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let rows = dir.path().join("rows.jsonl");
+    let rows = rows.to_str().expect("a UTF-8 path");
+    let output = navsim(
+        &[
+            "batch",
+            sweep,
+            "--set",
+            "d=1",
+            "--set",
+            "solver.t_max=1",
+            "--out",
+            rows,
+            "--allow-failures",
+        ],
+        None,
+    );
+    assert_eq!(code(&output), 0, "{}", stderr(&output));
+    let written = std::fs::read_to_string(rows).expect("rows written");
+    let names: Vec<String> = written
+        .lines()
+        .map(|line| {
+            let row: serde_json::Value = serde_json::from_str(line).expect("a JSON row");
+            row["scenario"].as_str().unwrap_or_default().to_owned()
+        })
+        .collect();
+    assert_eq!(names, vec!["fig1_sweep[d=1]"]);
+}
