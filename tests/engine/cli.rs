@@ -18,6 +18,23 @@ fn stderr(output: &Output) -> String {
     String::from_utf8_lossy(&output.stderr).into_owned()
 }
 
+/// `text` written to a file `name` in a fresh temporary directory (kept
+/// while the returned guard lives).
+fn scenario_file(name: &str, text: &str) -> (tempfile::TempDir, String) {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join(name);
+    std::fs::write(&path, text).expect("writes");
+    let path = path.to_str().expect("UTF-8 path").to_owned();
+    (dir, path)
+}
+
+/// Fails unless `text` holds `needle`, showing the start of `text` escaped
+/// (it may be a terminal's bytes).
+fn assert_contains(text: &str, needle: &str) {
+    let opening: String = text.chars().take(300).collect();
+    assert!(text.contains(needle), "no {needle:?} in {opening:?}");
+}
+
 #[test]
 fn a_converging_run_exits_0_with_a_summary() {
     let output = navsim(&["run", "examples/fig1.nav", "--headless"]);
@@ -61,14 +78,11 @@ fn a_run_that_does_not_converge_exits_3_and_says_where() {
 
 #[test]
 fn invalid_input_exits_1_with_diagnostics() {
-    let dir = tempfile::tempdir().expect("temp dir");
-    let path = dir.path().join("broken.nav");
-    std::fs::write(
-        &path,
+    let (_dir, path) = scenario_file(
+        "broken.nav",
         "scenario \"x\" { robot point_mass { start = (0, 0) } ",
-    )
-    .expect("writes");
-    let output = navsim(&["run", path.to_str().expect("UTF-8 path"), "--headless"]);
+    );
+    let output = navsim(&["run", &path, "--headless"]);
     assert_eq!(output.status.code(), Some(1));
     assert!(!stderr(&output).is_empty());
     assert!(stdout(&output).is_empty());
@@ -307,22 +321,16 @@ fn on_a_terminal_an_output_flag_implies_headless() {
     };
     // Before the fix the terminal view opened (and waited for a key, until
     // `timeout` killed it: 124), writing nothing.
-    let screen = stdout(&output);
-    let opening: String = screen.chars().take(300).collect();
-    assert_eq!(output.status.code(), Some(3), "{opening:?}");
-    assert!(screen.contains("collision with \"wall\""), "{opening:?}");
+    assert_contains(&stdout(&output), "collision with \"wall\"");
+    assert_eq!(output.status.code(), Some(3));
     let csv = std::fs::read_to_string(dir.path().join("t.csv")).expect("the trajectory is written");
     assert!(csv.starts_with("t,x,y,"), "{csv}");
     let Some(json) = navsim_on_a_terminal(&format!("run {example} --format json"), dir.path(), 20)
     else {
         return;
     };
-    assert_eq!(json.status.code(), Some(3), "{}", stdout(&json));
-    assert!(
-        stdout(&json).contains("\"kind\": \"collision\""),
-        "{}",
-        stdout(&json)
-    );
+    assert_contains(&stdout(&json), "\"kind\": \"collision\"");
+    assert_eq!(json.status.code(), Some(3));
 }
 
 #[test]
@@ -330,11 +338,7 @@ fn every_without_a_trajectory_is_a_usage_error() {
     for flag in ["--every", "--every-t"] {
         let output = navsim(&["run", "examples/fig1.nav", flag, "10"]);
         assert_eq!(output.status.code(), Some(2), "{flag}");
-        assert!(
-            stderr(&output).contains("--trajectory"),
-            "{}",
-            stderr(&output)
-        );
+        assert_contains(&stderr(&output), "--trajectory");
     }
 }
 
@@ -371,14 +375,11 @@ fn leaving_a_written_workspace_is_a_warning_with_time_and_place() {
 
 #[test]
 fn a_sweep_of_ten_thousand_instances_is_named_in_one_short_line() {
-    let dir = tempfile::tempdir().expect("temp dir");
-    let path = dir.path().join("sweep.nav");
-    std::fs::write(
-        &path,
+    let (_dir, path) = scenario_file(
+        "sweep.nav",
         "scenario \"s\" {\n  sweep i in 1..10000 step 1\n  robot point_mass { start = (0, 0) }\n  target { center = (10 + i, 0) }\n  d_max = 1\n}\n",
-    )
-    .expect("writes");
-    let path = path.to_str().expect("UTF-8 path");
+    );
+    let path = path.as_str();
     let output = navsim(&["run", path, "--headless"]);
     assert_eq!(output.status.code(), Some(2));
     let message = stderr(&output);
