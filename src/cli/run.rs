@@ -15,7 +15,8 @@ use std::path::PathBuf;
 use super::check::read_input;
 use super::trajectory::TrajectoryCsv;
 use super::Exit;
-use crate::model::{self, Scenario};
+use crate::model::{self, Scenario, SolverSettings};
+use crate::number::Sig;
 use crate::solver::{simulate, Sampling, Summary};
 
 #[derive(Debug, clap::Args)]
@@ -197,6 +198,19 @@ fn print_json(value: &impl serde::Serialize) {
 }
 
 fn headless(args: &RunArgs, scenario: &Scenario) -> Exit {
+    if let Some(dt) = args.every_t {
+        let rows = scenario.solver.t_max() / dt;
+        if rows > SolverSettings::MAX_STEPS as f64 {
+            eprintln!(
+                "navsim: --every-t {} would write {} rows up to t_max = {}, more than the solver's cap of {} steps; raise --every-t",
+                Sig(dt),
+                Sig(rows),
+                Sig(scenario.solver.t_max()),
+                Sig(SolverSettings::MAX_STEPS as f64)
+            );
+            return Exit::Usage;
+        }
+    }
     let summary = match &args.trajectory {
         None => simulate(scenario, &mut ()),
         Some(path) if path.as_os_str() == "-" => {

@@ -263,6 +263,16 @@ fn every_t_samples_uniform_times_from_the_dense_output() {
     ]);
     assert_eq!(zero.status.code(), Some(2));
     assert!(stderr(&zero).contains("positive time"), "{}", stderr(&zero));
+    let flood = navsim(&[
+        "run",
+        "examples/fig1.nav",
+        "--trajectory",
+        "-",
+        "--every-t",
+        "1e-9",
+    ]);
+    assert_eq!(flood.status.code(), Some(2));
+    assert_contains(&stderr(&flood), "would write 2e12 rows");
 }
 
 #[test]
