@@ -2,6 +2,8 @@
 //! of a few pixels is shaded by the share of it they cover, so a field of
 //! 100 000 specks costs as much as the pixels it spans.
 
+use super::cells::Cells;
+
 /// Side of a cell, in pixels.
 pub(super) const CELL: f64 = 2.0;
 /// Shades a cell can take; any covered cell gets at least the first, so a
@@ -11,8 +13,7 @@ const SHADES: f64 = 4.0;
 /// Covered area per cell over a plotting area.
 #[derive(Debug, Clone)]
 pub(super) struct Density {
-    columns: usize,
-    rows: usize,
+    cells: Cells,
     /// Covered pixels² per cell, row after row.
     covered: Vec<f64>,
     /// How many obstacles were merged in.
@@ -29,28 +30,21 @@ pub(super) struct Run {
 }
 
 impl Density {
-    pub(super) fn new((width, height): (f64, f64)) -> Density {
-        let columns = (width / CELL).ceil().max(1.0) as usize;
-        let rows = (height / CELL).ceil().max(1.0) as usize;
+    pub(super) fn new(size: (f64, f64)) -> Density {
+        let cells = Cells::over(size, CELL);
         Density {
-            columns,
-            rows,
-            covered: vec![0.0; columns * rows],
+            cells,
+            covered: vec![0.0; cells.len()],
             count: 0,
         }
     }
 
     /// Merges in an obstacle covering `area` pixels² around pixel `at`
     /// (one outside the area is counted but not shaded).
-    pub(super) fn add(&mut self, (x, y): (f64, f64), area: f64) {
+    pub(super) fn add(&mut self, at: (f64, f64), area: f64) {
         self.count += 1;
-        let (column, row) = ((x / CELL).floor(), (y / CELL).floor());
-        if column < 0.0 || row < 0.0 {
-            return;
-        }
-        let (column, row) = (column as usize, row as usize);
-        if column < self.columns && row < self.rows {
-            self.covered[row * self.columns + column] += area;
+        if let Some(index) = self.cells.index_of(at) {
+            self.covered[index] += area;
         }
     }
 
@@ -61,7 +55,7 @@ impl Density {
     /// The shaded cells, runs of equal shade merged.
     pub(super) fn runs(&self) -> Vec<Run> {
         let mut runs = Vec::new();
-        for (row, cells) in self.covered.chunks(self.columns).enumerate() {
+        for (row, cells) in self.covered.chunks(self.cells.columns).enumerate() {
             let mut column = 0;
             while column < cells.len() {
                 let level = shade(cells[column]);

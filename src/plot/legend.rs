@@ -6,6 +6,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+use super::cells::Cells;
 use super::font::FAMILY;
 
 /// Side of an ink cell, in pixels.
@@ -24,8 +25,7 @@ pub(super) const STALL: RGBColor = RGBColor(148, 103, 189);
 /// matters, with weights: a body or the path counts more than a faint zone.
 #[derive(Debug, Clone)]
 pub(super) struct Ink {
-    columns: usize,
-    rows: usize,
+    cells: Cells,
     weight: Vec<f64>,
 }
 
@@ -34,19 +34,17 @@ pub(super) const SOLID: f64 = 10.0;
 pub(super) const FAINT: f64 = 1.0;
 
 impl Ink {
-    pub(super) fn new((width, height): (f64, f64)) -> Ink {
-        let columns = (width / INK_CELL).ceil().max(1.0) as usize;
-        let rows = (height / INK_CELL).ceil().max(1.0) as usize;
+    pub(super) fn new(size: (f64, f64)) -> Ink {
+        let cells = Cells::over(size, INK_CELL);
         Ink {
-            columns,
-            rows,
-            weight: vec![0.0; columns * rows],
+            cells,
+            weight: vec![0.0; cells.len()],
         }
     }
 
     /// Marks the cell holding pixel `(x, y)`; outside the area, nothing.
-    pub(super) fn mark(&mut self, (x, y): (f64, f64), weight: f64) {
-        if let Some(index) = self.cell(x, y) {
+    pub(super) fn mark(&mut self, pixel: (f64, f64), weight: f64) {
+        if let Some(index) = self.cells.index_of(pixel) {
             self.weight[index] = self.weight[index].max(weight);
         }
     }
@@ -72,8 +70,8 @@ impl Ink {
     ) {
         let first = |v: f64| (v / INK_CELL).floor().max(0.0) as usize;
         let (column_end, row_end) = (
-            ((max.0 / INK_CELL).ceil().max(0.0) as usize).min(self.columns),
-            ((max.1 / INK_CELL).ceil().max(0.0) as usize).min(self.rows),
+            ((max.0 / INK_CELL).ceil().max(0.0) as usize).min(self.cells.columns),
+            ((max.1 / INK_CELL).ceil().max(0.0) as usize).min(self.cells.rows),
         );
         for row in first(min.1)..row_end {
             for column in first(min.0)..column_end {
@@ -82,7 +80,7 @@ impl Ink {
                     (row as f64 + 0.5) * INK_CELL,
                 );
                 if inside(center) {
-                    let index = row * self.columns + column;
+                    let index = row * self.cells.columns + column;
                     self.weight[index] = self.weight[index].max(weight);
                 }
             }
@@ -96,22 +94,13 @@ impl Ink {
             let last = ((f64::from(to) / INK_CELL).ceil().max(0.0) as usize).min(count);
             first..last
         };
-        cells(top_left.1, bottom_right.1, self.rows)
+        cells(top_left.1, bottom_right.1, self.cells.rows)
             .flat_map(|row| {
-                cells(top_left.0, bottom_right.0, self.columns)
-                    .map(move |column| row * self.columns + column)
+                cells(top_left.0, bottom_right.0, self.cells.columns)
+                    .map(move |column| row * self.cells.columns + column)
             })
             .map(|index| self.weight[index])
             .sum()
-    }
-
-    fn cell(&self, x: f64, y: f64) -> Option<usize> {
-        let (column, row) = ((x / INK_CELL).floor(), (y / INK_CELL).floor());
-        let inside = column >= 0.0
-            && row >= 0.0
-            && (column as usize) < self.columns
-            && (row as usize) < self.rows;
-        inside.then(|| row as usize * self.columns + column as usize)
     }
 }
 

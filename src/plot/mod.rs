@@ -7,6 +7,7 @@
 //! merge into a density raster, and path points closer than a pixel are
 //! thinned, so a figure's size follows its pixels, not the scenario's.
 
+mod cells;
 mod density;
 mod figure;
 mod font;

@@ -33,18 +33,7 @@ fn obstacle_fills(document: &roxmltree::Document<'_>) -> usize {
 
 #[test]
 fn a_point_mass_figure_has_obstacles_path_markers_labels_and_the_lyapunov_panel() {
-    let dir = tempfile::tempdir().expect("a temporary directory");
-    let output = navsim(
-        crate_dir(),
-        &[
-            "plot",
-            "examples/fig1.nav",
-            "-o",
-            &out(dir.path(), "fig1.svg"),
-        ],
-    );
-    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
-    let svg = std::fs::read_to_string(dir.path().join("fig1.svg")).expect("the figure was written");
+    let svg = example_svg("examples/fig1.nav");
     let document = parse(&svg);
     assert_eq!(document.root_element().tag_name().name(), "svg");
     assert_eq!(obstacle_fills(&document), 6, "fig1 has six obstacles");
@@ -65,14 +54,7 @@ fn a_point_mass_figure_has_obstacles_path_markers_labels_and_the_lyapunov_panel(
 
 #[test]
 fn an_arm_figure_draws_the_arm() {
-    let dir = tempfile::tempdir().expect("a temporary directory");
-    let target = out(dir.path(), "arm.svg");
-    let output = navsim(
-        crate_dir(),
-        &["plot", "examples/fig4_rp_arm.nav", "-o", &target],
-    );
-    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
-    let svg = std::fs::read_to_string(&target).expect("the figure was written");
+    let svg = example_svg("examples/fig4_rp_arm.nav");
     let document = parse(&svg);
     let texts = texts(&document);
     assert!(
@@ -161,11 +143,17 @@ fn committed_figures_match_what_the_tool_draws() {
 
 /// The figure of `example` (a file under examples/) as SVG text.
 fn example_svg(example: &str) -> String {
+    let bytes = plot_example(example, "figure.svg");
+    String::from_utf8(bytes).expect("SVG is text")
+}
+
+/// The bytes `navsim plot example -o name` writes, checking it succeeds.
+fn plot_example(example: &str, name: &str) -> Vec<u8> {
     let dir = tempfile::tempdir().expect("a temporary directory");
-    let target = out(dir.path(), "figure.svg");
+    let target = out(dir.path(), name);
     let output = navsim(crate_dir(), &["plot", example, "-o", &target]);
     assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
-    std::fs::read_to_string(&target).expect("the figure was written")
+    std::fs::read(&target).expect("the figure was written")
 }
 
 /// The `x,y` pixels of an SVG `points` attribute.
@@ -285,18 +273,7 @@ fn the_legend_covers_no_obstacle_target_or_path_where_a_free_spot_exists() {
 
 #[test]
 fn a_png_output_is_a_png_of_the_figure_size_and_other_extensions_are_refused() {
-    let dir = tempfile::tempdir().expect("a temporary directory");
-    let png = navsim(
-        crate_dir(),
-        &[
-            "plot",
-            "examples/fig1.nav",
-            "-o",
-            &out(dir.path(), "fig1.png"),
-        ],
-    );
-    assert_eq!(png.status.code(), Some(0), "{}", stderr(&png));
-    let bytes = std::fs::read(dir.path().join("fig1.png")).expect("the PNG was written");
+    let bytes = plot_example("examples/fig1.nav", "fig1.png");
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "PNG magic bytes");
     assert_eq!(&bytes[12..16], b"IHDR");
     let be =
@@ -308,6 +285,7 @@ fn a_png_output_is_a_png_of_the_figure_size_and_other_extensions_are_refused() {
         bytes.len()
     );
 
+    let dir = tempfile::tempdir().expect("a temporary directory");
     for refused in ["fig1.jpg", "fig1"] {
         let output = navsim(
             crate_dir(),
