@@ -8,7 +8,7 @@ use plotters::prelude::*;
 
 use super::font::{self, FAMILY};
 use super::format::{encode_png, Format};
-use super::legend::{self, Entry, Ink, Swatch, SOLID};
+use super::legend::{self, Entry, Ink, Swatch, KEY, SOLID};
 use super::obstacles::{self, Ellipse, OBSTACLE_FILL};
 use super::trace::TracePoint;
 use super::view::{thin, View};
@@ -151,10 +151,7 @@ fn draw_density<DB: DrawingBackend>(
         ))?;
     }
     entries.push(Entry {
-        label: format!(
-            "{} obstacles too small to draw, as density",
-            density.count()
-        ),
+        label: format!("{} small obstacles (shaded)", density.count()),
         swatch: Swatch::Square(OBSTACLE_FILL),
     });
     Ok(())
@@ -195,7 +192,7 @@ fn draw_target_and_start<DB: DrawingBackend>(
     )
 }
 
-/// Draws `swatch` at `at`, marks it, and gives it a legend line.
+/// Draws `swatch` at `at`, marks it as a key point, and gives it a legend line.
 fn place<DB: DrawingBackend>(
     chart: &MapChart<'_, DB>,
     swatch: Swatch,
@@ -207,8 +204,8 @@ fn place<DB: DrawingBackend>(
 ) -> Result<(), Failure<DB>> {
     swatch.draw(chart.plotting_area(), (at.x, at.y))?;
     let (x, y) = view.to_pixel(at);
-    ink.mark_segment((x - 8.0, y), (x + 8.0, y), SOLID);
-    ink.mark_segment((x, y - 8.0), (x, y + 8.0), SOLID);
+    ink.mark_segment((x - 8.0, y), (x + 8.0, y), KEY);
+    ink.mark_segment((x, y - 8.0), (x, y + 8.0), KEY);
     entries.push(Entry {
         label: label.to_owned(),
         swatch,

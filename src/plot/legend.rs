@@ -29,7 +29,9 @@ pub(super) struct Ink {
     weight: Vec<f64>,
 }
 
-/// What the drawing marks; a legend over a body or the path is the worst.
+/// What the drawing marks: a legend over the start, the target or where the
+/// run ended is the worst, then over a body or the path, then a zone or specks.
+pub(super) const KEY: f64 = 100.0;
 pub(super) const SOLID: f64 = 10.0;
 pub(super) const FAINT: f64 = 1.0;
 

@@ -45,7 +45,9 @@ pub(super) fn draw<DB: DrawingBackend>(
             let area_in_pixels = std::f64::consts::PI * body.a * body.b * scale * scale;
             let at = view.to_pixel(obstacle.center);
             density.add(at, area_in_pixels);
-            ink.mark(at, SOLID);
+            // A shade, not a body: the legend may lie on specks rather
+            // than on the start, the target or the path.
+            ink.mark(at, FAINT);
             continue;
         }
         let zone = Ellipse::of(

@@ -388,7 +388,7 @@ fn a_big_field_plots_within_a_size_budget() {
     assert!(
         texts
             .iter()
-            .any(|text| text.starts_with("20000 obstacles too small to draw")),
+            .any(|text| text == "20000 small obstacles (shaded)"),
         "{texts:?}"
     );
 }
