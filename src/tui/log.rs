@@ -26,33 +26,24 @@ enum Entry<'a> {
     Event(&'a TraceEvent),
 }
 
-/// How the six columns are printed: their widths and decimals.
+/// How the six columns are printed: each one's width and decimals.
 #[derive(Debug, Clone, Copy)]
 struct Columns {
     widths: [usize; 6],
-    time_decimals: usize,
-    lyapunov_decimals: usize,
-    angle_decimals: usize,
-    position_decimals: usize,
+    decimals: [usize; 6],
 }
 
 impl Columns {
     const FULL: Columns = Columns {
         widths: [9, 11, 11, 8, 10, 10],
-        time_decimals: 3,
-        lyapunov_decimals: 4,
-        angle_decimals: 4,
-        position_decimals: 4,
+        decimals: [3, 4, 4, 4, 4, 4],
     };
     /// Fewer decimals, so that all six columns fit the smallest screen
     /// (the full line is 64 columns; at 60×18 the panel has 58 inside and
     /// `y` was cut off).
     const COMPACT: Columns = Columns {
         widths: [8, 9, 10, 7, 9, 9],
-        time_decimals: 2,
-        lyapunov_decimals: 2,
-        angle_decimals: 3,
-        position_decimals: 3,
+        decimals: [2, 2, 2, 3, 3, 3],
     };
 
     /// The full columns if they fit in `width`, the compact ones otherwise.
@@ -79,27 +70,21 @@ impl Columns {
     }
 
     fn time(&self, t: f64) -> String {
-        format!(
-            "{t:>width$.decimals$}",
-            width = self.widths[0],
-            decimals = self.time_decimals
-        )
+        let [width, ..] = self.widths;
+        let [decimals, ..] = self.decimals;
+        format!("{t:>width$.decimals$}")
     }
 
     /// `t  L  dL/dt  ε  x  y` of one sample.
     fn sample(&self, point: &Sample) -> String {
-        let position = |v: f64| format!("{v:.decimals$}", decimals = self.position_decimals);
+        let [_, lyapunov, rate, epsilon, x, y] = self.decimals;
         self.join([
             self.time(point.t),
-            sci(point.lyapunov, self.lyapunov_decimals),
-            sci(point.lyapunov_rate, self.lyapunov_decimals),
-            format!(
-                "{:+.decimals$}",
-                point.epsilon,
-                decimals = self.angle_decimals
-            ),
-            position(point.position.x),
-            position(point.position.y),
+            sci(point.lyapunov, lyapunov),
+            sci(point.lyapunov_rate, rate),
+            format!("{:+.epsilon$}", point.epsilon),
+            format!("{:.x$}", point.position.x),
+            format!("{:.y$}", point.position.y),
         ])
     }
 }

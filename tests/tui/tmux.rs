@@ -95,6 +95,13 @@ impl Tmux {
         after
     }
 
+    /// Waits for the view's braille drawing; the screen then.
+    fn assert_drawn(&self) -> String {
+        let screen = self.wait_for(20, has_braille);
+        assert!(has_braille(&screen), "the view is drawn:\n{screen}");
+        screen
+    }
+
     fn wait_for(&self, seconds: u64, ready: impl Fn(&str) -> bool) -> String {
         let deadline = Instant::now() + Duration::from_secs(seconds);
         loop {
@@ -202,8 +209,7 @@ fn ctrl_c_restores_the_terminal_too() {
     let Some(tmux) = Tmux::start("ctrl-c", &navsim_run("examples/fig4_rp_arm.nav")) else {
         return;
     };
-    let screen = tmux.wait_for(20, has_braille);
-    assert!(has_braille(&screen), "{screen}");
+    tmux.assert_drawn();
     tmux.send(&["C-c"]);
     tmux.assert_exits_with(0, "Ctrl-C exits with status 0");
     assert!(!tmux.alternate_screen_on());
@@ -245,8 +251,7 @@ fn q_in_the_help_closes_the_help_and_a_second_q_quits() {
     let Some(tmux) = Tmux::start("help-q", &navsim_run("examples/fig1.nav")) else {
         return;
     };
-    let screen = tmux.wait_for(20, has_braille);
-    assert!(has_braille(&screen), "{screen}");
+    tmux.assert_drawn();
     tmux.send(&["?"]);
     let help = tmux.wait_for(15, |s| s.contains("Keys"));
     assert!(help.contains("any key closes it"), "the help:\n{help}");
