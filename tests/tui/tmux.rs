@@ -95,6 +95,18 @@ impl Tmux {
         after
     }
 
+    /// Sends `open`, waits for an overlay titled `title` holding `text`,
+    /// then sends `close` and waits for it to go; the screen then.
+    fn assert_overlay(&self, open: &str, title: &str, text: &str, close: &str) -> String {
+        self.send(&[open]);
+        let shown = self.wait_for(15, |s| s.contains(title));
+        assert!(shown.contains(text), "{open} shows {text:?}:\n{shown}");
+        self.send(&[close]);
+        let closed = self.wait_for(15, |s| !s.contains(title));
+        assert!(!closed.contains(title), "{close} closes it:\n{closed}");
+        closed
+    }
+
     /// Waits for the view's braille drawing; the screen then.
     fn assert_drawn(&self) -> String {
         let screen = self.wait_for(20, has_braille);
@@ -168,20 +180,9 @@ fn fig1_plays_in_a_real_terminal_and_q_restores_it() {
         tmux.alternate_screen_on(),
         "the UI draws on the alternate screen"
     );
-    tmux.send(&["?"]);
-    let help = tmux.wait_for(15, |s| s.contains("Keys"));
-    assert!(
-        help.contains("toggle log / linear"),
-        "the help overlay:\n{help}"
-    );
     // Separate sends: Escape right before a key's escape sequence would read
     // as Alt+key.
-    tmux.send(&["Escape"]);
-    let closed = tmux.wait_for(15, |s| !s.contains("Keys"));
-    assert!(
-        !closed.contains("Keys"),
-        "Escape closes the help:\n{closed}"
-    );
+    tmux.assert_overlay("?", "Keys", "toggle log / linear", "Escape");
     tmux.send(&["End"]);
     let end = tmux.wait_for(30, |s| s.contains("converged at ("));
     assert!(
@@ -252,13 +253,9 @@ fn q_in_the_help_closes_the_help_and_a_second_q_quits() {
         return;
     };
     tmux.assert_drawn();
-    tmux.send(&["?"]);
-    let help = tmux.wait_for(15, |s| s.contains("Keys"));
-    assert!(help.contains("any key closes it"), "the help:\n{help}");
-    tmux.send(&["q"]);
-    let closed = tmux.wait_for(15, |s| !s.contains("Keys"));
+    let closed = tmux.assert_overlay("?", "Keys", "any key closes it", "q");
     assert!(
-        has_braille(&closed) && !closed.contains("Keys") && !closed.contains("navsim exited"),
+        has_braille(&closed) && !closed.contains("navsim exited"),
         "q closed the help and the view is still up:\n{closed}"
     );
     assert!(tmux.alternate_screen_on(), "still in the view");
@@ -276,19 +273,12 @@ fn compile_warnings_are_shown_inside_the_view() {
     };
     let screen = tmux.wait_for(20, |s| s.contains("warnings (w)"));
     assert!(screen.contains("⚠ 2 warnings (w)"), "the count:\n{screen}");
-    tmux.send(&["w"]);
-    let listed = tmux.wait_for(15, |s| s.contains("compile warnings"));
-    assert!(
-        listed.contains("the start lies outside the workspace"),
-        "the list:\n{listed}"
-    );
-    tmux.send(&["q"]);
-    let closed = tmux.wait_for(15, |s| !s.contains("compile warnings"));
-    assert!(!closed.contains("compile warnings"), "{closed}");
+    let outside = "the start lies outside the workspace";
+    tmux.assert_overlay("w", "compile warnings", outside, "q");
     tmux.send(&["q"]);
     let after = tmux.assert_exits_with(0, "q quits");
     assert!(
-        after.contains("the start lies outside the workspace"),
+        after.contains(outside),
         "the printed warnings are on the screen after the view:\n{after}"
     );
 }
