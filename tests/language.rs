@@ -7,8 +7,12 @@ use navsim::model::{self, CompileOptions, Compiled, Diagnostics};
 
 #[path = "language/cli.rs"]
 mod cli;
+#[path = "language/floods.rs"]
+mod floods;
 #[path = "language/random_input.rs"]
 mod random_input;
+#[path = "language/syntax_hints.rs"]
+mod syntax_hints;
 
 /// Compiles a file from disk under its bare file name, so rendered
 /// diagnostics do not depend on where the repository lives.
@@ -133,18 +137,33 @@ fn every_warning_fixture_compiles_with_warnings_only() {
     });
 }
 
+/// The engine's bench workloads (`../shared/bench/*.nav`) compile. They
+/// live beside the repository only on project machines: elsewhere the test
+/// says loudly that it checked nothing (on the terminal, past the test
+/// harness's capture) instead of passing in silence.
 #[test]
 fn the_bench_workloads_of_the_engine_compile() {
-    let dir = Path::new("../shared/bench");
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return; // shared/ is beside the repository only on project machines
+    use std::io::Write as _;
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/bench");
+    let Ok(entries) = std::fs::read_dir(&dir) else {
+        let note = format!(
+            "SKIPPED the_bench_workloads_of_the_engine_compile: {} is missing\n",
+            dir.display()
+        );
+        std::io::stderr()
+            .write_all(note.as_bytes())
+            .expect("stderr is writable");
+        return;
     };
+    let mut compiled = 0;
     for entry in entries {
         let path = entry.expect("a directory entry").path();
         if path.extension().is_some_and(|e| e == "nav") {
             compile_path(&path).unwrap_or_else(|d| panic!("{}", model::render_plain(&d)));
+            compiled += 1;
         }
     }
+    assert!(compiled > 0, "{} holds no .nav workload", dir.display());
 }
 
 const BASE: &str = "robot point_mass { start = (1, 1) }  target { center = (9, 9) }  d_max = 1";

@@ -11,7 +11,8 @@ use std::sync::Arc;
 
 use miette::{LabeledSpan, NamedSource, Severity, SourceCode};
 
-use super::Span;
+use super::{collate, Span};
+use crate::syntax::Hint;
 
 /// One finding in a file.
 #[derive(Debug, Clone, PartialEq)]
@@ -23,6 +24,11 @@ pub struct Diagnostic {
     /// The primary label first, then secondary ones.
     pub labels: Vec<(Span, String)>,
     pub help: Option<String>,
+    /// The loop iterations it was found in, outermost loop first (`i = 3`):
+    /// what tells apart the copies of one fault in a loop body.
+    pub iteration: Vec<(String, f64)>,
+    /// A count of findings not reported one by one: shown after them.
+    pub summary: bool,
 }
 
 impl Diagnostic {
@@ -33,6 +39,8 @@ impl Diagnostic {
             message: message.into(),
             labels: Vec::new(),
             help: None,
+            iteration: Vec::new(),
+            summary: false,
         }
     }
 
@@ -51,6 +59,17 @@ impl Diagnostic {
     fn help(mut self, text: impl Into<String>) -> Self {
         self.help = Some(text.into());
         self
+    }
+
+    fn summary(mut self) -> Self {
+        self.summary = true;
+        self
+    }
+
+    /// Records that this was found in the iteration `variable = value` of
+    /// a loop around the iterations already recorded.
+    pub fn found_in_iteration(&mut self, variable: &str, value: f64) {
+        self.iteration.insert(0, (variable.to_owned(), value));
     }
 
     /// Replaces the help text.
@@ -110,18 +129,13 @@ pub struct Diagnostics {
 }
 
 impl Diagnostics {
-    /// Collects `items` for the file `name` with text `text`, sorted by
-    /// position, without repeats (a loop body reports its fault once).
-    pub fn new(name: &str, text: Arc<str>, mut items: Vec<Diagnostic>) -> Self {
-        items.sort_by_key(|d| (d.primary_span().start, d.primary_span().end));
-        let mut seen = std::collections::HashSet::new();
-        items.retain(|d| {
-            d.code != ALREADY_REPORTED && seen.insert((d.code, d.primary_span(), d.message.clone()))
-        });
+    /// Collects `items` for the file `name` with text `text`, in report
+    /// order, without repeats (see [`collate::collate`]).
+    pub fn new(name: &str, text: Arc<str>, items: Vec<Diagnostic>) -> Self {
         Diagnostics {
             source: NamedSource::new(name, text.clone()).with_language("navsim"),
             text,
-            items,
+            items: collate::collate(items),
         }
     }
 
@@ -267,7 +281,7 @@ fn short(x: f64) -> String {
 // ---------------------------------------------------------------- input --
 
 /// The code of [`already_reported`], which [`Diagnostics::new`] drops.
-const ALREADY_REPORTED: &str = "navsim::already_reported";
+pub(super) const ALREADY_REPORTED: &str = "navsim::already_reported";
 
 /// A use of a name whose definition failed and was reported already: it
 /// stops evaluation without a second, confusing message.
@@ -280,6 +294,7 @@ pub fn syntax_error(
     expected: &[String],
     found: &str,
     opened: Option<Span>,
+    hint: Option<&Hint>,
 ) -> Diagnostic {
     let refs: Vec<&str> = expected.iter().map(String::as_str).collect();
     let message = if refs.is_empty() {
@@ -293,12 +308,100 @@ pub fn syntax_error(
         format!("expected {}", one_of(&refs))
     };
     let diagnostic = Diagnostic::error("navsim::syntax", message).label(span, label);
-    match opened {
-        Some(open) => diagnostic
+    let diagnostic = match (opened, hint) {
+        (Some(open), Some(Hint::Unclosed { block, .. })) => diagnostic
+            .label(open, format!("`{block}` opened here is never closed"))
+            .help(format!("add the `}}` that closes `{block}`")),
+        (Some(open), _) => diagnostic
             .label(open, "opened here")
             .help("close every bracket that is opened"),
-        None => diagnostic,
+        (None, _) => diagnostic,
+    };
+    match hint {
+        Some(hint) => syntax_hint(diagnostic, hint),
+        None => match misspelt_keyword(found, &refs) {
+            Some(help) => diagnostic.help(help),
+            None => diagnostic,
+        },
     }
+}
+
+/// Adds what `hint` shows to a syntax error.
+fn syntax_hint(diagnostic: Diagnostic, hint: &Hint) -> Diagnostic {
+    match hint {
+        Hint::ColonForEquals => {
+            diagnostic.help("a property is set with `=`: write e.g. `start = (1, 1)`")
+        }
+        Hint::SquareBrackets => diagnostic.help(
+            "a pair is written in parentheses, e.g. `(1, 1)`; square brackets only list a sweep's values",
+        ),
+        Hint::NothingOpen { last_closed } => {
+            let diagnostic = match last_closed {
+                Some(closed) => diagnostic.label(
+                    closed.closer,
+                    format!("`{}` is closed already here", closed.block),
+                ),
+                None => diagnostic,
+            };
+            diagnostic.help("remove this `}`: no block is open here")
+        }
+        Hint::ClosedEarly(closed) => diagnostic
+            .label(closed.closer, format!("this `}}` closes `{}`", closed.block))
+            .help(format!(
+                "only `let` and `scenario` stand outside a scenario: if this belongs to `{}`, remove the `}}` that closes it early",
+                closed.block
+            )),
+        Hint::Unclosed {
+            misplaced_close: Some(close),
+            ..
+        } => diagnostic.label(*close, "this `}` is indented like an outer block's"),
+        Hint::Unclosed { .. } => diagnostic,
+    }
+}
+
+/// `did you mean `scenario`?` when `found` is a word close to a keyword
+/// the grammar expected.
+fn misspelt_keyword(found: &str, expected: &[&str]) -> Option<String> {
+    let keywords = expected
+        .iter()
+        .filter_map(|e| unquote(e))
+        .filter(|k| k.bytes().all(|b| b.is_ascii_lowercase()));
+    did_you_mean(unquote(found)?, keywords)
+}
+
+/// The word inside backticks, e.g. `scenario` of "`scenario`".
+fn unquote(text: &str) -> Option<&str> {
+    text.strip_prefix('`')?.strip_suffix('`')
+}
+
+pub fn spaced_unit(span: Span, number: &str, unit: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::spaced_unit",
+        format!("a unit is written right after its number, without a space: `{number}{unit}`"),
+    )
+    .label(span, "this unit stands apart from its number")
+    .help(format!("write `{number}{unit}`"))
+}
+
+pub fn degree_sign(span: Span, number: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::degree_sign",
+        "angles in degrees are written with `deg`, not `°`",
+    )
+    .label(span, "not part of the language")
+    .help(format!("write `{number}deg`"))
+}
+
+/// The count of findings past [`super::shown::MAX_SHOWN`], which are not
+/// rendered.
+pub fn not_shown(count: usize, any_error: bool) -> Diagnostic {
+    let message = format!("{count} more findings are not shown");
+    let diagnostic = if any_error {
+        Diagnostic::error("navsim::not_shown", message)
+    } else {
+        Diagnostic::warning("navsim::not_shown", message)
+    };
+    diagnostic.help("fix the findings above and check the file again")
 }
 
 pub fn nesting_too_deep(span: Span, limit: usize) -> Diagnostic {
@@ -485,15 +588,17 @@ pub fn wrong_argument_count(
 
 // ------------------------------------------------- missing and duplicate --
 
+/// `context` names the block as messages show it, quotes included
+/// (`` `robot point_mass` ``).
 pub fn missing_property(
     block_span: Span,
-    block: &str,
+    context: &str,
     property: &str,
     example: &str,
 ) -> Diagnostic {
     Diagnostic::error(
         "navsim::missing_property",
-        format!("`{block}` needs `{property}`"),
+        format!("{context} needs `{property}`"),
     )
     .label(block_span, format!("`{property}` missing"))
     .help(format!("add `{property} = {example}`"))
@@ -819,13 +924,16 @@ pub fn obstacles_overlap(
     .help("the paper's Assumption 1 wants free space between obstacles: move them apart")
 }
 
-pub fn more_overlaps(scenario: Span, count: usize) -> Diagnostic {
+/// The overlapping pairs past the ones reported one by one; `next` is an
+/// obstacle of the first pair not reported.
+pub fn more_overlaps(next: Span, count: usize) -> Diagnostic {
     Diagnostic::warning(
         "navsim::obstacles_overlap",
         format!("{count} more pairs of obstacles overlap"),
     )
-    .label(scenario, "in this scenario")
+    .label(next, "the first pair not reported above")
     .help("the first pairs are reported above; move the obstacles apart")
+    .summary()
 }
 
 pub fn target_in_sensing_zone(target: Span, obstacle: Span, name: &str) -> Diagnostic {

@@ -203,7 +203,11 @@ impl Builder<'_> {
         while i < end {
             let mark = scope.mark();
             scope.bind(&for_loop.variable.text, Value::Number(i));
+            let reported = self.diagnostics.len();
             result = self.body(&for_loop.body, scope);
+            for d in &mut self.diagnostics[reported..] {
+                d.found_in_iteration(&for_loop.variable.text, i);
+            }
             scope.truncate(mark);
             if result.is_err() {
                 break;

@@ -19,6 +19,7 @@
 //! [`MAX_FILE_BYTES`], [`crate::syntax::MAX_NESTING`], [`MAX_OBSTACLES`],
 //! [`MAX_LOOP_ITERATIONS`], [`MAX_UNROLLED_ITEMS`], [`MAX_SWEEP_INSTANCES`].
 
+mod collate;
 mod diagnostics;
 mod eval;
 mod geometry;
@@ -27,6 +28,7 @@ mod overrides;
 mod properties;
 mod render;
 mod scenario;
+mod shown;
 mod sweep;
 mod validate;
 
@@ -136,7 +138,7 @@ fn scenarios(
                 continue;
             };
             let mut report = |d| found.push(d);
-            let Some(workspace) = validate::check(&lowered, decl.span, &mut report) else {
+            let Some(workspace) = validate::check(&lowered, &mut report) else {
                 continue;
             };
             scenarios.push(Scenario {
@@ -166,7 +168,11 @@ fn syntax_diagnostic(error: &SyntaxError, span: Span) -> Diagnostic {
     match &error.kind {
         SyntaxErrorKind::TooDeep => diagnostics::nesting_too_deep(span, syntax::MAX_NESTING),
         SyntaxErrorKind::Unexpected { expected, found } => {
-            diagnostics::syntax_error(span, expected, found, error.opened)
+            diagnostics::syntax_error(span, expected, found, error.opened, error.hint.as_ref())
         }
+        SyntaxErrorKind::SpacedUnit { number, unit } => {
+            diagnostics::spaced_unit(span, number, unit)
+        }
+        SyntaxErrorKind::DegreeSign { number } => diagnostics::degree_sign(span, number),
     }
 }

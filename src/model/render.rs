@@ -1,10 +1,12 @@
 //! Showing diagnostics to people: one rendering for snapshots and pipes,
-//! one for terminals, chosen in one place so every subcommand agrees.
+//! one for terminals, chosen in one place so every subcommand agrees. Both
+//! render the budgeted copy of `shown.rs`, never the raw text.
 
 use std::io::IsTerminal;
 
 use miette::{GraphicalReportHandler, GraphicalTheme};
 
+use super::shown::Shown;
 use super::Diagnostics;
 
 /// The width diagnostics are wrapped to.
@@ -21,8 +23,9 @@ fn render(diagnostics: &Diagnostics, theme: GraphicalTheme) -> String {
     let handler = GraphicalReportHandler::new_themed(theme)
         .with_width(WIDTH)
         .with_links(false);
-    if handler.render_report(&mut out, diagnostics).is_err() {
-        out = format!("{diagnostics}\n");
+    let shown = Shown::new(diagnostics);
+    if handler.render_report(&mut out, &shown).is_err() {
+        out = format!("{shown}\n");
     }
     out
 }

@@ -13,30 +13,7 @@ use serde::{Deserialize, Serialize};
 /// A point or a vector of the plane, in workspace units.
 pub type Vec2 = Vector2<f64>;
 
-/// A byte range `[start, end)` into the source file.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
-pub struct Span {
-    pub start: usize,
-    pub end: usize,
-}
-
-impl Span {
-    pub fn new(start: usize, end: usize) -> Self {
-        Span { start, end }
-    }
-    pub fn len(&self) -> usize {
-        self.end - self.start
-    }
-    pub fn is_empty(&self) -> bool {
-        self.start == self.end
-    }
-}
-
-impl From<Span> for miette::SourceSpan {
-    fn from(span: Span) -> Self {
-        (span.start, span.len()).into()
-    }
-}
+pub use crate::syntax::Span;
 
 /// Every scenario of one compiled `.nav` file, in source order.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -8,7 +8,7 @@
 use super::diagnostics::{self as diag, Diagnostic};
 use super::geometry::{self, Ellipse};
 use super::lower::Lowered;
-use super::{Obstacle, Robot, Span, Vec2, Workspace};
+use super::{Obstacle, Robot, Vec2, Workspace};
 
 /// At most this many overlapping pairs are reported one by one; the rest
 /// are counted in one more warning.
@@ -26,11 +26,7 @@ fn body(obstacle: &Obstacle) -> Ellipse {
 
 /// Checks `scenario`'s geometry; returns its workspace (the written one, or
 /// the default) when there is no error.
-pub fn check(
-    scenario: &Lowered,
-    scenario_span: Span,
-    report: &mut dyn FnMut(Diagnostic),
-) -> Option<Workspace> {
+pub fn check(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) -> Option<Workspace> {
     let mut errors = 0;
     let mut error = |d: Diagnostic, report: &mut dyn FnMut(Diagnostic)| {
         errors += 1;
@@ -90,7 +86,7 @@ pub fn check(
     if errors > 0 {
         return None;
     }
-    warn_overlaps(scenario, scenario_span, report);
+    warn_overlaps(scenario, report);
     warn_sensing_zones(scenario, report);
     let workspace = match &scenario.workspace {
         Some((workspace, span)) => {
@@ -109,7 +105,7 @@ pub fn check(
     Some(workspace)
 }
 
-fn warn_overlaps(scenario: &Lowered, scenario_span: Span, report: &mut dyn FnMut(Diagnostic)) {
+fn warn_overlaps(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) {
     let radius = scenario.robot.radius();
     let ellipses: Vec<Ellipse> = scenario
         .obstacles
@@ -127,9 +123,9 @@ fn warn_overlaps(scenario: &Lowered, scenario_span: Span, report: &mut dyn FnMut
             radius > 0.0,
         ));
     }
-    if pairs.len() > MAX_OVERLAP_REPORTS {
+    if let Some(&(_, j)) = pairs.get(MAX_OVERLAP_REPORTS) {
         report(diag::more_overlaps(
-            scenario_span,
+            scenario.obstacle_headers[j],
             pairs.len() - MAX_OVERLAP_REPORTS,
         ));
     }

@@ -11,7 +11,7 @@
 //! tree is bounded by the bracket nesting of its text, which the parser has
 //! already limited; walking or dropping a tree never overflows the stack.
 
-use crate::model::Span;
+use super::Span;
 
 /// A whole file, in source order.
 #[derive(Debug, Clone, PartialEq)]

@@ -4,7 +4,7 @@
 //! fast reader (`reader.rs`), so both give the same tree.
 
 use super::ast::*;
-use crate::model::Span;
+use super::Span;
 
 /// One operand of a flat expression: its unary minus signs and its atom.
 pub struct Operand {

@@ -7,7 +7,7 @@
 //! [`MAX_NESTING`] before the grammar ever recurses. It also answers, for a
 //! syntax error, which bracket is still open there ("opened here").
 
-use crate::model::Span;
+use super::Span;
 
 /// The deepest bracket nesting (`(`, `[` and `{` together) a file may have.
 pub const MAX_NESTING: usize = 64;

@@ -9,25 +9,12 @@ use pest_derive::Parser;
 
 use super::ast::*;
 use super::expression::{self, Operand, Operator};
-use crate::model::Span;
+use super::Span;
 
-/// The grammar with silent punctuation: what every file is parsed with.
+/// The grammar of the language, `grammar/navsim.pest`.
 #[derive(Parser)]
 #[grammar = "../grammar/navsim.pest"]
-#[grammar = "../grammar/punctuation_fast.pest"]
 pub struct NavParser;
-
-/// The same grammar with punctuation as named tokens, only to explain a
-/// failed parse (see `grammar/navsim.pest`); its `Rule` names what a syntax
-/// error expected.
-pub mod named {
-    use pest_derive::Parser;
-
-    #[derive(Parser)]
-    #[grammar = "../grammar/navsim.pest"]
-    #[grammar = "../grammar/punctuation_named.pest"]
-    pub struct NamedParser;
-}
 
 /// The pair's span. A rule that ends in an expression would carry the
 /// blanks and comments that pest skipped looking for another operator;
@@ -37,8 +24,8 @@ fn span_of(pair: &Pair<'_, Rule>) -> Span {
     Span::new(span.start(), span.end())
 }
 
-/// Inner pairs without the keywords, which carry no meaning here
-/// (punctuation is silent in this grammar and makes no pairs).
+/// Inner pairs without the keywords and punctuation, which carry no
+/// meaning here.
 fn meaningful(pair: Pair<'_, Rule>) -> impl Iterator<Item = Pair<'_, Rule>> {
     pair.into_inner().filter(|p| !is_punctuation(p.as_rule()))
 }
@@ -52,6 +39,17 @@ fn is_punctuation(rule: Rule) -> bool {
             | Rule::kw_in
             | Rule::kw_sweep
             | Rule::kw_step
+            | Rule::equals
+            | Rule::open_brace
+            | Rule::close_brace
+            | Rule::open_paren
+            | Rule::close_paren
+            | Rule::open_bracket
+            | Rule::close_bracket
+            | Rule::comma
+            | Rule::range_dots
+            | Rule::quote
+            | Rule::closing_quote
             | Rule::EOI
     )
 }

@@ -22,7 +22,7 @@
 
 use super::ast::*;
 use super::expression::{self, Operand, Operator};
-use crate::model::Span;
+use super::Span;
 
 /// The tree of `source`, or `None` when pest should decide.
 pub fn read(source: &str) -> Option<File> {

@@ -3,7 +3,7 @@
 use std::io::Write;
 use std::process::{Command, Output, Stdio};
 
-fn navsim(args: &[&str], stdin: Option<&str>) -> Output {
+pub fn navsim(args: &[&str], stdin: Option<&str>) -> Output {
     let mut child = Command::new(env!("CARGO_BIN_EXE_navsim"))
         .args(args)
         .env_remove("NO_COLOR")
