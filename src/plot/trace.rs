@@ -42,11 +42,11 @@ impl Trace {
     }
 
     pub fn push(&mut self, point: TracePoint) {
-        if self.seen % self.stride == 0 {
+        if self.seen.is_multiple_of(self.stride) {
             if self.points.len() == self.capacity {
                 self.halve();
             }
-            if self.seen % self.stride == 0 {
+            if self.seen.is_multiple_of(self.stride) {
                 self.points.push(point);
             }
         }

@@ -112,7 +112,7 @@ impl<W: Write> Observer for TrajectoryCsv<W> {
     }
 
     fn step(&mut self, sample: &Sample) {
-        if self.steps % self.every == 0 {
+        if self.steps.is_multiple_of(self.every) {
             self.write_step(sample);
             self.unwritten = None;
         } else {

@@ -142,7 +142,7 @@ pub fn lone(operand: Operand) -> Expr {
 }
 
 fn negated_if_odd(minus_count: usize, expr: Expr, span: Span) -> Expr {
-    if minus_count % 2 == 0 {
+    if minus_count.is_multiple_of(2) {
         return expr;
     }
     Expr {

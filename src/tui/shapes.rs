@@ -40,7 +40,7 @@ impl Shape for EllipseOutline {
             }
             last_dot = Some(dot);
             // Dash by dots actually painted, so the pattern is even on screen.
-            if painted % self.dash.max(1) == 0 {
+            if painted.is_multiple_of(self.dash.max(1)) {
                 painter.paint(dot.0, dot.1, self.color);
             }
             painted += 1;
