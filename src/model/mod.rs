@@ -168,7 +168,7 @@ fn syntax_diagnostic(error: &SyntaxError, span: Span) -> Diagnostic {
     match &error.kind {
         SyntaxErrorKind::TooDeep => diagnostics::nesting_too_deep(span, syntax::MAX_NESTING),
         SyntaxErrorKind::Unexpected { expected, found } => {
-            diagnostics::syntax_error(span, expected, found, error.opened, error.hint.as_ref())
+            diagnostics::syntax_error(span, expected, found, error.opened, error.hint.as_deref())
         }
         SyntaxErrorKind::SpacedUnit { number, unit } => {
             diagnostics::spaced_unit(span, number, unit)

@@ -38,7 +38,8 @@ pub fn explain(source: &str, error: &pest::error::Error<Rule>) -> SyntaxError {
         // The end of the file is shown just after its last visible
         // character, so the label has a line to stand on.
         error.span = Span::new(end_of_text, end_of_text);
-        (error.opened, error.hint) = unclosed_at_end(source);
+        let (opened, hint) = unclosed_at_end(source);
+        (error.opened, error.hint) = (opened, hint.map(Box::new));
         return error;
     }
     let closes_bracket = positives.iter().any(|r| {
@@ -56,7 +57,8 @@ pub fn explain(source: &str, error: &pest::error::Error<Rule>) -> SyntaxError {
         "`[`" if expects("an expression") => Some(Hint::SquareBrackets),
         _ if expects("`scenario`") => top_level_hint(source, offset, &found),
         _ => None,
-    };
+    }
+    .map(Box::new);
     error
 }
 

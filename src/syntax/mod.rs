@@ -53,8 +53,9 @@ pub struct SyntaxError {
     pub kind: SyntaxErrorKind,
     pub span: Span,
     pub opened: Option<Span>,
-    /// A likely cause, when the text around the fault shows one.
-    pub hint: Option<Hint>,
+    /// A likely cause, when the text around the fault shows one (boxed:
+    /// most errors have none, and the error stays small to return).
+    pub hint: Option<Box<Hint>>,
 }
 
 /// A likely cause of an [`SyntaxErrorKind::Unexpected`] error.
