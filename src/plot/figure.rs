@@ -435,7 +435,7 @@ mod tests {
         assert_eq!(summary.outcome.kind_name(), "stalled");
         let svg = render(scenario, &trace.points(), &summary, Format::Svg).expect("it draws");
         let svg = String::from_utf8(svg).expect("SVG is text");
-        assert!(svg.contains("stalled by \"post\""), "a legend line");
+        assert!(svg.contains("stalled by &quot;post&quot;"), "a legend line");
         let stall_squares = svg
             .split("<rect")
             .skip(1)
