@@ -148,7 +148,7 @@ impl<W: Write> Observer for TrajectoryCsv<W> {
     }
 
     fn step(&mut self, sample: &Sample) {
-        let due = self.samples % self.every == 0;
+        let due = self.samples.is_multiple_of(self.every);
         self.samples += 1;
         match &mut self.pending {
             Some(row) if row.sample.t == sample.t => row.due |= due,

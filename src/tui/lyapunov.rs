@@ -137,7 +137,7 @@ impl LyapunovPanel<'_> {
         points
             .iter()
             .enumerate()
-            .filter(move |(i, _)| i % stride == 0 || *i == last)
+            .filter(move |(i, _)| i.is_multiple_of(stride) || *i == last)
             .map(|(_, p)| p)
     }
 }

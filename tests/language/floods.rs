@@ -18,12 +18,16 @@ fn scratch_file(name: &str, bytes: &[u8]) -> PathBuf {
     path
 }
 
-/// `navsim check FILE`'s stderr (a pipe: plain rendering), checked to
+/// `navsim check --quiet FILE`'s stderr (a pipe: plain rendering), checked to
 /// hold no control byte but line breaks and to keep every diagnostic
 /// within [`MAX_DIAGNOSTIC_LINES`].
 fn checked_output(path: &Path) -> String {
-    let output = navsim(&["check", &path.display().to_string()], None);
-    assert!(output.stdout.is_empty());
+    let output = navsim(&["check", "--quiet", &path.display().to_string()], None);
+    assert!(
+        output.stdout.is_empty(),
+        "--quiet prints nothing on stdout: {}",
+        String::from_utf8_lossy(&output.stdout)
+    );
     let control: Vec<u8> = output
         .stderr
         .iter()
