@@ -189,6 +189,10 @@ impl Diagnostics {
     pub fn text(&self) -> &str {
         &self.text
     }
+    /// The text, shared rather than copied.
+    pub(super) fn shared_text(&self) -> Arc<str> {
+        self.text.clone()
+    }
     pub fn items(&self) -> &[Diagnostic] {
         &self.items
     }

@@ -246,14 +246,10 @@ fn parse_one(set: &str, offset: usize) -> Result<Override, Diagnostic> {
     let name_start = offset + (written_name.len() - written_name.trim_start().len());
     let value_offset = offset + equals + 1;
     let value_span = Span::new(value_offset, value_offset + value_text.len());
-    let expr = syntax::parse_expression(value_text).map_err(|e| {
-        let shifted = super::SyntaxError {
-            span: shift_span(e.span, value_offset),
-            opened: e.opened.map(|open| shift_span(open, value_offset)),
-            ..e
-        };
-        super::syntax_diagnostic(&shifted, shifted.span)
-    })?;
+    // Every label of the syntax error (the fault, "opened here", a hint's
+    // place) is moved from the value text to its place on the command line.
+    let expr = syntax::parse_expression(value_text)
+        .map_err(|e| shift(super::syntax_diagnostic(&e, e.span), value_offset))?;
     let value = eval::evaluate(&expr, &Scope::default()).map_err(|d| shift(d, value_offset))?;
     if !value.is_finite() {
         return Err(diag::non_finite(value_span, value.non_finite_component()));

@@ -76,7 +76,8 @@ impl Shown {
             severity,
             source: QuotedSource {
                 name: shown_text(diagnostics.name()),
-                text: copy.text,
+                original: diagnostics.shared_text(),
+                copy,
             },
             items,
         }
@@ -108,11 +109,14 @@ impl miette::Diagnostic for Shown {
 /// The copy's text, named. miette's own sources report as the line count
 /// of a quoted snippet the number of the line where it ends, so two labels
 /// far down a file looked close and were quoted as one snippet with every
-/// line between them; this source reports the lines a snippet has.
+/// line between them; this source reports the lines a snippet has. The
+/// line and column it reports are those of the original text, so a label
+/// on a cut line still names its place in the file.
 #[derive(Debug)]
 struct QuotedSource {
     name: String,
-    text: String,
+    original: std::sync::Arc<str>,
+    copy: Copy,
 }
 
 impl SourceCode for QuotedSource {
@@ -123,15 +127,21 @@ impl SourceCode for QuotedSource {
         context_lines_after: usize,
     ) -> Result<Box<dyn SpanContents<'a> + 'a>, MietteError> {
         let inner = self
+            .copy
             .text
             .read_span(span, context_lines_before, context_lines_after)?;
         let lines = inner.data().iter().filter(|&&b| b == b'\n').count() + 1;
+        let original_offset = self.copy.original_offset(span.offset());
+        let place =
+            self.original
+                .as_ref()
+                .read_span(&SourceSpan::from((original_offset, 0)), 0, 0)?;
         let contents = MietteSpanContents::new_named(
             self.name.clone(),
             inner.data(),
             *inner.span(),
             inner.line(),
-            inner.column(),
+            place.column(),
             lines,
         )
         .with_language("navsim");
@@ -194,6 +204,7 @@ fn first_lines(text: &str, span: Span) -> Span {
 }
 
 /// A replacement of `text[start..end]`.
+#[derive(Debug)]
 struct Edit {
     start: usize,
     end: usize,
@@ -201,6 +212,7 @@ struct Edit {
 }
 
 /// The copy of the text: the original with edits on the quoted lines.
+#[derive(Debug)]
 struct Copy {
     text: String,
     /// The edits made, in order, with the copy's offset of each edit's
@@ -247,6 +259,17 @@ impl Copy {
             None => offset,
             Some((edit, at)) if offset < edit.end => at + edit.with.len(),
             Some((edit, at)) => at + edit.with.len() + (offset - edit.end),
+        }
+    }
+
+    /// Where an offset of the copy stands in the original: inside a
+    /// replacement, at the start of what it replaced.
+    fn original_offset(&self, offset: usize) -> usize {
+        let after = self.edits.partition_point(|(_, at)| *at <= offset);
+        match after.checked_sub(1).map(|i| &self.edits[i]) {
+            None => offset,
+            Some((edit, at)) if offset < at + edit.with.len() => edit.start,
+            Some((edit, at)) => edit.end + (offset - at - edit.with.len()),
         }
     }
 

@@ -5,6 +5,7 @@ use std::sync::mpsc::{self, Receiver, Sender};
 use std::thread;
 
 use crate::model::Scenario;
+use crate::number::Sig;
 use crate::solver::{
     simulate, Event, EventKind, Observer, ObstacleNames, Outcome, Sample, Summary,
 };
@@ -180,8 +181,13 @@ impl Observer for EngineFeed {
 /// written workspace, which makes even a convergence a problem to look at.
 fn ending(summary: &Summary) -> TraceEnd {
     let headline = summary.outcome.headline().to_string();
-    let (outcome, severity) = match summary.workspace_warning() {
-        Some(warning) => (format!("{headline}; {warning}"), Severity::Problem),
+    // The place is in the log's `left the workspace` line; the status bar
+    // keeps to the time, so it fits beside the rest.
+    let (outcome, severity) = match summary.left_workspace {
+        Some(exit) => (
+            format!("{headline}; left the workspace at t = {}", Sig(exit.t)),
+            Severity::Problem,
+        ),
         None if summary.outcome.is_converged() => (headline, Severity::Success),
         None => (headline, Severity::Problem),
     };
@@ -212,10 +218,7 @@ mod tests {
         let end = ending_of(include_str!(
             "../../tests/fixtures/runs/leaves_workspace.nav"
         ));
-        assert_eq!(
-            end.outcome,
-            "converged; left the workspace at t = 6.09896, (4.08185, 1)"
-        );
+        assert_eq!(end.outcome, "converged; left the workspace at t = 6.09896");
         assert_eq!(end.severity, Severity::Problem);
     }
 

@@ -72,10 +72,13 @@ impl StatusBar<'_> {
         ];
         let warnings = app.warnings().len();
         let warning_style = theme.fg(theme.warning).add_modifier(Modifier::BOLD);
+        // The count stands before the outcome, which is the one part that
+        // may run long (`converged; left the workspace at …`) and be cut at
+        // the edge.
         if warnings > 0 {
             let plural = if warnings == 1 { "" } else { "s" };
             let count = format!("⚠ {warnings} warning{plural} (w)");
-            parts.push((0, Span::styled(count, warning_style)));
+            parts.insert(parts.len() - 1, (0, Span::styled(count, warning_style)));
         }
         let separator = " │ ";
         let length = |parts: &[(u8, Span)]| {
@@ -90,13 +93,12 @@ impl StatusBar<'_> {
                 parts.remove(drop);
             }
         }
-        // The count goes last; when even the essentials are too wide, it
-        // shrinks rather than being cut off at the edge (the key line still
-        // says `w warnings`).
+        // When even the essentials are too wide, the count shrinks (the key
+        // line still says `w warnings`). Only parts before it are ever
+        // dropped, so it still stands just before the outcome.
         if warnings > 0 && length(&parts) > width {
-            if let Some((_, count)) = parts.last_mut() {
-                *count = Span::styled(format!("⚠ {warnings}"), warning_style);
-            }
+            let count_index = parts.len() - 2;
+            parts[count_index] = (0, Span::styled(format!("⚠ {warnings}"), warning_style));
         }
         let mut spans = vec![Span::raw(" ")];
         for (k, (_, part)) in parts.into_iter().enumerate() {

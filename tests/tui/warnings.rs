@@ -97,9 +97,7 @@ fn the_count_stays_visible_at_the_smallest_size() {
         .nth(usize::from(MIN_SIZE.1) - 2)
         .expect("a status line");
     assert!(
-        status
-            .trim_end()
-            .ends_with(&format!("converged │ ⚠ {count}")),
+        status.contains(&format!("│ ⚠ {count} │ converged")),
         "{status:?}"
     );
     let keys = screen.lines().last().expect("a key line");
