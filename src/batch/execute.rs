@@ -21,7 +21,7 @@ use crate::solver;
 const POLL: Duration = Duration::from_millis(50);
 
 /// The entries to run, each with its position in the whole run list.
-pub type Work = Arc<Vec<(usize, Entry)>>;
+pub(super) type Work = Arc<Vec<(usize, Entry)>>;
 
 /// How the batch ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -37,7 +37,7 @@ pub enum Ending {
 /// `interrupt` is raised, the rows finished so far are delivered (in
 /// order, skipping the missing ones) and the call returns at once, leaving
 /// runs in progress to die with the process.
-pub fn execute<E>(
+pub(super) fn execute<E>(
     pool: &rayon::ThreadPool,
     work: Work,
     interrupt: Arc<AtomicBool>,

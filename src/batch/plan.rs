@@ -8,7 +8,7 @@ use crate::model::{self, CompileOptions, Diagnostics, Scenario};
 
 /// One line of the run list.
 #[derive(Debug)]
-pub enum Entry {
+pub(super) enum Entry {
     Run(Run),
     /// A file that did not compile (or could not be read).
     Invalid(Invalid),
@@ -69,7 +69,7 @@ impl Problem {
 }
 
 /// The whole run list, and the warnings of the files that compiled.
-pub struct Plan {
+pub(super) struct Plan {
     pub entries: Vec<Entry>,
     /// The warnings of each file that has some, with the positions of its entries.
     pub warnings: Vec<(std::ops::Range<usize>, Diagnostics)>,
@@ -81,7 +81,7 @@ type Hashed = (Vec<(Scenario, String)>, Diagnostics);
 
 /// Compiles and hashes every input (in parallel, so that no serial stage
 /// holds the workers up) and lists its runs in input order.
-pub fn plan(inputs: Vec<Input>, options: &CompileOptions) -> Plan {
+pub(super) fn plan(inputs: Vec<Input>, options: &CompileOptions) -> Plan {
     let compiled: Vec<(String, Result<Hashed, Problem>)> = inputs
         .into_par_iter()
         .map(|input| {

@@ -140,7 +140,7 @@ impl Row {
 }
 
 /// The file and scenario columns an entry's row will have.
-pub fn entry_label(entry: &Entry) -> (&str, &str) {
+pub(super) fn entry_label(entry: &Entry) -> (&str, &str) {
     match entry {
         Entry::Run(run) => (&run.file, &run.scenario.name),
         Entry::Invalid(invalid) => (&invalid.file, "-"),

@@ -50,20 +50,20 @@ impl std::fmt::Display for Tally {
     }
 }
 
-pub trait Sink {
+pub(super) trait Sink {
     fn write(&mut self, row: &Row) -> io::Result<()>;
     /// After the last row: write any footer and put the file in place.
     fn finish(self: Box<Self>, tally: &Tally) -> io::Result<()>;
 }
 
 /// One JSON object per line, flushed as each row is written.
-pub struct Jsonl {
+pub(super) struct Jsonl {
     out: Box<dyn Committable>,
 }
 
 impl Jsonl {
     /// `-` is standard output.
-    pub fn create(path: &Path) -> io::Result<Jsonl> {
+    pub(super) fn create(path: &Path) -> io::Result<Jsonl> {
         let out: Box<dyn Committable> = if path.as_os_str() == "-" {
             Box::new(io::stdout())
         } else {
@@ -103,12 +103,12 @@ impl Committable for io::Stdout {
 }
 
 /// One flat record per row, for spreadsheets.
-pub struct Csv {
+pub(super) struct Csv {
     writer: csv::Writer<AtomicFile>,
 }
 
 impl Csv {
-    pub fn create(path: &Path) -> io::Result<Csv> {
+    pub(super) fn create(path: &Path) -> io::Result<Csv> {
         Ok(Csv {
             writer: csv::Writer::from_writer(AtomicFile::create(path)?),
         })
@@ -265,13 +265,17 @@ fn cells(row: &Row) -> [String; 12] {
 
 /// The first columns are as wide as the longest file and scenario names of
 /// the plan (known before anything runs, so rows can stream).
-pub struct Table<W: Write> {
+pub(super) struct Table<W: Write> {
     out: W,
     widths: [usize; 12],
 }
 
 impl<W: Write> Table<W> {
-    pub fn new(mut out: W, longest_file: usize, longest_scenario: usize) -> io::Result<Self> {
+    pub(super) fn new(
+        mut out: W,
+        longest_file: usize,
+        longest_scenario: usize,
+    ) -> io::Result<Self> {
         let mut widths = COLUMNS.map(str::len);
         widths[0] = widths[0].max(longest_file);
         widths[1] = widths[1].max(longest_scenario);
@@ -312,12 +316,12 @@ impl<W: Write> Sink for Table<W> {
 }
 
 /// A GitHub-flavoured Markdown table, the tally below it.
-pub struct Markdown {
+pub(super) struct Markdown {
     out: AtomicFile,
 }
 
 impl Markdown {
-    pub fn create(path: &Path) -> io::Result<Markdown> {
+    pub(super) fn create(path: &Path) -> io::Result<Markdown> {
         let mut out = AtomicFile::create(path)?;
         writeln!(out, "| {} |", COLUMNS.join(" | "))?;
         let alignment: Vec<&str> = (0..COLUMNS.len())

@@ -16,7 +16,7 @@ Examples:
   navsim batch examples/
   navsim gen --count 200 --obstacles 8 --seed 1 --out random && navsim batch random --csv random.csv
   navsim batch sweeps.nav --set solver.dt=0.001 --out results.jsonl --shard 3/8")]
-pub struct BatchArgs {
+pub(super) struct BatchArgs {
     /// Scenario files, directories (every .nav file below) or - for stdin.
     #[arg(required = true, value_name = "PATH")]
     paths: Vec<PathBuf>,
@@ -42,7 +42,7 @@ pub struct BatchArgs {
     allow_failures: bool,
 }
 
-pub fn run(args: BatchArgs) -> Exit {
+pub(super) fn run(args: BatchArgs) -> Exit {
     let config = BatchConfig {
         paths: args.paths,
         jobs: args.jobs.map_or_else(default_jobs, usize::from),

@@ -17,7 +17,7 @@ Examples:
   navsim check examples/
   navsim check a.nav b.nav --deny-warnings
   navsim gen --count 3 --obstacles 4 --seed 1 --out g && navsim check g --quiet")]
-pub struct CheckArgs {
+pub(super) struct CheckArgs {
     /// Scenario files, directories (every .nav file below) or - for stdin.
     #[arg(required = true, value_name = "PATH")]
     paths: Vec<PathBuf>,
@@ -32,7 +32,7 @@ pub struct CheckArgs {
     overrides: SetArgs,
 }
 
-pub fn run(args: CheckArgs) -> Exit {
+pub(super) fn run(args: CheckArgs) -> Exit {
     let options = match args.overrides.options() {
         Ok(options) => options,
         Err(exit) => return exit,

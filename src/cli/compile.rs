@@ -15,7 +15,7 @@ enum Format {
 }
 
 #[derive(Debug, clap::Args)]
-pub struct CompileArgs {
+pub(super) struct CompileArgs {
     /// The scenario file; `-` reads standard input.
     #[arg(value_name = "FILE")]
     file: PathBuf,
@@ -29,7 +29,7 @@ pub struct CompileArgs {
     overrides: SetArgs,
 }
 
-pub fn run(args: CompileArgs) -> Exit {
+pub(super) fn run(args: CompileArgs) -> Exit {
     let compiled = match load(&args.file, &args.overrides) {
         Ok(compiled) => compiled,
         Err(exit) => return exit,

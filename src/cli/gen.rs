@@ -11,7 +11,7 @@ use crate::gen::{self, GenSettings, ObstacleCount, RobotKind};
 #[command(
     after_help = "Examples:\n  navsim gen --count 100 --obstacles 10 --seed 1 --out random\n  navsim gen --count 1000 --obstacles 5..=20 --seed 7 --out sweep && navsim batch sweep"
 )]
-pub struct GenArgs {
+pub(super) struct GenArgs {
     /// How many files to write.
     #[arg(long)]
     count: usize,
@@ -37,7 +37,7 @@ pub struct GenArgs {
     workspace: Option<f64>,
 }
 
-pub fn run(args: GenArgs) -> Exit {
+pub(super) fn run(args: GenArgs) -> Exit {
     let settings = GenSettings {
         count: args.count,
         seed: args.seed,

@@ -12,7 +12,7 @@ use crate::plot::Format;
 #[command(
     after_help = "Examples:\n  navsim plot examples/fig1.nav -o fig1.svg\n  navsim plot examples/trap.nav -o trap.png\n  navsim plot sweeps.nav --scenario 'fig1[d_max=2]' -o fig1_d2.svg"
 )]
-pub struct PlotArgs {
+pub(super) struct PlotArgs {
     /// The scenario file (- for stdin).
     #[arg(value_name = "FILE")]
     file: PathBuf,
@@ -26,7 +26,7 @@ pub struct PlotArgs {
     overrides: SetArgs,
 }
 
-pub fn run(args: PlotArgs) -> Exit {
+pub(super) fn run(args: PlotArgs) -> Exit {
     let format = match Format::from_path(&args.output) {
         Ok(format) => format,
         Err(message) => {

@@ -21,7 +21,7 @@ use crate::number::Sig;
 use crate::solver::{simulate, Sampling, Summary};
 
 #[derive(Debug, clap::Args)]
-pub struct RunArgs {
+pub(super) struct RunArgs {
     /// The scenario file; `-` reads standard input.
     #[arg(value_name = "FILE")]
     file: PathBuf,
@@ -68,7 +68,7 @@ enum Format {
 
 /// How a run is shown.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Mode {
+pub(super) enum Mode {
     /// The live terminal view.
     Interactive,
     /// Simulate, print the summary, exit.
@@ -78,7 +78,7 @@ pub enum Mode {
 /// Interactive only on a terminal, without `--headless`, and when no output
 /// only a headless run writes (a trajectory, a summary format) was asked
 /// for: such a flag implies `--headless`, never silently does nothing.
-pub fn choose_mode(headless: bool, headless_output: bool, stdout_is_terminal: bool) -> Mode {
+pub(super) fn choose_mode(headless: bool, headless_output: bool, stdout_is_terminal: bool) -> Mode {
     if headless || headless_output || !stdout_is_terminal {
         Mode::Headless
     } else {
@@ -102,7 +102,7 @@ impl RunArgs {
     }
 }
 
-pub fn run(args: RunArgs) -> Exit {
+pub(super) fn run(args: RunArgs) -> Exit {
     let mode = choose_mode(
         args.headless,
         args.asks_for_headless_output(),

@@ -24,7 +24,8 @@ pub struct Diagnostic {
     pub message: String,
     /// The primary label first, then secondary ones.
     pub labels: Vec<(Span, String)>,
-    pub help: Option<String>,
+    /// (A `Box<str>`, like `iteration`'s slice, for the size of `Result`s.)
+    pub help: Option<Box<str>>,
     /// A finding shown under this one, maybe in a text of its own: the
     /// place in the file that a `--set` error concerns. (Boxed, like
     /// `source`, so that a `Diagnostic` stays small in every `Result`.)
@@ -35,7 +36,9 @@ pub struct Diagnostic {
     pub source: Option<Box<OwnSource>>,
     /// The loop iterations it was found in, outermost loop first (`i = 3`):
     /// what tells apart the copies of one fault in a loop body.
-    pub iteration: Vec<(String, f64)>,
+    /// (A boxed slice, not a `Vec`: every `Result` carrying a `Diagnostic`
+    /// stays under clippy's `result_large_err` size.)
+    pub iteration: Box<[(String, f64)]>,
     /// A count of findings not reported one by one: shown after them.
     pub summary: bool,
 }
@@ -66,7 +69,7 @@ impl Diagnostic {
             help: None,
             note: None,
             source: None,
-            iteration: Vec::new(),
+            iteration: Box::default(),
             summary: false,
         }
     }
@@ -84,7 +87,7 @@ impl Diagnostic {
     }
 
     fn help(mut self, text: impl Into<String>) -> Self {
-        self.help = Some(text.into());
+        self.help = Some(text.into().into_boxed_str());
         self
     }
 
@@ -96,7 +99,9 @@ impl Diagnostic {
     /// Records that this was found in the iteration `variable = value` of
     /// a loop around the iterations already recorded.
     pub fn found_in_iteration(&mut self, variable: &str, value: f64) {
-        self.iteration.insert(0, (variable.to_owned(), value));
+        let mut iteration = std::mem::take(&mut self.iteration).into_vec();
+        iteration.insert(0, (variable.to_owned(), value));
+        self.iteration = iteration.into_boxed_slice();
     }
 
     /// Replaces the help text.
@@ -256,7 +261,10 @@ impl miette::Diagnostic for Diagnostics {
 
 /// The closest of `candidates` to `word`, when it is close enough to be a
 /// likely typo.
-pub fn closest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+pub(super) fn closest<'a>(
+    word: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+) -> Option<&'a str> {
     let limit = (word.chars().count() / 3).max(1);
     candidates
         .into_iter()
@@ -271,7 +279,7 @@ fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -
 }
 
 /// `a`, `a or b`, `a, b or c`.
-pub fn one_of(words: &[&str]) -> String {
+pub(super) fn one_of(words: &[&str]) -> String {
     match words {
         [] => String::new(),
         [only] => (*only).to_owned(),
@@ -327,11 +335,11 @@ pub(super) const ALREADY_REPORTED: &str = "navsim::already_reported";
 
 /// A use of a name whose definition failed and was reported already: it
 /// stops evaluation without a second, confusing message.
-pub fn already_reported(span: Span) -> Diagnostic {
+pub(super) fn already_reported(span: Span) -> Diagnostic {
     Diagnostic::error(ALREADY_REPORTED, "").label(span, "")
 }
 
-pub fn syntax_error(
+pub(super) fn syntax_error(
     span: Span,
     expected: &[String],
     found: &str,
@@ -416,7 +424,7 @@ fn unquote(text: &str) -> Option<&str> {
     text.strip_prefix('`')?.strip_suffix('`')
 }
 
-pub fn spaced_unit(span: Span, number: &str, unit: &str) -> Diagnostic {
+pub(super) fn spaced_unit(span: Span, number: &str, unit: &str) -> Diagnostic {
     Diagnostic::error(
         "navsim::spaced_unit",
         format!("a unit is written right after its number, without a space: `{number}{unit}`"),
@@ -425,7 +433,7 @@ pub fn spaced_unit(span: Span, number: &str, unit: &str) -> Diagnostic {
     .help(format!("write `{number}{unit}`"))
 }
 
-pub fn degree_sign(span: Span, number: &str) -> Diagnostic {
+pub(super) fn degree_sign(span: Span, number: &str) -> Diagnostic {
     Diagnostic::error(
         "navsim::degree_sign",
         "angles in degrees are written with `deg`, not `°`",
@@ -436,7 +444,7 @@ pub fn degree_sign(span: Span, number: &str) -> Diagnostic {
 
 /// The count of findings past [`super::shown::MAX_SHOWN`], which are not
 /// rendered.
-pub fn not_shown(count: usize, any_error: bool) -> Diagnostic {
+pub(super) fn not_shown(count: usize, any_error: bool) -> Diagnostic {
     let message = format!("{count} more findings are not shown");
     let diagnostic = if any_error {
         Diagnostic::error("navsim::not_shown", message)
@@ -446,7 +454,7 @@ pub fn not_shown(count: usize, any_error: bool) -> Diagnostic {
     diagnostic.help("fix the findings above and check the file again")
 }
 
-pub fn nesting_too_deep(span: Span, limit: usize) -> Diagnostic {
+pub(super) fn nesting_too_deep(span: Span, limit: usize) -> Diagnostic {
     Diagnostic::error(
         "navsim::nesting_too_deep",
         format!("brackets nest deeper than {limit} levels"),
@@ -456,7 +464,7 @@ pub fn nesting_too_deep(span: Span, limit: usize) -> Diagnostic {
 }
 
 /// Readers stop one byte past the limit, so the size beyond it is unknown.
-pub fn file_too_large(limit: usize) -> Diagnostic {
+pub(super) fn file_too_large(limit: usize) -> Diagnostic {
     Diagnostic::error(
         "navsim::file_too_large",
         format!("the file is larger than {limit} bytes, the most navsim reads"),
@@ -464,7 +472,7 @@ pub fn file_too_large(limit: usize) -> Diagnostic {
     .help("generate repeated obstacles with a `for` loop instead of writing them out")
 }
 
-pub fn invalid_utf8(offset: usize, width: usize) -> Diagnostic {
+pub(super) fn invalid_utf8(offset: usize, width: usize) -> Diagnostic {
     Diagnostic::error(
         "navsim::invalid_utf8",
         format!("the file is not valid UTF-8: bad byte at offset {offset}"),
@@ -473,7 +481,7 @@ pub fn invalid_utf8(offset: usize, width: usize) -> Diagnostic {
     .help("save the file as UTF-8")
 }
 
-pub fn no_scenario(end: usize) -> Diagnostic {
+pub(super) fn no_scenario(end: usize) -> Diagnostic {
     Diagnostic::error("navsim::no_scenario", "the file holds no scenario")
         .label(Span::new(end, end), "the file ends here")
         .help("add a `scenario \"name\" { … }` block with a robot, a target and `d_max`")
@@ -481,7 +489,7 @@ pub fn no_scenario(end: usize) -> Diagnostic {
 
 // ---------------------------------------------------------------- names --
 
-pub fn unknown_block(span: Span, kind: &str, context: &str, known: &[&str]) -> Diagnostic {
+pub(super) fn unknown_block(span: Span, kind: &str, context: &str, known: &[&str]) -> Diagnostic {
     Diagnostic::error(
         "navsim::unknown_block",
         format!("unknown block `{kind}` in {context}"),
@@ -493,7 +501,7 @@ pub fn unknown_block(span: Span, kind: &str, context: &str, known: &[&str]) -> D
     )
 }
 
-pub fn misplaced_block(span: Span, kind: &str, context: &str) -> Diagnostic {
+pub(super) fn misplaced_block(span: Span, kind: &str, context: &str) -> Diagnostic {
     Diagnostic::error(
         "navsim::misplaced_block",
         format!("{} `{kind}` block can't stand in {context}", article(kind)),
@@ -502,7 +510,7 @@ pub fn misplaced_block(span: Span, kind: &str, context: &str) -> Diagnostic {
     .help(format!("move `{kind}` to the scenario's body"))
 }
 
-pub fn sweep_in_loop(span: Span) -> Diagnostic {
+pub(super) fn sweep_in_loop(span: Span) -> Diagnostic {
     Diagnostic::error(
         "navsim::misplaced_item",
         "a `sweep` can't stand in a `for` loop",
@@ -511,7 +519,7 @@ pub fn sweep_in_loop(span: Span) -> Diagnostic {
     .help("put `sweep` at the top level of the scenario's body")
 }
 
-pub fn misplaced_item(span: Span, what: &str, context: &str) -> Diagnostic {
+pub(super) fn misplaced_item(span: Span, what: &str, context: &str) -> Diagnostic {
     Diagnostic::error(
         "navsim::misplaced_item",
         format!("{what} can't stand in {context}"),
@@ -522,7 +530,7 @@ pub fn misplaced_item(span: Span, what: &str, context: &str) -> Diagnostic {
     ))
 }
 
-pub fn unknown_robot_kind(span: Span, kind: &str, known: &[&str]) -> Diagnostic {
+pub(super) fn unknown_robot_kind(span: Span, kind: &str, known: &[&str]) -> Diagnostic {
     Diagnostic::error(
         "navsim::unknown_robot_kind",
         format!("unknown robot kind `{kind}`"),
@@ -534,7 +542,7 @@ pub fn unknown_robot_kind(span: Span, kind: &str, known: &[&str]) -> Diagnostic 
     )
 }
 
-pub fn unknown_solver_method(span: Span, method: &str, known: &[&str]) -> Diagnostic {
+pub(super) fn unknown_solver_method(span: Span, method: &str, known: &[&str]) -> Diagnostic {
     Diagnostic::error(
         "navsim::unknown_solver_method",
         format!("unknown solver method `{method}`"),
@@ -547,7 +555,7 @@ pub fn unknown_solver_method(span: Span, method: &str, known: &[&str]) -> Diagno
 }
 
 /// `robot { … }` or `solver { … }` without the word that picks its kind.
-pub fn missing_block_kind(span: Span, block: &str, known: &[&str]) -> Diagnostic {
+pub(super) fn missing_block_kind(span: Span, block: &str, known: &[&str]) -> Diagnostic {
     Diagnostic::error(
         "navsim::missing_kind",
         format!("`{block}` needs a kind: {}", quoted_list(known)),
@@ -556,7 +564,7 @@ pub fn missing_block_kind(span: Span, block: &str, known: &[&str]) -> Diagnostic
     .help(format!("write `{block} {} {{ … }}`", known[0]))
 }
 
-pub fn unexpected_argument(span: Span, block: &str, what: &str) -> Diagnostic {
+pub(super) fn unexpected_argument(span: Span, block: &str, what: &str) -> Diagnostic {
     Diagnostic::error(
         "navsim::unexpected_argument",
         format!("`{block}` takes no {what}"),
@@ -565,7 +573,12 @@ pub fn unexpected_argument(span: Span, block: &str, what: &str) -> Diagnostic {
     .help(format!("write `{block} {{ … }}`"))
 }
 
-pub fn unknown_property(span: Span, property: &str, context: &str, known: &[&str]) -> Diagnostic {
+pub(super) fn unknown_property(
+    span: Span,
+    property: &str,
+    context: &str,
+    known: &[&str],
+) -> Diagnostic {
     Diagnostic::error(
         "navsim::unknown_property",
         format!("unknown property `{property}` in {context}"),
@@ -577,7 +590,7 @@ pub fn unknown_property(span: Span, property: &str, context: &str, known: &[&str
     )
 }
 
-pub fn unknown_name<'a>(
+pub(super) fn unknown_name<'a>(
     span: Span,
     name: &str,
     in_scope: impl IntoIterator<Item = &'a str>,
@@ -590,7 +603,7 @@ pub fn unknown_name<'a>(
         )
 }
 
-pub fn unknown_function(span: Span, name: &str, known: &[&str]) -> Diagnostic {
+pub(super) fn unknown_function(span: Span, name: &str, known: &[&str]) -> Diagnostic {
     Diagnostic::error(
         "navsim::unknown_function",
         format!("unknown function `{name}`"),
@@ -602,7 +615,7 @@ pub fn unknown_function(span: Span, name: &str, known: &[&str]) -> Diagnostic {
     )
 }
 
-pub fn wrong_argument_count(
+pub(super) fn wrong_argument_count(
     span: Span,
     function: &str,
     expected: &str,
@@ -633,7 +646,7 @@ pub fn wrong_argument_count(
 
 /// `context` names the block as messages show it, quotes included
 /// (`` `robot point_mass` ``).
-pub fn missing_property(
+pub(super) fn missing_property(
     block_span: Span,
     context: &str,
     property: &str,
@@ -647,7 +660,7 @@ pub fn missing_property(
     .help(format!("add `{property} = {example}`"))
 }
 
-pub fn missing_robot(scenario_span: Span, scenario: &str) -> Diagnostic {
+pub(super) fn missing_robot(scenario_span: Span, scenario: &str) -> Diagnostic {
     Diagnostic::error(
         "navsim::missing_robot",
         format!("scenario \"{scenario}\" has no robot"),
@@ -656,7 +669,7 @@ pub fn missing_robot(scenario_span: Span, scenario: &str) -> Diagnostic {
     .help("add `robot point_mass { start = (x, y) }`")
 }
 
-pub fn missing_target(scenario_span: Span, scenario: &str) -> Diagnostic {
+pub(super) fn missing_target(scenario_span: Span, scenario: &str) -> Diagnostic {
     Diagnostic::error(
         "navsim::missing_target",
         format!("scenario \"{scenario}\" has no target"),
@@ -665,7 +678,7 @@ pub fn missing_target(scenario_span: Span, scenario: &str) -> Diagnostic {
     .help("add `target { center = (x, y) }`")
 }
 
-pub fn missing_d_max(scenario_span: Span, scenario: &str) -> Diagnostic {
+pub(super) fn missing_d_max(scenario_span: Span, scenario: &str) -> Diagnostic {
     Diagnostic::error(
         "navsim::missing_d_max",
         format!("scenario \"{scenario}\" does not set `d_max`"),
@@ -674,7 +687,7 @@ pub fn missing_d_max(scenario_span: Span, scenario: &str) -> Diagnostic {
     .help("add `d_max = 1`: the sensing margin around every obstacle")
 }
 
-pub fn duplicate_property(second: Span, first: Span, property: &str) -> Diagnostic {
+pub(super) fn duplicate_property(second: Span, first: Span, property: &str) -> Diagnostic {
     Diagnostic::error(
         "navsim::duplicate_property",
         format!("`{property}` is set twice"),
@@ -684,7 +697,7 @@ pub fn duplicate_property(second: Span, first: Span, property: &str) -> Diagnost
     .help(format!("remove one of the two `{property}`"))
 }
 
-pub fn duplicate_block(second: Span, first: Span, block: &str) -> Diagnostic {
+pub(super) fn duplicate_block(second: Span, first: Span, block: &str) -> Diagnostic {
     Diagnostic::error(
         "navsim::duplicate_block",
         format!("a scenario has at most one `{block}`"),
@@ -696,7 +709,7 @@ pub fn duplicate_block(second: Span, first: Span, block: &str) -> Diagnostic {
     ))
 }
 
-pub fn duplicate_scenario(second: Span, first: Span, name: &str) -> Diagnostic {
+pub(super) fn duplicate_scenario(second: Span, first: Span, name: &str) -> Diagnostic {
     Diagnostic::error(
         "navsim::duplicate_scenario",
         format!("two scenarios are named \"{name}\""),
@@ -706,7 +719,7 @@ pub fn duplicate_scenario(second: Span, first: Span, name: &str) -> Diagnostic {
     .help("give every scenario of a file its own name")
 }
 
-pub fn empty_scenario_name(span: Span) -> Diagnostic {
+pub(super) fn empty_scenario_name(span: Span) -> Diagnostic {
     Diagnostic::error("navsim::empty_name", "a scenario's name can't be empty")
         .label(span, "empty name")
         .help("write a name between the quotes, e.g. `scenario \"fig1\"`")
@@ -714,7 +727,7 @@ pub fn empty_scenario_name(span: Span) -> Diagnostic {
 
 // ---------------------------------------------------------------- values --
 
-pub fn wrong_type(span: Span, expected: &str, found: &str, context: &str) -> Diagnostic {
+pub(super) fn wrong_type(span: Span, expected: &str, found: &str, context: &str) -> Diagnostic {
     Diagnostic::error(
         "navsim::wrong_type",
         format!("{context} must be {expected}, not {found}"),
@@ -727,7 +740,7 @@ pub fn wrong_type(span: Span, expected: &str, found: &str, context: &str) -> Dia
     })
 }
 
-pub fn invalid_operands(op_span: Span, op: &str, left: &str, right: &str) -> Diagnostic {
+pub(super) fn invalid_operands(op_span: Span, op: &str, left: &str, right: &str) -> Diagnostic {
     Diagnostic::error(
         "navsim::invalid_operands",
         format!("`{op}` can't combine {left} and {right}"),
@@ -736,7 +749,7 @@ pub fn invalid_operands(op_span: Span, op: &str, left: &str, right: &str) -> Dia
     .help("pairs add to pairs and scale by numbers; everything else takes numbers")
 }
 
-pub fn non_finite(span: Span, value: f64) -> Diagnostic {
+pub(super) fn non_finite(span: Span, value: f64) -> Diagnostic {
     let what = if value.is_nan() {
         "not a number".to_owned()
     } else {
@@ -750,7 +763,7 @@ pub fn non_finite(span: Span, value: f64) -> Diagnostic {
     .help("check for a division by zero, a huge exponent or a function outside its domain")
 }
 
-pub fn out_of_range(span: Span, what: &str, requirement: &str, value: f64) -> Diagnostic {
+pub(super) fn out_of_range(span: Span, what: &str, requirement: &str, value: f64) -> Diagnostic {
     Diagnostic::error(
         "navsim::out_of_range",
         format!("{what} must be {requirement}, but it is {}", short(value)),
@@ -759,7 +772,7 @@ pub fn out_of_range(span: Span, what: &str, requirement: &str, value: f64) -> Di
     .help(format!("give {what} a value {requirement}"))
 }
 
-pub fn empty_workspace(span: Span, axis: &str) -> Diagnostic {
+pub(super) fn empty_workspace(span: Span, axis: &str) -> Diagnostic {
     Diagnostic::error(
         "navsim::empty_workspace",
         format!("the workspace's `min.{axis}` is not below its `max.{axis}`"),
@@ -768,7 +781,7 @@ pub fn empty_workspace(span: Span, axis: &str) -> Diagnostic {
     .help("make `min` the lower-left corner and `max` the upper-right one")
 }
 
-pub fn non_integer_range(span: Span, value: f64) -> Diagnostic {
+pub(super) fn non_integer_range(span: Span, value: f64) -> Diagnostic {
     Diagnostic::error(
         "navsim::non_integer_range",
         format!("a `for` range runs over integers, but this bound is {value}"),
@@ -777,7 +790,7 @@ pub fn non_integer_range(span: Span, value: f64) -> Diagnostic {
     .help("use integer bounds and scale inside the loop, e.g. `x = 0.5 * i`")
 }
 
-pub fn empty_range(span: Span, start: f64, end: f64) -> Diagnostic {
+pub(super) fn empty_range(span: Span, start: f64, end: f64) -> Diagnostic {
     Diagnostic::error(
         "navsim::empty_range",
         format!("the range {start}..{end} is empty"),
@@ -786,7 +799,7 @@ pub fn empty_range(span: Span, start: f64, end: f64) -> Diagnostic {
     .help("the end of a `for` range is excluded: write `A..B` with B > A")
 }
 
-pub fn range_too_large(span: Span, count: f64, limit: usize) -> Diagnostic {
+pub(super) fn range_too_large(span: Span, count: f64, limit: usize) -> Diagnostic {
     Diagnostic::error(
         "navsim::range_too_large",
         format!("this loop would run {count} times; the limit is {limit}"),
@@ -795,7 +808,7 @@ pub fn range_too_large(span: Span, count: f64, limit: usize) -> Diagnostic {
     .help("shrink the range")
 }
 
-pub fn unrolling_too_large(span: Span, limit: usize) -> Diagnostic {
+pub(super) fn unrolling_too_large(span: Span, limit: usize) -> Diagnostic {
     Diagnostic::error(
         "navsim::unrolling_too_large",
         format!("unrolling the loops of this scenario takes more than {limit} iterations"),
@@ -804,7 +817,7 @@ pub fn unrolling_too_large(span: Span, limit: usize) -> Diagnostic {
     .help("shrink the ranges of the nested loops")
 }
 
-pub fn too_many_obstacles(span: Span, limit: usize) -> Diagnostic {
+pub(super) fn too_many_obstacles(span: Span, limit: usize) -> Diagnostic {
     Diagnostic::error(
         "navsim::too_many_obstacles",
         format!("this scenario has more than {limit} obstacles"),
@@ -818,7 +831,7 @@ pub fn too_many_obstacles(span: Span, limit: usize) -> Diagnostic {
 
 // ---------------------------------------------------------------- sweeps --
 
-pub fn duplicate_sweep(second: Span, first: Span, name: &str) -> Diagnostic {
+pub(super) fn duplicate_sweep(second: Span, first: Span, name: &str) -> Diagnostic {
     Diagnostic::error(
         "navsim::duplicate_sweep",
         format!("`{name}` is swept twice"),
@@ -828,13 +841,13 @@ pub fn duplicate_sweep(second: Span, first: Span, name: &str) -> Diagnostic {
     .help("sweep each name once; list all its values in one `sweep`")
 }
 
-pub fn empty_sweep(span: Span) -> Diagnostic {
+pub(super) fn empty_sweep(span: Span) -> Diagnostic {
     Diagnostic::error("navsim::empty_sweep", "this sweep has no values")
         .label(span, "no values")
         .help("give at least one value, e.g. `[0.5, 1, 2]` or `0.5..2 step 0.5`")
 }
 
-pub fn too_many_instances(span: Span, limit: usize) -> Diagnostic {
+pub(super) fn too_many_instances(span: Span, limit: usize) -> Diagnostic {
     Diagnostic::error(
         "navsim::too_many_instances",
         format!("the sweeps of this scenario make more than {limit} instances"),
@@ -845,7 +858,7 @@ pub fn too_many_instances(span: Span, limit: usize) -> Diagnostic {
 
 // ------------------------------------------------------------- overrides --
 
-pub fn malformed_override(span: Span) -> Diagnostic {
+pub(super) fn malformed_override(span: Span) -> Diagnostic {
     Diagnostic::error(
         "navsim::malformed_override",
         "an override must look like `NAME=VALUE`",
@@ -854,7 +867,7 @@ pub fn malformed_override(span: Span) -> Diagnostic {
     .help("write e.g. `--set d_max=2` or `--set solver.dt=0.001`")
 }
 
-pub fn unknown_override(span: Span, name: &str, candidates: &[String]) -> Diagnostic {
+pub(super) fn unknown_override(span: Span, name: &str, candidates: &[String]) -> Diagnostic {
     let refs: Vec<&str> = candidates.iter().map(String::as_str).collect();
     Diagnostic::error(
         "navsim::unknown_override",
@@ -868,7 +881,7 @@ pub fn unknown_override(span: Span, name: &str, candidates: &[String]) -> Diagno
 
 /// A note about the file under a `--set` error, labelled at `span`; its
 /// source is set with [`Diagnostic::in_source`] where the file is known.
-pub fn file_note(span: Span, message: &str, label: &str) -> Diagnostic {
+pub(super) fn file_note(span: Span, message: &str, label: &str) -> Diagnostic {
     Diagnostic {
         severity: Severity::Advice,
         ..Diagnostic::error("navsim::note", message)
@@ -877,14 +890,14 @@ pub fn file_note(span: Span, message: &str, label: &str) -> Diagnostic {
 }
 
 /// Attaches `note` under `diagnostic`.
-pub fn with_note(diagnostic: Diagnostic, note: Diagnostic) -> Diagnostic {
+pub(super) fn with_note(diagnostic: Diagnostic, note: Diagnostic) -> Diagnostic {
     Diagnostic {
         note: Some(Box::new(note)),
         ..diagnostic
     }
 }
 
-pub fn override_defeats_sweep(span: Span, path: &str, swept: &str) -> Diagnostic {
+pub(super) fn override_defeats_sweep(span: Span, path: &str, swept: &str) -> Diagnostic {
     Diagnostic::error(
         "navsim::override_defeats_sweep",
         format!(
@@ -897,7 +910,7 @@ pub fn override_defeats_sweep(span: Span, path: &str, swept: &str) -> Diagnostic
     ))
 }
 
-pub fn swept_override_is_not_a_number(span: Span, name: &str, found: &str) -> Diagnostic {
+pub(super) fn swept_override_is_not_a_number(span: Span, name: &str, found: &str) -> Diagnostic {
     Diagnostic::error(
         "navsim::wrong_type",
         format!("`--set {name}` pins a swept name, which takes a number, not {found}"),
@@ -907,7 +920,7 @@ pub fn swept_override_is_not_a_number(span: Span, name: &str, found: &str) -> Di
 }
 
 /// `--set PATH=VALUE` that fits no block of a file: the note shows it.
-pub fn override_not_applicable_to(span: Span, path: &str, block: &str) -> Diagnostic {
+pub(super) fn override_not_applicable_to(span: Span, path: &str, block: &str) -> Diagnostic {
     Diagnostic::error(
         "navsim::override_not_applicable",
         format!("`--set {path}` does not apply to {block}"),
@@ -918,7 +931,7 @@ pub fn override_not_applicable_to(span: Span, path: &str, block: &str) -> Diagno
 
 // ----------------------------------------------------------------- units --
 
-pub fn angle_unit_on_quantity(
+pub(super) fn angle_unit_on_quantity(
     span: Span,
     property: &str,
     unit: &str,
@@ -934,7 +947,7 @@ pub fn angle_unit_on_quantity(
     ))
 }
 
-pub fn angle_looks_like_degrees(span: Span, property: &str, radians: f64) -> Diagnostic {
+pub(super) fn angle_looks_like_degrees(span: Span, property: &str, radians: f64) -> Diagnostic {
     let written = short(radians);
     Diagnostic::warning(
         "navsim::angle_in_radians",
@@ -948,7 +961,7 @@ pub fn angle_looks_like_degrees(span: Span, property: &str, radians: f64) -> Dia
 
 // -------------------------------------------------------------- geometry --
 
-pub fn start_inside_obstacle(
+pub(super) fn start_inside_obstacle(
     start: Span,
     obstacle: Span,
     name: &str,
@@ -968,7 +981,7 @@ pub fn start_inside_obstacle(
     .help("move the start, or shrink or move the obstacle")
 }
 
-pub fn target_inside_obstacle(target: Span, obstacle: Span, name: &str) -> Diagnostic {
+pub(super) fn target_inside_obstacle(target: Span, obstacle: Span, name: &str) -> Diagnostic {
     Diagnostic::error(
         "navsim::target_inside_obstacle",
         format!("the target's centre lies inside obstacle {name}"),
@@ -978,7 +991,7 @@ pub fn target_inside_obstacle(target: Span, obstacle: Span, name: &str) -> Diagn
     .help("move the target into free space")
 }
 
-pub fn start_at_target(start: Span, target: Span) -> Diagnostic {
+pub(super) fn start_at_target(start: Span, target: Span) -> Diagnostic {
     Diagnostic::error(
         "navsim::start_at_target",
         "the robot starts at the target's centre",
@@ -988,7 +1001,7 @@ pub fn start_at_target(start: Span, target: Span) -> Diagnostic {
     .help("the control law is undefined at the target: move the start away from it")
 }
 
-pub fn inside_link_disk(point: Span, link: Span, which: &str) -> Diagnostic {
+pub(super) fn inside_link_disk(point: Span, link: Span, which: &str) -> Diagnostic {
     Diagnostic::error(
         "navsim::inside_link_disk",
         format!("the arm's {which} lies inside the disk swept by its first link"),
@@ -1000,7 +1013,12 @@ pub fn inside_link_disk(point: Span, link: Span, which: &str) -> Diagnostic {
     ))
 }
 
-pub fn beyond_reach(point: Span, max_extension: Span, which: &str, needed: f64) -> Diagnostic {
+pub(super) fn beyond_reach(
+    point: Span,
+    max_extension: Span,
+    which: &str,
+    needed: f64,
+) -> Diagnostic {
     Diagnostic::error(
         "navsim::beyond_reach",
         format!(
@@ -1018,7 +1036,7 @@ pub fn beyond_reach(point: Span, max_extension: Span, which: &str, needed: f64) 
 
 // -------------------------------------------------------------- warnings --
 
-pub fn obstacles_overlap(
+pub(super) fn obstacles_overlap(
     second: Span,
     first: Span,
     names: (&str, &str),
@@ -1040,7 +1058,7 @@ pub fn obstacles_overlap(
 
 /// The overlapping pairs past the ones reported one by one; `next` is an
 /// obstacle of the first pair not reported.
-pub fn more_overlaps(next: Span, count: usize) -> Diagnostic {
+pub(super) fn more_overlaps(next: Span, count: usize) -> Diagnostic {
     Diagnostic::warning(
         "navsim::obstacles_overlap",
         format!("{count} more pairs of obstacles overlap"),
@@ -1050,7 +1068,7 @@ pub fn more_overlaps(next: Span, count: usize) -> Diagnostic {
     .summary()
 }
 
-pub fn target_in_sensing_zone(target: Span, obstacle: Span, name: &str) -> Diagnostic {
+pub(super) fn target_in_sensing_zone(target: Span, obstacle: Span, name: &str) -> Diagnostic {
     Diagnostic::warning(
         "navsim::target_in_sensing_zone",
         format!("the target's centre lies inside the sensing zone of obstacle {name}"),
@@ -1060,7 +1078,7 @@ pub fn target_in_sensing_zone(target: Span, obstacle: Span, name: &str) -> Diagn
     .help("the robot turns away from obstacles near the target; lower `d_max` or move the target")
 }
 
-pub fn too_many_steps(solver: Span, dt: f64, t_max: f64, cap: u64) -> Diagnostic {
+pub(super) fn too_many_steps(solver: Span, dt: f64, t_max: f64, cap: u64) -> Diagnostic {
     Diagnostic::warning(
         "navsim::too_many_steps",
         format!(
@@ -1079,7 +1097,7 @@ pub fn too_many_steps(solver: Span, dt: f64, t_max: f64, cap: u64) -> Diagnostic
     ))
 }
 
-pub fn outside_workspace(point: Span, workspace: Span, which: &str) -> Diagnostic {
+pub(super) fn outside_workspace(point: Span, workspace: Span, which: &str) -> Diagnostic {
     Diagnostic::warning(
         "navsim::outside_workspace",
         format!("the {which} lies outside the workspace"),

@@ -45,7 +45,7 @@ impl Value {
 /// Names in scope, innermost last; lookups search from the end so inner
 /// bindings shadow outer ones.
 #[derive(Debug, Clone, Default)]
-pub struct Scope {
+pub(super) struct Scope {
     /// `None` marks a name whose definition failed (and was reported).
     bindings: Vec<(String, Option<Value>)>,
 }
@@ -54,18 +54,18 @@ pub struct Scope {
 const CONSTANTS: &[(&str, f64)] = &[("pi", std::f64::consts::PI), ("tau", std::f64::consts::TAU)];
 
 impl Scope {
-    pub fn bind(&mut self, name: &str, value: Value) {
+    pub(super) fn bind(&mut self, name: &str, value: Value) {
         self.bindings.push((name.to_owned(), Some(value)));
     }
     /// Binds a name whose definition failed, so uses of it stay quiet.
-    pub fn poison(&mut self, name: &str) {
+    pub(super) fn poison(&mut self, name: &str) {
         self.bindings.push((name.to_owned(), None));
     }
     /// A mark to [`Scope::truncate`] back to when a loop body ends.
-    pub fn mark(&self) -> usize {
+    pub(super) fn mark(&self) -> usize {
         self.bindings.len()
     }
-    pub fn truncate(&mut self, mark: usize) {
+    pub(super) fn truncate(&mut self, mark: usize) {
         self.bindings.truncate(mark);
     }
     /// `Some(None)` for a poisoned name.
@@ -112,12 +112,12 @@ const FUNCTIONS: &[(&str, Option<usize>)] = &[
     ("max", None),
 ];
 
-pub fn function_names() -> Vec<&'static str> {
+pub(super) fn function_names() -> Vec<&'static str> {
     FUNCTIONS.iter().map(|(n, _)| *n).collect()
 }
 
 /// Evaluates `expr`; the error is the first fault found.
-pub fn evaluate(expr: &Expr, scope: &Scope) -> Result<Value, Diagnostic> {
+pub(super) fn evaluate(expr: &Expr, scope: &Scope) -> Result<Value, Diagnostic> {
     match &expr.kind {
         ExprKind::Number { value, unit } => Ok(Value::Number(match unit {
             Some(AngleUnit::Degrees) => value.to_radians(),
@@ -167,7 +167,7 @@ pub fn evaluate(expr: &Expr, scope: &Scope) -> Result<Value, Diagnostic> {
 /// The unit suffixes written in `expr` (`30deg`), with the span of each
 /// suffix, outside function arguments: an argument is a quantity of its
 /// own (`sin(30deg)` is a pure number).
-pub fn written_units(expr: &Expr) -> Vec<(AngleUnit, Span)> {
+pub(super) fn written_units(expr: &Expr) -> Vec<(AngleUnit, Span)> {
     let mut units = Vec::new();
     collect_units(expr, &mut units);
     units
@@ -203,7 +203,7 @@ fn collect_units(expr: &Expr, units: &mut Vec<(AngleUnit, Span)>) {
 }
 
 /// Evaluates `expr` and requires every component to be finite.
-pub fn finite(expr: &Expr, scope: &Scope) -> Result<Value, Diagnostic> {
+pub(super) fn finite(expr: &Expr, scope: &Scope) -> Result<Value, Diagnostic> {
     let value = evaluate(expr, scope)?;
     if value.is_finite() {
         Ok(value)
@@ -214,7 +214,7 @@ pub fn finite(expr: &Expr, scope: &Scope) -> Result<Value, Diagnostic> {
 
 /// Evaluates a `let` into `scope`; a failure is reported and the name
 /// poisoned, so its uses stay quiet.
-pub fn bind_let(
+pub(super) fn bind_let(
     binding: &crate::syntax::ast::Let,
     scope: &mut Scope,
     report: &mut dyn FnMut(Diagnostic),
@@ -229,7 +229,7 @@ pub fn bind_let(
 }
 
 /// Evaluates `expr` and requires a number.
-pub fn number(expr: &Expr, scope: &Scope, context: &str) -> Result<f64, Diagnostic> {
+pub(super) fn number(expr: &Expr, scope: &Scope, context: &str) -> Result<f64, Diagnostic> {
     match evaluate(expr, scope)? {
         Value::Number(x) => Ok(x),
         other => Err(diag::wrong_type(

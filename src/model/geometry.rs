@@ -128,7 +128,7 @@ fn golden_section_min(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
 /// a short list tested against all), and a pair is tested only in the cell
 /// holding the lower-left corner of the intersection of their boxes, so each
 /// pair is tested at most once.
-pub fn overlapping_pairs(ellipses: &[Ellipse]) -> Vec<(usize, usize)> {
+pub(super) fn overlapping_pairs(ellipses: &[Ellipse]) -> Vec<(usize, usize)> {
     if ellipses.len() < 2 {
         return Vec::new();
     }
@@ -212,7 +212,7 @@ pub fn overlapping_pairs(ellipses: &[Ellipse]) -> Vec<(usize, usize)> {
 
 /// Ellipses whose box covers more grid cells than this are tested against
 /// every other ellipse instead.
-pub const MAX_CELLS_PER_ELLIPSE: i64 = 64;
+pub(super) const MAX_CELLS_PER_ELLIPSE: i64 = 64;
 
 fn grid_cell_size(ellipses: &[Ellipse]) -> f64 {
     let mut radii: Vec<f64> = ellipses.iter().map(|e| e.semi_axes.max()).collect();

@@ -11,14 +11,14 @@ use crate::syntax::ast::{AngleUnit, Block, Expr, Item};
 /// A property as written: its value (absent when evaluating it failed and
 /// was reported), the span of the value and of the whole `name = value`.
 #[derive(Debug, Clone)]
-pub struct Written {
+pub(super) struct Written {
     pub value: Option<Value>,
     pub value_span: Span,
     pub span: Span,
 }
 
 /// The properties of one block, read and checked against its schema.
-pub struct Properties<'b> {
+pub(super) struct Properties<'b> {
     block: &'b Block,
     schema: &'static schema::Block,
     context: String,
@@ -31,7 +31,7 @@ pub struct Properties<'b> {
 impl<'b> Properties<'b> {
     /// Reads `block`'s properties; `context` names the block in messages
     /// ("`target`"). Anything that is not a property of `schema` is reported.
-    pub fn read(
+    pub(super) fn read(
         block: &'b Block,
         schema: &'static schema::Block,
         context: String,
@@ -98,11 +98,11 @@ impl<'b> Properties<'b> {
     }
 
     /// How messages name the block ("`target`").
-    pub fn context(&self) -> &str {
+    pub(super) fn context(&self) -> &str {
         &self.context
     }
 
-    pub fn schema(&self) -> &'static schema::Block {
+    pub(super) fn schema(&self) -> &'static schema::Block {
         self.schema
     }
 
@@ -115,13 +115,13 @@ impl<'b> Properties<'b> {
     }
 
     /// The property as written, if it was.
-    pub fn written(&self, name: &str) -> Option<&Written> {
+    pub(super) fn written(&self, name: &str) -> Option<&Written> {
         self.written[self.index(name)].as_ref()
     }
 
     /// Replaces (or supplies) a property's value, for `--set` overrides
     /// (checked against the schema already); returns the value it replaced.
-    pub fn override_value(&mut self, name: &str, value: Value) -> Option<Value> {
+    pub(super) fn override_value(&mut self, name: &str, value: Value) -> Option<Value> {
         let index = self.index(name);
         let header = self.block.header_span();
         let (replaced, value_span, span) = match &self.written[index] {
@@ -138,7 +138,7 @@ impl<'b> Properties<'b> {
 
     /// The span to point at for this property: its value if written, else
     /// the block's header.
-    pub fn span_of(&self, name: &str) -> Span {
+    pub(super) fn span_of(&self, name: &str) -> Span {
         self.written(name)
             .map_or_else(|| self.block.header_span(), |w| w.value_span)
     }
@@ -184,7 +184,7 @@ impl<'b> Properties<'b> {
 
     /// A number property: as written, else its default (`None` when the
     /// schema says absent is meaningful); `Err(())` when reported.
-    pub fn number(
+    pub(super) fn number(
         &self,
         name: &str,
         report: &mut dyn FnMut(Diagnostic),
@@ -198,7 +198,7 @@ impl<'b> Properties<'b> {
     }
 
     /// A number property that has a default or is required.
-    pub fn number_or_default(
+    pub(super) fn number_or_default(
         &self,
         name: &str,
         report: &mut dyn FnMut(Diagnostic),
@@ -207,7 +207,11 @@ impl<'b> Properties<'b> {
     }
 
     /// A pair property (pairs are required or absent).
-    pub fn pair(&self, name: &str, report: &mut dyn FnMut(Diagnostic)) -> Result<(f64, f64), ()> {
+    pub(super) fn pair(
+        &self,
+        name: &str,
+        report: &mut dyn FnMut(Diagnostic),
+    ) -> Result<(f64, f64), ()> {
         match self.checked(name, report)? {
             Some(Value::Pair(x, y)) => Ok((x, y)),
             Some(Value::Number(_)) => Err(()),
@@ -218,7 +222,11 @@ impl<'b> Properties<'b> {
 
 /// Checks `value` against `spec`'s type and range; the diagnostic labels
 /// `span` (in the file, or in the `--set` line for an override).
-pub fn check_value(spec: &schema::Property, value: Value, span: Span) -> Result<(), Diagnostic> {
+pub(super) fn check_value(
+    spec: &schema::Property,
+    value: Value,
+    span: Span,
+) -> Result<(), Diagnostic> {
     let context = format!("`{}`", spec.name);
     let components = match (spec.value_type, value) {
         (ValueType::Number, Value::Number(x)) => vec![x],
@@ -250,7 +258,7 @@ pub fn check_value(spec: &schema::Property, value: Value, span: Span) -> Result<
 /// Evaluates a property's value and checks the units written in it against
 /// the property's quantity (`deg` only on angles; a bare angle above 2π is
 /// most likely meant in degrees). `None` when something was reported.
-pub fn evaluate(
+pub(super) fn evaluate(
     expr: &Expr,
     spec: &schema::Property,
     scope: &Scope,
@@ -271,7 +279,7 @@ pub fn evaluate(
 
 /// The unit findings of `expr` (whose spans are shifted by `offset`, for an
 /// override's text) as the value of `spec`.
-pub fn check_units(
+pub(super) fn check_units(
     spec: &schema::Property,
     expr: &Expr,
     value: Value,

@@ -17,7 +17,7 @@ use miette::{MietteError, MietteSpanContents, Severity, SourceCode, SourceSpan, 
 use super::{Diagnostic, Diagnostics, Span};
 
 /// At most this many findings of one file are shown.
-pub const MAX_SHOWN: usize = 50;
+pub(super) const MAX_SHOWN: usize = 50;
 /// A label over more lines than this is shown on its first line only.
 const MAX_LABEL_LINES: usize = 4;
 /// A quoted line wider than this (escapes counted) is cut around its labels.
@@ -31,7 +31,7 @@ const MAX_TEXT_CHARS: usize = 400;
 
 /// A rendering copy of [`Diagnostics`] (see the module docs).
 #[derive(Debug)]
-pub struct Shown {
+pub(super) struct Shown {
     header: String,
     severity: Severity,
     source: QuotedSource,
@@ -39,7 +39,7 @@ pub struct Shown {
 }
 
 impl Shown {
-    pub fn new(diagnostics: &Diagnostics) -> Self {
+    pub(super) fn new(diagnostics: &Diagnostics) -> Self {
         let text = diagnostics.text();
         let mut items: Vec<Diagnostic> = diagnostics
             .items()
@@ -57,7 +57,10 @@ impl Shown {
                 *label = shown_text(label);
             }
             d.message = shown_text(&d.message);
-            d.help = d.help.as_deref().map(shown_text);
+            d.help = d
+                .help
+                .as_deref()
+                .map(|help| shown_text(help).into_boxed_str());
         }
         let hidden = &diagnostics.items()[items.len()..];
         if !hidden.is_empty() {

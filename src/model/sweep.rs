@@ -20,7 +20,7 @@ pub const MAX_SWEEP_INSTANCES: usize = 100_000;
 
 /// One `sweep NAME in …` and its values.
 #[derive(Debug, Clone)]
-pub struct Swept {
+pub(super) struct Swept {
     pub name: String,
     pub values: Vec<f64>,
     /// The swept name in its `sweep`, for labels.
@@ -31,7 +31,7 @@ pub struct Swept {
 /// `None` when something was reported. Sweep values may use file-level
 /// names and the scenario's `let`s above them, not other swept names; a
 /// sweep pinned by `--set` has the one value.
-pub fn sweeps(
+pub(super) fn sweeps(
     decl: &ast::ScenarioDecl,
     file_scope: &Scope,
     options: &CompileOptions,
@@ -86,7 +86,7 @@ pub fn sweeps(
 }
 
 /// Every combination of the sweeps' values, the last sweep fastest.
-pub fn instances(sweeps: &[Swept]) -> Vec<Vec<SweepValue>> {
+pub(super) fn instances(sweeps: &[Swept]) -> Vec<Vec<SweepValue>> {
     let mut instances = vec![Vec::new()];
     for Swept { name, values, .. } in sweeps {
         instances = instances
@@ -107,12 +107,12 @@ pub fn instances(sweeps: &[Swept]) -> Vec<Vec<SweepValue>> {
 }
 
 /// The values each lowered instance's `--set` properties replaced.
-pub type Replaced = (Vec<SweepValue>, Vec<(String, Option<Value>)>);
+pub(super) type Replaced = (Vec<SweepValue>, Vec<(String, Option<Value>)>);
 
 /// An error for each `--set` property whose replaced (written) value
 /// differs between two instances: the override defeats the sweep that
 /// makes it differ. It points at the override, with a note at the sweep.
-pub fn defeated(
+pub(super) fn defeated(
     sweeps: &[Swept],
     replaced: &[Replaced],
     options: &CompileOptions,
@@ -150,7 +150,7 @@ pub fn defeated(
 }
 
 /// `fig1[d=0.5,speed=2]`, or just `fig1` without sweeps.
-pub fn instance_name(scenario: &str, instance: &[SweepValue]) -> String {
+pub(super) fn instance_name(scenario: &str, instance: &[SweepValue]) -> String {
     if instance.is_empty() {
         return scenario.to_owned();
     }

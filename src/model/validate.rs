@@ -13,9 +13,9 @@ use super::{Obstacle, Robot, SolverSettings, Vec2, Workspace};
 
 /// At most this many overlapping pairs are reported one by one; the rest
 /// are counted in one more warning.
-pub const MAX_OVERLAP_REPORTS: usize = 20;
+pub(super) const MAX_OVERLAP_REPORTS: usize = 20;
 /// At most this many "target inside a sensing zone" warnings per scenario.
-pub const MAX_SENSING_REPORTS: usize = 20;
+pub(super) const MAX_SENSING_REPORTS: usize = 20;
 
 fn body(obstacle: &Obstacle) -> Ellipse {
     Ellipse {
@@ -27,7 +27,7 @@ fn body(obstacle: &Obstacle) -> Ellipse {
 
 /// Checks `scenario`'s geometry; returns its workspace (the written one, or
 /// the default) when there is no error.
-pub fn check(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) -> Option<Workspace> {
+pub(super) fn check(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) -> Option<Workspace> {
     let mut errors = 0;
     let mut error = |d: Diagnostic, report: &mut dyn FnMut(Diagnostic)| {
         errors += 1;
@@ -168,7 +168,7 @@ fn warn_step_cap(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) {
 /// The bounding box of the start, the target disk, the obstacles' sensing
 /// zones (and, for the arm, its base and link disk), grown on every side by
 /// a tenth of its larger side, and by at least 1.
-pub fn default_workspace(scenario: &Lowered) -> Workspace {
+pub(super) fn default_workspace(scenario: &Lowered) -> Workspace {
     let mut lo = scenario.robot.start();
     let mut hi = lo;
     let mut include = |center: Vec2, half: Vec2| {

@@ -10,7 +10,7 @@ use super::{Closed, Hint, Span, SyntaxError, SyntaxErrorKind};
 /// The longest block header quoted in a hint (`robot point_mass`).
 const HEADER_CHARS: usize = 40;
 
-pub fn explain(source: &str, error: &pest::error::Error<Rule>) -> SyntaxError {
+pub(super) fn explain(source: &str, error: &pest::error::Error<Rule>) -> SyntaxError {
     let offset = match error.location {
         pest::error::InputLocation::Pos(pos) => pos,
         pest::error::InputLocation::Span((start, _)) => start,

@@ -7,7 +7,7 @@ use super::ast::*;
 use super::Span;
 
 /// One operand of a flat expression: its unary minus signs and its atom.
-pub struct Operand {
+pub(super) struct Operand {
     pub minus_count: usize,
     /// From the first minus sign (or the atom) to the end of the atom.
     pub span: Span,
@@ -15,7 +15,7 @@ pub struct Operand {
 }
 
 /// A binary operator as written and where.
-pub type Operator = (char, Span);
+pub(super) type Operator = (char, Span);
 
 /// One part of a split chain: its operands, the operators between them, and
 /// the operator before the part (none for the first).
@@ -51,7 +51,7 @@ fn split<T>(
 /// the precedence of mathematics (`^` over unary minus over `* /` over
 /// `+ -`), built by splitting the list level by level: no recursion per
 /// operator, so a chain of any length is safe.
-pub fn build(operands: Vec<Operand>, operators: &[Operator]) -> Expr {
+pub(super) fn build(operands: Vec<Operand>, operators: &[Operator]) -> Expr {
     if operators.is_empty() {
         return power(operands);
     }
@@ -137,7 +137,7 @@ fn power(operands: Vec<Operand>) -> Expr {
 
 /// An expression that is one operand: its atom, negated by an odd number
 /// of minus signs.
-pub fn lone(operand: Operand) -> Expr {
+pub(super) fn lone(operand: Operand) -> Expr {
     negated_if_odd(operand.minus_count, operand.atom, operand.span)
 }
 
@@ -152,7 +152,7 @@ fn negated_if_odd(minus_count: usize, expr: Expr, span: Span) -> Expr {
 }
 
 /// A number token (`2`, `1e-3`, `1_000`, `30deg`) as written.
-pub fn number(text: &str) -> ExprKind {
+pub(super) fn number(text: &str) -> ExprKind {
     let (numeral, unit) = if let Some(numeral) = text.strip_suffix("deg") {
         (numeral, Some(AngleUnit::Degrees))
     } else if let Some(numeral) = text.strip_suffix("rad") {

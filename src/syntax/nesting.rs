@@ -14,13 +14,13 @@ pub const MAX_NESTING: usize = 64;
 
 /// An opening bracket and where it stands.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Opener {
+pub(super) struct Opener {
     pub bracket: u8,
     pub offset: usize,
 }
 
 /// The outcome of scanning a prefix of the text.
-pub enum Scan {
+pub(super) enum Scan {
     /// The brackets still open at the end of the prefix, outermost first.
     Open(Vec<Opener>),
     /// The bracket at this offset nests deeper than [`MAX_NESTING`].
@@ -30,7 +30,7 @@ pub enum Scan {
 /// Scans `source[..end]`: brackets inside comments and labels don't count,
 /// and a closing bracket pops its opener whatever its kind (mismatches are
 /// the grammar's business).
-pub fn scan(source: &str, end: usize) -> Scan {
+pub(super) fn scan(source: &str, end: usize) -> Scan {
     let bytes = &source.as_bytes()[..end.min(source.len())];
     let mut open = Vec::new();
     let mut i = 0;

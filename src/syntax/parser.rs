@@ -14,7 +14,7 @@ use super::Span;
 /// The grammar of the language, `grammar/navsim.pest`.
 #[derive(Parser)]
 #[grammar = "../grammar/navsim.pest"]
-pub struct NavParser;
+pub(super) struct NavParser;
 
 /// The pair's span. A rule that ends in an expression would carry the
 /// blanks and comments that pest skipped looking for another operator;
@@ -54,7 +54,7 @@ fn is_punctuation(rule: Rule) -> bool {
     )
 }
 
-pub fn file(pair: Pair<'_, Rule>) -> File {
+pub(super) fn file(pair: Pair<'_, Rule>) -> File {
     let items = meaningful(pair)
         .map(|p| match p.as_rule() {
             Rule::let_binding => TopItem::Let(let_binding(p)),
@@ -65,7 +65,7 @@ pub fn file(pair: Pair<'_, Rule>) -> File {
     File { items }
 }
 
-pub fn standalone_expr(pair: Pair<'_, Rule>) -> Expr {
+pub(super) fn standalone_expr(pair: Pair<'_, Rule>) -> Expr {
     let mut inner = meaningful(pair);
     expr(next_of(&mut inner, "standalone_expr"))
 }

@@ -25,7 +25,7 @@ use super::expression::{self, Operand, Operator};
 use super::Span;
 
 /// The tree of `source`, or `None` when pest should decide.
-pub fn read(source: &str) -> Option<File> {
+pub(super) fn read(source: &str) -> Option<File> {
     let mut reader = Reader {
         text: source,
         bytes: source.as_bytes(),

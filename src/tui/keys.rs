@@ -17,7 +17,7 @@ pub const KEYS: [(&str, &str); 12] = [
 ];
 
 /// The short reminder in the status bar (`?` and `q` are always added).
-pub const KEY_HINTS: [(&str, &str); 7] = [
+pub(super) const KEY_HINTS: [(&str, &str); 7] = [
     ("space", "pause"),
     ("+/-", "speed"),
     ("←/→", "step"),

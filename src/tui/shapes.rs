@@ -9,7 +9,7 @@ use crate::model::Vec2;
 
 /// An ellipse outline with semi-axes `(a, b)`, its `a` axis rotated by `angle`.
 #[derive(Debug, Clone, Copy)]
-pub struct EllipseOutline {
+pub(super) struct EllipseOutline {
     pub center: Vec2,
     pub semi_axes: Vec2,
     pub angle: f64,
@@ -50,7 +50,7 @@ impl Shape for EllipseOutline {
 
 /// A filled disk.
 #[derive(Debug, Clone, Copy)]
-pub struct Disk {
+pub(super) struct Disk {
     pub center: Vec2,
     pub radius: f64,
     pub color: Color,
@@ -76,7 +76,7 @@ impl Shape for Disk {
 
 /// Straight segments through the given points, every dot painted.
 #[derive(Debug, Clone, Copy)]
-pub struct Polyline<'a> {
+pub(super) struct Polyline<'a> {
     pub points: &'a [Vec2],
     pub color: Color,
 }
@@ -104,7 +104,7 @@ impl Shape for Polyline<'_> {
 
 /// A `+` of dots `arm` dots long each way, the same size at any zoom.
 #[derive(Debug, Clone, Copy)]
-pub struct Cross {
+pub(super) struct Cross {
     pub center: Vec2,
     pub arm: usize,
     pub color: Color,

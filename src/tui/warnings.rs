@@ -35,7 +35,7 @@ impl CompileWarning {
                     line,
                     column,
                     message: item.message.clone(),
-                    help: item.help.clone(),
+                    help: item.help.as_deref().map(str::to_owned),
                 }
             })
             .collect()

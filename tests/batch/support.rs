@@ -4,7 +4,7 @@ use std::path::Path;
 use std::process::{Command, Output, Stdio};
 
 /// `navsim ARGS…` run in `dir`, with stdin closed.
-pub fn navsim(dir: &Path, args: &[&str]) -> Output {
+pub(crate) fn navsim(dir: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_navsim"))
         .args(args)
         .current_dir(dir)
@@ -14,18 +14,18 @@ pub fn navsim(dir: &Path, args: &[&str]) -> Output {
         .expect("the navsim binary runs")
 }
 
-pub fn stderr(output: &Output) -> String {
+pub(crate) fn stderr(output: &Output) -> String {
     String::from_utf8_lossy(&output.stderr).into_owned()
 }
 
 /// Fails, showing the whole stderr, unless it contains `text`.
-pub fn assert_stderr_contains(output: &Output, text: &str) {
+pub(crate) fn assert_stderr_contains(output: &Output, text: &str) {
     let stderr = stderr(output);
     assert!(stderr.contains(text), "stderr lacks {text:?}:\n{stderr}");
 }
 
 /// Snapshots of this test binary live in `tests/snapshots/`, like every area's.
-pub fn in_snapshot_dir(assertions: impl FnOnce()) {
+pub(crate) fn in_snapshot_dir(assertions: impl FnOnce()) {
     let mut settings = insta::Settings::clone_current();
     settings.set_snapshot_path(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/snapshots"));
     settings.set_prepend_module_to_snapshot(true);
@@ -33,7 +33,7 @@ pub fn in_snapshot_dir(assertions: impl FnOnce()) {
 }
 
 /// `navsim ARGS…` in `dir` with `input` on stdin.
-pub fn navsim_with_stdin(dir: &Path, args: &[&str], input: &str) -> Output {
+pub(crate) fn navsim_with_stdin(dir: &Path, args: &[&str], input: &str) -> Output {
     use std::io::Write;
     let mut child = Command::new(env!("CARGO_BIN_EXE_navsim"))
         .args(args)
@@ -52,12 +52,12 @@ pub fn navsim_with_stdin(dir: &Path, args: &[&str], input: &str) -> Output {
     child.wait_with_output().expect("navsim finishes")
 }
 
-pub fn stdout(output: &Output) -> String {
+pub(crate) fn stdout(output: &Output) -> String {
     String::from_utf8_lossy(&output.stdout).into_owned()
 }
 
 /// Writes `text` to `dir/name`, creating parent directories.
-pub fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
+pub(crate) fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
     let path = dir.join(name);
     if let Some(parent) = path.parent() {
         std::fs::create_dir_all(parent).expect("a directory for the file");
@@ -68,7 +68,7 @@ pub fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
 
 /// The rows of a JSONL file, with `summary.wall_time` (the one field that
 /// differs between identical runs) removed.
-pub fn jsonl_rows(path: &Path) -> Vec<serde_json::Value> {
+pub(crate) fn jsonl_rows(path: &Path) -> Vec<serde_json::Value> {
     let text = std::fs::read_to_string(path).expect("the JSONL file exists");
     text.lines()
         .map(|line| {
@@ -85,12 +85,12 @@ pub fn jsonl_rows(path: &Path) -> Vec<serde_json::Value> {
 }
 
 /// The directory of the crate, where `examples/` lives.
-pub fn crate_dir() -> &'static Path {
+pub(crate) fn crate_dir() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
 /// A quick scenario that converges (a small ellipse beside the straight path).
-pub fn quick_scenario(name: &str, target_x: f64) -> String {
+pub(crate) fn quick_scenario(name: &str, target_x: f64) -> String {
     format!(
         "scenario \"{name}\" {{
   robot point_mass {{ start = (0, 0) }}
@@ -105,7 +105,7 @@ pub fn quick_scenario(name: &str, target_x: f64) -> String {
 
 /// A robot that would have to move away from the target to pass a long
 /// wall: the law cannot do that (dL/dt ≤ 0), so it never converges.
-pub const WALL_SCENARIO: &str = "scenario \"wall\" {
+pub(crate) const WALL_SCENARIO: &str = "scenario \"wall\" {
   robot point_mass { start = (0, 0) }
   target { center = (10, 0)  radius = 0.5 }
   d_max = 1

@@ -5,11 +5,11 @@ use navsim::model::{
     Workspace,
 };
 
-pub fn v(x: f64, y: f64) -> Vec2 {
+pub(crate) fn v(x: f64, y: f64) -> Vec2 {
     Vec2::new(x, y)
 }
 
-pub fn rk4(dt: f64, t_max: f64, tolerance: f64) -> SolverSettings {
+pub(crate) fn rk4(dt: f64, t_max: f64, tolerance: f64) -> SolverSettings {
     SolverSettings::Rk4 {
         dt,
         t_max,
@@ -17,7 +17,7 @@ pub fn rk4(dt: f64, t_max: f64, tolerance: f64) -> SolverSettings {
     }
 }
 
-pub fn dopri5(rtol: f64, atol: f64, t_max: f64, tolerance: f64) -> SolverSettings {
+pub(crate) fn dopri5(rtol: f64, atol: f64, t_max: f64, tolerance: f64) -> SolverSettings {
     SolverSettings::Dopri5 {
         rtol,
         atol,
@@ -26,7 +26,7 @@ pub fn dopri5(rtol: f64, atol: f64, t_max: f64, tolerance: f64) -> SolverSetting
     }
 }
 
-pub fn ellipse(center: Vec2, a: f64, b: f64) -> Obstacle {
+pub(crate) fn ellipse(center: Vec2, a: f64, b: f64) -> Obstacle {
     Obstacle {
         label: None,
         shape: ObstacleShape::Ellipse,
@@ -38,7 +38,7 @@ pub fn ellipse(center: Vec2, a: f64, b: f64) -> Obstacle {
     }
 }
 
-pub fn point_mass(
+pub(crate) fn point_mass(
     start: Vec2,
     target: Vec2,
     obstacles: Vec<Obstacle>,
@@ -68,7 +68,7 @@ pub fn point_mass(
     }
 }
 
-pub fn rp_arm(start: Vec2, target: Vec2, link: f64, solver: SolverSettings) -> Scenario {
+pub(crate) fn rp_arm(start: Vec2, target: Vec2, link: f64, solver: SolverSettings) -> Scenario {
     let mut scenario = point_mass(start, target, Vec::new(), solver);
     scenario.robot = Robot::RpArm(RpArm {
         link,
@@ -80,7 +80,7 @@ pub fn rp_arm(start: Vec2, target: Vec2, link: f64, solver: SolverSettings) -> S
 }
 
 /// A field like the paper's Fig. 1: from (5, 5) to (25, 25) past ellipses.
-pub fn fig1_like(solver: SolverSettings) -> Scenario {
+pub(crate) fn fig1_like(solver: SolverSettings) -> Scenario {
     point_mass(
         v(5.0, 5.0),
         v(25.0, 25.0),

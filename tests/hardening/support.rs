@@ -4,7 +4,7 @@ use navsim::solver::{Event, Observer, Sample, Summary};
 
 /// Counts samples and fails on the first NaN in a sample or an event.
 #[derive(Debug, Default)]
-pub struct NoNan {
+pub(crate) struct NoNan {
     pub samples: u64,
 }
 
@@ -33,7 +33,7 @@ impl Observer for NoNan {
 }
 
 /// The summary's numbers are all defined (±∞ only where documented).
-pub fn assert_summary_defined(summary: &Summary) {
+pub(crate) fn assert_summary_defined(summary: &Summary) {
     let numbers = [
         summary.final_time,
         summary.final_position.x,

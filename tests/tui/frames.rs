@@ -14,7 +14,7 @@ use ratatui::Terminal;
 
 use crate::support::{circle, engine_app, example, point_mass, rows, snapshot, two_scenario_app};
 
-pub fn frame(app: &App, width: u16, height: u16) -> String {
+pub(crate) fn frame(app: &App, width: u16, height: u16) -> String {
     let mut terminal = Terminal::new(TestBackend::new(width, height)).expect("test backend");
     terminal
         .draw(|f| f.render_widget(app, f.area()))

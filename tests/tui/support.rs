@@ -10,7 +10,7 @@ use navsim::solver::Sample;
 use navsim::tui::{App, Feed, Launcher, Severity, Theme, TraceEnd, TraceEvent};
 use ratatui::buffer::Buffer;
 
-pub fn circle(label: &str, center: (f64, f64), radius: f64) -> Obstacle {
+pub(crate) fn circle(label: &str, center: (f64, f64), radius: f64) -> Obstacle {
     Obstacle {
         label: Some(label.into()),
         shape: ObstacleShape::Circle,
@@ -23,7 +23,7 @@ pub fn circle(label: &str, center: (f64, f64), radius: f64) -> Obstacle {
 }
 
 /// A point mass from `start` to `target` among `obstacles`, in `[0, 30]²`.
-pub fn point_mass(
+pub(crate) fn point_mass(
     name: &str,
     start: (f64, f64),
     target: (f64, f64),
@@ -56,7 +56,7 @@ pub fn point_mass(
 /// A straight run at the rate of eq. (3), sampled every `dt` up to `t_end`,
 /// with one event halfway and a converged end. Not the engine: a fixture
 /// whose every value is known.
-pub fn straight_run(scenario: &Scenario, dt: f64, t_end: f64) -> Vec<Feed> {
+pub(crate) fn straight_run(scenario: &Scenario, dt: f64, t_end: f64) -> Vec<Feed> {
     let start = scenario.robot.start();
     let target = scenario.target.center;
     let d0 = (start - target).norm();
@@ -97,7 +97,7 @@ pub fn straight_run(scenario: &Scenario, dt: f64, t_end: f64) -> Vec<Feed> {
 
 /// A launcher that hands every scenario a finished straight run at once and
 /// counts the launches.
-pub fn straight_launcher(
+pub(crate) fn straight_launcher(
     dt: f64,
     t_end: f64,
     launches: std::rc::Rc<std::cell::Cell<usize>>,
@@ -113,7 +113,7 @@ pub fn straight_launcher(
 }
 
 /// Two straight scenarios, with a finished run of 100 s sampled every 0.5 s.
-pub fn two_scenario_app() -> (App, std::rc::Rc<std::cell::Cell<usize>>) {
+pub(crate) fn two_scenario_app() -> (App, std::rc::Rc<std::cell::Cell<usize>>) {
     let launches = std::rc::Rc::new(std::cell::Cell::new(0));
     let scenarios = vec![
         point_mass(
@@ -135,7 +135,7 @@ pub fn two_scenario_app() -> (App, std::rc::Rc<std::cell::Cell<usize>>) {
 }
 
 /// The buffer's text, one string per row.
-pub fn rows(buffer: &Buffer) -> Vec<String> {
+pub(crate) fn rows(buffer: &Buffer) -> Vec<String> {
     let area = buffer.area;
     (area.top()..area.bottom())
         .map(|y| {
@@ -147,7 +147,7 @@ pub fn rows(buffer: &Buffer) -> Vec<String> {
 }
 
 /// The positions `(x, y)` in dots of every braille dot set in the buffer.
-pub fn braille_dots(buffer: &Buffer) -> Vec<(u32, u32)> {
+pub(crate) fn braille_dots(buffer: &Buffer) -> Vec<(u32, u32)> {
     // Unicode braille: bit k of the offset from U+2800 is dot k+1 in the
     // order (0,0) (0,1) (0,2) (1,0) (1,1) (1,2) (0,3) (1,3).
     const DOTS: [(u32, u32); 8] = [
@@ -181,7 +181,7 @@ pub fn braille_dots(buffer: &Buffer) -> Vec<(u32, u32)> {
 }
 
 /// Snapshots of this test binary live in `tests/snapshots/`, named `tui_*`.
-pub fn snapshot(name: &str, value: &str) {
+pub(crate) fn snapshot(name: &str, value: &str) {
     let mut settings = insta::Settings::clone_current();
     settings.set_snapshot_path("../snapshots");
     settings.set_prepend_module_to_snapshot(false);
@@ -190,13 +190,13 @@ pub fn snapshot(name: &str, value: &str) {
 
 /// An app whose runs are simulated by the real engine on this thread, so
 /// every frame is the same on every machine.
-pub fn engine_app(file_label: &str, scenarios: Vec<Scenario>) -> App {
+pub(crate) fn engine_app(file_label: &str, scenarios: Vec<Scenario>) -> App {
     let launcher: Launcher = Box::new(navsim::tui::simulate_to_feed);
     App::new(file_label, scenarios, 0, Theme::plain(), launcher)
 }
 
 /// The scenarios of an example file, compiled by the real front end.
-pub fn example(file: &str) -> Vec<Scenario> {
+pub(crate) fn example(file: &str) -> Vec<Scenario> {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("examples")
         .join(file);

@@ -37,7 +37,7 @@ type Report<'r> = &'r mut dyn FnMut(Diagnostic);
 
 /// Where the robot's and target's values came from, for geometry labels.
 #[derive(Debug, Clone, Copy)]
-pub struct RobotSpans {
+pub(super) struct RobotSpans {
     pub start: Span,
     pub link: Span,
     pub max_extension: Span,
@@ -45,7 +45,7 @@ pub struct RobotSpans {
 
 /// A scenario that lowered without error, with the spans validation needs.
 #[derive(Debug, Clone)]
-pub struct Lowered {
+pub(super) struct Lowered {
     /// Each `--set` property path applied, with the value it replaced
     /// (`None` where the file left it to its default): the sweep check
     /// compares these across instances.
@@ -93,7 +93,7 @@ struct Builder<'a> {
 /// Lowers one scenario body in `scope` (the file's lets and this instance's
 /// sweep values); `None` when something was reported (into `diagnostics`,
 /// or into `override_problems` for a `--set` that does not fit the file).
-pub fn scenario(
+pub(super) fn scenario(
     decl: &ast::ScenarioDecl,
     scope: &mut Scope,
     sweep_values: &[SweepValue],
@@ -573,7 +573,7 @@ fn item_span(item: &Item) -> Span {
 }
 
 /// Evaluates the file-level `let`s in order (with `--set` overrides).
-pub fn file_scope(
+pub(super) fn file_scope(
     file: &ast::File,
     options: &CompileOptions,
     diagnostics: &mut Vec<Diagnostic>,
@@ -593,7 +593,7 @@ pub fn file_scope(
 }
 
 /// Reports scenarios that share a name.
-pub fn duplicate_names(file: &ast::File, diagnostics: &mut Vec<Diagnostic>) {
+pub(super) fn duplicate_names(file: &ast::File, diagnostics: &mut Vec<Diagnostic>) {
     let mut seen: HashMap<&str, Span> = HashMap::new();
     for item in &file.items {
         let ast::TopItem::Scenario(decl) = item else {
