@@ -227,30 +227,33 @@ pub(super) fn check_value(
     value: Value,
     span: Span,
 ) -> Result<(), Diagnostic> {
-    let context = format!("`{}`", spec.name);
-    let components = match (spec.value_type, value) {
-        (ValueType::Number, Value::Number(x)) => vec![x],
-        (ValueType::Pair, Value::Pair(x, y)) => vec![x, y],
+    // Every property of every obstacle passes here: the texts of the
+    // diagnostics are made only when one is reported.
+    let (components, count) = match (spec.value_type, value) {
+        (ValueType::Number, Value::Number(x)) => ([x, x], 1),
+        (ValueType::Pair, Value::Pair(x, y)) => ([x, y], 2),
         (expected, found) => {
             return Err(diag::wrong_type(
                 span,
                 expected.name(),
                 found.type_name(),
-                &context,
+                &format!("`{}`", spec.name),
             ))
         }
     };
-    let what = match spec.value_type {
-        ValueType::Number => context,
-        ValueType::Pair => format!("each component of `{}`", spec.name),
-    };
-    match components.into_iter().find(|&x| !spec.range.admits(x)) {
-        Some(x) => Err(diag::out_of_range(
-            span,
-            &what,
-            spec.range.requirement(x),
-            x,
-        )),
+    match components[..count].iter().find(|&&x| !spec.range.admits(x)) {
+        Some(&x) => {
+            let what = match spec.value_type {
+                ValueType::Number => format!("`{}`", spec.name),
+                ValueType::Pair => format!("each component of `{}`", spec.name),
+            };
+            Err(diag::out_of_range(
+                span,
+                &what,
+                spec.range.requirement(x),
+                x,
+            ))
+        }
         None => Ok(()),
     }
 }
