@@ -68,7 +68,7 @@ fn check(input: Input, args: &CheckArgs, options: &model::CompileOptions) -> Exi
                 return Exit::Invalid;
             }
             if !args.quiet {
-                println!("{}: ok, {}", input.name, summary(&compiled));
+                super::print_stdout(&format!("{}: ok, {}\n", input.name, summary(&compiled)));
             }
             Exit::Success
         }

@@ -52,7 +52,7 @@ pub(super) fn run(args: CompileArgs) -> Exit {
     };
     match text {
         Ok(text) => {
-            print!("{text}");
+            super::print_stdout(&text);
             Exit::Success
         }
         Err(e) => {

@@ -29,6 +29,19 @@ pub enum Exit {
     Interrupted = 130,
 }
 
+/// Writes `text` to standard output. A reader that stopped early (`| head`)
+/// closes the pipe: that ends nothing but the output, where `print!` would
+/// panic; any other failure is reported.
+fn print_stdout(text: &str) {
+    use std::io::Write;
+    match std::io::stdout().lock().write_all(text.as_bytes()) {
+        Err(error) if error.kind() != std::io::ErrorKind::BrokenPipe => {
+            eprintln!("navsim: cannot write to standard output: {error}");
+        }
+        _ => {}
+    }
+}
+
 impl From<Exit> for ExitCode {
     fn from(exit: Exit) -> Self {
         ExitCode::from(exit as u8)

@@ -204,7 +204,7 @@ fn listed(names: &[&str]) -> String {
 /// Pretty JSON and a newline on standard output.
 fn print_json(value: &impl serde::Serialize) {
     match serde_json::to_string_pretty(value) {
-        Ok(json) => println!("{json}"),
+        Ok(json) => super::print_stdout(&format!("{json}\n")),
         Err(error) => eprintln!("navsim: cannot write JSON: {error}"),
     }
 }

@@ -164,3 +164,24 @@ fn an_endless_standard_input_stops_at_the_size_limit() {
     assert_eq!(output.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("navsim::file_too_large"), "{stderr}");
 }
+
+/// `navsim check DIR | head -1`: the reader goes away after one line, and
+/// check went on to panic on the broken pipe (exit 101, a backtrace).
+#[test]
+fn a_reader_that_stops_early_ends_the_output_not_the_program() {
+    let dir = tempfile::tempdir().expect("a scratch directory");
+    for i in 0..200 {
+        std::fs::write(dir.path().join(format!("s{i:03}.nav")), VALID).expect("written");
+    }
+    let mut child = check_command(dir.path(), &["."])
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("navsim runs");
+    drop(child.stdout.take());
+    let output = child.wait_with_output().expect("navsim ends");
+    let stderr = text(&output.stderr);
+    assert_eq!(output.status.code(), Some(0), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
