@@ -2,7 +2,7 @@
 //! bounding boxes and a sound overlap test, plus a uniform grid so that the
 //! overlap warning costs about linear time in the number of obstacles.
 
-use super::Vec2;
+use super::{Obstacle, Vec2};
 
 /// An ellipse `{p : |R(-angle)(p - center) / axes| ≤ 1}`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -12,7 +12,26 @@ pub struct Ellipse {
     pub angle: f64,
 }
 
+impl Obstacle {
+    /// The obstacle's body as written (not inflated by the robot radius).
+    pub fn ellipse(&self) -> Ellipse {
+        Ellipse {
+            center: self.center,
+            semi_axes: self.semi_axes,
+            angle: self.angle,
+        }
+    }
+}
+
 impl Ellipse {
+    pub fn circle(center: Vec2, radius: f64) -> Ellipse {
+        Ellipse {
+            center,
+            semi_axes: Vec2::repeat(radius),
+            angle: 0.0,
+        }
+    }
+
     /// The same ellipse with both semi-axes grown by `margin` (inflation by
     /// the robot radius, or a sensing zone with `margin = r_p + d_max`).
     pub fn grown(&self, margin: f64) -> Ellipse {
@@ -44,7 +63,9 @@ impl Ellipse {
         Vec2::new((a * cos).hypot(b * sin), (a * sin).hypot(b * cos))
     }
 
-    fn boundary_point(&self, t: f64) -> Vec2 {
+    /// The boundary point at parameter `t` (`t` from 0 to 2π goes round
+    /// once, counter-clockwise from the end of the first semi-axis).
+    pub fn boundary_point(&self, t: f64) -> Vec2 {
         let (sin, cos) = self.angle.sin_cos();
         let (x, y) = (self.semi_axes.x * t.cos(), self.semi_axes.y * t.sin());
         self.center + Vec2::new(cos * x - sin * y, sin * x + cos * y)

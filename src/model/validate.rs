@@ -9,21 +9,13 @@
 use super::diagnostics::{self as diag, Diagnostic};
 use super::geometry::{self, Ellipse};
 use super::lower::Lowered;
-use super::{Obstacle, Robot, SolverSettings, Vec2, Workspace};
+use super::{Robot, SolverSettings, Vec2, Workspace};
 
 /// At most this many overlapping pairs are reported one by one; the rest
 /// are counted in one more warning.
 pub(super) const MAX_OVERLAP_REPORTS: usize = 20;
 /// At most this many "target inside a sensing zone" warnings per scenario.
 pub(super) const MAX_SENSING_REPORTS: usize = 20;
-
-fn body(obstacle: &Obstacle) -> Ellipse {
-    Ellipse {
-        center: obstacle.center,
-        semi_axes: obstacle.semi_axes,
-        angle: obstacle.angle,
-    }
-}
 
 /// Checks `scenario`'s geometry; returns its workspace (the written one, or
 /// the default) when there is no error.
@@ -41,7 +33,7 @@ pub(super) fn check(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) -> O
         error(diag::start_at_target(start_span, target_span), report);
     }
     for (index, obstacle) in scenario.obstacles.iter().enumerate() {
-        let inflated = body(obstacle).grown(radius);
+        let inflated = obstacle.ellipse().grown(radius);
         if inflated.contains(start) {
             let name = obstacle.display_name(index);
             error(
@@ -112,7 +104,7 @@ fn warn_overlaps(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) {
     let ellipses: Vec<Ellipse> = scenario
         .obstacles
         .iter()
-        .map(|o| body(o).grown(radius))
+        .map(|o| o.ellipse().grown(radius))
         .collect();
     let pairs = geometry::overlapping_pairs(&ellipses);
     for &(i, j) in pairs.iter().take(MAX_OVERLAP_REPORTS) {
@@ -137,7 +129,7 @@ fn warn_sensing_zones(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) {
     let radius = scenario.robot.radius();
     let target = scenario.target.center;
     let inside = scenario.obstacles.iter().enumerate().filter(|(_, o)| {
-        body(o)
+        o.ellipse()
             .grown(radius + o.effective_d_max(scenario.d_max))
             .contains(target)
     });
@@ -182,7 +174,9 @@ pub(super) fn default_workspace(scenario: &Lowered) -> Workspace {
     }
     let radius = scenario.robot.radius();
     for obstacle in &scenario.obstacles {
-        let zone = body(obstacle).grown(radius + obstacle.effective_d_max(scenario.d_max));
+        let zone = obstacle
+            .ellipse()
+            .grown(radius + obstacle.effective_d_max(scenario.d_max));
         include(zone.center, zone.half_extent());
     }
     let margin = (0.1 * (hi - lo).max()).max(1.0);

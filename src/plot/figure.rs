@@ -9,10 +9,10 @@ use plotters::prelude::*;
 use super::font::{self, FAMILY};
 use super::format::{encode_png, Format};
 use super::legend::{self, Entry, Ink, Swatch, KEY, SOLID};
-use super::obstacles::{self, Ellipse, OBSTACLE_FILL};
+use super::obstacles::{self, OBSTACLE_FILL};
 use super::trace::TracePoint;
 use super::view::{thin, View};
-use crate::model::{Robot, Scenario, Vec2};
+use crate::model::{Ellipse, Robot, Scenario, Vec2};
 use crate::number::Sig;
 use crate::solver::{Outcome, Summary};
 
@@ -174,9 +174,9 @@ fn draw_target_and_start<DB: DrawingBackend>(
     let area = chart.plotting_area();
     let target = &scenario.target;
     let disk = Ellipse::circle(target.center, target.radius);
-    disk.mark(view, ink, SOLID);
+    obstacles::mark(&disk, view, ink, SOLID);
     area.draw(&Polygon::new(
-        disk.outline(CIRCLE_VERTICES),
+        obstacles::outline(&disk, CIRCLE_VERTICES),
         TARGET.mix(0.35).filled(),
     ))?;
     place(
@@ -299,7 +299,7 @@ fn draw_arm<DB: DrawingBackend>(
 ) -> Result<(), Failure<DB>> {
     let area = chart.plotting_area();
     area.draw(&DashedPathElement::new(
-        Ellipse::circle(Vec2::zeros(), link).outline(CIRCLE_VERTICES),
+        obstacles::outline(&Ellipse::circle(Vec2::zeros(), link), CIRCLE_VERTICES),
         3,
         4,
         ARM.mix(0.6).stroke_width(1),

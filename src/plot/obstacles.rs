@@ -11,7 +11,7 @@ use super::density::Density;
 use super::font::FAMILY;
 use super::legend::{Ink, FAINT, SOLID};
 use super::view::View;
-use crate::model::{Obstacle, Scenario, Vec2};
+use crate::model::{Ellipse, Scenario, Vec2};
 
 pub(super) const OBSTACLE_FILL: RGBColor = RGBColor(150, 150, 150);
 const ZONE_STROKE: RGBColor = RGBColor(90, 90, 90);
@@ -39,10 +39,10 @@ pub(super) fn draw<DB: DrawingBackend>(
     let inflation = scenario.robot.radius();
     let scale = view.pixels_per_unit();
     for obstacle in &scenario.obstacles {
-        let body = Ellipse::of(obstacle, inflation);
-        let across = 2.0 * body.a.max(body.b) * scale;
+        let body = obstacle.ellipse().grown(inflation);
+        let across = 2.0 * body.semi_axes.max() * scale;
         if across < SMALLEST_DRAWN {
-            let area_in_pixels = std::f64::consts::PI * body.a * body.b * scale * scale;
+            let area_in_pixels = std::f64::consts::PI * body.semi_axes.product() * scale * scale;
             let at = view.to_pixel(obstacle.center);
             density.add(at, area_in_pixels);
             // A shade, not a body: the legend may lie on specks rather
@@ -50,18 +50,15 @@ pub(super) fn draw<DB: DrawingBackend>(
             ink.mark(at, FAINT);
             continue;
         }
-        let zone = Ellipse::of(
-            obstacle,
-            inflation + obstacle.effective_d_max(scenario.d_max),
-        );
-        zone.mark(view, ink, FAINT);
-        body.mark(view, ink, SOLID);
+        let zone = body.grown(obstacle.effective_d_max(scenario.d_max));
+        mark(&zone, view, ink, FAINT);
+        mark(&body, view, ink, SOLID);
         let vertices = vertices_for(&zone, scale);
-        let outline = body.outline(vertices);
-        area.draw(&Polygon::new(outline.clone(), OBSTACLE_FILL.filled()))?;
-        area.draw(&PathElement::new(outline, BLACK.stroke_width(1)))?;
+        let body_outline = outline(&body, vertices);
+        area.draw(&Polygon::new(body_outline.clone(), OBSTACLE_FILL.filled()))?;
+        area.draw(&PathElement::new(body_outline, BLACK.stroke_width(1)))?;
         area.draw(&DashedPathElement::new(
-            zone.outline(vertices),
+            outline(&zone, vertices),
             5,
             4,
             ZONE_STROKE.stroke_width(1),
@@ -87,70 +84,29 @@ pub(super) fn draw<DB: DrawingBackend>(
 /// Enough vertices for the outline of `zone` to look smooth at `scale`
 /// pixels per unit.
 fn vertices_for(zone: &Ellipse, scale: f64) -> usize {
-    let perimeter = std::f64::consts::TAU * zone.a.max(zone.b) * scale;
+    let perimeter = std::f64::consts::TAU * zone.semi_axes.max() * scale;
     ((perimeter / PIXELS_PER_VERTEX).ceil() as usize).clamp(MIN_VERTICES, MAX_VERTICES)
 }
 
-/// A rotated ellipse in data units.
-#[derive(Debug, Clone, Copy)]
-pub(super) struct Ellipse {
-    pub(super) center: Vec2,
-    pub(super) a: f64,
-    pub(super) b: f64,
-    pub(super) angle: f64,
+/// A closed polygon of `vertices` points of `ellipse`'s boundary, the
+/// first repeated at the end.
+pub(super) fn outline(ellipse: &Ellipse, vertices: usize) -> Vec<(f64, f64)> {
+    (0..=vertices)
+        .map(|i| {
+            let p = ellipse.boundary_point(std::f64::consts::TAU * i as f64 / vertices as f64);
+            (p.x, p.y)
+        })
+        .collect()
 }
 
-impl Ellipse {
-    /// `obstacle` with both semi-axes grown by `grow`.
-    pub(super) fn of(obstacle: &Obstacle, grow: f64) -> Ellipse {
-        Ellipse {
-            center: obstacle.center,
-            a: obstacle.semi_axes.x + grow,
-            b: obstacle.semi_axes.y + grow,
-            angle: obstacle.angle,
-        }
-    }
-
-    pub(super) fn circle(center: Vec2, radius: f64) -> Ellipse {
-        Ellipse {
-            center,
-            a: radius,
-            b: radius,
-            angle: 0.0,
-        }
-    }
-
-    /// A closed polygon of `vertices` points, the first repeated at the end.
-    pub(super) fn outline(&self, vertices: usize) -> Vec<(f64, f64)> {
-        let (sin, cos) = self.angle.sin_cos();
-        (0..=vertices)
-            .map(|i| {
-                let phi = std::f64::consts::TAU * i as f64 / vertices as f64;
-                let (along, across) = (self.a * phi.cos(), self.b * phi.sin());
-                (
-                    self.center.x + cos * along - sin * across,
-                    self.center.y + sin * along + cos * across,
-                )
-            })
-            .collect()
-    }
-
-    pub(super) fn contains(&self, p: Vec2) -> bool {
-        let (sin, cos) = self.angle.sin_cos();
-        let d = p - self.center;
-        let (along, across) = (cos * d.x + sin * d.y, -sin * d.x + cos * d.y);
-        (along / self.a).powi(2) + (across / self.b).powi(2) <= 1.0
-    }
-
-    /// Marks in `ink` the cells whose centres lie inside, and the centre's cell.
-    pub(super) fn mark(&self, view: &View, ink: &mut Ink, weight: f64) {
-        let reach = self.a.max(self.b);
-        let corner = Vec2::new(reach, reach);
-        let (left, top) = view.to_pixel(self.center + Vec2::new(-corner.x, corner.y));
-        let (right, bottom) = view.to_pixel(self.center + Vec2::new(corner.x, -corner.y));
-        ink.mark_region((left, top), (right, bottom), weight, |pixel| {
-            self.contains(view.to_data(pixel))
-        });
-        ink.mark(view.to_pixel(self.center), weight);
-    }
+/// Marks in `ink` the cells whose centres lie inside `ellipse`, and the
+/// centre's cell.
+pub(super) fn mark(ellipse: &Ellipse, view: &View, ink: &mut Ink, weight: f64) {
+    let corner = ellipse.half_extent();
+    let (left, top) = view.to_pixel(ellipse.center + Vec2::new(-corner.x, corner.y));
+    let (right, bottom) = view.to_pixel(ellipse.center + Vec2::new(corner.x, -corner.y));
+    ink.mark_region((left, top), (right, bottom), weight, |pixel| {
+        ellipse.contains(view.to_data(pixel))
+    });
+    ink.mark(view.to_pixel(ellipse.center), weight);
 }
