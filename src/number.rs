@@ -12,6 +12,15 @@ use std::fmt::{self, Display, Formatter};
 
 use nalgebra::Vector2;
 
+/// `1 obstacle`, `3 obstacles`: a count with its noun.
+pub(crate) fn plural(count: usize, noun: &str) -> String {
+    if count == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{count} {noun}s")
+    }
+}
+
 /// A number to 6 significant digits, without trailing zeros.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sig(pub f64);

@@ -6,6 +6,7 @@ use super::overrides::{exit_for, SetArgs};
 use super::Exit;
 use crate::batch::inputs::{self, Input};
 use crate::model;
+use crate::number::plural;
 
 #[derive(Debug, clap::Args)]
 #[command(after_help = "\
@@ -46,7 +47,8 @@ pub(super) fn run(args: CheckArgs) -> Exit {
                 Exit::Usage
             }
         };
-        worst = worse(worst, exit);
+        // The exit statuses rank as their codes: the worst is the highest.
+        worst = worst.max(exit);
     }
     worst
 }
@@ -95,23 +97,6 @@ fn summary(compiled: &model::Compiled) -> String {
         line += &format!(", {}", plural(compiled.warnings.len(), "warning"));
     }
     line
-}
-
-fn plural(count: usize, noun: &str) -> String {
-    match count {
-        1 => format!("1 {noun}"),
-        _ => format!("{count} {noun}s"),
-    }
-}
-
-/// The exit status of a command that checked two things: the higher code
-/// (a path that could not be read outranks an invalid file).
-fn worse(a: Exit, b: Exit) -> Exit {
-    if (b as u8) > (a as u8) {
-        b
-    } else {
-        a
-    }
 }
 
 /// Reads and compiles one file for a subcommand, printing its diagnostics

@@ -14,8 +14,8 @@ mod plot;
 mod run;
 pub mod trajectory;
 
-/// Exit statuses shared by every subcommand.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// Exit statuses shared by every subcommand, ordered as their codes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Exit {
     /// Everything valid (and, for runs, converged).
     Success = 0,

@@ -12,7 +12,7 @@ use std::sync::Arc;
 use miette::{LabeledSpan, NamedSource, Severity, SourceCode};
 
 use super::{collate, Span};
-use crate::number::Sig;
+use crate::number::{plural, Sig};
 use crate::syntax::Hint;
 
 /// One finding in a file.
@@ -228,14 +228,6 @@ impl fmt::Display for Diagnostics {
             parts.push(plural(warnings, "warning"));
         }
         write!(f, "{}: {}", self.name(), parts.join(" and "))
-    }
-}
-
-fn plural(count: usize, noun: &str) -> String {
-    if count == 1 {
-        format!("1 {noun}")
-    } else {
-        format!("{count} {noun}s")
     }
 }
 
