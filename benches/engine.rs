@@ -46,6 +46,7 @@ fn workload(q: usize, steps: u64) -> Scenario {
     Scenario {
         name: format!("q{q}"),
         sweep: Vec::new(),
+        law: Default::default(),
         robot: Robot::PointMass(PointMass {
             start: Vec2::new(5.0, 5.0),
             speed: 1.0,

@@ -10,7 +10,8 @@
 //! what the solver needs besides (`min R_l`, the zone fingerprint, probes).
 
 use super::grid::{ZoneForm, ZoneGrid};
-use super::law;
+use super::laws::paper as law;
+use super::shape::{EllipseShape, QuadraticForm};
 use crate::model::{Obstacle, Vec2};
 
 /// Obstacles are processed in fixed groups of this many, so that the
@@ -36,8 +37,9 @@ const FAR_AWAY: f64 = 1e150;
 pub struct ObstacleField {
     len: usize,
     kernel: Kernel,
-    /// Centre, inflated semi-axes and rotation, for Euclidean gaps.
-    shapes: Vec<(Vec2, Vec2, f64)>,
+    /// Each obstacle as the laws see it, for the laws other than the
+    /// paper's and for Euclidean gaps.
+    shapes: Vec<EllipseShape>,
     center_x: Vec<Lane>,
     center_y: Vec<Lane>,
     zone_xx: Vec<Lane>,
@@ -175,25 +177,6 @@ pub struct Probe {
     pub body: f64,
 }
 
-struct QuadraticForm {
-    xx: f64,
-    xy: f64,
-    yy: f64,
-}
-
-impl QuadraticForm {
-    /// `(u/a)² + (w/b)²` with `(u, w)` the offset rotated by `−angle`.
-    fn ellipse(a: f64, b: f64, angle: f64) -> Self {
-        let (s, c) = angle.sin_cos();
-        let (ia2, ib2) = (1.0 / (a * a), 1.0 / (b * b));
-        QuadraticForm {
-            xx: c * c * ia2 + s * s * ib2,
-            xy: 2.0 * c * s * (ia2 - ib2),
-            yy: s * s * ia2 + c * c * ib2,
-        }
-    }
-}
-
 impl ObstacleField {
     /// Precomputes the field of `obstacles` for a robot of radius
     /// `robot_radius`, with `d_max` as the sensing margin unless an obstacle
@@ -216,11 +199,10 @@ impl ObstacleField {
         };
         for (l, obstacle) in obstacles.iter().enumerate() {
             let (g, j) = (l / LANES, l % LANES);
-            let a = obstacle.semi_axes.x + robot_radius;
-            let b = obstacle.semi_axes.y + robot_radius;
-            let margin = obstacle.effective_d_max(d_max);
-            let body = QuadraticForm::ellipse(a, b, obstacle.angle);
-            let zone = QuadraticForm::ellipse(a + margin, b + margin, obstacle.angle);
+            let shape = EllipseShape::new(obstacle, robot_radius, d_max);
+            let (a, b) = (shape.semi_axes.x, shape.semi_axes.y);
+            let body = shape.body;
+            let zone = QuadraticForm::ellipse(a + shape.d_max, b + shape.d_max, obstacle.angle);
             field.center_x[g][j] = obstacle.center.x;
             field.center_y[g][j] = obstacle.center.y;
             field.zone_xx[g][j] = zone.xx;
@@ -229,9 +211,7 @@ impl ObstacleField {
             field.body_xx[g][j] = body.xx;
             field.body_xy[g][j] = body.xy;
             field.body_yy[g][j] = body.yy;
-            field
-                .shapes
-                .push((obstacle.center, Vec2::new(a, b), obstacle.angle));
+            field.shapes.push(shape);
         }
         if field.len >= INDEX_MIN_OBSTACLES {
             field.index = Some(ZoneGrid::new(&field.zone_forms()));
@@ -475,10 +455,11 @@ impl ObstacleField {
     /// The Euclidean distance from `p` to the inflated obstacle `l`
     /// (0 inside it).
     pub fn gap(&self, l: usize, p: Vec2) -> Option<f64> {
-        let &(center, axes, angle) = self.shapes.get(l)?;
-        let (s, c) = angle.sin_cos();
-        let d = p - center;
-        let local = Vec2::new(c * d.x + s * d.y, -s * d.x + c * d.y);
-        Some(super::ellipse::distance_to_ellipse(local, axes.x, axes.y))
+        Some(self.shapes.get(l)?.nearest(p).distance)
+    }
+
+    /// Every obstacle, inflated, in source order.
+    pub fn shapes(&self) -> &[EllipseShape] {
+        &self.shapes
     }
 }

@@ -6,12 +6,12 @@
 //! [`crate::solver`] only ever see this trait, so a new robot kind (a
 //! unicycle, say) is one new file implementing it.
 
-mod ellipse;
 pub mod field;
 pub mod grid;
-pub mod law;
+pub mod laws;
 mod point_mass;
 mod rp_arm;
+pub mod shape;
 
 use std::fmt::Debug;
 use std::ops::{Add, Mul, Sub};
@@ -20,10 +20,10 @@ use nalgebra::SVector;
 use serde::Serialize;
 
 use crate::model::Vec2;
-pub use ellipse::distance_to_ellipse;
 pub use field::{ObstacleField, Probe, ZoneKey};
 pub use point_mass::PointMassSystem;
 pub use rp_arm::RpArmSystem;
+pub use shape::{distance_to_ellipse, EllipseShape, Nearest, QuadraticForm};
 
 /// A state vector an integrator can combine linearly.
 pub trait State:

@@ -3,7 +3,7 @@
 use nalgebra::Vector2;
 
 use super::field::{ObstacleField, Probe};
-use super::law;
+use super::laws::paper as law;
 use super::{Evaluation, ObstacleId, System};
 use crate::model::{PointMass, Scenario, Vec2};
 

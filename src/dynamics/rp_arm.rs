@@ -19,7 +19,7 @@
 use nalgebra::Vector2;
 
 use super::field::{ObstacleField, Probe};
-use super::law;
+use super::laws::paper as law;
 use super::{Evaluation, ObstacleId, System};
 use crate::model::{RpArm, Scenario, Vec2};
 

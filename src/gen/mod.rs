@@ -27,7 +27,7 @@ use std::fmt;
 use std::str::FromStr;
 
 use crate::model::{
-    Obstacle, ObstacleShape, PointMass, Robot, RpArm, Scenario, SolverSettings, Target, Vec2,
+    Law, Obstacle, ObstacleShape, PointMass, Robot, RpArm, Scenario, SolverSettings, Target, Vec2,
     Workspace,
 };
 pub use draw::RandomStream;
@@ -320,6 +320,7 @@ impl Layout {
         Scenario {
             name,
             sweep: Vec::new(),
+            law: Law::default(),
             solver: SolverSettings::Rk4 {
                 dt: 0.01,
                 t_max: time_limit(distance / self.robot.speed()),

@@ -172,6 +172,7 @@ fn scenarios(
                 obstacles: lowered.obstacles,
                 workspace,
                 solver: lowered.solver,
+                law: Law::default(),
                 span: decl.span,
             });
         }

@@ -37,6 +37,9 @@ pub struct Scenario {
     pub obstacles: Vec<Obstacle>,
     pub workspace: Workspace,
     pub solver: SolverSettings,
+    /// The navigation law the robot runs (the paper's unless a `law` block
+    /// or `--law` chooses another).
+    pub law: Law,
     /// The whole `scenario "…" { … }` block.
     pub span: Span,
 }
@@ -181,6 +184,102 @@ pub struct Workspace {
 impl Workspace {
     pub fn contains(&self, p: Vec2) -> bool {
         p.x >= self.min.x && p.x <= self.max.x && p.y >= self.min.y && p.y <= self.max.y
+    }
+}
+
+/// A navigation law and its parameters: the `law` block. Each law's formula
+/// is in its own file under `src/dynamics/laws/`; `docs/laws.md` compares them.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "name", rename_all = "snake_case")]
+pub enum Law {
+    /// The paper's law, eq. (2)–(5), with the rule that chooses the side to
+    /// turn to.
+    Paper { turn: Turn },
+    /// Khatib's artificial potential field (1986): gain `eta` (> 0) and
+    /// influence distance `rho0` (> 0; each obstacle's `d_max` when absent).
+    Apf { eta: f64, rho0: Option<f64> },
+    /// A control-barrier-function safety filter (Ames et al. 2017) with
+    /// class-K gain `gamma` (> 0).
+    Cbf { gamma: f64 },
+    /// The Rimon–Koditschek navigation function (1992) with exponent
+    /// `kappa` (> 0).
+    Navigation { kappa: f64 },
+}
+
+/// How the paper's law picks `β_l`, the side it turns to at obstacle `l`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Turn {
+    /// The paper's rule, from `f_l = (x − o_l) × (e − x)`.
+    #[default]
+    Centre,
+    /// From `g_l = ∇R_l × (e − x)`: the side the boundary slopes away to.
+    Gradient,
+}
+
+impl Default for Law {
+    fn default() -> Self {
+        Law::Paper { turn: Turn::Centre }
+    }
+}
+
+impl Law {
+    pub const DEFAULT_ETA: f64 = 1.0;
+    pub const DEFAULT_GAMMA: f64 = 1.0;
+    pub const DEFAULT_KAPPA: f64 = 4.0;
+
+    /// `paper`, `apf`, `cbf` or `navigation`, as written in the language.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Law::Paper { .. } => "paper",
+            Law::Apf { .. } => "apf",
+            Law::Cbf { .. } => "cbf",
+            Law::Navigation { .. } => "navigation",
+        }
+    }
+}
+
+impl Turn {
+    /// `centre` or `gradient`, as written in the language.
+    pub fn name(self) -> &'static str {
+        match self {
+            Turn::Centre => "centre",
+            Turn::Gradient => "gradient",
+        }
+    }
+}
+
+/// The law as `--law` takes it back: `paper`, `paper { turn = "gradient" }`,
+/// `apf { eta = 2  rho0 = 1 }`; parameters at their defaults are left out.
+impl std::fmt::Display for Law {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let mut parameters: Vec<String> = Vec::new();
+        match *self {
+            Law::Paper { turn } if turn != Turn::default() => {
+                parameters.push(format!("turn = \"{}\"", turn.name()));
+            }
+            Law::Paper { .. } => {}
+            Law::Apf { eta, rho0 } => {
+                if eta != Law::DEFAULT_ETA {
+                    parameters.push(format!("eta = {eta}"));
+                }
+                if let Some(rho0) = rho0 {
+                    parameters.push(format!("rho0 = {rho0}"));
+                }
+            }
+            Law::Cbf { gamma } if gamma != Law::DEFAULT_GAMMA => {
+                parameters.push(format!("gamma = {gamma}"));
+            }
+            Law::Navigation { kappa } if kappa != Law::DEFAULT_KAPPA => {
+                parameters.push(format!("kappa = {kappa}"));
+            }
+            Law::Cbf { .. } | Law::Navigation { .. } => {}
+        }
+        write!(f, "{}", self.name())?;
+        if !parameters.is_empty() {
+            write!(f, " {{ {} }}", parameters.join("  "))?;
+        }
+        Ok(())
     }
 }
 

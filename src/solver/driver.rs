@@ -10,7 +10,7 @@ use super::observer::{Observer, Sampling};
 use super::outcome::{Event, EventKind, NumericalIssue, Outcome, Sample};
 use super::summary::{Clearance, Stats, Summary, WorkspaceExit};
 use super::Limits;
-use crate::dynamics::law::{self, beta};
+use crate::dynamics::laws::paper::{self as law, beta};
 use crate::dynamics::{Evaluation, ObstacleId, State, System};
 use crate::model::{Scenario, Vec2};
 

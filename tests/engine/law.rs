@@ -1,6 +1,6 @@
 //! Property tests of the control law at random points of random fields.
 
-use navsim::dynamics::law;
+use navsim::dynamics::laws::paper as law;
 use navsim::dynamics::ObstacleField;
 use navsim::model::{Obstacle, Vec2};
 use proptest::prelude::*;

@@ -47,6 +47,7 @@ pub(crate) fn point_mass(
     Scenario {
         name: "hand".to_owned(),
         sweep: Vec::new(),
+        law: Default::default(),
         robot: Robot::PointMass(PointMass {
             start,
             speed: 1.0,

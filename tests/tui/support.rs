@@ -32,6 +32,7 @@ pub(crate) fn point_mass(
     Scenario {
         name: name.into(),
         sweep: Vec::new(),
+        law: Default::default(),
         robot: Robot::PointMass(PointMass {
             start: Vec2::new(start.0, start.1),
             speed: 1.0,
