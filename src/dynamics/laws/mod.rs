@@ -5,3 +5,16 @@
 //! compares them.
 
 pub mod paper;
+
+use crate::model::Vec2;
+
+/// What a law other than the paper's gives at one point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Steering {
+    /// The commanded velocity `u` of the point mass.
+    pub velocity: Vec2,
+    /// The function the run's audit watches fall: APF's potential `U`, the
+    /// navigation function `φ`, or the paper's `L = ½‖x − e‖²` for laws that
+    /// have none of their own (the CBF filter).
+    pub potential: f64,
+}

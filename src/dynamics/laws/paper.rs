@@ -1,7 +1,7 @@
 //! The paper's control law for the point mass, eq. (2)–(5) and Theorem 2 of
 //! `../shared/paper.md`, one function per equation, in the paper's order.
 //! Which obstacles contribute a term at a point, and how fast, is
-//! [`super::field`]'s job; the robots apply the law in `point_mass.rs` and
+//! [`crate::dynamics::field`]'s job; the robots apply the law in `point_mass.rs` and
 //! `rp_arm.rs`.
 //!
 //! Notation follows the paper: the robot is at `x = (x, y)`, the target
@@ -30,7 +30,7 @@
 //! * **Geometry beyond the paper.** Obstacles are inflated by the robot radius
 //!   `r_p` (semi-axes `a + r_p`, `b + r_p`), may be rotated (handled by
 //!   rotating `x − o_l` into the ellipse's frame, precomputed by
-//!   [`super::field`] as a quadratic form), and may carry their own `d_max`. With `r_p = 0` and no rotation the
+//!   [`crate::dynamics::field`] as a quadratic form), and may carry their own `d_max`. With `r_p = 0` and no rotation the
 //!   formulas above are exactly the paper's.
 
 use crate::model::Vec2;
