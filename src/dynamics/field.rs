@@ -12,7 +12,7 @@
 use super::grid::{ZoneForm, ZoneGrid};
 use super::laws::paper as law;
 use super::shape::{EllipseShape, QuadraticForm};
-use crate::model::{Obstacle, Vec2};
+use crate::model::{Obstacle, Turn, Vec2};
 
 /// Obstacles are processed in fixed groups of this many, so that the
 /// sensing-zone test of one group compiles to vector instructions.
@@ -51,6 +51,9 @@ pub struct ObstacleField {
     /// Which obstacles' zones may contain a point, for fields large enough
     /// that looking up beats scanning; `None` means the plain scan.
     index: Option<ZoneGrid>,
+    /// How `β_l` is chosen; `None` for laws that do not turn (every `β_l`
+    /// is then +1 and never switches).
+    turn: Option<Turn>,
 }
 
 /// Fields with at least this many obstacles get a [`ZoneGrid`]. Below it the
@@ -196,6 +199,7 @@ impl ObstacleField {
             body_xy: vec![[0.0; LANES]; groups],
             body_yy: vec![[1.0; LANES]; groups],
             index: None,
+            turn: Some(Turn::Centre),
         };
         for (l, obstacle) in obstacles.iter().enumerate() {
             let (g, j) = (l / LANES, l % LANES);
@@ -217,6 +221,12 @@ impl ObstacleField {
             field.index = Some(ZoneGrid::new(&field.zone_forms()));
         }
         field
+    }
+
+    /// The same field choosing `β_l` by `turn` (`None`: no turning at all).
+    pub fn with_turn(mut self, turn: Option<Turn>) -> Self {
+        self.turn = turn;
+        self
     }
 
     /// The same field without its spatial index: every evaluation scans all
@@ -409,7 +419,7 @@ impl ObstacleField {
         if r <= 0.0 && acc.inside.is_none() {
             acc.inside = Some(l);
         }
-        let b = law::beta(law::side(offset, e - p));
+        let b = law::beta(self.side(g, j, offset, e - p));
         acc.sum += law::avoidance_term(d, b, r);
         if FULL {
             if r < acc.detail.min_r {
@@ -439,13 +449,33 @@ impl ObstacleField {
             - 1.0
     }
 
-    /// `D_l − 1`, `f_l` and `R_l` of obstacle `l` at `p`.
+    /// The quantity whose sign gives `β_l` at offset `d = x − o_l` from
+    /// obstacle `(g, j)` with goal offset `goal = e − x`: the paper's `f_l`,
+    /// or `g_l = ∇R_l × (e − x)` for `turn = "gradient"`.
+    #[inline]
+    fn side(&self, g: usize, j: usize, d: Vec2, goal: Vec2) -> f64 {
+        match self.turn {
+            Some(Turn::Centre) => law::side(d, goal),
+            Some(Turn::Gradient) => law::side(self.body_form(g, j).gradient(d), goal),
+            None => 0.0,
+        }
+    }
+
+    fn body_form(&self, g: usize, j: usize) -> QuadraticForm {
+        QuadraticForm {
+            xx: self.body_xx[g][j],
+            xy: self.body_xy[g][j],
+            yy: self.body_yy[g][j],
+        }
+    }
+
+    /// `D_l − 1`, `f_l` (or the turn rule's `g_l`) and `R_l` of obstacle `l` at `p`.
     pub fn probe(&self, l: usize, p: Vec2, e: Vec2) -> Probe {
         let (g, j) = (l / LANES, l % LANES);
         let d = Vec2::new(p.x - self.center_x[g][j], p.y - self.center_y[g][j]);
         Probe {
             zone: self.zone_value(g, j, p) - 1.0,
-            side: law::side(d, e - p),
+            side: self.side(g, j, d, e - p),
             body: self.body_value(g, j, d),
         }
     }

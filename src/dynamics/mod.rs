@@ -53,6 +53,41 @@ pub enum ObstacleId {
     Link,
     /// The RP arm's `max_extension`, an artificial obstacle `r ≥ r_max`.
     MaxExtension,
+    /// The outside of the navigation function's workspace disk (its
+    /// obstacle 0, `β_0 ≤ 0`), where that law is undefined.
+    WorkspaceDisk,
+}
+
+/// The function a law decreases along its trajectories, which the run's
+/// audit checks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Potential {
+    /// `L = ½‖x − e‖²`, which Theorem 2 says falls under the paper's law.
+    Lyapunov,
+    /// The same `L` under a law that does not promise it falls (the CBF
+    /// filter may move away from the target to stay safe).
+    LyapunovUnpromised,
+    /// Khatib's `U`: the APF law is its gradient flow.
+    ApfPotential,
+    /// The navigation function `φ`, which that law descends.
+    NavigationFunction,
+}
+
+impl Potential {
+    /// `L`, `U` or `φ`, as messages write it.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Potential::Lyapunov | Potential::LyapunovUnpromised => "L",
+            Potential::ApfPotential => "U",
+            Potential::NavigationFunction => "φ",
+        }
+    }
+
+    /// Whether the law guarantees that the function never rises.
+    pub fn promised(self) -> bool {
+        self != Potential::LyapunovUnpromised
+    }
 }
 
 /// The vector field with everything the solver reports about it at a point.
@@ -60,8 +95,15 @@ pub enum ObstacleId {
 pub struct Evaluation<St> {
     /// `dy/dt`.
     pub rate: St,
-    /// `S = Σ α_l β_l / R_l`, artificial obstacles included; `ε = atan S`.
-    pub sum: f64,
+    /// The law's command `u`: the velocity of the Cartesian point it steers
+    /// (for the arm, the end-effector velocity the joint rates realise).
+    pub velocity: Vec2,
+    /// The function the audit watches fall: `L = ½‖x − e‖²` for the paper's
+    /// law and the CBF filter, APF's `U`, the navigation function `φ`.
+    pub potential: f64,
+    /// `dL/dt = (x − e)·u` for `L = ½‖x − e‖²` (for the paper's law in the
+    /// closed form of Theorem 2, `−k ‖x − e‖² / √(1 + S²)`).
+    pub lyapunov_rate: f64,
     /// The obstacle the point is inside, if any: the law is undefined there.
     pub inside: Option<ObstacleId>,
     /// The smallest `R_l` among obstacles whose sensing zone contains the
@@ -72,7 +114,7 @@ pub struct Evaluation<St> {
     pub zones: ZoneKey,
 }
 
-/// A robot under the paper's control law.
+/// A robot under a navigation law.
 pub trait System {
     type State: State;
 
@@ -91,6 +133,9 @@ pub trait System {
 
     /// `k = |v0| / ‖x(0) − e‖` of the velocity algorithm (2).
     fn gain(&self) -> f64;
+
+    /// Which function [`Evaluation::potential`] is.
+    fn potential(&self) -> Potential;
 
     /// The vector field at an integrator stage, or the obstacle the point is
     /// inside. This is the hot path.

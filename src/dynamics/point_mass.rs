@@ -4,7 +4,7 @@ use nalgebra::Vector2;
 
 use super::field::{ObstacleField, Probe};
 use super::laws::paper as law;
-use super::{Evaluation, ObstacleId, System};
+use super::{Evaluation, ObstacleId, Potential, System};
 use crate::model::{PointMass, Scenario, Vec2};
 
 /// System (1): `ẋ = u1, ẏ = u2` with `u` from (4); the state is `(x, y)`.
@@ -56,6 +56,10 @@ impl System for PointMassSystem {
         self.gain
     }
 
+    fn potential(&self) -> Potential {
+        Potential::Lyapunov
+    }
+
     #[inline(always)]
     fn rate(&self, y: &Vec2) -> Result<Vec2, ObstacleId> {
         let field = self.field.accumulate(*y, self.target);
@@ -68,9 +72,12 @@ impl System for PointMassSystem {
     #[inline(always)]
     fn evaluate(&self, y: &Vec2) -> Evaluation<Vec2> {
         let field = self.field.accumulate_full(*y, self.target);
+        let velocity = law::velocity(*y, self.target, self.gain, field.sum);
         Evaluation {
-            rate: law::velocity(*y, self.target, self.gain, field.sum),
-            sum: field.sum,
+            rate: velocity,
+            velocity,
+            potential: law::lyapunov(*y, self.target),
+            lyapunov_rate: law::lyapunov_rate(*y, self.target, self.gain, field.sum),
             inside: field.inside.map(ObstacleId::Ellipse),
             min_r: field.detail.min_r,
             nearest: field.detail.nearest.map(ObstacleId::Ellipse),
@@ -91,7 +98,7 @@ impl System for PointMassSystem {
         match obstacle {
             ObstacleId::Ellipse(l) => self.field.probe(l, *y, self.target),
             // A point mass has no artificial obstacles: never near one.
-            ObstacleId::Link | ObstacleId::MaxExtension => Probe {
+            ObstacleId::Link | ObstacleId::MaxExtension | ObstacleId::WorkspaceDisk => Probe {
                 zone: f64::INFINITY,
                 side: 0.0,
                 body: f64::INFINITY,
@@ -102,7 +109,7 @@ impl System for PointMassSystem {
     fn gap(&self, position: Vec2, obstacle: ObstacleId) -> Option<f64> {
         match obstacle {
             ObstacleId::Ellipse(l) => self.field.gap(l, position),
-            ObstacleId::Link | ObstacleId::MaxExtension => None,
+            ObstacleId::Link | ObstacleId::MaxExtension | ObstacleId::WorkspaceDisk => None,
         }
     }
 }

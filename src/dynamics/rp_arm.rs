@@ -20,7 +20,7 @@ use nalgebra::Vector2;
 
 use super::field::{ObstacleField, Probe};
 use super::laws::paper as law;
-use super::{Evaluation, ObstacleId, System};
+use super::{Evaluation, ObstacleId, Potential, System};
 use crate::model::{RpArm, Scenario, Vec2};
 
 /// System (6) under the law (7) extended with ellipses; the state is `(r, θ)`.
@@ -148,6 +148,10 @@ impl System for RpArmSystem {
         self.gain
     }
 
+    fn potential(&self) -> Potential {
+        Potential::Lyapunov
+    }
+
     fn rate(&self, y: &Vector2<f64>) -> Result<Vector2<f64>, ObstacleId> {
         let p = self.position(y);
         let field = self.field.accumulate(p, self.target);
@@ -169,18 +173,21 @@ impl System for RpArmSystem {
         let field = self.field.accumulate_full(p, self.target);
         let mut eval = Evaluation {
             rate: Vector2::zeros(),
-            sum: field.sum,
+            velocity: Vec2::zeros(),
+            potential: law::lyapunov(p, self.target),
+            lyapunov_rate: 0.0,
             inside: field.inside.map(ObstacleId::Ellipse),
             min_r: field.detail.min_r,
             nearest: field.detail.nearest.map(ObstacleId::Ellipse),
             zones: field.detail.zones,
         };
+        let mut sum = field.sum;
         for (id, a) in self.artificial_terms(y).into_iter().flatten() {
             if a.body <= 0.0 && eval.inside.is_none() {
                 eval.inside = Some(id);
             }
             if a.in_zone {
-                eval.sum += a.term;
+                sum += a.term;
                 eval.zones
                     .insert(artificial_key(self.field.len(), id), a.beta);
                 if a.body < eval.min_r {
@@ -189,7 +196,9 @@ impl System for RpArmSystem {
                 }
             }
         }
-        eval.rate = self.joint_rates(y, law::velocity(p, self.target, self.gain, eval.sum));
+        eval.velocity = law::velocity(p, self.target, self.gain, sum);
+        eval.lyapunov_rate = law::lyapunov_rate(p, self.target, self.gain, sum);
+        eval.rate = self.joint_rates(y, eval.velocity);
         eval
     }
 
@@ -228,6 +237,7 @@ impl System for RpArmSystem {
             ObstacleId::Ellipse(l) => self.field.gap(l, position),
             ObstacleId::Link => Some(reach - self.link),
             ObstacleId::MaxExtension => self.max_extension.map(|r_max| self.link + r_max - reach),
+            ObstacleId::WorkspaceDisk => None,
         }
     }
 }

@@ -275,7 +275,10 @@ fn draw_outcome<DB: DrawingBackend>(
             chart,
             Swatch::Stall,
             *position,
-            &format!("stalled by {obstacle}"),
+            &match obstacle {
+                Some(obstacle) => format!("stalled by {obstacle}"),
+                None => "stalled".to_owned(),
+            },
             view,
             ink,
             entries,

@@ -1,26 +1,32 @@
-//! The Lyapunov audit: does `L = ½‖x − e‖²` fall monotonically, as Theorem 2
-//! claims?
+//! The audit: does the law's potential fall monotonically? For the paper's
+//! law that is `L = ½‖x − e‖²`, as Theorem 2 claims; for the others it is
+//! their own potential (APF's `U`, the navigation function `φ`), and for the
+//! CBF filter, which has none, `L` again, with no promise made.
 
 use serde::Serialize;
 
+use crate::dynamics::Potential;
 use crate::model::Vec2;
 
 /// The audit's verdict for one run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Audit {
-    /// True when `L` never rose between accepted steps by more than the
+    /// Which function was watched.
+    pub potential: Potential,
+    /// True when it never rose between accepted steps by more than the
     /// rounding error of computing it.
     pub monotonic: bool,
-    /// How many steps saw `L` rise.
+    /// How many steps saw it rise.
     pub rises: u64,
     pub largest_rise: Option<Rise>,
-    /// The largest analytic `dL/dt` seen: Theorem 2 says it is ≤ 0.
+    /// The largest analytic `dL/dt` seen (of `L`, whatever the potential):
+    /// Theorem 2 says it is ≤ 0 under the paper's law.
     pub max_rate: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Rise {
-    /// `L` after the step minus `L` before.
+    /// The potential after the step minus before.
     pub amount: f64,
     /// The time at the end of the step and where the robot was.
     pub t: f64,
@@ -37,11 +43,17 @@ pub(crate) struct Auditor {
 }
 
 impl Auditor {
-    pub(crate) fn new(initial_lyapunov: f64, target: Vec2, initial_rate: f64) -> Self {
+    pub(crate) fn new(
+        potential: Potential,
+        initial_value: f64,
+        target: Vec2,
+        initial_rate: f64,
+    ) -> Self {
         Auditor {
-            previous: initial_lyapunov,
+            previous: initial_value,
             target_norm: target.lp_norm(1),
             audit: Audit {
+                potential,
                 monotonic: true,
                 rises: 0,
                 largest_rise: None,
@@ -50,18 +62,28 @@ impl Auditor {
         }
     }
 
-    /// Records `L = ½ distance²` at the end of a step. A rise counts when it
-    /// exceeds what rounding the position to the nearest double can do to
-    /// `L`, bounded by `4 ε ‖x − e‖ (‖x‖₁ + ‖e‖₁)`: below that the sign of a
-    /// difference of two computed `L` means nothing.
-    pub(crate) fn record(&mut self, t: f64, position: Vec2, distance: f64) {
-        let lyapunov = 0.5 * distance * distance;
-        let rise = lyapunov - self.previous;
-        self.previous = lyapunov;
+    /// Records the potential at the end of a step, given as `L = ½ distance²`
+    /// for `L` and as `value` for the others. A rise counts when it exceeds
+    /// the rounding error of computing the function: for `L`, what rounding
+    /// the position to the nearest double can do, bounded by
+    /// `4 ε ‖x − e‖ (‖x‖₁ + ‖e‖₁)`; for `U` and `φ`, which sum or exponentiate
+    /// many rounded terms, `64 ε |V|`. Below that the sign of a difference of
+    /// two computed values means nothing.
+    pub(crate) fn record(&mut self, t: f64, position: Vec2, distance: f64, value: f64) {
+        let (current, floor) = match self.audit.potential {
+            Potential::Lyapunov | Potential::LyapunovUnpromised => (
+                0.5 * distance * distance,
+                4.0 * f64::EPSILON * distance * (position.lp_norm(1) + self.target_norm),
+            ),
+            Potential::ApfPotential | Potential::NavigationFunction => {
+                (value, 64.0 * f64::EPSILON * value.abs())
+            }
+        };
+        let rise = current - self.previous;
+        self.previous = current;
         if rise <= 0.0 {
             return;
         }
-        let floor = 4.0 * f64::EPSILON * distance * (position.lp_norm(1) + self.target_norm);
         if rise > floor {
             self.audit.monotonic = false;
             self.audit.rises += 1;

@@ -10,8 +10,9 @@ use super::observer::{Observer, Sampling};
 use super::outcome::{Event, EventKind, NumericalIssue, Outcome, Sample};
 use super::summary::{Clearance, Stats, Summary, WorkspaceExit};
 use super::Limits;
+use crate::dynamics::laws;
 use crate::dynamics::laws::paper::{self as law, beta};
-use crate::dynamics::{Evaluation, ObstacleId, State, System};
+use crate::dynamics::{Evaluation, ObstacleId, Potential, State, System};
 use crate::model::{Scenario, Vec2};
 
 /// Events and crossings are located to this many time units.
@@ -47,10 +48,12 @@ struct StallWatch {
 }
 
 impl StallWatch {
-    /// The obstacle holding the robot, when a full window has passed in
-    /// which the distance fell by less than the configured fraction while the
-    /// robot was in that obstacle's sensing zone.
-    fn stalled<St>(&mut self, here: &Point<St>) -> Option<ObstacleId> {
+    /// Whether a full window has passed in which the distance fell by less
+    /// than the configured fraction; then `Some` of the obstacle holding the
+    /// robot, the nearest one whose sensing zone it is in, if any. (Outside
+    /// every zone the paper's law moves straight at the target, so only the
+    /// other laws' critical points stall there.)
+    fn stalled<St>(&mut self, here: &Point<St>) -> Option<Option<ObstacleId>> {
         if here.t - self.since_t < self.window {
             return None;
         }
@@ -58,7 +61,7 @@ impl StallWatch {
             here.distance > self.floor && here.distance > self.keep * self.since_distance;
         self.since_t = here.t;
         self.since_distance = here.distance;
-        here.eval.nearest.filter(|_| crawling)
+        crawling.then_some(here.eval.nearest)
     }
 }
 
@@ -111,6 +114,14 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
     ) -> Self {
         let start = sys.position(&sys.initial_state());
         let initial_distance = (start - sys.target()).norm();
+        let initial_potential = match sys.potential() {
+            Potential::Lyapunov | Potential::LyapunovUnpromised => {
+                law::lyapunov(start, sys.target())
+            }
+            Potential::ApfPotential | Potential::NavigationFunction => {
+                sys.evaluate(&sys.initial_state()).potential
+            }
+        };
         let uniform = match observer.sampling() {
             // `t = 0` is sent before the first step.
             Sampling::Uniform(interval) if interval > 0.0 => {
@@ -137,7 +148,8 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             time_to_target: None,
             left_workspace: None,
             audit: Auditor::new(
-                law::lyapunov(start, sys.target()),
+                sys.potential(),
+                initial_potential,
                 sys.target(),
                 f64::NEG_INFINITY,
             ),
@@ -215,7 +227,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
                     }
                     if let Some(nearest) = self.stall.stalled(here) {
                         return Outcome::Stalled {
-                            obstacle: self.names.get(nearest),
+                            obstacle: nearest.map(|id| self.names.get(id)),
                             t: here.t,
                             position: here.position,
                         };
@@ -379,8 +391,9 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
 
     /// Audit and clearance bookkeeping for an accepted point.
     fn record(&mut self, here: &Point<Sys::State>) {
-        self.audit.record(here.t, here.position, here.distance);
-        self.audit.record_rate(self.lyapunov_rate(here));
+        self.audit
+            .record(here.t, here.position, here.distance, here.eval.potential);
+        self.audit.record_rate(here.eval.lyapunov_rate);
         if let Some(obstacle) = here.eval.nearest {
             if self.closest.is_none_or(|c| here.eval.min_r < c.min_r) {
                 self.closest = Some(Closest {
@@ -551,26 +564,16 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         }
     }
 
-    /// The analytic `dL/dt = −k ‖x − e‖² cos ε` of Theorem 2.
-    fn lyapunov_rate(&self, here: &Point<Sys::State>) -> f64 {
-        -self.sys.gain() * here.distance * here.distance * law::cos_turning_angle(here.eval.sum)
-    }
-
     fn sample(&self, here: &Point<Sys::State>) -> Sample {
-        let gain = self.sys.gain();
+        let velocity = here.eval.velocity;
         Sample {
             t: here.t,
             position: here.position,
             joints: self.sys.joints(&here.y),
             lyapunov: 0.5 * here.distance * here.distance,
-            lyapunov_rate: law::lyapunov_rate(
-                here.position,
-                self.sys.target(),
-                gain,
-                here.eval.sum,
-            ),
-            epsilon: law::turning_angle(here.eval.sum),
-            speed: gain * here.distance,
+            lyapunov_rate: here.eval.lyapunov_rate,
+            epsilon: laws::turning_angle(self.sys.target() - here.position, velocity),
+            speed: velocity.norm(),
             min_r: here.eval.min_r,
         }
     }
@@ -618,6 +621,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             scenario: self.scenario.name.clone(),
             robot: self.scenario.robot.kind_name().to_owned(),
             solver: self.scenario.solver.clone(),
+            law: self.scenario.law,
             outcome,
             left_workspace: self.left_workspace,
             time_to_target: self.time_to_target,

@@ -19,6 +19,8 @@ pub enum ObstacleKind {
     Link,
     /// The RP arm's `max_extension` (the artificial obstacle `r ≥ r_max`).
     MaxExtension,
+    /// The navigation function's workspace disk (its obstacle 0).
+    WorkspaceDisk,
 }
 
 /// An obstacle as every output names it. JSON:
@@ -38,7 +40,8 @@ pub struct ObstacleRef {
 }
 
 /// In messages: `"wall"` (a label, quoted as the compiler's diagnostics
-/// quote it), `#2` (no label), `the arm's link`, `the arm's max_extension`.
+/// quote it), `#2` (no label), `the arm's link`, `the arm's max_extension`,
+/// `the workspace disk`.
 impl Display for ObstacleRef {
     fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
         match (&self.label, self.kind) {
@@ -46,6 +49,7 @@ impl Display for ObstacleRef {
             (None, ObstacleKind::Link | ObstacleKind::MaxExtension) => {
                 write!(f, "the arm's {}", self.name)
             }
+            (None, ObstacleKind::WorkspaceDisk) => f.write_str("the workspace disk"),
             (None, _) => f.write_str(&self.name),
         }
     }
@@ -80,6 +84,7 @@ impl ObstacleNames {
         match id {
             ObstacleId::Link => artificial(ObstacleKind::Link, "link"),
             ObstacleId::MaxExtension => artificial(ObstacleKind::MaxExtension, "max_extension"),
+            ObstacleId::WorkspaceDisk => artificial(ObstacleKind::WorkspaceDisk, "workspace_disk"),
             ObstacleId::Ellipse(index) => {
                 let (shape, label) = self
                     .ellipses

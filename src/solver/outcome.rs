@@ -152,10 +152,12 @@ pub enum Outcome {
         t: f64,
         position: Vec2,
     },
-    /// The distance to the target stopped falling meaningfully while the
-    /// robot was held by `obstacle`, the nearest one.
+    /// The distance to the target stopped falling meaningfully, while the
+    /// robot was held by `obstacle` (the nearest one whose sensing zone it
+    /// is in), or by nothing in particular (a critical point of a law's
+    /// potential away from every zone).
     Stalled {
-        obstacle: ObstacleRef,
+        obstacle: Option<ObstacleRef>,
         t: f64,
         position: Vec2,
     },
@@ -212,7 +214,11 @@ impl Display for Headline<'_> {
         match self.0 {
             Outcome::Converged { .. } => f.write_str("converged"),
             Outcome::Collision { obstacle, .. } => write!(f, "collision with {obstacle}"),
-            Outcome::Stalled { obstacle, .. } => write!(f, "stalled by {obstacle}"),
+            Outcome::Stalled {
+                obstacle: Some(obstacle),
+                ..
+            } => write!(f, "stalled by {obstacle}"),
+            Outcome::Stalled { obstacle: None, .. } => f.write_str("stalled"),
             Outcome::Timeout { .. } => f.write_str("timeout"),
             Outcome::NumericalError { reason, .. } => write!(f, "numerical error ({reason})"),
         }

@@ -4,9 +4,11 @@
 
 use std::fmt::{self, Display, Formatter};
 
+use super::audit::Audit;
 use super::outcome::{NumericalIssue, Outcome};
 use super::summary::Summary;
-use crate::model::SolverSettings;
+use crate::dynamics::Potential;
+use crate::model::{Law, SolverSettings};
 use crate::number::{Sig, SigPoint};
 
 impl Summary {
@@ -15,10 +17,17 @@ impl Summary {
     pub fn note(&self) -> Option<String> {
         let note = match &self.outcome {
             Outcome::Converged { .. } => return None,
-            Outcome::Collision { .. } => {
-                "the paper's promise of collision-free convergence fails here".to_owned()
-            }
-            Outcome::Stalled { .. } => "the distance to the target stopped falling, a trap the paper's stability claim does not foresee".to_owned(),
+            Outcome::Collision { .. } => match self.law {
+                Law::Paper { .. } => "the paper's promise of collision-free convergence fails here".to_owned(),
+                Law::Cbf { .. } => "the CBF filter is safe in continuous time: a collision means the step is too coarse for it, or a bug".to_owned(),
+                Law::Apf { .. } | Law::Navigation { .. } => format!("the {} law does not keep the robot clear here", self.law.name()),
+            },
+            Outcome::Stalled { .. } => match self.law {
+                Law::Paper { .. } => "the distance to the target stopped falling, a trap the paper's stability claim does not foresee".to_owned(),
+                Law::Apf { .. } => "the distance to the target stopped falling: a local minimum of the potential".to_owned(),
+                Law::Cbf { .. } => "the distance to the target stopped falling: an equilibrium of the filter on an obstacle's boundary".to_owned(),
+                Law::Navigation { .. } => "the distance to the target stopped falling: a critical point of the navigation function (a larger `kappa` may remove it)".to_owned(),
+            },
             Outcome::Timeout { .. } => format!(
                 "raise `t_max` (now {}) to let the run go on",
                 Sig(self.solver.t_max())
@@ -86,6 +95,7 @@ impl Display for Summary {
             |f: &mut Formatter<'_>, key: &str, value: &dyn Display| writeln!(f, "{key:<16}{value}");
         row(f, "scenario", &self.scenario)?;
         row(f, "robot", &self.robot)?;
+        row(f, "law", &self.law)?;
         row(f, "solver", &Settings(&self.solver))?;
         row(f, "outcome", &self.outcome)?;
         if let Some(note) = self.note() {
@@ -137,20 +147,42 @@ impl Display for Summary {
         };
         row(f, "clearance", &clearance_text)?;
         let audit = &self.audit;
-        let audit_text = match &audit.largest_rise {
-            None => format!(
-                "L fell monotonically (Theorem 2 holds on this run); max dL/dt = {}",
-                Sig(audit.max_rate)
-            ),
-            Some(rise) => format!(
-                "L rose on {} steps, by up to {} at t = {}, {}: not monotone",
-                audit.rises,
-                Sig(rise.amount),
-                Sig(rise.t),
-                SigPoint(rise.position)
-            ),
+        let audit_text = audit_text(audit);
+        let audit_row = match self.audit.potential {
+            Potential::Lyapunov | Potential::LyapunovUnpromised => "lyapunov",
+            Potential::ApfPotential | Potential::NavigationFunction => "potential",
         };
-        row(f, "lyapunov", &audit_text)?;
+        row(f, audit_row, &audit_text)?;
         row(f, "wall time", &format!("{} ms", Sig(self.wall_time * 1e3)))
+    }
+}
+
+/// The audit's verdict in one line: which function was watched, whether it
+/// fell, and whether the law promised it would.
+fn audit_text(audit: &Audit) -> String {
+    let symbol = audit.potential.symbol();
+    let promise = match audit.potential {
+        Potential::Lyapunov => " (Theorem 2 holds on this run)",
+        Potential::ApfPotential => " (the APF law is its gradient flow)",
+        Potential::NavigationFunction => " (the law descends it)",
+        Potential::LyapunovUnpromised => "",
+    };
+    match &audit.largest_rise {
+        None => format!(
+            "{symbol} fell monotonically{promise}; max dL/dt = {}",
+            Sig(audit.max_rate)
+        ),
+        Some(rise) => format!(
+            "{symbol} rose on {} steps, by up to {} at t = {}, {}: {}",
+            audit.rises,
+            Sig(rise.amount),
+            Sig(rise.t),
+            SigPoint(rise.position),
+            if audit.potential.promised() {
+                "not monotone"
+            } else {
+                "allowed, the law does not promise it falls"
+            }
+        ),
     }
 }

@@ -6,7 +6,7 @@ use serde::Serialize;
 use super::audit::Audit;
 use super::names::ObstacleRef;
 use super::outcome::Outcome;
-use crate::model::{SolverSettings, Vec2};
+use crate::model::{Law, SolverSettings, Vec2};
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Summary {
@@ -15,6 +15,8 @@ pub struct Summary {
     pub robot: String,
     /// The integrator and all its settings: `{"method": "rk4", "dt": …}`.
     pub solver: SolverSettings,
+    /// The navigation law and its parameters: `{"name": "apf", "eta": 1, …}`.
+    pub law: Law,
     pub outcome: Outcome,
     /// When and where the robot first left a written `workspace`: a warning,
     /// not an outcome (the law does not know the workspace, so the run goes

@@ -183,6 +183,7 @@ fn the_stall_watch_reports_the_place_and_the_obstacle_holding_the_robot() {
     else {
         panic!("{:?}", summary.outcome);
     };
+    let obstacle = obstacle.expect("held by the ellipse");
     assert_eq!((obstacle.index, obstacle.name.as_str()), (Some(0), "#0"));
     let probe = navsim::dynamics::ObstacleField::new(&scenario.obstacles, 0.0, scenario.d_max)
         .probe(0, position, scenario.target.center);

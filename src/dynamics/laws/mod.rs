@@ -18,3 +18,11 @@ pub struct Steering {
     /// have none of their own (the CBF filter).
     pub potential: f64,
 }
+
+/// The signed angle from the goal direction `goal = e − x` to the command
+/// `u`, in `(−π, π]`: the paper's `ε` of (5) for its own law (there
+/// `|ε| < π/2`), and the same measure of turning for every other law.
+pub fn turning_angle(goal: Vec2, u: Vec2) -> f64 {
+    let cross = goal.x * u.y - goal.y * u.x;
+    cross.atan2(goal.dot(&u))
+}
