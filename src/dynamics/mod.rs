@@ -101,6 +101,9 @@ pub struct Evaluation<St> {
     /// The function the audit watches fall: `L = ½‖x − e‖²` for the paper's
     /// law and the CBF filter, APF's `U`, the navigation function `φ`.
     pub potential: f64,
+    /// The paper's `S = Σ α_l β_l / R_l` (artificial obstacles included),
+    /// `ε = atan S`; `None` under the other laws.
+    pub paper_sum: Option<f64>,
     /// `dL/dt = (x − e)·u` for `L = ½‖x − e‖²` (for the paper's law in the
     /// closed form of Theorem 2, `−k ‖x − e‖² / √(1 + S²)`).
     pub lyapunov_rate: f64,

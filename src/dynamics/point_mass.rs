@@ -5,7 +5,7 @@ use nalgebra::Vector2;
 use super::field::{ObstacleField, Probe};
 use super::laws::paper as law;
 use super::{Evaluation, ObstacleId, Potential, System};
-use crate::model::{PointMass, Scenario, Vec2};
+use crate::model::{Law, PointMass, Scenario, Vec2};
 
 /// System (1): `ẋ = u1, ẏ = u2` with `u` from (4); the state is `(x, y)`.
 #[derive(Debug, Clone)]
@@ -19,11 +19,15 @@ pub struct PointMassSystem {
 impl PointMassSystem {
     pub fn new(robot: &PointMass, scenario: &Scenario) -> Self {
         let target = scenario.target.center;
+        let Law::Paper { turn } = scenario.law else {
+            todo!()
+        };
         PointMassSystem {
             start: robot.start,
             target,
             gain: law::speed_gain(robot.speed, robot.start, target),
-            field: ObstacleField::new(&scenario.obstacles, robot.radius, scenario.d_max),
+            field: ObstacleField::new(&scenario.obstacles, robot.radius, scenario.d_max)
+                .with_turn(Some(turn)),
         }
     }
 
@@ -77,6 +81,7 @@ impl System for PointMassSystem {
             rate: velocity,
             velocity,
             potential: law::lyapunov(*y, self.target),
+            paper_sum: Some(field.sum),
             lyapunov_rate: law::lyapunov_rate(*y, self.target, self.gain, field.sum),
             inside: field.inside.map(ObstacleId::Ellipse),
             min_r: field.detail.min_r,

@@ -21,7 +21,7 @@ use nalgebra::Vector2;
 use super::field::{ObstacleField, Probe};
 use super::laws::paper as law;
 use super::{Evaluation, ObstacleId, Potential, System};
-use crate::model::{RpArm, Scenario, Vec2};
+use crate::model::{Law, RpArm, Scenario, Turn, Vec2};
 
 /// System (6) under the law (7) extended with ellipses; the state is `(r, θ)`.
 #[derive(Debug, Clone)]
@@ -56,7 +56,8 @@ impl RpArmSystem {
             target,
             gain: law::speed_gain(arm.speed, arm.start, target),
             d_max: scenario.d_max,
-            field: ObstacleField::new(&scenario.obstacles, 0.0, scenario.d_max),
+            field: ObstacleField::new(&scenario.obstacles, 0.0, scenario.d_max)
+                .with_turn(Some(paper_turn(scenario.law))),
         }
     }
 
@@ -113,6 +114,16 @@ impl RpArmSystem {
     fn joint_rates(&self, y: &Vector2<f64>, u: Vec2) -> Vector2<f64> {
         let (s, c) = y.y.sin_cos();
         Vector2::new(u.x * c + u.y * s, (u.y * c - u.x * s) / (self.link + y.x))
+    }
+}
+
+/// The arm runs the paper's law with either turn rule; compilation refuses
+/// other laws on it, and a scenario built by hand with one runs the paper's
+/// rule (the summary says so: `solver::simulate` reports the law it ran).
+fn paper_turn(law: Law) -> Turn {
+    match law {
+        Law::Paper { turn } => turn,
+        Law::Apf { .. } | Law::Cbf { .. } | Law::Navigation { .. } => Turn::Centre,
     }
 }
 
@@ -175,6 +186,7 @@ impl System for RpArmSystem {
             rate: Vector2::zeros(),
             velocity: Vec2::zeros(),
             potential: law::lyapunov(p, self.target),
+            paper_sum: None,
             lyapunov_rate: 0.0,
             inside: field.inside.map(ObstacleId::Ellipse),
             min_r: field.detail.min_r,
@@ -198,6 +210,7 @@ impl System for RpArmSystem {
         }
         eval.velocity = law::velocity(p, self.target, self.gain, sum);
         eval.lyapunov_rate = law::lyapunov_rate(p, self.target, self.gain, sum);
+        eval.paper_sum = Some(sum);
         eval.rate = self.joint_rates(y, eval.velocity);
         eval
     }

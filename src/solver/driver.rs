@@ -13,7 +13,7 @@ use super::Limits;
 use crate::dynamics::laws;
 use crate::dynamics::laws::paper::{self as law, beta};
 use crate::dynamics::{Evaluation, ObstacleId, Potential, State, System};
-use crate::model::{Scenario, Vec2};
+use crate::model::{Law, Scenario, Vec2};
 
 /// Events and crossings are located to this many time units.
 pub const EVENT_TIME_TOLERANCE: f64 = 1e-9;
@@ -43,16 +43,19 @@ struct StallWatch {
     window: f64,
     keep: f64,
     floor: f64,
+    /// Only a robot in a sensing zone can be held (the paper's law, which
+    /// outside every zone moves straight at the target). The other laws'
+    /// critical points may lie anywhere.
+    in_zones_only: bool,
     since_t: f64,
     since_distance: f64,
 }
 
 impl StallWatch {
     /// Whether a full window has passed in which the distance fell by less
-    /// than the configured fraction; then `Some` of the obstacle holding the
-    /// robot, the nearest one whose sensing zone it is in, if any. (Outside
-    /// every zone the paper's law moves straight at the target, so only the
-    /// other laws' critical points stall there.)
+    /// than the configured fraction (in a sensing zone, if `in_zones_only`);
+    /// then `Some` of the obstacle holding the robot, the nearest one whose
+    /// sensing zone it is in, if any.
     fn stalled<St>(&mut self, here: &Point<St>) -> Option<Option<ObstacleId>> {
         if here.t - self.since_t < self.window {
             return None;
@@ -61,7 +64,8 @@ impl StallWatch {
             here.distance > self.floor && here.distance > self.keep * self.since_distance;
         self.since_t = here.t;
         self.since_distance = here.distance;
-        crawling.then_some(here.eval.nearest)
+        let held = !self.in_zones_only || here.eval.nearest.is_some();
+        (crawling && held).then_some(here.eval.nearest)
     }
 }
 
@@ -158,6 +162,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
                 window: limits.stall_window / sys.gain(),
                 keep: 1.0 - limits.stall_progress,
                 floor: 1e-12 * initial_distance,
+                in_zones_only: matches!(scenario.law, Law::Paper { .. }),
                 since_t: 0.0,
                 since_distance: initial_distance,
             },
@@ -572,7 +577,10 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             joints: self.sys.joints(&here.y),
             lyapunov: 0.5 * here.distance * here.distance,
             lyapunov_rate: here.eval.lyapunov_rate,
-            epsilon: laws::turning_angle(self.sys.target() - here.position, velocity),
+            epsilon: match here.eval.paper_sum {
+                Some(sum) => law::turning_angle(sum),
+                None => laws::turning_angle(self.sys.target() - here.position, velocity),
+            },
             speed: velocity.norm(),
             min_r: here.eval.min_r,
         }

@@ -47,7 +47,7 @@ pub use outcome::{Event, EventKind, Headline, NumericalIssue, Outcome, Sample};
 pub use summary::{Clearance, Stats, Summary, WorkspaceExit};
 
 use crate::dynamics::{PointMassSystem, RpArmSystem, System};
-use crate::model::{Robot, Scenario, SolverSettings};
+use crate::model::{Law, Robot, Scenario, SolverSettings};
 use dopri5::Dopri5;
 use driver::Driver;
 use rk4::Rk4;
@@ -103,6 +103,13 @@ pub fn simulate_with<O: Observer>(
             limits,
             observer,
         ),
+        Robot::RpArm(arm) if !matches!(scenario.law, Law::Paper { .. }) => {
+            let paper = Scenario {
+                law: Law::default(),
+                ..scenario.clone()
+            };
+            simulate_system(&RpArmSystem::new(arm, &paper), &paper, limits, observer)
+        }
         Robot::RpArm(arm) => {
             simulate_system(&RpArmSystem::new(arm, scenario), scenario, limits, observer)
         }
