@@ -1,10 +1,20 @@
 //! The navigation laws, one file each, each stating its formula with its
-//! citation: [`paper`] (the paper's law, eq. (2)–(5)), `apf` (Khatib's
-//! potential field), `cbf` (a control-barrier-function safety filter) and
-//! `navigation` (the Rimon–Koditschek navigation function). `docs/laws.md`
-//! compares them.
+//! citation: [`paper`] (the paper's law, eq. (2)–(5)), [`apf`] (Khatib's
+//! potential field, 1986), [`cbf`] (the control-barrier-function safety
+//! filter of Ames et al., 2017) and [`navigation`] (the Rimon–Koditschek
+//! navigation function, 1992). The three newer ones are pure functions of
+//! the geometry at one point (the point, the target centre, the speed gain
+//! `k` and the inflated obstacles) returning a [`Steering`] (the CBF filter
+//! solves its quadratic program exactly with [`qp`]); the robot
+//! applies them in `point_mass.rs`. `docs/laws.md` compares them.
 
+pub mod apf;
+pub mod cbf;
+pub mod navigation;
 pub mod paper;
+pub mod qp;
+#[cfg(test)]
+mod testing;
 
 use crate::model::Vec2;
 

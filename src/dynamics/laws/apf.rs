@@ -1,0 +1,185 @@
+//! Khatib's artificial potential field for the point mass (O. Khatib,
+//! "Real-time obstacle avoidance for manipulators and mobile robots",
+//! IJRR 5(1), 1986, eq. (4)–(5) and (12)): the robot descends
+//!
+//! ```text
+//! U = ½ k ‖x − e‖² + Σ_{l: ρ_l < ρ0_l} ½ η (1/ρ_l − 1/ρ0_l)²
+//! u = −∇U = k (e − x) + η Σ_{l: ρ_l < ρ0_l} (1/ρ_l − 1/ρ0_l) (1/ρ_l²) n_l
+//! ```
+//!
+//! with `k` the paper's speed gain (so the attraction is the paper's law
+//! with `S = 0`), `ρ_l` the Euclidean distance from `x` to the inflated
+//! ellipse `l`, `c_l` the boundary point nearest to `x`, `n_l = ∇ρ_l =
+//! (x − c_l)/ρ_l` the outward normal there, and `ρ0_l` the distance of
+//! influence (the law's `rho0`, or the obstacle's `d_max`).
+//!
+//! Known failure: `U` has local minima wherever the repulsions balance the
+//! attraction (behind an obstacle, between two); the robot stops there.
+
+use super::Steering;
+use crate::dynamics::EllipseShape;
+use crate::model::Vec2;
+
+/// `law apf { eta = …  rho0 = … }`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Apf {
+    /// The repulsion gain `η` (> 0).
+    pub eta: f64,
+    /// The distance of influence `ρ0` of every obstacle; each obstacle's own
+    /// `d_max` when absent.
+    pub rho0: Option<f64>,
+}
+
+/// The distance below which `ρ_l` is taken as this instead: a point that
+/// rounding puts on the boundary (`ρ_l = 0` though `R_l > 0`) is repelled
+/// hard but finitely, where `1/ρ_l³` would be infinite and `n_l` undefined.
+const TOUCHING: f64 = 1e-50;
+
+impl Apf {
+    /// `ρ0_l`, the distance within which obstacle `l` repels.
+    pub fn influence(&self, shape: &EllipseShape) -> f64 {
+        self.rho0.unwrap_or(shape.d_max)
+    }
+
+    /// `u = −∇U` and `U` at `x`, for the target centre `e` and the speed
+    /// gain `k = gain`. `candidates` must hold every obstacle with
+    /// `ρ_l < ρ0_l` (it may hold more: the others add nothing), and `x` must
+    /// be outside all of them (`R_l > 0`), where `U` is defined.
+    pub fn steer<'a>(
+        &self,
+        x: Vec2,
+        e: Vec2,
+        gain: f64,
+        candidates: impl IntoIterator<Item = &'a EllipseShape>,
+    ) -> Steering {
+        let mut steering = Steering {
+            velocity: gain * (e - x),
+            potential: 0.5 * gain * (x - e).norm_squared(),
+        };
+        for shape in candidates {
+            let rho0 = self.influence(shape);
+            let nearest = shape.nearest(x);
+            if nearest.distance >= rho0 {
+                continue;
+            }
+            let rho = nearest.distance.max(TOUCHING);
+            let normal = outward_normal(shape, x, nearest.point, nearest.distance);
+            let excess = 1.0 / rho - 1.0 / rho0;
+            steering.velocity += (self.eta * excess / (rho * rho)) * normal;
+            steering.potential += 0.5 * self.eta * excess * excess;
+        }
+        steering
+    }
+}
+
+/// `n_l = (x − c_l)/ρ_l`, or, where rounding left no offset to normalise,
+/// the direction of `∇R_l` (the same normal, from the implicit form).
+fn outward_normal(shape: &EllipseShape, x: Vec2, nearest: Vec2, distance: f64) -> Vec2 {
+    if distance > 0.0 {
+        return (x - nearest) / distance;
+    }
+    let gradient = shape.body_gradient(x);
+    let length = gradient.norm();
+    if length > 0.0 {
+        gradient / length
+    } else {
+        Vec2::zeros()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::*;
+    use crate::dynamics::laws::testing::{central_gradient, ellipse, field, outside_all};
+
+    fn apf(eta: f64, rho0: Option<f64>) -> Apf {
+        Apf { eta, rho0 }
+    }
+
+    #[test]
+    fn far_from_every_obstacle_it_is_the_nominal_law() {
+        let obstacles = [ellipse((0.0, 0.0), (1.0, 0.5), 0.3, 1.0)];
+        let (x, e) = (Vec2::new(5.0, 5.0), Vec2::new(8.0, 3.0));
+        let steering = apf(1.0, None).steer(x, e, 0.5, &obstacles);
+        assert_eq!(steering.velocity, 0.5 * (e - x));
+        assert_eq!(steering.potential, 0.5 * 0.5 * (x - e).norm_squared());
+    }
+
+    /// On the major axis of an axis-aligned ellipse the nearest point is the
+    /// vertex, so the repulsion is along the axis with Khatib's magnitude.
+    #[test]
+    fn the_repulsion_has_khatibs_magnitude_along_the_normal() {
+        let obstacles = [ellipse((0.0, 0.0), (2.0, 1.0), 0.0, 1.0)];
+        let x = Vec2::new(2.5, 0.0);
+        let steering = apf(2.0, Some(1.5)).steer(x, x, 1.0, &obstacles);
+        let (rho, rho0) = (0.5, 1.5);
+        let push = 2.0 * (1.0 / rho - 1.0 / rho0) / (rho * rho);
+        assert!((steering.velocity - Vec2::new(push, 0.0)).norm() < 1e-12 * push);
+        let energy = 0.5 * 2.0 * (1.0 / rho - 1.0 / rho0).powi(2);
+        assert!((steering.potential - energy).abs() < 1e-12 * energy);
+    }
+
+    #[test]
+    fn rho0_defaults_to_each_obstacles_d_max() {
+        let shape = ellipse((0.0, 0.0), (1.0, 1.0), 0.0, 0.75);
+        assert_eq!(apf(1.0, None).influence(&shape), 0.75);
+        assert_eq!(apf(1.0, Some(2.0)).influence(&shape), 2.0);
+    }
+
+    /// The repulsion fades to nothing at the edge of the zone of influence,
+    /// so `U` is continuous there.
+    #[test]
+    fn the_repulsion_vanishes_at_rho0() {
+        let obstacles = [ellipse((0.0, 0.0), (1.0, 1.0), 0.0, 1.0)];
+        let e = Vec2::new(10.0, 0.0);
+        let law = apf(1.0, None);
+        for x in [Vec2::new(2.0 - 1e-9, 0.0), Vec2::new(2.0 + 1e-9, 0.0)] {
+            let steering = law.steer(x, e, 1.0, &obstacles);
+            assert!((steering.potential - 0.5 * (x - e).norm_squared()).abs() < 1e-15);
+            assert!((steering.velocity - (e - x)).norm() < 1e-8);
+        }
+    }
+
+    #[test]
+    fn a_point_rounding_puts_on_the_boundary_gets_a_finite_push() {
+        let shape = ellipse((0.0, 0.0), (1.0, 1.0), 0.0, 1.0);
+        let x = Vec2::new(1.0, 0.0);
+        let steering = apf(1.0, None).steer(x, Vec2::new(5.0, 0.0), 1.0, [&shape]);
+        assert!(steering.velocity.iter().all(|c| c.is_finite()));
+        assert!(steering.velocity.x > 0.0);
+    }
+
+    proptest! {
+        /// `u = −∇U`, against central differences of `U`, wherever the
+        /// point is off the edges of the zones of influence (where `∇U` is
+        /// continuous but its finite differences straddle a kink).
+        #[test]
+        fn velocity_is_minus_the_gradient_of_the_potential(
+            (obstacles, x) in field(1..8).prop_flat_map(outside_all),
+            eta in 0.25..4.0f64,
+            rho0 in proptest::option::of(0.5..2.0f64),
+            gain in 0.1..2.0f64,
+        ) {
+            let law = apf(eta, rho0);
+            let e = Vec2::new(4.0, -3.0);
+            let h = 1e-6;
+            let distances: Vec<f64> = obstacles.iter().map(|s| s.nearest(x).distance).collect();
+            prop_assume!(distances.iter().all(|&d| d > 100.0 * h));
+            prop_assume!(obstacles
+                .iter()
+                .zip(&distances)
+                .all(|(s, d)| (d - law.influence(s)).abs() > 100.0 * h));
+            let potential = |p: Vec2| law.steer(p, e, gain, &obstacles).potential;
+            let velocity = law.steer(x, e, gain, &obstacles).velocity;
+            let descent = -central_gradient(potential, x, h);
+            let closest = distances.iter().cloned().fold(f64::INFINITY, f64::min);
+            let scale = velocity.norm() / closest.min(1.0);
+            prop_assert!(
+                (velocity - descent).norm() <= 1e-5 * scale,
+                "u = {velocity:?}, −∇U ≈ {descent:?}"
+            );
+        }
+    }
+}

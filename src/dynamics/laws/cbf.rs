@@ -1,0 +1,178 @@
+//! A control-barrier-function safety filter for the point mass (A. D. Ames,
+//! X. Xu, J. W. Grizzle, P. Tabuada, "Control barrier function based
+//! quadratic programs for safety critical systems", IEEE TAC 62(8), 2017,
+//! eq. (12) with the class-K function `α(h) = γ h`): with every obstacle's
+//! distance measure as a barrier, `h_l = R_l`,
+//!
+//! ```text
+//! u_nom = k (e − x)                                   (the paper's law with S = 0)
+//! u     = argmin ‖u − u_nom‖²  s.t.  ∇R_l(x) · u + γ R_l(x) ≥ 0  for every l
+//! ```
+//!
+//! solved exactly by [`qp::nearest_feasible`]. Since `dR_l/dt = ∇R_l · ẋ ≥
+//! −γ R_l`, `R_l(t) ≥ R_l(0) e^{−γt} > 0`: the set outside the obstacles is
+//! forward invariant in continuous time (Ames et al., Prop. 1). The filter
+//! has no potential of its own; the audit watches `½‖x − e‖²`.
+//!
+//! Every obstacle is a constraint, wherever it is: `u = 0` satisfies them
+//! all outside the obstacles, so a far one is rarely cut, and an inactive
+//! one costs the solver a single dot product, about what a test proving it
+//! inactive would.
+//!
+//! Known failures: the filter stalls at equilibria on obstacle boundaries
+//! where `u_nom` is normal to the boundary (M. F. Reis, A. P. Aguiar,
+//! P. Tabuada, "Control barrier function-based quadratic programs introduce
+//! undesirable asymptotically stable equilibria", IEEE L-CSS 5(2), 2021).
+//! Its field is defined inside obstacles too, where the constraints may
+//! contradict each other; there it gives the least-violating velocity.
+
+use super::qp::{self, HalfPlane};
+use super::Steering;
+use crate::dynamics::EllipseShape;
+use crate::model::Vec2;
+
+/// `law cbf { gamma = … }`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cbf {
+    /// The class-K gain `γ` (> 0): how fast `R_l` may shrink, `e^{−γt}`.
+    pub gamma: f64,
+}
+
+impl Cbf {
+    /// The filtered velocity at `x` for the target centre `e`, the speed
+    /// gain `k = gain` and every obstacle of the field.
+    pub fn steer(&self, x: Vec2, e: Vec2, gain: f64, obstacles: &[EllipseShape]) -> Steering {
+        let nominal = gain * (e - x);
+        Steering {
+            velocity: qp::nearest_feasible(nominal, obstacles.len(), |l| {
+                self.barrier(&obstacles[l], x)
+            }),
+            potential: 0.5 * (x - e).norm_squared(),
+        }
+    }
+
+    /// The constraint of obstacle `l`, `∇R_l(x) · u ≥ −γ R_l(x)`.
+    pub fn barrier(&self, shape: &EllipseShape, x: Vec2) -> HalfPlane {
+        HalfPlane {
+            normal: shape.body_gradient(x),
+            bound: -self.gamma * shape.body_value(x),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::*;
+    use crate::dynamics::laws::testing::{ellipse, field, outside_all, point};
+
+    const CBF: Cbf = Cbf { gamma: 1.0 };
+
+    /// `(a·u − b) / (|b| + ‖a‖ (‖u‖ + ‖u_nom‖))`: a constraint's slack
+    /// relative to the size of its terms.
+    fn relative_slack(h: &HalfPlane, u: Vec2, nominal: Vec2) -> f64 {
+        (h.normal.dot(&u) - h.bound) / (h.bound.abs() + h.normal.norm() * (u.norm() + nominal.norm()))
+    }
+
+    #[test]
+    fn far_from_the_obstacles_it_is_the_nominal_law() {
+        let obstacles = [ellipse((0.0, 0.0), (1.0, 0.5), 0.3, 1.0)];
+        let (x, e) = (Vec2::new(5.0, 5.0), Vec2::new(8.0, 3.0));
+        let steering = CBF.steer(x, e, 0.5, &obstacles);
+        assert_eq!(steering.velocity, 0.5 * (e - x));
+        assert_eq!(steering.potential, 0.5 * (x - e).norm_squared());
+    }
+
+    /// Heading straight at a circle from the left, at `R = 0.44`: the
+    /// filter keeps exactly `∇R · u = −γ R`, so the velocity is the
+    /// nominal one shortened, still pointing at the centre.
+    #[test]
+    fn head_on_it_slows_to_the_barrier_rate() {
+        let obstacles = [ellipse((0.0, 0.0), (1.0, 1.0), 0.0, 1.0)];
+        let (x, e) = (Vec2::new(-1.2, 0.0), Vec2::new(5.0, 0.0));
+        let u = CBF.steer(x, e, 1.0, &obstacles).velocity;
+        let (r, gradient) = (0.44, Vec2::new(-2.4, 0.0));
+        let expected = Vec2::new(-CBF.gamma * r / gradient.x, 0.0);
+        assert!((u - expected).norm() < 1e-14, "{u:?} vs {expected:?}");
+    }
+
+    /// Inside two overlapping obstacles whose gradients oppose, no velocity
+    /// satisfies both; the filter still answers, finite.
+    #[test]
+    fn inside_contradicting_obstacles_it_is_finite() {
+        let obstacles = [
+            ellipse((-0.5, 0.0), (1.0, 1.0), 0.0, 1.0),
+            ellipse((0.5, 0.0), (1.0, 1.0), 0.0, 1.0),
+        ];
+        let u = CBF.steer(Vec2::zeros(), Vec2::new(0.0, 5.0), 1.0, &obstacles).velocity;
+        assert!(u.x.is_finite() && u.y.is_finite());
+        assert!(u.x.abs() < 1e-9, "symmetric, so no sideways push: {u:?}");
+    }
+
+    proptest! {
+        /// Every constraint holds to 1e-12 relative, and the KKT conditions
+        /// hold: `u − u_nom = Σ λ_l ∇R_l` over the active constraints with
+        /// `λ_l ≥ 0` (in two dimensions one or two of them suffice).
+        #[test]
+        fn the_velocity_is_feasible_and_optimal(
+            (obstacles, x) in field(1..16).prop_flat_map(outside_all),
+            e in point(7.0),
+            gamma in 0.5..4.0f64,
+            gain in 0.1..2.0f64,
+        ) {
+            let cbf = Cbf { gamma };
+            let nominal = gain * (e - x);
+            let u = cbf.steer(x, e, gain, &obstacles).velocity;
+            let constraints: Vec<HalfPlane> = obstacles.iter().map(|s| cbf.barrier(s, x)).collect();
+            for h in &constraints {
+                prop_assert!(relative_slack(h, u, nominal) >= -1e-12);
+            }
+            let active: Vec<Vec2> = constraints
+                .iter()
+                .filter(|h| relative_slack(h, u, nominal) <= 1e-10)
+                .map(|h| h.normal)
+                .collect();
+            let residual = u - nominal;
+            let tolerance = 1e-9 * (nominal.norm() + u.norm());
+            prop_assert!(
+                cone_contains(&active, residual, tolerance),
+                "u − u_nom = {residual:?} is not a non-negative combination of {active:?}"
+            );
+        }
+
+        /// Outside the obstacles `u = 0` is feasible, so the filtered
+        /// velocity is never further from `u_nom` than `‖u_nom‖`.
+        #[test]
+        fn the_velocity_is_within_the_nominal_speed_of_the_nominal(
+            (obstacles, x) in field(1..16).prop_flat_map(outside_all),
+            e in point(7.0),
+        ) {
+            let nominal = e - x;
+            let u = CBF.steer(x, e, 1.0, &obstacles).velocity;
+            prop_assert!((u - nominal).norm() <= nominal.norm() * (1.0 + 1e-12));
+        }
+    }
+
+    /// Whether `v` is within `tolerance` of `Σ λ_i g_i` with `λ_i ≥ 0`, for
+    /// `v` and generators in the plane: zero, one generator, or a pair.
+    fn cone_contains(generators: &[Vec2], v: Vec2, tolerance: f64) -> bool {
+        if v.norm() <= tolerance {
+            return true;
+        }
+        let along = |g: &Vec2| {
+            let lambda = v.dot(g) / g.norm_squared();
+            lambda >= 0.0 && (v - lambda * g).norm() <= tolerance
+        };
+        let between = |g: &Vec2, h: &Vec2| {
+            let det = g.x * h.y - g.y * h.x;
+            let (lg, lh) = ((v.x * h.y - v.y * h.x) / det, (g.x * v.y - g.y * v.x) / det);
+            det != 0.0 && lg >= 0.0 && lh >= 0.0
+        };
+        generators.iter().any(along)
+            || generators
+                .iter()
+                .enumerate()
+                .any(|(i, g)| generators[..i].iter().any(|h| between(g, h)))
+    }
+}
