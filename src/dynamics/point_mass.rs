@@ -1,33 +1,151 @@
-//! The point-mass robot of Section II under the law of Section V, eq. (1)–(5).
+//! The point-mass robot of Section II, `ẋ = u`, under the law of Section V,
+//! eq. (1)–(5), or under one of the other laws of [`super::laws`].
 
 use nalgebra::Vector2;
 
 use super::field::{ObstacleField, Probe};
+use super::laws::apf::Apf;
+use super::laws::cbf::Cbf;
+use super::laws::navigation::{self, Navigation};
 use super::laws::paper as law;
+use super::laws::Steering;
+use super::EllipseShape;
 use super::{Evaluation, ObstacleId, Potential, System};
 use crate::model::{Law, PointMass, Scenario, Vec2};
 
-/// System (1): `ẋ = u1, ẏ = u2` with `u` from (4); the state is `(x, y)`.
+/// System (1): `ẋ = u1, ẏ = u2` with `u` from (4) or another law; the
+/// state is `(x, y)`.
 #[derive(Debug, Clone)]
 pub struct PointMassSystem {
     start: Vec2,
     target: Vec2,
     gain: f64,
     field: ObstacleField,
+    /// `None` for the paper's law, which reads its sum `S` from the field
+    /// (the field also applies its turn rule).
+    other_law: Option<OtherLaw>,
 }
+
+/// A law other than the paper's, with what it precomputes; these take the
+/// obstacles' shapes from the field.
+#[derive(Debug, Clone)]
+enum OtherLaw {
+    /// With, per obstacle, `(a_max + ρ0_l)²`: beyond that distance from its
+    /// centre no point is within `ρ0_l` of the ellipse, so it cannot repel.
+    Apf(Apf, Vec<f64>),
+    Cbf(Cbf),
+    Navigation(Navigation, navigation::Workspace),
+}
+
+/// How deep into an obstacle the CBF filter may be at a step's end before it
+/// counts as a collision. Its field is defined inside obstacles and, sliding
+/// along a boundary, `R_l` shrinks like `e^{−γt}` until only the
+/// integrator's error is left (about −1e-12 at `dt = 0.01`); anything
+/// beyond this is a real breach. Stages are not checked.
+pub(super) const CBF_COLLISION_DEPTH: f64 = 1e-9;
 
 impl PointMassSystem {
     pub fn new(robot: &PointMass, scenario: &Scenario) -> Self {
         let target = scenario.target.center;
-        let Law::Paper { turn } = scenario.law else {
-            todo!()
+        let turn = match scenario.law {
+            Law::Paper { turn } => Some(turn),
+            Law::Apf { .. } | Law::Cbf { .. } | Law::Navigation { .. } => None,
+        };
+        let field =
+            ObstacleField::new(&scenario.obstacles, robot.radius, scenario.d_max).with_turn(turn);
+        let other_law = match scenario.law {
+            Law::Paper { .. } => None,
+            Law::Apf { eta, rho0 } => {
+                let apf = Apf { eta, rho0 };
+                let reach = field
+                    .shapes()
+                    .iter()
+                    .map(|shape| (shape.semi_axes.max() + apf.influence(shape)).powi(2))
+                    .collect();
+                Some(OtherLaw::Apf(apf, reach))
+            }
+            Law::Cbf { gamma } => Some(OtherLaw::Cbf(Cbf { gamma })),
+            Law::Navigation { kappa } => Some(OtherLaw::Navigation(
+                Navigation { kappa },
+                navigation::Workspace::from_rectangle(
+                    scenario.workspace.min,
+                    scenario.workspace.max,
+                ),
+            )),
         };
         PointMassSystem {
             start: robot.start,
             target,
             gain: law::speed_gain(robot.speed, robot.start, target),
-            field: ObstacleField::new(&scenario.obstacles, robot.radius, scenario.d_max)
-                .with_turn(Some(turn)),
+            field,
+            other_law,
+        }
+    }
+
+    /// The command of `other` at `x`, or the obstacle `x` is inside (for
+    /// the CBF filter, whose field is defined inside obstacles, never: its
+    /// collisions are judged at step ends).
+    fn steer(&self, other: &OtherLaw, x: Vec2) -> Result<Steering, ObstacleId> {
+        let (e, gain, shapes) = (self.target, self.gain, self.field.shapes());
+        match other {
+            OtherLaw::Apf(apf, reach) => {
+                let candidates = || {
+                    shapes
+                        .iter()
+                        .zip(reach)
+                        .enumerate()
+                        .filter(move |(_, (shape, &r2))| (x - shape.center).norm_squared() < r2)
+                };
+                if let Some((l, _)) =
+                    candidates().find(|(_, (shape, _))| shape.body_value(x) <= 0.0)
+                {
+                    return Err(ObstacleId::Ellipse(l));
+                }
+                Ok(apf.steer(x, e, gain, candidates().map(|(_, (shape, _))| shape)))
+            }
+            OtherLaw::Cbf(cbf) => Ok(cbf.steer(x, e, gain, shapes)),
+            OtherLaw::Navigation(navigation, world) => {
+                if let Some(l) = first_inside(shapes, x, 0.0) {
+                    return Err(ObstacleId::Ellipse(l));
+                }
+                navigation
+                    .steer(x, e, gain, world, shapes)
+                    .map_err(|_| ObstacleId::WorkspaceDisk)
+            }
+        }
+    }
+
+    /// The full evaluation under a law other than the paper's: its command
+    /// and potential, with the field's sensing-zone facts for events and
+    /// clearance.
+    fn evaluate_other(&self, other: &OtherLaw, x: Vec2) -> Evaluation<Vec2> {
+        let field = self.field.accumulate_full(x, self.target);
+        let (steering, inside) = match self.steer(other, x) {
+            Ok(steering) => (steering, None),
+            Err(id) => (
+                Steering {
+                    velocity: Vec2::zeros(),
+                    potential: f64::NAN,
+                },
+                Some(id),
+            ),
+        };
+        let inside = match other {
+            OtherLaw::Cbf(_) => {
+                first_inside(self.field.shapes(), x, -CBF_COLLISION_DEPTH).map(ObstacleId::Ellipse)
+            }
+            _ => inside,
+        };
+        Evaluation {
+            rate: steering.velocity,
+            velocity: steering.velocity,
+            potential: steering.potential,
+            paper_sum: None,
+            lyapunov_rate: (x - self.target).dot(&steering.velocity),
+            inside,
+            min_r: field.detail.min_r,
+            nearest: field.detail.nearest.map(ObstacleId::Ellipse),
+            zones: field.detail.zones,
         }
     }
 
@@ -61,11 +179,19 @@ impl System for PointMassSystem {
     }
 
     fn potential(&self) -> Potential {
-        Potential::Lyapunov
+        match self.other_law {
+            None => Potential::Lyapunov,
+            Some(OtherLaw::Apf(..)) => Potential::ApfPotential,
+            Some(OtherLaw::Cbf(_)) => Potential::LyapunovUnpromised,
+            Some(OtherLaw::Navigation(..)) => Potential::NavigationFunction,
+        }
     }
 
     #[inline(always)]
     fn rate(&self, y: &Vec2) -> Result<Vec2, ObstacleId> {
+        if let Some(other) = &self.other_law {
+            return self.steer(other, *y).map(|steering| steering.velocity);
+        }
         let field = self.field.accumulate(*y, self.target);
         match field.inside {
             Some(l) => Err(ObstacleId::Ellipse(l)),
@@ -75,6 +201,9 @@ impl System for PointMassSystem {
 
     #[inline(always)]
     fn evaluate(&self, y: &Vec2) -> Evaluation<Vec2> {
+        if let Some(other) = &self.other_law {
+            return self.evaluate_other(other, *y);
+        }
         let field = self.field.accumulate_full(*y, self.target);
         let velocity = law::velocity(*y, self.target, self.gain, field.sum);
         Evaluation {
@@ -117,4 +246,9 @@ impl System for PointMassSystem {
             ObstacleId::Link | ObstacleId::MaxExtension | ObstacleId::WorkspaceDisk => None,
         }
     }
+}
+
+/// The first obstacle (lowest index) with `R_l(x) ≤ depth`.
+fn first_inside(shapes: &[EllipseShape], x: Vec2, depth: f64) -> Option<usize> {
+    shapes.iter().position(|shape| shape.body_value(x) <= depth)
 }
