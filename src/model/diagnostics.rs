@@ -546,6 +546,15 @@ pub(super) fn unknown_solver_method(span: Span, method: &str, known: &[&str]) ->
     )
 }
 
+pub(super) fn unknown_law(span: Span, law: &str, known: &[&str]) -> Diagnostic {
+    Diagnostic::error("navsim::unknown_law", format!("unknown law `{law}`"))
+        .label(span, "unknown law")
+        .help(
+            did_you_mean(law, known.iter().copied())
+                .unwrap_or_else(|| format!("write one of {}", quoted_list(known))),
+        )
+}
+
 /// `robot { … }` or `solver { … }` without the word that picks its kind.
 pub(super) fn missing_block_kind(span: Span, block: &str, known: &[&str]) -> Diagnostic {
     Diagnostic::error(
@@ -730,6 +739,48 @@ pub(super) fn wrong_type(span: Span, expected: &str, found: &str, context: &str)
     } else {
         "write a pair, e.g. `(1.5, 2)`".to_owned()
     })
+}
+
+/// A string inside an expression, where only a whole property value may be one.
+pub(super) fn misplaced_string(span: Span) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::misplaced_string",
+        "a string can only be a whole property value, not part of an expression",
+    )
+    .label(span, "a string here")
+    .help("strings name a choice, as in `turn = \"gradient\"`; write numbers and pairs without quotes")
+}
+
+/// `words` as the docs and messages show them: `"centre"` or `"gradient"`.
+pub(super) fn quoted_words(words: &[&str]) -> String {
+    let quoted: Vec<String> = words.iter().map(|w| format!("\"{w}\"")).collect();
+    let refs: Vec<&str> = quoted.iter().map(String::as_str).collect();
+    quoted_list(&refs)
+}
+
+pub(super) fn unknown_choice(span: Span, property: &str, word: &str, words: &[&str]) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::unknown_choice",
+        format!("`{property}` can't be \"{word}\""),
+    )
+    .label(span, "unknown choice")
+    .help(match closest(word, words.iter().copied()) {
+        Some(close) => format!("did you mean `\"{close}\"`?"),
+        None => format!("write one of {}", quoted_words(words)),
+    })
+}
+
+/// A number or pair given to a property that takes one of `words`.
+pub(super) fn not_a_choice(span: Span, property: &str, words: &[&str], found: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::wrong_type",
+        format!("`{property}` must be one of {}, not {found}", quoted_words(words)),
+    )
+    .label(span, format!("this is {found}"))
+    .help(format!(
+        "write the word in double quotes, e.g. `{property} = \"{}\"`",
+        words[0]
+    ))
 }
 
 pub(super) fn invalid_operands(op_span: Span, op: &str, left: &str, right: &str) -> Diagnostic {
@@ -1024,6 +1075,29 @@ pub(super) fn beyond_reach(
         "raise `max_extension` above {} or move the {which}",
         short(needed)
     ))
+}
+
+/// A law other than the paper's for an RP arm, labelled at the law (in the
+/// file or in the `--law` text); the note shows the robot.
+pub(super) fn law_on_rp_arm(law: Span, name: &str, robot: Span) -> Diagnostic {
+    let problem = Diagnostic::error(
+        "navsim::law_on_rp_arm",
+        format!("an `rp_arm` robot can't run the `{name}` law"),
+    )
+    .label(law, "not the paper's law")
+    .help("the RP arm runs the paper's law (either `turn`): write `law paper { … }` or leave the law out");
+    let note = file_note(robot, "the robot is an RP arm", "this robot");
+    with_note(problem, note)
+}
+
+/// `--set law.…` beside `--law`, which replaces the law it would change.
+pub(super) fn law_override_beside_law(span: Span, path: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::override_not_applicable",
+        format!("`--set {path}` changes the file's law, which `--law` replaces"),
+    )
+    .label(span, "has no effect with `--law`")
+    .help("give the parameter in the law itself, e.g. `--law 'apf { eta = 2 }'`")
 }
 
 // -------------------------------------------------------------- warnings --

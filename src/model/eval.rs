@@ -1,6 +1,9 @@
 //! Constant evaluation of expressions.
 //!
-//! Values are numbers or pairs. Angles become radians here (`30deg`), names
+//! Values are numbers or pairs, and the words a choice property takes
+//! (`turn = "gradient"`), which only a whole property value can be
+//! (`properties.rs` reads them; a string anywhere else in an expression is
+//! an error here). Angles become radians here (`30deg`), names
 //! resolve through a [`Scope`] of `let`, `for` and `sweep` bindings, and the
 //! result is checked finite wherever it is used (see `lower.rs`).
 
@@ -12,6 +15,8 @@ use crate::syntax::ast::{AngleUnit, BinaryOp, Expr, ExprKind};
 pub enum Value {
     Number(f64),
     Pair(f64, f64),
+    /// One of the words of a [`super::schema::ValueType::Choice`].
+    Choice(&'static str),
 }
 
 impl Value {
@@ -19,18 +24,22 @@ impl Value {
         match self {
             Value::Number(_) => "a number",
             Value::Pair(..) => "a pair",
+            Value::Choice(_) => "a string",
         }
     }
     pub fn is_finite(&self) -> bool {
         match *self {
             Value::Number(x) => x.is_finite(),
             Value::Pair(x, y) => x.is_finite() && y.is_finite(),
+            Value::Choice(_) => true,
         }
     }
-    /// The first non-finite component, for the message.
+    /// The first non-finite component, for the message (NaN for a word,
+    /// which has no components and is always finite).
     pub fn non_finite_component(&self) -> f64 {
         match *self {
             Value::Number(x) => x,
+            Value::Choice(_) => f64::NAN,
             Value::Pair(x, y) => {
                 if x.is_finite() {
                     y
@@ -135,7 +144,11 @@ pub(super) fn evaluate(expr: &Expr, scope: &Scope) -> Result<Value, Diagnostic> 
         ExprKind::Negate(inner) => Ok(match evaluate(inner, scope)? {
             Value::Number(x) => Value::Number(-x),
             Value::Pair(x, y) => Value::Pair(-x, -y),
+            Value::Choice(_) => return Err(diag::misplaced_string(inner.span)),
         }),
+        // A whole property value is read before it gets here
+        // (`properties::evaluate`): a string here is inside an expression.
+        ExprKind::Text(_) => Err(diag::misplaced_string(expr.span)),
         ExprKind::Chain { first, rest } => {
             let mut acc = evaluate(first, scope)?;
             for link in rest {
@@ -182,7 +195,10 @@ fn collect_units(expr: &Expr, units: &mut Vec<(AngleUnit, Span)>) {
             let start = expr.span.end.saturating_sub(3).max(expr.span.start);
             units.push((*unit, Span::new(start, expr.span.end)));
         }
-        ExprKind::Number { unit: None, .. } | ExprKind::Variable(_) | ExprKind::Call(_) => {}
+        ExprKind::Number { unit: None, .. }
+        | ExprKind::Variable(_)
+        | ExprKind::Text(_)
+        | ExprKind::Call(_) => {}
         ExprKind::Pair(x, y) => {
             collect_units(x, units);
             collect_units(y, units);
@@ -355,6 +371,17 @@ mod tests {
             eval("(1, 2) * (1, 1)").map_err(|d| d.code),
             Err("navsim::invalid_operands")
         );
+    }
+
+    #[test]
+    fn a_string_inside_an_expression_is_an_error_at_the_string() {
+        for text in ["\"a\" + 1", "-\"a\"", "(\"a\", 1)", "sqrt(\"a\")", "\"a\""] {
+            let error = eval(text).expect_err(text);
+            assert_eq!(error.code, "navsim::misplaced_string", "{text}");
+            let span = error.primary_span();
+            let source = format!("let x = {text}");
+            assert_eq!(&source[span.start..span.end], "\"a\"", "{text}");
+        }
     }
 
     #[test]

@@ -9,7 +9,9 @@
 //! - [`compile`]`(name, bytes)` and [`compile_with`]`(name, bytes,
 //!   &options)` give a [`Compiled`] (the [`ScenarioFile`] and its warnings)
 //!   or the file's errors as [`Diagnostics`];
-//! - [`CompileOptions::with_overrides`] reads `--set NAME=VALUE` strings;
+//! - [`CompileOptions::with_overrides`] reads `--set NAME=VALUE` strings,
+//!   [`CompileOptions::with_law`] a `--law SPEC` ([`parse_law`] reads one
+//!   alone);
 //! - [`schema`] is the table of every block and property (type, unit,
 //!   range, default, doc) that lowering, `--set` and the docs read;
 //! - [`render_plain`] renders diagnostics as fixed-width text without
@@ -25,6 +27,7 @@ mod collate;
 mod diagnostics;
 mod eval;
 mod geometry;
+mod law_spec;
 mod lower;
 mod overrides;
 mod properties;
@@ -40,6 +43,7 @@ use std::sync::Arc;
 pub use diagnostics::{Diagnostic, Diagnostics};
 pub use eval::Value;
 pub use geometry::{ellipses_overlap, Ellipse};
+pub use law_spec::{parse_law, LAW_SOURCE_NAME};
 pub use lower::{MAX_LOOP_ITERATIONS, MAX_OBSTACLES, MAX_UNROLLED_ITEMS};
 pub use overrides::{CompileOptions, Override, OVERRIDES_SOURCE_NAME};
 pub use render::{eprint_diagnostics, render_plain};
@@ -94,18 +98,20 @@ pub fn compile_with(
         }
     };
     options.check(&file)?;
-    let mut found = Vec::new();
-    let mut override_problems = Vec::new();
-    let scenarios = scenarios(
-        &file,
-        text.trim_end().len(),
-        options,
-        &mut found,
-        &mut override_problems,
-    );
-    if !override_problems.is_empty() {
-        overrides::notes_in_file(&mut override_problems, name, &text);
-        return Err(options.diagnostics(override_problems));
+    let mut found = Found::default();
+    let scenarios = scenarios(&file, text.trim_end().len(), options, &mut found);
+    let Found {
+        in_file: found,
+        mut in_overrides,
+        mut in_law,
+    } = found;
+    if !in_overrides.is_empty() {
+        overrides::notes_in_file(&mut in_overrides, name, &text);
+        return Err(options.diagnostics(in_overrides));
+    }
+    if !in_law.is_empty() {
+        overrides::notes_in_file(&mut in_law, name, &text);
+        return Err(options.law_diagnostics(in_law));
     }
     let (errors, warnings): (Vec<Diagnostic>, Vec<Diagnostic>) =
         found.into_iter().partition(Diagnostic::is_error);
@@ -119,13 +125,27 @@ pub fn compile_with(
     })
 }
 
+/// What compiling a file found, by the text it points into.
+#[derive(Default)]
+struct Found {
+    in_file: Vec<Diagnostic>,
+    /// A `--set` that does not fit the file.
+    in_overrides: Vec<Diagnostic>,
+    /// A `--law` that does not fit a scenario's robot.
+    in_law: Vec<Diagnostic>,
+}
+
 fn scenarios(
     file: &ast::File,
     end_of_text: usize,
     options: &CompileOptions,
-    found: &mut Vec<Diagnostic>,
-    override_problems: &mut Vec<Diagnostic>,
+    all_found: &mut Found,
 ) -> Vec<Scenario> {
+    let Found {
+        in_file: found,
+        in_overrides: override_problems,
+        in_law: law_problems,
+    } = all_found;
     lower::duplicate_names(file, found);
     let file_scope = lower::file_scope(file, options, found);
     let decls: Vec<&ast::ScenarioDecl> = file
@@ -159,6 +179,12 @@ fn scenarios(
                 continue;
             };
             replaced.push((instance.clone(), lowered.replaced.clone()));
+            if let Some((problem, origin)) = validate::law_on_robot(&lowered) {
+                match origin {
+                    lower::LawOrigin::CommandLine(_) => law_problems.push(problem),
+                    _ => found.push(problem),
+                }
+            }
             let mut report = |d| found.push(d);
             let Some(workspace) = validate::check(&lowered, &mut report) else {
                 continue;
@@ -172,7 +198,7 @@ fn scenarios(
                 obstacles: lowered.obstacles,
                 workspace,
                 solver: lowered.solver,
-                law: Law::default(),
+                law: lowered.law,
                 span: decl.span,
             });
         }

@@ -18,7 +18,8 @@ use super::diagnostics::{self as diag, Diagnostic, Diagnostics, OwnSource};
 use super::eval::{self, Scope, Value};
 use super::properties;
 use super::schema;
-use super::Span;
+use super::law_spec::{parse_law, LAW_SOURCE_NAME};
+use super::{Law, Span};
 use crate::syntax::{self, ast};
 
 /// One `NAME=VALUE`.
@@ -48,6 +49,15 @@ pub struct CompileOptions {
     /// The overrides as one line of text (`d_max=2 solver.dt=1e-3`), the
     /// source their diagnostics point into.
     overrides_text: Arc<str>,
+    /// `--law SPEC`: the law every scenario runs instead of its own.
+    law: Option<LawChoice>,
+}
+
+/// A `--law` and its text, the source its diagnostics point into.
+#[derive(Debug, Clone, PartialEq)]
+struct LawChoice {
+    law: Law,
+    text: Arc<str>,
 }
 
 /// The name diagnostics about overrides give their source.
@@ -74,6 +84,7 @@ impl CompileOptions {
         let options = CompileOptions {
             overrides,
             overrides_text: text,
+            law: None,
         };
         if !problems.is_empty() {
             return Err(options.diagnostics(problems));
@@ -83,6 +94,42 @@ impl CompileOptions {
 
     pub fn overrides(&self) -> &[Override] {
         &self.overrides
+    }
+
+    /// These options with `spec` (a `law` block without its keyword, as
+    /// given to `--law`) replacing the law of every scenario. A spec that
+    /// is not a law comes back as diagnostics in its own text (source
+    /// `--law`, see [`parse_law`]); a `--set law.…`, which would change
+    /// the law `spec` replaces, as a diagnostic in the `--set` text.
+    pub fn with_law(self, spec: &str) -> Result<Self, Diagnostics> {
+        let law = parse_law(spec)?;
+        let shadowed: Vec<Diagnostic> = self
+            .overrides
+            .iter()
+            .filter(|o| o.name.starts_with("law."))
+            .map(|o| diag::law_override_beside_law(o.span(), &o.name))
+            .collect();
+        if !shadowed.is_empty() {
+            return Err(self.diagnostics(shadowed));
+        }
+        let text = Arc::from(spec);
+        Ok(CompileOptions {
+            law: Some(LawChoice { law, text }),
+            ..self
+        })
+    }
+
+    /// The `--law` law and the span of its whole text, if one was given.
+    pub(super) fn law(&self) -> Option<(Law, Span)> {
+        self.law
+            .as_ref()
+            .map(|choice| (choice.law, Span::new(0, choice.text.len())))
+    }
+
+    /// `items`, pointing into the `--law` text, as one set.
+    pub(super) fn law_diagnostics(&self, items: Vec<Diagnostic>) -> Diagnostics {
+        let text = self.law.as_ref().map_or_else(|| Arc::from(""), |c| c.text.clone());
+        Diagnostics::new(LAW_SOURCE_NAME, text, items)
     }
 
     /// `items`, pointing into the overrides' text, as one set.
@@ -107,7 +154,7 @@ impl CompileOptions {
     pub(super) fn sweep_override(&self, name: &str) -> Option<f64> {
         match self.find(name)?.value {
             Value::Number(x) => Some(x),
-            Value::Pair(..) => None,
+            Value::Pair(..) | Value::Choice(_) => None,
         }
     }
 
@@ -149,7 +196,7 @@ impl CompileOptions {
                     continue;
                 }
                 if swept.contains(&o.name) {
-                    if let Value::Pair(..) = o.value {
+                    if !matches!(o.value, Value::Number(_)) {
                         problems.push(diag::swept_override_is_not_a_number(
                             o.value_span,
                             &o.name,
@@ -246,11 +293,15 @@ fn parse_one(set: &str, offset: usize) -> Result<Override, Diagnostic> {
     let name_start = offset + (written_name.len() - written_name.trim_start().len());
     let value_offset = offset + equals + 1;
     let value_span = Span::new(value_offset, value_offset + value_text.len());
+    let name_span = Span::new(name_start, name_start + name.len());
     // Every label of the syntax error (the fault, "opened here", a hint's
     // place) is moved from the value text to its place on the command line.
     let expr = syntax::parse_expression(value_text)
         .map_err(|e| shift(super::syntax_diagnostic(&e, e.span), value_offset))?;
-    let value = eval::evaluate(&expr, &Scope::default()).map_err(|d| shift(d, value_offset))?;
+    let value = match &expr.kind {
+        ast::ExprKind::Text(word) => word_override(name, name_span, word, value_span)?,
+        _ => eval::evaluate(&expr, &Scope::default()).map_err(|d| shift(d, value_offset))?,
+    };
     if !value.is_finite() {
         return Err(diag::non_finite(value_span, value.non_finite_component()));
     }
@@ -258,9 +309,29 @@ fn parse_one(set: &str, offset: usize) -> Result<Override, Diagnostic> {
         name: name.to_owned(),
         value,
         expr,
-        name_span: Span::new(name_start, name_start + name.len()),
+        name_span,
         value_span,
     })
+}
+
+/// A word given to `--set NAME`: one of the choices of the property `NAME`
+/// reaches (`law.turn="gradient"`).
+fn word_override(
+    name: &str,
+    name_span: Span,
+    word: &str,
+    span: Span,
+) -> Result<Value, Diagnostic> {
+    let targets = schema::overridden(name);
+    let Some((_, first)) = targets.first() else {
+        return Err(diag::unknown_override(name_span, name, &schema::override_paths()));
+    };
+    let spec = targets
+        .iter()
+        .map(|(_, spec)| *spec)
+        .find(|spec| matches!(spec.value_type, schema::ValueType::Choice(_)))
+        .unwrap_or(first);
+    properties::choice(spec, word, span)
 }
 
 fn shift_span(span: Span, offset: usize) -> Span {

@@ -6,7 +6,7 @@ use super::diagnostics::{self as diag, Diagnostic};
 use super::eval::{self, Scope, Value};
 use super::schema::{self, DefaultValue, Unit, ValueType};
 use super::Span;
-use crate::syntax::ast::{AngleUnit, Block, Expr, Item};
+use crate::syntax::ast::{AngleUnit, Block, Expr, ExprKind, Item};
 
 /// A property as written: its value (absent when evaluating it failed and
 /// was reported), the span of the value and of the whole `name = value`.
@@ -167,7 +167,7 @@ impl<'b> Properties<'b> {
     fn unwritten(&self, name: &str, report: &mut dyn FnMut(Diagnostic)) -> Result<Option<f64>, ()> {
         match self.schema.properties[self.index(name)].default {
             DefaultValue::Value(x) => Ok(Some(x)),
-            DefaultValue::Absent { .. } => Ok(None),
+            DefaultValue::Absent { .. } | DefaultValue::Word(_) => Ok(None),
             DefaultValue::Required { example } => {
                 if !self.suggested.contains(&name) {
                     report(diag::missing_property(
@@ -192,7 +192,7 @@ impl<'b> Properties<'b> {
         match self.checked(name, report)? {
             Some(Value::Number(x)) => Ok(Some(x)),
             // The schema's type was checked: a number property holds a number.
-            Some(Value::Pair(..)) => Err(()),
+            Some(Value::Pair(..) | Value::Choice(_)) => Err(()),
             None => self.unwritten(name, report),
         }
     }
@@ -214,8 +214,24 @@ impl<'b> Properties<'b> {
     ) -> Result<(f64, f64), ()> {
         match self.checked(name, report)? {
             Some(Value::Pair(x, y)) => Ok((x, y)),
-            Some(Value::Number(_)) => Err(()),
+            Some(Value::Number(_) | Value::Choice(_)) => Err(()),
             None => self.unwritten(name, report).and(Err(())),
+        }
+    }
+
+    /// A choice property: the word as written, else its default.
+    pub(super) fn word(
+        &self,
+        name: &str,
+        report: &mut dyn FnMut(Diagnostic),
+    ) -> Result<&'static str, ()> {
+        match self.checked(name, report)? {
+            Some(Value::Choice(word)) => Ok(word),
+            Some(Value::Number(_) | Value::Pair(..)) => Err(()),
+            None => match self.schema.properties[self.index(name)].default {
+                DefaultValue::Word(word) => Ok(word),
+                _ => self.unwritten(name, report).and(Err(())),
+            },
         }
     }
 }
@@ -232,6 +248,16 @@ pub(super) fn check_value(
     let (components, count) = match (spec.value_type, value) {
         (ValueType::Number, Value::Number(x)) => ([x, x], 1),
         (ValueType::Pair, Value::Pair(x, y)) => ([x, y], 2),
+        // Words are resolved against the choices where they are read.
+        (ValueType::Choice(_), Value::Choice(_)) => return Ok(()),
+        (ValueType::Choice(words), found) => {
+            return Err(diag::not_a_choice(
+                span,
+                spec.name,
+                words,
+                found.type_name(),
+            ))
+        }
         (expected, found) => {
             return Err(diag::wrong_type(
                 span,
@@ -244,7 +270,7 @@ pub(super) fn check_value(
     match components[..count].iter().find(|&&x| !spec.range.admits(x)) {
         Some(&x) => {
             let what = match spec.value_type {
-                ValueType::Number => format!("`{}`", spec.name),
+                ValueType::Number | ValueType::Choice(_) => format!("`{}`", spec.name),
                 ValueType::Pair => format!("each component of `{}`", spec.name),
             };
             Err(diag::out_of_range(
@@ -258,6 +284,23 @@ pub(super) fn check_value(
     }
 }
 
+/// The word `word`, written at `span`, as the value of `spec`: one of its
+/// choices, or a diagnostic (`did you mean`, or a property that takes no word).
+pub(super) fn choice(spec: &schema::Property, word: &str, span: Span) -> Result<Value, Diagnostic> {
+    let ValueType::Choice(words) = spec.value_type else {
+        return Err(diag::wrong_type(
+            span,
+            spec.value_type.name(),
+            "a string",
+            &format!("`{}`", spec.name),
+        ));
+    };
+    match words.iter().find(|w| **w == word) {
+        Some(known) => Ok(Value::Choice(known)),
+        None => Err(diag::unknown_choice(span, spec.name, word, words)),
+    }
+}
+
 /// Evaluates a property's value and checks the units written in it against
 /// the property's quantity (`deg` only on angles; a bare angle above 2π is
 /// most likely meant in degrees). `None` when something was reported.
@@ -267,6 +310,10 @@ pub(super) fn evaluate(
     scope: &Scope,
     report: &mut dyn FnMut(Diagnostic),
 ) -> Option<Value> {
+    // A string is a value only here, as the whole of it.
+    if let ExprKind::Text(word) = &expr.kind {
+        return choice(spec, word, expr.span).map_err(report).ok();
+    }
     let value = match eval::finite(expr, scope) {
         Ok(value) => value,
         Err(d) => {

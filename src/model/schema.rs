@@ -11,13 +11,16 @@
 
 use std::fmt::Write as _;
 
-use super::SolverSettings;
+use super::diagnostics::quoted_words;
+use super::{Law, SolverSettings};
 
 /// What a property's value is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ValueType {
     Number,
     Pair,
+    /// One of these words, written in double quotes: `turn = "gradient"`.
+    Choice(&'static [&'static str]),
 }
 
 impl ValueType {
@@ -26,6 +29,15 @@ impl ValueType {
         match self {
             ValueType::Number => "a number",
             ValueType::Pair => "a pair",
+            ValueType::Choice(_) => "a string",
+        }
+    }
+
+    /// How the docs write the type: `number`, or the words of a choice.
+    fn describe(self) -> String {
+        match self {
+            ValueType::Choice(words) => quoted_words(words),
+            other => other.name().trim_start_matches("a ").to_owned(),
         }
     }
 }
@@ -113,6 +125,8 @@ pub enum DefaultValue {
         example: &'static str,
     },
     Value(f64),
+    /// The default word of a choice.
+    Word(&'static str),
     /// Absent is meaningful; `meaning` says what it means ("no limit").
     Absent {
         meaning: &'static str,
@@ -217,10 +231,10 @@ const fn property(
     }
 }
 
-use DefaultValue::{Absent, Required, Value};
+use DefaultValue::{Absent, Required, Value, Word};
 use Range::{Any, NonNegative, ObstacleSize, Positive};
 use Unit::{Angle, Length, Speed, Time};
-use ValueType::{Number, Pair};
+use ValueType::{Choice, Number, Pair};
 
 // The table is kept one property a line, so that it reads as a table.
 #[rustfmt::skip]
@@ -231,6 +245,8 @@ const T_MAX: Property = property("t_max", Number, Time, Positive, Value(SolverSe
 const TOLERANCE: Property = property("tolerance", Number, Length, Positive, Value(SolverSettings::DEFAULT_TOLERANCE), "the distance from the target centre that counts as converged");
 #[rustfmt::skip]
 const OBSTACLE_CENTER: Property = property("center", Pair, Length, Any, Required { example: "(0, 0)" }, "the obstacle's centre");
+/// The words of the paper law's `turn`, as [`super::Turn::name`] spells them.
+pub const TURNS: &[&str] = &["centre", "gradient"];
 #[rustfmt::skip]
 const OBSTACLE_D_MAX: Property = property("d_max", Number, Length, Positive, Absent { meaning: "the scenario's" }, "this obstacle's own sensing margin");
 
@@ -343,6 +359,47 @@ pub const BLOCKS: &[Block] = &[
             TOLERANCE,
         ],
     },
+    Block {
+        kind: "law",
+        argument: Argument::Variant("paper"),
+        overridable: true,
+        doc: "The paper's law, eq. (2)–(5); the default: a scenario without a `law` block runs \
+              `law paper {}`. The only law an `rp_arm` robot runs.",
+        properties: &[
+            property("turn", Choice(TURNS), Unit::None, Any, Word("centre"), "how `β_l` picks the side to turn to: `\"centre\"` from `(x − o_l) × (e − x)` (the paper), `\"gradient\"` from `∇R_l × (e − x)`"),
+        ],
+    },
+    Block {
+        kind: "law",
+        argument: Argument::Variant("apf"),
+        overridable: true,
+        doc: "Khatib's artificial potential field (1986): the nominal velocity plus a repulsion \
+              from every obstacle nearer than `rho0`.",
+        properties: &[
+            property("eta", Number, Unit::None, Positive, Value(Law::DEFAULT_ETA), "the repulsive gain `η`"),
+            property("rho0", Number, Length, Positive, Absent { meaning: "each obstacle's `d_max`" }, "the influence distance `ρ0` from an obstacle's boundary"),
+        ],
+    },
+    Block {
+        kind: "law",
+        argument: Argument::Variant("cbf"),
+        overridable: true,
+        doc: "A control-barrier-function safety filter (Ames et al. 2017): the velocity nearest \
+              the nominal one that keeps every `R_l` from falling faster than `γ R_l`.",
+        properties: &[
+            property("gamma", Number, Unit::None, Positive, Value(Law::DEFAULT_GAMMA), "the class-K gain `γ`, per unit of time"),
+        ],
+    },
+    Block {
+        kind: "law",
+        argument: Argument::Variant("navigation"),
+        overridable: true,
+        doc: "The Rimon–Koditschek navigation function (1992) followed downhill at the paper's \
+              speed profile.",
+        properties: &[
+            property("kappa", Number, Unit::None, Positive, Value(Law::DEFAULT_KAPPA), "the exponent `κ`; larger values make the function a navigation function on more fields"),
+        ],
+    },
 ];
 
 /// Every block, in table order (the public way in for tools).
@@ -429,7 +486,7 @@ pub fn markdown() -> String {
                 out,
                 "| `{}` | {} | {} | {} | {} | {} |",
                 p.name,
-                p.value_type.name().trim_start_matches("a "),
+                p.value_type.describe(),
                 p.unit.name(),
                 p.range.describe(),
                 describe_default(p.default),
@@ -445,6 +502,7 @@ fn describe_default(default: DefaultValue) -> String {
     match default {
         Required { .. } => "required".to_owned(),
         Value(x) => format!("{x}"),
+        Word(word) => format!("`\"{word}\"`"),
         Absent { meaning } => meaning.to_owned(),
     }
 }
@@ -478,12 +536,15 @@ mod tests {
     fn defaults_are_in_range_and_agree_with_the_solver_settings() {
         for block in BLOCKS {
             for p in block.properties {
-                if let Value(x) = p.default {
-                    assert!(
+                match (p.default, p.value_type) {
+                    (Value(x), _) => assert!(
                         p.range.admits(x) || x == 0.0 && p.range == Range::Any,
                         "{}",
                         p.name
-                    );
+                    ),
+                    (Word(word), Choice(words)) => assert!(words.contains(&word), "{}", p.name),
+                    (Word(_), _) => panic!("{}: a word default on a property that takes none", p.name),
+                    _ => {}
                 }
             }
         }
@@ -499,6 +560,14 @@ mod tests {
         for (name, value) in [("dt", dt), ("t_max", t_max), ("tolerance", tolerance)] {
             assert_eq!(rk4.property(name).map(|p| p.default), Some(Value(value)));
         }
+    }
+
+    #[test]
+    fn the_turn_words_are_the_names_of_the_turn_rules() {
+        use super::super::Turn;
+        let names: Vec<&str> = [Turn::Centre, Turn::Gradient].map(Turn::name).to_vec();
+        assert_eq!(TURNS, names.as_slice());
+        assert_eq!(TURNS[0], Turn::default().name());
     }
 
     #[test]

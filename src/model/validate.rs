@@ -8,8 +8,8 @@
 
 use super::diagnostics::{self as diag, Diagnostic};
 use super::geometry::{self, Ellipse};
-use super::lower::Lowered;
-use super::{Robot, SolverSettings, Vec2, Workspace};
+use super::lower::{LawOrigin, Lowered};
+use super::{Law, Robot, SolverSettings, Vec2, Workspace};
 
 /// At most this many overlapping pairs are reported one by one; the rest
 /// are counted in one more warning.
@@ -97,6 +97,23 @@ pub(super) fn check(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) -> O
         None => default_workspace(scenario),
     };
     Some(workspace)
+}
+
+/// A law other than the paper's on an RP arm, whose joint dynamics run
+/// only the paper's law: the error, at the law's origin (the `law` block,
+/// or the `--law` text), and that origin.
+pub(super) fn law_on_robot(scenario: &Lowered) -> Option<(Diagnostic, LawOrigin)> {
+    let (Robot::RpArm(_), law) = (&scenario.robot, scenario.law) else {
+        return None;
+    };
+    let span = match scenario.law_origin {
+        _ if matches!(law, Law::Paper { .. }) => return None,
+        LawOrigin::Written(span) | LawOrigin::CommandLine(span) => span,
+        // The default is the paper's law.
+        LawOrigin::Default => return None,
+    };
+    let problem = diag::law_on_rp_arm(span, law.name(), scenario.robot_header);
+    Some((problem, scenario.law_origin))
 }
 
 fn warn_overlaps(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) {

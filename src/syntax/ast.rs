@@ -185,6 +185,10 @@ pub enum ExprKind {
         unit: Option<AngleUnit>,
     },
     Variable(String),
+    /// A double-quoted word (`"gradient"`, the quotes not included): valid
+    /// only as the whole value of a property that takes a choice of words,
+    /// which the model checks.
+    Text(String),
     /// Boxed, so that an expression is half the size: calls are rare.
     Call(Box<Call>),
     Pair(Box<Expr>, Box<Expr>),
@@ -200,6 +204,15 @@ pub enum ExprKind {
         base: Box<Expr>,
         exponents: Vec<Exponent>,
     },
+}
+
+/// A block written without its kind word, as `--law` takes it: `apf`,
+/// `apf { eta = 2 }`. `body` is `None` when only the variant is written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VariantSpec {
+    pub variant: Ident,
+    pub body: Option<Body>,
+    pub span: Span,
 }
 
 /// `function(arguments…)`.

@@ -301,6 +301,8 @@ fn human_name(rule: Rule) -> Option<&'static str> {
         Rule::name => "a name",
         Rule::string | Rule::quote => "a label in double quotes",
         Rule::expr
+        | Rule::text
+        | Rule::text_quote
         | Rule::call
         | Rule::variable
         | Rule::parenthesised

@@ -121,6 +121,13 @@ pub fn parse_expression(source: &str) -> Result<ast::Expr, SyntaxError> {
     parse_rule(source, Rule::standalone_expr, parser::standalone_expr)
 }
 
+/// Parses a block without its kind word (the text of a `--law`): the
+/// variant, then optionally its body.
+pub fn parse_variant_spec(source: &str) -> Result<ast::VariantSpec, SyntaxError> {
+    bound_nesting(source)?;
+    parse_rule(source, Rule::standalone_variant, parser::standalone_variant)
+}
+
 /// Parses `source` (nesting already bounded) as `rule` and builds the tree
 /// with `build`, or explains why it does not parse.
 fn parse_rule<T>(

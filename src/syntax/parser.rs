@@ -49,6 +49,7 @@ fn is_punctuation(rule: Rule) -> bool {
             | Rule::comma
             | Rule::range_dots
             | Rule::quote
+            | Rule::text_quote
             | Rule::closing_quote
             | Rule::EOI
     )
@@ -68,6 +69,18 @@ pub(super) fn file(pair: Pair<'_, Rule>) -> File {
 pub(super) fn standalone_expr(pair: Pair<'_, Rule>) -> Expr {
     let mut inner = meaningful(pair);
     expr(next_of(&mut inner, "standalone_expr"))
+}
+
+pub(super) fn standalone_variant(pair: Pair<'_, Rule>) -> VariantSpec {
+    let span = span_of(&pair);
+    let mut inner = meaningful(pair);
+    let variant = ident(next_of(&mut inner, "standalone_variant"));
+    let body = inner.next().map(body);
+    VariantSpec {
+        span: Span::new(span.start, body.as_ref().map_or(variant.span.end, |_| span.end)),
+        variant,
+        body,
+    }
 }
 
 fn ident(pair: Pair<'_, Rule>) -> Ident {
@@ -252,6 +265,7 @@ fn atom(pair: Pair<'_, Rule>) -> Expr {
     let kind = match pair.as_rule() {
         Rule::number => expression::number(pair.as_str()),
         Rule::variable => ExprKind::Variable(pair.as_str().to_owned()),
+        Rule::text => ExprKind::Text(label(pair).text),
         Rule::call => {
             let mut inner = meaningful(pair);
             let function = ident(next_of(&mut inner, "call"));

@@ -344,11 +344,18 @@ impl<'s> Reader<'s> {
         })
     }
 
-    /// `atom`: a number, call, variable or bracket.
+    /// `atom`: a number, string, call, variable or bracket.
     fn atom(&mut self) -> Option<Expr> {
         match self.peek()? {
             b'0'..=b'9' => self.number(),
             b'(' => self.parenthesised(),
+            b'"' => {
+                let label = self.label()?;
+                Some(Expr {
+                    kind: ExprKind::Text(label.text),
+                    span: label.span,
+                })
+            }
             _ => {
                 let name = self.name()?;
                 if self.peek() != Some(b'(') {
@@ -520,12 +527,16 @@ mod tests {
     ];
     /// Numerals the grammar only partly takes: the rest must start a new token.
     const TRICKY_NUMBERS: &[&str] = &["2e", "7degx", "1.", "3rad2", "0..2", "4E+"];
+    /// String values, which the model accepts only as a whole property value
+    /// but the grammar takes as any operand.
+    const STRINGS: &[&str] = &["\"gradient\"", "\"\"", "\"a b # c\""];
     const GLUE: &[&str] = &[" ", "\n", "\t", " # c\n", " // c\n", ",", ";", "\r\n"];
 
     fn expr() -> impl Strategy<Value = String> {
         let leaf = prop_oneof![
             16 => prop::sample::select(NUMBERS).prop_map(str::to_owned),
             1 => prop::sample::select(TRICKY_NUMBERS).prop_map(str::to_owned),
+            2 => prop::sample::select(STRINGS).prop_map(str::to_owned),
             16 => prop::sample::select(NAMES).prop_map(str::to_owned),
         ];
         leaf.prop_recursive(4, 24, 3, |inner| {

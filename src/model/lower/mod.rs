@@ -8,6 +8,7 @@
 //! one. Geometry is checked afterwards, in `validate.rs`, on scenarios that
 //! lowered without error.
 
+mod law;
 mod obstacle;
 mod robot;
 mod solver;
@@ -21,7 +22,8 @@ use super::eval::{self, Scope, Value};
 use super::properties::{self, Properties};
 use super::schema;
 use super::{
-    CompileOptions, Obstacle, Robot, SolverSettings, Span, SweepValue, Target, Vec2, Workspace,
+    CompileOptions, Law, Obstacle, Robot, SolverSettings, Span, SweepValue, Target, Vec2,
+    Workspace,
 };
 use crate::syntax::ast::{self, Block, BlockArgument, Body, Ident, Item};
 
@@ -43,6 +45,18 @@ pub(super) struct RobotSpans {
     pub max_extension: Span,
 }
 
+/// Where the law a scenario runs was chosen, for the labels of its
+/// diagnostics.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum LawOrigin {
+    /// No `law` block: the paper's law.
+    Default,
+    /// The `law` block's header.
+    Written(Span),
+    /// `--law`, at this span of its text.
+    CommandLine(Span),
+}
+
 /// A scenario that lowered without error, with the spans validation needs.
 #[derive(Debug, Clone)]
 pub(super) struct Lowered {
@@ -52,6 +66,8 @@ pub(super) struct Lowered {
     pub replaced: Vec<(String, Option<Value>)>,
     pub robot: Robot,
     pub robot_spans: RobotSpans,
+    /// The `robot` block's header.
+    pub robot_header: Span,
     pub target: Target,
     pub target_span: Span,
     pub d_max: f64,
@@ -63,6 +79,8 @@ pub(super) struct Lowered {
     pub solver: SolverSettings,
     /// The `solver` block (the scenario's header when it has none).
     pub solver_span: Span,
+    pub law: Law,
+    pub law_origin: LawOrigin,
 }
 
 /// Something already reported stops the current item; unrolling limits stop
@@ -84,6 +102,7 @@ struct Builder<'a> {
     target: Option<(Option<(Target, Span)>, Span)>,
     workspace: Option<(Option<Workspace>, Span)>,
     solver: Option<(Option<SolverSettings>, Span)>,
+    law: Option<(Option<Law>, Span)>,
     obstacles: Vec<Obstacle>,
     obstacle_headers: Vec<Span>,
     unrolled_items: usize,
@@ -101,24 +120,8 @@ pub(super) fn scenario(
     diagnostics: &mut Vec<Diagnostic>,
     override_problems: &mut Vec<Diagnostic>,
 ) -> Option<Lowered> {
-    let errors_before = diagnostics.len();
     let override_problems_before = override_problems.len();
-    let mut builder = Builder {
-        options,
-        diagnostics,
-        override_problems,
-        replaced: Vec::new(),
-        errors_before,
-        d_max: None,
-        robot: None,
-        target: None,
-        workspace: None,
-        solver: None,
-        obstacles: Vec::new(),
-        obstacle_headers: Vec::new(),
-        unrolled_items: 0,
-        loop_depth: 0,
-    };
+    let mut builder = Builder::new(options, diagnostics, override_problems);
     // A swept name is visible in the whole scenario, wherever its `sweep`
     // stands.
     for swept in sweep_values {
@@ -127,6 +130,56 @@ pub(super) fn scenario(
     let completed = builder.body(&decl.body, scope);
     let lowered = builder.finish(decl, completed.is_ok());
     lowered.filter(|_| override_problems.len() == override_problems_before)
+}
+
+/// The law of a `--law` text, read as a `law` block of that variant (with
+/// no overrides and no names but the constants); `None` when something
+/// was reported into `diagnostics`.
+pub(super) fn standalone_law(spec: &ast::VariantSpec, diagnostics: &mut Vec<Diagnostic>) -> Option<Law> {
+    let variant = &spec.variant;
+    let end = Span::new(spec.span.end, spec.span.end);
+    let block = Block {
+        kind: Ident {
+            text: "law".to_owned(),
+            span: variant.span,
+        },
+        argument: Some(BlockArgument::Word(variant.clone())),
+        body: spec.body.clone().unwrap_or(Body {
+            items: Vec::new(),
+            open: end,
+        }),
+        span: spec.span,
+    };
+    let options = CompileOptions::default();
+    let mut override_problems = Vec::new();
+    let mut builder = Builder::new(&options, diagnostics, &mut override_problems);
+    builder.build(&block, &Scope::default(), law::law)
+}
+
+impl<'a> Builder<'a> {
+    fn new(
+        options: &'a CompileOptions,
+        diagnostics: &'a mut Vec<Diagnostic>,
+        override_problems: &'a mut Vec<Diagnostic>,
+    ) -> Self {
+        Builder {
+            options,
+            errors_before: diagnostics.len(),
+            diagnostics,
+            override_problems,
+            replaced: Vec::new(),
+            d_max: None,
+            robot: None,
+            target: None,
+            workspace: None,
+            solver: None,
+            law: None,
+            obstacles: Vec::new(),
+            obstacle_headers: Vec::new(),
+            unrolled_items: 0,
+            loop_depth: 0,
+        }
+    }
 }
 
 impl Builder<'_> {
@@ -268,7 +321,7 @@ impl Builder<'_> {
                 self.report(d);
                 None
             }
-            (Ok(()), Value::Pair(..)) => None,
+            (Ok(()), Value::Pair(..) | Value::Choice(_)) => None,
         }
     }
 
@@ -301,6 +354,12 @@ impl Builder<'_> {
                 if self.once("solver", self.solver.as_ref().map(|r| r.1), block) {
                     let solver = self.build(block, scope, solver_settings);
                     self.solver = Some((solver, block.header_span()));
+                }
+            }
+            "law" => {
+                if self.once("law", self.law.as_ref().map(|r| r.1), block) {
+                    let law = self.build(block, scope, law::law);
+                    self.law = Some((law, block.header_span()));
                 }
             }
             "ellipse" | "circle" => {
@@ -365,10 +424,10 @@ impl Builder<'_> {
                 schema::block(kind, Some(&word.text))
             }
             Some(BlockArgument::Word(word)) => {
-                self.report(if kind == "robot" {
-                    diag::unknown_robot_kind(word.span, &word.text, &variants)
-                } else {
-                    diag::unknown_solver_method(word.span, &word.text, &variants)
+                self.report(match kind {
+                    "robot" => diag::unknown_robot_kind(word.span, &word.text, &variants),
+                    "law" => diag::unknown_law(word.span, &word.text, &variants),
+                    _ => diag::unknown_solver_method(word.span, &word.text, &variants),
                 });
                 None
             }
@@ -451,6 +510,7 @@ impl Builder<'_> {
     fn finish(mut self, decl: &ast::ScenarioDecl, completed: bool) -> Option<Lowered> {
         let header = Span::new(decl.span.start, decl.name.span.end);
         let name = decl.name.text.as_str();
+        let law_written = self.law.is_some();
         if completed {
             if self.robot.is_none() {
                 self.report(diag::missing_robot(header, name));
@@ -472,8 +532,13 @@ impl Builder<'_> {
                 }
             }
             if self.solver.is_none() {
-                let solver = self.default_solver(header);
+                let solver = self.default_block(header, "solver", "rk4", solver::rk4);
                 self.solver = Some((solver, header));
+            }
+            // `--law` replaces the law, so its default is not read then.
+            if self.law.is_none() && self.options.law().is_none() {
+                let law = self.default_block(header, "law", "paper", law::law);
+                self.law = Some((law, header));
             }
         }
         if self.diagnostics[self.errors_before..]
@@ -482,7 +547,8 @@ impl Builder<'_> {
         {
             return None;
         }
-        let (robot, robot_spans) = self.robot?.0?;
+        let (robot, robot_header) = self.robot?;
+        let (robot, robot_spans) = robot?;
         let (target, target_span) = self.target?.0?;
         let d_max = self.d_max?.0?;
         let workspace = match self.workspace {
@@ -491,10 +557,17 @@ impl Builder<'_> {
         };
         let (solver, solver_span) = self.solver?;
         let solver = solver?;
+        let (law, law_origin) = match (self.options.law(), self.law) {
+            (Some((law, span)), _) => (law, LawOrigin::CommandLine(span)),
+            (None, Some((law, span))) if law_written => (law?, LawOrigin::Written(span)),
+            (None, Some((law, _))) => (law?, LawOrigin::Default),
+            (None, None) => return None,
+        };
         Some(Lowered {
             replaced: self.replaced,
             robot,
             robot_spans,
+            robot_header,
             target,
             target_span,
             d_max,
@@ -503,16 +576,25 @@ impl Builder<'_> {
             workspace,
             solver,
             solver_span,
+            law,
+            law_origin,
         })
     }
 
-    /// A scenario without a `solver` block gets `solver rk4 {}` with its
-    /// defaults, read as if written at the scenario's header (`header`), so
-    /// that `--set solver.…` is checked exactly as for a written block.
-    fn default_solver(&mut self, header: Span) -> Option<SolverSettings> {
+    /// A scenario without a `solver` (or `law`) block gets `solver rk4 {}`
+    /// (`law paper {}`) with its defaults, read as if written at the
+    /// scenario's header (`header`), so that `--set solver.…` is checked
+    /// exactly as for a written block.
+    fn default_block<T>(
+        &mut self,
+        header: Span,
+        kind: &str,
+        variant: &str,
+        build: fn(&Properties, Report) -> Option<T>,
+    ) -> Option<T> {
         let unwritten = Block {
             kind: Ident {
-                text: "solver".to_owned(),
+                text: kind.to_owned(),
                 span: header,
             },
             argument: None,
@@ -522,10 +604,10 @@ impl Builder<'_> {
             },
             span: header,
         };
-        let spec = schema::block("solver", Some("rk4"))?;
-        let context = "the default `solver rk4`".to_owned();
+        let spec = schema::block(kind, Some(variant))?;
+        let context = format!("the default `{kind} {variant}`");
         let props = self.properties(&unwritten, spec, context, &Scope::default());
-        solver::rk4(&props, &mut |d| self.diagnostics.push(d))
+        build(&props, &mut |d| self.diagnostics.push(d))
     }
 }
 
