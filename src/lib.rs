@@ -7,6 +7,7 @@
 //! syntax   (pest grammar, and a hand-written reader of it for speed → syntax tree with byte spans)
 //!   → model    (name resolution, constant evaluation, validation → typed Scenario, diagnostics)
 //!   → dynamics (the paper's control laws as vector fields)
+//!   → planning (the geometric facts a law is measured against: the shortest path)
 //!   → solver   (integrators, events, outcomes, Lyapunov audit, observers)
 //!   → front-ends: cli, tui, batch, gen, plot
 //! ```
@@ -23,6 +24,7 @@ pub mod dynamics;
 pub mod gen;
 pub mod model;
 pub mod number;
+pub mod planning;
 pub mod plot;
 pub mod solver;
 pub mod syntax;

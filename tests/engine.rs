@@ -122,3 +122,6 @@ mod examples;
 
 #[path = "engine/cli.rs"]
 mod cli;
+
+#[path = "engine/shortest_path.rs"]
+mod shortest_path;

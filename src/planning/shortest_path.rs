@@ -1,0 +1,388 @@
+//! The shortest collision-free path from a start to a goal among inflated
+//! ellipses (the workspace ignored): the yardstick for `path_ratio`.
+//!
+//! The method is the exact tangent graph. A shortest path among convex
+//! obstacles is made of straight segments tangent to the obstacles it
+//! passes and of arcs of their boundaries between touching points; it never
+//! turns at a point where two overlapping obstacles cross (the free space
+//! there is a wedge narrower than π, which a shortcut cuts). So the graph's
+//! vertices are the start, the goal and every touching point of a line
+//! through two of them — start or goal to an ellipse (closed form), and the
+//! outer and inner common tangents of each pair of ellipses
+//! ([`super::tangents`]) — that lies in no other obstacle. Its edges are the
+//! straight segments that enter no obstacle, and the arcs between
+//! neighbouring touching points of one ellipse that no other obstacle
+//! covers (no boundary crossing inside the arc, its midpoint outside).
+//! Every edge is collision-free, so every path of the graph is one, and the
+//! shortest path is among them: A* (Euclidean distance to the goal, a
+//! consistent estimate) finds it, testing a segment against the obstacles
+//! only when it would improve a vertex.
+//!
+//! Error bound: the touching points are bisected to 1e-13 rad, which moves a
+//! length only at second order (a tangent is where the length is
+//! stationary); arcs are integrated by adaptive Gauss–Legendre to 1e-13 of
+//! a semi-axis; a segment may graze an obstacle by 1e-9
+//! in `R`, which shortens it by a relative amount far below 1e-9. The
+//! stated [`ERROR_BOUND`], 1e-9 relative, is tested against closed forms
+//! and against circumscribed and inscribed polygons. Tangents or crossings
+//! closer together than the sampling in [`super::roots`] resolves could be
+//! missed; the sampling adapts to the ellipses' aspect ratios.
+//!
+//! Cost: `O(n²)` tangent searches and, in the worst case, `O(n³)` segment
+//! tests; A* usually tests far fewer. Fields of more than
+//! [`MAX_OBSTACLES`] are refused with [`ShortestPathError::TooManyObstacles`].
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+use std::f64::consts::TAU;
+
+use super::boundary::Boundary;
+use super::tangents::{common_tangents, crossings, point_tangents};
+use crate::dynamics::EllipseShape;
+use crate::model::Vec2;
+
+/// The relative error bound every computed length carries.
+pub const ERROR_BOUND: f64 = 1e-9;
+
+/// The largest field the shortest path is computed for.
+pub const MAX_OBSTACLES: usize = 500;
+
+/// The shortest collision-free path and how far its length can be off.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShortestPath {
+    pub length: f64,
+    /// A polyline along the path, from start to goal, for drawing: its arcs
+    /// are drawn by circumscribed polygons, so it stays outside the
+    /// obstacles and is slightly longer than `length`.
+    pub points: Vec<Vec2>,
+    /// Relative: the true length is within `length · (1 ± error_bound)`.
+    pub error_bound: f64,
+}
+
+/// Why there is no shortest path to report.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum ShortestPathError {
+    #[error("the start lies in obstacle #{obstacle}")]
+    StartInside { obstacle: usize },
+    #[error("the goal lies in obstacle #{obstacle}")]
+    GoalInside { obstacle: usize },
+    #[error("no collision-free path joins the start to the goal")]
+    NoPath,
+    #[error("{count} obstacles are more than the {limit} a shortest path is computed among")]
+    TooManyObstacles { count: usize, limit: usize },
+}
+
+/// The shortest path, or `None` when there is none or it was not computed;
+/// [`try_shortest_path`] says which.
+pub fn shortest_path(start: Vec2, goal: Vec2, obstacles: &[EllipseShape]) -> Option<ShortestPath> {
+    try_shortest_path(start, goal, obstacles).ok()
+}
+
+/// The shortest path from `start` to `goal` among the closed `obstacles`
+/// (touching a boundary is allowed, entering is not; a start or goal with
+/// `R_l ≤ 0` is inside, as the solver's collision rule has it).
+pub fn try_shortest_path(
+    start: Vec2,
+    goal: Vec2,
+    obstacles: &[EllipseShape],
+) -> Result<ShortestPath, ShortestPathError> {
+    if obstacles.len() > MAX_OBSTACLES {
+        return Err(ShortestPathError::TooManyObstacles {
+            count: obstacles.len(),
+            limit: MAX_OBSTACLES,
+        });
+    }
+    let inside = |x: Vec2| obstacles.iter().position(|o| o.body_value(x) <= 0.0);
+    if let Some(obstacle) = inside(start) {
+        return Err(ShortestPathError::StartInside { obstacle });
+    }
+    if let Some(obstacle) = inside(goal) {
+        return Err(ShortestPathError::GoalInside { obstacle });
+    }
+    TangentGraph::new(start, goal, obstacles)
+        .search()
+        .ok_or(ShortestPathError::NoPath)
+}
+
+const START: usize = 0;
+const GOAL: usize = 1;
+
+struct Vertex {
+    position: Vec2,
+    /// The obstacle the vertex touches (none for the start and the goal).
+    on: Option<usize>,
+}
+
+/// A straight candidate edge, tested against the obstacles when first used.
+struct Segment {
+    ends: [usize; 2],
+    clear: Option<bool>,
+}
+
+#[derive(Debug, Clone, Copy)]
+enum Step {
+    Straight { segment: usize },
+    Around { obstacle: usize, from: f64, to: f64 },
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Edge {
+    to: usize,
+    length: f64,
+    step: Step,
+}
+
+struct TangentGraph {
+    boundaries: Vec<Boundary>,
+    vertices: Vec<Vertex>,
+    edges: Vec<Vec<Edge>>,
+    segments: Vec<Segment>,
+    /// Per obstacle, its touching points: `(parameter, vertex)`.
+    touching: Vec<Vec<(f64, usize)>>,
+}
+
+impl TangentGraph {
+    fn new(start: Vec2, goal: Vec2, obstacles: &[EllipseShape]) -> Self {
+        let count = obstacles.len();
+        let mut graph = TangentGraph {
+            boundaries: obstacles.iter().map(Boundary::new).collect(),
+            vertices: Vec::new(),
+            edges: Vec::new(),
+            segments: Vec::new(),
+            touching: vec![Vec::new(); count],
+        };
+        graph.add_vertex(start, None);
+        graph.add_vertex(goal, None);
+        graph.add_segment(START, GOAL);
+        for first in 0..count {
+            graph.add_endpoint_tangents(first);
+            for second in first + 1..count {
+                graph.add_common_tangents(first, second);
+            }
+        }
+        for obstacle in 0..count {
+            graph.add_arcs(obstacle);
+        }
+        graph
+    }
+
+    fn add_vertex(&mut self, position: Vec2, on: Option<usize>) -> usize {
+        self.vertices.push(Vertex { position, on });
+        self.edges.push(Vec::new());
+        self.vertices.len() - 1
+    }
+
+    /// The touching point at `t` on `obstacle`, when no other obstacle
+    /// holds it.
+    fn free_point(&self, obstacle: usize, t: f64) -> Option<Vec2> {
+        let point = self.boundaries[obstacle].point(t);
+        let covered = self
+            .boundaries
+            .iter()
+            .enumerate()
+            .any(|(other, boundary)| other != obstacle && boundary.contains(point));
+        (!covered).then_some(point)
+    }
+
+    fn add_touching(&mut self, obstacle: usize, t: f64, point: Vec2) -> usize {
+        let vertex = self.add_vertex(point, Some(obstacle));
+        self.touching[obstacle].push((t.rem_euclid(TAU), vertex));
+        vertex
+    }
+
+    fn add_segment(&mut self, from: usize, to: usize) {
+        let length = (self.vertices[to].position - self.vertices[from].position).norm();
+        let segment = self.segments.len();
+        self.segments.push(Segment {
+            ends: [from, to],
+            clear: None,
+        });
+        let step = Step::Straight { segment };
+        self.edges[from].push(Edge { to, length, step });
+        self.edges[to].push(Edge {
+            to: from,
+            length,
+            step,
+        });
+    }
+
+    fn add_endpoint_tangents(&mut self, obstacle: usize) {
+        for endpoint in [START, GOAL] {
+            let position = self.vertices[endpoint].position;
+            for t in point_tangents(position, &self.boundaries[obstacle]) {
+                if let Some(point) = self.free_point(obstacle, t) {
+                    let vertex = self.add_touching(obstacle, t, point);
+                    self.add_segment(endpoint, vertex);
+                }
+            }
+        }
+    }
+
+    fn add_common_tangents(&mut self, first: usize, second: usize) {
+        for tangent in common_tangents(&self.boundaries[first], &self.boundaries[second]) {
+            let ends = (
+                self.free_point(first, tangent.first),
+                self.free_point(second, tangent.second),
+            );
+            if let (Some(p), Some(q)) = ends {
+                let from = self.add_touching(first, tangent.first, p);
+                let to = self.add_touching(second, tangent.second, q);
+                self.add_segment(from, to);
+            }
+        }
+    }
+
+    /// Joins each touching point of `obstacle` to the next one round the
+    /// boundary, both ways, where no other obstacle covers the arc between.
+    fn add_arcs(&mut self, obstacle: usize) {
+        let mut touching = std::mem::take(&mut self.touching[obstacle]);
+        if touching.len() < 2 {
+            return;
+        }
+        touching.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let boundary = &self.boundaries[obstacle];
+        let overlapping: Vec<usize> = (0..self.boundaries.len())
+            .filter(|&other| other != obstacle && boundary.may_overlap(&self.boundaries[other]))
+            .collect();
+        let crossed: Vec<f64> = overlapping
+            .iter()
+            .flat_map(|&other| crossings(boundary, &self.boundaries[other]))
+            .map(|t| t.rem_euclid(TAU))
+            .collect();
+        let mut arcs = Vec::new();
+        for (k, &(from, start)) in touching.iter().enumerate() {
+            let (next, end) = touching[(k + 1) % touching.len()];
+            let to = if k + 1 == touching.len() { next + TAU } else { next };
+            let crosses = crossed
+                .iter()
+                .any(|&c| (from < c && c < to) || (from < c + TAU && c + TAU < to));
+            let middle = boundary.point(0.5 * (from + to));
+            let covered = overlapping
+                .iter()
+                .any(|&other| self.boundaries[other].contains(middle));
+            if !crosses && !covered {
+                arcs.push((start, end, from, to, boundary.arc_length(from, to)));
+            }
+        }
+        for (start, end, from, to, length) in arcs {
+            let around = |from, to| Step::Around { obstacle, from, to };
+            self.edges[start].push(Edge {
+                to: end,
+                length,
+                step: around(from, to),
+            });
+            self.edges[end].push(Edge {
+                to: start,
+                length,
+                step: around(to, from),
+            });
+        }
+    }
+
+    /// True when the segment enters no obstacle but the ones it touches.
+    fn segment_is_clear(&mut self, segment: usize) -> bool {
+        if let Some(clear) = self.segments[segment].clear {
+            return clear;
+        }
+        let [from, to] = self.segments[segment].ends.map(|v| &self.vertices[v]);
+        let touched = [from.on, to.on];
+        let clear = !self.boundaries.iter().enumerate().any(|(k, boundary)| {
+            !touched.contains(&Some(k)) && boundary.blocks(from.position, to.position)
+        });
+        self.segments[segment].clear = Some(clear);
+        clear
+    }
+
+    /// A* from the start to the goal.
+    fn search(mut self) -> Option<ShortestPath> {
+        let goal = self.vertices[GOAL].position;
+        let estimate = |graph: &Self, v: usize| (graph.vertices[v].position - goal).norm();
+        let count = self.vertices.len();
+        let mut distance = vec![f64::INFINITY; count];
+        let mut came_from: Vec<Option<(usize, Step)>> = vec![None; count];
+        let mut settled = vec![false; count];
+        let mut queue = BinaryHeap::new();
+        distance[START] = 0.0;
+        queue.push(Queued {
+            priority: estimate(&self, START),
+            vertex: START,
+        });
+        while let Some(Queued { vertex, .. }) = queue.pop() {
+            if std::mem::replace(&mut settled[vertex], true) {
+                continue;
+            }
+            if vertex == GOAL {
+                return Some(self.path(&came_from, distance[GOAL]));
+            }
+            for k in 0..self.edges[vertex].len() {
+                let edge = self.edges[vertex][k];
+                let reached = distance[vertex] + edge.length;
+                if settled[edge.to] || reached >= distance[edge.to] {
+                    continue;
+                }
+                if let Step::Straight { segment } = edge.step {
+                    if !self.segment_is_clear(segment) {
+                        continue;
+                    }
+                }
+                distance[edge.to] = reached;
+                came_from[edge.to] = Some((vertex, edge.step));
+                queue.push(Queued {
+                    priority: reached + estimate(&self, edge.to),
+                    vertex: edge.to,
+                });
+            }
+        }
+        None
+    }
+
+    /// The path A* found, drawn as a polyline.
+    fn path(&self, came_from: &[Option<(usize, Step)>], length: f64) -> ShortestPath {
+        let mut steps = Vec::new();
+        let mut vertex = GOAL;
+        while let Some((previous, step)) = came_from[vertex] {
+            steps.push((step, vertex));
+            vertex = previous;
+        }
+        let mut points = vec![self.vertices[START].position];
+        for (step, vertex) in steps.into_iter().rev() {
+            match step {
+                Step::Straight { .. } => points.push(self.vertices[vertex].position),
+                Step::Around { obstacle, from, to } => {
+                    self.boundaries[obstacle].draw_arc(from, to, &mut points)
+                }
+            }
+        }
+        ShortestPath {
+            length,
+            points,
+            error_bound: ERROR_BOUND,
+        }
+    }
+}
+
+/// A vertex in A*'s queue; the smallest priority comes out first.
+struct Queued {
+    priority: f64,
+    vertex: usize,
+}
+
+impl PartialEq for Queued {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+
+impl Eq for Queued {}
+
+impl PartialOrd for Queued {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Queued {
+    fn cmp(&self, other: &Self) -> Ordering {
+        other.priority.total_cmp(&self.priority)
+    }
+}
