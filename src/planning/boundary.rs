@@ -227,15 +227,20 @@ mod tests {
         assert!((circle.arc_length(0.2, 2.2) - 3.0).abs() < 1e-12);
     }
 
-    /// Ramanujan's second approximation is good to about 1e-10 at a/b = 4;
-    /// a slender ellipse is checked against a fine polygon.
+    /// The Gauss–Kummer series `π(a + b) Σ C(½, n)² hⁿ` converges fast at
+    /// a/b = 4; a slender ellipse is checked against a fine polygon.
     #[test]
     fn the_perimeter_matches_independent_computations() {
-        let (a, b) = (4.0, 1.0);
+        let (a, b) = (4.0f64, 1.0);
         let h = ((a - b) / (a + b)).powi(2);
-        let ramanujan = PI * (a + b) * (1.0 + 3.0 * h / (10.0 + (4.0 - 3.0 * h).sqrt()));
+        let (mut binomial, mut series) = (1.0, 1.0);
+        for n in 1..60 {
+            binomial *= (0.5 - (n - 1) as f64) / n as f64;
+            series += binomial * binomial * h.powi(n);
+        }
+        let gauss_kummer = PI * (a + b) * series;
         let perimeter = ellipse(a, b, 1.0).arc_length(0.0, TAU);
-        assert!((perimeter - ramanujan).abs() < 1e-8 * perimeter);
+        assert!((perimeter - gauss_kummer).abs() < 1e-12 * perimeter);
         let slender = ellipse(50.0, 0.05, 0.0);
         let n = 200_000;
         let polygon: f64 = (0..n)
