@@ -107,6 +107,8 @@ pub(crate) struct Driver<'a, Sys: System, O: Observer> {
     /// Reused buffer for the obstacles an event scan probes.
     nearby: Vec<ObstacleId>,
     pending: Vec<(f64, EventKind)>,
+    /// The shortest path's length, or why it is missing.
+    shortest_path: Result<f64, String>,
 }
 
 impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
@@ -114,6 +116,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         sys: &'a Sys,
         scenario: &'a Scenario,
         limits: &Limits,
+        shortest_path: Result<f64, String>,
         observer: &'a mut O,
     ) -> Self {
         let start = sys.position(&sys.initial_state());
@@ -168,6 +171,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             },
             nearby: Vec::new(),
             pending: Vec::new(),
+            shortest_path,
         }
     }
 
@@ -625,6 +629,12 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             position: c.position,
             gap: self.sys.gap(c.position, c.obstacle),
         });
+        let path_ratio = match &self.shortest_path {
+            Ok(shortest) if outcome.is_converged() && *shortest > 0.0 => {
+                Some(self.path_length / shortest)
+            }
+            _ => None,
+        };
         Summary {
             scenario: self.scenario.name.clone(),
             robot: self.scenario.robot.kind_name().to_owned(),
@@ -638,6 +648,9 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             final_distance: here.distance,
             stats: self.stats,
             path_length: self.path_length,
+            path_ratio,
+            shortest_path: self.shortest_path.clone().ok(),
+            shortest_path_missing: self.shortest_path.clone().err(),
             clearance,
             audit: self.audit.clone().finish(),
             wall_time,

@@ -46,8 +46,9 @@ pub use observer::{Observer, Recorder, Sampling};
 pub use outcome::{Event, EventKind, Headline, NumericalIssue, Outcome, Sample};
 pub use summary::{Clearance, Stats, Summary, WorkspaceExit};
 
-use crate::dynamics::{PointMassSystem, RpArmSystem, System};
+use crate::dynamics::{EllipseShape, PointMassSystem, RpArmSystem, System};
 use crate::model::{Law, Robot, Scenario, SolverSettings};
+use crate::planning;
 use dopri5::Dopri5;
 use driver::Driver;
 use rk4::Rk4;
@@ -72,6 +73,10 @@ pub struct Limits {
     /// dopri5's step-size floor. Default 1e-10 (so collisions found by
     /// shrinking the step are located to better than 1e-9).
     pub min_step: f64,
+    /// Whether to compute the shortest path the summary's `path_ratio` is
+    /// measured against. Default true; a search that runs thousands of
+    /// variants of one field may skip it.
+    pub shortest_path: bool,
 }
 
 impl Default for Limits {
@@ -81,6 +86,7 @@ impl Default for Limits {
             stall_window: 1.0,
             stall_progress: 1e-3,
             min_step: 1e-10,
+            shortest_path: true,
         }
     }
 }
@@ -123,11 +129,35 @@ pub fn simulate_system<Sys: System, O: Observer>(
     limits: &Limits,
     observer: &mut O,
 ) -> Summary {
-    let driver = Driver::new(sys, scenario, limits, observer);
+    let shortest = if limits.shortest_path {
+        shortest_path(scenario)
+    } else {
+        Err("not computed (`Limits::shortest_path` is off)".to_owned())
+    };
+    let driver = Driver::new(sys, scenario, limits, shortest, observer);
     match scenario.solver {
         SolverSettings::Rk4 { dt, t_max, .. } => driver.run(&mut Rk4::new(dt, t_max)),
         SolverSettings::Dopri5 { rtol, atol, .. } => {
             driver.run(&mut Dopri5::new(rtol, atol, limits.min_step))
         }
     }
+}
+
+/// The length of the shortest collision-free path from the start to the
+/// target centre among the obstacles inflated by the robot radius, or why
+/// there is none to report.
+fn shortest_path(scenario: &Scenario) -> Result<f64, String> {
+    let Robot::PointMass(robot) = &scenario.robot else {
+        return Err(
+            "not computed for the RP arm (its link is an obstacle that moves with it)".to_owned(),
+        );
+    };
+    let shapes: Vec<EllipseShape> = scenario
+        .obstacles
+        .iter()
+        .map(|obstacle| EllipseShape::new(obstacle, robot.radius, scenario.d_max))
+        .collect();
+    planning::try_shortest_path(robot.start, scenario.target.center, &shapes)
+        .map(|path| path.length)
+        .map_err(|why| why.to_string())
 }

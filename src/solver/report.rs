@@ -128,7 +128,17 @@ impl Display for Summary {
                 stats.steps, stats.rejected, stats.evaluations
             ),
         )?;
-        row(f, "path length", &Sig(self.path_length))?;
+        let shortest = match (self.shortest_path, self.path_ratio) {
+            (Some(shortest), Some(ratio)) => {
+                format!(" (shortest path {}, ratio {})", Sig(shortest), Sig(ratio))
+            }
+            (Some(shortest), None) => format!(" (shortest path {})", Sig(shortest)),
+            (None, _) => match &self.shortest_path_missing {
+                Some(why) => format!(" (shortest path: {why})"),
+                None => String::new(),
+            },
+        };
+        row(f, "path length", &format!("{}{shortest}", Sig(self.path_length)))?;
         let clearance_text = match &self.clearance {
             Some(clearance) => {
                 let gap = clearance

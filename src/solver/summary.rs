@@ -31,6 +31,15 @@ pub struct Summary {
     pub stats: Stats,
     /// Length of the polyline through the accepted steps.
     pub path_length: f64,
+    /// The length of the shortest collision-free path from the start to the
+    /// target centre among the inflated obstacles (the workspace ignored),
+    /// to 1e-3 relative; `None` when there is none or it was not computed
+    /// (`shortest_path_missing` says why).
+    pub shortest_path: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shortest_path_missing: Option<String>,
+    /// `path_length / shortest_path`, for converged runs.
+    pub path_ratio: Option<f64>,
     /// `None` when the robot never entered a sensing zone: outside every
     /// zone the law does not look at obstacles.
     pub clearance: Option<Clearance>,
