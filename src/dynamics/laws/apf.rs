@@ -58,6 +58,9 @@ impl Apf {
         };
         for shape in candidates {
             let rho0 = self.influence(shape);
+            if beyond_influence(shape, x, rho0) {
+                continue;
+            }
             let nearest = shape.nearest(x);
             if nearest.distance >= rho0 {
                 continue;
@@ -70,6 +73,14 @@ impl Apf {
         }
         steering
     }
+}
+
+/// Whether `ρ_l ≥ ρ0` is certain without the nearest point (an iterative
+/// solve): the ellipse lies in the disk of radius `max(a, b)` about its
+/// centre, so `ρ_l ≥ ‖x − o_l‖ − max(a, b)`.
+fn beyond_influence(shape: &EllipseShape, x: Vec2, rho0: f64) -> bool {
+    let reach = shape.semi_axes.x.max(shape.semi_axes.y) + rho0;
+    (x - shape.center).norm_squared() >= reach * reach
 }
 
 /// `n_l = (x − c_l)/ρ_l`, or, where rounding left no offset to normalise,
@@ -92,7 +103,9 @@ mod tests {
     use proptest::prelude::*;
 
     use super::*;
-    use crate::dynamics::laws::testing::{central_gradient, ellipse, field, outside_all};
+    use crate::dynamics::laws::testing::{
+        central_gradient, ellipse, field, near_first_obstacle, obstacle, outside_all, point,
+    };
 
     fn apf(eta: f64, rho0: Option<f64>) -> Apf {
         Apf { eta, rho0 }
@@ -151,35 +164,66 @@ mod tests {
         assert!(steering.velocity.x > 0.0);
     }
 
+    /// `u = −∇U` against central differences of `U`, off the edges of the
+    /// zones of influence (where `∇U` is continuous but its second
+    /// derivative jumps) and not too close to an obstacle (where `U`'s third
+    /// derivative, `∝ 1/ρ⁵`, swamps the differences).
+    fn assert_minus_gradient(
+        law: Apf,
+        x: Vec2,
+        e: Vec2,
+        gain: f64,
+        obstacles: &[EllipseShape],
+    ) -> Result<(), TestCaseError> {
+        let h = 1e-6;
+        let distances: Vec<f64> = obstacles.iter().map(|s| s.nearest(x).distance).collect();
+        prop_assume!(distances.iter().all(|&d| d > 0.02));
+        prop_assume!(obstacles
+            .iter()
+            .zip(&distances)
+            .all(|(s, d)| (d - law.influence(s)).abs() > 1e-4));
+        let potential = |p: Vec2| law.steer(p, e, gain, obstacles).potential;
+        let velocity = law.steer(x, e, gain, obstacles).velocity;
+        let descent = -central_gradient(potential, x, h);
+        prop_assert!(
+            (velocity - descent).norm() <= 1e-5 * (1.0 + velocity.norm()),
+            "u = {velocity:?}, −∇U ≈ {descent:?}"
+        );
+        Ok(())
+    }
+
     proptest! {
-        /// `u = −∇U`, against central differences of `U`, wherever the
-        /// point is off the edges of the zones of influence (where `∇U` is
-        /// continuous but its finite differences straddle a kink).
+        /// The shortcut that skips the nearest-point solve is never wrong.
+        #[test]
+        fn an_obstacle_skipped_as_beyond_influence_is_beyond_it(
+            shape in obstacle(),
+            x in point(9.0),
+            rho0 in 0.05..3.0f64,
+        ) {
+            if beyond_influence(&shape, x, rho0) {
+                prop_assert!(shape.nearest(x).distance >= rho0);
+            }
+        }
+
         #[test]
         fn velocity_is_minus_the_gradient_of_the_potential(
             (obstacles, x) in field(1..8).prop_flat_map(outside_all),
+            e in point(7.0),
             eta in 0.25..4.0f64,
             rho0 in proptest::option::of(0.5..2.0f64),
             gain in 0.1..2.0f64,
         ) {
-            let law = apf(eta, rho0);
-            let e = Vec2::new(4.0, -3.0);
-            let h = 1e-6;
-            let distances: Vec<f64> = obstacles.iter().map(|s| s.nearest(x).distance).collect();
-            prop_assume!(distances.iter().all(|&d| d > 100.0 * h));
-            prop_assume!(obstacles
-                .iter()
-                .zip(&distances)
-                .all(|(s, d)| (d - law.influence(s)).abs() > 100.0 * h));
-            let potential = |p: Vec2| law.steer(p, e, gain, &obstacles).potential;
-            let velocity = law.steer(x, e, gain, &obstacles).velocity;
-            let descent = -central_gradient(potential, x, h);
-            let closest = distances.iter().cloned().fold(f64::INFINITY, f64::min);
-            let scale = velocity.norm() / closest.min(1.0);
-            prop_assert!(
-                (velocity - descent).norm() <= 1e-5 * scale,
-                "u = {velocity:?}, −∇U ≈ {descent:?}"
-            );
+            assert_minus_gradient(apf(eta, rho0), x, e, gain, &obstacles)?;
+        }
+
+        #[test]
+        fn velocity_is_minus_the_gradient_of_the_potential_near_a_boundary(
+            (obstacles, x, e) in field(1..8).prop_flat_map(|o| near_first_obstacle(o, 0.1..0.5)),
+            eta in 0.25..4.0f64,
+            rho0 in proptest::option::of(0.5..2.0f64),
+            gain in 0.1..2.0f64,
+        ) {
+            assert_minus_gradient(apf(eta, rho0), x, e, gain, &obstacles)?;
         }
     }
 }

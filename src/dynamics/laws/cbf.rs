@@ -65,7 +65,7 @@ mod tests {
     use proptest::prelude::*;
 
     use super::*;
-    use crate::dynamics::laws::testing::{ellipse, field, outside_all, point};
+    use crate::dynamics::laws::testing::{ellipse, field, near_first_obstacle, outside_all, point};
 
     const CBF: Cbf = Cbf { gamma: 1.0 };
 
@@ -112,8 +112,7 @@ mod tests {
 
     proptest! {
         /// Every constraint holds to 1e-12 relative, and the KKT conditions
-        /// hold: `u − u_nom = Σ λ_l ∇R_l` over the active constraints with
-        /// `λ_l ≥ 0` (in two dimensions one or two of them suffice).
+        /// hold (see [`assert_feasible_and_optimal`]), anywhere.
         #[test]
         fn the_velocity_is_feasible_and_optimal(
             (obstacles, x) in field(1..16).prop_flat_map(outside_all),
@@ -121,24 +120,18 @@ mod tests {
             gamma in 0.5..4.0f64,
             gain in 0.1..2.0f64,
         ) {
-            let cbf = Cbf { gamma };
-            let nominal = gain * (e - x);
-            let u = cbf.steer(x, e, gain, &obstacles).velocity;
-            let constraints: Vec<HalfPlane> = obstacles.iter().map(|s| cbf.barrier(s, x)).collect();
-            for h in &constraints {
-                prop_assert!(relative_slack(h, u, nominal) >= -1e-12);
-            }
-            let active: Vec<Vec2> = constraints
-                .iter()
-                .filter(|h| relative_slack(h, u, nominal) <= 1e-10)
-                .map(|h| h.normal)
-                .collect();
-            let residual = u - nominal;
-            let tolerance = 1e-9 * (nominal.norm() + u.norm());
-            prop_assert!(
-                cone_contains(&active, residual, tolerance),
-                "u − u_nom = {residual:?} is not a non-negative combination of {active:?}"
-            );
+            assert_feasible_and_optimal(Cbf { gamma }, x, e, gain, &obstacles)?;
+        }
+
+        /// The same close to an obstacle with the target beyond it, where
+        /// one or two constraints are active.
+        #[test]
+        fn the_velocity_is_feasible_and_optimal_near_a_boundary(
+            (obstacles, x, e) in field(1..16).prop_flat_map(|o| near_first_obstacle(o, 1e-6..0.3)),
+            gamma in 0.5..4.0f64,
+            gain in 0.1..2.0f64,
+        ) {
+            assert_feasible_and_optimal(Cbf { gamma }, x, e, gain, &obstacles)?;
         }
 
         /// Outside the obstacles `u = 0` is feasible, so the filtered
@@ -152,6 +145,36 @@ mod tests {
             let u = CBF.steer(x, e, 1.0, &obstacles).velocity;
             prop_assert!((u - nominal).norm() <= nominal.norm() * (1.0 + 1e-12));
         }
+    }
+
+    /// Every constraint holds to 1e-12 relative, and `u − u_nom = Σ λ_l
+    /// ∇R_l` over the active constraints with `λ_l ≥ 0` (in two dimensions
+    /// one or two of them suffice): the KKT conditions of the QP.
+    fn assert_feasible_and_optimal(
+        cbf: Cbf,
+        x: Vec2,
+        e: Vec2,
+        gain: f64,
+        obstacles: &[EllipseShape],
+    ) -> Result<(), TestCaseError> {
+        let nominal = gain * (e - x);
+        let u = cbf.steer(x, e, gain, obstacles).velocity;
+        let constraints: Vec<HalfPlane> = obstacles.iter().map(|s| cbf.barrier(s, x)).collect();
+        for h in &constraints {
+            prop_assert!(relative_slack(h, u, nominal) >= -1e-12);
+        }
+        let active: Vec<Vec2> = constraints
+            .iter()
+            .filter(|h| relative_slack(h, u, nominal) <= 1e-10)
+            .map(|h| h.normal)
+            .collect();
+        let residual = u - nominal;
+        let tolerance = 1e-9 * (nominal.norm() + u.norm());
+        prop_assert!(
+            cone_contains(&active, residual, tolerance),
+            "u − u_nom = {residual:?} is not a non-negative combination of {active:?}"
+        );
+        Ok(())
     }
 
     /// Whether `v` is within `tolerance` of `Σ λ_i g_i` with `λ_i ≥ 0`, for

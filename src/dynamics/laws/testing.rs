@@ -66,3 +66,26 @@ pub(crate) fn central_gradient(f: impl Fn(Vec2) -> f64, x: Vec2, h: f64) -> Vec2
         (f(x + dy) - f(x - dy)) / (2.0 * h),
     )
 }
+
+/// The field with a point just outside its first obstacle (at relative
+/// height `1 + δ` over its boundary, `δ` in `heights`) and a target beyond
+/// that obstacle: the case where the laws' obstacle terms dominate, which
+/// points drawn anywhere rarely reach. Obstacles holding the point are
+/// dropped from the field.
+pub(crate) fn near_first_obstacle(
+    obstacles: Vec<EllipseShape>,
+    heights: Range<f64>,
+) -> impl Strategy<Value = (Vec<EllipseShape>, Vec2, Vec2)> {
+    let shape = obstacles[0];
+    (Just(obstacles), 0.0..std::f64::consts::TAU, heights, point(0.5)).prop_map(
+        move |(mut obstacles, theta, height, wobble)| {
+            let (s, c) = shape.angle.sin_cos();
+            let local = (1.0 + height)
+                * Vec2::new(shape.semi_axes.x * theta.cos(), shape.semi_axes.y * theta.sin());
+            let offset = Vec2::new(c * local.x - s * local.y, s * local.x + c * local.y);
+            let x = shape.center + offset;
+            obstacles.retain(|other| other.body_value(x) > 0.0);
+            (obstacles, x, shape.center - 2.0 * offset + wobble)
+        },
+    )
+}
