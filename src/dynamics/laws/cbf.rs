@@ -72,7 +72,8 @@ mod tests {
     /// `(a·u − b) / (|b| + ‖a‖ (‖u‖ + ‖u_nom‖))`: a constraint's slack
     /// relative to the size of its terms.
     fn relative_slack(h: &HalfPlane, u: Vec2, nominal: Vec2) -> f64 {
-        (h.normal.dot(&u) - h.bound) / (h.bound.abs() + h.normal.norm() * (u.norm() + nominal.norm()))
+        (h.normal.dot(&u) - h.bound)
+            / (h.bound.abs() + h.normal.norm() * (u.norm() + nominal.norm()))
     }
 
     #[test]
@@ -105,7 +106,9 @@ mod tests {
             ellipse((-0.5, 0.0), (1.0, 1.0), 0.0, 1.0),
             ellipse((0.5, 0.0), (1.0, 1.0), 0.0, 1.0),
         ];
-        let u = CBF.steer(Vec2::zeros(), Vec2::new(0.0, 5.0), 1.0, &obstacles).velocity;
+        let u = CBF
+            .steer(Vec2::zeros(), Vec2::new(0.0, 5.0), 1.0, &obstacles)
+            .velocity;
         assert!(u.x.is_finite() && u.y.is_finite());
         assert!(u.x.abs() < 1e-9, "symmetric, so no sideways push: {u:?}");
     }

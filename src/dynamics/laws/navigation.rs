@@ -89,7 +89,7 @@ impl Navigation {
         obstacles: &[EllipseShape],
     ) -> Result<Steering, OutsideWorkspace> {
         let beta0 = world.value(x);
-        if !(beta0 > 0.0) {
+        if beta0 <= 0.0 || beta0.is_nan() {
             return Err(OutsideWorkspace);
         }
         let gamma = (x - e).norm_squared();
@@ -217,7 +217,11 @@ mod tests {
             .collect();
         for kappa in [2.0, 4.0, 16.0] {
             let law = Navigation { kappa };
-            for x in [Vec2::new(0.99, 0.0), Vec2::new(0.5, 0.3), Vec2::new(-0.99, 0.01)] {
+            for x in [
+                Vec2::new(0.99, 0.0),
+                Vec2::new(0.5, 0.3),
+                Vec2::new(-0.99, 0.01),
+            ] {
                 let steering = law
                     .steer(x, Vec2::new(5.0, 5.0), 1.0, &WORLD, &obstacles)
                     .unwrap();
@@ -228,7 +232,10 @@ mod tests {
     }
 
     fn assert_finite(steering: Steering) {
-        let Steering { velocity, potential } = steering;
+        let Steering {
+            velocity,
+            potential,
+        } = steering;
         assert!(velocity.x.is_finite() && velocity.y.is_finite() && potential.is_finite());
     }
 

@@ -134,7 +134,10 @@ fn nearest_on_edge(
     // An interval emptied by rounding alone (edges through one vertex)
     // still has a point that every half-plane accepts.
     let u = foot + (0.5 * (low + high)) * along;
-    if earlier.filter(HalfPlane::constrains).all(|other| other.holds(u, size)) {
+    if earlier
+        .filter(HalfPlane::constrains)
+        .all(|other| other.holds(u, size))
+    {
         Ok(u)
     } else {
         Err(())
@@ -208,7 +211,11 @@ mod tests {
         }
         candidates
             .into_iter()
-            .filter(|u| planes.iter().all(|p| relative_violation(p, *u, target) <= 1e-9))
+            .filter(|u| {
+                planes
+                    .iter()
+                    .all(|p| relative_violation(p, *u, target) <= 1e-9)
+            })
             .min_by(|u, v| (u - target).norm().total_cmp(&(v - target).norm()))
     }
 
@@ -249,7 +256,11 @@ mod tests {
 
     #[test]
     fn parallel_duplicates_do_not_confuse_the_edge_interval() {
-        let planes = [plane(1.0, 2.0, 3.0), plane(1.0, 2.0, 3.0), plane(2.0, 4.0, 6.0)];
+        let planes = [
+            plane(1.0, 2.0, 3.0),
+            plane(1.0, 2.0, 3.0),
+            plane(2.0, 4.0, 6.0),
+        ];
         let u = project(Vec2::zeros(), &planes);
         assert!((u - Vec2::new(0.6, 1.2)).norm() < 1e-15, "{u:?}");
     }

@@ -77,15 +77,22 @@ pub(crate) fn near_first_obstacle(
     heights: Range<f64>,
 ) -> impl Strategy<Value = (Vec<EllipseShape>, Vec2, Vec2)> {
     let shape = obstacles[0];
-    (Just(obstacles), 0.0..std::f64::consts::TAU, heights, point(0.5)).prop_map(
-        move |(mut obstacles, theta, height, wobble)| {
+    (
+        Just(obstacles),
+        0.0..std::f64::consts::TAU,
+        heights,
+        point(0.5),
+    )
+        .prop_map(move |(mut obstacles, theta, height, wobble)| {
             let (s, c) = shape.angle.sin_cos();
             let local = (1.0 + height)
-                * Vec2::new(shape.semi_axes.x * theta.cos(), shape.semi_axes.y * theta.sin());
+                * Vec2::new(
+                    shape.semi_axes.x * theta.cos(),
+                    shape.semi_axes.y * theta.sin(),
+                );
             let offset = Vec2::new(c * local.x - s * local.y, s * local.x + c * local.y);
             let x = shape.center + offset;
             obstacles.retain(|other| other.body_value(x) > 0.0);
             (obstacles, x, shape.center - 2.0 * offset + wobble)
-        },
-    )
+        })
 }
