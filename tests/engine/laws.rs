@@ -1,0 +1,339 @@
+//! Every law's trajectory against a second, independent implementation of
+//! its formula (issue 11): plain scalar code written from the formulas
+//! alone — its own rotations, its own nearest point (Newton on the boundary's
+//! angle), its own QP (every edge foot and vertex, the nearest feasible one)
+//! — integrated by a plain rk4 at `dt = 0.01` and compared with the
+//! solver's samples to 1e-6.
+
+use navsim::model::{Law, Obstacle, Robot, Scenario, Turn, Vec2};
+use navsim::solver::{simulate, Recorder};
+
+use super::scenarios::{ellipse, fig1_like, point_mass, rk4, v};
+
+const DT: f64 = 0.01;
+
+/// An obstacle as the formulas see it: semi-axes inflated by the robot
+/// radius, its angle, and its sensing margin.
+#[derive(Debug, Clone, Copy)]
+struct Body {
+    center: Vec2,
+    a: f64,
+    b: f64,
+    cos: f64,
+    sin: f64,
+    d_max: f64,
+}
+
+impl Body {
+    fn new(obstacle: &Obstacle, radius: f64, d_max: f64) -> Self {
+        Body {
+            center: obstacle.center,
+            a: obstacle.semi_axes.x + radius,
+            b: obstacle.semi_axes.y + radius,
+            cos: obstacle.angle.cos(),
+            sin: obstacle.angle.sin(),
+            d_max: obstacle.d_max.unwrap_or(d_max),
+        }
+    }
+
+    /// `x − o` in the ellipse's own axes.
+    fn local(&self, x: Vec2) -> (f64, f64) {
+        let (dx, dy) = (x.x - self.center.x, x.y - self.center.y);
+        (
+            self.cos * dx + self.sin * dy,
+            -self.sin * dx + self.cos * dy,
+        )
+    }
+
+    /// `(u/A)² + (w/B)²` for semi-axes `A`, `B`.
+    fn form(&self, x: Vec2, a: f64, b: f64) -> f64 {
+        let (u, w) = self.local(x);
+        (u / a) * (u / a) + (w / b) * (w / b)
+    }
+
+    fn r(&self, x: Vec2) -> f64 {
+        self.form(x, self.a, self.b) - 1.0
+    }
+
+    fn zone(&self, x: Vec2) -> f64 {
+        self.form(x, self.a + self.d_max, self.b + self.d_max)
+    }
+
+    /// `∇R`: the local gradient `(2u/a², 2w/b²)` rotated back.
+    fn grad_r(&self, x: Vec2) -> Vec2 {
+        let (u, w) = self.local(x);
+        let (gu, gw) = (2.0 * u / (self.a * self.a), 2.0 * w / (self.b * self.b));
+        v(self.cos * gu - self.sin * gw, self.sin * gu + self.cos * gw)
+    }
+
+    /// The boundary point `(a cos θ, b sin θ)` (global) nearest to `x`: the
+    /// best of 256 angles, then Newton on `(p(θ) − x) · p′(θ) = 0`.
+    fn nearest(&self, x: Vec2) -> Vec2 {
+        let (u, w) = self.local(x);
+        let distance2 = |t: f64| (self.a * t.cos() - u).powi(2) + (self.b * t.sin() - w).powi(2);
+        let mut theta = (0..256)
+            .map(|k| k as f64 * std::f64::consts::TAU / 256.0)
+            .min_by(|s, t| distance2(*s).total_cmp(&distance2(*t)))
+            .unwrap();
+        for _ in 0..50 {
+            let (s, c) = theta.sin_cos();
+            let (px, py) = (self.a * c - u, self.b * s - w);
+            let (dx, dy) = (-self.a * s, self.b * c);
+            let slope = px * dx + py * dy;
+            let curvature = dx * dx + dy * dy + px * (-self.a * c) + py * (-self.b * s);
+            theta -= slope / curvature;
+        }
+        let (pu, pw) = (self.a * theta.cos(), self.b * theta.sin());
+        self.center + v(self.cos * pu - self.sin * pw, self.sin * pu + self.cos * pw)
+    }
+}
+
+/// The law's velocity at `x`, and whether an obstacle changed it there.
+type Command = (Vec2, bool);
+
+struct Reference {
+    law: Law,
+    bodies: Vec<Body>,
+    target: Vec2,
+    gain: f64,
+    /// The workspace disk `(q_0, r_0)`, for the navigation function.
+    world: (Vec2, f64),
+}
+
+impl Reference {
+    fn new(scenario: &Scenario) -> Self {
+        let Robot::PointMass(robot) = &scenario.robot else {
+            panic!("a point mass")
+        };
+        let target = scenario.target.center;
+        let (min, max) = (scenario.workspace.min, scenario.workspace.max);
+        Reference {
+            law: scenario.law,
+            bodies: scenario
+                .obstacles
+                .iter()
+                .map(|o| Body::new(o, robot.radius, scenario.d_max))
+                .collect(),
+            target,
+            gain: robot.speed / (robot.start - target).norm(),
+            world: ((min + max) / 2.0, (max - min).norm() / 2.0),
+        }
+    }
+
+    fn command(&self, x: Vec2) -> Command {
+        match self.law {
+            Law::Paper { turn } => self.paper(x, turn),
+            Law::Apf { eta, rho0 } => self.apf(x, eta, rho0),
+            Law::Cbf { gamma } => self.cbf(x, gamma),
+            Law::Navigation { kappa } => self.navigation(x, kappa),
+        }
+    }
+
+    /// `S = Σ α β / R` over the sensing zones, `u = k [(g1 − g2 S), (g2 + g1 S)] / √(1 + S²)`.
+    fn paper(&self, x: Vec2, turn: Turn) -> Command {
+        let (g1, g2) = (self.target.x - x.x, self.target.y - x.y);
+        let mut sum = 0.0;
+        for body in &self.bodies {
+            let zone = body.zone(x);
+            if zone >= 1.0 {
+                continue;
+            }
+            let side = match turn {
+                Turn::Centre => (x.x - body.center.x) * g2 - (x.y - body.center.y) * g1,
+                Turn::Gradient => {
+                    let gradient = body.grad_r(x);
+                    gradient.x * g2 - gradient.y * g1
+                }
+            };
+            let beta = if side <= 0.0 { 1.0 } else { -1.0 };
+            sum += (1.0 - zone) * beta / body.r(x);
+        }
+        let scale = self.gain / (1.0 + sum * sum).sqrt();
+        (
+            v(scale * (g1 - g2 * sum), scale * (g2 + g1 * sum)),
+            sum != 0.0,
+        )
+    }
+
+    /// `u = k (e − x) + η Σ_{ρ < ρ0} (1/ρ − 1/ρ0) (1/ρ²) (x − c)/ρ`.
+    fn apf(&self, x: Vec2, eta: f64, rho0: Option<f64>) -> Command {
+        let mut u = self.gain * (self.target - x);
+        let mut engaged = false;
+        for body in &self.bodies {
+            let rho0 = rho0.unwrap_or(body.d_max);
+            let offset = x - body.nearest(x);
+            let rho = offset.norm();
+            if rho < rho0 {
+                u += eta * (1.0 / rho - 1.0 / rho0) / (rho * rho) * (offset / rho);
+                engaged = true;
+            }
+        }
+        (u, engaged)
+    }
+
+    /// The nearest to `u_nom` of the candidates of a 2-D QP (u_nom, the
+    /// foot on each edge, each vertex) that satisfies every
+    /// `∇R · u + γ R ≥ 0`.
+    fn cbf(&self, x: Vec2, gamma: f64) -> Command {
+        let nominal = self.gain * (self.target - x);
+        let edges: Vec<(Vec2, f64)> = self
+            .bodies
+            .iter()
+            .map(|body| (body.grad_r(x), -gamma * body.r(x)))
+            .collect();
+        let mut candidates = vec![nominal];
+        for (i, &(a, b)) in edges.iter().enumerate() {
+            candidates.push(nominal + (b - a.dot(&nominal)) / a.norm_squared() * a);
+            for &(c, d) in &edges[..i] {
+                let det = a.x * c.y - a.y * c.x;
+                if det != 0.0 {
+                    candidates.push(v((b * c.y - d * a.y) / det, (a.x * d - c.x * b) / det));
+                }
+            }
+        }
+        let feasible = |u: &Vec2| {
+            edges.iter().all(|(a, b)| {
+                let scale = b.abs() + a.norm() * (u.norm() + nominal.norm());
+                a.dot(u) - b >= -1e-10 * scale
+            })
+        };
+        let u = candidates
+            .into_iter()
+            .filter(feasible)
+            .min_by(|p, q| (p - nominal).norm().total_cmp(&(q - nominal).norm()))
+            .expect("u = 0 is feasible outside the obstacles");
+        (u, u != nominal)
+    }
+
+    /// `w = −2 (x − e) + (γ/κ) (−2 (x − q_0)/β_0 + Σ ∇R/R)`, `u = k ‖x − e‖ w/‖w‖`.
+    fn navigation(&self, x: Vec2, kappa: f64) -> Command {
+        let (q0, r0) = self.world;
+        let gamma = (x - self.target).norm_squared();
+        let beta0 = r0 * r0 - (x - q0).norm_squared();
+        let mut barrier = -2.0 * (x - q0) / beta0;
+        for body in &self.bodies {
+            barrier += body.grad_r(x) / body.r(x);
+        }
+        let w = -2.0 * (x - self.target) + gamma / kappa * barrier;
+        (self.gain * gamma.sqrt() * w / w.norm(), true)
+    }
+
+    /// `n` plain rk4 steps from `start`, and whether an obstacle changed
+    /// the command at any stage.
+    fn integrate(&self, start: Vec2, n: usize) -> (Vec<Vec2>, bool) {
+        let mut engaged = false;
+        let mut rate = |x: Vec2| {
+            let (u, near) = self.command(x);
+            engaged |= near;
+            u
+        };
+        let mut states = vec![start];
+        for _ in 0..n {
+            let x = *states.last().unwrap();
+            let k1 = rate(x);
+            let k2 = rate(x + k1 * (DT / 2.0));
+            let k3 = rate(x + k2 * (DT / 2.0));
+            let k4 = rate(x + k3 * DT);
+            states.push(x + (k1 + 2.0 * k2 + 2.0 * k3 + k4) * (DT / 6.0));
+        }
+        (states, engaged)
+    }
+}
+
+/// The solver's run of `scenario` under `law` against the reference, at
+/// every sample on the step grid.
+fn assert_matches_reference(mut scenario: Scenario, law: Law) {
+    scenario.law = law;
+    let mut recorder = Recorder::default();
+    let summary = simulate(&scenario, &mut recorder);
+    let last = recorder.samples.last().unwrap().t;
+    let steps = (last / DT).floor() as usize;
+    assert!(
+        steps >= 500,
+        "{law}: only {steps} steps, {:?}",
+        summary.outcome
+    );
+    let reference = Reference::new(&scenario);
+    let (states, engaged) = reference.integrate(scenario.robot.start(), steps);
+    assert!(engaged, "{law}: no obstacle ever changed the command");
+    let mut compared = 0;
+    for sample in &recorder.samples {
+        let n = (sample.t / DT).round();
+        if (sample.t - n * DT).abs() > 1e-9 {
+            continue;
+        }
+        let error = (sample.position - states[n as usize]).norm();
+        assert!(error < 1e-6, "{law}: t = {}: off by {error:e}", sample.t);
+        compared += 1;
+    }
+    assert!(
+        compared >= steps,
+        "{law}: compared {compared} of {steps} steps"
+    );
+}
+
+/// Three axis-aligned ellipses across the diagonal, at speed 4.
+fn diagonal() -> Scenario {
+    let mut scenario = fig1_like(rk4(DT, 12.0, 1e-3));
+    if let Robot::PointMass(robot) = &mut scenario.robot {
+        robot.speed = 4.0;
+    }
+    scenario
+}
+
+/// Rotated ellipses with their own `d_max`, a robot of radius 0.3, and a
+/// workspace the navigation function's disk is tight around.
+fn rotated() -> Scenario {
+    let mut first = ellipse(v(4.0, 1.0), 1.5, 0.6);
+    first.angle = 0.5;
+    first.d_max = Some(1.2);
+    let mut second = ellipse(v(8.0, 2.8), 0.8, 1.4);
+    second.angle = -0.4;
+    let obstacles = vec![first, second, ellipse(v(6.5, -1.5), 1.0, 1.0)];
+    let mut scenario = point_mass(v(0.0, 0.0), v(12.0, 3.0), obstacles, rk4(DT, 15.0, 1e-3));
+    if let Robot::PointMass(robot) = &mut scenario.robot {
+        robot.speed = 2.0;
+        robot.radius = 0.3;
+    }
+    scenario.workspace.min = v(-3.0, -6.0);
+    scenario.workspace.max = v(15.0, 8.0);
+    scenario
+}
+
+fn laws() -> [Law; 5] {
+    [
+        Law::Paper { turn: Turn::Centre },
+        Law::Paper {
+            turn: Turn::Gradient,
+        },
+        Law::Apf {
+            eta: 1.0,
+            rho0: None,
+        },
+        Law::Cbf { gamma: 1.0 },
+        Law::Navigation { kappa: 4.0 },
+    ]
+}
+
+#[test]
+fn every_law_matches_its_reference_on_the_diagonal_field() {
+    for law in laws() {
+        assert_matches_reference(diagonal(), law);
+    }
+}
+
+#[test]
+fn every_law_matches_its_reference_on_the_rotated_field() {
+    for law in laws() {
+        assert_matches_reference(rotated(), law);
+    }
+}
+
+#[test]
+fn apf_with_its_own_influence_distance_and_gain_matches_its_reference() {
+    let law = Law::Apf {
+        eta: 0.5,
+        rho0: Some(1.5),
+    };
+    assert_matches_reference(rotated(), law);
+}
