@@ -47,8 +47,6 @@ pub(crate) struct Boundary {
     axes: Matrix2<f64>,
     /// `A⁻¹`, from the local frame's point of view the map to the unit disk.
     pub(crate) inverse: Matrix2<f64>,
-    /// The larger semi-axis over the smaller.
-    pub(crate) aspect: f64,
     major: f64,
     /// Half the sides of the axis-aligned box around the ellipse.
     half_extent: Vec2,
@@ -62,7 +60,6 @@ impl Boundary {
             center: shape.center,
             axes: Matrix2::new(c * a, -s * b, s * a, c * b),
             inverse: Matrix2::new(c / a, s / a, -s / b, c / b),
-            aspect: a.max(b) / a.min(b),
             major: a.max(b),
             half_extent: Vec2::new((a * c).hypot(b * s), (a * s).hypot(b * c)),
         }

@@ -1,61 +1,118 @@
 //! The zeros of a smooth 2π-periodic function: sampled, then refined by
-//! bisection. Both tangent lines and boundary crossings are such zeros.
+//! false position. Both tangent lines and boundary crossings are such zeros.
 
 use std::f64::consts::TAU;
 
-/// Bisection stops when the bracket is this narrow (radians): far below
+/// Refinement stops when the bracket is this narrow (radians): far below
 /// what moves a length by a relative 1e-12.
 const BRACKET: f64 = 1e-13;
+
+/// Refinement steps at most (false position converges in far fewer).
+const MAX_REFINEMENTS: usize = 200;
 
 /// Golden-section steps that locate a minimum between two samples well
 /// enough to tell whether it dips through zero.
 const GOLDEN_STEPS: usize = 60;
 
-/// The samples a periodic search takes for a pair of ellipses whose
-/// aspect ratios multiply to `aspect`: the features of the functions
-/// searched are about `1/aspect` wide, so this puts 16 samples across the
-/// narrowest of them, within bounds that keep a search cheap.
+/// The first sampling of a function known to have two zeros: it doubles
+/// until it sees them.
+const FIRST_SAMPLES: usize = 16;
+
+/// The most samples any search takes.
+const MAX_SAMPLES: usize = 4096;
+
+/// The samples a periodic search takes when the function's features are
+/// about `1/aspect` wide (the aspect ratio of the ellipse it is computed
+/// on): 16 samples across the narrowest, within bounds that keep a search
+/// cheap.
 pub(crate) fn sample_count(aspect: f64) -> usize {
-    (16.0 * aspect).ceil().clamp(64.0, 4096.0) as usize
+    (16.0 * aspect).ceil().clamp(64.0, MAX_SAMPLES as f64) as usize
 }
 
 /// The zeros of `f` on `[0, 2π)`, in increasing order, from `samples`
-/// equally spaced values. A sign change between neighbours is bisected; a
+/// equally spaced values. A sign change between neighbours is refined; a
 /// pair of zeros closer than the spacing shows as a sample nearer zero
 /// than both neighbours, whose bracket is searched for the minimum (or
 /// maximum) between them. `0` counts as positive, so a double zero (two
 /// ellipses touching) is no crossing.
 pub(crate) fn periodic_roots(f: impl Fn(f64) -> f64, samples: usize) -> Vec<f64> {
+    let values = sample(&f, samples);
     let step = TAU / samples as f64;
-    let values: Vec<f64> = (0..samples).map(|k| f(k as f64 * step)).collect();
-    let value = |k: usize| values[k % samples];
-    let mut roots = Vec::new();
+    let mut roots = sign_changes(&f, &values);
     for k in 0..samples {
-        let (lo, hi) = (k as f64 * step, (k + 1) as f64 * step);
-        if is_positive(value(k)) != is_positive(value(k + 1)) {
-            roots.push(bisect(&f, lo, hi, value(k)));
-        } else if let Some(pair) = hidden_pair(&f, k, step, &values) {
-            roots.extend(pair);
-        }
+        roots.extend(hidden_pair(&f, k, step, &values).into_iter().flatten());
     }
     roots.sort_by(f64::total_cmp);
     roots
+}
+
+/// The two zeros of a function known to have exactly two simple ones (the
+/// outer, or the inner, tangents of two ellipses apart), sampled ever finer
+/// until both show as sign changes.
+pub(crate) fn periodic_root_pair(f: impl Fn(f64) -> f64) -> Vec<f64> {
+    let mut samples = FIRST_SAMPLES;
+    loop {
+        let roots = sign_changes(&f, &sample(&f, samples));
+        if roots.len() >= 2 || samples >= MAX_SAMPLES {
+            return roots;
+        }
+        samples *= 2;
+    }
+}
+
+fn sample(f: &impl Fn(f64) -> f64, samples: usize) -> Vec<f64> {
+    let step = TAU / samples as f64;
+    (0..samples).map(|k| f(k as f64 * step)).collect()
+}
+
+/// The zeros between neighbouring samples of opposite sign, refined.
+fn sign_changes(f: &impl Fn(f64) -> f64, values: &[f64]) -> Vec<f64> {
+    let samples = values.len();
+    let step = TAU / samples as f64;
+    (0..samples)
+        .filter_map(|k| {
+            let (at_lo, at_hi) = (values[k], values[(k + 1) % samples]);
+            (is_positive(at_lo) != is_positive(at_hi))
+                .then(|| refine(f, k as f64 * step, (k + 1) as f64 * step, at_lo, at_hi))
+        })
+        .collect()
 }
 
 fn is_positive(value: f64) -> bool {
     value >= 0.0
 }
 
-/// The zero of `f` in `[lo, hi]`, where `f(lo) = at_lo` and `f(hi)` differ
-/// in sign.
-fn bisect(f: &impl Fn(f64) -> f64, mut lo: f64, mut hi: f64, at_lo: f64) -> f64 {
-    let lo_positive = is_positive(at_lo);
-    while hi - lo > BRACKET {
-        let mid = 0.5 * (lo + hi);
-        if is_positive(f(mid)) == lo_positive {
-            lo = mid;
+/// The zero of `f` in `[lo, hi]`, where `f(lo) = at_lo` and `f(hi) = at_hi`
+/// differ in sign, by false position with the Illinois modification
+/// (superlinear, and the bracket always shrinks from both sides).
+fn refine(f: &impl Fn(f64) -> f64, mut lo: f64, mut hi: f64, mut at_lo: f64, mut at_hi: f64) -> f64 {
+    let mut kept = 0i8;
+    for _ in 0..MAX_REFINEMENTS {
+        if hi - lo <= BRACKET {
+            break;
+        }
+        let secant = (lo * at_hi - hi * at_lo) / (at_hi - at_lo);
+        let t = if lo < secant && secant < hi {
+            secant
         } else {
-            hi = mid;
+            0.5 * (lo + hi)
+        };
+        let at = f(t);
+        if at == 0.0 {
+            return t;
+        }
+        if is_positive(at) == is_positive(at_lo) {
+            (lo, at_lo) = (t, at);
+            if kept == 1 {
+                at_hi *= 0.5;
+            }
+            kept = 1;
+        } else {
+            (hi, at_hi) = (t, at);
+            if kept == -1 {
+                at_lo *= 0.5;
+            }
+            kept = -1;
         }
     }
     0.5 * (lo + hi)
@@ -64,7 +121,7 @@ fn bisect(f: &impl Fn(f64) -> f64, mut lo: f64, mut hi: f64, at_lo: f64) -> f64 
 /// Two zeros around sample `k` that no sign change between samples shows:
 /// when `|f|` has a local minimum at `k`, the extremum of `f` between the
 /// neighbours is found by golden section, and if it has the other sign the
-/// zeros on each side of it are bisected.
+/// zeros on each side of it are refined.
 fn hidden_pair(
     f: &impl Fn(f64) -> f64,
     k: usize,
@@ -82,12 +139,13 @@ fn hidden_pair(
     let centre = k as f64 * step;
     let (lo, hi) = (centre - step, centre + step);
     let extremum = golden_minimum(|t| sign * f(t), lo, hi);
-    if is_positive(f(extremum)) == is_positive(at) {
+    let at_extremum = f(extremum);
+    if is_positive(at_extremum) == is_positive(at) {
         return None;
     }
     Some([
-        bisect(f, lo, extremum, before).rem_euclid(TAU),
-        bisect(f, extremum, hi, f(extremum)).rem_euclid(TAU),
+        refine(f, lo, extremum, before, at_extremum).rem_euclid(TAU),
+        refine(f, extremum, hi, at_extremum, after).rem_euclid(TAU),
     ])
 }
 

@@ -28,9 +28,16 @@
 //! closer together than the sampling in [`super::roots`] resolves could be
 //! missed; the sampling adapts to the ellipses' aspect ratios.
 //!
+//! Only obstacles that can touch a path of length `L` matter: such a path
+//! lies in the ellipse `|x − start| + |x − goal| ≤ L`. The search takes
+//! the obstacles that may meet it for `L` = 1.5 × the straight line; when
+//! the path found is longer, that length (× 1.5) sets the next budget.
+//! Without a path among the nearer obstacles there is none among all.
+//!
 //! Cost: `O(n²)` tangent searches and, in the worst case, `O(n³)` segment
-//! tests; A* usually tests far fewer. Fields of more than
-//! [`MAX_OBSTACLES`] are refused with [`ShortestPathError::TooManyObstacles`].
+//! tests among the `n` obstacles that matter; A* usually tests far fewer.
+//! More than [`MAX_OBSTACLES`] of them are refused with
+//! [`ShortestPathError::TooManyObstacles`].
 
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -44,8 +51,13 @@ use crate::model::Vec2;
 /// The relative error bound every computed length carries.
 pub const ERROR_BOUND: f64 = 1e-9;
 
-/// The largest field the shortest path is computed for.
+/// The most obstacles that may matter (lie near enough to the start and
+/// the goal) for the shortest path to be computed.
 pub const MAX_OBSTACLES: usize = 500;
+
+/// The first length budget over the straight line, and each next one over
+/// the path found among the obstacles the last one took.
+const BUDGET_FACTOR: f64 = 1.5;
 
 /// The shortest collision-free path and how far its length can be off.
 #[derive(Debug, Clone, PartialEq)]
@@ -68,7 +80,7 @@ pub enum ShortestPathError {
     GoalInside { obstacle: usize },
     #[error("no collision-free path joins the start to the goal")]
     NoPath,
-    #[error("{count} obstacles are more than the {limit} a shortest path is computed among")]
+    #[error("{count} obstacles near the way are more than the {limit} a shortest path is computed among")]
     TooManyObstacles { count: usize, limit: usize },
 }
 
@@ -86,12 +98,6 @@ pub fn try_shortest_path(
     goal: Vec2,
     obstacles: &[EllipseShape],
 ) -> Result<ShortestPath, ShortestPathError> {
-    if obstacles.len() > MAX_OBSTACLES {
-        return Err(ShortestPathError::TooManyObstacles {
-            count: obstacles.len(),
-            limit: MAX_OBSTACLES,
-        });
-    }
     let inside = |x: Vec2| obstacles.iter().position(|o| o.body_value(x) <= 0.0);
     if let Some(obstacle) = inside(start) {
         return Err(ShortestPathError::StartInside { obstacle });
@@ -99,9 +105,35 @@ pub fn try_shortest_path(
     if let Some(obstacle) = inside(goal) {
         return Err(ShortestPathError::GoalInside { obstacle });
     }
-    TangentGraph::new(start, goal, obstacles)
-        .search()
-        .ok_or(ShortestPathError::NoPath)
+    let mut budget = BUDGET_FACTOR * (goal - start).norm();
+    loop {
+        let near: Vec<EllipseShape> = obstacles
+            .iter()
+            .filter(|o| may_touch(o, start, goal, budget))
+            .copied()
+            .collect();
+        if near.len() > MAX_OBSTACLES {
+            return Err(ShortestPathError::TooManyObstacles {
+                count: near.len(),
+                limit: MAX_OBSTACLES,
+            });
+        }
+        let path = TangentGraph::new(start, goal, &near)
+            .search()
+            .ok_or(ShortestPathError::NoPath)?;
+        if path.length <= budget || near.len() == obstacles.len() {
+            return Ok(path);
+        }
+        budget = BUDGET_FACTOR * path.length;
+    }
+}
+
+/// False when no path from `start` to `goal` of length `budget` or less
+/// can touch the obstacle: each point `x` of it has
+/// `|x − start| + |x − goal| ≥ |c − start| + |c − goal| − 2 a_max`.
+fn may_touch(obstacle: &EllipseShape, start: Vec2, goal: Vec2, budget: f64) -> bool {
+    let (center, radius) = (obstacle.center, obstacle.semi_axes.max());
+    (center - start).norm() + (center - goal).norm() - 2.0 * radius <= budget
 }
 
 const START: usize = 0;

@@ -9,10 +9,14 @@
 //! `h(n) = n·c + |Bᵀn|`: the line is an outer tangent (both on one side)
 //! where `h(n) = 1`, an inner one (the second on the far side) where
 //! `n·c − |Bᵀn| = 1`. Two conics share at most four tangents, so each
-//! function has at most four zeros in `t`.
+//! function has at most four zeros in `t`; two ellipses apart have exactly
+//! two outer and two inner ones, which a coarse search that refines until
+//! it sees both finds cheaply.
 
 use super::boundary::{unit, Boundary};
-use super::roots::{periodic_roots, sample_count};
+use nalgebra::Matrix2;
+
+use super::roots::{periodic_root_pair, periodic_roots, sample_count};
 use crate::model::Vec2;
 
 /// A line tangent to two ellipses, by the parameters of its touching points.
@@ -26,11 +30,20 @@ pub(crate) struct CommonTangent {
 /// exist when they are apart).
 pub(crate) fn common_tangents(first: &Boundary, second: &Boundary) -> Vec<CommonTangent> {
     let centre = first.to_local(second.center);
-    let axes = first.local_axes(second).transpose();
-    let samples = sample_count(first.aspect * second.aspect);
+    let local_axes = first.local_axes(second);
+    let axes = local_axes.transpose();
     let width = |t: f64| (axes * unit(t)).norm();
-    let outer = periodic_roots(|t| unit(t).dot(&centre) + width(t) - 1.0, samples);
-    let inner = periodic_roots(|t| unit(t).dot(&centre) - width(t) - 1.0, samples);
+    let outer_gap = |t: f64| unit(t).dot(&centre) + width(t) - 1.0;
+    let inner_gap = |t: f64| unit(t).dot(&centre) - width(t) - 1.0;
+    let (outer, inner) = if first.may_overlap(second) {
+        let samples = sample_count(aspect(&local_axes));
+        (
+            periodic_roots(outer_gap, samples),
+            periodic_roots(inner_gap, samples),
+        )
+    } else {
+        (periodic_root_pair(outer_gap), periodic_root_pair(inner_gap))
+    };
     let normal = |t: f64| first.inverse.transpose() * unit(t);
     let outer = outer.into_iter().map(|t| CommonTangent {
         first: t,
@@ -59,11 +72,21 @@ pub(crate) fn point_tangents(point: Vec2, boundary: &Boundary) -> Vec<f64> {
 /// The parameters where the boundary of `first` crosses that of `second`:
 /// the zeros of `R_second(p_first(t))`, at most four.
 pub(crate) fn crossings(first: &Boundary, second: &Boundary) -> Vec<f64> {
-    let samples = sample_count(first.aspect * second.aspect);
+    let samples = sample_count(aspect(&second.local_axes(first)));
     periodic_roots(
         |t| second.to_local(first.point(t)).norm_squared() - 1.0,
         samples,
     )
+}
+
+/// The ratio of the singular values of a 2×2 matrix: the aspect ratio of
+/// the ellipse it maps the unit circle to. With `F = ‖M‖²` (Frobenius) and
+/// `D = |det M|`, `σ₁² = (F + √(F² − 4D²)) / 2` and `σ₁σ₂ = D`.
+fn aspect(m: &Matrix2<f64>) -> f64 {
+    let frobenius = m.norm_squared();
+    let det = m.determinant().abs();
+    let larger = 0.5 * (frobenius + (frobenius * frobenius - 4.0 * det * det).max(0.0).sqrt());
+    larger / det
 }
 
 #[cfg(test)]

@@ -190,22 +190,30 @@ fn a_start_or_goal_inside_an_obstacle_has_no_path() {
     assert!(shortest_path(on_the_boundary, outside, &obstacles).is_none());
 }
 
+/// Obstacles no path of the length in question can reach are left out, so
+/// a huge field far from the way costs nothing; too many near the way are
+/// refused, which is not "no path".
 #[test]
-fn too_many_obstacles_are_refused_not_reported_as_no_path() {
+fn too_many_obstacles_near_the_way_are_refused_not_reported_as_no_path() {
     let limit = navsim::planning::MAX_OBSTACLES;
-    let field: Vec<_> = (0..=limit)
-        .map(|k| circle(v(k as f64, 10.0), 0.3))
+    let (start, goal) = (v(-1.0, 0.0), v(101.0, 0.0));
+    let along: Vec<_> = (0..=limit)
+        .map(|k| circle(v(k as f64 * 100.0 / limit as f64, 0.5), 0.05))
         .collect();
     assert_eq!(
-        try_shortest_path(v(0.0, 0.0), v(1.0, 0.0), &field),
+        try_shortest_path(start, goal, &along),
         Err(ShortestPathError::TooManyObstacles {
             count: limit + 1,
             limit
         })
     );
-    assert!(try_shortest_path(v(0.0, 0.0), v(1.0, 0.0), &field[..limit]).is_ok());
+    let far: Vec<_> = (0..100_000)
+        .map(|k| circle(v((k % 1000) as f64, 1000.0 + (k / 1000) as f64), 0.3))
+        .chain([circle(v(50.0, 0.0), 1.0)])
+        .collect();
+    let got = length(start, goal, &far);
+    assert_close(got, around_circle(51.0, 1.0));
 }
-
 /// Mirroring the field in the x axis, or swapping start and goal, keeps the
 /// length.
 #[test]
