@@ -85,7 +85,13 @@ fn is_positive(value: f64) -> bool {
 /// The zero of `f` in `[lo, hi]`, where `f(lo) = at_lo` and `f(hi) = at_hi`
 /// differ in sign, by false position with the Illinois modification
 /// (superlinear, and the bracket always shrinks from both sides).
-fn refine(f: &impl Fn(f64) -> f64, mut lo: f64, mut hi: f64, mut at_lo: f64, mut at_hi: f64) -> f64 {
+fn refine(
+    f: &impl Fn(f64) -> f64,
+    mut lo: f64,
+    mut hi: f64,
+    mut at_lo: f64,
+    mut at_hi: f64,
+) -> f64 {
     let mut kept = 0i8;
     for _ in 0..MAX_REFINEMENTS {
         if hi - lo <= BRACKET {
@@ -122,15 +128,13 @@ fn refine(f: &impl Fn(f64) -> f64, mut lo: f64, mut hi: f64, mut at_lo: f64, mut
 /// when `|f|` has a local minimum at `k`, the extremum of `f` between the
 /// neighbours is found by golden section, and if it has the other sign the
 /// zeros on each side of it are refined.
-fn hidden_pair(
-    f: &impl Fn(f64) -> f64,
-    k: usize,
-    step: f64,
-    values: &[f64],
-) -> Option<[f64; 2]> {
+fn hidden_pair(f: &impl Fn(f64) -> f64, k: usize, step: f64, values: &[f64]) -> Option<[f64; 2]> {
     let samples = values.len();
     let at = values[k];
-    let (before, after) = (values[(k + samples - 1) % samples], values[(k + 1) % samples]);
+    let (before, after) = (
+        values[(k + samples - 1) % samples],
+        values[(k + 1) % samples],
+    );
     let same_sign = is_positive(before) == is_positive(at) && is_positive(after) == is_positive(at);
     if !(same_sign && at.abs() < before.abs() && at.abs() <= after.abs()) {
         return None;
