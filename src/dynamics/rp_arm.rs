@@ -20,8 +20,8 @@ use nalgebra::Vector2;
 
 use super::field::{ObstacleField, Probe};
 use super::laws::paper as law;
-use super::{Evaluation, ObstacleId, System};
-use crate::model::{RpArm, Scenario, Vec2};
+use super::{Evaluation, ObstacleId, Potential, System};
+use crate::model::{Law, RpArm, Scenario, Turn, Vec2};
 
 /// System (6) under the law (7) extended with ellipses; the state is `(r, θ)`.
 #[derive(Debug, Clone)]
@@ -56,7 +56,8 @@ impl RpArmSystem {
             target,
             gain: law::speed_gain(arm.speed, arm.start, target),
             d_max: scenario.d_max,
-            field: ObstacleField::new(&scenario.obstacles, 0.0, scenario.d_max),
+            field: ObstacleField::new(&scenario.obstacles, 0.0, scenario.d_max)
+                .with_turn(Some(paper_turn(scenario.law))),
         }
     }
 
@@ -116,6 +117,16 @@ impl RpArmSystem {
     }
 }
 
+/// The arm runs the paper's law with either turn rule; compilation refuses
+/// other laws on it, and a scenario built by hand with one runs the paper's
+/// rule (the summary says so: `solver::simulate` reports the law it ran).
+fn paper_turn(law: Law) -> Turn {
+    match law {
+        Law::Paper { turn } => turn,
+        Law::Apf { .. } | Law::Cbf { .. } | Law::Navigation { .. } => Turn::Centre,
+    }
+}
+
 /// Fingerprint id of an artificial obstacle, distinct from every ellipse's.
 fn artificial_key(q: usize, id: ObstacleId) -> u64 {
     match id {
@@ -148,6 +159,10 @@ impl System for RpArmSystem {
         self.gain
     }
 
+    fn potential(&self) -> Potential {
+        Potential::Lyapunov
+    }
+
     fn rate(&self, y: &Vector2<f64>) -> Result<Vector2<f64>, ObstacleId> {
         let p = self.position(y);
         let field = self.field.accumulate(p, self.target);
@@ -169,18 +184,22 @@ impl System for RpArmSystem {
         let field = self.field.accumulate_full(p, self.target);
         let mut eval = Evaluation {
             rate: Vector2::zeros(),
-            sum: field.sum,
+            velocity: Vec2::zeros(),
+            potential: law::lyapunov(p, self.target),
+            paper_sum: None,
+            lyapunov_rate: 0.0,
             inside: field.inside.map(ObstacleId::Ellipse),
             min_r: field.detail.min_r,
             nearest: field.detail.nearest.map(ObstacleId::Ellipse),
             zones: field.detail.zones,
         };
+        let mut sum = field.sum;
         for (id, a) in self.artificial_terms(y).into_iter().flatten() {
             if a.body <= 0.0 && eval.inside.is_none() {
                 eval.inside = Some(id);
             }
             if a.in_zone {
-                eval.sum += a.term;
+                sum += a.term;
                 eval.zones
                     .insert(artificial_key(self.field.len(), id), a.beta);
                 if a.body < eval.min_r {
@@ -189,7 +208,10 @@ impl System for RpArmSystem {
                 }
             }
         }
-        eval.rate = self.joint_rates(y, law::velocity(p, self.target, self.gain, eval.sum));
+        eval.velocity = law::velocity(p, self.target, self.gain, sum);
+        eval.lyapunov_rate = law::lyapunov_rate(p, self.target, self.gain, sum);
+        eval.paper_sum = Some(sum);
+        eval.rate = self.joint_rates(y, eval.velocity);
         eval
     }
 
@@ -228,6 +250,7 @@ impl System for RpArmSystem {
             ObstacleId::Ellipse(l) => self.field.gap(l, position),
             ObstacleId::Link => Some(reach - self.link),
             ObstacleId::MaxExtension => self.max_extension.map(|r_max| self.link + r_max - reach),
+            ObstacleId::WorkspaceDisk => None,
         }
     }
 }
