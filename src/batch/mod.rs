@@ -45,6 +45,8 @@ pub struct BatchConfig {
     pub markdown: Option<PathBuf>,
     /// `--set NAME=VALUE` strings.
     pub sets: Vec<String>,
+    /// `--law SPEC`: the law every scenario runs instead of its own.
+    pub law: Option<String>,
     pub shard: Shard,
 }
 
@@ -61,8 +63,8 @@ pub struct Report {
 pub enum BatchError {
     #[error("{0}")]
     Input(#[from] inputs::MissingInput),
-    /// Bad `--set` values; their diagnostics are already printed.
-    #[error("invalid --set")]
+    /// Bad `--set` values or `--law`; their diagnostics are already printed.
+    #[error("invalid --set or --law")]
     Overrides,
     #[error("{path}: {error}")]
     Output { path: String, error: io::Error },
@@ -73,10 +75,15 @@ pub enum BatchError {
 /// Runs the batch; `interrupt` is raised by Ctrl-C.
 pub fn run(config: &BatchConfig, interrupt: Arc<AtomicBool>) -> Result<Report, BatchError> {
     let started = Instant::now();
-    let options = CompileOptions::with_overrides(&config.sets).map_err(|diagnostics| {
-        model::eprint_diagnostics(&diagnostics);
-        BatchError::Overrides
-    })?;
+    let options = CompileOptions::with_overrides(&config.sets)
+        .and_then(|options| match &config.law {
+            Some(spec) => options.with_law(spec),
+            None => Ok(options),
+        })
+        .map_err(|diagnostics| {
+            model::eprint_diagnostics(&diagnostics);
+            BatchError::Overrides
+        })?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(config.jobs)
         .thread_name(|index| format!("navsim-batch-{index}"))
@@ -160,7 +167,8 @@ fn reject_unknown_overrides(plan: &plan::Plan) -> Result<(), BatchError> {
         .map(|invalid| invalid.file.as_str())
         .collect();
     eprintln!(
-        "navsim batch: --set does not apply to {} file{}: {}",
+        "navsim batch: {} does not apply to {} file{}: {}",
+        first.source_name(),
         files.len(),
         if files.len() == 1 { "" } else { "s" },
         files.join(", ")

@@ -35,9 +35,19 @@ pub enum Problem {
 }
 
 impl Invalid {
-    /// Whether the file failed because a `--set` name means nothing in it.
+    /// Whether the file failed because a `--set` or the `--law` does not
+    /// fit it.
     pub fn is_override_error(&self) -> bool {
-        matches!(&self.problem, Problem::Diagnostics(d) if d.name() == model::OVERRIDES_SOURCE_NAME)
+        matches!(self.source_name(), model::OVERRIDES_SOURCE_NAME | model::LAW_SOURCE_NAME)
+    }
+
+    /// The name of the text the file's diagnostics point into: the file's,
+    /// or `--set` or `--law` when one of those does not fit it.
+    pub fn source_name(&self) -> &str {
+        match &self.problem {
+            Problem::Diagnostics(diagnostics) => diagnostics.name(),
+            Problem::Unreadable(_) => &self.file,
+        }
     }
 
     /// Prints why the file is invalid to stderr, as `navsim check` would.

@@ -34,6 +34,8 @@ pub(super) struct BatchArgs {
     markdown: Option<PathBuf>,
     #[command(flatten)]
     overrides: super::overrides::SetArgs,
+    #[arg(long, value_name = "SPEC", help = super::overrides::LAW_HELP)]
+    law: Option<String>,
     /// Run only the K-th (1..=N) of N interleaved slices of the run list.
     #[arg(long, value_name = "K/N")]
     shard: Option<Shard>,
@@ -50,6 +52,7 @@ pub(super) fn run(args: BatchArgs) -> Exit {
         csv: args.csv,
         markdown: args.markdown,
         sets: args.overrides.sets,
+        law: args.law,
         shard: args.shard.unwrap_or(Shard::WHOLE),
     };
     let interrupt = Arc::new(AtomicBool::new(false));

@@ -53,7 +53,12 @@ impl From<Exit> for ExitCode {
     name = "navsim",
     version,
     about = "Planar robot motion planning with the control laws of Prasad, Sharma and Vanualailai",
-    after_help = "Examples:\n  navsim check examples/*.nav\n  navsim compile examples/fig1.nav --format yaml\n  navsim run examples/fig1.nav"
+    after_help = "Navigation laws: paper (the default, the paper's law), apf (Khatib's potential \
+                  field), cbf (a control-barrier-function filter), navigation (Rimon–Koditschek); \
+                  a scenario picks one with a `law` block, and `run`, `plot` and `batch` take \
+                  --law SPEC to replace it (see docs/laws.md).\n\n\
+                  Examples:\n  navsim check examples/*.nav\n  navsim compile examples/fig1.nav --format yaml\n  \
+                  navsim run examples/fig1.nav\n  navsim run examples/fig1.nav --law 'apf { eta = 2 }'"
 )]
 struct Cli {
     #[command(subcommand)]

@@ -1,4 +1,5 @@
-//! `--set NAME=VALUE`, shared by every subcommand that compiles a file.
+//! `--set NAME=VALUE` and `--law SPEC`, shared by the subcommands that
+//! compile a file.
 
 use super::Exit;
 use crate::model::{self, CompileOptions, Diagnostics};
@@ -22,10 +23,48 @@ impl SetArgs {
     }
 }
 
-/// The exit status for a file that did not compile: a `--set` that does
-/// not fit it is a usage error (as in `batch`), anything else invalid input.
+/// The help of every `--law`: what SPEC is, and the laws.
+pub(super) const LAW_HELP: &str = "Run this law instead of each scenario's own: a `law` block \
+    without the keyword, e.g. paper, 'paper { turn = \"gradient\" }', apf, 'apf { eta = 2 }', \
+    cbf, navigation";
+
+#[derive(Debug, Clone, Default, clap::Args)]
+pub(super) struct LawArgs {
+    #[arg(long = "law", value_name = "SPEC", help = LAW_HELP)]
+    pub laws: Vec<String>,
+}
+
+impl LawArgs {
+    /// The compile options of `sets` with the one law asked for. Several
+    /// laws are a usage error until the front-ends draw them side by side.
+    pub(super) fn options(&self, sets: &SetArgs) -> Result<CompileOptions, Exit> {
+        match self.laws.as_slice() {
+            [] => sets.options(),
+            [law] => with_law(sets.options()?, law),
+            several => {
+                eprintln!(
+                    "navsim: --law is given {} times: one law at a time for now (overlaying several laws is not supported yet)",
+                    several.len()
+                );
+                Err(Exit::Usage)
+            }
+        }
+    }
+}
+
+/// `options` with the law `spec`; a bad spec is printed and is a usage error.
+pub(super) fn with_law(options: CompileOptions, spec: &str) -> Result<CompileOptions, Exit> {
+    options.with_law(spec).map_err(|diagnostics| {
+        model::eprint_diagnostics(&diagnostics);
+        Exit::Usage
+    })
+}
+
+/// The exit status for a file that did not compile: a `--set` or `--law`
+/// that does not fit it is a usage error (as in `batch`), anything else
+/// invalid input.
 pub(super) fn exit_for(diagnostics: &Diagnostics) -> Exit {
-    if diagnostics.name() == model::OVERRIDES_SOURCE_NAME {
+    if [model::OVERRIDES_SOURCE_NAME, model::LAW_SOURCE_NAME].contains(&diagnostics.name()) {
         Exit::Usage
     } else {
         Exit::Invalid

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use super::overrides::{exit_for, SetArgs};
+use super::overrides::{exit_for, LawArgs, SetArgs};
 use super::Exit;
 use crate::atomic_file::write_atomically;
 use crate::model::{self, Scenario};
@@ -24,6 +24,8 @@ pub(super) struct PlotArgs {
     output: PathBuf,
     #[command(flatten)]
     overrides: SetArgs,
+    #[command(flatten)]
+    law: LawArgs,
 }
 
 pub(super) fn run(args: PlotArgs) -> Exit {
@@ -41,7 +43,7 @@ pub(super) fn run(args: PlotArgs) -> Exit {
             return Exit::Usage;
         }
     };
-    let options = match args.overrides.options() {
+    let options = match args.law.options(&args.overrides) {
         Ok(options) => options,
         Err(exit) => return exit,
     };

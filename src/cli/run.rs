@@ -13,7 +13,7 @@ use std::io::{self, IsTerminal, Write};
 use std::path::PathBuf;
 
 use super::check::read_input;
-use super::overrides::{exit_for, SetArgs};
+use super::overrides::{exit_for, LawArgs, SetArgs};
 use super::trajectory::TrajectoryCsv;
 use super::Exit;
 use crate::model::{self, Scenario, SolverSettings};
@@ -49,6 +49,8 @@ pub(super) struct RunArgs {
     format: Option<Format>,
     #[command(flatten)]
     overrides: SetArgs,
+    #[command(flatten)]
+    law: LawArgs,
 }
 
 /// `--every-t`: a positive, finite time.
@@ -146,7 +148,7 @@ fn load(args: &RunArgs, mode: Mode) -> Result<Loaded, Exit> {
         eprintln!("navsim: {message}");
         Exit::Usage
     })?;
-    let options = args.overrides.options()?;
+    let options = args.law.options(&args.overrides)?;
     let compiled = model::compile_with(&name, &bytes, &options).map_err(|diagnostics| {
         model::eprint_diagnostics(&diagnostics);
         exit_for(&diagnostics)

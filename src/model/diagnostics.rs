@@ -1085,7 +1085,7 @@ pub(super) fn law_on_rp_arm(law: Span, name: &str, robot: Span) -> Diagnostic {
         format!("an `rp_arm` robot can't run the `{name}` law"),
     )
     .label(law, "not the paper's law")
-    .help("the RP arm runs the paper's law (either `turn`): write `law paper { … }` or leave the law out");
+    .help("the RP arm runs the paper's law (either `turn`)");
     let note = file_note(robot, "the robot is an RP arm", "this robot");
     with_note(problem, note)
 }
