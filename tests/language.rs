@@ -22,6 +22,8 @@ mod check_paths;
 mod cli;
 #[path = "language/floods.rs"]
 mod floods;
+#[path = "language/laws.rs"]
+mod laws;
 #[path = "language/overrides.rs"]
 mod overrides;
 #[path = "language/random_input.rs"]

@@ -38,7 +38,10 @@ impl Invalid {
     /// Whether the file failed because a `--set` or the `--law` does not
     /// fit it.
     pub fn is_override_error(&self) -> bool {
-        matches!(self.source_name(), model::OVERRIDES_SOURCE_NAME | model::LAW_SOURCE_NAME)
+        matches!(
+            self.source_name(),
+            model::OVERRIDES_SOURCE_NAME | model::LAW_SOURCE_NAME
+        )
     }
 
     /// The name of the text the file's diagnostics point into: the file's,

@@ -555,6 +555,16 @@ pub(super) fn unknown_law(span: Span, law: &str, known: &[&str]) -> Diagnostic {
         )
 }
 
+/// A `--law` with nothing in it.
+pub(super) fn empty_law_spec(span: Span, known: &[&str]) -> Diagnostic {
+    Diagnostic::error("navsim::missing_kind", "`--law` names no law")
+        .label(span, "law missing here")
+        .help(format!(
+            "write one of {}, optionally with its parameters: `apf {{ eta = 2 }}`",
+            quoted_list(known)
+        ))
+}
+
 /// `robot { … }` or `solver { … }` without the word that picks its kind.
 pub(super) fn missing_block_kind(span: Span, block: &str, known: &[&str]) -> Diagnostic {
     Diagnostic::error(
@@ -774,7 +784,10 @@ pub(super) fn unknown_choice(span: Span, property: &str, word: &str, words: &[&s
 pub(super) fn not_a_choice(span: Span, property: &str, words: &[&str], found: &str) -> Diagnostic {
     Diagnostic::error(
         "navsim::wrong_type",
-        format!("`{property}` must be one of {}, not {found}", quoted_words(words)),
+        format!(
+            "`{property}` must be one of {}, not {found}",
+            quoted_words(words)
+        ),
     )
     .label(span, format!("this is {found}"))
     .help(format!(

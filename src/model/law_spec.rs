@@ -5,8 +5,8 @@
 
 use std::sync::Arc;
 
-use super::diagnostics::{Diagnostic, Diagnostics};
-use super::{lower, Law};
+use super::diagnostics::{self, Diagnostic, Diagnostics};
+use super::{lower, schema, Law, Span};
 use crate::syntax;
 
 /// The name diagnostics about a `--law` give their source.
@@ -16,6 +16,13 @@ pub const LAW_SOURCE_NAME: &str = "--law";
 /// `did you mean`, unknown property, type and range).
 pub fn parse_law(spec: &str) -> Result<Law, Diagnostics> {
     let fail = |items: Vec<Diagnostic>| Diagnostics::new(LAW_SOURCE_NAME, Arc::from(spec), items);
+    if spec.trim().is_empty() {
+        let span = Span::new(0, spec.len());
+        return Err(fail(vec![diagnostics::empty_law_spec(
+            span,
+            &schema::variants("law"),
+        )]));
+    }
     let parsed = syntax::parse_variant_spec(spec)
         .map_err(|error| fail(vec![super::syntax_diagnostic(&error, error.span)]))?;
     let mut found = Vec::new();

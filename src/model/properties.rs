@@ -345,7 +345,11 @@ pub(super) fn check_units(
                     AngleUnit::Degrees => "deg",
                     AngleUnit::Radians => "rad",
                 };
-                diag::angle_unit_on_quantity(shift(span), spec.name, written, spec.unit.name())
+                let quantity = match spec.unit {
+                    Unit::None => "pure number",
+                    unit => unit.name(),
+                };
+                diag::angle_unit_on_quantity(shift(span), spec.name, written, quantity)
             })
             .collect();
     }
