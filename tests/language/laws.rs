@@ -263,3 +263,111 @@ fn a_word_override_is_checked_against_the_choices() {
         assert_spans_valid(&d);
     }
 }
+
+mod cli {
+    use super::super::cli::{code, navsim};
+
+    fn stderr(output: &std::process::Output) -> String {
+        String::from_utf8_lossy(&output.stderr).into_owned()
+    }
+
+    /// A bad `--law` is a usage error (exit 2) quoting the spec, on every
+    /// subcommand that takes one.
+    #[test]
+    fn a_bad_law_is_a_usage_error_quoting_the_spec_on_run_plot_and_batch() {
+        let dir = tempfile::tempdir().expect("a temporary directory");
+        let svg = dir.path().join("fig1.svg");
+        let svg = svg.to_str().expect("a UTF-8 path");
+        let fig1 = "examples/fig1.nav";
+        for command in [
+            vec!["run", "--headless", fig1],
+            vec!["plot", fig1, "-o", svg],
+            vec!["batch", fig1],
+        ] {
+            for (bad, code_name) in [
+                ("apff", "navsim::unknown_law"),
+                ("cbf { gamma = 0 }", "navsim::out_of_range"),
+            ] {
+                let mut args = command.clone();
+                args.extend(["--law", bad]);
+                let output = navsim(&args, None);
+                let text = stderr(&output);
+                assert_eq!(code(&output), 2, "{args:?}: {text}");
+                assert!(text.contains("[--law:1:"), "{args:?}: {text}");
+                assert!(
+                    text.contains(bad) && text.contains(code_name),
+                    "{args:?}: {text}"
+                );
+            }
+        }
+    }
+
+    /// A good `--law` compiles and runs: ten simulated seconds end in a
+    /// timeout (exit 3) and the summary, like any run.
+    #[test]
+    fn run_takes_a_law() {
+        let args = [
+            "run",
+            "--headless",
+            "examples/fig1.nav",
+            "--format",
+            "json",
+            "--set",
+            "solver.t_max=10",
+            "--law",
+            "paper { turn = \"gradient\" }",
+        ];
+        let output = navsim(&args, None);
+        assert_eq!(code(&output), 3, "{}", stderr(&output));
+        assert!(String::from_utf8_lossy(&output.stdout).contains("timeout"));
+    }
+
+    #[test]
+    fn several_laws_are_a_usage_error_for_now() {
+        let output = navsim(
+            &[
+                "run",
+                "--headless",
+                "examples/fig1.nav",
+                "--law",
+                "apf",
+                "--law",
+                "cbf",
+            ],
+            None,
+        );
+        assert_eq!(code(&output), 2);
+        assert!(stderr(&output).contains("--law is given 2 times"));
+    }
+
+    /// Another law on an RP arm, from `--law`: a usage error at the spec
+    /// with a note at the robot; in a batch, naming the files it fits not.
+    #[test]
+    fn a_law_an_rp_arm_cannot_run_is_a_usage_error() {
+        let output = navsim(
+            &[
+                "run",
+                "--headless",
+                "examples/fig4_rp_arm.nav",
+                "--law",
+                "cbf",
+            ],
+            None,
+        );
+        let text = stderr(&output);
+        assert_eq!(code(&output), 2, "{text}");
+        assert!(
+            text.contains("navsim::law_on_rp_arm") && text.contains("robot rp_arm"),
+            "{text}"
+        );
+        let output = navsim(&["batch", "examples", "--law", "apf"], None);
+        let text = stderr(&output);
+        assert_eq!(code(&output), 2, "{text}");
+        assert!(
+            text.contains(
+                "--law does not apply to 2 files: examples/arms.nav, examples/fig4_rp_arm.nav"
+            ),
+            "{text}"
+        );
+    }
+}
