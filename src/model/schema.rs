@@ -258,7 +258,8 @@ pub const BLOCKS: &[Block] = &[
         argument: Argument::Label,
         overridable: true,
         doc: "The scenario's own property. A scenario also holds exactly one `robot` and one \
-              `target`, any number of obstacles, and optionally a `workspace` and a `solver`.",
+              `target`, any number of obstacles, and optionally a `workspace`, a `solver` and \
+              a `law`.",
         properties: &[
             property("d_max", Number, Length, Positive, Required { example: "1" }, "the sensing margin of Definition 3, the paper's control parameter"),
         ],
