@@ -302,24 +302,38 @@ mod cli {
         }
     }
 
-    /// A good `--law` compiles and runs: ten simulated seconds end in a
-    /// timeout (exit 3) and the summary, like any run.
+    /// A good `--law` reaches the run: its summary names the law (and ten
+    /// simulated seconds end in a timeout, exit 3).
     #[test]
-    fn run_takes_a_law() {
-        let args = [
-            "run",
-            "--headless",
-            "examples/fig1.nav",
-            "--format",
-            "json",
-            "--set",
-            "solver.t_max=10",
-            "--law",
-            "paper { turn = \"gradient\" }",
-        ];
-        let output = navsim(&args, None);
-        assert_eq!(code(&output), 3, "{}", stderr(&output));
-        assert!(String::from_utf8_lossy(&output.stdout).contains("timeout"));
+    fn run_runs_the_law_it_is_given() {
+        for (spec, law) in [
+            (
+                "cbf { gamma = 2 }",
+                serde_json::json!({"name": "cbf", "gamma": 2.0}),
+            ),
+            (
+                "paper { turn = \"gradient\" }",
+                serde_json::json!({"name": "paper", "turn": "gradient"}),
+            ),
+        ] {
+            let args = [
+                "run",
+                "--headless",
+                "examples/fig1.nav",
+                "--format",
+                "json",
+                "--set",
+                "solver.t_max=10",
+                "--law",
+                spec,
+            ];
+            let output = navsim(&args, None);
+            assert_eq!(code(&output), 3, "{}", stderr(&output));
+            let summary: serde_json::Value =
+                serde_json::from_slice(&output.stdout).expect("a JSON summary");
+            assert_eq!(summary["law"], law, "{spec}");
+            assert_eq!(summary["outcome"]["kind"], "timeout", "{spec}");
+        }
     }
 
     #[test]
