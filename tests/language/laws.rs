@@ -266,38 +266,30 @@ fn a_word_override_is_checked_against_the_choices() {
 
 mod cli {
     use super::super::cli::{code, navsim};
-
-    fn stderr(output: &std::process::Output) -> String {
-        String::from_utf8_lossy(&output.stderr).into_owned()
-    }
+    use super::super::set_flag::stderr;
 
     /// A bad `--law` is a usage error (exit 2) quoting the spec, on every
     /// subcommand that takes one.
     #[test]
     fn a_bad_law_is_a_usage_error_quoting_the_spec_on_run_plot_and_batch() {
-        let dir = tempfile::tempdir().expect("a temporary directory");
-        let svg = dir.path().join("fig1.svg");
-        let svg = svg.to_str().expect("a UTF-8 path");
         let fig1 = "examples/fig1.nav";
+        // The law is read before anything is drawn: nothing is written.
         for command in [
             vec!["run", "--headless", fig1],
-            vec!["plot", fig1, "-o", svg],
+            vec!["plot", fig1, "-o", "no-such-directory/fig1.svg"],
             vec!["batch", fig1],
         ] {
             for (bad, code_name) in [
                 ("apff", "navsim::unknown_law"),
                 ("cbf { gamma = 0 }", "navsim::out_of_range"),
             ] {
-                let mut args = command.clone();
-                args.extend(["--law", bad]);
+                let args = [command.as_slice(), &["--law", bad]].concat();
                 let output = navsim(&args, None);
                 let text = stderr(&output);
-                assert_eq!(code(&output), 2, "{args:?}: {text}");
-                assert!(text.contains("[--law:1:"), "{args:?}: {text}");
-                assert!(
-                    text.contains(bad) && text.contains(code_name),
-                    "{args:?}: {text}"
-                );
+                let quoted = ["[--law:1:", bad, code_name]
+                    .iter()
+                    .all(|t| text.contains(t));
+                assert!(code(&output) == 2 && quoted, "{args:?}: {text}");
             }
         }
     }

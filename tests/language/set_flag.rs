@@ -5,7 +5,7 @@ use super::cli::{code, navsim};
 
 const FIG1: &str = "examples/fig1.nav";
 
-fn stderr(output: &std::process::Output) -> String {
+pub(super) fn stderr(output: &std::process::Output) -> String {
     String::from_utf8_lossy(&output.stderr).into_owned()
 }
 
