@@ -281,23 +281,23 @@ impl ObstacleField {
 
     /// `S` at `p` for target `e`, and whether `p` is inside an obstacle: what
     /// an integrator stage needs.
-    #[inline]
+    #[inline(always)]
     pub fn accumulate(&self, p: Vec2, e: Vec2) -> FieldSum {
         self.sum_over_zones::<false>(p, e)
     }
 
     /// As [`accumulate`](Self::accumulate), plus the [`ZoneDetail`] the
     /// solver needs once per step.
-    #[inline]
+    #[inline(always)]
     pub fn accumulate_full(&self, p: Vec2, e: Vec2) -> FieldSum {
         self.sum_over_zones::<true>(p, e)
     }
 
-    #[inline]
+    #[inline(always)]
     fn sum_over_zones<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
         match &self.index {
             Some(index) => self.sum_over_candidates::<FULL>(index, p, e),
-            None => self.sum_over_all_with_kernel::<FULL>(p, e),
+            None => self.sum_over_all::<FULL>(p, e),
         }
     }
 
@@ -308,38 +308,74 @@ impl ObstacleField {
         self
     }
 
-    #[inline]
-    fn sum_over_all_with_kernel<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
-        match self.kernel {
-            Kernel::Portable => self.sum_over_all::<FULL>(p, e),
+    /// The first group from `from` on with an obstacle whose sensing zone
+    /// contains `p`, found by the widest kernel the CPU has.
+    #[inline(always)]
+    fn next_group_in_zone(&self, from: usize, p: Vec2) -> Option<usize> {
+        let group = match self.kernel {
+            Kernel::Portable => self.scan_zones_portable(from, p),
             // SAFETY: `Kernel::detect` chose these only where the CPU has
             // the features.
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx2 => unsafe { self.sum_over_all_avx2::<FULL>(p, e) },
+            Kernel::Avx2 => unsafe { self.scan_zones_avx2(from, p) },
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx512 => unsafe { self.sum_over_all_avx512::<FULL>(p, e) },
-        }
+            Kernel::Avx512 => unsafe { self.scan_zones_avx512(from, p) },
+        };
+        (group < self.center_x.len()).then_some(group)
     }
 
-    /// [`Self::sum_over_all`] compiled for AVX2 (four lanes per instruction).
+    /// [`Self::scan_zones`] for any CPU, kept out of line like the others.
+    #[inline(never)]
+    fn scan_zones_portable(&self, from: usize, p: Vec2) -> usize {
+        self.scan_zones(from, p)
+    }
+
+    /// [`Self::scan_zones`] compiled for AVX2 (four lanes per instruction).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn sum_over_all_avx2<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
-        self.sum_over_all::<FULL>(p, e)
+    fn scan_zones_avx2(&self, from: usize, p: Vec2) -> usize {
+        self.scan_zones(from, p)
     }
 
-    /// [`Self::sum_over_all`] compiled for AVX-512 (a whole group per instruction).
+    /// [`Self::scan_zones`] compiled for AVX-512 (a whole group per instruction).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f")]
-    fn sum_over_all_avx512<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
-        self.sum_over_all::<FULL>(p, e)
+    fn scan_zones_avx512(&self, from: usize, p: Vec2) -> usize {
+        self.scan_zones(from, p)
+    }
+
+    /// The first group from `from` on whose sensing-zone test holds in some
+    /// lane, or the number of groups: every group's `D_l` computed
+    /// branch-free, with the operations of [`Self::zone_value`]. A leaf with
+    /// a plain integer result, so that calling it costs next to nothing.
+    #[inline(always)]
+    fn scan_zones(&self, from: usize, p: Vec2) -> usize {
+        let groups = self.center_x.len();
+        let (cx, cy) = (&self.center_x[..groups], &self.center_y[..groups]);
+        let (xx, xy, yy) = (
+            &self.zone_xx[..groups],
+            &self.zone_xy[..groups],
+            &self.zone_yy[..groups],
+        );
+        for g in from..groups {
+            let mut zone = [0.0; LANES];
+            for j in 0..LANES {
+                let dx = p.x - cx[g][j];
+                let dy = p.y - cy[g][j];
+                zone[j] = xx[g][j] * (dx * dx) + xy[g][j] * (dx * dy) + yy[g][j] * (dy * dy);
+            }
+            if zone.iter().fold(false, |any, &d| any | (d < 1.0)) {
+                return g;
+            }
+        }
+        groups
     }
 
     /// The sum over the index's candidates at `p`: they include every
     /// obstacle with `D_l < 1` there and come in increasing index, so the
     /// same terms are added in the same order as by [`Self::sum_over_all`],
     /// and the result is the same to the last bit.
-    #[inline]
+    #[inline(never)]
     fn sum_over_candidates<const FULL: bool>(
         &self,
         index: &ZoneGrid,
@@ -357,36 +393,37 @@ impl ObstacleField {
         acc
     }
 
-    /// The plain sum over all obstacles: every group's sensing-zone test is
-    /// computed branch-free, and only the rare obstacles whose zone contains
-    /// `p` take the scalar path of [`Self::add_term`]. Any faster variant
-    /// (a spatial index) must visit the in-zone obstacles in increasing index
-    /// so the floating-point sum is the same.
+    /// The plain sum over all obstacles: the vectorised scan finds the
+    /// groups holding an obstacle whose zone contains `p`; outside every zone
+    /// (nearly every evaluation) that is all, and the sum is empty.
     #[inline(always)]
     fn sum_over_all<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
+        match self.next_group_in_zone(0, p) {
+            None => FieldSum::EMPTY,
+            Some(first) => self.sum_over_groups_from::<FULL>(first, p, e),
+        }
+    }
+
+    /// The sum over the groups from `first` on (the first one holding an
+    /// obstacle whose zone contains `p`): only the in-zone lanes take the
+    /// scalar path of [`Self::add_term`], in increasing index. Any faster
+    /// variant (a spatial index) must visit the in-zone obstacles in
+    /// increasing index so the floating-point sum is the same. Out of line,
+    /// so the free-space path of [`Self::sum_over_all`] stays small enough
+    /// to inline and keeps its result in registers.
+    #[cold]
+    #[inline(never)]
+    fn sum_over_groups_from<const FULL: bool>(&self, first: usize, p: Vec2, e: Vec2) -> FieldSum {
         let mut acc = FieldSum::EMPTY;
-        let groups = self
-            .center_x
-            .iter()
-            .zip(&self.center_y)
-            .zip(&self.zone_xx)
-            .zip(&self.zone_xy)
-            .zip(&self.zone_yy);
-        for (g, ((((cx, cy), xx), xy), yy)) in groups.enumerate() {
-            let mut zone = [0.0; LANES];
+        let mut group = Some(first);
+        while let Some(g) = group {
             for j in 0..LANES {
-                let dx = p.x - cx[j];
-                let dy = p.y - cy[j];
-                zone[j] = xx[j] * (dx * dx) + xy[j] * (dx * dy) + yy[j] * (dy * dy);
-            }
-            let any_in_zone = zone.iter().fold(false, |any, &d| any | (d < 1.0));
-            if any_in_zone {
-                for (j, &d) in zone.iter().enumerate() {
-                    if d < 1.0 {
-                        self.add_term::<FULL>(&mut acc, g, j, d, p, e);
-                    }
+                let d = self.zone_value(g, j, p);
+                if d < 1.0 {
+                    self.add_term::<FULL>(&mut acc, g, j, d, p, e);
                 }
             }
+            group = self.next_group_in_zone(g + 1, p);
         }
         acc
     }
