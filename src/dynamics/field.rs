@@ -20,6 +20,29 @@ const LANES: usize = 8;
 
 type Lane = [f64; LANES];
 
+/// One group's centres and sensing-zone forms side by side: all the scan
+/// reads at every evaluation, in one place.
+#[derive(Debug, Clone, Copy)]
+struct ZoneGroup {
+    center_x: Lane,
+    center_y: Lane,
+    xx: Lane,
+    xy: Lane,
+    yy: Lane,
+}
+
+impl ZoneGroup {
+    /// A group of padding lanes, whose zones hold no point: the unit circle
+    /// about [`FAR_AWAY`].
+    const PADDING: ZoneGroup = ZoneGroup {
+        center_x: [FAR_AWAY; LANES],
+        center_y: [FAR_AWAY; LANES],
+        xx: [1.0; LANES],
+        xy: [0.0; LANES],
+        yy: [1.0; LANES],
+    };
+}
+
 /// Where padding lanes put their (non-existent) obstacle: far enough that no
 /// robot position comes within a sensing zone, small enough that squaring the
 /// offset stays finite.
@@ -40,11 +63,7 @@ pub struct ObstacleField {
     /// Each obstacle as the laws see it, for the laws other than the
     /// paper's and for Euclidean gaps.
     shapes: Vec<EllipseShape>,
-    center_x: Vec<Lane>,
-    center_y: Vec<Lane>,
-    zone_xx: Vec<Lane>,
-    zone_xy: Vec<Lane>,
-    zone_yy: Vec<Lane>,
+    zones: Vec<ZoneGroup>,
     body_xx: Vec<Lane>,
     body_xy: Vec<Lane>,
     body_yy: Vec<Lane>,
@@ -187,11 +206,7 @@ impl ObstacleField {
             len: obstacles.len(),
             kernel: Kernel::detect(),
             shapes: Vec::with_capacity(obstacles.len()),
-            center_x: vec![[FAR_AWAY; LANES]; groups],
-            center_y: vec![[FAR_AWAY; LANES]; groups],
-            zone_xx: vec![[1.0; LANES]; groups],
-            zone_xy: vec![[0.0; LANES]; groups],
-            zone_yy: vec![[1.0; LANES]; groups],
+            zones: vec![ZoneGroup::PADDING; groups],
             body_xx: vec![[1.0; LANES]; groups],
             body_xy: vec![[0.0; LANES]; groups],
             body_yy: vec![[1.0; LANES]; groups],
@@ -203,11 +218,11 @@ impl ObstacleField {
             let (a, b) = (shape.semi_axes.x, shape.semi_axes.y);
             let body = shape.body;
             let zone = QuadraticForm::ellipse(a + shape.d_max, b + shape.d_max, obstacle.angle);
-            field.center_x[g][j] = obstacle.center.x;
-            field.center_y[g][j] = obstacle.center.y;
-            field.zone_xx[g][j] = zone.xx;
-            field.zone_xy[g][j] = zone.xy;
-            field.zone_yy[g][j] = zone.yy;
+            field.zones[g].center_x[j] = obstacle.center.x;
+            field.zones[g].center_y[j] = obstacle.center.y;
+            field.zones[g].xx[j] = zone.xx;
+            field.zones[g].xy[j] = zone.xy;
+            field.zones[g].yy[j] = zone.yy;
             field.body_xx[g][j] = body.xx;
             field.body_xy[g][j] = body.xy;
             field.body_yy[g][j] = body.yy;
@@ -231,10 +246,10 @@ impl ObstacleField {
             .map(|l| {
                 let (g, j) = (l / LANES, l % LANES);
                 ZoneForm {
-                    center: Vec2::new(self.center_x[g][j], self.center_y[g][j]),
-                    xx: self.zone_xx[g][j],
-                    xy: self.zone_xy[g][j],
-                    yy: self.zone_yy[g][j],
+                    center: Vec2::new(self.zones[g].center_x[j], self.zones[g].center_y[j]),
+                    xx: self.zones[g].xx[j],
+                    xy: self.zones[g].xy[j],
+                    yy: self.zones[g].yy[j],
                 }
             })
             .collect()
@@ -321,7 +336,7 @@ impl ObstacleField {
             #[cfg(target_arch = "x86_64")]
             Kernel::Avx512 => unsafe { self.scan_zones_avx512(from, p) },
         };
-        (group < self.center_x.len()).then_some(group)
+        (group < self.zones.len()).then_some(group)
     }
 
     /// [`Self::scan_zones`] for any CPU, kept out of line like the others.
@@ -350,25 +365,19 @@ impl ObstacleField {
     /// a plain integer result, so that calling it costs next to nothing.
     #[inline(always)]
     fn scan_zones(&self, from: usize, p: Vec2) -> usize {
-        let groups = self.center_x.len();
-        let (cx, cy) = (&self.center_x[..groups], &self.center_y[..groups]);
-        let (xx, xy, yy) = (
-            &self.zone_xx[..groups],
-            &self.zone_xy[..groups],
-            &self.zone_yy[..groups],
-        );
-        for g in from..groups {
+        for (g, group) in self.zones.iter().enumerate().skip(from) {
             let mut zone = [0.0; LANES];
             for j in 0..LANES {
-                let dx = p.x - cx[g][j];
-                let dy = p.y - cy[g][j];
-                zone[j] = xx[g][j] * (dx * dx) + xy[g][j] * (dx * dy) + yy[g][j] * (dy * dy);
+                let dx = p.x - group.center_x[j];
+                let dy = p.y - group.center_y[j];
+                zone[j] =
+                    group.xx[j] * (dx * dx) + group.xy[j] * (dx * dy) + group.yy[j] * (dy * dy);
             }
             if zone.iter().fold(false, |any, &d| any | (d < 1.0)) {
                 return g;
             }
         }
-        groups
+        self.zones.len()
     }
 
     /// The sum over the index's candidates at `p`: they include every
@@ -441,7 +450,10 @@ impl ObstacleField {
         e: Vec2,
     ) {
         let l = g * LANES + j;
-        let offset = Vec2::new(p.x - self.center_x[g][j], p.y - self.center_y[g][j]);
+        let offset = Vec2::new(
+            p.x - self.zones[g].center_x[j],
+            p.y - self.zones[g].center_y[j],
+        );
         let r = self.body_value(g, j, offset);
         if r <= 0.0 && acc.inside.is_none() {
             acc.inside = Some(l);
@@ -461,11 +473,11 @@ impl ObstacleField {
     /// vectorised scan in [`Self::sum_over_all`], so both agree to the bit.
     #[inline]
     fn zone_value(&self, g: usize, j: usize, p: Vec2) -> f64 {
-        let dx = p.x - self.center_x[g][j];
-        let dy = p.y - self.center_y[g][j];
-        self.zone_xx[g][j] * (dx * dx)
-            + self.zone_xy[g][j] * (dx * dy)
-            + self.zone_yy[g][j] * (dy * dy)
+        let dx = p.x - self.zones[g].center_x[j];
+        let dy = p.y - self.zones[g].center_y[j];
+        self.zones[g].xx[j] * (dx * dx)
+            + self.zones[g].xy[j] * (dx * dy)
+            + self.zones[g].yy[j] * (dy * dy)
     }
 
     /// `R_l` for offset `d = x − o_l` of obstacle `(g, j)`.
@@ -479,7 +491,10 @@ impl ObstacleField {
     /// `D_l − 1`, `f_l` and `R_l` of obstacle `l` at `p`.
     pub fn probe(&self, l: usize, p: Vec2, e: Vec2) -> Probe {
         let (g, j) = (l / LANES, l % LANES);
-        let d = Vec2::new(p.x - self.center_x[g][j], p.y - self.center_y[g][j]);
+        let d = Vec2::new(
+            p.x - self.zones[g].center_x[j],
+            p.y - self.zones[g].center_y[j],
+        );
         Probe {
             zone: self.zone_value(g, j, p) - 1.0,
             side: law::side(d, e - p),

@@ -25,6 +25,9 @@ struct Point<St> {
     eval: Evaluation<St>,
     position: Vec2,
     distance: f64,
+    /// Whether `position` lies in the workspace, found once per point (a
+    /// step's end is the next one's start).
+    in_workspace: bool,
 }
 
 /// The closest approach to an obstacle so far.
@@ -238,6 +241,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             eval,
             position,
             distance: (position - self.sys.target()).norm(),
+            in_workspace: self.scenario.workspace.contains(position),
         }
     }
 
@@ -419,7 +423,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             self.pending.push((tau, EventKind::Converged));
         }
         let workspace = &self.scenario.workspace;
-        if workspace.contains(from.position) && !workspace.contains(to.position) {
+        if from.in_workspace && !to.in_workspace {
             let tau = self.locate(integrator, h, |sys, y| !workspace.contains(sys.position(y)));
             self.pending.push((tau, EventKind::LeftWorkspace));
         }
