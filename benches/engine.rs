@@ -1,6 +1,7 @@
 //! Engine benchmarks: the rk4 point-mass step at q = 1…1000 obstacles (the
 //! workloads of `../shared/bench/`: one ellipse near the path, the rest far
-//! away), and a whole Fig. 1-sized run.
+//! away), a whole Fig. 1-sized run, and the whole 10 M-step runs of
+//! `../shared/bench/q1.nav` and `q10.nav` (`whole_run`, about 2 s each).
 //!
 //! `cargo bench --bench engine`; the figure to compare with the C reference
 //! is the time per run divided by its steps (printed as `ns/step`).
@@ -105,5 +106,29 @@ fn fig1_run(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, rk4_steps, fig1_run);
+/// The whole 10 M-step runs of `../shared/bench/q1.nav` and `q10.nav`, the
+/// figure issue 11 compares with `ref_rk4 run qN.txt simd`; the directory
+/// can be named by `NAVSIM_BENCH_DIR`, and the runs are skipped where the
+/// files are missing.
+fn whole_bench_runs(c: &mut Criterion) {
+    let mut group = c.benchmark_group("whole_run");
+    group.sample_size(10);
+    for q in [1, 10] {
+        let dir = std::env::var("NAVSIM_BENCH_DIR")
+            .unwrap_or_else(|_| format!("{}/../shared/bench", env!("CARGO_MANIFEST_DIR")));
+        let path = format!("{dir}/q{q}.nav");
+        let Ok(source) = std::fs::read(&path) else {
+            eprintln!("whole_run/q{q}: {path} not found, skipped");
+            continue;
+        };
+        let compiled = navsim::model::compile(&path, &source).expect("the bench file is valid");
+        let scenario = compiled.file.scenarios[0].clone();
+        group.bench_with_input(BenchmarkId::from_parameter(q), &scenario, |b, s| {
+            b.iter(|| simulate(black_box(s), &mut ()))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, rk4_steps, fig1_run, whole_bench_runs);
 criterion_main!(benches);

@@ -70,20 +70,24 @@ impl Auditor {
     /// many rounded terms, `64 ε |V|`. Below that the sign of a difference of
     /// two computed values means nothing.
     pub(crate) fn record(&mut self, t: f64, position: Vec2, distance: f64, value: f64) {
-        let (current, floor) = match self.audit.potential {
-            Potential::Lyapunov | Potential::LyapunovUnpromised => (
-                0.5 * distance * distance,
-                4.0 * f64::EPSILON * distance * (position.lp_norm(1) + self.target_norm),
-            ),
-            Potential::ApfPotential | Potential::NavigationFunction => {
-                (value, 64.0 * f64::EPSILON * value.abs())
-            }
+        let current = match self.audit.potential {
+            Potential::Lyapunov | Potential::LyapunovUnpromised => 0.5 * distance * distance,
+            Potential::ApfPotential | Potential::NavigationFunction => value,
         };
         let rise = current - self.previous;
         self.previous = current;
         if rise <= 0.0 {
             return;
         }
+        // The floor only matters for a rise, rare enough to pay for it then.
+        let floor = match self.audit.potential {
+            Potential::Lyapunov | Potential::LyapunovUnpromised => {
+                4.0 * f64::EPSILON * distance * (position.lp_norm(1) + self.target_norm)
+            }
+            Potential::ApfPotential | Potential::NavigationFunction => {
+                64.0 * f64::EPSILON * value.abs()
+            }
+        };
         if rise > floor {
             self.audit.monotonic = false;
             self.audit.rises += 1;
