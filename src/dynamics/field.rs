@@ -20,6 +20,29 @@ const LANES: usize = 8;
 
 type Lane = [f64; LANES];
 
+/// One group's centres and sensing-zone forms side by side: all the scan
+/// reads at every evaluation, in one place.
+#[derive(Debug, Clone, Copy)]
+struct ZoneGroup {
+    center_x: Lane,
+    center_y: Lane,
+    xx: Lane,
+    xy: Lane,
+    yy: Lane,
+}
+
+impl ZoneGroup {
+    /// A group of padding lanes, whose zones hold no point: the unit circle
+    /// about [`FAR_AWAY`].
+    const PADDING: ZoneGroup = ZoneGroup {
+        center_x: [FAR_AWAY; LANES],
+        center_y: [FAR_AWAY; LANES],
+        xx: [1.0; LANES],
+        xy: [0.0; LANES],
+        yy: [1.0; LANES],
+    };
+}
+
 /// Where padding lanes put their (non-existent) obstacle: far enough that no
 /// robot position comes within a sensing zone, small enough that squaring the
 /// offset stays finite.
@@ -40,11 +63,7 @@ pub struct ObstacleField {
     /// Each obstacle as the laws see it, for the laws other than the
     /// paper's and for Euclidean gaps.
     shapes: Vec<EllipseShape>,
-    center_x: Vec<Lane>,
-    center_y: Vec<Lane>,
-    zone_xx: Vec<Lane>,
-    zone_xy: Vec<Lane>,
-    zone_yy: Vec<Lane>,
+    zones: Vec<ZoneGroup>,
     body_xx: Vec<Lane>,
     body_xy: Vec<Lane>,
     body_yy: Vec<Lane>,
@@ -190,11 +209,7 @@ impl ObstacleField {
             len: obstacles.len(),
             kernel: Kernel::detect(),
             shapes: Vec::with_capacity(obstacles.len()),
-            center_x: vec![[FAR_AWAY; LANES]; groups],
-            center_y: vec![[FAR_AWAY; LANES]; groups],
-            zone_xx: vec![[1.0; LANES]; groups],
-            zone_xy: vec![[0.0; LANES]; groups],
-            zone_yy: vec![[1.0; LANES]; groups],
+            zones: vec![ZoneGroup::PADDING; groups],
             body_xx: vec![[1.0; LANES]; groups],
             body_xy: vec![[0.0; LANES]; groups],
             body_yy: vec![[1.0; LANES]; groups],
@@ -207,11 +222,11 @@ impl ObstacleField {
             let (a, b) = (shape.semi_axes.x, shape.semi_axes.y);
             let body = shape.body;
             let zone = QuadraticForm::ellipse(a + shape.d_max, b + shape.d_max, obstacle.angle);
-            field.center_x[g][j] = obstacle.center.x;
-            field.center_y[g][j] = obstacle.center.y;
-            field.zone_xx[g][j] = zone.xx;
-            field.zone_xy[g][j] = zone.xy;
-            field.zone_yy[g][j] = zone.yy;
+            field.zones[g].center_x[j] = obstacle.center.x;
+            field.zones[g].center_y[j] = obstacle.center.y;
+            field.zones[g].xx[j] = zone.xx;
+            field.zones[g].xy[j] = zone.xy;
+            field.zones[g].yy[j] = zone.yy;
             field.body_xx[g][j] = body.xx;
             field.body_xy[g][j] = body.xy;
             field.body_yy[g][j] = body.yy;
@@ -241,10 +256,10 @@ impl ObstacleField {
             .map(|l| {
                 let (g, j) = (l / LANES, l % LANES);
                 ZoneForm {
-                    center: Vec2::new(self.center_x[g][j], self.center_y[g][j]),
-                    xx: self.zone_xx[g][j],
-                    xy: self.zone_xy[g][j],
-                    yy: self.zone_yy[g][j],
+                    center: Vec2::new(self.zones[g].center_x[j], self.zones[g].center_y[j]),
+                    xx: self.zones[g].xx[j],
+                    xy: self.zones[g].xy[j],
+                    yy: self.zones[g].yy[j],
                 }
             })
             .collect()
@@ -291,23 +306,23 @@ impl ObstacleField {
 
     /// `S` at `p` for target `e`, and whether `p` is inside an obstacle: what
     /// an integrator stage needs.
-    #[inline]
+    #[inline(always)]
     pub fn accumulate(&self, p: Vec2, e: Vec2) -> FieldSum {
         self.sum_over_zones::<false>(p, e)
     }
 
     /// As [`accumulate`](Self::accumulate), plus the [`ZoneDetail`] the
     /// solver needs once per step.
-    #[inline]
+    #[inline(always)]
     pub fn accumulate_full(&self, p: Vec2, e: Vec2) -> FieldSum {
         self.sum_over_zones::<true>(p, e)
     }
 
-    #[inline]
+    #[inline(always)]
     fn sum_over_zones<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
         match &self.index {
             Some(index) => self.sum_over_candidates::<FULL>(index, p, e),
-            None => self.sum_over_all_with_kernel::<FULL>(p, e),
+            None => self.sum_over_all::<FULL>(p, e),
         }
     }
 
@@ -318,38 +333,68 @@ impl ObstacleField {
         self
     }
 
-    #[inline]
-    fn sum_over_all_with_kernel<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
-        match self.kernel {
-            Kernel::Portable => self.sum_over_all::<FULL>(p, e),
+    /// The first group from `from` on with an obstacle whose sensing zone
+    /// contains `p`, found by the widest kernel the CPU has.
+    #[inline(always)]
+    fn next_group_in_zone(&self, from: usize, p: Vec2) -> Option<usize> {
+        let group = match self.kernel {
+            Kernel::Portable => self.scan_zones_portable(from, p),
             // SAFETY: `Kernel::detect` chose these only where the CPU has
             // the features.
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx2 => unsafe { self.sum_over_all_avx2::<FULL>(p, e) },
+            Kernel::Avx2 => unsafe { self.scan_zones_avx2(from, p) },
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx512 => unsafe { self.sum_over_all_avx512::<FULL>(p, e) },
-        }
+            Kernel::Avx512 => unsafe { self.scan_zones_avx512(from, p) },
+        };
+        (group < self.zones.len()).then_some(group)
     }
 
-    /// [`Self::sum_over_all`] compiled for AVX2 (four lanes per instruction).
+    /// [`Self::scan_zones`] for any CPU, kept out of line like the others.
+    #[inline(never)]
+    fn scan_zones_portable(&self, from: usize, p: Vec2) -> usize {
+        self.scan_zones(from, p)
+    }
+
+    /// [`Self::scan_zones`] compiled for AVX2 (four lanes per instruction).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn sum_over_all_avx2<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
-        self.sum_over_all::<FULL>(p, e)
+    fn scan_zones_avx2(&self, from: usize, p: Vec2) -> usize {
+        self.scan_zones(from, p)
     }
 
-    /// [`Self::sum_over_all`] compiled for AVX-512 (a whole group per instruction).
+    /// [`Self::scan_zones`] compiled for AVX-512 (a whole group per instruction).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f")]
-    fn sum_over_all_avx512<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
-        self.sum_over_all::<FULL>(p, e)
+    fn scan_zones_avx512(&self, from: usize, p: Vec2) -> usize {
+        self.scan_zones(from, p)
+    }
+
+    /// The first group from `from` on whose sensing-zone test holds in some
+    /// lane, or the number of groups: every group's `D_l` computed
+    /// branch-free, with the operations of [`Self::zone_value`]. A leaf with
+    /// a plain integer result, so that calling it costs next to nothing.
+    #[inline(always)]
+    fn scan_zones(&self, from: usize, p: Vec2) -> usize {
+        for (g, group) in self.zones.iter().enumerate().skip(from) {
+            let mut zone = [0.0; LANES];
+            for j in 0..LANES {
+                let dx = p.x - group.center_x[j];
+                let dy = p.y - group.center_y[j];
+                zone[j] =
+                    group.xx[j] * (dx * dx) + group.xy[j] * (dx * dy) + group.yy[j] * (dy * dy);
+            }
+            if zone.iter().fold(false, |any, &d| any | (d < 1.0)) {
+                return g;
+            }
+        }
+        self.zones.len()
     }
 
     /// The sum over the index's candidates at `p`: they include every
     /// obstacle with `D_l < 1` there and come in increasing index, so the
     /// same terms are added in the same order as by [`Self::sum_over_all`],
     /// and the result is the same to the last bit.
-    #[inline]
+    #[inline(never)]
     fn sum_over_candidates<const FULL: bool>(
         &self,
         index: &ZoneGrid,
@@ -367,36 +412,37 @@ impl ObstacleField {
         acc
     }
 
-    /// The plain sum over all obstacles: every group's sensing-zone test is
-    /// computed branch-free, and only the rare obstacles whose zone contains
-    /// `p` take the scalar path of [`Self::add_term`]. Any faster variant
-    /// (a spatial index) must visit the in-zone obstacles in increasing index
-    /// so the floating-point sum is the same.
+    /// The plain sum over all obstacles: the vectorised scan finds the
+    /// groups holding an obstacle whose zone contains `p`; outside every zone
+    /// (nearly every evaluation) that is all, and the sum is empty.
     #[inline(always)]
     fn sum_over_all<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
+        match self.next_group_in_zone(0, p) {
+            None => FieldSum::EMPTY,
+            Some(first) => self.sum_over_groups_from::<FULL>(first, p, e),
+        }
+    }
+
+    /// The sum over the groups from `first` on (the first one holding an
+    /// obstacle whose zone contains `p`): only the in-zone lanes take the
+    /// scalar path of [`Self::add_term`], in increasing index. Any faster
+    /// variant (a spatial index) must visit the in-zone obstacles in
+    /// increasing index so the floating-point sum is the same. Out of line,
+    /// so the free-space path of [`Self::sum_over_all`] stays small enough
+    /// to inline and keeps its result in registers.
+    #[cold]
+    #[inline(never)]
+    fn sum_over_groups_from<const FULL: bool>(&self, first: usize, p: Vec2, e: Vec2) -> FieldSum {
         let mut acc = FieldSum::EMPTY;
-        let groups = self
-            .center_x
-            .iter()
-            .zip(&self.center_y)
-            .zip(&self.zone_xx)
-            .zip(&self.zone_xy)
-            .zip(&self.zone_yy);
-        for (g, ((((cx, cy), xx), xy), yy)) in groups.enumerate() {
-            let mut zone = [0.0; LANES];
+        let mut group = Some(first);
+        while let Some(g) = group {
             for j in 0..LANES {
-                let dx = p.x - cx[j];
-                let dy = p.y - cy[j];
-                zone[j] = xx[j] * (dx * dx) + xy[j] * (dx * dy) + yy[j] * (dy * dy);
-            }
-            let any_in_zone = zone.iter().fold(false, |any, &d| any | (d < 1.0));
-            if any_in_zone {
-                for (j, &d) in zone.iter().enumerate() {
-                    if d < 1.0 {
-                        self.add_term::<FULL>(&mut acc, g, j, d, p, e);
-                    }
+                let d = self.zone_value(g, j, p);
+                if d < 1.0 {
+                    self.add_term::<FULL>(&mut acc, g, j, d, p, e);
                 }
             }
+            group = self.next_group_in_zone(g + 1, p);
         }
         acc
     }
@@ -414,7 +460,10 @@ impl ObstacleField {
         e: Vec2,
     ) {
         let l = g * LANES + j;
-        let offset = Vec2::new(p.x - self.center_x[g][j], p.y - self.center_y[g][j]);
+        let offset = Vec2::new(
+            p.x - self.zones[g].center_x[j],
+            p.y - self.zones[g].center_y[j],
+        );
         let r = self.body_value(g, j, offset);
         if r <= 0.0 && acc.inside.is_none() {
             acc.inside = Some(l);
@@ -434,11 +483,11 @@ impl ObstacleField {
     /// vectorised scan in [`Self::sum_over_all`], so both agree to the bit.
     #[inline]
     fn zone_value(&self, g: usize, j: usize, p: Vec2) -> f64 {
-        let dx = p.x - self.center_x[g][j];
-        let dy = p.y - self.center_y[g][j];
-        self.zone_xx[g][j] * (dx * dx)
-            + self.zone_xy[g][j] * (dx * dy)
-            + self.zone_yy[g][j] * (dy * dy)
+        let dx = p.x - self.zones[g].center_x[j];
+        let dy = p.y - self.zones[g].center_y[j];
+        self.zones[g].xx[j] * (dx * dx)
+            + self.zones[g].xy[j] * (dx * dy)
+            + self.zones[g].yy[j] * (dy * dy)
     }
 
     /// `R_l` for offset `d = x − o_l` of obstacle `(g, j)`.
@@ -472,7 +521,10 @@ impl ObstacleField {
     /// `D_l − 1`, `f_l` (or the turn rule's `g_l`) and `R_l` of obstacle `l` at `p`.
     pub fn probe(&self, l: usize, p: Vec2, e: Vec2) -> Probe {
         let (g, j) = (l / LANES, l % LANES);
-        let d = Vec2::new(p.x - self.center_x[g][j], p.y - self.center_y[g][j]);
+        let d = Vec2::new(
+            p.x - self.zones[g].center_x[j],
+            p.y - self.zones[g].center_y[j],
+        );
         Probe {
             zone: self.zone_value(g, j, p) - 1.0,
             side: self.side(g, j, d, e - p),
