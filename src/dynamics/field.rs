@@ -377,11 +377,10 @@ impl ObstacleField {
     fn scan_zones(&self, from: usize, p: Vec2) -> usize {
         for (g, group) in self.zones.iter().enumerate().skip(from) {
             let mut zone = [0.0; LANES];
-            for j in 0..LANES {
+            for (j, d) in zone.iter_mut().enumerate() {
                 let dx = p.x - group.center_x[j];
                 let dy = p.y - group.center_y[j];
-                zone[j] =
-                    group.xx[j] * (dx * dx) + group.xy[j] * (dx * dy) + group.yy[j] * (dy * dy);
+                *d = group.xx[j] * (dx * dx) + group.xy[j] * (dx * dy) + group.yy[j] * (dy * dy);
             }
             if zone.iter().fold(false, |any, &d| any | (d < 1.0)) {
                 return g;
