@@ -8,7 +8,7 @@
 //!   → model    (name resolution, constant evaluation, validation → typed Scenario, diagnostics)
 //!   → dynamics (the paper's control laws as vector fields)
 //!   → solver   (integrators, events, outcomes, Lyapunov audit, observers)
-//!   → front-ends: cli, tui, batch, gen, plot
+//!   → front-ends: cli, tui, batch, gen, plot, explore
 //! ```
 //!
 //! [`atomic_file`] is the one output helper the front-ends share.
@@ -20,6 +20,7 @@ pub mod atomic_file;
 pub mod batch;
 pub mod cli;
 pub mod dynamics;
+pub mod explore;
 pub mod gen;
 pub mod model;
 pub mod number;

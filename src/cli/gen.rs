@@ -46,7 +46,7 @@ pub(super) fn run(args: GenArgs) -> Exit {
         workspace: args.workspace,
         ..GenSettings::default()
     };
-    if let Err(message) = prepare_out(&args.out, args.force) {
+    if let Err(message) = prepare_out(&args.out, args.force, &GENERATED) {
         eprintln!("navsim gen: {message}");
         return Exit::Usage;
     }
@@ -73,11 +73,24 @@ pub(super) fn run(args: GenArgs) -> Exit {
     }
 }
 
+/// The files an earlier run of a command wrote into its `--out` directory,
+/// which `--force` removes before the new run writes its own.
+pub(super) struct Earlier {
+    /// How messages name them: `the gen_*.nav files`.
+    pub(super) files: &'static str,
+    pub(super) matches: fn(&Path) -> bool,
+}
+
+const GENERATED: Earlier = Earlier {
+    files: "the gen_*.nav files",
+    matches: is_generated_file,
+};
+
 /// Makes `out` ready to receive a run's files: created if missing; if it
-/// holds anything, refused, or with `force` cleared of earlier `gen_*.nav`
+/// holds anything, refused, or with `force` cleared of an earlier run's
 /// files, so that no file of an earlier, larger run survives among the new
 /// ones looking like part of them.
-fn prepare_out(out: &Path, force: bool) -> Result<(), String> {
+pub(super) fn prepare_out(out: &Path, force: bool, earlier: &Earlier) -> Result<(), String> {
     let shown = out.display();
     std::fs::create_dir_all(out).map_err(|error| format!("cannot create {shown}: {error}"))?;
     let entries: Vec<PathBuf> = std::fs::read_dir(out)
@@ -89,12 +102,16 @@ fn prepare_out(out: &Path, force: bool) -> Result<(), String> {
     if !force {
         return Err(format!(
             "{shown} is not empty ({} entr{}); choose a new directory, or pass --force \
-             to replace the gen_*.nav files of an earlier run",
+             to replace {} of an earlier run",
             entries.len(),
-            if entries.len() == 1 { "y" } else { "ies" }
+            if entries.len() == 1 { "y" } else { "ies" },
+            earlier.files
         ));
     }
-    for path in entries.iter().filter(|path| is_generated_file(path)) {
+    let earlier_files = entries
+        .iter()
+        .filter(|path| path.is_file() && (earlier.matches)(path));
+    for path in earlier_files {
         std::fs::remove_file(path)
             .map_err(|error| format!("cannot remove {}: {error}", path.display()))?;
     }
@@ -103,9 +120,7 @@ fn prepare_out(out: &Path, force: bool) -> Result<(), String> {
 
 /// `gen_*.nav`, the names `gen` writes (see [`GenSettings::file_name`]).
 fn is_generated_file(path: &Path) -> bool {
-    let generated_name = path
-        .file_name()
+    path.file_name()
         .and_then(|name| name.to_str())
-        .is_some_and(|name| name.starts_with("gen_") && name.ends_with(".nav"));
-    generated_name && path.is_file()
+        .is_some_and(|name| name.starts_with("gen_") && name.ends_with(".nav"))
 }

@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 mod batch;
 mod check;
 mod compile;
+mod explore;
 mod gen;
 mod overrides;
 mod plot;
@@ -74,6 +75,8 @@ enum Command {
     Gen(gen::GenArgs),
     /// Draw a publication-style SVG figure of a run.
     Plot(plot::PlotArgs),
+    /// Search for fields where a law fails, and shrink each failure to a minimal scenario.
+    Explore(explore::ExploreArgs),
 }
 
 pub fn main() -> ExitCode {
@@ -85,6 +88,7 @@ pub fn main() -> ExitCode {
         Command::Batch(args) => batch::run(args),
         Command::Gen(args) => gen::run(args),
         Command::Plot(args) => plot::run(args),
+        Command::Explore(args) => explore::run(args),
     };
     exit.into()
 }

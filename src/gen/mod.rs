@@ -466,7 +466,7 @@ impl Sampler<'_> {
 
 /// `value` rounded to a multiple of `1/scale`, never `-0`, so that its
 /// shortest decimal form parses back to exactly the same `f64`.
-fn round_to(value: f64, scale: f64) -> f64 {
+pub(crate) fn round_to(value: f64, scale: f64) -> f64 {
     (value * scale).round() / scale + 0.0
 }
 

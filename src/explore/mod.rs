@@ -1,0 +1,326 @@
+//! `navsim explore`: search for layouts where a law fails, shrink each
+//! failure to a minimal scenario, classify it and write it down.
+//!
+//! ```text
+//! search   (gen's sampler, and local mutations of near-failures and failures,
+//!           in rounds evaluated in parallel and merged in run order)
+//!   → shrink   (delta debugging over obstacles, defaults, fewest digits, simple values)
+//!   → classify (forced / avoidable / detour, aspect ratio, straight segment)
+//!   → write    (DIR/NNN_KIND.nav, DIR/summary.jsonl, DIR/summary.md)
+//! ```
+//!
+//! Every random stream is derived from the seed and the run index, and a
+//! round's runs see only what earlier rounds found, so a seed and a run
+//! budget give the same directory with any number of threads. A time budget
+//! stops after the round in which it runs out, which depends on the machine.
+
+mod classify;
+mod mutate;
+mod search;
+mod shrink;
+mod text;
+mod write;
+
+use std::fmt;
+use std::sync::atomic::AtomicBool;
+use std::time::{Duration, Instant};
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+pub use classify::{classify, Class, Classification};
+pub use search::Origin;
+pub use shrink::{round_significant, shrink, significant_digits, Shrunk};
+pub use text::render;
+pub use write::{file_name, is_explore_output, write_directory};
+
+use crate::gen::{GenError, GenSettings, ObstacleCount, RobotKind};
+use crate::model::{self, Law, Scenario};
+use crate::solver::{simulate, Outcome, Summary};
+use search::Found;
+
+/// The ways a run can fail that `explore` looks for (`numerical_error` is
+/// the integrator's failure, not the law's, and is never collected).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum FailureKind {
+    Collision,
+    Stalled,
+    Timeout,
+}
+
+impl FailureKind {
+    pub const ALL: [FailureKind; 3] = [
+        FailureKind::Collision,
+        FailureKind::Stalled,
+        FailureKind::Timeout,
+    ];
+
+    /// The kind of failure `outcome` is, if it is one.
+    pub fn of(outcome: &Outcome) -> Option<FailureKind> {
+        match outcome {
+            Outcome::Collision { .. } => Some(FailureKind::Collision),
+            Outcome::Stalled { .. } => Some(FailureKind::Stalled),
+            Outcome::Timeout { .. } => Some(FailureKind::Timeout),
+            Outcome::Converged { .. } | Outcome::NumericalError { .. } => None,
+        }
+    }
+
+    /// `collision`, `stalled` or `timeout`: the outcome's own name.
+    pub fn name(self) -> &'static str {
+        match self {
+            FailureKind::Collision => "collision",
+            FailureKind::Stalled => "stalled",
+            FailureKind::Timeout => "timeout",
+        }
+    }
+}
+
+impl fmt::Display for FailureKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// How long the search goes on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Budget {
+    /// Exactly this many search runs (shrinking runs not counted).
+    Runs(usize),
+    /// Rounds of runs until this much wall time has passed.
+    Time(Duration),
+}
+
+/// Everything `navsim explore` was asked to do; each default documented.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExploreSettings {
+    /// Seed of the whole search (default 0).
+    pub seed: u64,
+    /// Default: 1000 runs.
+    pub budget: Budget,
+    /// Obstacles per sampled field (default 5 to 15).
+    pub obstacles: ObstacleCount,
+    /// `point_mass` (default) or `rp_arm`.
+    pub robot: RobotKind,
+    /// The law every run uses (default: the paper's).
+    pub law: Law,
+    /// The failures collected (default: all three kinds).
+    pub kinds: Vec<FailureKind>,
+    /// Worker threads (default: all cores); never changes the results.
+    pub jobs: usize,
+}
+
+impl Default for ExploreSettings {
+    fn default() -> Self {
+        ExploreSettings {
+            seed: 0,
+            budget: Budget::Runs(1000),
+            obstacles: ObstacleCount { min: 5, max: 15 },
+            robot: RobotKind::PointMass,
+            law: Law::default(),
+            kinds: FailureKind::ALL.to_vec(),
+            jobs: 1,
+        }
+    }
+}
+
+impl ExploreSettings {
+    /// The fields are `navsim gen`'s with these obstacles and robot.
+    fn gen_settings(&self) -> GenSettings {
+        GenSettings {
+            seed: self.seed,
+            obstacles: self.obstacles,
+            robot: self.robot,
+            ..GenSettings::default()
+        }
+    }
+
+    /// The command that repeats this search exactly, given the number of
+    /// runs it made (a time budget is repeated as that run count).
+    pub fn command(&self, runs: usize) -> String {
+        let mut command = format!(
+            "navsim explore --seed {} --runs {runs} --obstacles {} --robot {}",
+            self.seed,
+            self.obstacles,
+            self.robot.name()
+        );
+        if self.law != Law::default() {
+            command.push_str(&format!(" --law '{}'", self.law));
+        }
+        if self.kinds != FailureKind::ALL {
+            let kinds: Vec<&str> = self.kinds.iter().map(|kind| kind.name()).collect();
+            command.push_str(&format!(" --kinds {}", kinds.join(",")));
+        }
+        command.push_str(" --out DIR");
+        command
+    }
+}
+
+/// Hooks a front-end may watch the exploration through; all do nothing by default.
+pub trait Progress: Sync {
+    /// After each round of the search: runs made, failures found so far.
+    fn searched(&self, _runs: usize, _failures: usize) {}
+    /// Shrinking begins, for this many failures.
+    fn shrinking(&self, _failures: usize) {}
+    /// One more failure is shrunk.
+    fn shrunk(&self) {}
+}
+
+impl Progress for () {}
+
+/// One distinct failure, shrunk and classified.
+#[derive(Debug, Clone)]
+pub struct Counterexample {
+    pub kind: FailureKind,
+    /// The first run that found it (the others are in `also_found_at`).
+    pub run: usize,
+    pub origin: Origin,
+    /// Other runs whose failures shrank to the same scenario.
+    pub also_found_at: Vec<usize>,
+    /// How many obstacles the field had when it failed.
+    pub obstacles_found: usize,
+    /// The shrunk scenario and its run.
+    pub scenario: Scenario,
+    pub summary: Summary,
+    pub classification: Classification,
+    /// Simulations the shrinking took.
+    pub shrink_tests: usize,
+}
+
+/// What an exploration found.
+#[derive(Debug, Clone)]
+pub struct Report {
+    pub settings: ExploreSettings,
+    /// Search runs made.
+    pub runs: usize,
+    /// Failures of the wanted kinds among them, before shrinking.
+    pub failures: usize,
+    /// The distinct failures, in the order their first run was made.
+    pub counterexamples: Vec<Counterexample>,
+    /// Failures whose written scenario did not fail again (none expected;
+    /// counted so that a discrepancy shows instead of vanishing).
+    pub unreproduced: usize,
+    pub search_time: Duration,
+    pub shrink_time: Duration,
+}
+
+/// Why an exploration could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum ExploreError {
+    #[error("{0}")]
+    Gen(#[from] GenError),
+    #[error("cannot start the worker threads: {0}")]
+    Threads(#[from] rayon::ThreadPoolBuildError),
+    #[error("--kinds names no failure kind")]
+    NoKinds,
+}
+
+/// Searches, shrinks and classifies; `interrupt` (Ctrl-C) ends the search
+/// early like a spent budget.
+pub fn explore(
+    settings: &ExploreSettings,
+    progress: &dyn Progress,
+    interrupt: &AtomicBool,
+) -> Result<Report, ExploreError> {
+    if settings.kinds.is_empty() {
+        return Err(ExploreError::NoKinds);
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(settings.jobs.max(1))
+        .thread_name(|index| format!("navsim-explore-{index}"))
+        .build()?;
+    let started = Instant::now();
+    let searched = pool.install(|| search::search(settings, progress, interrupt))?;
+    let search_time = started.elapsed();
+    progress.shrinking(searched.found.len());
+    let shrunk: Vec<Option<Counterexample>> = pool.install(|| {
+        searched
+            .found
+            .par_iter()
+            .map(|found| {
+                let shrunk = shrink_found(found, settings.law);
+                progress.shrunk();
+                shrunk
+            })
+            .collect()
+    });
+    let unreproduced = shrunk.iter().filter(|shrunk| shrunk.is_none()).count();
+    Ok(Report {
+        settings: settings.clone(),
+        runs: searched.runs,
+        failures: searched.found.len(),
+        counterexamples: distinct(shrunk.into_iter().flatten().collect()),
+        unreproduced,
+        search_time,
+        shrink_time: started.elapsed() - search_time,
+    })
+}
+
+/// Shrinks one failure, keeping its kind; `None` if its own text does not
+/// fail again.
+fn shrink_found(found: &Found, law: Law) -> Option<Counterexample> {
+    let mut fails = |candidate: &Scenario| reproduce(candidate, law, found.kind).is_some();
+    if !fails(&found.scenario) {
+        return None;
+    }
+    let hint = named_obstacle(&found.summary);
+    let shrunk = shrink(&found.scenario, hint, &mut fails);
+    let (scenario, summary) = reproduce(&shrunk.scenario, law, found.kind)?;
+    let classification = classify(&scenario, named_obstacle(&summary));
+    Some(Counterexample {
+        kind: found.kind,
+        run: found.run,
+        origin: found.origin,
+        also_found_at: Vec::new(),
+        obstacles_found: found.scenario.obstacles.len(),
+        scenario,
+        summary,
+        classification,
+        shrink_tests: shrunk.tests,
+    })
+}
+
+/// Compiles `candidate` from the text a file would hold and runs it: the
+/// compiled scenario and its summary when it compiles with no warning and
+/// fails with `kind`, exactly as `navsim run` would see it.
+fn reproduce(candidate: &Scenario, law: Law, kind: FailureKind) -> Option<(Scenario, Summary)> {
+    let text = text::render("", candidate);
+    let compiled = model::compile(&candidate.name, text.as_bytes()).ok()?;
+    if !compiled.warnings.is_empty() {
+        return None;
+    }
+    let mut scenario = compiled.file.scenarios.into_iter().next()?;
+    // TODO(--law): until the language reads `law` blocks, the law is set
+    // here and written in the header's command; then the text carries it.
+    scenario.law = law;
+    let summary = simulate(&scenario, &mut ());
+    (FailureKind::of(&summary.outcome) == Some(kind)).then_some((scenario, summary))
+}
+
+/// The obstacle the outcome names (collision, stall), else the one the
+/// robot came closest to.
+fn named_obstacle(summary: &Summary) -> Option<usize> {
+    let named = match &summary.outcome {
+        Outcome::Collision { obstacle, .. } | Outcome::Stalled { obstacle, .. } => Some(obstacle),
+        _ => summary
+            .clearance
+            .as_ref()
+            .map(|clearance| &clearance.obstacle),
+    };
+    named.and_then(|obstacle| obstacle.index)
+}
+
+/// Merges failures that shrank to the same scenario text into the first.
+fn distinct(shrunk: Vec<Counterexample>) -> Vec<Counterexample> {
+    let mut kept: Vec<(String, Counterexample)> = Vec::new();
+    for counterexample in shrunk {
+        let key = text::render("", &counterexample.scenario);
+        match kept.iter_mut().find(|(text, _)| *text == key) {
+            Some((_, first)) => first.also_found_at.push(counterexample.run),
+            None => kept.push((key, counterexample)),
+        }
+    }
+    kept.into_iter()
+        .map(|(_, counterexample)| counterexample)
+        .collect()
+}

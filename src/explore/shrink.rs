@@ -1,0 +1,505 @@
+//! Shrinking a failing scenario to a minimal one that still fails.
+//!
+//! [`shrink`] is generic over the failure predicate `fails` (the explorer's
+//! compiles the text and simulates it; the tests use synthetic ones). Each
+//! pass keeps a change only when `fails` still holds, in the order the
+//! issue gives:
+//!
+//! 1. **obstacles**: the obstacle the failure names alone, else Zeller's
+//!    delta debugging (ddmin) over the list, which ends 1-minimal;
+//! 2. **defaults**: each property reset to its language default (speed,
+//!    robot radius, target radius, solver settings, angle), and the written
+//!    workspace dropped for the derived one;
+//! 3. **digits**: every number rounded to the fewest significant digits
+//!    that still fail;
+//! 4. **simple values**: angles 0, start and target on integers.
+//!
+//! The passes repeat until none changes anything, so the result is
+//! 1-minimal (removing any one remaining obstacle makes `fails` false:
+//! the last obstacle pass tried each). Every accepted change lowers the
+//! obstacle count, a digit count or sets a default, so the loop ends.
+
+use crate::model::{Robot, Scenario, SolverSettings};
+
+use super::text::default_of;
+
+/// A shrunk scenario and the number of times `fails` was called.
+#[derive(Debug, Clone)]
+pub struct Shrunk {
+    pub scenario: Scenario,
+    pub tests: usize,
+}
+
+/// Shrinks `scenario` (for which `fails` holds) while `fails` keeps
+/// holding; `hint` is the obstacle to try alone first.
+pub fn shrink(
+    scenario: &Scenario,
+    hint: Option<usize>,
+    fails: &mut dyn FnMut(&Scenario) -> bool,
+) -> Shrunk {
+    let mut tests = 0;
+    let mut counted = |candidate: &Scenario| {
+        tests += 1;
+        fails(candidate)
+    };
+    let mut current = scenario.clone();
+    let mut hint = hint.filter(|&index| index < current.obstacles.len());
+    loop {
+        let mut changed = remove_obstacles(&mut current, hint.take(), &mut counted);
+        changed |= reset_defaults(&mut current, &mut counted);
+        changed |= round_numbers(&mut current, &mut counted);
+        changed |= simplify_values(&mut current, &mut counted);
+        if !changed {
+            break;
+        }
+    }
+    Shrunk {
+        scenario: current,
+        tests,
+    }
+}
+
+/// Pass 1: the hinted obstacle alone, else ddmin over the obstacles.
+fn remove_obstacles(
+    current: &mut Scenario,
+    hint: Option<usize>,
+    fails: &mut dyn FnMut(&Scenario) -> bool,
+) -> bool {
+    let all: Vec<usize> = (0..current.obstacles.len()).collect();
+    let mut with = |kept: &[usize]| fails(&with_obstacles(current, kept));
+    let kept = match hint {
+        Some(index) if all.len() > 1 && with(&[index]) => vec![index],
+        _ => ddmin(all.clone(), &mut with),
+    };
+    if kept == all {
+        return false;
+    }
+    *current = with_obstacles(current, &kept);
+    true
+}
+
+fn with_obstacles(scenario: &Scenario, kept: &[usize]) -> Scenario {
+    Scenario {
+        obstacles: kept
+            .iter()
+            .map(|&index| scenario.obstacles[index].clone())
+            .collect(),
+        ..scenario.clone()
+    }
+}
+
+/// Zeller and Hildebrandt's ddmin (2002): a sublist of `items` for which
+/// `fails` holds, such that removing any one element makes it false
+/// (1-minimal), given that `fails(items)` holds. The empty list is tried first.
+fn ddmin<T: Clone>(mut items: Vec<T>, fails: &mut dyn FnMut(&[T]) -> bool) -> Vec<T> {
+    if items.is_empty() || fails(&[]) {
+        return Vec::new();
+    }
+    let mut parts = 2;
+    while items.len() >= 2 {
+        let chunks = chunks(&items, parts);
+        if let Some(chunk) = chunks.iter().find(|chunk| fails(chunk)) {
+            items = chunk.clone();
+            parts = 2;
+            continue;
+        }
+        let complement = (0..chunks.len()).find_map(|skip| {
+            let rest: Vec<T> = chunks
+                .iter()
+                .enumerate()
+                .filter(|&(index, _)| index != skip)
+                .flat_map(|(_, chunk)| chunk.iter().cloned())
+                .collect();
+            fails(&rest).then_some(rest)
+        });
+        if let Some(rest) = complement {
+            items = rest;
+            parts = (parts - 1).max(2);
+            continue;
+        }
+        if parts >= items.len() {
+            break;
+        }
+        parts = (2 * parts).min(items.len());
+    }
+    items
+}
+
+/// `items` cut into `parts` contiguous chunks of nearly equal length.
+fn chunks<T: Clone>(items: &[T], parts: usize) -> Vec<Vec<T>> {
+    let parts = parts.min(items.len()).max(1);
+    (0..parts)
+        .map(|part| {
+            let (from, to) = (part * items.len() / parts, (part + 1) * items.len() / parts);
+            items[from..to].to_vec()
+        })
+        .collect()
+}
+
+/// A number of the scenario that shrinking may change.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Knob {
+    StartX,
+    StartY,
+    TargetX,
+    TargetY,
+    TargetRadius,
+    DMax,
+    Speed,
+    RobotRadius,
+    CenterX(usize),
+    CenterY(usize),
+    AxisA(usize),
+    AxisB(usize),
+    Angle(usize),
+    Dt,
+    TMax,
+    Tolerance,
+}
+
+impl Knob {
+    /// Every knob of `scenario`, obstacles last.
+    fn all(scenario: &Scenario) -> Vec<Knob> {
+        let mut knobs = vec![
+            Knob::StartX,
+            Knob::StartY,
+            Knob::TargetX,
+            Knob::TargetY,
+            Knob::TargetRadius,
+            Knob::DMax,
+            Knob::Speed,
+            Knob::RobotRadius,
+            Knob::Dt,
+            Knob::TMax,
+            Knob::Tolerance,
+        ];
+        for index in 0..scenario.obstacles.len() {
+            knobs.extend([
+                Knob::CenterX(index),
+                Knob::CenterY(index),
+                Knob::AxisA(index),
+                Knob::AxisB(index),
+                Knob::Angle(index),
+            ]);
+        }
+        knobs
+    }
+
+    /// The number, if the scenario has it (an arm has no radius, dopri5 no dt).
+    fn value(self, scenario: &mut Scenario) -> Option<&mut f64> {
+        Some(match self {
+            Knob::StartX => &mut start(scenario).x,
+            Knob::StartY => &mut start(scenario).y,
+            Knob::TargetX => &mut scenario.target.center.x,
+            Knob::TargetY => &mut scenario.target.center.y,
+            Knob::TargetRadius => &mut scenario.target.radius,
+            Knob::DMax => &mut scenario.d_max,
+            Knob::Speed => match &mut scenario.robot {
+                Robot::PointMass(point) => &mut point.speed,
+                Robot::RpArm(arm) => &mut arm.speed,
+            },
+            Knob::RobotRadius => match &mut scenario.robot {
+                Robot::PointMass(point) => &mut point.radius,
+                Robot::RpArm(_) => return None,
+            },
+            Knob::CenterX(index) => &mut scenario.obstacles.get_mut(index)?.center.x,
+            Knob::CenterY(index) => &mut scenario.obstacles.get_mut(index)?.center.y,
+            Knob::AxisA(index) => &mut scenario.obstacles.get_mut(index)?.semi_axes.x,
+            Knob::AxisB(index) => &mut scenario.obstacles.get_mut(index)?.semi_axes.y,
+            Knob::Angle(index) => &mut scenario.obstacles.get_mut(index)?.angle,
+            Knob::Dt => match &mut scenario.solver {
+                SolverSettings::Rk4 { dt, .. } => dt,
+                SolverSettings::Dopri5 { .. } => return None,
+            },
+            Knob::TMax => match &mut scenario.solver {
+                SolverSettings::Rk4 { t_max, .. } | SolverSettings::Dopri5 { t_max, .. } => t_max,
+            },
+            Knob::Tolerance => match &mut scenario.solver {
+                SolverSettings::Rk4 { tolerance, .. }
+                | SolverSettings::Dopri5 { tolerance, .. } => tolerance,
+            },
+        })
+    }
+
+    /// The language's default for this number, if it has one.
+    fn default(self, scenario: &Scenario) -> Option<f64> {
+        let robot = Some(scenario.robot.kind_name());
+        let solver = Some(scenario.solver.method_name());
+        match self {
+            Knob::TargetRadius => default_of("target", None, "radius"),
+            Knob::Speed => default_of("robot", robot, "speed"),
+            Knob::RobotRadius => default_of("robot", robot, "radius"),
+            Knob::Angle(_) => default_of("ellipse", None, "angle"),
+            Knob::Dt => default_of("solver", solver, "dt"),
+            Knob::TMax => default_of("solver", solver, "t_max"),
+            Knob::Tolerance => default_of("solver", solver, "tolerance"),
+            Knob::StartX
+            | Knob::StartY
+            | Knob::TargetX
+            | Knob::TargetY
+            | Knob::DMax
+            | Knob::CenterX(_)
+            | Knob::CenterY(_)
+            | Knob::AxisA(_)
+            | Knob::AxisB(_) => None,
+        }
+    }
+
+    /// Start and target coordinates are simplest on integers.
+    fn wants_integer(self) -> bool {
+        matches!(
+            self,
+            Knob::StartX | Knob::StartY | Knob::TargetX | Knob::TargetY
+        )
+    }
+}
+
+fn start(scenario: &mut Scenario) -> &mut crate::model::Vec2 {
+    match &mut scenario.robot {
+        Robot::PointMass(point) => &mut point.start,
+        Robot::RpArm(arm) => &mut arm.start,
+    }
+}
+
+/// Sets `knob` to `value` if that is a change and `fails` still holds.
+fn try_value(
+    current: &mut Scenario,
+    knob: Knob,
+    value: f64,
+    fails: &mut dyn FnMut(&Scenario) -> bool,
+) -> bool {
+    let mut candidate = current.clone();
+    let Some(slot) = knob.value(&mut candidate) else {
+        return false;
+    };
+    if *slot == value {
+        return false;
+    }
+    *slot = value;
+    if !fails(&candidate) {
+        return false;
+    }
+    *current = candidate;
+    true
+}
+
+/// Pass 2: every property back to its default, the workspace derived.
+fn reset_defaults(current: &mut Scenario, fails: &mut dyn FnMut(&Scenario) -> bool) -> bool {
+    let mut changed = false;
+    if current.workspace.explicit {
+        let mut candidate = current.clone();
+        candidate.workspace.explicit = false;
+        if fails(&candidate) {
+            *current = candidate;
+            changed = true;
+        }
+    }
+    for knob in Knob::all(current) {
+        if let Some(default) = knob.default(current) {
+            changed |= try_value(current, knob, default, fails);
+        }
+    }
+    changed
+}
+
+/// Pass 3: each number to the fewest significant digits that still fail.
+fn round_numbers(current: &mut Scenario, fails: &mut dyn FnMut(&Scenario) -> bool) -> bool {
+    let mut changed = false;
+    for knob in Knob::all(current) {
+        let Some(&mut value) = knob.value(current) else {
+            continue;
+        };
+        let digits = significant_digits(value);
+        changed |= (1..digits)
+            .any(|fewer| try_value(current, knob, round_significant(value, fewer), fails));
+    }
+    changed
+}
+
+/// Pass 4: angles 0 and start and target on integers.
+fn simplify_values(current: &mut Scenario, fails: &mut dyn FnMut(&Scenario) -> bool) -> bool {
+    let mut changed = false;
+    for knob in Knob::all(current) {
+        let Some(&mut value) = knob.value(current) else {
+            continue;
+        };
+        let simple = match knob {
+            Knob::Angle(_) => 0.0,
+            _ if knob.wants_integer() => value.round() + 0.0,
+            _ => continue,
+        };
+        changed |= try_value(current, knob, simple, fails);
+    }
+    changed
+}
+
+/// `value` rounded to `digits` significant decimal digits (0 for zero),
+/// as the double nearest that decimal (so it prints as that decimal).
+pub fn round_significant(value: f64, digits: u32) -> f64 {
+    if value == 0.0 || !value.is_finite() {
+        return value;
+    }
+    let magnitude = value.abs().log10().floor() as i32;
+    let exponent = digits as i32 - 1 - magnitude;
+    let rounded = if exponent >= 0 {
+        let scale = 10f64.powi(exponent);
+        (value * scale).round() / scale
+    } else {
+        let scale = 10f64.powi(-exponent);
+        (value / scale).round() * scale
+    };
+    rounded + 0.0
+}
+
+/// The fewest significant digits that write `value` exactly: 0 for zero,
+/// at most 17 (every double is 17 digits).
+pub fn significant_digits(value: f64) -> u32 {
+    if value == 0.0 {
+        return 0;
+    }
+    (1..17)
+        .find(|&digits| round_significant(value, digits) == value)
+        .unwrap_or(17)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::compile;
+
+    /// Five obstacles, a written workspace, non-default values everywhere.
+    const FIELD: &str = "scenario \"field\" {
+  workspace { min = (0, 0)  max = (40, 40) }
+  robot point_mass { start = (1.2345, 2.71828)  speed = 1.5  radius = 0.25 }
+  target { center = (31.4159, 27.1828)  radius = 0.5 }
+  d_max = 1.1
+  ellipse { center = (5.55, 5.55)  axes = (1.25, 0.75)  angle = 0.3 }
+  ellipse { center = (12.345, 20.5)  axes = (2.5, 0.61)  angle = 1.234 }
+  ellipse { center = (20.5, 7.25)  axes = (1.5, 1.5) }
+  ellipse { center = (28.25, 13.5)  axes = (0.9, 2.1)  angle = 2.5 }
+  ellipse { center = (9.75, 33.5)  axes = (1.2, 0.8) }
+  solver rk4 { dt = 0.02  t_max = 3000  tolerance = 0.002 }
+}
+";
+
+    fn field() -> Scenario {
+        compile("field.nav", FIELD.as_bytes())
+            .expect("the field compiles")
+            .file
+            .scenarios
+            .remove(0)
+    }
+
+    fn has_obstacle_near(scenario: &Scenario, x: f64, y: f64) -> bool {
+        scenario
+            .obstacles
+            .iter()
+            .any(|o| (o.center.x - x).abs() < 1.0 && (o.center.y - y).abs() < 1.0)
+    }
+
+    /// Fails while obstacles #1 and #3 (by position) are present, the start
+    /// stays right of x = 1 and the second axis of #1 stays thinner than 0.7.
+    fn synthetic(scenario: &Scenario) -> bool {
+        let thin = scenario
+            .obstacles
+            .iter()
+            .any(|o| (o.center.x - 12.345).abs() < 1.0 && o.semi_axes.y < 0.7);
+        has_obstacle_near(scenario, 12.345, 20.5)
+            && has_obstacle_near(scenario, 28.25, 13.5)
+            && scenario.robot.start().x > 1.0
+            && thin
+    }
+
+    #[test]
+    fn a_synthetic_failure_shrinks_to_its_known_minimal_case() {
+        let shrunk = shrink(&field(), None, &mut synthetic);
+        let scenario = &shrunk.scenario;
+        assert!(synthetic(scenario), "the shrunk scenario still fails");
+        assert_eq!(
+            scenario.obstacles.len(),
+            2,
+            "exactly the two needed obstacles"
+        );
+        assert!(!scenario.workspace.explicit, "the workspace is derived");
+        let Robot::PointMass(robot) = &scenario.robot else {
+            panic!("the robot stays a point mass");
+        };
+        // x must stay above 1: 1.2345 → 1 fails the predicate, so the
+        // fewest digits that still fail are 1.2; y is free: 2.71828 → 3.
+        assert_eq!((robot.start.x, robot.start.y), (1.2, 3.0));
+        assert_eq!((robot.speed, robot.radius), (1.0, 0.0), "defaults");
+        assert_eq!(scenario.target.radius, 0.1);
+        assert_eq!(scenario.target.center, crate::model::Vec2::new(30.0, 30.0));
+        assert_eq!(scenario.d_max, 1.0);
+        assert_eq!(scenario.solver, SolverSettings::default());
+        let thin = &scenario.obstacles[0];
+        // Centres may round to one digit while staying within 1 of the
+        // original: 12.345 → 12 (10 is too far), 20.5 → 20.
+        assert_eq!((thin.center.x, thin.center.y), (12.0, 20.0));
+        assert_eq!(
+            (thin.semi_axes.x, thin.semi_axes.y, thin.angle),
+            (3.0, 0.6, 0.0)
+        );
+        let other = &scenario.obstacles[1];
+        assert_eq!((other.center.x, other.center.y), (28.0, 14.0));
+        assert_eq!((other.semi_axes.x, other.semi_axes.y), (0.9, 2.0));
+    }
+
+    #[test]
+    fn the_result_is_one_minimal() {
+        let shrunk = shrink(&field(), None, &mut synthetic);
+        for skip in 0..shrunk.scenario.obstacles.len() {
+            let mut fewer = shrunk.scenario.clone();
+            fewer.obstacles.remove(skip);
+            assert!(!synthetic(&fewer), "obstacle {skip} is needed");
+        }
+    }
+
+    #[test]
+    fn a_right_hint_costs_one_test_for_the_obstacle_pass() {
+        let alone = |scenario: &Scenario| has_obstacle_near(scenario, 20.5, 7.25);
+        let mut with_hint = 0;
+        let hinted = shrink(&field(), Some(2), &mut |s: &Scenario| {
+            with_hint += 1;
+            alone(s)
+        });
+        let unhinted = shrink(&field(), None, &mut |s: &Scenario| alone(s));
+        assert_eq!(hinted.scenario.obstacles.len(), 1);
+        assert_eq!(hinted.scenario, unhinted.scenario);
+        assert!(
+            hinted.tests < unhinted.tests,
+            "{} vs {}",
+            hinted.tests,
+            unhinted.tests
+        );
+        assert_eq!(hinted.tests, with_hint);
+    }
+
+    #[test]
+    fn ddmin_finds_a_one_minimal_subset() {
+        let needs = |items: &[u32]| [3, 7, 11].iter().all(|wanted| items.contains(wanted));
+        let mut calls = 0;
+        let kept = ddmin((0..16).collect(), &mut |items: &[u32]| {
+            calls += 1;
+            needs(items)
+        });
+        assert_eq!(kept, vec![3, 7, 11]);
+        assert!(calls < 16 * 16, "{calls} calls");
+        assert_eq!(ddmin(vec![1, 2], &mut |_: &[u32]| true), Vec::<u32>::new());
+    }
+
+    #[test]
+    fn numbers_round_to_significant_digits_that_print_as_such() {
+        assert_eq!(round_significant(12.345, 3), 12.3);
+        assert_eq!(round_significant(12.345, 1), 10.0);
+        assert_eq!(round_significant(0.012345, 2), 0.012);
+        assert_eq!(round_significant(-2.71828, 2), -2.7);
+        assert_eq!(round_significant(1234.5, 2), 1200.0);
+        assert_eq!(round_significant(0.0, 3), 0.0);
+        assert_eq!(round_significant(0.1 + 0.2, 1).to_string(), "0.3");
+        assert_eq!(significant_digits(12.3), 3);
+        assert_eq!(significant_digits(1200.0), 2);
+        assert_eq!(significant_digits(0.0), 0);
+        assert_eq!(significant_digits(0.1 + 0.2), 17);
+    }
+}

@@ -1,0 +1,234 @@
+//! A scenario as `.nav` text written like the examples: a `#` header, the
+//! blocks in the examples' order, and only the properties that differ from
+//! the language's defaults (read from the schema), so that a shrunk
+//! scenario shows exactly what matters. A derived workspace is left out.
+
+use std::fmt::Write as _;
+
+use crate::model::schema::{self, DefaultValue};
+use crate::model::{Obstacle, ObstacleShape, Robot, Scenario, SolverSettings, Vec2};
+
+/// The text of `scenario` under the `#` comment `header` (none when empty).
+pub fn render(header: &str, scenario: &Scenario) -> String {
+    let mut text = String::new();
+    for line in header.lines() {
+        if line.is_empty() {
+            text.push_str("#\n");
+        } else {
+            let _ = writeln!(text, "# {line}");
+        }
+    }
+    if !header.is_empty() {
+        text.push('\n');
+    }
+    let _ = writeln!(text, "scenario \"{}\" {{", scenario.name);
+    if scenario.workspace.explicit {
+        let workspace = &scenario.workspace;
+        let _ = writeln!(
+            text,
+            "  workspace {{ min = {}  max = {} }}",
+            pair(workspace.min),
+            pair(workspace.max)
+        );
+    }
+    line(&mut text, &robot(&scenario.robot));
+    let mut target = Block::new("target", None);
+    target.pair("center", scenario.target.center);
+    target.number("radius", scenario.target.radius);
+    line(&mut text, &target.finish());
+    let _ = writeln!(text, "  d_max = {}", number(scenario.d_max));
+    if !scenario.obstacles.is_empty() {
+        text.push('\n');
+    }
+    for obstacle in &scenario.obstacles {
+        line(&mut text, &obstacle_block(obstacle));
+    }
+    let solver = solver(&scenario.solver);
+    if solver.properties.is_empty() {
+        text.push_str("}\n");
+        return text;
+    }
+    text.push('\n');
+    line(&mut text, &solver.finish());
+    text.push_str("}\n");
+    text
+}
+
+fn line(text: &mut String, block: &str) {
+    let _ = writeln!(text, "  {block}");
+}
+
+fn robot(robot: &Robot) -> String {
+    let mut block = Block::new("robot", Some(robot.kind_name()));
+    match robot {
+        Robot::PointMass(point) => {
+            block.pair("start", point.start);
+            block.number("speed", point.speed);
+            block.number("radius", point.radius);
+        }
+        Robot::RpArm(arm) => {
+            block.number("link", arm.link);
+            block.pair("start", arm.start);
+            block.number("speed", arm.speed);
+            if let Some(max) = arm.max_extension {
+                block.number("max_extension", max);
+            }
+        }
+    }
+    block.finish()
+}
+
+fn obstacle_block(obstacle: &Obstacle) -> String {
+    let circle = obstacle.shape == ObstacleShape::Circle
+        && obstacle.semi_axes.x == obstacle.semi_axes.y
+        && obstacle.angle == 0.0;
+    let mut block = Block::new(if circle { "circle" } else { "ellipse" }, None);
+    block.label = obstacle.label.clone();
+    block.pair("center", obstacle.center);
+    if circle {
+        block.number("radius", obstacle.semi_axes.x);
+    } else {
+        block.pair("axes", obstacle.semi_axes);
+        block.number("angle", obstacle.angle);
+    }
+    if let Some(d_max) = obstacle.d_max {
+        block.number("d_max", d_max);
+    }
+    block.finish()
+}
+
+fn solver(solver: &SolverSettings) -> Block {
+    let mut block = Block::new("solver", Some(solver.method_name()));
+    match *solver {
+        SolverSettings::Rk4 {
+            dt,
+            t_max,
+            tolerance,
+        } => {
+            block.number("dt", dt);
+            block.number("t_max", t_max);
+            block.number("tolerance", tolerance);
+        }
+        SolverSettings::Dopri5 {
+            rtol,
+            atol,
+            t_max,
+            tolerance,
+        } => {
+            block.number("rtol", rtol);
+            block.number("atol", atol);
+            block.number("t_max", t_max);
+            block.number("tolerance", tolerance);
+        }
+    }
+    block
+}
+
+/// One block being written: its properties that differ from their defaults.
+struct Block {
+    kind: &'static str,
+    variant: Option<&'static str>,
+    label: Option<String>,
+    properties: Vec<String>,
+}
+
+impl Block {
+    fn new(kind: &'static str, variant: Option<&'static str>) -> Self {
+        Block {
+            kind,
+            variant,
+            label: None,
+            properties: Vec::new(),
+        }
+    }
+
+    /// Writes `name = value` unless `value` is the schema's default.
+    fn number(&mut self, name: &str, value: f64) {
+        if default_of(self.kind, self.variant, name) != Some(value) {
+            self.properties.push(format!("{name} = {}", number(value)));
+        }
+    }
+
+    /// Pairs have no defaults in the language: always written.
+    fn pair(&mut self, name: &str, value: Vec2) {
+        self.properties.push(format!("{name} = {}", pair(value)));
+    }
+
+    fn finish(&self) -> String {
+        let mut head = self.kind.to_owned();
+        if let Some(variant) = self.variant {
+            let _ = write!(head, " {variant}");
+        }
+        if let Some(label) = &self.label {
+            let _ = write!(head, " \"{label}\"");
+        }
+        format!("{head} {{ {} }}", self.properties.join("  "))
+    }
+}
+
+/// The default the schema gives property `name` of a block, if it has one.
+pub(super) fn default_of(kind: &str, variant: Option<&str>, name: &str) -> Option<f64> {
+    match schema::property_of(kind, variant, name)?.default {
+        DefaultValue::Value(value) => Some(value),
+        DefaultValue::Required { .. } | DefaultValue::Absent { .. } => None,
+    }
+}
+
+/// Rust's shortest round-trip decimal, never `-0`.
+fn number(value: f64) -> String {
+    format!("{}", value + 0.0)
+}
+
+fn pair(point: Vec2) -> String {
+    format!("({}, {})", number(point.x), number(point.y))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::compile;
+
+    const FIELD: &str = "scenario \"field\" {
+  workspace { min = (0, 0)  max = (30, 30) }
+  robot point_mass { start = (1.5, 2)  speed = 2 }
+  target { center = (25, 26)  radius = 0.5 }
+  d_max = 1
+
+  ellipse \"slab\" { center = (10, 11)  axes = (3, 0.5)  angle = 0.3 }
+  ellipse { center = (20, 5)  axes = (1, 2) }
+  circle { center = (5, 20)  radius = 1.5 }
+
+  solver rk4 { t_max = 2000 }
+}
+";
+
+    #[test]
+    fn the_text_compiles_back_to_the_same_scenario_and_leaves_defaults_out() {
+        let compiled = compile("field.nav", FIELD.as_bytes()).expect("compiles");
+        let scenario = &compiled.file.scenarios[0];
+        let text = render("", scenario);
+        assert_eq!(
+            text, FIELD,
+            "defaults left out, blocks in the examples' order"
+        );
+        let again = compile("again.nav", text.as_bytes()).expect("compiles again");
+        let mut back = again.file.scenarios[0].clone();
+        back.span = scenario.span;
+        for (obstacle, original) in back.obstacles.iter_mut().zip(&scenario.obstacles) {
+            obstacle.span = original.span;
+        }
+        assert_eq!(&back, scenario);
+    }
+
+    #[test]
+    fn a_header_becomes_comment_lines_and_a_derived_workspace_is_left_out() {
+        let mut scenario = compile("field.nav", FIELD.as_bytes())
+            .expect("compiles")
+            .file
+            .scenarios[0]
+            .clone();
+        scenario.workspace.explicit = false;
+        let text = render("first line\n\nthird line", &scenario);
+        assert!(text.starts_with("# first line\n#\n# third line\n\nscenario \"field\" {\n  robot"));
+    }
+}
