@@ -36,7 +36,7 @@ pub use write::{file_name, is_explore_output, write_directory};
 
 use crate::gen::{GenError, GenSettings, ObstacleCount, RobotKind};
 use crate::model::{self, Law, Scenario};
-use crate::solver::{simulate, Outcome, Summary};
+use crate::solver::{simulate_with, Limits, Outcome, Summary};
 use search::Found;
 
 /// The ways a run can fail that `explore` looks for (`numerical_error` is
@@ -259,13 +259,18 @@ pub fn explore(
 /// Shrinks one failure, keeping its kind; `None` if its own text does not
 /// fail again.
 fn shrink_found(found: &Found, law: Law) -> Option<Counterexample> {
-    let mut fails = |candidate: &Scenario| reproduce(candidate, law, found.kind).is_some();
+    let limits = Limits {
+        max_steps: (found.summary.stats.steps + 1).saturating_mul(SHRINK_STEP_FACTOR),
+        ..Limits::default()
+    };
+    let mut fails =
+        |candidate: &Scenario| reproduce(candidate, law, found.kind, &limits).is_some();
     if !fails(&found.scenario) {
         return None;
     }
     let hint = named_obstacle(&found.summary);
     let shrunk = shrink(&found.scenario, hint, &mut fails);
-    let (scenario, summary) = reproduce(&shrunk.scenario, law, found.kind)?;
+    let (scenario, summary) = reproduce(&shrunk.scenario, law, found.kind, &Limits::default())?;
     let classification = classify(&scenario, named_obstacle(&summary));
     Some(Counterexample {
         kind: found.kind,
@@ -280,10 +285,23 @@ fn shrink_found(found: &Found, law: Law) -> Option<Counterexample> {
     })
 }
 
-/// Compiles `candidate` from the text a file would hold and runs it: the
-/// compiled scenario and its summary when it compiles with no warning and
-/// fails with `kind`, exactly as `navsim run` would see it.
-fn reproduce(candidate: &Scenario, law: Law, kind: FailureKind) -> Option<(Scenario, Summary)> {
+/// While shrinking, a candidate runs for at most this many times the steps
+/// the original failure took. A failure within that cap is the failure the
+/// full run has (the run is the same up to there), so every accepted
+/// candidate fails for real; a candidate failing only later is rejected,
+/// which costs some shrinking but saves running every rejected candidate
+/// to convergence.
+const SHRINK_STEP_FACTOR: u64 = 3;
+
+/// Compiles `candidate` from the text a file would hold and runs it under
+/// `limits`: the compiled scenario and its summary when it compiles with no
+/// warning and fails with `kind`, exactly as `navsim run` would see it.
+fn reproduce(
+    candidate: &Scenario,
+    law: Law,
+    kind: FailureKind,
+    limits: &Limits,
+) -> Option<(Scenario, Summary)> {
     let text = text::render("", candidate);
     let compiled = model::compile(&candidate.name, text.as_bytes()).ok()?;
     if !compiled.warnings.is_empty() {
@@ -293,7 +311,7 @@ fn reproduce(candidate: &Scenario, law: Law, kind: FailureKind) -> Option<(Scena
     // TODO(--law): until the language reads `law` blocks, the law is set
     // here and written in the header's command; then the text carries it.
     scenario.law = law;
-    let summary = simulate(&scenario, &mut ());
+    let summary = simulate_with(&scenario, limits, &mut ());
     (FailureKind::of(&summary.outcome) == Some(kind)).then_some((scenario, summary))
 }
 

@@ -25,6 +25,8 @@ const ROUND: usize = 64;
 const POOL: usize = 32;
 /// A run is a near failure below this nearness (see [`nearness`]).
 const NEAR: f64 = 0.5;
+/// One in this many mutations starts from a failure.
+const FAILURE_PARENT_ODDS: usize = 8;
 /// Mutation streams are numbered from here, apart from gen's file streams.
 const MUTATION_STREAMS: u64 = 1 << 63;
 
@@ -75,14 +77,15 @@ struct Parents {
 
 impl Parents {
     /// One parent for run `run`'s mutation, or `None` to sample a fresh
-    /// field: every other run mutates once there are parents; a quarter
-    /// of the mutations start from a failure, the rest from the nearer of
-    /// two near failures drawn at random.
+    /// field: every other run mutates once there are parents; one in
+    /// [`FAILURE_PARENT_ODDS`] mutations starts from a failure (whose
+    /// neighbours mostly shrink to the same case), the rest from the nearer
+    /// of two near failures drawn at random.
     fn pick(&self, run: usize, random: &mut RandomStream) -> Option<&Parent> {
         if run % 2 == 0 || (self.near.is_empty() && self.failed.is_empty()) {
             return None;
         }
-        let from_failure = self.near.is_empty() || random.count(0..=3) == 0;
+        let from_failure = self.near.is_empty() || random.count(0..=FAILURE_PARENT_ODDS - 1) == 0;
         if from_failure && !self.failed.is_empty() {
             return Some(&self.failed[random.count(0..=self.failed.len() - 1)]);
         }
