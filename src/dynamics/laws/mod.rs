@@ -1,10 +1,20 @@
 //! The navigation laws, one file each, each stating its formula with its
-//! citation: [`paper`] (the paper's law, eq. (2)–(5)), `apf` (Khatib's
-//! potential field), `cbf` (a control-barrier-function safety filter) and
-//! `navigation` (the Rimon–Koditschek navigation function). `docs/laws.md`
-//! compares them.
+//! citation: [`paper`] (the paper's law, eq. (2)–(5)), [`apf`] (Khatib's
+//! potential field, 1986), [`cbf`] (the control-barrier-function safety
+//! filter of Ames et al., 2017) and [`navigation`] (the Rimon–Koditschek
+//! navigation function, 1992). The three newer ones are pure functions of
+//! the geometry at one point (the point, the target centre, the speed gain
+//! `k` and the inflated obstacles) returning a [`Steering`] (the CBF filter
+//! solves its quadratic program exactly with [`qp`]); the robot
+//! applies them in `point_mass.rs`. `docs/laws.md` compares them.
 
+pub mod apf;
+pub mod cbf;
+pub mod navigation;
 pub mod paper;
+pub mod qp;
+#[cfg(test)]
+mod testing;
 
 use crate::model::Vec2;
 
@@ -17,4 +27,12 @@ pub struct Steering {
     /// navigation function `φ`, or the paper's `L = ½‖x − e‖²` for laws that
     /// have none of their own (the CBF filter).
     pub potential: f64,
+}
+
+/// The signed angle from the goal direction `goal = e − x` to the command
+/// `u`, in `(−π, π]`: the paper's `ε` of (5) for its own law (there
+/// `|ε| < π/2`), and the same measure of turning for every other law.
+pub fn turning_angle(goal: Vec2, u: Vec2) -> f64 {
+    let cross = goal.x * u.y - goal.y * u.x;
+    cross.atan2(goal.dot(&u))
 }
