@@ -13,7 +13,7 @@ use super::gen::{prepare_out, Earlier};
 use super::Exit;
 use crate::explore::{self, Budget, ExploreSettings, FailureKind, Progress, Report};
 use crate::gen::{ObstacleCount, RobotKind};
-use crate::model::Law;
+use crate::model::{self, Law};
 use crate::number::plural;
 
 #[derive(Debug, clap::Args)]
@@ -86,7 +86,7 @@ fn positive_seconds(text: &str) -> Result<f64, String> {
 }
 
 pub(super) fn run(args: ExploreArgs) -> Exit {
-    let law = match parse_law(args.law.as_deref()) {
+    let law = match parse_law(args.law.as_deref(), args.robot) {
         Ok(law) => law,
         Err(exit) => return exit,
     };
@@ -142,19 +142,24 @@ pub(super) fn run(args: ExploreArgs) -> Exit {
     }
 }
 
-/// The law `--law` names.
-// TODO(--law): parse SPEC with the language's law reader once it lands;
-// until then only the paper's law (the default) can be explored.
-fn parse_law(spec: Option<&str>) -> Result<Law, Exit> {
-    match spec.map(str::trim) {
-        None | Some("paper") => Ok(Law::default()),
-        Some(other) => {
-            eprintln!(
-                "navsim explore: --law {other:?}: this build explores only the paper's law (`--law paper`)"
-            );
-            Err(Exit::Invalid)
-        }
+/// The law `--law` names (the paper's without it), reported as the
+/// language reports a law block; the arm runs only the paper's law.
+fn parse_law(spec: Option<&str>, robot: RobotKind) -> Result<Law, Exit> {
+    let Some(spec) = spec else {
+        return Ok(Law::default());
+    };
+    let law = model::parse_law(spec).map_err(|diagnostics| {
+        model::eprint_diagnostics(&diagnostics);
+        Exit::Invalid
+    })?;
+    if robot == RobotKind::RpArm && law.name() != "paper" {
+        eprintln!(
+            "navsim explore: --law {law}: the RP arm runs the paper's law (either `turn`); \
+             explore another law with --robot point_mass"
+        );
+        return Err(Exit::Invalid);
     }
+    Ok(law)
 }
 
 /// The first Ctrl-C ends the search (what was found is shrunk and

@@ -238,7 +238,7 @@ pub fn explore(
             .found
             .par_iter()
             .map(|found| {
-                let shrunk = shrink_found(found, settings.law);
+                let shrunk = shrink_found(found);
                 progress.shrunk();
                 shrunk
             })
@@ -258,19 +258,18 @@ pub fn explore(
 
 /// Shrinks one failure, keeping its kind; `None` if its own text does not
 /// fail again.
-fn shrink_found(found: &Found, law: Law) -> Option<Counterexample> {
+fn shrink_found(found: &Found) -> Option<Counterexample> {
     let limits = Limits {
         max_steps: (found.summary.stats.steps + 1).saturating_mul(SHRINK_STEP_FACTOR),
         ..Limits::default()
     };
-    let mut fails =
-        |candidate: &Scenario| reproduce(candidate, law, found.kind, &limits).is_some();
+    let mut fails = |candidate: &Scenario| reproduce(candidate, found.kind, &limits).is_some();
     if !fails(&found.scenario) {
         return None;
     }
     let hint = named_obstacle(&found.summary);
     let shrunk = shrink(&found.scenario, hint, &mut fails);
-    let (scenario, summary) = reproduce(&shrunk.scenario, law, found.kind, &Limits::default())?;
+    let (scenario, summary) = reproduce(&shrunk.scenario, found.kind, &Limits::default())?;
     let classification = classify(&scenario, named_obstacle(&summary));
     Some(Counterexample {
         kind: found.kind,
@@ -293,12 +292,11 @@ fn shrink_found(found: &Found, law: Law) -> Option<Counterexample> {
 /// to convergence.
 const SHRINK_STEP_FACTOR: u64 = 3;
 
-/// Compiles `candidate` from the text a file would hold and runs it under
-/// `limits`: the compiled scenario and its summary when it compiles with no
+/// Compiles `candidate` from the text a file would hold (its law block
+/// included) and runs it under `limits`: the compiled scenario and its summary when it compiles with no
 /// warning and fails with `kind`, exactly as `navsim run` would see it.
 fn reproduce(
     candidate: &Scenario,
-    law: Law,
     kind: FailureKind,
     limits: &Limits,
 ) -> Option<(Scenario, Summary)> {
@@ -307,10 +305,7 @@ fn reproduce(
     if !compiled.warnings.is_empty() {
         return None;
     }
-    let mut scenario = compiled.file.scenarios.into_iter().next()?;
-    // TODO(--law): until the language reads `law` blocks, the law is set
-    // here and written in the header's command; then the text carries it.
-    scenario.law = law;
+    let scenario = compiled.file.scenarios.into_iter().next()?;
     let summary = simulate_with(&scenario, limits, &mut ());
     (FailureKind::of(&summary.outcome) == Some(kind)).then_some((scenario, summary))
 }
@@ -319,7 +314,11 @@ fn reproduce(
 /// robot came closest to.
 fn named_obstacle(summary: &Summary) -> Option<usize> {
     let named = match &summary.outcome {
-        Outcome::Collision { obstacle, .. } | Outcome::Stalled { obstacle, .. } => Some(obstacle),
+        Outcome::Collision { obstacle, .. } => Some(obstacle),
+        Outcome::Stalled {
+            obstacle: Some(obstacle),
+            ..
+        } => Some(obstacle),
         _ => summary
             .clearance
             .as_ref()

@@ -6,7 +6,7 @@
 use std::fmt::Write as _;
 
 use crate::model::schema::{self, DefaultValue};
-use crate::model::{Obstacle, ObstacleShape, Robot, Scenario, SolverSettings, Vec2};
+use crate::model::{Law, Obstacle, ObstacleShape, Robot, Scenario, SolverSettings, Turn, Vec2};
 
 /// The text of `scenario` under the `#` comment `header` (none when empty).
 pub fn render(header: &str, scenario: &Scenario) -> String {
@@ -37,6 +37,9 @@ pub fn render(header: &str, scenario: &Scenario) -> String {
     target.number("radius", scenario.target.radius);
     line(&mut text, &target.finish());
     let _ = writeln!(text, "  d_max = {}", number(scenario.d_max));
+    if scenario.law != Law::default() {
+        line(&mut text, &law(&scenario.law));
+    }
     if !scenario.obstacles.is_empty() {
         text.push('\n');
     }
@@ -93,6 +96,26 @@ fn obstacle_block(obstacle: &Obstacle) -> String {
     }
     if let Some(d_max) = obstacle.d_max {
         block.number("d_max", d_max);
+    }
+    block.finish()
+}
+
+fn law(law: &Law) -> String {
+    let mut block = Block::new("law", Some(law.name()));
+    match *law {
+        Law::Paper { turn } => {
+            if turn != Turn::default() {
+                block.properties.push(format!("turn = \"{}\"", turn.name()));
+            }
+        }
+        Law::Apf { eta, rho0 } => {
+            block.number("eta", eta);
+            if let Some(rho0) = rho0 {
+                block.number("rho0", rho0);
+            }
+        }
+        Law::Cbf { gamma } => block.number("gamma", gamma),
+        Law::Navigation { kappa } => block.number("kappa", kappa),
     }
     block.finish()
 }
@@ -162,6 +185,9 @@ impl Block {
         if let Some(label) = &self.label {
             let _ = write!(head, " \"{label}\"");
         }
+        if self.properties.is_empty() {
+            return format!("{head} {{}}");
+        }
         format!("{head} {{ {} }}", self.properties.join("  "))
     }
 }
@@ -170,7 +196,7 @@ impl Block {
 pub(super) fn default_of(kind: &str, variant: Option<&str>, name: &str) -> Option<f64> {
     match schema::property_of(kind, variant, name)?.default {
         DefaultValue::Value(value) => Some(value),
-        DefaultValue::Required { .. } | DefaultValue::Absent { .. } => None,
+        DefaultValue::Required { .. } | DefaultValue::Absent { .. } | DefaultValue::Word(_) => None,
     }
 }
 
@@ -218,6 +244,38 @@ mod tests {
             obstacle.span = original.span;
         }
         assert_eq!(&back, scenario);
+    }
+
+    #[test]
+    fn a_law_other_than_the_default_is_written_and_read_back() {
+        let mut scenario = compile("field.nav", FIELD.as_bytes())
+            .expect("compiles")
+            .file
+            .scenarios[0]
+            .clone();
+        for law in [
+            Law::Paper {
+                turn: Turn::Gradient,
+            },
+            Law::Apf {
+                eta: 2.0,
+                rho0: Some(1.5),
+            },
+            Law::Cbf {
+                gamma: Law::DEFAULT_GAMMA,
+            },
+            Law::Navigation { kappa: 8.0 },
+        ] {
+            scenario.law = law;
+            let text = render("", &scenario);
+            let back = compile("law.nav", text.as_bytes()).expect("compiles with the law");
+            assert!(back.warnings.is_empty());
+            assert_eq!(back.file.scenarios[0].law, law, "{text}");
+        }
+        scenario.law = Law::Cbf {
+            gamma: Law::DEFAULT_GAMMA,
+        };
+        assert!(render("", &scenario).contains("\n  law cbf {}\n"));
     }
 
     #[test]

@@ -103,16 +103,9 @@ fn header(report: &Report, counterexample: &Counterexample, file: &str) -> Strin
         counterexample.shrink_tests,
         also_found_note(&counterexample.also_found_at),
     );
-    // TODO(--law): once the language writes `law` blocks, the file carries
-    // the law and `navsim run FILE` alone reproduces it.
-    let law_argument = if law == crate::model::Law::default() {
-        String::new()
-    } else {
-        format!(" --law '{law}'")
-    };
     let _ = writeln!(
         text,
-        "Reproduce: navsim run {file}{law_argument}   (exits 3: not converged)"
+        "Reproduce: navsim run {file}   (exits 3: not converged)"
     );
     let _ = write!(text, "Search: {}", report.settings.command(report.runs));
     text
@@ -139,14 +132,16 @@ fn class_meaning(class: Class) -> &'static str {
 fn obstacle_role(outcome: &Outcome) -> &'static str {
     match outcome {
         Outcome::Collision { .. } => "hit",
-        Outcome::Stalled { .. } => "holding the robot",
+        Outcome::Stalled {
+            obstacle: Some(_), ..
+        } => "holding the robot",
         _ => "the robot came closest to",
     }
 }
 
 fn origin_note(origin: Origin) -> String {
     match origin {
-        Origin::Sampled => " (navsim gen's field of that index)".to_owned(),
+        Origin::Sampled => " (a field of navsim gen)".to_owned(),
         Origin::Mutated { parent } => format!(" (a mutation of run {parent})"),
     }
 }

@@ -774,7 +774,10 @@ pub(super) fn unknown_choice(span: Span, property: &str, word: &str, words: &[&s
 pub(super) fn not_a_choice(span: Span, property: &str, words: &[&str], found: &str) -> Diagnostic {
     Diagnostic::error(
         "navsim::wrong_type",
-        format!("`{property}` must be one of {}, not {found}", quoted_words(words)),
+        format!(
+            "`{property}` must be one of {}, not {found}",
+            quoted_words(words)
+        ),
     )
     .label(span, format!("this is {found}"))
     .help(format!(

@@ -16,9 +16,9 @@ use std::sync::Arc;
 
 use super::diagnostics::{self as diag, Diagnostic, Diagnostics, OwnSource};
 use super::eval::{self, Scope, Value};
+use super::law_spec::{parse_law, LAW_SOURCE_NAME};
 use super::properties;
 use super::schema;
-use super::law_spec::{parse_law, LAW_SOURCE_NAME};
 use super::{Law, Span};
 use crate::syntax::{self, ast};
 
@@ -128,7 +128,10 @@ impl CompileOptions {
 
     /// `items`, pointing into the `--law` text, as one set.
     pub(super) fn law_diagnostics(&self, items: Vec<Diagnostic>) -> Diagnostics {
-        let text = self.law.as_ref().map_or_else(|| Arc::from(""), |c| c.text.clone());
+        let text = self
+            .law
+            .as_ref()
+            .map_or_else(|| Arc::from(""), |c| c.text.clone());
         Diagnostics::new(LAW_SOURCE_NAME, text, items)
     }
 
@@ -316,15 +319,14 @@ fn parse_one(set: &str, offset: usize) -> Result<Override, Diagnostic> {
 
 /// A word given to `--set NAME`: one of the choices of the property `NAME`
 /// reaches (`law.turn="gradient"`).
-fn word_override(
-    name: &str,
-    name_span: Span,
-    word: &str,
-    span: Span,
-) -> Result<Value, Diagnostic> {
+fn word_override(name: &str, name_span: Span, word: &str, span: Span) -> Result<Value, Diagnostic> {
     let targets = schema::overridden(name);
     let Some((_, first)) = targets.first() else {
-        return Err(diag::unknown_override(name_span, name, &schema::override_paths()));
+        return Err(diag::unknown_override(
+            name_span,
+            name,
+            &schema::override_paths(),
+        ));
     };
     let spec = targets
         .iter()

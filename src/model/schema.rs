@@ -543,7 +543,9 @@ mod tests {
                         p.name
                     ),
                     (Word(word), Choice(words)) => assert!(words.contains(&word), "{}", p.name),
-                    (Word(_), _) => panic!("{}: a word default on a property that takes none", p.name),
+                    (Word(_), _) => {
+                        panic!("{}: a word default on a property that takes none", p.name)
+                    }
                     _ => {}
                 }
             }

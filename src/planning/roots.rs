@@ -65,15 +65,13 @@ fn bisect(f: &impl Fn(f64) -> f64, mut lo: f64, mut hi: f64, at_lo: f64) -> f64 
 /// when `|f|` has a local minimum at `k`, the extremum of `f` between the
 /// neighbours is found by golden section, and if it has the other sign the
 /// zeros on each side of it are bisected.
-fn hidden_pair(
-    f: &impl Fn(f64) -> f64,
-    k: usize,
-    step: f64,
-    values: &[f64],
-) -> Option<[f64; 2]> {
+fn hidden_pair(f: &impl Fn(f64) -> f64, k: usize, step: f64, values: &[f64]) -> Option<[f64; 2]> {
     let samples = values.len();
     let at = values[k];
-    let (before, after) = (values[(k + samples - 1) % samples], values[(k + 1) % samples]);
+    let (before, after) = (
+        values[(k + samples - 1) % samples],
+        values[(k + 1) % samples],
+    );
     let same_sign = is_positive(before) == is_positive(at) && is_positive(after) == is_positive(at);
     if !(same_sign && at.abs() < before.abs() && at.abs() <= after.abs()) {
         return None;

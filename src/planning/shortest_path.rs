@@ -252,7 +252,11 @@ impl TangentGraph {
         let mut arcs = Vec::new();
         for (k, &(from, start)) in touching.iter().enumerate() {
             let (next, end) = touching[(k + 1) % touching.len()];
-            let to = if k + 1 == touching.len() { next + TAU } else { next };
+            let to = if k + 1 == touching.len() {
+                next + TAU
+            } else {
+                next
+            };
             let crosses = crossed
                 .iter()
                 .any(|&c| (from < c && c < to) || (from < c + TAU && c + TAU < to));

@@ -77,7 +77,10 @@ pub(super) fn standalone_variant(pair: Pair<'_, Rule>) -> VariantSpec {
     let variant = ident(next_of(&mut inner, "standalone_variant"));
     let body = inner.next().map(body);
     VariantSpec {
-        span: Span::new(span.start, body.as_ref().map_or(variant.span.end, |_| span.end)),
+        span: Span::new(
+            span.start,
+            body.as_ref().map_or(variant.span.end, |_| span.end),
+        ),
         variant,
         body,
     }

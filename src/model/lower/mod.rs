@@ -22,8 +22,7 @@ use super::eval::{self, Scope, Value};
 use super::properties::{self, Properties};
 use super::schema;
 use super::{
-    CompileOptions, Law, Obstacle, Robot, SolverSettings, Span, SweepValue, Target, Vec2,
-    Workspace,
+    CompileOptions, Law, Obstacle, Robot, SolverSettings, Span, SweepValue, Target, Vec2, Workspace,
 };
 use crate::syntax::ast::{self, Block, BlockArgument, Body, Ident, Item};
 
@@ -135,7 +134,10 @@ pub(super) fn scenario(
 /// The law of a `--law` text, read as a `law` block of that variant (with
 /// no overrides and no names but the constants); `None` when something
 /// was reported into `diagnostics`.
-pub(super) fn standalone_law(spec: &ast::VariantSpec, diagnostics: &mut Vec<Diagnostic>) -> Option<Law> {
+pub(super) fn standalone_law(
+    spec: &ast::VariantSpec,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> Option<Law> {
     let variant = &spec.variant;
     let end = Span::new(spec.span.end, spec.span.end);
     let block = Block {

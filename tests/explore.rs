@@ -1,0 +1,240 @@
+//! Integration tests of `navsim explore`: what it writes compiles cleanly
+//! and fails again, minimally; it does not depend on the thread count; its
+//! exit statuses; and the counterexamples kept in `examples/` still fail.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+use navsim::explore::FailureKind;
+use navsim::model::{compile, Scenario};
+use navsim::solver::simulate;
+
+fn navsim(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_navsim"))
+        .args(args)
+        .current_dir(dir)
+        .stdin(Stdio::null())
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("the navsim binary runs")
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+fn nav_files(dir: &Path) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .expect("the directory lists")
+        .map(|entry| entry.expect("an entry").path())
+        .filter(|path| path.extension().is_some_and(|extension| extension == "nav"))
+        .collect();
+    files.sort();
+    files
+}
+
+/// The failure kind a file's name ends in: `003_collision.nav` → collision.
+fn kind_in_name(path: &Path) -> FailureKind {
+    let stem = path
+        .file_stem()
+        .and_then(|stem| stem.to_str())
+        .expect("a name");
+    let kind = stem.split_once('_').expect("NNN_KIND").1;
+    FailureKind::ALL
+        .into_iter()
+        .find(|candidate| candidate.name() == kind)
+        .unwrap_or_else(|| panic!("{} names no failure kind", path.display()))
+}
+
+/// The file's one scenario; the file must compile with no warning.
+fn compiled_without_warnings(path: &Path) -> Scenario {
+    let bytes = std::fs::read(path).expect("the file reads");
+    let compiled = compile(&path.display().to_string(), &bytes)
+        .unwrap_or_else(|errors| panic!("{} does not compile: {errors}", path.display()));
+    assert!(
+        compiled.warnings.is_empty(),
+        "{} warns: {}",
+        path.display(),
+        compiled.warnings
+    );
+    assert_eq!(compiled.file.scenarios.len(), 1);
+    compiled
+        .file
+        .scenarios
+        .into_iter()
+        .next()
+        .expect("one scenario")
+}
+
+fn failure_kind(scenario: &Scenario) -> Option<FailureKind> {
+    FailureKind::of(&simulate(scenario, &mut ()).outcome)
+}
+
+fn explore(dir: &Path, out: &str, extra: &[&str]) -> Output {
+    let mut args = vec!["explore", "--runs", "128", "--seed", "1", "--out", out];
+    args.extend_from_slice(extra);
+    navsim(dir, &args)
+}
+
+#[test]
+fn every_file_compiles_cleanly_fails_again_minimally_and_jobs_do_not_matter() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let one = explore(dir.path(), "one", &["--jobs", "1"]);
+    assert!(one.status.success(), "{}", stderr(&one));
+    let two = explore(dir.path(), "two", &["--jobs", "2"]);
+    assert!(two.status.success(), "{}", stderr(&two));
+
+    let files = nav_files(&dir.path().join("one"));
+    assert!(!files.is_empty(), "128 runs of seed 1 find a failure");
+    let names = |sub: &str| -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(dir.path().join(sub))
+            .expect("lists")
+            .map(|entry| {
+                entry
+                    .expect("an entry")
+                    .file_name()
+                    .to_string_lossy()
+                    .into_owned()
+            })
+            .collect();
+        names.sort();
+        names
+    };
+    assert_eq!(names("one"), names("two"));
+    for name in names("one") {
+        let read = |sub: &str| std::fs::read(dir.path().join(sub).join(&name)).expect("reads");
+        assert!(
+            read("one") == read("two"),
+            "{name} differs between --jobs 1 and 2"
+        );
+    }
+
+    for path in &files {
+        let kind = kind_in_name(path);
+        let scenario = compiled_without_warnings(path);
+        let run = navsim(
+            dir.path(),
+            &["run", &path.display().to_string(), "--headless"],
+        );
+        assert_eq!(
+            run.status.code(),
+            Some(3),
+            "{}: {}",
+            path.display(),
+            stderr(&run)
+        );
+        assert_eq!(failure_kind(&scenario), Some(kind), "{}", path.display());
+        for skip in 0..scenario.obstacles.len() {
+            let mut fewer = scenario.clone();
+            fewer.obstacles.remove(skip);
+            assert_ne!(
+                failure_kind(&fewer),
+                Some(kind),
+                "{}: obstacle #{skip} is not needed",
+                path.display()
+            );
+        }
+        let text = std::fs::read_to_string(path).expect("reads");
+        for needed in [
+            "# Outcome: ",
+            "# Class: ",
+            "# Found: seed 1, run ",
+            "# Reproduce: navsim run ",
+        ] {
+            assert!(text.contains(needed), "{} lacks {needed:?}", path.display());
+        }
+    }
+
+    let summary = std::fs::read_to_string(dir.path().join("one/summary.jsonl")).expect("reads");
+    let rows: Vec<serde_json::Value> = summary
+        .lines()
+        .map(|line| serde_json::from_str(line).expect("JSON"))
+        .collect();
+    assert_eq!(rows.len(), files.len());
+    for (row, path) in rows.iter().zip(&files) {
+        let file = path.file_name().and_then(|name| name.to_str());
+        assert_eq!(row["file"].as_str(), file);
+        assert_eq!(row["kind"].as_str(), Some(kind_in_name(path).name()));
+        let obstacles = compiled_without_warnings(path).obstacles.len();
+        assert_eq!(row["obstacles"].as_u64(), Some(obstacles as u64));
+    }
+    let markdown = std::fs::read_to_string(dir.path().join("one/summary.md")).expect("reads");
+    assert!(markdown.contains("| collision |"), "{markdown}");
+}
+
+#[test]
+fn a_found_failure_exits_3_only_with_fail_on_found() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let found = navsim(
+        dir.path(),
+        &[
+            "explore",
+            "--runs",
+            "96",
+            "--seed",
+            "1",
+            "--fail-on-found",
+            "--out",
+            "found",
+        ],
+    );
+    assert_eq!(found.status.code(), Some(3), "{}", stderr(&found));
+    assert!(!nav_files(&dir.path().join("found")).is_empty());
+}
+
+#[test]
+fn bad_usage_exits_2_and_a_bad_law_exits_1() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let both = navsim(
+        dir.path(),
+        &["explore", "--runs", "5", "--time", "3", "--out", "x"],
+    );
+    assert_eq!(both.status.code(), Some(2), "{}", stderr(&both));
+    std::fs::create_dir(dir.path().join("full")).expect("a directory");
+    std::fs::write(dir.path().join("full/notes.txt"), "keep").expect("a file");
+    let full = navsim(dir.path(), &["explore", "--runs", "5", "--out", "full"]);
+    assert_eq!(full.status.code(), Some(2));
+    assert!(stderr(&full).contains("is not empty"), "{}", stderr(&full));
+    let law = navsim(
+        dir.path(),
+        &["explore", "--runs", "5", "--law", "papr", "--out", "law"],
+    );
+    assert_eq!(law.status.code(), Some(1), "{}", stderr(&law));
+    let kinds = navsim(
+        dir.path(),
+        &["explore", "--kinds", "crash", "--out", "kinds"],
+    );
+    assert_eq!(kinds.status.code(), Some(2));
+}
+
+#[test]
+fn a_chosen_law_is_written_into_every_file() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let law = r#"paper { turn = "gradient" }"#;
+    let output = explore(dir.path(), "gradient", &["--law", law]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let markdown = std::fs::read_to_string(dir.path().join("gradient/summary.md")).expect("reads");
+    assert!(markdown.contains(&format!("Law `{law}`")), "{markdown}");
+    for path in nav_files(&dir.path().join("gradient")) {
+        let scenario = compiled_without_warnings(&path);
+        assert_eq!(scenario.law.to_string(), law, "{}", path.display());
+    }
+}
+
+/// The three smallest failures found are kept as examples: a change that
+/// "fixes" the law shows up here.
+#[test]
+fn the_counterexamples_in_examples_still_fail() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/counterexamples");
+    let files = nav_files(&dir);
+    assert_eq!(files.len(), 3, "three counterexamples are kept");
+    for path in files {
+        let scenario = compiled_without_warnings(&path);
+        assert_eq!(
+            failure_kind(&scenario),
+            Some(kind_in_name(&path)),
+            "{}",
+            path.display()
+        );
+    }
+}
