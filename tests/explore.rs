@@ -3,25 +3,17 @@
 //! exit statuses; and the counterexamples kept in `examples/` still fail.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::Output;
 
 use navsim::explore::FailureKind;
 use navsim::model::{compile, Scenario};
 use navsim::solver::simulate;
 
-fn navsim(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_navsim"))
-        .args(args)
-        .current_dir(dir)
-        .stdin(Stdio::null())
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("the navsim binary runs")
-}
-
-fn stderr(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stderr).into_owned()
-}
+// The batch tests' helpers for running the binary; this binary uses a few.
+#[allow(dead_code)]
+#[path = "batch/support.rs"]
+mod support;
+use support::{navsim, stderr};
 
 fn nav_files(dir: &Path) -> Vec<PathBuf> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)

@@ -82,7 +82,7 @@ impl Parents {
     /// neighbours mostly shrink to the same case), the rest from the nearer
     /// of two near failures drawn at random.
     fn pick(&self, run: usize, random: &mut RandomStream) -> Option<&Parent> {
-        if run % 2 == 0 || (self.near.is_empty() && self.failed.is_empty()) {
+        if run.is_multiple_of(2) || (self.near.is_empty() && self.failed.is_empty()) {
             return None;
         }
         let from_failure = self.near.is_empty() || random.count(0..=FAILURE_PARENT_ODDS - 1) == 0;

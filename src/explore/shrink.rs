@@ -294,41 +294,46 @@ fn reset_defaults(current: &mut Scenario, fails: &mut dyn FnMut(&Scenario) -> bo
             changed = true;
         }
     }
-    for knob in Knob::all(current) {
-        if let Some(default) = knob.default(current) {
-            changed |= try_value(current, knob, default, fails);
-        }
-    }
     changed
+        | try_each_number(current, fails, &|knob, _, scenario| {
+            knob.default(scenario).into_iter().collect()
+        })
 }
 
 /// Pass 3: each number to the fewest significant digits that still fail.
 fn round_numbers(current: &mut Scenario, fails: &mut dyn FnMut(&Scenario) -> bool) -> bool {
-    let mut changed = false;
-    for knob in Knob::all(current) {
-        let Some(&mut value) = knob.value(current) else {
-            continue;
-        };
-        let digits = significant_digits(value);
-        changed |= (1..digits)
-            .any(|fewer| try_value(current, knob, round_significant(value, fewer), fails));
-    }
-    changed
+    try_each_number(current, fails, &|_, value, _| {
+        (1..significant_digits(value))
+            .map(|fewer| round_significant(value, fewer))
+            .collect()
+    })
 }
 
 /// Pass 4: angles 0 and start and target on integers.
 fn simplify_values(current: &mut Scenario, fails: &mut dyn FnMut(&Scenario) -> bool) -> bool {
+    try_each_number(current, fails, &|knob, value, _| match knob {
+        Knob::Angle(_) => vec![0.0],
+        _ if knob.wants_integer() => vec![value.round() + 0.0],
+        _ => Vec::new(),
+    })
+}
+
+/// For every number of the scenario, the first of `simpler(knob, value,
+/// scenario)` that still fails replaces it; whether any did.
+fn try_each_number(
+    current: &mut Scenario,
+    fails: &mut dyn FnMut(&Scenario) -> bool,
+    simpler: &dyn Fn(Knob, f64, &Scenario) -> Vec<f64>,
+) -> bool {
     let mut changed = false;
     for knob in Knob::all(current) {
         let Some(&mut value) = knob.value(current) else {
             continue;
         };
-        let simple = match knob {
-            Knob::Angle(_) => 0.0,
-            _ if knob.wants_integer() => value.round() + 0.0,
-            _ => continue,
-        };
-        changed |= try_value(current, knob, simple, fails);
+        let candidates = simpler(knob, value, current);
+        changed |= candidates
+            .into_iter()
+            .any(|candidate| try_value(current, knob, candidate, fails));
     }
     changed
 }
@@ -493,7 +498,7 @@ mod tests {
         assert_eq!(round_significant(12.345, 3), 12.3);
         assert_eq!(round_significant(12.345, 1), 10.0);
         assert_eq!(round_significant(0.012345, 2), 0.012);
-        assert_eq!(round_significant(-2.71828, 2), -2.7);
+        assert_eq!(round_significant(-2.71234, 2), -2.7);
         assert_eq!(round_significant(1234.5, 2), 1200.0);
         assert_eq!(round_significant(0.0, 3), 0.0);
         assert_eq!(round_significant(0.1 + 0.2, 1).to_string(), "0.3");
