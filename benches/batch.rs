@@ -41,6 +41,7 @@ fn batch_scaling(c: &mut Criterion) {
             csv: None,
             markdown: None,
             sets: Vec::new(),
+            laws: Vec::new(),
             shard: Shard::WHOLE,
         };
         group.bench_with_input(BenchmarkId::new("jobs", jobs), &config, |b, config| {

@@ -13,7 +13,7 @@ use std::sync::mpsc::{self, RecvTimeoutError};
 use std::sync::Arc;
 use std::time::Duration;
 
-use super::plan::Entry;
+use super::plan::{Entry, Run};
 use super::row::Row;
 use crate::solver;
 
@@ -102,6 +102,12 @@ pub(super) fn execute<E>(
 fn row_of(run_index: usize, entry: &Entry) -> Row {
     match entry {
         Entry::Invalid(invalid) => Row::invalid(run_index, invalid),
+        Entry::Run(
+            run @ Run {
+                refused: Some(reason),
+                ..
+            },
+        ) => Row::unsupported(run_index, run, reason),
         Entry::Run(run) => {
             match panic::catch_unwind(AssertUnwindSafe(|| {
                 solver::simulate(&run.scenario, &mut ())

@@ -1,13 +1,15 @@
-//! `navsim batch`: every scenario of many files, in parallel, tabulated.
+//! `navsim batch`: every scenario of many files, in parallel, tabulated;
+//! `navsim compare`: the same under several laws, with a table of the laws.
 //!
 //! ```text
 //! inputs (files, directories, stdin) → plan (compile, stable run list,
-//!   shard) → execute (rayon pool, rows back in list order) → sinks
-//!   (JSONL, CSV, Markdown, the table on stdout)
+//!   × laws, shard) → execute (rayon pool, rows back in list order) → sinks
+//!   (JSONL, CSV, Markdown, the table on stdout) and metrics (SPL, the laws)
 //! ```
 
 mod execute;
 pub mod inputs;
+pub mod metrics;
 mod plan;
 mod row;
 mod sinks;
@@ -24,12 +26,13 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use crate::atomic_file as atomic;
 pub use crate::atomic_file::{write_atomically, AtomicFile};
 pub use execute::Ending;
+pub use metrics::Comparison;
 pub use plan::{scenario_hash, Shard};
 pub use row::{Row, Status, NAVSIM_VERSION};
 pub use sinks::Tally;
 
-use crate::model::{self, CompileOptions};
-use plan::Entry;
+use crate::model::{self, CompileOptions, Law};
+use plan::{Entry, Laws};
 use sinks::Sink;
 
 /// Everything `navsim batch` was asked to do.
@@ -45,6 +48,10 @@ pub struct BatchConfig {
     pub markdown: Option<PathBuf>,
     /// `--set NAME=VALUE` strings.
     pub sets: Vec<String>,
+    /// `navsim compare`'s `--law` specs: every scenario runs under each, in
+    /// this order, and the table of the laws sums them up. Empty for
+    /// `navsim batch` (each scenario's own law).
+    pub laws: Vec<String>,
     pub shard: Shard,
 }
 
@@ -52,6 +59,8 @@ pub struct BatchConfig {
 #[derive(Debug, Clone)]
 pub struct Report {
     pub tally: Tally,
+    /// Compare's table of the laws; `None` for a batch.
+    pub comparison: Option<Comparison>,
     pub ending: Ending,
     pub wall_time: Duration,
 }
@@ -66,6 +75,8 @@ pub enum BatchError {
     Overrides,
     #[error("{path}: {error}")]
     Output { path: String, error: io::Error },
+    #[error("--law {0} is given twice")]
+    SameLaw(String),
     #[error("cannot start the worker threads: {0}")]
     Threads(#[from] rayon::ThreadPoolBuildError),
 }
@@ -81,9 +92,10 @@ pub fn run(config: &BatchConfig, interrupt: Arc<AtomicBool>) -> Result<Report, B
         .num_threads(config.jobs)
         .thread_name(|index| format!("navsim-batch-{index}"))
         .build()?;
+    let laws = compared_laws(&config.laws, &options)?;
     // Compiling honours `--jobs` too: the plan runs on the batch's own pool.
     let inputs = inputs::collect(&config.paths)?;
-    let plan = pool.install(|| plan::plan(inputs, &options));
+    let plan = pool.install(|| plan::plan(inputs, &options, &laws));
     reject_unknown_overrides(&plan)?;
     for (positions, warnings) in &plan.warnings {
         if positions
@@ -104,7 +116,11 @@ pub fn run(config: &BatchConfig, interrupt: Arc<AtomicBool>) -> Result<Report, B
             invalid.report();
         }
     }
-    let mut outputs = open_outputs(config, &work)?;
+    let mut comparison = match &laws {
+        Laws::Own => None,
+        Laws::Each(laws) => Some(Comparison::new(laws.iter().map(Law::to_string))),
+    };
+    let mut outputs = open_outputs(config, &work, comparison.is_none())?;
     let progress = progress_bar(work.len() as u64);
     let mut tally = Tally::default();
     let mut running = Tally::default();
@@ -119,6 +135,9 @@ pub fn run(config: &BatchConfig, interrupt: Arc<AtomicBool>) -> Result<Report, B
         },
         |row| {
             tally.add(&row);
+            if let Some(comparison) = &mut comparison {
+                comparison.add(&row);
+            }
             outputs.iter_mut().try_for_each(|output| {
                 output.sink.write(&row).map_err(|error| BatchError::Output {
                     path: output.path.clone(),
@@ -129,14 +148,40 @@ pub fn run(config: &BatchConfig, interrupt: Arc<AtomicBool>) -> Result<Report, B
     )?;
     progress.finish_and_clear();
     for Output { path, sink } in outputs {
-        sink.finish(&tally)
+        sink.finish(&tally, comparison.as_ref())
             .map_err(|error| BatchError::Output { path, error })?;
     }
     Ok(Report {
         tally,
+        comparison,
         ending,
         wall_time: started.elapsed(),
     })
+}
+
+/// The laws of compare's `--law` specs, each checked against the `--set`s
+/// as `--law` is (`--set law.eta=2` would change nothing); `Laws::Own` for
+/// a batch.
+fn compared_laws(specs: &[String], options: &CompileOptions) -> Result<Laws, BatchError> {
+    if specs.is_empty() {
+        return Ok(Laws::Own);
+    }
+    let mut laws: Vec<Law> = Vec::new();
+    for spec in specs {
+        let law = options
+            .clone()
+            .with_law(spec)
+            .and_then(|_| model::parse_law(spec))
+            .map_err(|diagnostics| {
+                model::eprint_diagnostics(&diagnostics);
+                BatchError::Overrides
+            })?;
+        if laws.contains(&law) {
+            return Err(BatchError::SameLaw(law.to_string()));
+        }
+        laws.push(law);
+    }
+    Ok(Laws::Each(laws))
 }
 
 /// A `--set` name that some file has no `let` or property for is a usage
@@ -174,8 +219,13 @@ struct Output {
     sink: Box<dyn Sink>,
 }
 
-/// The sinks asked for; the table on stdout when no file output is.
-fn open_outputs(config: &BatchConfig, work: &[(usize, Entry)]) -> Result<Vec<Output>, BatchError> {
+/// The sinks asked for; the table of rows on stdout when no file output
+/// is and `row_table` (a batch: compare prints its table of the laws).
+fn open_outputs(
+    config: &BatchConfig,
+    work: &[(usize, Entry)],
+    row_table: bool,
+) -> Result<Vec<Output>, BatchError> {
     fn open<S: Sink + 'static>(
         path: &std::path::Path,
         create: impl FnOnce(&std::path::Path) -> io::Result<S>,
@@ -199,19 +249,17 @@ fn open_outputs(config: &BatchConfig, work: &[(usize, Entry)]) -> Result<Vec<Out
     if let Some(path) = &config.markdown {
         outputs.push(open(path, sinks::Markdown::create)?);
     }
-    if outputs.is_empty() {
-        let longest = |column: fn(&Entry) -> usize| {
-            work.iter()
-                .map(|(_, entry)| column(entry))
-                .max()
-                .unwrap_or(0)
-        };
-        let (file, scenario) = (
-            longest(|entry| row::entry_label(entry).0.chars().count()),
-            longest(|entry| row::entry_label(entry).1.chars().count()),
-        );
+    if outputs.is_empty() && row_table {
+        let mut longest = [0; 3];
+        for (_, entry) in work {
+            let (file, scenario, law) = row::entry_label(entry);
+            let lengths = [file, scenario, &law].map(|text| text.chars().count());
+            for (longest, length) in longest.iter_mut().zip(lengths) {
+                *longest = (*longest).max(length);
+            }
+        }
         outputs.push(open(std::path::Path::new("stdout"), |_| {
-            sinks::Table::new(io::stdout(), file, scenario)
+            sinks::Table::new(io::stdout(), longest)
         })?);
     }
     Ok(outputs)

@@ -1,10 +1,11 @@
-//! The run list: every scenario (and sweep instance) of every input, in a
-//! stable order, with invalid files standing in as one entry each.
+//! The run list: every scenario (and sweep instance) of every input, under
+//! each law asked for, in a stable order (scenario-major, then law), with
+//! invalid files standing in as one entry each.
 
 use rayon::prelude::*;
 
 use super::inputs::Input;
-use crate::model::{self, CompileOptions, Diagnostics, Scenario};
+use crate::model::{self, CompileOptions, Diagnostics, Law, Scenario};
 
 /// One line of the run list.
 #[derive(Debug)]
@@ -17,9 +18,22 @@ pub(super) enum Entry {
 #[derive(Debug)]
 pub struct Run {
     pub file: String,
+    /// The scenario as it runs: under the law of this entry.
     pub scenario: Scenario,
     /// [`scenario_hash`] of `scenario`.
     pub hash: String,
+    /// Why the robot can't run the law, when it can't (an RP arm under
+    /// `navsim compare`'s `apf`): the entry is a row but no run.
+    pub refused: Option<String>,
+}
+
+/// The laws each scenario runs.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) enum Laws {
+    /// Its own (`navsim batch`).
+    Own,
+    /// Each of these in turn, in this order (`navsim compare`).
+    Each(Vec<Law>),
 }
 
 #[derive(Debug)]
@@ -80,15 +94,16 @@ pub(super) struct Plan {
 type Hashed = (Vec<(Scenario, String)>, Diagnostics);
 
 /// Compiles and hashes every input (in parallel, so that no serial stage
-/// holds the workers up) and lists its runs in input order.
-pub(super) fn plan(inputs: Vec<Input>, options: &CompileOptions) -> Plan {
+/// holds the workers up) and lists its runs in input order, each scenario
+/// once per law of `laws`.
+pub(super) fn plan(inputs: Vec<Input>, options: &CompileOptions, laws: &Laws) -> Plan {
     let compiled: Vec<(String, Result<Hashed, Problem>)> = inputs
         .into_par_iter()
         .map(|input| {
             let result = match &input.bytes {
                 Err(error) => Err(Problem::Unreadable(error.clone())),
                 Ok(bytes) => model::compile_with(&input.name, bytes, options)
-                    .map(hashed)
+                    .map(|compiled| hashed(compiled, laws))
                     .map_err(Problem::Diagnostics),
             };
             (input.name, result)
@@ -111,6 +126,7 @@ pub(super) fn plan(inputs: Vec<Input>, options: &CompileOptions) -> Plan {
                     .extend(scenarios.into_iter().map(|(scenario, hash)| {
                         Entry::Run(Run {
                             file: file.clone(),
+                            refused: model::law_refused(&scenario.robot, scenario.law),
                             scenario,
                             hash,
                         })
@@ -121,17 +137,32 @@ pub(super) fn plan(inputs: Vec<Input>, options: &CompileOptions) -> Plan {
     plan
 }
 
-fn hashed(compiled: model::Compiled) -> Hashed {
+fn hashed(compiled: model::Compiled, laws: &Laws) -> Hashed {
     let scenarios = compiled
         .file
         .scenarios
         .into_iter()
+        .flat_map(|scenario| under_laws(scenario, laws))
         .map(|scenario| {
             let hash = scenario_hash(&scenario);
             (scenario, hash)
         })
         .collect();
     (scenarios, compiled.warnings)
+}
+
+/// `scenario` once per law of `laws`, in their order.
+fn under_laws(scenario: Scenario, laws: &Laws) -> Vec<Scenario> {
+    match laws {
+        Laws::Own => vec![scenario],
+        Laws::Each(laws) => laws
+            .iter()
+            .map(|&law| Scenario {
+                law,
+                ..scenario.clone()
+            })
+            .collect(),
+    }
 }
 
 /// A 64-bit FNV-1a hash (16 hex digits) of the compiled scenario as JSON,

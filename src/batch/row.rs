@@ -21,6 +21,9 @@ pub enum Status {
     NumericalError,
     /// The engine panicked: a navsim bug, reported instead of aborting the batch.
     InternalError,
+    /// The robot can't run the law (`navsim compare`'s other laws on an RP
+    /// arm): not run, and not a failure.
+    Unsupported,
     /// The file did not compile or could not be read.
     Invalid,
 }
@@ -34,6 +37,7 @@ impl Status {
             Status::Timeout => "timeout",
             Status::NumericalError => "numerical_error",
             Status::InternalError => "internal_error",
+            Status::Unsupported => "unsupported",
             Status::Invalid => "invalid",
         }
     }
@@ -57,6 +61,9 @@ pub struct Row {
     pub file: String,
     /// `None` for an invalid file.
     pub scenario: Option<String>,
+    /// The law as `--law` takes it (`paper { turn = "gradient" }`); `None`
+    /// for an invalid file.
+    pub law: Option<String>,
     #[serde(serialize_with = "sweep_as_object")]
     pub sweep: Vec<SweepValue>,
     pub status: Status,
@@ -86,11 +93,17 @@ impl Row {
         Row::of_run(run_index, run, Status::InternalError, detail, None)
     }
 
+    /// A run the robot can't make: `reason` says why.
+    pub fn unsupported(run_index: usize, run: &Run, reason: &str) -> Row {
+        Row::of_run(run_index, run, Status::Unsupported, reason.to_string(), None)
+    }
+
     pub fn invalid(run_index: usize, invalid: &Invalid) -> Row {
         Row {
             run: run_index,
             file: invalid.file.clone(),
             scenario: None,
+            law: None,
             sweep: Vec::new(),
             status: Status::Invalid,
             detail: invalid.problem.summary(),
@@ -113,6 +126,7 @@ impl Row {
             run: run_index,
             file: run.file.clone(),
             scenario: Some(run.scenario.name.clone()),
+            law: Some(run.scenario.law.to_string()),
             sweep: run.scenario.sweep.clone(),
             status,
             detail,
@@ -129,6 +143,11 @@ impl Row {
         self.scenario.as_deref().unwrap_or("-")
     }
 
+    /// The law column of tables: its spec, or `-` for an invalid file.
+    pub fn law_label(&self) -> &str {
+        self.law.as_deref().unwrap_or("-")
+    }
+
     /// `d_max=2;speed=0.5`, the sweep values in one cell.
     pub fn sweep_label(&self) -> String {
         self.sweep
@@ -139,11 +158,11 @@ impl Row {
     }
 }
 
-/// The file and scenario columns an entry's row will have.
-pub(super) fn entry_label(entry: &Entry) -> (&str, &str) {
+/// The file, scenario and law columns an entry's row will have.
+pub(super) fn entry_label(entry: &Entry) -> (&str, &str, String) {
     match entry {
-        Entry::Run(run) => (&run.file, &run.scenario.name),
-        Entry::Invalid(invalid) => (&invalid.file, "-"),
+        Entry::Run(run) => (&run.file, &run.scenario.name, run.scenario.law.to_string()),
+        Entry::Invalid(invalid) => (&invalid.file, "-", "-".to_string()),
     }
 }
 

@@ -9,18 +9,21 @@ use std::path::Path;
 use serde::Serialize;
 
 use super::atomic::AtomicFile;
+use super::metrics::{Comparison, Spl};
 use super::row::{Row, Status};
 use crate::model::SolverSettings;
 
-/// Counts of rows by status.
-#[derive(Debug, Clone, Default, PartialEq, Eq)]
+/// Counts of rows by status, and their SPL.
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Tally {
     pub by_status: BTreeMap<Status, usize>,
+    pub spl: Spl,
 }
 
 impl Tally {
     pub fn add(&mut self, row: &Row) {
         *self.by_status.entry(row.status).or_default() += 1;
+        self.spl.add(row);
     }
     pub fn total(&self) -> usize {
         self.by_status.values().sum()
@@ -30,7 +33,10 @@ impl Tally {
     }
     /// Runs that ran and did not converge.
     pub fn failures(&self) -> usize {
-        self.total() - self.count(Status::Converged) - self.count(Status::Invalid)
+        self.total()
+            - self.count(Status::Converged)
+            - self.count(Status::Invalid)
+            - self.count(Status::Unsupported)
     }
 }
 
@@ -46,14 +52,18 @@ impl std::fmt::Display for Tally {
         if !parts.is_empty() {
             write!(f, ": {}", parts.join(", "))?;
         }
+        if self.spl.counted + self.spl.unknown > 0 {
+            write!(f, "; {}", self.spl)?;
+        }
         Ok(())
     }
 }
 
 pub(super) trait Sink {
     fn write(&mut self, row: &Row) -> io::Result<()>;
-    /// After the last row: write any footer and put the file in place.
-    fn finish(self: Box<Self>, tally: &Tally) -> io::Result<()>;
+    /// After the last row: write any footer (the tally, and compare's
+    /// table of the laws) and put the file in place.
+    fn finish(self: Box<Self>, tally: &Tally, comparison: Option<&Comparison>) -> io::Result<()>;
 }
 
 /// One JSON object per line, flushed as each row is written.
@@ -80,7 +90,7 @@ impl Sink for Jsonl {
         self.out.write_all(&line)?;
         self.out.flush()
     }
-    fn finish(self: Box<Self>, _tally: &Tally) -> io::Result<()> {
+    fn finish(self: Box<Self>, _: &Tally, _: Option<&Comparison>) -> io::Result<()> {
         self.out.commit()
     }
 }
@@ -121,7 +131,7 @@ impl Sink for Csv {
             .serialize(FlatRow::of(row))
             .map_err(io::Error::other)
     }
-    fn finish(self: Box<Self>, _tally: &Tally) -> io::Result<()> {
+    fn finish(self: Box<Self>, _: &Tally, _: Option<&Comparison>) -> io::Result<()> {
         let file = self
             .writer
             .into_inner()
@@ -136,6 +146,7 @@ struct FlatRow<'a> {
     run: usize,
     file: &'a str,
     scenario: &'a str,
+    law: Option<&'a str>,
     sweep: String,
     status: &'static str,
     detail: &'a str,
@@ -153,6 +164,8 @@ struct FlatRow<'a> {
     rejected: Option<u64>,
     evaluations: Option<u64>,
     path_length: Option<f64>,
+    shortest_path: Option<f64>,
+    path_ratio: Option<f64>,
     min_clearance_r: Option<f64>,
     clearance_gap: Option<f64>,
     /// When the robot first left a written workspace (empty if it did not).
@@ -177,6 +190,7 @@ impl<'a> FlatRow<'a> {
             run: row.run,
             file: &row.file,
             scenario: row.scenario_label(),
+            law: row.law.as_deref(),
             sweep: row.sweep_label(),
             status: row.status.name(),
             detail: &row.detail,
@@ -194,6 +208,8 @@ impl<'a> FlatRow<'a> {
             rejected: summary.map(|s| s.stats.rejected),
             evaluations: summary.map(|s| s.stats.evaluations),
             path_length: summary.map(|s| s.path_length),
+            shortest_path: summary.and_then(|s| s.shortest_path),
+            path_ratio: summary.and_then(|s| s.path_ratio),
             min_clearance_r: summary.and_then(|s| s.clearance.as_ref()).map(|c| c.min_r),
             clearance_gap: summary
                 .and_then(|s| s.clearance.as_ref())
@@ -212,15 +228,18 @@ impl<'a> FlatRow<'a> {
 }
 
 /// The columns of the human table and of the Markdown table.
-const COLUMNS: [&str; 12] = [
+const COLUMNS: [&str; 15] = [
     "file",
     "scenario",
+    "law",
     "outcome",
     "t target",
     "t final",
     "distance",
     "steps",
     "path",
+    "shortest",
+    "ratio",
     "min gap",
     "L monotone",
     "wall ms",
@@ -229,23 +248,26 @@ const COLUMNS: [&str; 12] = [
 
 /// Text columns read left-aligned, numbers right-aligned.
 fn left_aligned(column: usize) -> bool {
-    column < 3 || column == COLUMNS.len() - 1
+    column < 4 || column == COLUMNS.len() - 1
 }
 
 /// A row's cells under [`COLUMNS`], numbers rounded for reading.
-fn cells(row: &Row) -> [String; 12] {
+fn cells(row: &Row) -> [String; 15] {
     let dash = || "-".to_string();
     let summary = row.summary.as_ref();
     let number = |value: Option<f64>| value.map_or_else(dash, |v| format!("{v:.3}"));
     [
         row.file.clone(),
         row.scenario_label().to_string(),
+        row.law_label().to_string(),
         row.status.name().to_string(),
         number(summary.and_then(|s| s.time_to_target)),
         number(summary.map(|s| s.final_time)),
         summary.map_or_else(dash, |s| format!("{:.2e}", s.final_distance)),
         summary.map_or_else(dash, |s| s.stats.steps.to_string()),
         number(summary.map(|s| s.path_length)),
+        number(summary.and_then(|s| s.shortest_path)),
+        number(summary.and_then(|s| s.path_ratio)),
         number(
             summary
                 .and_then(|s| s.clearance.as_ref())
@@ -267,20 +289,20 @@ fn cells(row: &Row) -> [String; 12] {
 /// the plan (known before anything runs, so rows can stream).
 pub(super) struct Table<W: Write> {
     out: W,
-    widths: [usize; 12],
+    widths: [usize; 15],
 }
 
 impl<W: Write> Table<W> {
     pub(super) fn new(
         mut out: W,
-        longest_file: usize,
-        longest_scenario: usize,
+        longest: [usize; 3],
     ) -> io::Result<Self> {
         let mut widths = COLUMNS.map(str::len);
-        widths[0] = widths[0].max(longest_file);
-        widths[1] = widths[1].max(longest_scenario);
-        widths[2] = widths[2].max("numerical_error".len());
-        widths[5] = widths[5].max("1.00e-3".len());
+        for (width, longest) in widths.iter_mut().zip(longest) {
+            *width = (*width).max(longest);
+        }
+        widths[3] = widths[3].max("numerical_error".len());
+        widths[6] = widths[6].max("1.00e-3".len());
         let header = COLUMNS.map(str::to_string);
         writeln!(out, "{}", padded(&header, &widths))?;
         let rule: Vec<String> = widths.iter().map(|&width| "─".repeat(width)).collect();
@@ -289,7 +311,7 @@ impl<W: Write> Table<W> {
     }
 }
 
-fn padded(cells: &[String; 12], widths: &[usize; 12]) -> String {
+fn padded(cells: &[String; 15], widths: &[usize; 15]) -> String {
     let line: Vec<String> = cells
         .iter()
         .zip(widths)
@@ -309,7 +331,7 @@ impl<W: Write> Sink for Table<W> {
     fn write(&mut self, row: &Row) -> io::Result<()> {
         writeln!(self.out, "{}", padded(&cells(row), &self.widths))
     }
-    fn finish(mut self: Box<Self>, tally: &Tally) -> io::Result<()> {
+    fn finish(mut self: Box<Self>, tally: &Tally, _: Option<&Comparison>) -> io::Result<()> {
         writeln!(self.out, "\n{tally}")?;
         self.out.flush()
     }
@@ -337,8 +359,11 @@ impl Sink for Markdown {
         let cells = cells(row).map(|cell| cell.replace('|', "\\|"));
         writeln!(self.out, "| {} |", cells.join(" | "))
     }
-    fn finish(mut self: Box<Self>, tally: &Tally) -> io::Result<()> {
+    fn finish(mut self: Box<Self>, tally: &Tally, comparison: Option<&Comparison>) -> io::Result<()> {
         writeln!(self.out, "\n{tally}")?;
+        if let Some(comparison) = comparison {
+            writeln!(self.out, "\n{}", comparison.markdown())?;
+        }
         self.out.commit()
     }
 }

@@ -50,7 +50,20 @@ pub(super) fn run(args: BatchArgs) -> Exit {
         csv: args.csv,
         markdown: args.markdown,
         sets: args.overrides.sets,
+        laws: Vec::new(),
         shard: args.shard.unwrap_or(Shard::WHOLE),
+    };
+    execute(&config, args.allow_failures)
+}
+
+/// Runs `config` (a batch, or a comparison when it has laws) with Ctrl-C
+/// caught, reports on stderr and tells the exit status: the one code path
+/// of `batch` and `compare`.
+pub(super) fn execute(config: &BatchConfig, allow_failures: bool) -> Exit {
+    let command = if config.laws.is_empty() {
+        "batch"
+    } else {
+        "compare"
     };
     let interrupt = Arc::new(AtomicBool::new(false));
     let flag = interrupt.clone();
@@ -62,31 +75,34 @@ pub(super) fn run(args: BatchArgs) -> Exit {
     });
     if let Err(error) = handler {
         eprintln!(
-            "navsim batch: cannot catch Ctrl-C ({error}); an interrupted batch loses its outputs"
+            "navsim {command}: cannot catch Ctrl-C ({error}); an interrupted {command} loses its outputs"
         );
     }
-    match batch::run(&config, interrupt) {
+    match batch::run(config, interrupt) {
         Err(batch::BatchError::Overrides) => Exit::Usage,
         Err(error) => {
-            eprintln!("navsim batch: {error}");
+            eprintln!("navsim {command}: {error}");
             Exit::Usage
         }
         Ok(report) => {
             if report.ending == Ending::Interrupted {
                 eprintln!(
-                    "navsim batch: interrupted; wrote the {} rows that had finished",
+                    "navsim {command}: interrupted; wrote the {} rows that had finished",
                     report.tally.total()
                 );
                 return Exit::Interrupted;
             }
+            if let Some(comparison) = &report.comparison {
+                print_comparison(config, comparison);
+            }
             eprintln!(
-                "navsim batch: {} in {:.2} s",
+                "navsim {command}: {} in {:.2} s",
                 report.tally,
                 report.wall_time.as_secs_f64()
             );
             if report.tally.count(Status::Invalid) > 0 {
                 Exit::Invalid
-            } else if report.tally.failures() > 0 && !args.allow_failures {
+            } else if report.tally.failures() > 0 && !allow_failures {
                 Exit::NotConverged
             } else {
                 Exit::Success
@@ -95,6 +111,17 @@ pub(super) fn run(args: BatchArgs) -> Exit {
     }
 }
 
-fn default_jobs() -> usize {
+/// Compare's table of the laws: on stdout, or on stderr when `--out -`
+/// writes the rows there.
+fn print_comparison(config: &BatchConfig, comparison: &batch::Comparison) {
+    let table = comparison.text();
+    if config.jsonl.as_deref() == Some(std::path::Path::new("-")) {
+        eprint!("{table}");
+    } else {
+        super::print_stdout(&table);
+    }
+}
+
+pub(super) fn default_jobs() -> usize {
     std::thread::available_parallelism().map_or(1, usize::from)
 }

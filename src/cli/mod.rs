@@ -7,6 +7,7 @@ use clap::{Parser, Subcommand};
 
 mod batch;
 mod check;
+mod compare;
 mod compile;
 mod gen;
 mod overrides;
@@ -70,6 +71,8 @@ enum Command {
     Run(run::RunArgs),
     /// Run every scenario of many files in parallel and tabulate the results.
     Batch(batch::BatchArgs),
+    /// Run every scenario under several navigation laws and compare them (SPL, path ratio, clearance).
+    Compare(compare::CompareArgs),
     /// Generate random valid scenario files.
     Gen(gen::GenArgs),
     /// Draw a publication-style SVG figure of a run.
@@ -83,6 +86,7 @@ pub fn main() -> ExitCode {
         Command::Compile(args) => compile::run(args),
         Command::Run(args) => run::run(args),
         Command::Batch(args) => batch::run(args),
+        Command::Compare(args) => compare::run(args),
         Command::Gen(args) => gen::run(args),
         Command::Plot(args) => plot::run(args),
     };

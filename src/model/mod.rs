@@ -49,6 +49,7 @@ pub use overrides::{CompileOptions, Override, OVERRIDES_SOURCE_NAME};
 pub use render::{eprint_diagnostics, render_plain};
 pub use scenario::*;
 pub use sweep::MAX_SWEEP_INSTANCES;
+pub use validate::law_refused;
 
 use crate::syntax::{self, ast, SyntaxError, SyntaxErrorKind};
 

@@ -103,17 +103,28 @@ pub(super) fn check(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) -> O
 /// only the paper's law: the error, at the law's origin (the `law` block,
 /// or the `--law` text), and that origin.
 pub(super) fn law_on_robot(scenario: &Lowered) -> Option<(Diagnostic, LawOrigin)> {
-    let (Robot::RpArm(_), law) = (&scenario.robot, scenario.law) else {
-        return None;
-    };
+    let law = scenario.law;
     let span = match scenario.law_origin {
-        _ if matches!(law, Law::Paper { .. }) => return None,
+        _ if runs_law(&scenario.robot, law) => return None,
         LawOrigin::Written(span) | LawOrigin::CommandLine(span) => span,
         // The default is the paper's law.
         LawOrigin::Default => return None,
     };
     let problem = diag::law_on_rp_arm(span, law.name(), scenario.robot_header);
     Some((problem, scenario.law_origin))
+}
+
+/// Whether `robot` can run `law`: the RP arm runs the paper's law only.
+fn runs_law(robot: &Robot, law: Law) -> bool {
+    !matches!(robot, Robot::RpArm(_)) || matches!(law, Law::Paper { .. })
+}
+
+/// Why `robot` can't run `law`, in the words of the compiler's diagnostic,
+/// for a front-end that replaces laws after compiling (`navsim compare`);
+/// `None` when it can.
+pub fn law_refused(robot: &Robot, law: Law) -> Option<String> {
+    (!runs_law(robot, law))
+        .then(|| diag::law_on_rp_arm(Default::default(), law.name(), Default::default()).to_string())
 }
 
 fn warn_overlaps(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) {
