@@ -1,5 +1,7 @@
 //! Integration tests of `navsim gen`, `navsim batch` and `navsim plot`.
 
+#[path = "batch/compare.rs"]
+mod compare;
 #[path = "batch/gen.rs"]
 mod gen;
 #[path = "batch/plot.rs"]
