@@ -95,7 +95,13 @@ impl Row {
 
     /// A run the robot can't make: `reason` says why.
     pub fn unsupported(run_index: usize, run: &Run, reason: &str) -> Row {
-        Row::of_run(run_index, run, Status::Unsupported, reason.to_string(), None)
+        Row::of_run(
+            run_index,
+            run,
+            Status::Unsupported,
+            reason.to_string(),
+            None,
+        )
     }
 
     pub fn invalid(run_index: usize, invalid: &Invalid) -> Row {

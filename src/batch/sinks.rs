@@ -293,10 +293,7 @@ pub(super) struct Table<W: Write> {
 }
 
 impl<W: Write> Table<W> {
-    pub(super) fn new(
-        mut out: W,
-        longest: [usize; 3],
-    ) -> io::Result<Self> {
+    pub(super) fn new(mut out: W, longest: [usize; 3]) -> io::Result<Self> {
         let mut widths = COLUMNS.map(str::len);
         for (width, longest) in widths.iter_mut().zip(longest) {
             *width = (*width).max(longest);
@@ -359,7 +356,11 @@ impl Sink for Markdown {
         let cells = cells(row).map(|cell| cell.replace('|', "\\|"));
         writeln!(self.out, "| {} |", cells.join(" | "))
     }
-    fn finish(mut self: Box<Self>, tally: &Tally, comparison: Option<&Comparison>) -> io::Result<()> {
+    fn finish(
+        mut self: Box<Self>,
+        tally: &Tally,
+        comparison: Option<&Comparison>,
+    ) -> io::Result<()> {
         writeln!(self.out, "\n{tally}")?;
         if let Some(comparison) = comparison {
             writeln!(self.out, "\n{}", comparison.markdown())?;

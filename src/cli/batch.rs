@@ -17,6 +17,14 @@ Examples:
   navsim gen --count 200 --obstacles 8 --seed 1 --out random && navsim batch random --csv random.csv
   navsim batch sweeps.nav --set solver.dt=0.001 --out results.jsonl --shard 3/8")]
 pub(super) struct BatchArgs {
+    #[command(flatten)]
+    run_list: RunListArgs,
+}
+
+/// The arguments `batch` and `compare` share: the run list, its outputs
+/// and the exit rule.
+#[derive(Debug, clap::Args)]
+pub(super) struct RunListArgs {
     /// Scenario files, directories (every .nav file below) or - for stdin.
     #[arg(required = true, value_name = "PATH")]
     paths: Vec<PathBuf>,
@@ -29,7 +37,7 @@ pub(super) struct BatchArgs {
     /// Write one CSV record per run to FILE.
     #[arg(long, value_name = "FILE")]
     csv: Option<PathBuf>,
-    /// Write a Markdown table of the runs to FILE.
+    /// Write a Markdown table of the runs (and compare's table of the laws) to FILE.
     #[arg(long, value_name = "FILE")]
     markdown: Option<PathBuf>,
     #[command(flatten)]
@@ -43,23 +51,30 @@ pub(super) struct BatchArgs {
 }
 
 pub(super) fn run(args: BatchArgs) -> Exit {
-    let config = BatchConfig {
-        paths: args.paths,
-        jobs: args.jobs.map_or_else(default_jobs, usize::from),
-        jsonl: args.out,
-        csv: args.csv,
-        markdown: args.markdown,
-        sets: args.overrides.sets,
-        laws: Vec::new(),
-        shard: args.shard.unwrap_or(Shard::WHOLE),
-    };
-    execute(&config, args.allow_failures)
+    args.run_list.execute(Vec::new())
+}
+
+impl RunListArgs {
+    /// Runs the list under `laws` (compare's; none for a batch).
+    pub(super) fn execute(self, laws: Vec<String>) -> Exit {
+        let config = BatchConfig {
+            paths: self.paths,
+            jobs: self.jobs.map_or_else(default_jobs, usize::from),
+            jsonl: self.out,
+            csv: self.csv,
+            markdown: self.markdown,
+            sets: self.overrides.sets,
+            laws,
+            shard: self.shard.unwrap_or(Shard::WHOLE),
+        };
+        execute(&config, self.allow_failures)
+    }
 }
 
 /// Runs `config` (a batch, or a comparison when it has laws) with Ctrl-C
 /// caught, reports on stderr and tells the exit status: the one code path
 /// of `batch` and `compare`.
-pub(super) fn execute(config: &BatchConfig, allow_failures: bool) -> Exit {
+fn execute(config: &BatchConfig, allow_failures: bool) -> Exit {
     let command = if config.laws.is_empty() {
         "batch"
     } else {
@@ -122,6 +137,6 @@ fn print_comparison(config: &BatchConfig, comparison: &batch::Comparison) {
     }
 }
 
-pub(super) fn default_jobs() -> usize {
+fn default_jobs() -> usize {
     std::thread::available_parallelism().map_or(1, usize::from)
 }

@@ -1,10 +1,7 @@
 //! `navsim compare`: every scenario under several laws, side by side.
 
-use std::path::PathBuf;
-
-use super::batch::{default_jobs, execute};
+use super::batch::RunListArgs;
 use super::Exit;
-use crate::batch::{BatchConfig, Shard};
 
 /// The laws of the issue's headline table, compared when no `--law` is given.
 const DEFAULT_LAWS: [&str; 5] = [
@@ -30,34 +27,13 @@ Examples:
   navsim gen --count 1000 --obstacles 5..15 --seed 2027 --out fields && navsim compare fields --csv laws.csv
   navsim compare fields --law cbf --law 'cbf { gamma = 4 }' --law 'navigation { kappa = 16 }'")]
 pub(super) struct CompareArgs {
-    /// Scenario files, directories (every .nav file below) or - for stdin.
-    #[arg(required = true, value_name = "PATH")]
-    paths: Vec<PathBuf>,
     /// A law to run every scenario under (a `law` block without the keyword:
     /// apf, 'apf { eta = 2 }', 'paper { turn = "gradient" }'); repeatable,
     /// in the order of the rows [default: the five laws below].
     #[arg(long = "law", value_name = "SPEC")]
     laws: Vec<String>,
-    /// Worker threads [default: all cores].
-    #[arg(long, short = 'j', value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
-    jobs: Option<u16>,
-    /// Write one JSON object per run to FILE (- for stdout), flushed as runs finish.
-    #[arg(long, value_name = "FILE")]
-    out: Option<PathBuf>,
-    /// Write one CSV record per run to FILE.
-    #[arg(long, value_name = "FILE")]
-    csv: Option<PathBuf>,
-    /// Write a Markdown table of the runs, then the table of the laws, to FILE.
-    #[arg(long, value_name = "FILE")]
-    markdown: Option<PathBuf>,
     #[command(flatten)]
-    overrides: super::overrides::SetArgs,
-    /// Run only the K-th (1..=N) of N interleaved slices of the run list.
-    #[arg(long, value_name = "K/N")]
-    shard: Option<Shard>,
-    /// Exit 0 even when some runs did not converge.
-    #[arg(long)]
-    allow_failures: bool,
+    run_list: RunListArgs,
 }
 
 pub(super) fn run(args: CompareArgs) -> Exit {
@@ -66,15 +42,5 @@ pub(super) fn run(args: CompareArgs) -> Exit {
     } else {
         args.laws
     };
-    let config = BatchConfig {
-        paths: args.paths,
-        jobs: args.jobs.map_or_else(default_jobs, usize::from),
-        jsonl: args.out,
-        csv: args.csv,
-        markdown: args.markdown,
-        sets: args.overrides.sets,
-        laws,
-        shard: args.shard.unwrap_or(Shard::WHOLE),
-    };
-    execute(&config, args.allow_failures)
+    args.run_list.execute(laws)
 }

@@ -123,8 +123,9 @@ fn runs_law(robot: &Robot, law: Law) -> bool {
 /// for a front-end that replaces laws after compiling (`navsim compare`);
 /// `None` when it can.
 pub fn law_refused(robot: &Robot, law: Law) -> Option<String> {
-    (!runs_law(robot, law))
-        .then(|| diag::law_on_rp_arm(Default::default(), law.name(), Default::default()).to_string())
+    (!runs_law(robot, law)).then(|| {
+        diag::law_on_rp_arm(Default::default(), law.name(), Default::default()).to_string()
+    })
 }
 
 fn warn_overlaps(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) {

@@ -22,7 +22,15 @@ fn fields(dir: &Path) {
     let output = navsim(
         dir,
         &[
-            "gen", "--count", "10", "--obstacles", "5", "--seed", "2027", "--out", "fields",
+            "gen",
+            "--count",
+            "10",
+            "--obstacles",
+            "5",
+            "--seed",
+            "2027",
+            "--out",
+            "fields",
         ],
     );
     assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
@@ -35,7 +43,9 @@ fn text<'a>(row: &'a Value, name: &str) -> &'a str {
 }
 
 fn run_number(row: &Value) -> u64 {
-    row.get("run").and_then(Value::as_u64).expect("a run number")
+    row.get("run")
+        .and_then(Value::as_u64)
+        .expect("a run number")
 }
 
 /// The table of the five laws on ten generated fields, as printed (rounded:
@@ -64,7 +74,15 @@ fn rows_are_scenario_major_in_law_order_on_one_or_two_threads() {
     let mut outputs = Vec::new();
     for jobs in ["1", "2"] {
         let out = format!("j{jobs}.jsonl");
-        let mut args = vec!["compare", "fields", "-j", jobs, "--out", &out, "--allow-failures"];
+        let mut args = vec![
+            "compare",
+            "fields",
+            "-j",
+            jobs,
+            "--out",
+            &out,
+            "--allow-failures",
+        ];
         for law in laws {
             args.extend(["--law", law]);
         }
@@ -85,7 +103,9 @@ fn rows_are_scenario_major_in_law_order_on_one_or_two_threads() {
         let path = summary["path_length"].as_f64().expect("a path length");
         match text(row, "status") {
             "converged" => {
-                let ratio = summary["path_ratio"].as_f64().expect("a converged run's ratio");
+                let ratio = summary["path_ratio"]
+                    .as_f64()
+                    .expect("a converged run's ratio");
                 assert!((ratio - path / shortest).abs() < 1e-12, "{row}");
                 assert!(ratio > 0.999, "{row}");
             }
@@ -100,7 +120,15 @@ fn rows_are_scenario_major_in_law_order_on_one_or_two_threads() {
 fn shards_partition_the_rows() {
     let dir = tempfile::tempdir().expect("a temporary directory");
     fields(dir.path());
-    let args = ["compare", "fields", "--law", "paper", "--law", "apf", "--allow-failures"];
+    let args = [
+        "compare",
+        "fields",
+        "--law",
+        "paper",
+        "--law",
+        "apf",
+        "--allow-failures",
+    ];
     let mut whole_args = args.to_vec();
     whole_args.extend(["--out", "whole.jsonl"]);
     let output = navsim(dir.path(), &whole_args);
@@ -133,14 +161,26 @@ fn an_rp_arm_under_another_law_is_an_unsupported_row() {
     let arm = arm.to_str().expect("a UTF-8 path");
     let output = navsim(
         dir.path(),
-        &["compare", arm, "--law", "paper", "--law", "cbf", "--out", "rows.jsonl"],
+        &[
+            "compare",
+            arm,
+            "--law",
+            "paper",
+            "--law",
+            "cbf",
+            "--out",
+            "rows.jsonl",
+        ],
     );
     assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
     let rows = jsonl_rows(&dir.path().join("rows.jsonl"));
     assert_eq!(rows.len(), 2);
     assert_eq!(text(&rows[0], "status"), "converged");
     assert_eq!(text(&rows[1], "status"), "unsupported");
-    assert_eq!(text(&rows[1], "detail"), "an `rp_arm` robot can't run the `cbf` law");
+    assert_eq!(
+        text(&rows[1], "detail"),
+        "an `rp_arm` robot can't run the `cbf` law"
+    );
     let table = stdout(&output);
     assert!(table.contains("cbf: 1 scenario not run"), "{table}");
 }
@@ -163,7 +203,14 @@ fn a_bad_or_repeated_law_is_a_usage_error() {
         assert_eq!(output.status.code(), Some(2), "{laws:?}");
         assert!(stderr(&output).contains(expected), "{}", stderr(&output));
     }
-    let output = navsim(dir.path(), &["compare", fig1, "--law", "apf", "--set", "law.eta=2"]);
+    let output = navsim(
+        dir.path(),
+        &["compare", fig1, "--law", "apf", "--set", "law.eta=2"],
+    );
     assert_eq!(output.status.code(), Some(2));
-    assert!(stderr(&output).contains("which `--law` replaces"), "{}", stderr(&output));
+    assert!(
+        stderr(&output).contains("which `--law` replaces"),
+        "{}",
+        stderr(&output)
+    );
 }
