@@ -96,32 +96,33 @@ pub(super) fn execute<E>(
     Ok(Ending::Complete)
 }
 
-/// The row of one entry: an invalid file's at once, a scenario's after
-/// simulating it. A panic in the engine becomes an `internal_error` row
-/// instead of taking the batch down.
+/// The row of one entry: an invalid file's and an unsupported run's at
+/// once, a scenario's after simulating it.
 fn row_of(run_index: usize, entry: &Entry) -> Row {
     match entry {
         Entry::Invalid(invalid) => Row::invalid(run_index, invalid),
-        Entry::Run(
-            run @ Run {
-                refused: Some(reason),
-                ..
-            },
-        ) => Row::unsupported(run_index, run, reason),
-        Entry::Run(run) => {
-            match panic::catch_unwind(AssertUnwindSafe(|| {
-                solver::simulate(&run.scenario, &mut ())
-            })) {
-                Ok(summary) => Row::finished(run_index, run, summary),
-                Err(payload) => {
-                    let message = payload
-                        .downcast_ref::<&str>()
-                        .map(|text| text.to_string())
-                        .or_else(|| payload.downcast_ref::<String>().cloned())
-                        .unwrap_or_else(|| "the engine panicked".to_string());
-                    Row::crashed(run_index, run, &message)
-                }
-            }
+        Entry::Run(run) => match &run.refused {
+            Some(reason) => Row::unsupported(run_index, run, reason),
+            None => simulated(run_index, run),
+        },
+    }
+}
+
+/// The row of a run the robot can make, after simulating it. A panic in
+/// the engine becomes an `internal_error` row instead of taking the batch
+/// down.
+fn simulated(run_index: usize, run: &Run) -> Row {
+    match panic::catch_unwind(AssertUnwindSafe(|| {
+        solver::simulate(&run.scenario, &mut ())
+    })) {
+        Ok(summary) => Row::finished(run_index, run, summary),
+        Err(payload) => {
+            let message = payload
+                .downcast_ref::<&str>()
+                .map(|text| text.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "the engine panicked".to_string());
+            Row::crashed(run_index, run, &message)
         }
     }
 }

@@ -10,7 +10,8 @@ use crate::model::{self, CompileOptions, Diagnostics, Law, Scenario};
 /// One line of the run list.
 #[derive(Debug)]
 pub(super) enum Entry {
-    Run(Run),
+    /// Boxed: a scenario is much larger than an invalid file's entry.
+    Run(Box<Run>),
     /// A file that did not compile (or could not be read).
     Invalid(Invalid),
 }
@@ -124,12 +125,12 @@ pub(super) fn plan(inputs: Vec<Input>, options: &CompileOptions, laws: &Laws) ->
                 }
                 plan.entries
                     .extend(scenarios.into_iter().map(|(scenario, hash)| {
-                        Entry::Run(Run {
+                        Entry::Run(Box::new(Run {
                             file: file.clone(),
                             refused: model::law_refused(&scenario.robot, scenario.law),
                             scenario,
                             hash,
-                        })
+                        }))
                     }));
             }
         }
