@@ -41,6 +41,7 @@ fn batch_scaling(c: &mut Criterion) {
             csv: None,
             markdown: None,
             sets: Vec::new(),
+            law: None,
             laws: Vec::new(),
             shard: Shard::WHOLE,
         };

@@ -48,6 +48,8 @@ pub struct BatchConfig {
     pub markdown: Option<PathBuf>,
     /// `--set NAME=VALUE` strings.
     pub sets: Vec<String>,
+    /// `--law SPEC`: the law every scenario runs instead of its own.
+    pub law: Option<String>,
     /// `navsim compare`'s `--law` specs: every scenario runs under each, in
     /// this order, and the table of the laws sums them up. Empty for
     /// `navsim batch` (each scenario's own law).
@@ -70,8 +72,8 @@ pub struct Report {
 pub enum BatchError {
     #[error("{0}")]
     Input(#[from] inputs::MissingInput),
-    /// Bad `--set` values; their diagnostics are already printed.
-    #[error("invalid --set")]
+    /// Bad `--set` values or `--law`; their diagnostics are already printed.
+    #[error("invalid --set or --law")]
     Overrides,
     #[error("{path}: {error}")]
     Output { path: String, error: io::Error },
@@ -84,10 +86,15 @@ pub enum BatchError {
 /// Runs the batch; `interrupt` is raised by Ctrl-C.
 pub fn run(config: &BatchConfig, interrupt: Arc<AtomicBool>) -> Result<Report, BatchError> {
     let started = Instant::now();
-    let options = CompileOptions::with_overrides(&config.sets).map_err(|diagnostics| {
-        model::eprint_diagnostics(&diagnostics);
-        BatchError::Overrides
-    })?;
+    let options = CompileOptions::with_overrides(&config.sets)
+        .and_then(|options| match &config.law {
+            Some(spec) => options.with_law(spec),
+            None => Ok(options),
+        })
+        .map_err(|diagnostics| {
+            model::eprint_diagnostics(&diagnostics);
+            BatchError::Overrides
+        })?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(config.jobs)
         .thread_name(|index| format!("navsim-batch-{index}"))
@@ -205,7 +212,8 @@ fn reject_unknown_overrides(plan: &plan::Plan) -> Result<(), BatchError> {
         .map(|invalid| invalid.file.as_str())
         .collect();
     eprintln!(
-        "navsim batch: --set does not apply to {} file{}: {}",
+        "navsim batch: {} does not apply to {} file{}: {}",
+        first.source_name(),
         files.len(),
         if files.len() == 1 { "" } else { "s" },
         files.join(", ")

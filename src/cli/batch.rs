@@ -19,6 +19,8 @@ Examples:
 pub(super) struct BatchArgs {
     #[command(flatten)]
     run_list: RunListArgs,
+    #[arg(long, value_name = "SPEC", help = super::overrides::LAW_HELP)]
+    law: Option<String>,
 }
 
 /// The arguments `batch` and `compare` share: the run list, its outputs
@@ -51,12 +53,13 @@ pub(super) struct RunListArgs {
 }
 
 pub(super) fn run(args: BatchArgs) -> Exit {
-    args.run_list.execute(Vec::new())
+    args.run_list.execute(args.law, Vec::new())
 }
 
 impl RunListArgs {
-    /// Runs the list under `laws` (compare's; none for a batch).
-    pub(super) fn execute(self, laws: Vec<String>) -> Exit {
+    /// Runs the list under batch's `law` (replacing each scenario's) or
+    /// each of compare's `laws`.
+    pub(super) fn execute(self, law: Option<String>, laws: Vec<String>) -> Exit {
         let config = BatchConfig {
             paths: self.paths,
             jobs: self.jobs.map_or_else(default_jobs, usize::from),
@@ -64,6 +67,7 @@ impl RunListArgs {
             csv: self.csv,
             markdown: self.markdown,
             sets: self.overrides.sets,
+            law,
             laws,
             shard: self.shard.unwrap_or(Shard::WHOLE),
         };

@@ -42,5 +42,5 @@ pub(super) fn run(args: CompareArgs) -> Exit {
     } else {
         args.laws
     };
-    args.run_list.execute(laws)
+    args.run_list.execute(None, laws)
 }
