@@ -42,6 +42,7 @@ fn batch_scaling(c: &mut Criterion) {
             markdown: None,
             sets: Vec::new(),
             law: None,
+            laws: Vec::new(),
             shard: Shard::WHOLE,
         };
         group.bench_with_input(BenchmarkId::new("jobs", jobs), &config, |b, config| {

@@ -17,6 +17,16 @@ Examples:
   navsim gen --count 200 --obstacles 8 --seed 1 --out random && navsim batch random --csv random.csv
   navsim batch sweeps.nav --set solver.dt=0.001 --out results.jsonl --shard 3/8")]
 pub(super) struct BatchArgs {
+    #[command(flatten)]
+    run_list: RunListArgs,
+    #[arg(long, value_name = "SPEC", help = super::overrides::LAW_HELP)]
+    law: Option<String>,
+}
+
+/// The arguments `batch` and `compare` share: the run list, its outputs
+/// and the exit rule.
+#[derive(Debug, clap::Args)]
+pub(super) struct RunListArgs {
     /// Scenario files, directories (every .nav file below) or - for stdin.
     #[arg(required = true, value_name = "PATH")]
     paths: Vec<PathBuf>,
@@ -29,13 +39,11 @@ pub(super) struct BatchArgs {
     /// Write one CSV record per run to FILE.
     #[arg(long, value_name = "FILE")]
     csv: Option<PathBuf>,
-    /// Write a Markdown table of the runs to FILE.
+    /// Write a Markdown table of the runs (and compare's table of the laws) to FILE.
     #[arg(long, value_name = "FILE")]
     markdown: Option<PathBuf>,
     #[command(flatten)]
     overrides: super::overrides::SetArgs,
-    #[arg(long, value_name = "SPEC", help = super::overrides::LAW_HELP)]
-    law: Option<String>,
     /// Run only the K-th (1..=N) of N interleaved slices of the run list.
     #[arg(long, value_name = "K/N")]
     shard: Option<Shard>,
@@ -45,15 +53,36 @@ pub(super) struct BatchArgs {
 }
 
 pub(super) fn run(args: BatchArgs) -> Exit {
-    let config = BatchConfig {
-        paths: args.paths,
-        jobs: args.jobs.map_or_else(default_jobs, usize::from),
-        jsonl: args.out,
-        csv: args.csv,
-        markdown: args.markdown,
-        sets: args.overrides.sets,
-        law: args.law,
-        shard: args.shard.unwrap_or(Shard::WHOLE),
+    args.run_list.execute(args.law, Vec::new())
+}
+
+impl RunListArgs {
+    /// Runs the list under batch's `law` (replacing each scenario's) or
+    /// each of compare's `laws`.
+    pub(super) fn execute(self, law: Option<String>, laws: Vec<String>) -> Exit {
+        let config = BatchConfig {
+            paths: self.paths,
+            jobs: self.jobs.map_or_else(default_jobs, usize::from),
+            jsonl: self.out,
+            csv: self.csv,
+            markdown: self.markdown,
+            sets: self.overrides.sets,
+            law,
+            laws,
+            shard: self.shard.unwrap_or(Shard::WHOLE),
+        };
+        execute(&config, self.allow_failures)
+    }
+}
+
+/// Runs `config` (a batch, or a comparison when it has laws) with Ctrl-C
+/// caught, reports on stderr and tells the exit status: the one code path
+/// of `batch` and `compare`.
+fn execute(config: &BatchConfig, allow_failures: bool) -> Exit {
+    let command = if config.laws.is_empty() {
+        "batch"
+    } else {
+        "compare"
     };
     let interrupt = Arc::new(AtomicBool::new(false));
     let flag = interrupt.clone();
@@ -65,36 +94,50 @@ pub(super) fn run(args: BatchArgs) -> Exit {
     });
     if let Err(error) = handler {
         eprintln!(
-            "navsim batch: cannot catch Ctrl-C ({error}); an interrupted batch loses its outputs"
+            "navsim {command}: cannot catch Ctrl-C ({error}); an interrupted {command} loses its outputs"
         );
     }
-    match batch::run(&config, interrupt) {
+    match batch::run(config, interrupt) {
         Err(batch::BatchError::Overrides) => Exit::Usage,
         Err(error) => {
-            eprintln!("navsim batch: {error}");
+            eprintln!("navsim {command}: {error}");
             Exit::Usage
         }
         Ok(report) => {
             if report.ending == Ending::Interrupted {
                 eprintln!(
-                    "navsim batch: interrupted; wrote the {} rows that had finished",
+                    "navsim {command}: interrupted; wrote the {} rows that had finished",
                     report.tally.total()
                 );
                 return Exit::Interrupted;
             }
+            if let Some(comparison) = &report.comparison {
+                print_comparison(config, comparison);
+            }
             eprintln!(
-                "navsim batch: {} in {:.2} s",
+                "navsim {command}: {} in {:.2} s",
                 report.tally,
                 report.wall_time.as_secs_f64()
             );
             if report.tally.count(Status::Invalid) > 0 {
                 Exit::Invalid
-            } else if report.tally.failures() > 0 && !args.allow_failures {
+            } else if report.tally.failures() > 0 && !allow_failures {
                 Exit::NotConverged
             } else {
                 Exit::Success
             }
         }
+    }
+}
+
+/// Compare's table of the laws: on stdout, or on stderr when `--out -`
+/// writes the rows there.
+fn print_comparison(config: &BatchConfig, comparison: &batch::Comparison) {
+    let table = comparison.text();
+    if config.jsonl.as_deref() == Some(std::path::Path::new("-")) {
+        eprint!("{table}");
+    } else {
+        super::print_stdout(&table);
     }
 }
 
