@@ -555,6 +555,16 @@ pub(super) fn unknown_law(span: Span, law: &str, known: &[&str]) -> Diagnostic {
         )
 }
 
+/// A `--law` with nothing in it.
+pub(super) fn empty_law_spec(span: Span, known: &[&str]) -> Diagnostic {
+    Diagnostic::error("navsim::missing_kind", "`--law` names no law")
+        .label(span, "law missing here")
+        .help(format!(
+            "write one of {}, optionally with its parameters: `apf {{ eta = 2 }}`",
+            quoted_list(known)
+        ))
+}
+
 /// `robot { … }` or `solver { … }` without the word that picks its kind.
 pub(super) fn missing_block_kind(span: Span, block: &str, known: &[&str]) -> Diagnostic {
     Diagnostic::error(
@@ -1088,7 +1098,7 @@ pub(super) fn law_on_rp_arm(law: Span, name: &str, robot: Span) -> Diagnostic {
         format!("an `rp_arm` robot can't run the `{name}` law"),
     )
     .label(law, "not the paper's law")
-    .help("the RP arm runs the paper's law (either `turn`): write `law paper { … }` or leave the law out");
+    .help("the RP arm runs the paper's law (either `turn`)");
     let note = file_note(robot, "the robot is an RP arm", "this robot");
     with_note(problem, note)
 }
