@@ -3,6 +3,7 @@
 
 use super::Exit;
 use crate::model::{self, CompileOptions, Diagnostics};
+use crate::tui::Theme;
 
 #[derive(Debug, Clone, Default, clap::Args)]
 pub(super) struct SetArgs {
@@ -28,6 +29,14 @@ pub(super) const LAW_HELP: &str = "Run this law instead of each scenario's own: 
     without the keyword, e.g. paper, 'paper { turn = \"gradient\" }', apf, 'apf { eta = 2 }', \
     cbf, navigation";
 
+/// The most laws one run or figure overlays: as many as both the figure's
+/// and the terminal's palettes tell apart.
+const MAX_LAWS: usize = if crate::plot::MAX_LAWS < Theme::MAX_LAWS {
+    crate::plot::MAX_LAWS
+} else {
+    Theme::MAX_LAWS
+};
+
 #[derive(Debug, Clone, Default, clap::Args)]
 pub(super) struct LawArgs {
     #[arg(long = "law", value_name = "SPEC", help = LAW_HELP)]
@@ -35,20 +44,28 @@ pub(super) struct LawArgs {
 }
 
 impl LawArgs {
-    /// The compile options of `sets` with the one law asked for. Several
-    /// laws are a usage error until the front-ends draw them side by side.
-    pub(super) fn options(&self, sets: &SetArgs) -> Result<CompileOptions, Exit> {
-        match self.laws.as_slice() {
-            [] => sets.options(),
-            [law] => with_law(sets.options()?, law),
-            several => {
-                eprintln!(
-                    "navsim: --law is given {} times: one law at a time for now (overlaying several laws is not supported yet)",
-                    several.len()
-                );
-                Err(Exit::Usage)
-            }
+    /// The compile options of `sets`, once per law asked for (each run
+    /// overlays the others), or once with each scenario's own law.
+    pub(super) fn each_options(&self, sets: &SetArgs) -> Result<Vec<CompileOptions>, Exit> {
+        if self.laws.len() > MAX_LAWS {
+            eprintln!(
+                "navsim: --law is given {} times: at most {MAX_LAWS} laws are told apart by colour",
+                self.laws.len()
+            );
+            return Err(Exit::Usage);
         }
+        let sets = sets.options()?;
+        if self.laws.is_empty() {
+            return Ok(vec![sets]);
+        }
+        // Collected before the first failure stops it: every bad spec is
+        // reported, not just the first.
+        let each: Vec<Result<CompileOptions, Exit>> = self
+            .laws
+            .iter()
+            .map(|law| with_law(sets.clone(), law))
+            .collect();
+        each.into_iter().collect()
     }
 }
 

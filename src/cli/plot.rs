@@ -5,12 +5,12 @@ use std::path::PathBuf;
 use super::overrides::{exit_for, LawArgs, SetArgs};
 use super::Exit;
 use crate::atomic_file::write_atomically;
-use crate::model::{self, Scenario};
+use crate::model::{self, CompileOptions, Scenario};
 use crate::plot::Format;
 
 #[derive(Debug, clap::Args)]
 #[command(
-    after_help = "Examples:\n  navsim plot examples/fig1.nav -o fig1.svg\n  navsim plot examples/trap.nav -o trap.png\n  navsim plot sweeps.nav --scenario 'fig1[d_max=2]' -o fig1_d2.svg"
+    after_help = "Examples:\n  navsim plot examples/fig1.nav -o fig1.svg\n  navsim plot examples/trap.nav -o trap.png\n  navsim plot sweeps.nav --scenario 'fig1[d_max=2]' -o fig1_d2.svg\n  navsim plot examples/fig1.nav --law paper --law apf --law cbf -o laws.svg"
 )]
 pub(super) struct PlotArgs {
     /// The scenario file (- for stdin).
@@ -22,8 +22,13 @@ pub(super) struct PlotArgs {
     /// Where to write the figure; its extension picks the format: `.svg` or `.png`.
     #[arg(short = 'o', long = "output", value_name = "OUT.svg|OUT.png")]
     output: PathBuf,
+    /// Draw the shortest collision-free path (dashed); always drawn when
+    /// several --law are overlaid.
+    #[arg(long)]
+    shortest_path: bool,
     #[command(flatten)]
     overrides: SetArgs,
+    /// Repeat --law to overlay several laws' paths, one colour each.
     #[command(flatten)]
     law: LawArgs,
 }
@@ -43,31 +48,24 @@ pub(super) fn run(args: PlotArgs) -> Exit {
             return Exit::Usage;
         }
     };
-    let options = match args.law.options(&args.overrides) {
-        Ok(options) => options,
+    let scenarios = match args.law.each_options(&args.overrides).and_then(|each| {
+        each.iter()
+            .enumerate()
+            .map(|(index, options)| {
+                // The laws change nothing else: the file's warnings once.
+                compile_scenario(&name, &bytes, options, args.scenario.as_deref(), index == 0)
+            })
+            .collect::<Result<Vec<Scenario>, Exit>>()
+    }) {
+        Ok(scenarios) => scenarios,
         Err(exit) => return exit,
     };
-    let compiled = match model::compile_with(&name, &bytes, &options) {
-        Ok(compiled) => compiled,
-        Err(diagnostics) => {
-            model::eprint_diagnostics(&diagnostics);
-            return exit_for(&diagnostics);
-        }
-    };
-    if !compiled.warnings.is_empty() {
-        model::eprint_diagnostics(&compiled.warnings);
-    }
-    let scenario = match choose(&compiled.file.scenarios, args.scenario.as_deref()) {
-        Ok(scenario) => scenario,
-        Err(message) => {
-            eprintln!("navsim plot: {name}: {message}");
-            return Exit::Usage;
-        }
-    };
-    let figure = match crate::plot::plot(scenario, format) {
+    let overlaid = scenarios.len() > 1;
+    let figure = match crate::plot::plot_laws(&scenarios, args.shortest_path || overlaid, format)
+    {
         Ok(figure) => figure,
         Err(message) => {
-            eprintln!("navsim plot: cannot draw {}: {message}", scenario.name);
+            eprintln!("navsim plot: cannot draw {}: {message}", scenarios[0].name);
             return Exit::Usage;
         }
     };
@@ -78,28 +76,55 @@ pub(super) fn run(args: PlotArgs) -> Exit {
         );
         return Exit::Usage;
     }
-    eprintln!(
-        "navsim plot: {}: {}; wrote {}",
-        scenario.name,
-        figure.summary.outcome,
-        args.output.display()
-    );
+    for (scenario, summary) in scenarios.iter().zip(&figure.summaries) {
+        let law = if overlaid {
+            format!(" under {}", scenario.law)
+        } else {
+            String::new()
+        };
+        eprintln!("navsim plot: {}{law}: {}", scenario.name, summary.outcome);
+    }
+    eprintln!("navsim plot: wrote {}", args.output.display());
     Exit::Success
 }
 
-/// The scenario named `wanted`, or the only one of the file.
-fn choose<'a>(scenarios: &'a [Scenario], wanted: Option<&str>) -> Result<&'a Scenario, String> {
+/// The scenario `wanted` (or the only one) of the file compiled with
+/// `options`, printing its diagnostics, and its warnings when `warn`.
+fn compile_scenario(
+    name: &str,
+    bytes: &[u8],
+    options: &CompileOptions,
+    wanted: Option<&str>,
+    warn: bool,
+) -> Result<Scenario, Exit> {
+    let compiled = model::compile_with(name, bytes, options).map_err(|diagnostics| {
+        model::eprint_diagnostics(&diagnostics);
+        exit_for(&diagnostics)
+    })?;
+    if warn && !compiled.warnings.is_empty() {
+        model::eprint_diagnostics(&compiled.warnings);
+    }
+    let mut scenarios = compiled.file.scenarios;
+    let index = choose(&scenarios, wanted).map_err(|message| {
+        eprintln!("navsim plot: {name}: {message}");
+        Exit::Usage
+    })?;
+    Ok(scenarios.swap_remove(index))
+}
+
+/// The index of the scenario named `wanted`, or of the only one of the file.
+fn choose(scenarios: &[Scenario], wanted: Option<&str>) -> Result<usize, String> {
     let names: Vec<&str> = scenarios.iter().map(|s| s.name.as_str()).collect();
     match (wanted, scenarios) {
-        (None, [only]) => Ok(only),
+        (None, [_]) => Ok(0),
         (None, _) => Err(format!(
             "it holds {} scenarios ({}); pick one with --scenario",
             scenarios.len(),
             names.join(", ")
         )),
-        (Some(wanted), _) => scenarios
+        (Some(wanted), _) => names
             .iter()
-            .find(|scenario| scenario.name == wanted)
+            .position(|name| *name == wanted)
             .ok_or_else(|| match model::closest_name(wanted, &names) {
                 Some(close) => format!("no scenario `{wanted}`; did you mean `{close}`?"),
                 None => format!("no scenario `{wanted}`; it has {}", names.join(", ")),

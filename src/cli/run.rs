@@ -111,25 +111,26 @@ pub(super) fn run(args: RunArgs) -> Exit {
         io::stdout().is_terminal(),
     );
     // Compiled before the terminal view opens, so diagnostics print normally.
-    let (name, mut scenarios, index, warnings) = match load(&args, mode) {
+    let (name, mut laws, index, warnings) = match load(&args, mode) {
         Ok(loaded) => loaded,
         Err(exit) => return exit,
     };
     match mode {
-        Mode::Headless => headless(&args, &scenarios.swap_remove(index)),
-        Mode::Interactive => interactive(&name, scenarios, index, &warnings),
+        Mode::Headless => headless_laws(&args, &laws.swap_remove(index)),
+        Mode::Interactive => interactive(&name, laws, index, &warnings),
     }
 }
 
-/// The live view of every scenario of the file, starting with `first`;
-/// the view shows the `warnings` too, which it would otherwise hide.
+/// The live view of every scenario of the file under each law, starting
+/// with `first`; the view shows the `warnings` too, which it would
+/// otherwise hide.
 fn interactive(
     name: &str,
-    scenarios: Vec<Scenario>,
+    laws: Vec<Vec<Scenario>>,
     first: usize,
     warnings: &model::Diagnostics,
 ) -> Exit {
-    match crate::tui::run(name, scenarios, first, warnings) {
+    match crate::tui::run(name, laws, first, warnings) {
         Ok(()) => Exit::Success,
         Err(error) => {
             eprintln!("navsim: the terminal view failed: {error}");
@@ -138,23 +139,34 @@ fn interactive(
     }
 }
 
-/// Compiles the file and selects the scenario, reporting problems the way
-/// `navsim check` does. The terminal view shows every scenario (`Tab`
-/// switches), so it needs no `--scenario` to start.
-type Loaded = (String, Vec<Scenario>, usize, model::Diagnostics);
+/// Compiles the file (once per `--law`) and selects the scenario,
+/// reporting problems the way `navsim check` does. The terminal view shows
+/// every scenario (`Tab` switches), so it needs no `--scenario` to start.
+/// The scenarios come as `laws[k]`: scenario `k` under each law.
+type Loaded = (String, Vec<Vec<Scenario>>, usize, model::Diagnostics);
 
 fn load(args: &RunArgs, mode: Mode) -> Result<Loaded, Exit> {
     let (name, bytes) = read_input(&args.file).map_err(|message| {
         eprintln!("navsim: {message}");
         Exit::Usage
     })?;
-    let options = args.law.options(&args.overrides)?;
-    let compiled = model::compile_with(&name, &bytes, &options).map_err(|diagnostics| {
-        model::eprint_diagnostics(&diagnostics);
-        exit_for(&diagnostics)
-    })?;
-    model::eprint_diagnostics(&compiled.warnings);
-    let scenarios = compiled.file.scenarios;
+    let mut under_each_law = Vec::new();
+    let mut warnings = None;
+    for options in args.law.each_options(&args.overrides)? {
+        let compiled = model::compile_with(&name, &bytes, &options).map_err(|diagnostics| {
+            model::eprint_diagnostics(&diagnostics);
+            exit_for(&diagnostics)
+        })?;
+        // A law changes nothing else: the file's warnings once.
+        if warnings.is_none() {
+            model::eprint_diagnostics(&compiled.warnings);
+            warnings = Some(compiled.warnings);
+        }
+        under_each_law.push(compiled.file.scenarios);
+    }
+    let (Some(warnings), Some(scenarios)) = (warnings, under_each_law.first()) else {
+        return Err(Exit::Usage);
+    };
     let names: Vec<&str> = scenarios.iter().map(|s| s.name.as_str()).collect();
     let index = match &args.scenario {
         Some(wanted) => names.iter().position(|n| n == wanted).ok_or_else(|| {
@@ -184,7 +196,16 @@ fn load(args: &RunArgs, mode: Mode) -> Result<Loaded, Exit> {
             return Err(Exit::Usage);
         }
     };
-    Ok((name, scenarios, index, compiled.warnings))
+    Ok((name, by_scenario(under_each_law), index, warnings))
+}
+
+/// `laws[l][k]` (scenario `k` under law `l`) regrouped as `[k][l]`.
+fn by_scenario(laws: Vec<Vec<Scenario>>) -> Vec<Vec<Scenario>> {
+    let count = laws.first().map_or(0, Vec::len);
+    let mut each_law: Vec<_> = laws.into_iter().map(Vec::into_iter).collect();
+    (0..count)
+        .map(|_| each_law.iter_mut().filter_map(Iterator::next).collect())
+        .collect()
 }
 
 /// At most this many scenario names in a message.
@@ -211,7 +232,37 @@ fn print_json(value: &impl serde::Serialize) {
     }
 }
 
-fn headless(args: &RunArgs, scenario: &Scenario) -> Exit {
+/// The headless run of one scenario under each law: one law as before;
+/// several print one summary each, in `--law` order (text: blocks apart by
+/// a blank line; JSON: one object per line), and exit with the worst status.
+fn headless_laws(args: &RunArgs, laws: &[Scenario]) -> Exit {
+    match laws {
+        [scenario] => headless(args, scenario, Layout::Alone),
+        _ if args.trajectory.is_some() => {
+            eprintln!(
+                "navsim: --trajectory writes one run: give one --law (there are {})",
+                laws.len()
+            );
+            Exit::Usage
+        }
+        _ => laws
+            .iter()
+            .enumerate()
+            .map(|(index, scenario)| headless(args, scenario, Layout::Overlaid { index }))
+            .max()
+            .unwrap_or(Exit::Success),
+    }
+}
+
+/// Where a summary stands among those printed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Layout {
+    Alone,
+    /// The `index`-th of several laws' summaries.
+    Overlaid { index: usize },
+}
+
+fn headless(args: &RunArgs, scenario: &Scenario, layout: Layout) -> Exit {
     if let Some(dt) = args.every_t {
         let rows = scenario.solver.t_max() / dt;
         if rows > SolverSettings::MAX_STEPS as f64 {
@@ -245,8 +296,11 @@ fn headless(args: &RunArgs, scenario: &Scenario) -> Exit {
         }
     };
     let report = match args.format.unwrap_or(Format::Text) {
+        Format::Text if matches!(layout, Layout::Overlaid { index } if index > 0) => {
+            format!("\n{summary}")
+        }
         Format::Text => summary.to_string(),
-        Format::Json => match serde_json::to_string_pretty(&summary) {
+        Format::Json => match json_of(&summary, layout) {
             Ok(json) => json + "\n",
             Err(error) => {
                 eprintln!("navsim: cannot write the summary as JSON: {error}");
@@ -268,6 +322,14 @@ fn headless(args: &RunArgs, scenario: &Scenario) -> Exit {
         Exit::Success
     } else {
         Exit::NotConverged
+    }
+}
+
+/// A lone summary pretty; one of several on a line of its own.
+fn json_of(summary: &Summary, layout: Layout) -> serde_json::Result<String> {
+    match layout {
+        Layout::Alone => serde_json::to_string_pretty(summary),
+        Layout::Overlaid { .. } => serde_json::to_string(summary),
     }
 }
 

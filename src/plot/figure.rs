@@ -9,12 +9,15 @@ use plotters::prelude::*;
 use super::font::{self, FAMILY};
 use super::format::{encode_png, Format};
 use super::legend::{self, Entry, Ink, Swatch, KEY, SOLID};
+use super::legend::{COLLISION, STALL};
 use super::obstacles::{self, OBSTACLE_FILL};
+use super::runs::Run;
 use super::trace::TracePoint;
 use super::view::{thin, View};
 use crate::model::{Ellipse, Robot, Scenario, Vec2};
 use crate::number::Sig;
-use crate::solver::{Outcome, Summary};
+use crate::planning::ShortestPath;
+use crate::solver::Outcome;
 
 /// Pixel size of the whole figure.
 const SIZE: (u32, u32) = (1100, 520);
@@ -29,7 +32,7 @@ const CIRCLE_VERTICES: usize = 120;
 /// How many instants the RP arm is drawn at.
 const ARM_POSES: usize = 5;
 
-const PATH: RGBColor = RGBColor(31, 119, 180);
+const SHORTEST: RGBColor = RGBColor(60, 60, 60);
 const START: RGBColor = RGBColor(44, 160, 44);
 const TARGET: RGBColor = RGBColor(214, 39, 40);
 const ARM: RGBColor = RGBColor(255, 127, 14);
@@ -37,11 +40,12 @@ const ARM: RGBColor = RGBColor(255, 127, 14);
 type Failure<DB> = DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>;
 type MapChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
-/// The figure of `scenario` along `points`, encoded as `format`.
+/// The figure of `scenario` with the paths of `runs` (the field under one
+/// law or several) and the `shortest` path, encoded as `format`.
 pub(super) fn render(
     scenario: &Scenario,
-    points: &[TracePoint],
-    summary: &Summary,
+    runs: &[Run],
+    shortest: Option<&ShortestPath>,
     format: Format,
 ) -> Result<Vec<u8>, String> {
     font::ensure_registered()?;
@@ -52,8 +56,8 @@ pub(super) fn render(
             draw(
                 SVGBackend::with_string(&mut svg, SIZE),
                 scenario,
-                points,
-                summary,
+                runs,
+                shortest,
             )
             .map_err(failed)?;
             Ok(svg.into_bytes())
@@ -63,8 +67,8 @@ pub(super) fn render(
             draw(
                 BitMapBackend::with_buffer(&mut rgb, SIZE),
                 scenario,
-                points,
-                summary,
+                runs,
+                shortest,
             )
             .map_err(failed)?;
             encode_png(&rgb, SIZE)
@@ -75,14 +79,14 @@ pub(super) fn render(
 fn draw<DB: DrawingBackend>(
     backend: DB,
     scenario: &Scenario,
-    points: &[TracePoint],
-    summary: &Summary,
+    runs: &[Run],
+    shortest: Option<&ShortestPath>,
 ) -> Result<(), String> {
     let root = backend.into_drawing_area();
     let drawn = root.fill(&WHITE).and_then(|()| {
         let (map, lyapunov) = root.split_horizontally(MAP_WIDTH);
-        draw_map(&map, scenario, points, summary)?;
-        draw_lyapunov(&lyapunov, points)?;
+        draw_map(&map, scenario, runs, shortest)?;
+        draw_lyapunov(&lyapunov, runs)?;
         root.present()
     });
     drawn.map_err(|error| error.to_string())
@@ -91,19 +95,12 @@ fn draw<DB: DrawingBackend>(
 fn draw_map<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     scenario: &Scenario,
-    points: &[TracePoint],
-    summary: &Summary,
+    runs: &[Run],
+    shortest: Option<&ShortestPath>,
 ) -> Result<(), Failure<DB>> {
-    let view = equal_scale_view(scenario, points, area.dim_in_pixel());
-    let outcome = &summary.outcome;
-    let title = format!(
-        "{}: {} at t = {}",
-        scenario.name,
-        outcome.headline(),
-        Sig(outcome.t())
-    );
+    let view = equal_scale_view(scenario, runs, area.dim_in_pixel());
     let mut chart = ChartBuilder::on(area)
-        .caption(title, (FAMILY, CAPTION_FONT))
+        .caption(map_title(scenario, runs), (FAMILY, CAPTION_FONT))
         .margin(MARGIN)
         .x_label_area_size(X_LABEL_AREA)
         .y_label_area_size(Y_LABEL_AREA)
@@ -131,14 +128,46 @@ fn draw_map<DB: DrawingBackend>(
     )))?;
     let density = obstacles::draw(chart.plotting_area(), scenario, &view, &mut ink)?;
     draw_density(&chart, &density, &mut entries)?;
-    if let Robot::RpArm(arm) = &scenario.robot {
-        draw_arm(&chart, arm.link, points, &view, &mut ink, &mut entries)?;
+    if let (Robot::RpArm(arm), Some(first)) = (&scenario.robot, runs.first()) {
+        draw_arm(&chart, arm.link, &first.points, &view, &mut ink, &mut entries)?;
     }
     draw_target_and_start(&chart, scenario, &view, &mut ink, &mut entries)?;
-    draw_path(&chart, points, &view, &mut ink, &mut entries)?;
-    draw_outcome(&chart, &summary.outcome, &view, &mut ink, &mut entries)?;
+    if let Some(shortest) = shortest {
+        draw_shortest_path(&chart, shortest, &view, &mut ink, &mut entries)?;
+    }
+    let overlaid = runs.len() > 1;
+    for run in runs {
+        draw_path(&chart, run, &view, &mut ink, &mut entries)?;
+        draw_outcome(&chart, run, overlaid, &view, &mut ink, &mut entries)?;
+    }
     legend::draw(&chart.plotting_area().strip_coord_spec(), &entries, &ink)?;
     Ok(())
+}
+
+/// The map's title: the lone run's outcome, or how many of the laws converged.
+fn map_title(scenario: &Scenario, runs: &[Run]) -> String {
+    match runs {
+        [run] => {
+            let outcome = &run.summary.outcome;
+            format!(
+                "{}: {} at t = {}",
+                scenario.name,
+                outcome.headline(),
+                Sig(outcome.t())
+            )
+        }
+        _ => {
+            let converged = runs
+                .iter()
+                .filter(|run| run.summary.outcome.is_converged())
+                .count();
+            format!(
+                "{}: {converged} of {} laws converged",
+                scenario.name,
+                runs.len()
+            )
+        }
+    }
 }
 
 /// The obstacles too small to draw, as shaded cells.
@@ -220,51 +249,87 @@ fn place<DB: DrawingBackend>(
     Ok(())
 }
 
-/// The path through every kept point but those on the pixel of the one before.
+/// The run's path through every kept point but those on the pixel of the
+/// one before.
 fn draw_path<DB: DrawingBackend>(
     chart: &MapChart<'_, DB>,
-    points: &[TracePoint],
+    run: &Run,
     view: &View,
     ink: &mut Ink,
     entries: &mut Vec<Entry>,
 ) -> Result<(), Failure<DB>> {
     let path = thin(
-        points
+        run.points
             .iter()
             .filter(|point| point.position.iter().all(|c| c.is_finite()))
             .map(|point| (point.position.x, point.position.y)),
         |&(x, y)| chart.backend_coord(&(x, y)),
     );
-    for pair in path.windows(2) {
-        let pixel = |(x, y): (f64, f64)| view.to_pixel(Vec2::new(x, y));
-        ink.mark_segment(pixel(pair[0]), pixel(pair[1]), SOLID);
-    }
+    mark_polyline(&path, view, ink);
     chart
         .plotting_area()
-        .draw(&PathElement::new(path, PATH.stroke_width(2)))?;
+        .draw(&PathElement::new(path, run.color.stroke_width(2)))?;
     entries.push(Entry {
-        label: "trajectory".to_owned(),
-        swatch: Swatch::Line(PATH, 2),
+        label: run.label.clone(),
+        swatch: Swatch::Line(run.color, 2),
     });
     Ok(())
 }
 
-/// Where a run that did not converge ended: the collision or the stall.
-fn draw_outcome<DB: DrawingBackend>(
+/// The shortest collision-free path, dashed, with its length in the legend.
+fn draw_shortest_path<DB: DrawingBackend>(
     chart: &MapChart<'_, DB>,
-    outcome: &Outcome,
+    shortest: &ShortestPath,
     view: &View,
     ink: &mut Ink,
     entries: &mut Vec<Entry>,
 ) -> Result<(), Failure<DB>> {
-    match outcome {
+    let path: Vec<(f64, f64)> = shortest.points.iter().map(|p| (p.x, p.y)).collect();
+    mark_polyline(&path, view, ink);
+    chart.plotting_area().draw(&DashedPathElement::new(
+        path,
+        6,
+        4,
+        SHORTEST.stroke_width(2),
+    ))?;
+    entries.push(Entry {
+        label: format!("shortest path ({})", Sig(shortest.length)),
+        swatch: Swatch::Dashed(SHORTEST),
+    });
+    Ok(())
+}
+
+/// Marks the segments of `path` (in data coordinates) as solid ink.
+fn mark_polyline(path: &[(f64, f64)], view: &View, ink: &mut Ink) {
+    let pixel = |&(x, y): &(f64, f64)| view.to_pixel(Vec2::new(x, y));
+    for pair in path.windows(2) {
+        ink.mark_segment(pixel(&pair[0]), pixel(&pair[1]), SOLID);
+    }
+}
+
+/// Where a run that did not converge ended: the collision or the stall,
+/// in the run's colour and named by its law when several are `overlaid`.
+fn draw_outcome<DB: DrawingBackend>(
+    chart: &MapChart<'_, DB>,
+    run: &Run,
+    overlaid: bool,
+    view: &View,
+    ink: &mut Ink,
+    entries: &mut Vec<Entry>,
+) -> Result<(), Failure<DB>> {
+    let (collision, stall, law) = if overlaid {
+        (run.color, run.color, format!("{}: ", run.label))
+    } else {
+        (COLLISION, STALL, String::new())
+    };
+    match &run.summary.outcome {
         Outcome::Collision {
             obstacle, position, ..
         } => place(
             chart,
-            Swatch::Collision,
+            Swatch::Collision(collision),
             *position,
-            &format!("collision with {obstacle}"),
+            &format!("{law}collision with {obstacle}"),
             view,
             ink,
             entries,
@@ -273,11 +338,11 @@ fn draw_outcome<DB: DrawingBackend>(
             obstacle, position, ..
         } => place(
             chart,
-            Swatch::Stall,
+            Swatch::Stall(stall),
             *position,
             &match obstacle {
-                Some(obstacle) => format!("stalled by {obstacle}"),
-                None => "stalled".to_owned(),
+                Some(obstacle) => format!("{law}stalled by {obstacle}"),
+                None => format!("{law}stalled"),
             },
             view,
             ink,
@@ -354,22 +419,34 @@ fn arm_pose_indices(points: &[TracePoint]) -> Vec<usize> {
     indices
 }
 
+/// `L(t)` of every run, each in its run's colour.
 fn draw_lyapunov<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    points: &[TracePoint],
+    runs: &[Run],
 ) -> Result<(), Failure<DB>> {
-    let curve: Vec<(f64, f64)> = points
+    let curves: Vec<Vec<(f64, f64)>> = runs
         .iter()
-        .filter(|point| point.lyapunov > 0.0 && point.lyapunov.is_finite())
-        .map(|point| (point.t, point.lyapunov))
+        .map(|run| {
+            run.points
+                .iter()
+                .filter(|point| point.lyapunov > 0.0 && point.lyapunov.is_finite())
+                .map(|point| (point.t, point.lyapunov))
+                .collect()
+        })
         .collect();
-    let t_end = curve.last().map_or(1.0, |&(t, _)| t).max(f64::MIN_POSITIVE);
-    let (low, high) = curve
+    let t_end = curves
         .iter()
+        .filter_map(|curve| curve.last().map(|&(t, _)| t))
+        .reduce(f64::max)
+        .unwrap_or(1.0)
+        .max(f64::MIN_POSITIVE);
+    let (low, high) = curves
+        .iter()
+        .flatten()
         .fold((f64::INFINITY, 0.0_f64), |(low, high), &(_, l)| {
             (low.min(l), high.max(l))
         });
-    let (low, high) = if curve.is_empty() {
+    let (low, high) = if curves.iter().all(Vec::is_empty) {
         (1e-6, 1.0)
     } else {
         (low / 2.0, high * 2.0)
@@ -390,21 +467,20 @@ fn draw_lyapunov<DB: DrawingBackend>(
         .axis_desc_style((FAMILY, 15))
         .label_style((FAMILY, 12))
         .draw()?;
-    let curve = thin(curve, |point| chart.backend_coord(point));
-    chart.draw_series(LineSeries::new(curve, PATH.stroke_width(2)))?;
+    for (curve, run) in curves.into_iter().zip(runs) {
+        let curve = thin(curve, |point| chart.backend_coord(point));
+        chart.draw_series(LineSeries::new(curve, run.color.stroke_width(2)))?;
+    }
     Ok(())
 }
 
-/// The map's equal-scale view of the workspace and the path, over the
-/// plotting area the chart's margins and label areas leave.
-fn equal_scale_view(
-    scenario: &Scenario,
-    points: &[TracePoint],
-    (width, height): (u32, u32),
-) -> View {
+/// The map's equal-scale view of the workspace and the runs' paths, over
+/// the plotting area the chart's margins and label areas leave.
+fn equal_scale_view(scenario: &Scenario, runs: &[Run], (width, height): (u32, u32)) -> View {
     let workspace = &scenario.workspace;
-    let (min, max) = points
+    let (min, max) = runs
         .iter()
+        .flat_map(|run| &run.points)
         .fold((workspace.min, workspace.max), |(min, max), point| {
             let p = point.position;
             if p.x.is_finite() && p.y.is_finite() {
@@ -447,7 +523,13 @@ mod tests {
         let mut trace = super::super::Trace::for_scenario(scenario);
         let summary = simulate_with(scenario, &strict, &mut trace);
         assert_eq!(summary.outcome.kind_name(), "stalled");
-        let svg = render(scenario, &trace.points(), &summary, Format::Svg).expect("it draws");
+        let run = Run {
+            label: "trajectory".to_owned(),
+            color: super::super::runs::ALONE,
+            points: trace.points(),
+            summary,
+        };
+        let svg = render(scenario, &[run], None, Format::Svg).expect("it draws");
         let svg = String::from_utf8(svg).expect("SVG is text");
         assert!(svg.contains("stalled by &quot;post&quot;"), "a legend line");
         let stall_squares = svg

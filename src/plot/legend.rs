@@ -3,6 +3,7 @@
 //! candidate spot (corners first, then edge middles) with the least ink under it.
 
 use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -18,6 +19,8 @@ const PADDING: i32 = 6;
 /// Distance kept from the plotting area's border.
 const INSET: i32 = 6;
 
+/// The colours of a lone run's collision and stall marks (several runs
+/// mark theirs in their own colours).
 pub(super) const COLLISION: RGBColor = RGBColor(139, 0, 0);
 pub(super) const STALL: RGBColor = RGBColor(148, 103, 189);
 
@@ -113,8 +116,10 @@ pub(super) enum Swatch {
     Cross(RGBColor),
     Dot(RGBColor),
     Square(RGBColor),
-    Collision,
-    Stall,
+    /// A dashed line.
+    Dashed(RGBColor),
+    Collision(RGBColor),
+    Stall(RGBColor),
 }
 
 impl Swatch {
@@ -135,15 +140,19 @@ impl Swatch {
             Swatch::Square(color) => {
                 area.draw(&(origin + Rectangle::new([(-5, -5), (5, 5)], color.filled())))
             }
-            Swatch::Collision => area.draw(
+            Swatch::Dashed(color) => area.draw(
                 &(origin
-                    + Circle::new((0, 0), 8, COLLISION.stroke_width(2))
-                    + Cross::new((0, 0), 5, COLLISION.stroke_width(3))),
+                    + DashedPathElement::new([(-11, 0), (11, 0)], 6, 4, color.stroke_width(2))),
             ),
-            Swatch::Stall => area.draw(
+            Swatch::Collision(color) => area.draw(
                 &(origin
-                    + Rectangle::new([(-7, -7), (7, 7)], STALL.stroke_width(2))
-                    + Circle::new((0, 0), 3, STALL.filled())),
+                    + Circle::new((0, 0), 8, color.stroke_width(2))
+                    + Cross::new((0, 0), 5, color.stroke_width(3))),
+            ),
+            Swatch::Stall(color) => area.draw(
+                &(origin
+                    + Rectangle::new([(-7, -7), (7, 7)], color.stroke_width(2))
+                    + Circle::new((0, 0), 3, color.filled())),
             ),
         }
     }

@@ -147,6 +147,13 @@ pub fn simulate_system<Sys: System, O: Observer>(
 /// target centre among the obstacles inflated by the robot radius, or why
 /// there is none to report.
 fn shortest_path(scenario: &Scenario) -> Result<f64, String> {
+    scenario_shortest_path(scenario).map(|path| path.length)
+}
+
+/// The shortest collision-free path of `scenario` (as [`Summary`]'s
+/// `shortest_path` measures it), with its points for drawing, or why there
+/// is none to report.
+pub fn scenario_shortest_path(scenario: &Scenario) -> Result<planning::ShortestPath, String> {
     let Robot::PointMass(robot) = &scenario.robot else {
         return Err(
             "not computed for the RP arm (its link is an obstacle that moves with it)".to_owned(),
@@ -158,6 +165,5 @@ fn shortest_path(scenario: &Scenario) -> Result<f64, String> {
         .map(|obstacle| EllipseShape::new(obstacle, robot.radius, scenario.d_max))
         .collect();
     planning::try_shortest_path(robot.start, scenario.target.center, &shapes)
-        .map(|path| path.length)
         .map_err(|why| why.to_string())
 }

@@ -31,15 +31,28 @@ pub enum Mode {
 /// Starts the simulation of a scenario and returns the stream of its run.
 pub type Launcher = Box<dyn FnMut(&Scenario) -> Receiver<Feed>>;
 
-/// One scenario of the file with its run and playback.
+/// One scenario of the file with its run and playback, and the runs of
+/// the other laws asked for, drawn over its workspace.
 #[derive(Debug)]
 pub struct Session {
+    /// The scenario under the first law: the Lyapunov panel and the log
+    /// follow this run.
     pub scenario: Scenario,
     pub trace: Trace,
     pub playback: Playback,
     /// `None` before the run is launched and after its stream has ended.
     feed: Option<Receiver<Feed>>,
     launched: bool,
+    /// The same scenario under each further `--law`, in order.
+    pub overlays: Vec<LawRun>,
+}
+
+/// The session's scenario under another law, and its run.
+#[derive(Debug)]
+pub struct LawRun {
+    pub scenario: Scenario,
+    pub trace: Trace,
+    feed: Option<Receiver<Feed>>,
 }
 
 /// The whole UI state.
@@ -67,16 +80,21 @@ impl App {
         theme: Theme,
         launcher: Launcher,
     ) -> App {
-        let sessions: Vec<Session> = scenarios
-            .into_iter()
-            .map(|scenario| Session {
-                playback: Playback::for_scenario(&scenario),
-                scenario,
-                trace: Trace::default(),
-                feed: None,
-                launched: false,
-            })
-            .collect();
+        let laws = scenarios.into_iter().map(|scenario| vec![scenario]).collect();
+        App::with_laws(file_label, laws, first, theme, launcher)
+    }
+
+    /// As [`App::new`], each scenario of the file given under every law
+    /// asked for (`laws[k]` is scenario `k` under each, the first law's run
+    /// in front, the others overlaid); no inner list may be empty.
+    pub fn with_laws(
+        file_label: impl Into<String>,
+        laws: Vec<Vec<Scenario>>,
+        first: usize,
+        theme: Theme,
+        launcher: Launcher,
+    ) -> App {
+        let sessions: Vec<Session> = laws.into_iter().filter_map(Session::new).collect();
         let mut app = App {
             file_label: file_label.into(),
             current: first.min(sessions.len().saturating_sub(1)),
@@ -131,7 +149,8 @@ impl App {
             return;
         }
         let session = &mut self.sessions[self.current];
-        if session.playback.advance(wall.as_secs_f64(), &session.trace) {
+        let timeline = timeline(&session.trace, &session.overlays);
+        if session.playback.advance(wall.as_secs_f64(), timeline) {
             self.mode = Mode::Paused;
         }
     }
@@ -139,7 +158,8 @@ impl App {
     /// Sets the simulated time shown, for tests and scripted captures.
     pub fn seek(&mut self, time: f64) {
         let session = &mut self.sessions[self.current];
-        session.playback.clock = time.clamp(0.0, session.trace.latest_time());
+        let end = session.timeline().latest_time();
+        session.playback.clock = time.clamp(0.0, end);
     }
 
     pub fn handle_key(&mut self, key: KeyEvent) {
@@ -172,7 +192,7 @@ impl App {
             KeyCode::Left => self.step(false),
             KeyCode::Home => self.playback_mut().clock = 0.0,
             KeyCode::End => {
-                let end = self.session().trace.latest_time();
+                let end = self.session().timeline().latest_time();
                 self.playback_mut().clock = end;
             }
             KeyCode::Char('r') => {
@@ -206,7 +226,10 @@ impl App {
             _ => {
                 let session = &mut self.sessions[self.current];
                 // At the end of a finished run, play again from the start.
-                if session.playback.at_end(&session.trace) {
+                if session
+                    .playback
+                    .at_end(timeline(&session.trace, &session.overlays))
+                {
                     session.playback.clock = 0.0;
                 }
                 Mode::Playing
@@ -217,10 +240,11 @@ impl App {
     fn step(&mut self, forward: bool) {
         self.mode = Mode::Paused;
         let session = &mut self.sessions[self.current];
+        let timeline = timeline(&session.trace, &session.overlays);
         if forward {
-            session.playback.step_forward(&session.trace);
+            session.playback.step_forward(timeline);
         } else {
-            session.playback.step_back(&session.trace);
+            session.playback.step_back(timeline);
         }
     }
 
@@ -234,6 +258,9 @@ impl App {
         let session = &mut self.sessions[self.current];
         if !session.launched {
             session.feed = Some((self.launcher)(&session.scenario));
+            for overlay in &mut session.overlays {
+                overlay.feed = Some((self.launcher)(&overlay.scenario));
+            }
             session.launched = true;
             session.receive();
         }
@@ -241,25 +268,74 @@ impl App {
 }
 
 impl Session {
+    /// The session of the first of `laws` (the same scenario under each
+    /// law), or `None` for no law.
+    fn new(laws: Vec<Scenario>) -> Option<Session> {
+        let mut laws = laws.into_iter();
+        let scenario = laws.next()?;
+        Some(Session {
+            playback: Playback::for_scenario(&scenario),
+            scenario,
+            trace: Trace::default(),
+            feed: None,
+            launched: false,
+            overlays: laws
+                .map(|scenario| LawRun {
+                    scenario,
+                    trace: Trace::default(),
+                    feed: None,
+                })
+                .collect(),
+        })
+    }
+
+    /// The trace the playback clock follows (see [`timeline`]).
+    pub fn timeline(&self) -> &Trace {
+        timeline(&self.trace, &self.overlays)
+    }
+
     fn receive(&mut self) {
-        let Some(feed) = &self.feed else { return };
-        loop {
-            match feed.try_recv() {
-                Ok(message) => self.trace.push(message),
-                Err(TryRecvError::Empty) => return,
-                Err(TryRecvError::Disconnected) => {
-                    self.feed = None;
-                    if !self.trace.is_finished() {
-                        // The simulation thread ended without a summary
-                        // (it panicked): say so rather than wait forever.
-                        self.trace.push(Feed::Finished(TraceEnd {
-                            outcome: "aborted: the simulation stopped".into(),
-                            severity: Severity::Problem,
-                            final_time: self.trace.latest_time(),
-                        }));
-                    }
-                    return;
+        receive(&mut self.feed, &mut self.trace);
+        for overlay in &mut self.overlays {
+            receive(&mut overlay.feed, &mut overlay.trace);
+        }
+    }
+}
+
+/// The trace of `first` and `overlays` the playback clock follows: while
+/// a run is still being computed, the shortest such (nothing is shown
+/// beyond what every run has reached); once all are finished, the longest,
+/// so the clock goes on to the last law's end.
+fn timeline<'a>(first: &'a Trace, overlays: &'a [LawRun]) -> &'a Trace {
+    let traces = std::iter::once(first).chain(overlays.iter().map(|o| &o.trace));
+    let by_time = |a: &&Trace, b: &&Trace| a.latest_time().total_cmp(&b.latest_time());
+    traces
+        .clone()
+        .filter(|trace| !trace.is_finished())
+        .min_by(by_time)
+        .or_else(|| traces.max_by(by_time))
+        .unwrap_or(first)
+}
+
+/// Takes what `feed` holds into `trace`; once the stream has ended, drops it.
+fn receive(feed: &mut Option<Receiver<Feed>>, trace: &mut Trace) {
+    let Some(receiver) = feed else { return };
+    loop {
+        match receiver.try_recv() {
+            Ok(message) => trace.push(message),
+            Err(TryRecvError::Empty) => return,
+            Err(TryRecvError::Disconnected) => {
+                *feed = None;
+                if !trace.is_finished() {
+                    // The simulation thread ended without a summary
+                    // (it panicked): say so rather than wait forever.
+                    trace.push(Feed::Finished(TraceEnd {
+                        outcome: "aborted: the simulation stopped".into(),
+                        severity: Severity::Problem,
+                        final_time: trace.latest_time(),
+                    }));
                 }
+                return;
             }
         }
     }

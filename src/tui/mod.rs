@@ -27,7 +27,7 @@ mod workspace;
 
 use std::io;
 
-pub use app::{App, Launcher, Mode, Session};
+pub use app::{App, LawRun, Launcher, Mode, Session};
 pub use feed::{engine_launcher, simulate_to_feed, EngineFeed};
 pub use keys::KEYS;
 pub use log::LogPanel;
@@ -45,24 +45,26 @@ pub use workspace::WorkspacePanel;
 
 use crate::model::{Diagnostics, Scenario};
 
-/// Shows `scenarios` in the terminal, starting with `first`,
-/// each simulated on a background thread, until the user quits; the
-/// file's compile `warnings` are counted in the status bar and listed by
-/// `w`. The terminal is restored however this ends.
+/// Shows the scenarios in the terminal, starting with `first`, each
+/// simulated on a background thread, until the user quits: `laws[k]` is
+/// scenario `k` under every law asked for, the first law's run in front and
+/// the others overlaid on its workspace. The file's compile `warnings` are
+/// counted in the status bar and listed by `w`. The terminal is restored
+/// however this ends.
 pub fn run(
     file_label: &str,
-    scenarios: Vec<Scenario>,
+    laws: Vec<Vec<Scenario>>,
     first: usize,
     warnings: &Diagnostics,
 ) -> io::Result<()> {
-    if scenarios.is_empty() {
+    if laws.iter().all(Vec::is_empty) {
         return Err(io::Error::new(
             io::ErrorKind::InvalidInput,
             "the file holds no scenario",
         ));
     }
     let theme = Theme::from_env();
-    let mut app = App::new(file_label, scenarios, first, theme, engine_launcher())
+    let mut app = App::with_laws(file_label, laws, first, theme, engine_launcher())
         .with_warnings(CompileWarning::from_diagnostics(warnings));
     let mut guard = TerminalGuard::enter()?;
     run_loop(&mut guard.terminal, &mut app, &mut Crossterm::new())

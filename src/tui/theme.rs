@@ -13,6 +13,9 @@ pub struct Theme {
     pub target_centre: Color,
     pub start: Color,
     pub trajectory: Color,
+    /// The paths of the further laws overlaid on the first's
+    /// (`trajectory`), in order.
+    pub law_paths: [Color; 5],
     pub robot: Color,
     pub arm_disk: Color,
     pub revolute_link: Color,
@@ -30,6 +33,17 @@ pub struct Theme {
 }
 
 impl Theme {
+    /// The most laws one workspace tells apart by colour.
+    pub const MAX_LAWS: usize = 6;
+
+    /// The path colour of the `index`-th law of a session (0 = the first).
+    pub fn law_path(&self, index: usize) -> Color {
+        match index.checked_sub(1) {
+            None => self.trajectory,
+            Some(overlay) => self.law_paths[overlay % self.law_paths.len()],
+        }
+    }
+
     /// The colour theme unless the environment asks for none (see <https://no-color.org>).
     pub fn from_env() -> Theme {
         let no_color = std::env::var_os("NO_COLOR").is_some_and(|v| !v.is_empty());
@@ -48,6 +62,13 @@ impl Theme {
             target_centre: Color::LightGreen,
             start: Color::Yellow,
             trajectory: Color::Cyan,
+            law_paths: [
+                Color::LightMagenta,
+                Color::LightYellow,
+                Color::LightBlue,
+                Color::LightGreen,
+                Color::Magenta,
+            ],
             robot: Color::White,
             arm_disk: Color::Magenta,
             revolute_link: Color::LightBlue,
@@ -74,6 +95,7 @@ impl Theme {
             target_centre: none,
             start: none,
             trajectory: none,
+            law_paths: [none; 5],
             robot: none,
             arm_disk: none,
             revolute_link: none,
