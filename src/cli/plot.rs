@@ -61,8 +61,7 @@ pub(super) fn run(args: PlotArgs) -> Exit {
         Err(exit) => return exit,
     };
     let overlaid = scenarios.len() > 1;
-    let figure = match crate::plot::plot_laws(&scenarios, args.shortest_path || overlaid, format)
-    {
+    let figure = match crate::plot::plot_laws(&scenarios, args.shortest_path || overlaid, format) {
         Ok(figure) => figure,
         Err(message) => {
             eprintln!("navsim plot: cannot draw {}: {message}", scenarios[0].name);

@@ -259,7 +259,9 @@ fn headless_laws(args: &RunArgs, laws: &[Scenario]) -> Exit {
 enum Layout {
     Alone,
     /// The `index`-th of several laws' summaries.
-    Overlaid { index: usize },
+    Overlaid {
+        index: usize,
+    },
 }
 
 fn headless(args: &RunArgs, scenario: &Scenario, layout: Layout) -> Exit {

@@ -129,7 +129,14 @@ fn draw_map<DB: DrawingBackend>(
     let density = obstacles::draw(chart.plotting_area(), scenario, &view, &mut ink)?;
     draw_density(&chart, &density, &mut entries)?;
     if let (Robot::RpArm(arm), Some(first)) = (&scenario.robot, runs.first()) {
-        draw_arm(&chart, arm.link, &first.points, &view, &mut ink, &mut entries)?;
+        draw_arm(
+            &chart,
+            arm.link,
+            &first.points,
+            &view,
+            &mut ink,
+            &mut entries,
+        )?;
     }
     draw_target_and_start(&chart, scenario, &view, &mut ink, &mut entries)?;
     if let Some(shortest) = shortest {
@@ -478,17 +485,17 @@ fn draw_lyapunov<DB: DrawingBackend>(
 /// the plotting area the chart's margins and label areas leave.
 fn equal_scale_view(scenario: &Scenario, runs: &[Run], (width, height): (u32, u32)) -> View {
     let workspace = &scenario.workspace;
-    let (min, max) = runs
-        .iter()
-        .flat_map(|run| &run.points)
-        .fold((workspace.min, workspace.max), |(min, max), point| {
+    let (min, max) = runs.iter().flat_map(|run| &run.points).fold(
+        (workspace.min, workspace.max),
+        |(min, max), point| {
             let p = point.position;
             if p.x.is_finite() && p.y.is_finite() {
                 (min.inf(&p), max.sup(&p))
             } else {
                 (min, max)
             }
-        });
+        },
+    );
     let plot_width = f64::from(width - 2 * MARGIN - Y_LABEL_AREA);
     let plot_height = f64::from(height - 2 * MARGIN - X_LABEL_AREA - CAPTION_FONT - 8);
     View::equal_scale(min, max, (plot_width, plot_height))

@@ -138,7 +138,11 @@ impl Display for Summary {
                 None => String::new(),
             },
         };
-        row(f, "path length", &format!("{}{shortest}", Sig(self.path_length)))?;
+        row(
+            f,
+            "path length",
+            &format!("{}{shortest}", Sig(self.path_length)),
+        )?;
         let clearance_text = match &self.clearance {
             Some(clearance) => {
                 let gap = clearance

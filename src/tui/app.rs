@@ -80,7 +80,10 @@ impl App {
         theme: Theme,
         launcher: Launcher,
     ) -> App {
-        let laws = scenarios.into_iter().map(|scenario| vec![scenario]).collect();
+        let laws = scenarios
+            .into_iter()
+            .map(|scenario| vec![scenario])
+            .collect();
         App::with_laws(file_label, laws, first, theme, launcher)
     }
 

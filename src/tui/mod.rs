@@ -27,7 +27,7 @@ mod workspace;
 
 use std::io;
 
-pub use app::{App, LawRun, Launcher, Mode, Session};
+pub use app::{App, Launcher, LawRun, Mode, Session};
 pub use feed::{engine_launcher, simulate_to_feed, EngineFeed};
 pub use keys::KEYS;
 pub use log::LogPanel;

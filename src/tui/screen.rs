@@ -36,6 +36,7 @@ impl Widget for &App {
         let workspace_panel = WorkspacePanel {
             scenario: &session.scenario,
             trace: &session.trace,
+            overlays: &session.overlays,
             clock,
             theme,
         };

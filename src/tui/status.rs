@@ -9,7 +9,7 @@ use ratatui::widgets::{Paragraph, Widget};
 
 use super::app::{App, Mode};
 use super::keys::KEY_HINTS;
-use super::trace::Severity;
+use super::trace::{Severity, Trace};
 
 /// Two lines at the bottom of the screen.
 pub struct StatusBar<'a> {
@@ -41,21 +41,7 @@ impl StatusBar<'_> {
             Mode::Paused | Mode::Help { .. } | Mode::Warnings { .. } => "‖ paused",
             Mode::Quit => "quitting",
         };
-        let end = session.trace.latest_time();
-        let outcome = match session.trace.end() {
-            None => Span::styled("computing…", theme.dimmed()),
-            Some(end) => {
-                let color = match end.severity {
-                    Severity::Success => theme.success,
-                    Severity::Info => theme.accent,
-                    Severity::Problem => theme.problem,
-                };
-                Span::styled(
-                    end.outcome.clone(),
-                    Style::default().fg(color).add_modifier(Modifier::BOLD),
-                )
-            }
-        };
+        let end = session.timeline().latest_time();
         // (importance, part): parts of importance 2 go first when short of room.
         let mut parts = vec![
             (1, Span::styled(app.file_label.clone(), theme.strong())),
@@ -68,18 +54,19 @@ impl StatusBar<'_> {
             ),
             (0, Span::raw(format!("×{}", session.playback.speed()))),
             (0, Span::raw(mode)),
-            (0, outcome),
         ];
+        let outcomes = self.outcomes();
         let warnings = app.warnings().len();
         let warning_style = theme.fg(theme.warning).add_modifier(Modifier::BOLD);
-        // The count stands before the outcome, which is the one part that
-        // may run long (`converged; left the workspace at …`) and be cut at
-        // the edge.
+        // The count stands before the outcomes, the parts that may run
+        // long (`converged; left the workspace at …`) and be cut at the edge.
         if warnings > 0 {
             let plural = if warnings == 1 { "" } else { "s" };
             let count = format!("⚠ {warnings} warning{plural} (w)");
-            parts.insert(parts.len() - 1, (0, Span::styled(count, warning_style)));
+            parts.push((0, Span::styled(count, warning_style)));
         }
+        let outcome_count = outcomes.len();
+        parts.extend(outcomes.into_iter().map(|outcome| (0, outcome)));
         let separator = " │ ";
         let length = |parts: &[(u8, Span)]| {
             let separators = parts.len().saturating_sub(1) * separator.chars().count();
@@ -97,7 +84,7 @@ impl StatusBar<'_> {
         // line still says `w warnings`). Only parts before it are ever
         // dropped, so it still stands just before the outcome.
         if warnings > 0 && length(&parts) > width {
-            let count_index = parts.len() - 2;
+            let count_index = parts.len() - outcome_count - 1;
             parts[count_index] = (0, Span::styled(format!("⚠ {warnings}"), warning_style));
         }
         let mut spans = vec![Span::raw(" ")];
@@ -108,6 +95,38 @@ impl StatusBar<'_> {
             spans.push(part);
         }
         Line::from(spans)
+    }
+
+    /// How the run ended (or that it is still computing); with several
+    /// laws, one part per law: `apf: stalled by "post"`.
+    fn outcomes(&self) -> Vec<Span<'static>> {
+        let theme = &self.app.theme;
+        let session = self.app.session();
+        let outcome = |trace: &Trace| match trace.end() {
+            None => (String::from("computing…"), theme.dimmed()),
+            Some(end) => {
+                let color = match end.severity {
+                    Severity::Success => theme.success,
+                    Severity::Info => theme.accent,
+                    Severity::Problem => theme.problem,
+                };
+                (
+                    end.outcome.clone(),
+                    Style::default().fg(color).add_modifier(Modifier::BOLD),
+                )
+            }
+        };
+        if session.overlays.is_empty() {
+            let (text, style) = outcome(&session.trace);
+            return vec![Span::styled(text, style)];
+        }
+        std::iter::once((&session.scenario, &session.trace))
+            .chain(session.overlays.iter().map(|o| (&o.scenario, &o.trace)))
+            .map(|(scenario, trace)| {
+                let (text, style) = outcome(trace);
+                Span::styled(format!("{}: {text}", scenario.law), style)
+            })
+            .collect()
     }
 
     /// The key reminder; help, the warnings and quit stay when the others

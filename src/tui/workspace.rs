@@ -12,6 +12,7 @@ use ratatui::widgets::{Block, Widget};
 
 use crate::model::{Robot, Scenario, Vec2};
 
+use super::app::LawRun;
 use super::scale::{nice_step, tick_label, ticks, Viewport, DOTS_PER_CELL};
 use super::shapes::{Cross, Disk, EllipseOutline, Polyline};
 use super::theme::Theme;
@@ -27,6 +28,9 @@ const MARGIN: f64 = 0.04;
 pub struct WorkspacePanel<'a> {
     pub scenario: &'a Scenario,
     pub trace: &'a Trace,
+    /// The same scenario under further laws: their paths and robots are
+    /// drawn over it, one colour each.
+    pub overlays: &'a [LawRun],
     pub clock: f64,
     pub theme: &'a Theme,
 }
@@ -95,12 +99,17 @@ impl WorkspacePanel<'_> {
                 .map_or(0.0, |extension| arm.link + extension);
             include(Vec2::zeros(), (arm.link + self.scenario.d_max).max(reach));
         }
-        // The whole run, not just what is shown, so the view never jumps.
-        for point in self.trace.points() {
+        // The whole runs, not just what is shown, so the view never jumps.
+        for point in self.traces().flat_map(Trace::points) {
             include(point.position, 0.0);
         }
         let margin = (max - min) * MARGIN;
         (min - margin, max + margin)
+    }
+
+    /// The first law's trace, then the overlaid laws'.
+    fn traces(&self) -> impl Iterator<Item = &Trace> + Clone {
+        std::iter::once(self.trace).chain(self.overlays.iter().map(|o| &o.trace))
     }
 
     /// The panel width, in columns, at which the world fills a panel of
@@ -173,12 +182,13 @@ impl WorkspacePanel<'_> {
             }
         }
         self.paint_target(ctx, dot);
-        let shown = self.trace.points_until(self.clock);
-        let path = thin_path(shown, dot * 0.5);
-        ctx.draw(&Polyline {
-            points: &path,
-            color: theme.trajectory,
-        });
+        for (index, trace) in self.traces().enumerate() {
+            let path = thin_path(trace.points_until(self.clock), dot * 0.5);
+            ctx.draw(&Polyline {
+                points: &path,
+                color: theme.law_path(index),
+            });
+        }
         ctx.draw(&EllipseOutline {
             center: scenario.robot.start(),
             semi_axes: Vec2::repeat(dot * 1.5),
@@ -202,9 +212,21 @@ impl WorkspacePanel<'_> {
                 color: theme.prismatic_link,
             });
         }
+        let robot_radius = scenario.robot.radius().max(dot * 1.2);
+        // The other laws' robots first, in their paths' colours, so the
+        // first law's is on top.
+        for (index, overlay) in self.overlays.iter().enumerate() {
+            if let Some(point) = overlay.trace.point_at(self.clock) {
+                ctx.draw(&Disk {
+                    center: point.position,
+                    radius: robot_radius,
+                    color: theme.law_path(index + 1),
+                });
+            }
+        }
         ctx.draw(&Disk {
             center: position,
-            radius: scenario.robot.radius().max(dot * 1.2),
+            radius: robot_radius,
             color: theme.robot,
         });
     }
@@ -236,15 +258,27 @@ impl WorkspacePanel<'_> {
     /// As many legend entries as fit in `width` columns of border.
     fn legend(&self, width: u16) -> Line<'static> {
         let theme = self.theme;
-        let mut entries = vec![
+        let mut entries: Vec<(String, Color)> = [
             ("◯ obstacle", theme.obstacle),
             ("┄ sensing", theme.sensing_zone),
             ("● target", theme.target),
             ("○ start", theme.start),
-            ("─ path", theme.trajectory),
-        ];
+        ]
+        .into_iter()
+        .map(|(text, color)| (text.to_owned(), color))
+        .collect();
+        if self.overlays.is_empty() {
+            entries.push(("─ path".to_owned(), theme.trajectory));
+        } else {
+            let laws = std::iter::once(&self.scenario.law)
+                .chain(self.overlays.iter().map(|o| &o.scenario.law));
+            entries.extend(
+                laws.enumerate()
+                    .map(|(index, law)| (format!("─ {law}"), theme.law_path(index))),
+            );
+        }
         if matches!(self.scenario.robot, Robot::RpArm(_)) {
-            entries.push(("╱ links", theme.revolute_link));
+            entries.push(("╱ links".to_owned(), theme.revolute_link));
         }
         let mut room = usize::from(width.saturating_sub(3));
         let mut spans = Vec::new();

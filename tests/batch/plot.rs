@@ -392,3 +392,69 @@ fn a_big_field_plots_within_a_size_budget() {
         "{texts:?}"
     );
 }
+
+/// The `stroke` colours of the SVG's polylines (paths and `L(t)` curves).
+fn polyline_strokes(document: &roxmltree::Document<'_>) -> Vec<String> {
+    elements(document, "polyline")
+        .filter_map(|node| node.attribute("stroke").map(str::to_owned))
+        .collect()
+}
+
+/// `navsim plot --law A --law B`: one figure, a legend line per law (its
+/// spec) and one for the dashed shortest path, each law's path and `L(t)`
+/// in a colour of its own; the lone figure keeps its one path colour.
+#[test]
+fn two_laws_overlay_their_paths_in_distinct_colours_beside_the_shortest_path() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let svg = dir.path().join("laws.svg");
+    let svg_arg = svg.to_string_lossy().into_owned();
+    let args = [
+        "plot",
+        "examples/fig1.nav",
+        "--law",
+        "paper",
+        "--law",
+        "apf { eta = 2 }",
+        "-o",
+        &svg_arg,
+    ];
+    let output = navsim(crate_dir(), &args);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert_stderr_contains(&output, "fig1 under apf { eta = 2 }: ");
+    let text = std::fs::read_to_string(&svg).expect("the figure is written");
+    let document = parse(&text);
+    let texts = texts(&document);
+    for label in ["paper", "apf { eta = 2 }"] {
+        assert!(
+            texts.contains(&label),
+            "no legend line `{label}` in {texts:?}"
+        );
+    }
+    assert!(!texts.contains(&"trajectory"), "{texts:?}");
+    assert!(
+        texts.iter().any(|text| text.starts_with("shortest path (")),
+        "{texts:?}"
+    );
+    assert!(
+        texts
+            .iter()
+            .any(|text| text.starts_with("fig1: ") && text.ends_with(" of 2 laws converged")),
+        "{texts:?}"
+    );
+    let strokes = polyline_strokes(&document);
+    let first = strokes.iter().filter(|s| *s == "#0072B2").count();
+    let second = strokes.iter().filter(|s| *s == "#D55E00").count();
+    assert!(
+        first >= 2 && second >= 2,
+        "each law's path and L(t): {strokes:?}"
+    );
+
+    let lone = example_svg("examples/fig1.nav");
+    let lone_strokes = polyline_strokes(&parse(&lone));
+    assert!(
+        !lone_strokes
+            .iter()
+            .any(|s| s == "#0072B2" || s == "#D55E00"),
+        "a lone run keeps its colour: {lone_strokes:?}"
+    );
+}

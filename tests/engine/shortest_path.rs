@@ -95,7 +95,10 @@ fn around_an_ellipse_the_length_is_between_polygon_bounds() {
     let upper = around(polygon(&shape, 100_000, true));
     assert!(upper - lower < ERROR_BOUND * lower, "{lower} .. {upper}");
     assert!(lower <= got * (1.0 + 1e-12) && got <= upper * (1.0 + 1e-12));
-    assert!(got > (goal - start).norm() + 0.4, "the ellipse blocks the line");
+    assert!(
+        got > (goal - start).norm() + 0.4,
+        "the ellipse blocks the line"
+    );
 }
 
 /// The path from `start` to `goal` around one convex polygon that blocks
@@ -170,7 +173,10 @@ fn a_goal_enclosed_by_overlapping_obstacles_has_no_path() {
     let mut opened = ring.clone();
     opened.remove(6);
     let path = shortest_path(start, goal, &opened).expect("the ring has a gap");
-    assert!(path.length > (goal - start).norm() + 4.0, "around to the far side");
+    assert!(
+        path.length > (goal - start).norm() + 4.0,
+        "around to the far side"
+    );
     assert_polyline_is_clear(&path.points, &opened);
 }
 
@@ -226,7 +232,10 @@ fn symmetric_problems_have_equal_lengths() {
     let back = length(goal, start, &field);
     let mirrored = length(mirror(start), mirror(goal), &mirrored);
     assert!((there - back).abs() < 1e-12 * there, "{there} vs {back}");
-    assert!((there - mirrored).abs() < 1e-12 * there, "{there} vs {mirrored}");
+    assert!(
+        (there - mirrored).abs() < 1e-12 * there,
+        "{there} vs {mirrored}"
+    );
 }
 
 /// Every point along the polyline is outside every obstacle, up to the
@@ -263,7 +272,9 @@ fn polygon_path(start: Vec2, goal: Vec2, polygons: &[Vec<Vec2>]) -> Option<f64> 
     };
     let visible = |p: Vec2, q: Vec2| {
         !sides.iter().any(|&(a, b)| crosses(p, q, a, b))
-            && !polygons.iter().any(|polygon| inside(0.5 * (p + q), polygon))
+            && !polygons
+                .iter()
+                .any(|polygon| inside(0.5 * (p + q), polygon))
     };
     let n = vertices.len();
     let mut distance = vec![f64::INFINITY; n];
@@ -295,7 +306,13 @@ fn crosses(p: Vec2, q: Vec2, a: Vec2, b: Vec2) -> bool {
 }
 
 fn field_strategy() -> impl Strategy<Value = Vec<EllipseShape>> {
-    let obstacle = (-3.0..3.0f64, -2.0..2.0f64, 0.3..1.5f64, 0.25..1.0f64, -PI..PI)
+    let obstacle = (
+        -3.0..3.0f64,
+        -2.0..2.0f64,
+        0.3..1.5f64,
+        0.25..1.0f64,
+        -PI..PI,
+    )
         .prop_map(|(x, y, a, b, angle)| inflated(v(x, y), a, b, angle));
     prop::collection::vec(obstacle, 1..5)
 }

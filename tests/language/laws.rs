@@ -322,22 +322,62 @@ mod cli {
         assert!(String::from_utf8_lossy(&output.stdout).contains("timeout"));
     }
 
+    /// Several `--law`: one summary per law in their order, as text
+    /// blocks apart by a blank line or as one JSON object per line.
     #[test]
-    fn several_laws_are_a_usage_error_for_now() {
-        let output = navsim(
+    fn several_laws_print_one_summary_each() {
+        let args = |format| {
+            navsim(
+                &[
+                    "run",
+                    "--headless",
+                    "examples/fig1.nav",
+                    "--law",
+                    "paper",
+                    "--law",
+                    "cbf",
+                    "--format",
+                    format,
+                ],
+                None,
+            )
+        };
+        let text = args("text");
+        assert_eq!(code(&text), 0, "{}", stderr(&text));
+        let text = String::from_utf8_lossy(&text.stdout).into_owned();
+        let blocks: Vec<&str> = text.split("\n\n").collect();
+        assert_eq!(blocks.len(), 2, "{text}");
+        assert!(blocks[0].contains("law             paper"), "{text}");
+        assert!(blocks[1].contains("law             cbf"), "{text}");
+        let json = args("json");
+        assert_eq!(code(&json), 0, "{}", stderr(&json));
+        let laws: Vec<String> = String::from_utf8_lossy(&json.stdout)
+            .lines()
+            .map(|line| {
+                let summary: serde_json::Value =
+                    serde_json::from_str(line).expect("each line is one summary");
+                summary["law"]["name"]
+                    .as_str()
+                    .unwrap_or_default()
+                    .to_owned()
+            })
+            .collect();
+        assert_eq!(laws, ["paper", "cbf"]);
+        let trajectory = navsim(
             &[
                 "run",
-                "--headless",
                 "examples/fig1.nav",
                 "--law",
-                "apf",
+                "paper",
                 "--law",
                 "cbf",
+                "--trajectory",
+                "-",
             ],
             None,
         );
-        assert_eq!(code(&output), 2);
-        assert!(stderr(&output).contains("--law is given 2 times"));
+        assert_eq!(code(&trajectory), 2);
+        assert!(stderr(&trajectory).contains("--trajectory writes one run"));
     }
 
     /// Another law on an RP arm, from `--law`: a usage error at the spec

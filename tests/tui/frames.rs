@@ -87,6 +87,7 @@ fn each_panel_alone() {
         WorkspacePanel {
             scenario: &s.scenario,
             trace: &s.trace,
+            overlays: &[],
             clock,
             theme,
         }
@@ -176,6 +177,7 @@ fn workspace_alone_70x30(name: &str, scenario: &navsim::model::Scenario) -> Vec<
     let panel = WorkspacePanel {
         scenario,
         trace: &trace,
+        overlays: &[],
         clock: 0.0,
         theme: &theme,
     };

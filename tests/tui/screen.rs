@@ -72,6 +72,7 @@ fn circles_are_drawn_round_at_any_panel_shape() {
         let panel = WorkspacePanel {
             scenario: &scenario,
             trace: &trace,
+            overlays: &[],
             clock: 0.0,
             theme: &theme,
         };
@@ -179,6 +180,7 @@ fn every_x_tick_of_the_arm_view_has_a_label_at_every_size() {
     let panel = WorkspacePanel {
         scenario: &scenario,
         trace: &trace,
+        overlays: &[],
         clock: f64::INFINITY,
         theme: &theme,
     };

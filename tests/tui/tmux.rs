@@ -282,3 +282,24 @@ fn compile_warnings_are_shown_inside_the_view() {
         "the printed warnings are on the screen after the view:\n{after}"
     );
 }
+
+/// `navsim run FILE --law A --law B`: both laws run, the workspace legend
+/// and the status bar name each, and the bar gives each law's outcome.
+#[test]
+fn several_laws_are_overlaid_and_named_in_the_status_bar() {
+    let command = format!("{} --law paper --law cbf", navsim_run("examples/fig1.nav"));
+    let Some(tmux) = Tmux::start("laws", &command) else {
+        return;
+    };
+    tmux.assert_drawn();
+    tmux.send(&["End"]);
+    let both = |s: &str| s.contains("paper: converged") && s.contains("cbf: converged");
+    let screen = tmux.wait_for(60, both);
+    assert!(both(&screen), "the status bar names both laws:\n{screen}");
+    assert!(
+        screen.contains("─ paper") && screen.contains("─ cbf"),
+        "the workspace legend names both paths:\n{screen}"
+    );
+    tmux.send(&["q"]);
+    tmux.assert_exits_with(0, "q quits");
+}
