@@ -9,7 +9,7 @@
 //!   → dynamics (the paper's control laws as vector fields)
 //!   → planning (the geometric facts a law is measured against: the shortest path)
 //!   → solver   (integrators, events, outcomes, Lyapunov audit, observers)
-//!   → front-ends: cli, tui, batch, gen, plot
+//!   → front-ends: cli, tui, batch, gen, plot, explore
 //! ```
 //!
 //! [`atomic_file`] is the one output helper the front-ends share.
@@ -21,6 +21,7 @@ pub mod atomic_file;
 pub mod batch;
 pub mod cli;
 pub mod dynamics;
+pub mod explore;
 pub mod gen;
 pub mod model;
 pub mod number;

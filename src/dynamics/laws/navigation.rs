@@ -89,7 +89,7 @@ impl Navigation {
         obstacles: &[EllipseShape],
     ) -> Result<Steering, OutsideWorkspace> {
         let beta0 = world.value(x);
-        if !(beta0 > 0.0) {
+        if beta0 <= 0.0 || beta0.is_nan() {
             return Err(OutsideWorkspace);
         }
         let gamma = (x - e).norm_squared();
