@@ -12,7 +12,8 @@
 //!   → front-ends: cli, tui, batch, gen, plot, explore
 //! ```
 //!
-//! [`atomic_file`] is the one output helper the front-ends share.
+//! [`atomic_file`] is the one output helper the front-ends share, and
+//! [`watch`] the one way they follow files for `--watch`.
 //!
 //! No stage reaches back: the solver never sees syntax, the front-ends never
 //! evaluate the control law themselves.
@@ -30,3 +31,4 @@ pub mod plot;
 pub mod solver;
 pub mod syntax;
 pub mod tui;
+pub mod watch;
