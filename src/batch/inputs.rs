@@ -47,6 +47,12 @@ pub fn each(paths: &[PathBuf]) -> impl Iterator<Item = Result<Input, MissingInpu
         .map(|file| file.map(|path| read(&path)))
 }
 
+/// The files `paths` name, unread, in the order of [`each`]; or the first
+/// path that names none.
+pub fn files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, MissingInput> {
+    paths.iter().flat_map(|path| files_named_by(path)).collect()
+}
+
 /// Reads the file at `path`, or standard input for `-`, up to one byte more
 /// than [`MAX_FILE_BYTES`]: so an endless input (`yes | navsim check -`)
 /// stops there, and compiling reports it as too large.

@@ -6,7 +6,10 @@
 //! the summary. An output flag only a headless run writes (`--trajectory`,
 //! `--format`) implies `--headless`; `--every` and `--every-t` thin the
 //! trajectory and so need `--trajectory`. Exit codes: 0 converged, 1 invalid
-//! input, 2 usage or I/O error, 3 ran but did not converge.
+//! input, 2 usage or I/O error, 3 ran but did not converge. `--watch` runs
+//! again on every save (see [`watch`]) until Ctrl-C.
+
+mod watch;
 
 use std::fs::File;
 use std::io::{self, IsTerminal, Write};
@@ -51,6 +54,11 @@ pub(super) struct RunArgs {
     overrides: SetArgs,
     #[command(flatten)]
     law: LawArgs,
+    /// Run again on every save of FILE: the terminal view restarts (a
+    /// compile error shows over the last good run); headless prints one
+    /// summary per save. Ends with Ctrl-C.
+    #[arg(long)]
+    watch: bool,
 }
 
 /// `--every-t`: a positive, finite time.
@@ -110,13 +118,16 @@ pub(super) fn run(args: RunArgs) -> Exit {
         args.asks_for_headless_output(),
         io::stdout().is_terminal(),
     );
+    if args.watch {
+        return watch::run(&args, mode);
+    }
     // Compiled before the terminal view opens, so diagnostics print normally.
     let (name, mut laws, index, warnings) = match load(&args, mode) {
         Ok(loaded) => loaded,
         Err(exit) => return exit,
     };
     match mode {
-        Mode::Headless => headless_laws(&args, &laws.swap_remove(index)),
+        Mode::Headless => headless_laws(&args, &laws.swap_remove(index), false),
         Mode::Interactive => interactive(&name, laws, index, &warnings),
     }
 }
@@ -150,21 +161,26 @@ fn load(args: &RunArgs, mode: Mode) -> Result<Loaded, Exit> {
         eprintln!("navsim: {message}");
         Exit::Usage
     })?;
-    let mut under_each_law = Vec::new();
-    let mut warnings = None;
-    for options in args.law.each_options(&args.overrides)? {
-        let compiled = model::compile_with(&name, &bytes, &options).map_err(|diagnostics| {
+    let each_options = args.law.each_options(&args.overrides)?;
+    select(args, mode, name, &bytes, &each_options)
+}
+
+/// Compiles `bytes` under each of `each_options` (one per `--law`),
+/// printing the diagnostics, and selects the scenario.
+fn select(
+    args: &RunArgs,
+    mode: Mode,
+    name: String,
+    bytes: &[u8],
+    each_options: &[model::CompileOptions],
+) -> Result<Loaded, Exit> {
+    let (under_each_law, warnings) =
+        compile_laws(&name, bytes, each_options).map_err(|diagnostics| {
             model::eprint_diagnostics(&diagnostics);
             exit_for(&diagnostics)
         })?;
-        // A law changes nothing else: the file's warnings once.
-        if warnings.is_none() {
-            model::eprint_diagnostics(&compiled.warnings);
-            warnings = Some(compiled.warnings);
-        }
-        under_each_law.push(compiled.file.scenarios);
-    }
-    let (Some(warnings), Some(scenarios)) = (warnings, under_each_law.first()) else {
+    model::eprint_diagnostics(&warnings);
+    let Some(scenarios) = under_each_law.first() else {
         return Err(Exit::Usage);
     };
     let names: Vec<&str> = scenarios.iter().map(|s| s.name.as_str()).collect();
@@ -197,6 +213,27 @@ fn load(args: &RunArgs, mode: Mode) -> Result<Loaded, Exit> {
         }
     };
     Ok((name, by_scenario(under_each_law), index, warnings))
+}
+
+/// The scenarios of `bytes` under each of `each_options`, as `laws[l][k]`
+/// (scenario `k` under law `l`), and the file's warnings (a law changes
+/// nothing else: once); or the first diagnostics that stop it.
+fn compile_laws(
+    name: &str,
+    bytes: &[u8],
+    each_options: &[model::CompileOptions],
+) -> Result<(Vec<Vec<Scenario>>, model::Diagnostics), model::Diagnostics> {
+    let mut under_each_law = Vec::new();
+    let mut warnings = None;
+    for options in each_options {
+        let compiled = model::compile_with(name, bytes, options)?;
+        warnings.get_or_insert(compiled.warnings);
+        under_each_law.push(compiled.file.scenarios);
+    }
+    Ok((
+        under_each_law,
+        warnings.unwrap_or_else(|| model::Diagnostics::new(name, "".into(), Vec::new())),
+    ))
 }
 
 /// `laws[l][k]` (scenario `k` under law `l`) regrouped as `[k][l]`.
@@ -235,8 +272,10 @@ fn print_json(value: &impl serde::Serialize) {
 /// The headless run of one scenario under each law: one law as before;
 /// several print one summary each, in `--law` order (text: blocks apart by
 /// a blank line; JSON: one object per line), and exit with the worst status.
-fn headless_laws(args: &RunArgs, laws: &[Scenario]) -> Exit {
+/// A `stream` of summaries (`--watch`) prints even a lone JSON one on a line.
+fn headless_laws(args: &RunArgs, laws: &[Scenario], stream: bool) -> Exit {
     match laws {
+        [scenario] if stream => headless(args, scenario, Layout::Streamed),
         [scenario] => headless(args, scenario, Layout::Alone),
         _ if args.trajectory.is_some() => {
             eprintln!(
@@ -258,6 +297,8 @@ fn headless_laws(args: &RunArgs, laws: &[Scenario]) -> Exit {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Layout {
     Alone,
+    /// One of a stream, one per save (`--watch`).
+    Streamed,
     /// The `index`-th of several laws' summaries.
     Overlaid {
         index: usize,
@@ -327,11 +368,11 @@ fn headless(args: &RunArgs, scenario: &Scenario, layout: Layout) -> Exit {
     }
 }
 
-/// A lone summary pretty; one of several on a line of its own.
+/// A lone summary pretty; one of several, or of a stream, on a line of its own.
 fn json_of(summary: &Summary, layout: Layout) -> serde_json::Result<String> {
     match layout {
         Layout::Alone => serde_json::to_string_pretty(summary),
-        Layout::Overlaid { .. } => serde_json::to_string(summary),
+        Layout::Overlaid { .. } | Layout::Streamed => serde_json::to_string(summary),
     }
 }
 

@@ -46,7 +46,7 @@ pub use geometry::{ellipses_overlap, Ellipse};
 pub use law_spec::{parse_law, LAW_SOURCE_NAME};
 pub use lower::{MAX_LOOP_ITERATIONS, MAX_OBSTACLES, MAX_UNROLLED_ITEMS};
 pub use overrides::{CompileOptions, Override, OVERRIDES_SOURCE_NAME};
-pub use render::{eprint_diagnostics, render_plain};
+pub use render::{eprint_diagnostics, render_plain, render_unicode};
 pub use scenario::*;
 pub use sweep::MAX_SWEEP_INSTANCES;
 pub use validate::law_refused;

@@ -15,13 +15,19 @@ const WIDTH: usize = 100;
 /// Fixed-width (100 columns), ASCII, no colour, no hyperlinks: stable for
 /// snapshots, and what `check` prints when stderr is not a terminal.
 pub fn render_plain(diagnostics: &Diagnostics) -> String {
-    render(diagnostics, GraphicalTheme::none())
+    render(diagnostics, GraphicalTheme::none(), WIDTH)
 }
 
-fn render(diagnostics: &Diagnostics, theme: GraphicalTheme) -> String {
+/// As `check` prints on a terminal, wrapped to `width` columns, without
+/// colour: for a panel of the terminal view, which colours lines itself.
+pub fn render_unicode(diagnostics: &Diagnostics, width: usize) -> String {
+    render(diagnostics, GraphicalTheme::unicode_nocolor(), width)
+}
+
+fn render(diagnostics: &Diagnostics, theme: GraphicalTheme, width: usize) -> String {
     let mut out = String::new();
     let handler = GraphicalReportHandler::new_themed(theme)
-        .with_width(WIDTH)
+        .with_width(width)
         .with_links(false);
     let shown = Shown::new(diagnostics);
     if handler.render_report(&mut out, &shown).is_err() {
@@ -45,7 +51,7 @@ pub fn eprint_diagnostics(diagnostics: &Diagnostics) {
         } else {
             GraphicalTheme::unicode()
         };
-        render(diagnostics, theme)
+        render(diagnostics, theme, WIDTH)
     } else {
         render_plain(diagnostics)
     };

@@ -12,6 +12,7 @@ use super::playback::Playback;
 use super::theme::Theme;
 use super::trace::{Feed, Severity, Trace, TraceEnd};
 use super::warnings::CompileWarning;
+use super::watch::WatchState;
 
 /// What the UI is doing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -68,6 +69,8 @@ pub struct App {
     launcher: Launcher,
     /// The file's compile warnings (`w` shows them).
     warnings: Vec<CompileWarning>,
+    /// How the watched file stands (`--watch`); `None` when not watched.
+    watch: Option<WatchState>,
 }
 
 impl App {
@@ -107,6 +110,7 @@ impl App {
             theme,
             launcher,
             warnings: Vec::new(),
+            watch: None,
         };
         app.launch_current();
         app
@@ -120,6 +124,43 @@ impl App {
 
     pub fn warnings(&self) -> &[CompileWarning] {
         &self.warnings
+    }
+
+    pub fn watch(&self) -> Option<WatchState> {
+        self.watch
+    }
+
+    /// Says how the watched file stands, in the status bar.
+    pub fn set_watch(&mut self, state: WatchState) {
+        self.watch = Some(state);
+    }
+
+    /// The watched file compiled again: its scenarios (as for
+    /// [`App::with_laws`]; none is ignored) replace the old, each run
+    /// starting anew, the one shown picked by name (the first if it is
+    /// gone). Whether playback plays or pauses and the scale of `L(t)` stay.
+    pub fn reload(&mut self, laws: Vec<Vec<Scenario>>, warnings: Vec<CompileWarning>) {
+        let sessions: Vec<Session> = laws.into_iter().filter_map(Session::new).collect();
+        if sessions.is_empty() {
+            return;
+        }
+        let shown = &self.session().scenario.name;
+        self.current = sessions
+            .iter()
+            .position(|session| &session.scenario.name == shown)
+            .unwrap_or(0);
+        self.sessions = sessions;
+        self.warnings = warnings;
+        if let Mode::Warnings { resume_playing } = self.mode {
+            if self.warnings.is_empty() {
+                self.mode = if resume_playing {
+                    Mode::Playing
+                } else {
+                    Mode::Paused
+                };
+            }
+        }
+        self.launch_current();
     }
 
     pub fn mode(&self) -> Mode {

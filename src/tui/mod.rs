@@ -8,6 +8,7 @@
 //! times and get the same frame every time.
 
 mod app;
+mod errors;
 mod feed;
 mod help;
 mod keys;
@@ -23,11 +24,13 @@ mod terminal;
 mod theme;
 mod trace;
 mod warnings;
+mod watch;
 mod workspace;
 
 use std::io;
 
 pub use app::{App, Launcher, LawRun, Mode, Session};
+pub use errors::{ErrorPanel, ErrorPanelView, FileProblem};
 pub use feed::{engine_launcher, simulate_to_feed, EngineFeed};
 pub use keys::KEYS;
 pub use log::LogPanel;
@@ -37,10 +40,11 @@ pub use playback::{Playback, FRAMES_PER_SECOND, SPEEDS};
 pub use scale::{nice_step, tick_label, ticks, Viewport, DOTS_PER_CELL};
 pub use screen::{TooSmall, MIN_SIZE};
 pub use status::StatusBar;
-pub use terminal::{run_loop, Crossterm, EventSource, TerminalGuard};
+pub use terminal::{run_loop, Crossterm, EventSource, TerminalGuard, View};
 pub use theme::Theme;
 pub use trace::{Feed, Severity, Trace, TraceEnd, TraceEvent};
 pub use warnings::{CompileWarning, WarningsOverlay};
+pub use watch::{FileNews, WatchState, WatchedApp};
 pub use workspace::WorkspacePanel;
 
 use crate::model::{Diagnostics, Scenario};
@@ -66,6 +70,21 @@ pub fn run(
     let theme = Theme::from_env();
     let mut app = App::with_laws(file_label, laws, first, theme, engine_launcher())
         .with_warnings(CompileWarning::from_diagnostics(warnings));
+    let mut guard = TerminalGuard::enter()?;
+    run_loop(&mut guard.terminal, &mut app, &mut Crossterm::new())
+}
+
+/// Shows the watched file `file_label` in the terminal until the user
+/// quits: each of its compiles arrives as `news` (the first one too), and
+/// restarts the run or shows why there is none; `wanted` names the
+/// scenario to show first. The terminal is restored however this ends.
+pub fn run_watched(
+    file_label: &str,
+    wanted: Option<String>,
+    news: std::sync::mpsc::Receiver<FileNews>,
+) -> io::Result<()> {
+    let theme = Theme::from_env();
+    let mut app = WatchedApp::new(file_label, wanted, theme, engine_launcher(), news);
     let mut guard = TerminalGuard::enter()?;
     run_loop(&mut guard.terminal, &mut app, &mut Crossterm::new())
 }

@@ -55,6 +55,9 @@ impl StatusBar<'_> {
             (0, Span::raw(format!("×{}", session.playback.speed()))),
             (0, Span::raw(mode)),
         ];
+        if let Some(watch) = app.watch() {
+            parts.push((0, watch.span(theme)));
+        }
         let outcomes = self.outcomes();
         let warnings = app.warnings().len();
         let warning_style = theme.fg(theme.warning).add_modifier(Modifier::BOLD);

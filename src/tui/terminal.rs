@@ -8,6 +8,7 @@ use std::time::{Duration, Instant};
 
 use ratatui::backend::Backend;
 use ratatui::crossterm::event::{self, Event, KeyCode, KeyEvent, KeyModifiers};
+use ratatui::widgets::Widget;
 use ratatui::{DefaultTerminal, Terminal};
 
 use super::app::App;
@@ -79,20 +80,48 @@ impl EventSource for Crossterm {
     }
 }
 
+/// What the event loop drives: the view of a run ([`App`]) or of a
+/// watched file ([`super::WatchedApp`]).
+pub trait View {
+    /// Takes in what arrived from other threads since the last call.
+    fn pump(&mut self);
+    /// Moves the playback by `wall` of real time.
+    fn advance(&mut self, wall: Duration);
+    fn handle_key(&mut self, key: KeyEvent);
+    fn should_quit(&self) -> bool;
+}
+
+impl View for App {
+    fn pump(&mut self) {
+        App::pump(self);
+    }
+    fn advance(&mut self, wall: Duration) {
+        App::advance(self, wall);
+    }
+    fn handle_key(&mut self, key: KeyEvent) {
+        App::handle_key(self, key);
+    }
+    fn should_quit(&self) -> bool {
+        App::should_quit(self)
+    }
+}
+
 /// Draws and handles input at a steady frame rate until the app quits.
 ///
 /// Each frame takes in the simulation's news, draws the whole screen (ratatui
 /// sends only the cells that changed, so nothing flickers), then waits for
 /// keys until the next frame is due and advances the playback by the wall
 /// time that passed.
-pub fn run_loop<B>(
+pub fn run_loop<B, V>(
     terminal: &mut Terminal<B>,
-    app: &mut App,
+    app: &mut V,
     events: &mut impl EventSource,
 ) -> io::Result<()>
 where
     B: Backend,
     B::Error: Send + Sync + 'static,
+    V: View,
+    for<'a> &'a V: Widget,
 {
     let frame = Duration::from_secs(1) / FRAMES_PER_SECOND;
     let mut last = Instant::now();
