@@ -306,6 +306,9 @@ mod tests {
         ));
         let missing = PathBuf::from("/no/such/directory/a.nav");
         let error = FileWatcher::start(&[missing]).err().expect("an error");
-        assert!(error.to_string().contains("/no/such/directory/a.nav"), "{error}");
+        assert!(
+            error.to_string().contains("/no/such/directory/a.nav"),
+            "{error}"
+        );
     }
 }

@@ -1,5 +1,6 @@
 //! The terminal UI: scale mapping, key handling, layout, frames drawn into
-//! ratatui's `TestBackend`, and the real binary under tmux.
+//! ratatui's `TestBackend`, and the real binary under tmux; `--watch`, in
+//! the view and headless.
 
 #[path = "tui/support.rs"]
 mod support;
@@ -20,3 +21,7 @@ mod screen;
 mod tmux;
 #[path = "tui/warnings.rs"]
 mod warnings;
+#[path = "tui/watch.rs"]
+mod watch;
+#[path = "tui/watch_cli.rs"]
+mod watch_cli;

@@ -116,7 +116,10 @@ impl Widget for &ErrorPanelView<'_> {
             .map(|line| Line::styled(line.clone(), line_style(line, self.theme)))
             .collect();
         let title = format!(" ✗ {} does not compile ", self.file_label);
-        let title_style = self.theme.fg(self.theme.problem).add_modifier(Modifier::BOLD);
+        let title_style = self
+            .theme
+            .fg(self.theme.problem)
+            .add_modifier(Modifier::BOLD);
         let mut hint = String::from(" e hides");
         if lines.len() > shown {
             hint += &format!(
@@ -142,9 +145,9 @@ impl Widget for &ErrorPanelView<'_> {
 fn line_style(line: &str, theme: &Theme) -> Style {
     let text = line.trim_start();
     let headline = |color| theme.fg(color).add_modifier(Modifier::BOLD);
-    if text.starts_with('×') {
+    if text.starts_with('×') || text.starts_with("Error:") {
         headline(theme.problem)
-    } else if text.starts_with('⚠') {
+    } else if text.starts_with('⚠') || text.starts_with("Warning:") {
         headline(theme.warning)
     } else if text.starts_with("help:") {
         theme.fg(theme.accent)

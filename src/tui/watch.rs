@@ -250,7 +250,8 @@ impl WatchedApp {
     /// the missing note over an empty screen.
     fn render_no_run(&self, area: Rect, buf: &mut Buffer) {
         let theme = &self.theme;
-        let [_, status] = Layout::vertical([Constraint::Fill(1), Constraint::Length(2)]).areas(area);
+        let [_, status] =
+            Layout::vertical([Constraint::Fill(1), Constraint::Length(2)]).areas(area);
         let state = Line::from(vec![
             Span::raw(" "),
             Span::styled(self.file_label.clone(), theme.strong()),

@@ -2,9 +2,7 @@
 //! playback times.
 
 use navsim::model::{Robot, Vec2};
-use navsim::tui::{
-    App, LogPanel, LyapunovPanel, StatusBar, Theme, Trace, WorkspacePanel, MIN_SIZE,
-};
+use navsim::tui::{LogPanel, LyapunovPanel, StatusBar, Theme, Trace, WorkspacePanel, MIN_SIZE};
 use ratatui::backend::TestBackend;
 use ratatui::buffer::Buffer;
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
@@ -14,7 +12,11 @@ use ratatui::Terminal;
 
 use crate::support::{circle, engine_app, example, point_mass, rows, snapshot, two_scenario_app};
 
-pub(crate) fn frame(app: &App, width: u16, height: u16) -> String {
+/// The screen of `app`: an `App`, or any view drawn the same way.
+pub(crate) fn frame<V>(app: &V, width: u16, height: u16) -> String
+where
+    for<'a> &'a V: Widget,
+{
     let mut terminal = Terminal::new(TestBackend::new(width, height)).expect("test backend");
     terminal
         .draw(|f| f.render_widget(app, f.area()))

@@ -207,3 +207,28 @@ pub(crate) fn example(file: &str) -> Vec<Scenario> {
         Err(diagnostics) => panic!("{file} compiles: {diagnostics:?}"),
     }
 }
+
+/// A small file for `--watch` tests: one scenario `name`, a point mass
+/// past one pillar, quick to run even in a debug build.
+pub(crate) fn watched_source(name: &str) -> String {
+    format!(
+        "scenario \"{name}\" {{
+  workspace {{ min = (0, 0)  max = (12, 6) }}
+  robot point_mass {{ start = (1, 3)  speed = 1 }}
+  target {{ center = (11, 3)  radius = 0.2 }}
+  d_max = 1
+  ellipse \"pillar\" {{ center = (6, 3.4)  axes = (1, 1) }}
+  solver rk4 {{ dt = 0.01  t_max = 100 }}
+}}
+"
+    )
+}
+
+/// A file for `--watch` tests that does not compile: the target's radius
+/// is negative.
+pub(crate) const BROKEN_SOURCE: &str = "scenario \"broken\" {
+  robot point_mass { start = (1, 3)  speed = 1 }
+  target { center = (11, 3)  radius = -1 }
+  d_max = 1
+}
+";

@@ -303,3 +303,49 @@ fn several_laws_are_overlaid_and_named_in_the_status_bar() {
     tmux.send(&["q"]);
     tmux.assert_exits_with(0, "q quits");
 }
+
+/// `navsim run FILE --watch`: a bad save shows the diagnostics over the
+/// last good run, and an editor's atomic save (a temporary file renamed
+/// over the file) restarts the run with the new scenario, its name in the
+/// workspace title and the status bar.
+#[test]
+fn watch_restarts_on_a_save_and_shows_a_bad_one_over_the_run() {
+    use crate::support::{watched_source, BROKEN_SOURCE};
+    let dir = tempfile::tempdir().expect("temp dir");
+    let file = dir.path().join("watched.nav");
+    std::fs::write(&file, watched_source("before")).expect("write");
+    let command = format!(
+        "{} run {} --watch",
+        env!("CARGO_BIN_EXE_navsim"),
+        file.display()
+    );
+    let Some(tmux) = Tmux::start("watch", &command) else {
+        return;
+    };
+    let first = |s: &str| s.contains("Workspace · before") && s.contains("◉ watching");
+    let screen = tmux.wait_for(30, first);
+    assert!(first(&screen), "the first run, watched:\n{screen}");
+
+    std::fs::write(&file, BROKEN_SOURCE).expect("write");
+    let failed = |s: &str| s.contains("does not compile") && s.contains("✗ compile error");
+    let screen = tmux.wait_for(30, failed);
+    assert!(failed(&screen), "the diagnostics panel:\n{screen}");
+    assert!(
+        screen.contains("radius") && screen.contains("Workspace · before"),
+        "the diagnostic over the last good run:\n{screen}"
+    );
+
+    let temporary = dir.path().join(".watched.nav.swp");
+    std::fs::write(&temporary, watched_source("after")).expect("write");
+    std::fs::rename(&temporary, &file).expect("rename");
+    let restarted = |s: &str| {
+        s.contains("Workspace · after") && s.contains("◉ watching") && !s.contains("does not")
+    };
+    let screen = tmux.wait_for(30, restarted);
+    assert!(
+        restarted(&screen),
+        "the new run after the atomic save:\n{screen}"
+    );
+    tmux.send(&["q"]);
+    tmux.assert_exits_with(0, "q quits");
+}

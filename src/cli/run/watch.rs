@@ -43,10 +43,7 @@ fn headless(
     now: Vec<Change>,
 ) -> Exit {
     let interrupt = super::super::batch::catch_interrupt("navsim run", "Ctrl-C ends it at once");
-    eprintln!(
-        "navsim: watching {} (Ctrl-C ends)",
-        args.file.display()
-    );
+    eprintln!("navsim: watching {} (Ctrl-C ends)", args.file.display());
     let mut summaries = 0;
     let mut changes = now;
     loop {
@@ -143,8 +140,8 @@ fn news_of(label: &str, change: Change, each_options: &[CompileOptions]) -> File
             Err(diagnostics) => FileNews::Failed(FileProblem::Diagnostics(diagnostics)),
         },
         FileState::Missing => FileNews::Missing,
-        FileState::Unreadable(error) => {
-            FileNews::Failed(FileProblem::Message(format!("cannot read {label}: {error}")))
-        }
+        FileState::Unreadable(error) => FileNews::Failed(FileProblem::Message(format!(
+            "cannot read {label}: {error}"
+        ))),
     }
 }
