@@ -121,7 +121,11 @@ impl WatchedApp {
                 self.errors = None;
             }
             FileNews::Failed(problem) => self.fail(problem),
-            FileNews::Missing => self.state = WatchState::Missing,
+            // What it held before is no longer the news.
+            FileNews::Missing => {
+                self.state = WatchState::Missing;
+                self.errors = None;
+            }
         }
         if let Some(app) = &mut self.app {
             app.set_watch(self.state);

@@ -141,6 +141,7 @@ fn a_reload_keeps_the_scenario_shown_by_name_and_the_playback_mode() {
 fn a_missing_file_is_said_over_the_run_and_its_return_runs_again() {
     let (mut app, sender) = watched(None);
     send(&mut app, &sender, compiled(&watched_source("first")));
+    send(&mut app, &sender, compiled(BROKEN_SOURCE));
     send(&mut app, &sender, FileNews::Missing);
     let screen = frame(&app, 100, 30);
     assert!(
@@ -148,6 +149,12 @@ fn a_missing_file_is_said_over_the_run_and_its_return_runs_again() {
             && screen.contains("? file missing"),
         "{screen}"
     );
+    assert!(
+        !screen.contains("does not compile") && screen.contains("Workspace · first"),
+        "the missing file's old errors are gone, its last run stays:
+{screen}"
+    );
+    snapshot("watch_missing_100x30", &screen);
     send(&mut app, &sender, compiled(&watched_source("back")));
     assert_eq!(app.state(), WatchState::Watching);
     assert_eq!(shown(&app).name, "back");
