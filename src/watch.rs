@@ -248,16 +248,22 @@ mod tests {
         Vec::new()
     }
 
+    /// A directory with `a.nav` holding `text`, watched; its state now.
+    fn watched(text: &str) -> (tempfile::TempDir, PathBuf, FileWatcher, Vec<Change>) {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let file = dir.path().join("a.nav");
+        std::fs::write(&file, text).expect("write");
+        let (watcher, now) = FileWatcher::start(std::slice::from_ref(&file)).expect("watch");
+        (dir, file, watcher, now)
+    }
+
     fn states(changes: &[Change]) -> Vec<FileState> {
         changes.iter().map(|change| change.state.clone()).collect()
     }
 
     #[test]
     fn an_edit_in_place_a_rename_over_and_a_deletion_are_followed() {
-        let dir = tempfile::tempdir().expect("temp dir");
-        let file = dir.path().join("a.nav");
-        std::fs::write(&file, "one").expect("write");
-        let (mut watcher, now) = FileWatcher::start(std::slice::from_ref(&file)).expect("watch");
+        let (dir, file, mut watcher, now) = watched("one");
         assert_eq!(states(&now), [FileState::Contents(b"one".to_vec())]);
 
         std::fs::write(&file, "two").expect("write");
@@ -286,10 +292,7 @@ mod tests {
 
     #[test]
     fn a_save_that_changes_nothing_and_a_neighbour_are_not_changes() {
-        let dir = tempfile::tempdir().expect("temp dir");
-        let file = dir.path().join("a.nav");
-        std::fs::write(&file, "same").expect("write");
-        let (mut watcher, _) = FileWatcher::start(std::slice::from_ref(&file)).expect("watch");
+        let (dir, file, mut watcher, _) = watched("same");
         std::fs::write(&file, "same").expect("write");
         std::fs::write(dir.path().join("b.nav"), "other").expect("write");
         // Then a real change, so the test waits for the watcher, not a clock.

@@ -4,7 +4,7 @@
 //! generous deadline, so a loaded machine is slow, never a failure.
 
 use std::io::{BufRead, BufReader, Read};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::sync::{Arc, Mutex};
 use std::thread::sleep;
@@ -125,13 +125,22 @@ fn scenarios_of(lines: &[String]) -> Vec<String> {
         .collect()
 }
 
-#[test]
-fn headless_watch_prints_a_summary_per_save_and_diagnostics_for_a_bad_one() {
+/// `navsim run FILE --headless --watch` and `more` arguments on a new file
+/// holding scenario `one`; the directory and the file too.
+fn run_watching(more: &[&str]) -> (tempfile::TempDir, PathBuf, Watching) {
     let dir = tempfile::tempdir().expect("temp dir");
     let file = dir.path().join("watched.nav");
     std::fs::write(&file, watched_source("one")).expect("write");
     let path = file.to_str().expect("a UTF-8 path");
-    let navsim = Watching::start(&["run", path, "--headless", "--watch", "--format", "json"]);
+    let mut args = vec!["run", path, "--headless", "--watch"];
+    args.extend(more);
+    let navsim = Watching::start(&args);
+    (dir, file, navsim)
+}
+
+#[test]
+fn headless_watch_prints_a_summary_per_save_and_diagnostics_for_a_bad_one() {
+    let (_dir, file, navsim) = run_watching(&["--format", "json"]);
     navsim.stdout_until("the first run's summary", |lines| lines.len() == 1);
 
     std::fs::write(&file, BROKEN_SOURCE).expect("write");
@@ -156,11 +165,7 @@ fn headless_watch_prints_a_summary_per_save_and_diagnostics_for_a_bad_one() {
 
 #[test]
 fn headless_watch_text_summaries_stand_apart() {
-    let dir = tempfile::tempdir().expect("temp dir");
-    let file = dir.path().join("watched.nav");
-    std::fs::write(&file, watched_source("one")).expect("write");
-    let path = file.to_str().expect("a UTF-8 path");
-    let navsim = Watching::start(&["run", path, "--headless", "--watch"]);
+    let (_dir, file, navsim) = run_watching(&[]);
     let scenario_lines = |lines: &[String]| {
         lines
             .iter()
