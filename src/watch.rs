@@ -290,6 +290,21 @@ mod tests {
         );
     }
 
+    /// vim's default save: the file renamed to a backup, a new one written.
+    #[test]
+    fn a_backup_rename_and_a_new_file_are_followed() {
+        let (dir, file, mut watcher, _) = watched("one");
+        std::fs::rename(&file, dir.path().join("a.nav~")).expect("rename");
+        std::fs::write(&file, "two").expect("write");
+        // One burst or two (missing, then back): it ends with the new text.
+        let mut seen = states(&next_changes(&mut watcher, 30));
+        if seen == [FileState::Missing] {
+            seen.extend(states(&next_changes(&mut watcher, 30)));
+        }
+        assert_eq!(seen.last(), Some(&FileState::Contents(b"two".to_vec())));
+        assert!(seen.len() <= 2, "{seen:?}");
+    }
+
     #[test]
     fn a_save_that_changes_nothing_and_a_neighbour_are_not_changes() {
         let (dir, file, mut watcher, _) = watched("same");
