@@ -147,6 +147,16 @@ pub trait System {
     /// The vector field and its details, once per step.
     fn evaluate(&self, y: &Self::State) -> Evaluation<Self::State>;
 
+    /// Whether an integrator's step from `from` to `to`, `h` long, keeps
+    /// what the law promises in continuous time, to the margin the law
+    /// states (the CBF filter's barriers, [`laws::cbf::Cbf::keeps_barriers`]);
+    /// rk4 re-does a step that does not in halves. The default, for laws
+    /// that promise nothing a step can check, accepts every step.
+    #[inline(always)]
+    fn keeps_promise(&self, _from: &Self::State, _to: &Self::State, _h: f64) -> bool {
+        true
+    }
+
     /// Every obstacle, artificial ones included, for event scans.
     fn obstacles(&self) -> Vec<ObstacleId>;
 

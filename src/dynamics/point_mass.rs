@@ -219,6 +219,14 @@ impl System for PointMassSystem {
         }
     }
 
+    #[inline(always)]
+    fn keeps_promise(&self, from: &Vec2, to: &Vec2, h: f64) -> bool {
+        match &self.other_law {
+            Some(OtherLaw::Cbf(cbf)) => cbf.keeps_barriers(self.field.shapes(), *from, *to, h),
+            _ => true,
+        }
+    }
+
     fn obstacles(&self) -> Vec<ObstacleId> {
         (0..self.field.len()).map(ObstacleId::Ellipse).collect()
     }

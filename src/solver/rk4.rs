@@ -3,10 +3,23 @@
 //!
 //! Times are `t_n = n · dt` (not accumulated sums), and the run ends at the
 //! first `n` with `n · dt ≥ t_max`.
+//!
+//! A step whose end breaks what the law promises in continuous time
+//! ([`System::keeps_promise`]: the CBF filter's barriers) is re-done as two
+//! half steps, each halved again while it still breaks it, at most
+//! [`MAX_HALVINGS`] times; the output grid stays `n · dt`. Under the other
+//! laws every step is kept as it is.
 
 use super::integrator::{Advance, Integrator};
 use super::summary::Stats;
 use crate::dynamics::{ObstacleId, System};
+
+/// How often a step that breaks the law's promise may be halved: sub-steps
+/// of `dt / 256` cut rk4's `O(h⁵)` truncation error per unit of time by
+/// `256⁴ ≈ 4·10⁹`. A step still breaking it then is kept: its error is not
+/// truncation error (a filter that broke its own constraints), so the run
+/// reports what it does.
+pub(crate) const MAX_HALVINGS: u32 = 8;
 
 #[derive(Debug, Clone)]
 pub(crate) struct Rk4<St> {
@@ -16,6 +29,9 @@ pub(crate) struct Rk4<St> {
     n_last: u64,
     /// The start `y_n` and slope `k1 = f(y_n)` of the current step.
     start: Option<(St, St)>,
+    /// When the current step was re-done in sub-steps: each one's offset
+    /// into the step, start and slope, in time order; empty otherwise.
+    pieces: Vec<(f64, St, St)>,
 }
 
 /// The number of steps to reach `t_end`: the first `n` with `n · dt ≥ t_end`,
@@ -31,6 +47,7 @@ impl<St> Rk4<St> {
             n: 0,
             n_last: last_step(dt, t_end),
             start: None,
+            pieces: Vec::new(),
         }
     }
 }
@@ -45,6 +62,62 @@ impl<St: crate::dynamics::State> Rk4<St> {
         let k3 = sys.rate(&(*y + k2 * half))?;
         let k4 = sys.rate(&(*y + k3 * h))?;
         Ok(*y + (*k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0))
+    }
+
+    /// The step of size `h` from `y`, re-done in halves when its end breaks
+    /// the law's promise (see the module's doc).
+    fn kept_step<Sys: System<State = St>>(
+        &mut self,
+        sys: &Sys,
+        y: &St,
+        k1: &St,
+        h: f64,
+        stats: &mut Stats,
+    ) -> Result<St, ObstacleId> {
+        self.pieces.clear();
+        stats.evaluations += 3;
+        let next = Self::step(sys, y, k1, h)?;
+        if sys.keeps_promise(y, &next, h) {
+            return Ok(next);
+        }
+        self.halves(sys, (*y, *k1), 0.0, h, 1, stats)
+    }
+
+    /// The sub-step of size `h` at `offset` into the step from `start`, as
+    /// two halves, each halved again (to `depth` [`MAX_HALVINGS`]) while it
+    /// breaks the law's promise; the sub-steps kept go to `pieces`.
+    fn halves<Sys: System<State = St>>(
+        &mut self,
+        sys: &Sys,
+        start: (St, St),
+        offset: f64,
+        h: f64,
+        depth: u32,
+        stats: &mut Stats,
+    ) -> Result<St, ObstacleId> {
+        let half = 0.5 * h;
+        let middle = self.sub_step(sys, start, offset, half, depth, stats)?;
+        stats.evaluations += 1;
+        let slope = sys.rate(&middle)?;
+        self.sub_step(sys, (middle, slope), offset + half, half, depth, stats)
+    }
+
+    fn sub_step<Sys: System<State = St>>(
+        &mut self,
+        sys: &Sys,
+        (y, k1): (St, St),
+        offset: f64,
+        h: f64,
+        depth: u32,
+        stats: &mut Stats,
+    ) -> Result<St, ObstacleId> {
+        stats.evaluations += 3;
+        let end = Self::step(sys, &y, &k1, h)?;
+        if depth >= MAX_HALVINGS || sys.keeps_promise(&y, &end, h) {
+            self.pieces.push((offset, y, k1));
+            return Ok(end);
+        }
+        self.halves(sys, (y, k1), offset, h, depth + 1, stats)
     }
 }
 
@@ -61,8 +134,7 @@ impl<Sys: System> Integrator<Sys> for Rk4<Sys::State> {
     ) -> Advance<Sys::State> {
         let h = self.dt;
         self.start = Some((*y, eval.rate));
-        stats.evaluations += 3;
-        let next = match Self::step(sys, y, &eval.rate, h) {
+        let next = match self.kept_step(sys, y, &eval.rate, h, stats) {
             Ok(next) => next,
             Err(obstacle) => return Advance::Blocked { h, obstacle },
         };
@@ -91,6 +163,11 @@ impl<Sys: System> Integrator<Sys> for Rk4<Sys::State> {
             unreachable!("state_within is only called after advance");
         };
         stats.evaluations += 3;
-        Self::step(sys, y, k1, tau)
+        // Within a step re-done in sub-steps, from the start of the one
+        // holding `tau`, so the dense output follows the kept trajectory.
+        match self.pieces.iter().rev().find(|(offset, ..)| *offset <= tau) {
+            Some((offset, y, k1)) => Self::step(sys, y, k1, tau - offset),
+            None => Self::step(sys, y, k1, tau),
+        }
     }
 }

@@ -19,6 +19,21 @@
 //! one costs the solver a single dot product, about what a test proving it
 //! inactive would.
 //!
+//! **Steps that keep the barrier.** The filter's promise integrates to
+//! `R_l(t + h) ≥ e^{−γh} R_l(t)` over any interval (the comparison lemma
+//! applied to `dR_l/dt ≥ −γ R_l`, whatever the active set), the integrated
+//! form of the discrete-time barrier condition of A. Agrawal, K. Sreenath,
+//! "Discrete control barrier functions for safety-critical control of
+//! discrete systems", RSS 2017. A step of the integrator is checked against
+//! it for the barrier shifted by [`STEP_MARGIN`] ([`Cbf::keeps_barriers`]):
+//! rk4 re-does a step that breaks it in halves. Where it holds at every step
+//! end, induction gives `R_l + B ≥ e^{−γt} (R_l(0) + B) > 0`, so no step end
+//! is deeper than `B`, a tenth of the collision depth. What breaks it is rk4's
+//! own truncation error, `O(h⁵)` per step, whose constant grows with the
+//! fourth power of the boundary's curvature: sliding round the tip of a
+//! slender ellipse it reaches 1e-10 per step of 0.01, while the exact flow's
+//! pull back, `γ h |R_l|`, is only 1e-11 at `R_l = −1e-9` (docs/laws.md).
+//!
 //! Known failures: the filter stalls at equilibria on obstacle boundaries
 //! where `u_nom` is normal to the boundary (M. F. Reis, A. P. Aguiar,
 //! P. Tabuada, "Control barrier function-based quadratic programs introduce
@@ -28,8 +43,14 @@
 
 use super::qp::{self, HalfPlane};
 use super::Steering;
+use crate::dynamics::point_mass::CBF_COLLISION_DEPTH;
 use crate::dynamics::EllipseShape;
 use crate::model::Vec2;
+
+/// The shift `B` of the barriers a step is checked against: a step end may
+/// lie `B` inside an obstacle (rk4's error, kept this small), a tenth of
+/// the depth the collision rule allows.
+pub const STEP_MARGIN: f64 = CBF_COLLISION_DEPTH / 10.0;
 
 /// `law cbf { gamma = … }`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -51,6 +72,19 @@ impl Cbf {
         }
     }
 
+    /// Whether a step from `from` to `to`, `h` long, keeps every shifted
+    /// barrier: `R_l(to) + B ≥ e^{−γh} (R_l(from) + B)`, which the exact flow
+    /// keeps with room `(1 − e^{−γh}) B` to spare (see the module's doc), to
+    /// within the rounding of the two `R_l`.
+    pub fn keeps_barriers(&self, obstacles: &[EllipseShape], from: Vec2, to: Vec2, h: f64) -> bool {
+        let decay = (-self.gamma * h).exp();
+        obstacles.iter().all(|shape| {
+            let (before, after) = (shape.body_value(from), shape.body_value(to));
+            let deficit = decay * (before + STEP_MARGIN) - (after + STEP_MARGIN);
+            deficit <= 0.0 || deficit <= rounding_of_values(shape, from, to, before, after)
+        })
+    }
+
     /// The constraint of obstacle `l`, `∇R_l(x) · u ≥ −γ R_l(x)`.
     pub fn barrier(&self, shape: &EllipseShape, x: Vec2) -> HalfPlane {
         HalfPlane {
@@ -58,6 +92,19 @@ impl Cbf {
             bound: -self.gamma * shape.body_value(x),
         }
     }
+}
+
+/// A bound on the rounding of `R_l(from)` and `R_l(to)`: that of the
+/// quadratic form's terms (each about `1 + |R_l|`), and that of the offsets
+/// from the centre, which the state's own rounding (relative to its size)
+/// carries into `R_l` through `∇R_l`.
+fn rounding_of_values(shape: &EllipseShape, from: Vec2, to: Vec2, before: f64, after: f64) -> f64 {
+    let offsets = from.amax().max(to.amax()) + shape.center.amax();
+    let slope = shape
+        .body_gradient(from)
+        .lp_norm(1)
+        .max(shape.body_gradient(to).lp_norm(1));
+    4.0 * f64::EPSILON * (2.0 + before.abs() + after.abs() + 2.0 * slope * offsets)
 }
 
 #[cfg(test)]
