@@ -117,6 +117,9 @@ mod law;
 #[path = "engine/laws.rs"]
 mod laws;
 
+#[path = "engine/cbf.rs"]
+mod cbf;
+
 #[path = "engine/runs.rs"]
 mod runs;
 

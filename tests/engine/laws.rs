@@ -4,6 +4,12 @@
 //! angle), its own QP (every edge foot and vertex, the nearest feasible one)
 //! — integrated by a plain rk4 at `dt = 0.01` and compared with the
 //! solver's samples to 1e-6.
+//!
+//! The reference keeps every step whole. The engine re-does a CBF step that
+//! breaks the integrated barrier condition in halves (`solver/rk4.rs`: 152
+//! steps on the diagonal field, at speed 4; none on the rotated one), which
+//! moves its trajectory by rk4's truncation error only, far below 1e-6: so
+//! the comparison also bounds what the sub-steps change.
 
 use navsim::model::{Law, Obstacle, Robot, Scenario, Turn, Vec2};
 use navsim::solver::{simulate, Recorder};

@@ -74,14 +74,17 @@ impl Cbf {
 
     /// Whether a step from `from` to `to`, `h` long, keeps every shifted
     /// barrier: `R_l(to) + B ≥ e^{−γh} (R_l(from) + B)`, which the exact flow
-    /// keeps with room `(1 − e^{−γh}) B` to spare (see the module's doc), to
-    /// within the rounding of the two `R_l`.
+    /// keeps with room `(1 − e^{−γh}) B` to spare (see the module's doc).
+    /// No allowance for rounding: one that let every step end fall short
+    /// by `a` would let the bound on the depth grow to `B + a / (1 − e^{−γh})`
+    /// (measured: rk4's error used all of it). The rounding of `R_l`, about
+    /// 1e-15, is below the room down to sub-steps with `γh ≈ 1e-5`; a
+    /// shorter one that rounding alone fails is halved to rk4's cap and kept.
     pub fn keeps_barriers(&self, obstacles: &[EllipseShape], from: Vec2, to: Vec2, h: f64) -> bool {
         let decay = (-self.gamma * h).exp();
         obstacles.iter().all(|shape| {
             let (before, after) = (shape.body_value(from), shape.body_value(to));
-            let deficit = decay * (before + STEP_MARGIN) - (after + STEP_MARGIN);
-            deficit <= 0.0 || deficit <= rounding_of_values(shape, from, to, before, after)
+            after + STEP_MARGIN >= decay * (before + STEP_MARGIN)
         })
     }
 
@@ -92,19 +95,6 @@ impl Cbf {
             bound: -self.gamma * shape.body_value(x),
         }
     }
-}
-
-/// A bound on the rounding of `R_l(from)` and `R_l(to)`: that of the
-/// quadratic form's terms (each about `1 + |R_l|`), and that of the offsets
-/// from the centre, which the state's own rounding (relative to its size)
-/// carries into `R_l` through `∇R_l`.
-fn rounding_of_values(shape: &EllipseShape, from: Vec2, to: Vec2, before: f64, after: f64) -> f64 {
-    let offsets = from.amax().max(to.amax()) + shape.center.amax();
-    let slope = shape
-        .body_gradient(from)
-        .lp_norm(1)
-        .max(shape.body_gradient(to).lp_norm(1));
-    4.0 * f64::EPSILON * (2.0 + before.abs() + after.abs() + 2.0 * slope * offsets)
 }
 
 #[cfg(test)]
@@ -121,6 +111,34 @@ mod tests {
     fn relative_slack(h: &HalfPlane, u: Vec2, nominal: Vec2) -> f64 {
         (h.normal.dot(&u) - h.bound)
             / (h.bound.abs() + h.normal.norm() * (u.norm() + nominal.norm()))
+    }
+
+    /// A point on the unit circle's x-axis where `R = x² − 1 = r`.
+    fn at_depth(r: f64) -> Vec2 {
+        Vec2::new((1.0 + r).sqrt(), 0.0)
+    }
+
+    /// From the boundary, a step of 0.01 may end at most `(1 − e^{−γh}) B`
+    /// inside (about 1e-12): the room the exact flow leaves.
+    #[test]
+    fn a_step_from_the_boundary_may_end_only_the_margins_room_inside() {
+        let circle = [ellipse((0.0, 0.0), (1.0, 1.0), 0.0, 1.0)];
+        let h = 0.01;
+        let room = (1.0 - (-CBF.gamma * h).exp()) * STEP_MARGIN;
+        let keeps = |r: f64| CBF.keeps_barriers(&circle, at_depth(0.0), at_depth(r), h);
+        assert!(keeps(0.0) && keeps(-0.5 * room));
+        assert!(!keeps(-2.0 * room));
+    }
+
+    /// Outside, `R` may fall no faster than `e^{−γh}` (plus the room).
+    #[test]
+    fn a_step_outside_may_not_shrink_the_barrier_faster_than_it_decays() {
+        let circle = [ellipse((0.0, 0.0), (1.0, 1.0), 0.0, 1.0)];
+        let h = 0.01;
+        let decayed = (-CBF.gamma * h).exp();
+        let keeps = |r: f64| CBF.keeps_barriers(&circle, at_depth(1.0), at_depth(r), h);
+        assert!(keeps(decayed + 1e-9));
+        assert!(!keeps(decayed - 1e-9));
     }
 
     #[test]

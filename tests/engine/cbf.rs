@@ -1,0 +1,69 @@
+//! The CBF filter's step ends keep its barriers (issue 11): rk4 re-does a
+//! step that breaks `R_l + B ≥ e^{−γh} (R_l + B)` in halves, so no step end
+//! lies deeper than `B` inside an obstacle. The two fields are contacts
+//! measured before it did (see each file's header): sliding round the tip of
+//! a slender ellipse, rk4's truncation error took `R_l` past −1e-9.
+
+use navsim::dynamics::laws::cbf::STEP_MARGIN;
+use navsim::model::{compile, Scenario};
+use navsim::solver::{simulate, EventKind, Recorder, Summary};
+
+fn fixture(name: &str) -> Scenario {
+    let path = format!("tests/fixtures/cbf/{name}.nav");
+    let text = std::fs::read(&path).unwrap();
+    compile(&path, &text).unwrap().file.scenarios.remove(0)
+}
+
+/// Runs the field and checks what the sub-steps promise: it converges,
+/// slides along an obstacle (its closest approach is within 1e-9 of it),
+/// and every step end is outside or at most `B` (plus rounding) inside,
+/// on the unchanged grid `n · dt`.
+fn assert_rounds_the_tip(name: &str, dt: f64) -> Summary {
+    let scenario = fixture(name);
+    let mut recorder = Recorder::default();
+    let summary = simulate(&scenario, &mut recorder);
+    assert!(
+        summary.outcome.is_converged(),
+        "{name}: {:?}",
+        summary.outcome
+    );
+    let closest = summary.clearance.as_ref().unwrap();
+    assert!(
+        closest.min_r < 1e-9,
+        "{name}: never slid along a boundary: {closest:?}"
+    );
+    let deepest = recorder
+        .samples
+        .iter()
+        .map(|s| s.min_r)
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        deepest >= -STEP_MARGIN - 1e-13,
+        "{name}: a step end at R = {deepest:e}"
+    );
+    let collided = recorder
+        .events
+        .iter()
+        .any(|e| matches!(e.kind, EventKind::Collision { .. }));
+    assert!(!collided, "{name}");
+    let (last, grid) = recorder.samples.split_last().unwrap();
+    for (n, sample) in grid.iter().enumerate() {
+        assert_eq!(sample.t, n as f64 * dt, "{name}: sample {n} off the grid");
+    }
+    assert_eq!(last.t, summary.final_time);
+    summary
+}
+
+#[test]
+fn gen_0316_rounds_the_slender_tip_without_contact() {
+    let summary = assert_rounds_the_tip("slender_tip", 0.01);
+    let closest = summary.clearance.unwrap();
+    assert_eq!(closest.obstacle.index, Some(1));
+}
+
+#[test]
+fn at_gamma_4_gen_0217_rounds_the_slender_tip_without_contact() {
+    let summary = assert_rounds_the_tip("gamma_4", 0.01);
+    let closest = summary.clearance.unwrap();
+    assert_eq!(closest.obstacle.index, Some(7));
+}
