@@ -2,7 +2,7 @@
 //! compile a file.
 
 use super::Exit;
-use crate::model::{self, CompileOptions, Diagnostics};
+use crate::model::{self, CompileOptions, Diagnostics, Law};
 use crate::tui::Theme;
 
 #[derive(Debug, Clone, Default, clap::Args)]
@@ -65,7 +65,31 @@ impl LawArgs {
             .iter()
             .map(|law| with_law(sets.clone(), law))
             .collect();
-        each.into_iter().collect()
+        let each = each.into_iter().collect::<Result<Vec<_>, Exit>>()?;
+        self.refuse_the_same_law_twice()?;
+        Ok(each)
+    }
+
+    /// Two `--law` naming one law (`cbf` and `'cbf { gamma = 1 }'`) would
+    /// run and draw it twice: a usage error, as in `compare`. Called once
+    /// every spec is known to be a law.
+    fn refuse_the_same_law_twice(&self) -> Result<(), Exit> {
+        let laws: Vec<Law> = self
+            .laws
+            .iter()
+            .filter_map(|spec| model::parse_law(spec).ok())
+            .collect();
+        match laws
+            .iter()
+            .enumerate()
+            .find(|(i, law)| laws[..*i].contains(law))
+        {
+            Some((_, law)) => {
+                eprintln!("navsim: --law {law} is given twice");
+                Err(Exit::Usage)
+            }
+            None => Ok(()),
+        }
     }
 }
 

@@ -17,11 +17,16 @@ pub const LAW_SOURCE_NAME: &str = "--law";
 pub fn parse_law(spec: &str) -> Result<Law, Diagnostics> {
     let fail = |items: Vec<Diagnostic>| Diagnostics::new(LAW_SOURCE_NAME, Arc::from(spec), items);
     if spec.trim().is_empty() {
-        let span = Span::new(0, spec.len());
-        return Err(fail(vec![diagnostics::empty_law_spec(
-            span,
-            &schema::variants("law"),
-        )]));
+        // An empty text has no line to show: the spec is shown quoted, as
+        // it was typed.
+        let quoted = format!("'{spec}'");
+        let span = Span::new(0, quoted.len());
+        let missing = diagnostics::empty_law_spec(span, &schema::variants("law"));
+        return Err(Diagnostics::new(
+            LAW_SOURCE_NAME,
+            Arc::from(quoted),
+            vec![missing],
+        ));
     }
     let parsed = syntax::parse_variant_spec(spec)
         .map_err(|error| fail(vec![super::syntax_diagnostic(&error, error.span)]))?;

@@ -185,6 +185,29 @@ fn an_rp_arm_under_another_law_is_an_unsupported_row() {
     assert!(table.contains("cbf: 1 scenario not run"), "{table}");
 }
 
+/// `run` and `plot` refuse one law given twice as `compare` does (it would
+/// be run and drawn twice), before anything runs.
+#[test]
+fn run_and_plot_refuse_the_same_law_twice_as_compare_does() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let fig1 = crate_dir().join("examples/fig1.nav");
+    let fig1 = fig1.to_str().expect("a UTF-8 path");
+    let twice = ["--law", "cbf", "--law", "cbf { gamma = 1 }"];
+    for command in [
+        vec!["run", fig1, "--headless"],
+        vec!["plot", fig1, "-o", "laws.svg"],
+    ] {
+        let output = navsim(dir.path(), &[command.as_slice(), &twice].concat());
+        assert_eq!(output.status.code(), Some(2), "{command:?}");
+        assert!(
+            stderr(&output).contains("--law cbf is given twice"),
+            "{}",
+            stderr(&output)
+        );
+        assert!(!dir.path().join("laws.svg").exists());
+    }
+}
+
 /// Bad and repeated laws are usage errors before anything runs.
 #[test]
 fn a_bad_or_repeated_law_is_a_usage_error() {
