@@ -13,7 +13,7 @@ use navsim::solver::simulate;
 #[allow(dead_code)]
 #[path = "batch/support.rs"]
 mod support;
-use support::{navsim, stderr};
+use support::{names_in, navsim, stderr};
 
 fn nav_files(dir: &Path) -> Vec<PathBuf> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
@@ -78,20 +78,7 @@ fn every_file_compiles_cleanly_fails_again_minimally_and_jobs_do_not_matter() {
 
     let files = nav_files(&dir.path().join("one"));
     assert!(!files.is_empty(), "128 runs of seed 1 find a failure");
-    let names = |sub: &str| -> Vec<String> {
-        let mut names: Vec<String> = std::fs::read_dir(dir.path().join(sub))
-            .expect("lists")
-            .map(|entry| {
-                entry
-                    .expect("an entry")
-                    .file_name()
-                    .to_string_lossy()
-                    .into_owned()
-            })
-            .collect();
-        names.sort();
-        names
-    };
+    let names = |sub: &str| names_in(&dir.path().join(sub));
     assert_eq!(names("one"), names("two"));
     for name in names("one") {
         let read = |sub: &str| std::fs::read(dir.path().join(sub).join(&name)).expect("reads");

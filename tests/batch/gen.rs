@@ -3,7 +3,7 @@
 use navsim::gen::{generate, GenSettings, ObstacleCount, RobotKind};
 use navsim::model::{Obstacle, Robot, Scenario, Vec2};
 
-use crate::support::{assert_stderr_contains, in_snapshot_dir, navsim, stderr};
+use crate::support::{assert_stderr_contains, in_snapshot_dir, names_in, navsim, stderr};
 
 fn settings(robot: RobotKind, obstacles: &str) -> GenSettings {
     GenSettings {
@@ -302,21 +302,6 @@ fn gen_into(dir: &std::path::Path, count: &str, extra: &[&str]) -> std::process:
     ];
     args.extend(extra);
     navsim(dir, &args)
-}
-
-fn names_in(dir: &std::path::Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .expect("a directory")
-        .map(|entry| {
-            entry
-                .expect("an entry")
-                .file_name()
-                .to_string_lossy()
-                .into_owned()
-        })
-        .collect();
-    names.sort();
-    names
 }
 
 #[test]

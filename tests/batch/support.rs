@@ -113,3 +113,19 @@ pub(crate) const WALL_SCENARIO: &str = "scenario \"wall\" {
   solver rk4 { dt = 0.05  t_max = 300 }
 }
 ";
+
+/// The names of the entries of `dir`, sorted.
+pub(crate) fn names_in(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .expect("a directory")
+        .map(|entry| {
+            entry
+                .expect("an entry")
+                .file_name()
+                .to_string_lossy()
+                .into_owned()
+        })
+        .collect();
+    names.sort();
+    names
+}
