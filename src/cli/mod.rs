@@ -57,8 +57,8 @@ impl From<Exit> for ExitCode {
     about = "Planar robot motion planning with the control laws of Prasad, Sharma and Vanualailai",
     after_help = "Navigation laws: paper (the default, the paper's law), apf (Khatib's potential \
                   field), cbf (a control-barrier-function filter), navigation (Rimon–Koditschek); \
-                  a scenario picks one with a `law` block, and `run`, `plot` and `batch` take \
-                  --law SPEC to replace it (see docs/laws.md).\n\n\
+                  a scenario picks one with a `law` block, and `run`, `plot`, `batch`, `compare` \
+                  and `explore` take --law SPEC to replace it (see docs/laws.md).\n\n\
                   Examples:\n  navsim check examples/*.nav\n  navsim compile examples/fig1.nav --format yaml\n  \
                   navsim run examples/fig1.nav\n  navsim run examples/fig1.nav --law 'apf { eta = 2 }'"
 )]

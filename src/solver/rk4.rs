@@ -16,10 +16,10 @@ use crate::dynamics::{ObstacleId, System};
 
 /// How often a step that breaks the law's promise may be halved: sub-steps
 /// of `dt / 256` cut rk4's `O(h⁵)` truncation error per unit of time by
-/// `256⁴ ≈ 4·10⁹`. A step still breaking it then is kept: its error is not
-/// truncation error (a filter that broke its own constraints), so the run
-/// reports what it does.
-pub(crate) const MAX_HALVINGS: u32 = 8;
+/// `256⁴ ≈ 4·10⁹`. A step still breaking it then is kept: what is left is
+/// not truncation error (a filter breaking its own constraints, or rounding
+/// when `γ·h` is tiny), and the run reports what it does.
+const MAX_HALVINGS: u32 = 8;
 
 #[derive(Debug, Clone)]
 pub(crate) struct Rk4<St> {
