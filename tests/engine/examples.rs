@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use navsim::cli::trajectory::TrajectoryCsv;
-use navsim::model::{self, Scenario, SolverSettings};
+use navsim::model::{self, Robot, Scenario, SolverSettings};
 use navsim::number::Sig;
 use navsim::solver::{simulate, EventKind, Recorder, Sampling, Summary};
 
@@ -105,6 +105,52 @@ fn every_example_matches_its_snapshots() {
             );
         });
     }
+}
+
+/// The five laws of docs/laws.md, as `--law` takes them.
+const LAWS: [&str; 5] = [
+    "paper",
+    "paper { turn = \"gradient\" }",
+    "apf",
+    "cbf",
+    "navigation",
+];
+
+/// Every point-mass example under each law (the arm runs only the paper's):
+/// one line per run with its outcome, path length and ratio and closest
+/// approach, numbers to 6 significant digits as `navsim run` prints them.
+#[test]
+fn every_law_on_every_point_mass_example_matches_its_snapshot() {
+    let mut lines = Vec::new();
+    for (stem, scenario) in examples() {
+        if !matches!(scenario.robot, Robot::PointMass(_)) {
+            continue;
+        }
+        for spec in LAWS {
+            let law = model::parse_law(spec).expect("a law");
+            let summary = simulate(
+                &Scenario {
+                    law,
+                    ..scenario.clone()
+                },
+                &mut (),
+            );
+            let ratio = summary
+                .path_ratio
+                .map_or("-".to_owned(), |r| Sig(r).to_string());
+            let closest = summary.clearance.map_or("-".to_owned(), |c| {
+                format!("{} to {}", Sig(c.min_r), c.obstacle.name)
+            });
+            lines.push(format!(
+                "{stem}/{} under {spec}: {}; path {} (ratio {ratio}); min R {closest}",
+                scenario.name,
+                summary.outcome,
+                Sig(summary.path_length),
+            ));
+        }
+    }
+    assert!(lines.len() >= 5 * 6, "{lines:?}");
+    in_snapshot_dir(|| insta::assert_snapshot!("every_law_on_the_examples", lines.join("\n")));
 }
 
 fn as_dopri5(scenario: &Scenario) -> Scenario {

@@ -5,12 +5,16 @@
 //! — integrated by a plain rk4 at `dt = 0.01` and compared with the
 //! solver's samples to 1e-6.
 //!
-//! The reference keeps every step whole. The engine re-does a CBF step that
-//! breaks the integrated barrier condition in halves (`solver/rk4.rs`: 152
-//! steps on the diagonal field, at speed 4; none on the rotated one), which
-//! moves its trajectory by rk4's truncation error only, far below 1e-6: so
-//! the comparison also bounds what the sub-steps change.
+//! Under the CBF law the engine re-does an rk4 step whose end breaks the
+//! integrated barrier condition in halves (`solver/rk4.rs`), and so does the
+//! reference, by the same rule written out here: the sub-steps move the
+//! trajectory by more than 1e-6 on the diagonal field (at speed 4, a plain
+//! rk4 reference is 1.4e-6 off at `t = 2.81`), so a reference without them
+//! would compare two integrators, not two implementations of the law.
 
+use std::cell::Cell;
+
+use navsim::dynamics::laws::cbf::STEP_MARGIN;
 use navsim::model::{Law, Obstacle, Robot, Scenario, Turn, Vec2};
 use navsim::solver::{simulate, Recorder};
 
@@ -224,25 +228,49 @@ impl Reference {
         (self.gain * gamma.sqrt() * w / w.norm(), true)
     }
 
-    /// `n` plain rk4 steps from `start`, and whether an obstacle changed
+    /// `n` rk4 steps of `DT` from `start`, and whether an obstacle changed
     /// the command at any stage.
     fn integrate(&self, start: Vec2, n: usize) -> (Vec<Vec2>, bool) {
-        let mut engaged = false;
-        let mut rate = |x: Vec2| {
-            let (u, near) = self.command(x);
-            engaged |= near;
-            u
-        };
+        let engaged = Cell::new(false);
         let mut states = vec![start];
         for _ in 0..n {
             let x = *states.last().unwrap();
-            let k1 = rate(x);
-            let k2 = rate(x + k1 * (DT / 2.0));
-            let k3 = rate(x + k2 * (DT / 2.0));
-            let k4 = rate(x + k3 * DT);
-            states.push(x + (k1 + 2.0 * k2 + 2.0 * k3 + k4) * (DT / 6.0));
+            states.push(self.kept_step(x, DT, 0, &engaged));
         }
-        (states, engaged)
+        (states, engaged.get())
+    }
+
+    /// The rk4 step of size `h` from `x`; under the CBF law, while its end
+    /// breaks `R + B ≥ e^{−γh} (R + B)` for some obstacle, the same in two
+    /// halves, each checked again, down to `DT / 2⁸`.
+    fn kept_step(&self, x: Vec2, h: f64, depth: u32, engaged: &Cell<bool>) -> Vec2 {
+        let end = self.rk4_step(x, h, engaged);
+        let Law::Cbf { gamma } = self.law else {
+            return end;
+        };
+        let decay = (-gamma * h).exp();
+        let kept = self
+            .bodies
+            .iter()
+            .all(|body| body.r(end) + STEP_MARGIN >= decay * (body.r(x) + STEP_MARGIN));
+        if kept || depth == 8 {
+            return end;
+        }
+        let middle = self.kept_step(x, h / 2.0, depth + 1, engaged);
+        self.kept_step(middle, h / 2.0, depth + 1, engaged)
+    }
+
+    fn rk4_step(&self, x: Vec2, h: f64, engaged: &Cell<bool>) -> Vec2 {
+        let rate = |x: Vec2| {
+            let (u, near) = self.command(x);
+            engaged.set(engaged.get() | near);
+            u
+        };
+        let k1 = rate(x);
+        let k2 = rate(x + k1 * (h / 2.0));
+        let k3 = rate(x + k2 * (h / 2.0));
+        let k4 = rate(x + k3 * h);
+        x + (k1 + 2.0 * k2 + 2.0 * k3 + k4) * (h / 6.0)
     }
 }
 
