@@ -102,6 +102,8 @@ impl<St: crate::dynamics::State> Rk4<St> {
         self.sub_step(sys, (middle, slope), offset + half, half, depth, stats)
     }
 
+    /// One sub-step, kept when it keeps the promise or is as short as
+    /// halving goes, else split again.
     fn sub_step<Sys: System<State = St>>(
         &mut self,
         sys: &Sys,

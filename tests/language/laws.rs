@@ -164,11 +164,17 @@ fn parse_law_reads_every_spec_form_and_its_own_display() {
     }
 }
 
-/// A bad spec: its diagnostics point into the spec (source `--law`).
+/// A bad spec: its diagnostics point into the spec (source `--law`); an
+/// empty one, which has no line to show, into the spec quoted.
 fn spec_errors(spec: &str, codes: &[&str]) -> String {
     let d = model::parse_law(spec).expect_err(spec);
     assert_eq!(d.name(), model::LAW_SOURCE_NAME);
-    assert_eq!(d.text(), spec);
+    let shown = if spec.trim().is_empty() {
+        format!("'{spec}'")
+    } else {
+        spec.to_owned()
+    };
+    assert_eq!(d.text(), shown);
     assert_eq!(d.codes(), codes, "{spec}");
     assert_spans_valid(&d);
     format!("--law {spec:?}\n{}", model::render_plain(&d))

@@ -29,10 +29,10 @@
 //! rk4 re-does a step that breaks it in halves. Where it holds at every step
 //! end, induction gives `R_l + B ≥ e^{−γt} (R_l(0) + B) > 0`, so no step end
 //! is deeper than `B`, a tenth of the collision depth. What breaks it is rk4's
-//! own truncation error, `O(h⁵)` per step, whose constant grows with the
-//! fourth power of the boundary's curvature: sliding round the tip of a
-//! slender ellipse it reaches 1e-10 per step of 0.01, while the exact flow's
-//! pull back, `γ h |R_l|`, is only 1e-11 at `R_l = −1e-9` (docs/laws.md).
+//! own truncation error, `O(h⁵)` per step, whose constant grows sharply
+//! with the path's curvature: sliding round the tip of a slender ellipse it
+//! reaches 1e-10 per step of 0.01, while the exact flow's pull back,
+//! `γ h |R_l|`, is only 1e-11 at `R_l = −1e-9` (measured: docs/laws.md).
 //!
 //! Known failures: the filter stalls at equilibria on obstacle boundaries
 //! where `u_nom` is normal to the boundary (M. F. Reis, A. P. Aguiar,
