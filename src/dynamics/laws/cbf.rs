@@ -19,6 +19,21 @@
 //! one costs the solver a single dot product, about what a test proving it
 //! inactive would.
 //!
+//! **Steps that keep the barrier.** The filter's promise integrates to
+//! `R_l(t + h) ≥ e^{−γh} R_l(t)` over any interval (the comparison lemma
+//! applied to `dR_l/dt ≥ −γ R_l`, whatever the active set), the integrated
+//! form of the discrete-time barrier condition of A. Agrawal, K. Sreenath,
+//! "Discrete control barrier functions for safety-critical control of
+//! discrete systems", RSS 2017. A step of the integrator is checked against
+//! it for the barrier shifted by [`STEP_MARGIN`] ([`Cbf::keeps_barriers`]):
+//! rk4 re-does a step that breaks it in halves. Where it holds at every step
+//! end, induction gives `R_l + B ≥ e^{−γt} (R_l(0) + B) > 0`, so no step end
+//! is deeper than `B`, a tenth of the collision depth. What breaks it is rk4's
+//! own truncation error, `O(h⁵)` per step, whose constant grows sharply
+//! with the path's curvature: sliding round the tip of a slender ellipse it
+//! reaches 1e-10 per step of 0.01, while the exact flow's pull back,
+//! `γ h |R_l|`, is only 1e-11 at `R_l = −1e-9` (measured: docs/laws.md).
+//!
 //! Known failures: the filter stalls at equilibria on obstacle boundaries
 //! where `u_nom` is normal to the boundary (M. F. Reis, A. P. Aguiar,
 //! P. Tabuada, "Control barrier function-based quadratic programs introduce
@@ -28,8 +43,14 @@
 
 use super::qp::{self, HalfPlane};
 use super::Steering;
+use crate::dynamics::point_mass::CBF_COLLISION_DEPTH;
 use crate::dynamics::EllipseShape;
 use crate::model::Vec2;
+
+/// The shift `B` of the barriers a step is checked against: a step end may
+/// lie `B` inside an obstacle (rk4's error, kept this small), a tenth of
+/// the depth the collision rule allows.
+pub const STEP_MARGIN: f64 = CBF_COLLISION_DEPTH / 10.0;
 
 /// `law cbf { gamma = … }`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -49,6 +70,22 @@ impl Cbf {
             }),
             potential: 0.5 * (x - e).norm_squared(),
         }
+    }
+
+    /// Whether a step from `from` to `to`, `h` long, keeps every shifted
+    /// barrier: `R_l(to) + B ≥ e^{−γh} (R_l(from) + B)`, which the exact flow
+    /// keeps with room `(1 − e^{−γh}) B` to spare (see the module's doc).
+    /// No allowance for rounding: one that let every step end fall short
+    /// by `a` would let the bound on the depth grow to `B + a / (1 − e^{−γh})`
+    /// (measured: rk4's error used all of it). The rounding of `R_l`, about
+    /// 1e-15, is below the room down to sub-steps with `γh ≈ 1e-5`; a
+    /// shorter one that rounding alone fails is halved to rk4's cap and kept.
+    pub fn keeps_barriers(&self, obstacles: &[EllipseShape], from: Vec2, to: Vec2, h: f64) -> bool {
+        let decay = (-self.gamma * h).exp();
+        obstacles.iter().all(|shape| {
+            let (before, after) = (shape.body_value(from), shape.body_value(to));
+            after + STEP_MARGIN >= decay * (before + STEP_MARGIN)
+        })
     }
 
     /// The constraint of obstacle `l`, `∇R_l(x) · u ≥ −γ R_l(x)`.
@@ -74,6 +111,34 @@ mod tests {
     fn relative_slack(h: &HalfPlane, u: Vec2, nominal: Vec2) -> f64 {
         (h.normal.dot(&u) - h.bound)
             / (h.bound.abs() + h.normal.norm() * (u.norm() + nominal.norm()))
+    }
+
+    /// A point on the unit circle's x-axis where `R = x² − 1 = r`.
+    fn at_depth(r: f64) -> Vec2 {
+        Vec2::new((1.0 + r).sqrt(), 0.0)
+    }
+
+    /// From the boundary, a step of 0.01 may end at most `(1 − e^{−γh}) B`
+    /// inside (about 1e-12): the room the exact flow leaves.
+    #[test]
+    fn a_step_from_the_boundary_may_end_only_the_margins_room_inside() {
+        let circle = [ellipse((0.0, 0.0), (1.0, 1.0), 0.0, 1.0)];
+        let h = 0.01;
+        let room = (1.0 - (-CBF.gamma * h).exp()) * STEP_MARGIN;
+        let keeps = |r: f64| CBF.keeps_barriers(&circle, at_depth(0.0), at_depth(r), h);
+        assert!(keeps(0.0) && keeps(-0.5 * room));
+        assert!(!keeps(-2.0 * room));
+    }
+
+    /// Outside, `R` may fall no faster than `e^{−γh}` (plus the room).
+    #[test]
+    fn a_step_outside_may_not_shrink_the_barrier_faster_than_it_decays() {
+        let circle = [ellipse((0.0, 0.0), (1.0, 1.0), 0.0, 1.0)];
+        let h = 0.01;
+        let decayed = (-CBF.gamma * h).exp();
+        let keeps = |r: f64| CBF.keeps_barriers(&circle, at_depth(1.0), at_depth(r), h);
+        assert!(keeps(decayed + 1e-9));
+        assert!(!keeps(decayed - 1e-9));
     }
 
     #[test]
