@@ -9,7 +9,9 @@
 //! (increasing `l`, so every path gives the same sum to the last bit), and
 //! what the solver needs besides (`min R_l`, the zone fingerprint, probes).
 
-use super::grid::{ZoneForm, ZoneGrid};
+use std::cell::Cell;
+
+use super::grid::{Aabb, ZoneForm, ZoneGrid};
 use super::laws::paper as law;
 use super::shape::{EllipseShape, QuadraticForm};
 use crate::model::{Obstacle, Turn, Vec2};
@@ -73,6 +75,84 @@ pub struct ObstacleField {
     /// How `β_l` is chosen; `None` for laws that do not turn (every `β_l`
     /// is then +1 and never switches).
     turn: Option<Turn>,
+    /// The free-space skip of the plain scan; `None` with an index (whose
+    /// query is already cheap) or when some zone cannot be boxed.
+    free_space: Option<FreeSpace>,
+}
+
+/// The free-space skip: a disk remembered from the last step end found
+/// outside every sensing zone, inside which no zone test can pass, so
+/// evaluations there skip the scan (and return the empty sum, exactly what
+/// the scan would give). A trajectory moves a tiny distance per step, so in
+/// free space one disk serves thousands of evaluations.
+///
+/// Why it is exact: every point where the engine evaluates `D_l < 1` lies
+/// in zone `l`'s padded box ([`Aabb::of_zone`], the spatial index's own
+/// guarantee), and the disk's radius is below the distance from its centre
+/// to every box, so no point of the disk is in any box.
+#[derive(Debug, Clone)]
+struct FreeSpace {
+    /// Each zone's padded box, in obstacle order.
+    boxes: Vec<Aabb>,
+    /// The disk remembered; a run's system is its own, so the cell is never
+    /// shared between threads.
+    disk: Cell<FreeDisk>,
+}
+
+/// The open disk `‖p − center‖² < radius_squared`.
+#[derive(Debug, Clone, Copy)]
+struct FreeDisk {
+    center: Vec2,
+    radius_squared: f64,
+}
+
+/// The radius of a free disk is its centre's distance to the nearest box
+/// shrunk by this factor, far more than the few ulps by which computing
+/// that distance and the disk test can round.
+const FREE_DISK_SHRINK: f64 = 1.0 - 1e-9;
+
+impl FreeSpace {
+    /// The memo for zones `forms`, or `None` when some zone has no reliable
+    /// box.
+    fn new(forms: &[ZoneForm]) -> Option<FreeSpace> {
+        let boxes = forms
+            .iter()
+            .map(Aabb::of_zone)
+            .collect::<Option<Vec<_>>>()?;
+        Some(FreeSpace {
+            boxes,
+            disk: Cell::new(FreeDisk {
+                center: Vec2::zeros(),
+                radius_squared: 0.0,
+            }),
+        })
+    }
+
+    /// Whether `p` is in the remembered disk (never for a non-finite `p`).
+    #[inline(always)]
+    fn holds(&self, p: Vec2) -> bool {
+        let disk = self.disk.get();
+        (p - disk.center).norm_squared() < disk.radius_squared
+    }
+
+    /// Remembers the largest disk about `p` that stays clear of every box.
+    #[cold]
+    #[inline(never)]
+    fn remember_around(&self, p: Vec2) {
+        let nearest = self
+            .boxes
+            .iter()
+            .map(|b| {
+                let dx = (b.min.x - p.x).max(p.x - b.max.x).max(0.0);
+                let dy = (b.min.y - p.y).max(p.y - b.max.y).max(0.0);
+                dx * dx + dy * dy
+            })
+            .fold(f64::INFINITY, f64::min);
+        self.disk.set(FreeDisk {
+            center: p,
+            radius_squared: nearest * FREE_DISK_SHRINK,
+        });
+    }
 }
 
 /// Fields with at least this many obstacles get a [`ZoneGrid`]. Below it the
@@ -215,6 +295,7 @@ impl ObstacleField {
             body_yy: vec![[1.0; LANES]; groups],
             index: None,
             turn: Some(Turn::Centre),
+            free_space: None,
         };
         for (l, obstacle) in obstacles.iter().enumerate() {
             let (g, j) = (l / LANES, l % LANES);
@@ -234,6 +315,8 @@ impl ObstacleField {
         }
         if field.len >= INDEX_MIN_OBSTACLES {
             field.index = Some(ZoneGrid::new(&field.zone_forms()));
+        } else {
+            field.free_space = FreeSpace::new(&field.zone_forms());
         }
         field
     }
@@ -248,6 +331,13 @@ impl ObstacleField {
     /// obstacles. The reference the index is tested against.
     pub fn without_index(mut self) -> Self {
         self.index = None;
+        self
+    }
+
+    /// The same field without the free-space skip: every evaluation scans.
+    /// The reference the skip is tested against.
+    pub fn without_free_space_skip(mut self) -> Self {
+        self.free_space = None;
         self
     }
 
@@ -414,10 +504,22 @@ impl ObstacleField {
     /// The plain sum over all obstacles: the vectorised scan finds the
     /// groups holding an obstacle whose zone contains `p`; outside every zone
     /// (nearly every evaluation) that is all, and the sum is empty.
+    ///
+    /// Inside the free-space skip's disk not even the scan runs; a step end
+    /// (`FULL`) that the scan finds in free space starts a new disk.
     #[inline(always)]
     fn sum_over_all<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
+        let free_space = self.free_space.as_ref();
+        if free_space.is_some_and(|free| free.holds(p)) {
+            return FieldSum::EMPTY;
+        }
         match self.next_group_in_zone(0, p) {
-            None => FieldSum::EMPTY,
+            None => {
+                if let Some(free) = free_space.filter(|_| FULL) {
+                    free.remember_around(p);
+                }
+                FieldSum::EMPTY
+            }
             Some(first) => self.sum_over_groups_from::<FULL>(first, p, e),
         }
     }

@@ -157,6 +157,15 @@ impl PointMassSystem {
             ..self
         }
     }
+
+    /// The same system scanning every obstacle even in free space: the
+    /// reference the field's free-space skip is tested against.
+    pub fn without_free_space_skip(self) -> Self {
+        PointMassSystem {
+            field: self.field.without_free_space_skip(),
+            ..self
+        }
+    }
 }
 
 impl System for PointMassSystem {

@@ -1,5 +1,5 @@
-//! The spatial index changes no bit: evaluations and whole runs with the
-//! index equal those of the plain sum over every obstacle.
+//! The spatial index and the free-space skip change no bit: evaluations and
+//! whole runs with them equal those of the plain sum over every obstacle.
 
 use navsim::dynamics::{ObstacleField, PointMassSystem};
 use navsim::gen::{generate, GenSettings, ObstacleCount, RandomStream};
@@ -87,6 +87,68 @@ fn whole_runs_are_bit_identical_with_and_without_the_index() {
         assert!(
             a == b,
             "seed {seed}: the indexed run differs from the plain one"
+        );
+    }
+}
+
+/// A random walk through a field too small for the index, in steps short
+/// enough that the free-space skip's disks serve many points and long
+/// enough that the walk enters and leaves zones again and again: at every
+/// point the field with the skip gives the scan's very bits.
+#[test]
+fn field_evaluations_are_bit_identical_with_and_without_the_free_space_skip() {
+    let scenario = crowded(24, 3);
+    let skipping = ObstacleField::new(&scenario.obstacles, 0.3, scenario.d_max);
+    let scanning = skipping.clone().without_free_space_skip();
+    let e = scenario.target.center;
+    let (min, max) = (scenario.workspace.min, scenario.workspace.max);
+    let mut random = RandomStream::new(2, 0);
+    let mut p = min + (max - min) * 0.5;
+    let (mut in_zone, mut zone_changes, mut was_in) = (0, 0, false);
+    for _ in 0..200_000 {
+        let step = Vec2::new(random.in_range(-1.0..1.0), random.in_range(-1.0..1.0)) * 0.05;
+        p = (p + step).sup(&min).inf(&max);
+        let (a, b) = (
+            skipping.accumulate_full(p, e),
+            scanning.accumulate_full(p, e),
+        );
+        assert_eq!(a.sum.to_bits(), b.sum.to_bits(), "S differs at {p:?}");
+        assert_eq!(a.inside, b.inside, "inside differs at {p:?}");
+        assert_eq!(a.detail.min_r.to_bits(), b.detail.min_r.to_bits());
+        assert_eq!(
+            (a.detail.nearest, a.detail.zones),
+            (b.detail.nearest, b.detail.zones)
+        );
+        let nudged = p + step * 0.5;
+        assert_eq!(
+            skipping.accumulate(nudged, e),
+            scanning.accumulate(nudged, e)
+        );
+        let is_in = a.detail.nearest.is_some();
+        in_zone += usize::from(is_in);
+        zone_changes += usize::from(is_in != was_in);
+        was_in = is_in;
+    }
+    assert!(
+        in_zone > 2_000 && zone_changes > 200,
+        "the walk should often enter zones: {in_zone} points in one, {zone_changes} entries and exits"
+    );
+}
+
+#[test]
+fn whole_runs_are_bit_identical_with_and_without_the_free_space_skip() {
+    for seed in 0..4 {
+        let scenario = crowded(12 + 5 * seed as usize, seed);
+        let skipping = PointMassSystem::new(point_mass(&scenario), &scenario);
+        let scanning = skipping.clone().without_free_space_skip();
+        let (a, b) = (
+            run_text(&skipping, &scenario),
+            run_text(&scanning, &scenario),
+        );
+        assert!(a.contains("EnteredSensingZone"), "seed {seed}: no zone met");
+        assert!(
+            a == b,
+            "seed {seed}: the run with the free-space skip differs from the plain one"
         );
     }
 }
