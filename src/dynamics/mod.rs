@@ -91,22 +91,15 @@ impl Potential {
 }
 
 /// The vector field with everything the solver reports about it at a point.
+/// It is copied once per accepted step, so it holds only what cannot be
+/// derived: the law's own numbers ([`LawValue`]), not the command, `ε` or
+/// `dL/dt` that follow from them (see [`LawValue`]'s methods).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Evaluation<St> {
     /// `dy/dt`.
     pub rate: St,
-    /// The law's command `u`: the velocity of the Cartesian point it steers
-    /// (for the arm, the end-effector velocity the joint rates realise).
-    pub velocity: Vec2,
-    /// The function the audit watches fall: `L = ½‖x − e‖²` for the paper's
-    /// law and the CBF filter, APF's `U`, the navigation function `φ`.
-    pub potential: f64,
-    /// The paper's `S = Σ α_l β_l / R_l` (artificial obstacles included),
-    /// `ε = atan S`; `None` under the other laws.
-    pub paper_sum: Option<f64>,
-    /// `dL/dt = (x − e)·u` for `L = ½‖x − e‖²` (for the paper's law in the
-    /// closed form of Theorem 2, `−k ‖x − e‖² / √(1 + S²)`).
-    pub lyapunov_rate: f64,
+    /// What the law says at the point.
+    pub law: LawValue,
     /// The obstacle the point is inside, if any: the law is undefined there.
     pub inside: Option<ObstacleId>,
     /// The smallest `R_l` among obstacles whose sensing zone contains the
@@ -115,6 +108,57 @@ pub struct Evaluation<St> {
     pub nearest: Option<ObstacleId>,
     /// Fingerprint of the sensing zones containing the point and their `β`.
     pub zones: ZoneKey,
+}
+
+/// The law's own numbers at a point, as few as determine the rest.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LawValue {
+    /// The paper's law: `S = Σ α_l β_l / R_l` (artificial obstacles
+    /// included), which gives `u` by (4), `ε = atan S` by (5) and `dL/dt`
+    /// by Theorem 2.
+    Paper { sum: f64 },
+    /// Another law: its command `u` (for the arm, the end-effector velocity
+    /// the joint rates realise) and the function its audit watches (APF's
+    /// `U`, the navigation function `φ`, or `L = ½‖x − e‖²` for the CBF
+    /// filter).
+    Other { velocity: Vec2, potential: f64 },
+}
+
+impl LawValue {
+    /// The command `u` at `position`, for target `e` and speed gain `k`.
+    pub fn velocity(&self, position: Vec2, e: Vec2, gain: f64) -> Vec2 {
+        match *self {
+            LawValue::Paper { sum } => laws::paper::velocity(position, e, gain, sum),
+            LawValue::Other { velocity, .. } => velocity,
+        }
+    }
+
+    /// The function the audit watches at `position`: `L = ½‖x − e‖²` for
+    /// the paper's law.
+    pub fn potential(&self, position: Vec2, e: Vec2) -> f64 {
+        match *self {
+            LawValue::Paper { .. } => laws::paper::lyapunov(position, e),
+            LawValue::Other { potential, .. } => potential,
+        }
+    }
+
+    /// `dL/dt = (x − e)·u` for `L = ½‖x − e‖²`; for the paper's law in the
+    /// closed form of Theorem 2, `−k ‖x − e‖² / √(1 + S²)`.
+    pub fn lyapunov_rate(&self, position: Vec2, e: Vec2, gain: f64) -> f64 {
+        match *self {
+            LawValue::Paper { sum } => laws::paper::lyapunov_rate(position, e, gain, sum),
+            LawValue::Other { velocity, .. } => (position - e).dot(&velocity),
+        }
+    }
+
+    /// The signed angle from the goal direction to `u`: the paper's
+    /// `ε = atan S` of (5), or the same measure of turning for other laws.
+    pub fn turning_angle(&self, position: Vec2, e: Vec2) -> f64 {
+        match *self {
+            LawValue::Paper { sum } => laws::paper::turning_angle(sum),
+            LawValue::Other { velocity, .. } => laws::turning_angle(e - position, velocity),
+        }
+    }
 }
 
 /// A robot under a navigation law.

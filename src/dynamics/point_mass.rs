@@ -10,7 +10,7 @@ use super::laws::navigation::{self, Navigation};
 use super::laws::paper as law;
 use super::laws::Steering;
 use super::EllipseShape;
-use super::{Evaluation, ObstacleId, Potential, System};
+use super::{Evaluation, LawValue, ObstacleId, Potential, System};
 use crate::model::{Law, PointMass, Scenario, Vec2};
 
 /// System (1): `ẋ = u1, ẏ = u2` with `u` from (4) or another law; the
@@ -138,10 +138,10 @@ impl PointMassSystem {
         };
         Evaluation {
             rate: steering.velocity,
-            velocity: steering.velocity,
-            potential: steering.potential,
-            paper_sum: None,
-            lyapunov_rate: (x - self.target).dot(&steering.velocity),
+            law: LawValue::Other {
+                velocity: steering.velocity,
+                potential: steering.potential,
+            },
             inside,
             min_r: field.detail.min_r,
             nearest: field.detail.nearest.map(ObstacleId::Ellipse),
@@ -214,13 +214,9 @@ impl System for PointMassSystem {
             return self.evaluate_other(other, *y);
         }
         let field = self.field.accumulate_full(*y, self.target);
-        let velocity = law::velocity(*y, self.target, self.gain, field.sum);
         Evaluation {
-            rate: velocity,
-            velocity,
-            potential: law::lyapunov(*y, self.target),
-            paper_sum: Some(field.sum),
-            lyapunov_rate: law::lyapunov_rate(*y, self.target, self.gain, field.sum),
+            rate: law::velocity(*y, self.target, self.gain, field.sum),
+            law: LawValue::Paper { sum: field.sum },
             inside: field.inside.map(ObstacleId::Ellipse),
             min_r: field.detail.min_r,
             nearest: field.detail.nearest.map(ObstacleId::Ellipse),

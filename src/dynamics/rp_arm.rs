@@ -20,7 +20,7 @@ use nalgebra::Vector2;
 
 use super::field::{ObstacleField, Probe};
 use super::laws::paper as law;
-use super::{Evaluation, ObstacleId, Potential, System};
+use super::{Evaluation, LawValue, ObstacleId, Potential, System};
 use crate::model::{Law, RpArm, Scenario, Turn, Vec2};
 
 /// System (6) under the law (7) extended with ellipses; the state is `(r, θ)`.
@@ -184,10 +184,7 @@ impl System for RpArmSystem {
         let field = self.field.accumulate_full(p, self.target);
         let mut eval = Evaluation {
             rate: Vector2::zeros(),
-            velocity: Vec2::zeros(),
-            potential: law::lyapunov(p, self.target),
-            paper_sum: None,
-            lyapunov_rate: 0.0,
+            law: LawValue::Paper { sum: 0.0 },
             inside: field.inside.map(ObstacleId::Ellipse),
             min_r: field.detail.min_r,
             nearest: field.detail.nearest.map(ObstacleId::Ellipse),
@@ -208,10 +205,8 @@ impl System for RpArmSystem {
                 }
             }
         }
-        eval.velocity = law::velocity(p, self.target, self.gain, sum);
-        eval.lyapunov_rate = law::lyapunov_rate(p, self.target, self.gain, sum);
-        eval.paper_sum = Some(sum);
-        eval.rate = self.joint_rates(y, eval.velocity);
+        eval.law = LawValue::Paper { sum };
+        eval.rate = self.joint_rates(y, law::velocity(p, self.target, self.gain, sum));
         eval
     }
 

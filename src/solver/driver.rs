@@ -10,7 +10,6 @@ use super::observer::{Observer, Sampling};
 use super::outcome::{Event, EventKind, NumericalIssue, Outcome, Sample};
 use super::summary::{Clearance, Stats, Summary, WorkspaceExit};
 use super::Limits;
-use crate::dynamics::laws;
 use crate::dynamics::laws::paper::{self as law, beta};
 use crate::dynamics::{Evaluation, ObstacleId, Potential, State, System};
 use crate::model::{Law, Scenario, Vec2};
@@ -129,7 +128,8 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
                 law::lyapunov(start, sys.target())
             }
             Potential::ApfPotential | Potential::NavigationFunction => {
-                sys.evaluate(&sys.initial_state()).potential
+                let eval = sys.evaluate(&sys.initial_state());
+                eval.law.potential(start, sys.target())
             }
         };
         let uniform = match observer.sampling() {
@@ -327,8 +327,10 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         here: &mut Point<Sys::State>,
         next: Point<Sys::State>,
     ) {
-        self.emit_uniform_samples(integrator, here, &next);
-        self.emit_samples_within(integrator, here, next.t);
+        if self.wants_steps {
+            self.emit_uniform_samples(integrator, here, &next);
+            self.emit_samples_within(integrator, here, next.t);
+        }
         self.path_length += (next.position - here.position).norm();
         *here = next;
         self.record(here);
@@ -373,9 +375,6 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         here: &Point<Sys::State>,
         t_next: f64,
     ) {
-        if !self.wants_steps {
-            return;
-        }
         let count = self.samples_within_step;
         let h = t_next - here.t;
         for i in 1..=count {
@@ -404,9 +403,12 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
 
     /// Audit and clearance bookkeeping for an accepted point.
     fn record(&mut self, here: &Point<Sys::State>) {
+        let (law, target) = (here.eval.law, self.sys.target());
+        let potential = law.potential(here.position, target);
         self.audit
-            .record(here.t, here.position, here.distance, here.eval.potential);
-        self.audit.record_rate(here.eval.lyapunov_rate);
+            .record(here.t, here.position, here.distance, potential);
+        self.audit
+            .record_rate(law.lyapunov_rate(here.position, target, self.sys.gain()));
         if let Some(obstacle) = here.eval.nearest {
             if self.closest.is_none_or(|c| here.eval.min_r < c.min_r) {
                 self.closest = Some(Closest {
@@ -578,18 +580,15 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
     }
 
     fn sample(&self, here: &Point<Sys::State>) -> Sample {
-        let velocity = here.eval.velocity;
+        let (law, target, gain) = (here.eval.law, self.sys.target(), self.sys.gain());
         Sample {
             t: here.t,
             position: here.position,
             joints: self.sys.joints(&here.y),
             lyapunov: 0.5 * here.distance * here.distance,
-            lyapunov_rate: here.eval.lyapunov_rate,
-            epsilon: match here.eval.paper_sum {
-                Some(sum) => law::turning_angle(sum),
-                None => laws::turning_angle(self.sys.target() - here.position, velocity),
-            },
-            speed: velocity.norm(),
+            lyapunov_rate: law.lyapunov_rate(here.position, target, gain),
+            epsilon: law.turning_angle(here.position, target),
+            speed: law.velocity(here.position, target, gain).norm(),
             min_r: here.eval.min_r,
         }
     }
