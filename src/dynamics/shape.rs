@@ -175,14 +175,10 @@ fn quadrant_nearest(e0: f64, e1: f64, y0: f64, y1: f64) -> Vec2 {
 /// of steps where bisection takes up to ~1100 halvings. A step that would
 /// leave the bracket (rounding) halves the bracket instead.
 fn root(r0: f64, z0: f64, z1: f64, g: f64) -> f64 {
-    let n0 = r0 * z0;
-    let mut lo = z1 - 1.0;
-    let mut hi = if g < 0.0 { 0.0 } else { n0.hypot(z1) - 1.0 };
+    let (n0, mut lo, mut hi) = bracket(r0, z0, z1, g);
     let mut s = lo;
     for _ in 0..MAX_ITERATIONS {
-        let ratio0 = n0 / (s + r0);
-        let ratio1 = z1 / (s + 1.0);
-        let value = ratio0 * ratio0 + ratio1 * ratio1 - 1.0;
+        let (value, slope) = distance_function(n0, r0, z1, s);
         if value > 0.0 {
             lo = s;
         } else if value < 0.0 {
@@ -190,7 +186,6 @@ fn root(r0: f64, z0: f64, z1: f64, g: f64) -> f64 {
         } else {
             break;
         }
-        let slope = -2.0 * (ratio0 * ratio0 / (s + r0) + ratio1 * ratio1 / (s + 1.0));
         let newton = s - value / slope;
         if newton == s {
             break;
@@ -206,6 +201,23 @@ fn root(r0: f64, z0: f64, z1: f64, g: f64) -> f64 {
         s = next;
     }
     s
+}
+
+/// `n0 = r0 z0` and Eberly's bracket `[z1 − 1, upper]` of the root of [`root`].
+fn bracket(r0: f64, z0: f64, z1: f64, g: f64) -> (f64, f64, f64) {
+    let n0 = r0 * z0;
+    let upper = if g < 0.0 { 0.0 } else { n0.hypot(z1) - 1.0 };
+    (n0, z1 - 1.0, upper)
+}
+
+/// `F(s)` of [`root`] and its slope `F'(s) = −2 [(n0/(s + r0))²/(s + r0) +
+/// (z1/(s + 1))²/(s + 1)]`, for `n0 = r0 z0`.
+fn distance_function(n0: f64, r0: f64, z1: f64, s: f64) -> (f64, f64) {
+    let ratio0 = n0 / (s + r0);
+    let ratio1 = z1 / (s + 1.0);
+    let value = ratio0 * ratio0 + ratio1 * ratio1 - 1.0;
+    let slope = -2.0 * (ratio0 * ratio0 / (s + r0) + ratio1 * ratio1 / (s + 1.0));
+    (value, slope)
 }
 
 #[cfg(test)]
@@ -259,22 +271,17 @@ mod tests {
     /// Eberly's root by plain bisection, as this file computed it before the
     /// bracketed Newton: the reference the faster root is checked against.
     fn root_by_bisection(r0: f64, z0: f64, z1: f64, g: f64) -> f64 {
-        let n0 = r0 * z0;
-        let mut s0 = z1 - 1.0;
-        let mut s1 = if g < 0.0 { 0.0 } else { n0.hypot(z1) - 1.0 };
+        let (n0, mut s0, mut s1) = bracket(r0, z0, z1, g);
         let mut s = 0.0;
         for _ in 0..MAX_ITERATIONS {
             s = 0.5 * (s0 + s1);
             if s == s0 || s == s1 {
                 break;
             }
-            let value = (n0 / (s + r0)).powi(2) + (z1 / (s + 1.0)).powi(2) - 1.0;
-            if value > 0.0 {
-                s0 = s;
-            } else if value < 0.0 {
-                s1 = s;
-            } else {
-                break;
+            match distance_function(n0, r0, z1, s).0 {
+                value if value > 0.0 => s0 = s,
+                value if value < 0.0 => s1 = s,
+                _ => break,
             }
         }
         s

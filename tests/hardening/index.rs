@@ -1,6 +1,7 @@
 //! The spatial index and the free-space skip change no bit: evaluations and
 //! whole runs with them equal those of the plain sum over every obstacle.
 
+use navsim::dynamics::field::FieldSum;
 use navsim::dynamics::{ObstacleField, PointMassSystem};
 use navsim::gen::{generate, GenSettings, ObstacleCount, RandomStream};
 use navsim::model::{Robot, Scenario, Vec2};
@@ -38,6 +39,25 @@ fn point_mass(scenario: &Scenario) -> &navsim::model::PointMass {
     }
 }
 
+/// Compares the step-end evaluations of two fields at `p` bit for bit and
+/// returns the first.
+fn assert_bit_identical_at(
+    field: &ObstacleField,
+    reference: &ObstacleField,
+    p: Vec2,
+    e: Vec2,
+) -> FieldSum {
+    let (a, b) = (field.accumulate_full(p, e), reference.accumulate_full(p, e));
+    assert_eq!(a.sum.to_bits(), b.sum.to_bits(), "S differs at {p:?}");
+    assert_eq!(a.inside, b.inside, "inside differs at {p:?}");
+    assert_eq!(a.detail.min_r.to_bits(), b.detail.min_r.to_bits());
+    assert_eq!(
+        (a.detail.nearest, a.detail.zones),
+        (b.detail.nearest, b.detail.zones)
+    );
+    a
+}
+
 #[test]
 fn field_evaluations_are_bit_identical_with_and_without_the_index() {
     let scenario = crowded(300, 7);
@@ -50,14 +70,7 @@ fn field_evaluations_are_bit_identical_with_and_without_the_index() {
     let mut in_some_zone = 0;
     for _ in 0..20_000 {
         let p = scenario.workspace.min + Vec2::new(random.unit() * side.x, random.unit() * side.y);
-        let (a, b) = (indexed.accumulate_full(p, e), plain.accumulate_full(p, e));
-        assert_eq!(a.sum.to_bits(), b.sum.to_bits(), "S differs at {p:?}");
-        assert_eq!(a.inside, b.inside, "inside differs at {p:?}");
-        assert_eq!(a.detail.min_r.to_bits(), b.detail.min_r.to_bits());
-        assert_eq!(
-            (a.detail.nearest, a.detail.zones),
-            (b.detail.nearest, b.detail.zones)
-        );
+        let a = assert_bit_identical_at(&indexed, &plain, p, e);
         assert_eq!(indexed.accumulate(p, e), plain.accumulate(p, e));
         in_some_zone += usize::from(a.detail.nearest.is_some());
     }
@@ -108,17 +121,7 @@ fn field_evaluations_are_bit_identical_with_and_without_the_free_space_skip() {
     for _ in 0..200_000 {
         let step = Vec2::new(random.in_range(-1.0..1.0), random.in_range(-1.0..1.0)) * 0.05;
         p = (p + step).sup(&min).inf(&max);
-        let (a, b) = (
-            skipping.accumulate_full(p, e),
-            scanning.accumulate_full(p, e),
-        );
-        assert_eq!(a.sum.to_bits(), b.sum.to_bits(), "S differs at {p:?}");
-        assert_eq!(a.inside, b.inside, "inside differs at {p:?}");
-        assert_eq!(a.detail.min_r.to_bits(), b.detail.min_r.to_bits());
-        assert_eq!(
-            (a.detail.nearest, a.detail.zones),
-            (b.detail.nearest, b.detail.zones)
-        );
+        let a = assert_bit_identical_at(&skipping, &scanning, p, e);
         let nudged = p + step * 0.5;
         assert_eq!(
             skipping.accumulate(nudged, e),
