@@ -104,14 +104,12 @@ impl PointMassSystem {
                 Ok(apf.steer(x, e, gain, candidates().map(|(_, (shape, _))| shape)))
             }
             OtherLaw::Cbf(cbf) => Ok(cbf.steer(x, e, gain, shapes)),
-            OtherLaw::Navigation(navigation, world) => {
-                if let Some(l) = first_inside(shapes, x, 0.0) {
-                    return Err(ObstacleId::Ellipse(l));
-                }
-                navigation
-                    .steer(x, e, gain, world, shapes)
-                    .map_err(|_| ObstacleId::WorkspaceDisk)
-            }
+            OtherLaw::Navigation(navigation, world) => navigation
+                .steer(x, e, gain, world, shapes)
+                .map_err(|undefined| match undefined {
+                    navigation::Undefined::InsideObstacle(l) => ObstacleId::Ellipse(l),
+                    navigation::Undefined::OutsideWorkspace => ObstacleId::WorkspaceDisk,
+                }),
         }
     }
 

@@ -49,11 +49,16 @@ pub struct Workspace {
     pub radius: f64,
 }
 
-/// The point is outside the world disk (`β_0 ≤ 0`), where `φ` is not
-/// defined: an outcome of the run, not a value.
+/// Where `φ` is not defined: an outcome of the run, not a value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
-#[error("the robot left the navigation function's world disk (β_0 ≤ 0)")]
-pub struct OutsideWorkspace;
+pub enum Undefined {
+    /// The point is inside obstacle `l` (`R_l ≤ 0`; the first such `l`).
+    #[error("the robot is inside obstacle {0} (β_l ≤ 0)")]
+    InsideObstacle(usize),
+    /// The point is outside the world disk (`β_0 ≤ 0`).
+    #[error("the robot left the navigation function's world disk (β_0 ≤ 0)")]
+    OutsideWorkspace,
+}
 
 impl Workspace {
     /// The disk through the corners of the rectangle `[min, max]`: its
@@ -78,8 +83,10 @@ impl Workspace {
 
 impl Navigation {
     /// `u` and `φ` at `x` for the target centre `e`, the speed gain
-    /// `k = gain`, the world disk and every obstacle of the field; `x` must
-    /// be outside all of them (`R_l > 0`), where `φ` is defined.
+    /// `k = gain`, the world disk and every obstacle of the field, or why
+    /// `φ` is undefined at `x`: inside an obstacle (found in the same pass
+    /// over them, the first in index order, before the disk is judged) or
+    /// outside the world disk.
     pub fn steer(
         &self,
         x: Vec2,
@@ -87,18 +94,21 @@ impl Navigation {
         gain: f64,
         world: &Workspace,
         obstacles: &[EllipseShape],
-    ) -> Result<Steering, OutsideWorkspace> {
+    ) -> Result<Steering, Undefined> {
         let beta0 = world.value(x);
-        if beta0 <= 0.0 || beta0.is_nan() {
-            return Err(OutsideWorkspace);
-        }
         let gamma = (x - e).norm_squared();
         let mut log_barrier_gradient = world.gradient(x) / beta0;
         let mut log_beta = beta0.ln();
-        for shape in obstacles {
+        for (l, shape) in obstacles.iter().enumerate() {
             let body = shape.body_value(x);
+            if body <= 0.0 {
+                return Err(Undefined::InsideObstacle(l));
+            }
             log_barrier_gradient += shape.body_gradient(x) / body;
             log_beta += body.ln();
+        }
+        if beta0 <= 0.0 || beta0.is_nan() {
+            return Err(Undefined::OutsideWorkspace);
         }
         let w = -2.0 * (x - e) + (gamma / self.kappa) * log_barrier_gradient;
         let velocity = direction(w).map_or(Vec2::zeros(), |d| (gain * gamma.sqrt()) * d);
@@ -157,8 +167,11 @@ mod tests {
     fn outside_the_world_disk_is_an_error() {
         let law = Navigation { kappa: 4.0 };
         let steer = |x| law.steer(x, Vec2::zeros(), 1.0, &WORLD, &[]);
-        assert_eq!(steer(Vec2::new(10.0, 0.0)), Err(OutsideWorkspace));
-        assert_eq!(steer(Vec2::new(8.0, 8.0)), Err(OutsideWorkspace));
+        assert_eq!(
+            steer(Vec2::new(10.0, 0.0)),
+            Err(Undefined::OutsideWorkspace)
+        );
+        assert_eq!(steer(Vec2::new(8.0, 8.0)), Err(Undefined::OutsideWorkspace));
         assert!(steer(Vec2::new(9.0, 0.0)).is_ok());
     }
 
