@@ -22,6 +22,7 @@ pub mod batch;
 pub mod cli;
 pub mod dynamics;
 pub mod explore;
+pub mod format;
 pub mod gen;
 pub mod model;
 pub mod number;
