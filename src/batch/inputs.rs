@@ -39,12 +39,17 @@ pub fn collect(paths: &[PathBuf]) -> Result<Vec<Input>, MissingInput> {
 /// standard input (once, however often named). A path that names no
 /// scenario file stands as an `Err` in its place, and the others follow.
 pub fn each(paths: &[PathBuf]) -> impl Iterator<Item = Result<Input, MissingInput>> + '_ {
+    files(paths).map(|file| file.map(|path| read(&path)))
+}
+
+/// The files [`each`] reads, as paths (`-` for standard input), for a
+/// command that writes them back (`navsim fmt`).
+pub fn files(paths: &[PathBuf]) -> impl Iterator<Item = Result<PathBuf, MissingInput>> + '_ {
     let mut stdin_named = false;
     paths
         .iter()
         .filter(move |path| !(is_stdin(path) && std::mem::replace(&mut stdin_named, true)))
         .flat_map(|path| files_named_by(path))
-        .map(|file| file.map(|path| read(&path)))
 }
 
 /// Reads the file at `path`, or standard input for `-`, up to one byte more
@@ -73,7 +78,8 @@ fn read_limited(source: impl Read) -> io::Result<Vec<u8>> {
     Ok(bytes)
 }
 
-fn is_stdin(path: &Path) -> bool {
+/// Whether `path` is `-`, which names standard input.
+pub fn is_stdin(path: &Path) -> bool {
     path.as_os_str() == "-"
 }
 

@@ -9,8 +9,11 @@ mod batch;
 mod check;
 mod compare;
 mod compile;
+mod completions;
 mod explore;
+mod fmt;
 mod gen;
+mod man;
 mod overrides;
 mod plot;
 mod run;
@@ -85,6 +88,12 @@ enum Command {
     Plot(plot::PlotArgs),
     /// Search for fields where a law fails, and shrink each failure to a minimal scenario.
     Explore(explore::ExploreArgs),
+    /// Rewrite scenario files in the canonical layout (or, with --check, list those that differ).
+    Fmt(fmt::FmtArgs),
+    /// Print a shell completion script.
+    Completions(completions::CompletionsArgs),
+    /// Write the manual pages, one per subcommand.
+    Man(man::ManArgs),
 }
 
 pub fn main() -> ExitCode {
@@ -98,6 +107,9 @@ pub fn main() -> ExitCode {
         Command::Gen(args) => gen::run(args),
         Command::Plot(args) => plot::run(args),
         Command::Explore(args) => explore::run(args),
+        Command::Fmt(args) => fmt::run(args),
+        Command::Completions(args) => completions::run(args),
+        Command::Man(args) => man::run(args),
     };
     exit.into()
 }

@@ -11,6 +11,7 @@ use serde::Serialize;
 
 use super::{text, Class, Counterexample, FailureKind, Origin, Report};
 use crate::atomic_file::write_atomically;
+use crate::format::format_source;
 use crate::number::{plural, Sig};
 use crate::solver::Outcome;
 
@@ -49,7 +50,10 @@ pub fn write_directory(report: &Report, dir: &Path) -> io::Result<Vec<PathBuf>> 
         scenario.name = format!("counterexample_{number:03}");
         let header = header(report, counterexample, &name);
         let path = dir.join(&name);
-        write_atomically(&path, text::render(&header, &scenario).as_bytes())?;
+        let text = format_source(&text::render(&header, &scenario)).map_err(|_| {
+            io::Error::other(format!("{name}: the scenario's text does not parse"))
+        })?;
+        write_atomically(&path, text.as_bytes())?;
         paths.push(path);
         let row = serde_json::to_string(&Row::new(report, counterexample, name))
             .map_err(io::Error::other)?;

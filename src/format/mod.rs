@@ -28,3 +28,6 @@ pub fn format_source(source: &str) -> Result<String, SyntaxError> {
     let lines = printer::Printer::new(source, lexer::lex(source)).file(&file);
     Ok(lines::render(source, lines))
 }
+
+#[cfg(test)]
+mod tests;

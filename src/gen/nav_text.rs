@@ -1,18 +1,55 @@
-//! Writes a generated [`Scenario`] as `.nav` text, recording in the model
-//! the byte spans its blocks get, as the compiler would.
+//! Writes a generated [`Scenario`] as `.nav` text in the canonical layout
+//! (through [`format_source`]), recording in the model the byte spans its
+//! blocks get, as the compiler would.
 
 use std::fmt::Write;
 
+use crate::format::format_source;
 use crate::model::{Robot, Scenario, SolverSettings, Span, Vec2};
+use crate::syntax::{self, ast};
 
-/// The `.nav` text of `scenario` under a `#` comment `header`; fills in
-/// the scenario's and every obstacle's span.
+/// The `.nav` text of `scenario` under a `#` comment `header`, formatted;
+/// fills in the scenario's and every obstacle's span.
 pub(super) fn render(header: &str, scenario: &mut Scenario) -> String {
+    let text = format_source(&unformatted(header, scenario))
+        .expect("the generated text parses: the tests format every kind of file gen writes");
+    record_spans(&text, scenario);
+    text
+}
+
+/// Sets the spans of `scenario` and its obstacles to those of their blocks
+/// in `text`: the obstacles are the blocks just before the last one (the
+/// solver), in order, as [`unformatted`] writes them.
+fn record_spans(text: &str, scenario: &mut Scenario) {
+    let Ok(file) = syntax::parse(text) else {
+        return;
+    };
+    let Some(ast::TopItem::Scenario(decl)) = file.items.first() else {
+        return;
+    };
+    scenario.span = decl.span;
+    let blocks: Vec<Span> = decl
+        .body
+        .items
+        .iter()
+        .filter_map(|item| match item {
+            ast::Item::Block(block) => Some(block.span),
+            _ => None,
+        })
+        .collect();
+    let solver = blocks.len().saturating_sub(1);
+    let first_obstacle = solver.saturating_sub(scenario.obstacles.len());
+    for (obstacle, span) in scenario.obstacles.iter_mut().zip(&blocks[first_obstacle..solver]) {
+        obstacle.span = *span;
+    }
+}
+
+/// The text of `scenario`, one block per line, before formatting.
+fn unformatted(header: &str, scenario: &Scenario) -> String {
     let mut text = String::new();
     for line in header.lines() {
         line_to(&mut text, format_args!("# {line}"));
     }
-    let scenario_start = text.len();
     line_to(&mut text, format_args!("scenario \"{}\" {{", scenario.name));
     let workspace = &scenario.workspace;
     line_to(
@@ -33,24 +70,19 @@ pub(super) fn render(header: &str, scenario: &mut Scenario) -> String {
         ),
     );
     line_to(&mut text, format_args!("  d_max = {}", scenario.d_max));
-    for obstacle in &mut scenario.obstacles {
-        text.push_str("  ");
-        let start = text.len();
-        write!(
-            text,
-            "ellipse {{ center = {}  axes = {}  angle = {} }}",
-            pair(obstacle.center),
-            pair(obstacle.semi_axes),
-            obstacle.angle
-        )
-        .expect("writing to a String cannot fail");
-        obstacle.span = Span::new(start, text.len());
-        text.push('\n');
+    for obstacle in &scenario.obstacles {
+        line_to(
+            &mut text,
+            format_args!(
+                "  ellipse {{ center = {}  axes = {}  angle = {} }}",
+                pair(obstacle.center),
+                pair(obstacle.semi_axes),
+                obstacle.angle
+            ),
+        );
     }
     solver(&mut text, &scenario.solver);
-    text.push('}');
-    scenario.span = Span::new(scenario_start, text.len());
-    text.push('\n');
+    text.push_str("}\n");
     text
 }
 

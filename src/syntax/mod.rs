@@ -24,6 +24,9 @@ mod tokens;
 
 use pest::Parser as _;
 
+#[cfg(test)]
+pub(crate) use reader::tests as generators;
+
 pub use nesting::MAX_NESTING;
 pub use span::Span;
 

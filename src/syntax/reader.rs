@@ -453,8 +453,10 @@ impl<'s> Reader<'s> {
     }
 }
 
+/// The reader's tests, and the program generators the formatter's
+/// property tests share (`crate::syntax::generators`).
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use proptest::prelude::*;
 
     use super::read;
@@ -530,7 +532,7 @@ mod tests {
     /// String values, which the model accepts only as a whole property value
     /// but the grammar takes as any operand.
     const STRINGS: &[&str] = &["\"gradient\"", "\"\"", "\"a b # c\""];
-    const GLUE: &[&str] = &[" ", "\n", "\t", " # c\n", " // c\n", ",", ";", "\r\n"];
+    pub(crate) const GLUE: &[&str] = &[" ", "\n", "\t", " # c\n", " // c\n", ",", ";", "\r\n"];
 
     fn expr() -> impl Strategy<Value = String> {
         let leaf = prop_oneof![
@@ -559,7 +561,7 @@ mod tests {
         })
     }
 
-    fn items() -> impl Strategy<Value = Vec<String>> {
+    pub(crate) fn items() -> impl Strategy<Value = Vec<String>> {
         let simple = prop_oneof![
             (prop::sample::select(NAMES), expr()).prop_map(|(n, e)| format!("{n} = {e}")),
             (prop::sample::select(NAMES), expr()).prop_map(|(n, e)| format!("let {n} = {e}")),
@@ -588,7 +590,7 @@ mod tests {
     }
 
     /// Joins tokens with random blanks, comments and separators.
-    fn glued(parts: Vec<String>, glue: Vec<&str>) -> String {
+    pub(crate) fn glued(parts: Vec<String>, glue: Vec<&str>) -> String {
         let mut text = String::new();
         for (index, part) in parts.iter().enumerate() {
             text.push_str(part);
