@@ -374,9 +374,6 @@ fn syntax_hint(diagnostic: Diagnostic, hint: &Hint) -> Diagnostic {
         Hint::ColonForEquals => {
             diagnostic.help("a property is set with `=`: write e.g. `start = (1, 1)`")
         }
-        Hint::SquareBrackets => diagnostic.help(
-            "a pair is written in parentheses, e.g. `(1, 1)`; square brackets only list a sweep's values",
-        ),
         Hint::NothingOpen { last_closed } => {
             let diagnostic = match last_closed {
                 Some(closed) => diagnostic.label(
@@ -744,11 +741,32 @@ pub(super) fn wrong_type(span: Span, expected: &str, found: &str, context: &str)
         format!("{context} must be {expected}, not {found}"),
     )
     .label(span, format!("this is {found}"))
-    .help(if expected == "a number" {
-        "write a single number, e.g. `1.5`".to_owned()
-    } else {
-        "write a pair, e.g. `(1.5, 2)`".to_owned()
+    .help(match (expected, found) {
+        ("a pair", "a list") => {
+            "a pair is written in parentheses, e.g. `(1, 1)`; square brackets make a list (of a polyline's points, or of a sweep's values)"
+        }
+        ("a number", _) => "write a single number, e.g. `1.5`",
+        ("a list of points", _) => "write the points in square brackets, e.g. `[(0, 0), (4, 0), (4, 3)]`",
+        ("true or false", _) => "write `true` or `false`",
+        _ => "write a pair, e.g. `(1.5, 2)`",
     })
+}
+
+/// An element of a list of points that is not a point.
+pub(super) fn not_a_point(span: Span, found: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::not_a_point",
+        format!("each element of a list of points must be a pair, not {found}"),
+    )
+    .label(span, format!("this is {found}"))
+    .help("write each point as a pair in parentheses: `[(0, 0), (4, 0)]`")
+}
+
+/// `[]` where a list of points is expected.
+pub(super) fn empty_list(span: Span) -> Diagnostic {
+    Diagnostic::error("navsim::empty_list", "this list has no elements")
+        .label(span, "an empty list")
+        .help("list the points in the brackets, e.g. `[(0, 0), (4, 0)]`")
 }
 
 /// A string inside an expression, where only a whole property value may be one.

@@ -1,20 +1,27 @@
 //! Constant evaluation of expressions.
 //!
-//! Values are numbers or pairs, and the words a choice property takes
+//! Values are numbers, pairs, lists of points (`[(0, 0), (4, 0)]`),
+//! `true` and `false`, and the words a choice property takes
 //! (`turn = "gradient"`), which only a whole property value can be
 //! (`properties.rs` reads them; a string anywhere else in an expression is
 //! an error here). Angles become radians here (`30deg`), names
 //! resolve through a [`Scope`] of `let`, `for` and `sweep` bindings, and the
 //! result is checked finite wherever it is used (see `lower.rs`).
 
+use std::sync::Arc;
+
 use super::diagnostics::{self as diag, Diagnostic};
 use super::Span;
 use crate::syntax::ast::{AngleUnit, BinaryOp, Expr, ExprKind};
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Value {
     Number(f64),
     Pair(f64, f64),
+    /// `[(x, y), …]`, at least one point: a list value holds points only.
+    Points(Arc<[(f64, f64)]>),
+    /// `true` or `false`.
+    Bool(bool),
     /// One of the words of a [`super::schema::ValueType::Choice`].
     Choice(&'static str),
 }
@@ -24,29 +31,28 @@ impl Value {
         match self {
             Value::Number(_) => "a number",
             Value::Pair(..) => "a pair",
+            Value::Points(_) => "a list",
+            Value::Bool(_) => "true or false",
             Value::Choice(_) => "a string",
         }
     }
     pub fn is_finite(&self) -> bool {
-        match *self {
-            Value::Number(x) => x.is_finite(),
-            Value::Pair(x, y) => x.is_finite() && y.is_finite(),
-            Value::Choice(_) => true,
-        }
+        self.components().all(f64::is_finite)
     }
-    /// The first non-finite component, for the message (NaN for a word,
-    /// which has no components and is always finite).
+    /// The first non-finite component, for the message (NaN when there is
+    /// none: words and booleans have no components).
     pub fn non_finite_component(&self) -> f64 {
-        match *self {
-            Value::Number(x) => x,
-            Value::Choice(_) => f64::NAN,
-            Value::Pair(x, y) => {
-                if x.is_finite() {
-                    y
-                } else {
-                    x
-                }
-            }
+        self.components()
+            .find(|x| !x.is_finite())
+            .unwrap_or(f64::NAN)
+    }
+    /// The numbers the value is made of.
+    fn components(&self) -> Box<dyn Iterator<Item = f64> + '_> {
+        match self {
+            Value::Number(x) => Box::new(std::iter::once(*x)),
+            Value::Pair(x, y) => Box::new([*x, *y].into_iter()),
+            Value::Points(points) => Box::new(points.iter().flat_map(|&(x, y)| [x, y])),
+            Value::Bool(_) | Value::Choice(_) => Box::new(std::iter::empty()),
         }
     }
 }
@@ -61,6 +67,9 @@ pub(super) struct Scope {
 
 /// Names the language predefines; a `let` may shadow them.
 const CONSTANTS: &[(&str, f64)] = &[("pi", std::f64::consts::PI), ("tau", std::f64::consts::TAU)];
+
+/// The two booleans, as a flag such as a polyline's `closed` takes them.
+const BOOLEANS: &[(&str, bool)] = &[("false", false), ("true", true)];
 
 impl Scope {
     pub(super) fn bind(&mut self, name: &str, value: Value) {
@@ -83,12 +92,18 @@ impl Scope {
             .iter()
             .rev()
             .find(|(n, _)| n == name)
-            .map(|(_, v)| *v)
+            .map(|(_, v)| v.clone())
             .or_else(|| {
                 CONSTANTS
                     .iter()
                     .find(|(n, _)| *n == name)
                     .map(|&(_, v)| Some(Value::Number(v)))
+            })
+            .or_else(|| {
+                BOOLEANS
+                    .iter()
+                    .find(|(n, _)| *n == name)
+                    .map(|&(_, v)| Some(Value::Bool(v)))
             })
     }
     fn names(&self) -> impl Iterator<Item = &str> {
@@ -96,6 +111,7 @@ impl Scope {
             .iter()
             .map(|(n, _)| n.as_str())
             .chain(CONSTANTS.iter().map(|(n, _)| *n))
+            .chain(BOOLEANS.iter().map(|(n, _)| *n))
     }
 }
 
@@ -141,10 +157,19 @@ pub(super) fn evaluate(expr: &Expr, scope: &Scope) -> Result<Value, Diagnostic> 
             number(x, scope, "a pair's component")?,
             number(y, scope, "a pair's component")?,
         )),
+        ExprKind::List(items) => points(items, expr.span, scope),
         ExprKind::Negate(inner) => Ok(match evaluate(inner, scope)? {
             Value::Number(x) => Value::Number(-x),
             Value::Pair(x, y) => Value::Pair(-x, -y),
             Value::Choice(_) => return Err(diag::misplaced_string(inner.span)),
+            other @ (Value::Points(_) | Value::Bool(_)) => {
+                return Err(diag::wrong_type(
+                    inner.span,
+                    "a number or a pair",
+                    other.type_name(),
+                    "the operand of `-`",
+                ))
+            }
         }),
         // A whole property value is read before it gets here
         // (`properties::evaluate`): a string here is inside an expression.
@@ -177,6 +202,21 @@ pub(super) fn evaluate(expr: &Expr, scope: &Scope) -> Result<Value, Diagnostic> 
     }
 }
 
+/// The list `[items]` (spanning `span`): one or more points.
+fn points(items: &[Expr], span: Span, scope: &Scope) -> Result<Value, Diagnostic> {
+    if items.is_empty() {
+        return Err(diag::empty_list(span));
+    }
+    let points = items
+        .iter()
+        .map(|item| match evaluate(item, scope)? {
+            Value::Pair(x, y) => Ok((x, y)),
+            other => Err(diag::not_a_point(item.span, other.type_name())),
+        })
+        .collect::<Result<Arc<[(f64, f64)]>, Diagnostic>>()?;
+    Ok(Value::Points(points))
+}
+
 /// The unit suffixes written in `expr` (`30deg`), with the span of each
 /// suffix, outside function arguments: an argument is a quantity of its
 /// own (`sin(30deg)` is a pure number).
@@ -203,6 +243,7 @@ fn collect_units(expr: &Expr, units: &mut Vec<(AngleUnit, Span)>) {
             collect_units(x, units);
             collect_units(y, units);
         }
+        ExprKind::List(items) => items.iter().for_each(|item| collect_units(item, units)),
         ExprKind::Negate(inner) => collect_units(inner, units),
         ExprKind::Chain { first, rest } => {
             collect_units(first, units);
@@ -259,17 +300,17 @@ pub(super) fn number(expr: &Expr, scope: &Scope, context: &str) -> Result<f64, D
 
 fn binary(op: BinaryOp, span: Span, left: Value, right: Value) -> Result<Value, Diagnostic> {
     use Value::{Number as N, Pair as P};
-    Ok(match (op, left, right) {
-        (BinaryOp::Add, N(a), N(b)) => N(a + b),
-        (BinaryOp::Subtract, N(a), N(b)) => N(a - b),
-        (BinaryOp::Multiply, N(a), N(b)) => N(a * b),
-        (BinaryOp::Divide, N(a), N(b)) => N(a / b),
-        (BinaryOp::Add, P(a, b), P(c, d)) => P(a + c, b + d),
-        (BinaryOp::Subtract, P(a, b), P(c, d)) => P(a - c, b - d),
-        (BinaryOp::Multiply, P(a, b), N(k)) | (BinaryOp::Multiply, N(k), P(a, b)) => {
+    Ok(match (op, &left, &right) {
+        (BinaryOp::Add, &N(a), &N(b)) => N(a + b),
+        (BinaryOp::Subtract, &N(a), &N(b)) => N(a - b),
+        (BinaryOp::Multiply, &N(a), &N(b)) => N(a * b),
+        (BinaryOp::Divide, &N(a), &N(b)) => N(a / b),
+        (BinaryOp::Add, &P(a, b), &P(c, d)) => P(a + c, b + d),
+        (BinaryOp::Subtract, &P(a, b), &P(c, d)) => P(a - c, b - d),
+        (BinaryOp::Multiply, &P(a, b), &N(k)) | (BinaryOp::Multiply, &N(k), &P(a, b)) => {
             P(a * k, b * k)
         }
-        (BinaryOp::Divide, P(a, b), N(k)) => P(a / k, b / k),
+        (BinaryOp::Divide, &P(a, b), &N(k)) => P(a / k, b / k),
         _ => {
             return Err(diag::invalid_operands(
                 span,
@@ -382,6 +423,42 @@ mod tests {
             let source = format!("let x = {text}");
             assert_eq!(&source[span.start..span.end], "\"a\"", "{text}");
         }
+    }
+
+    #[test]
+    fn a_list_holds_points_and_refuses_anything_else_at_the_element() {
+        assert_eq!(
+            eval("[(1, 2), (3, 4) * 2,]"),
+            Ok(Value::Points(Arc::from([(1.0, 2.0), (6.0, 8.0)])))
+        );
+        let source = "let x = [(1, 2), 3]";
+        let error = eval("[(1, 2), 3]").expect_err("a number in a list");
+        assert_eq!(error.code, "navsim::not_a_point");
+        let span = error.primary_span();
+        assert_eq!(&source[span.start..span.end], "3");
+        assert_eq!(eval("[]").map_err(|d| d.code), Err("navsim::empty_list"));
+        assert_eq!(
+            eval("[(1, 2)] + (1, 1)").map_err(|d| d.code),
+            Err("navsim::invalid_operands")
+        );
+        assert_eq!(
+            eval("sqrt([(1, 2)])").map_err(|d| d.code),
+            Err("navsim::wrong_type")
+        );
+        assert_eq!(
+            eval("-[(1, 2)]").map_err(|d| d.code),
+            Err("navsim::wrong_type")
+        );
+    }
+
+    #[test]
+    fn true_and_false_are_booleans_that_take_no_arithmetic() {
+        assert_eq!(eval("true"), Ok(Value::Bool(true)));
+        assert_eq!(eval("false"), Ok(Value::Bool(false)));
+        assert_eq!(
+            eval("true + 1").map_err(|d| d.code),
+            Err("navsim::invalid_operands")
+        );
     }
 
     #[test]

@@ -145,7 +145,7 @@ impl CompileOptions {
     }
 
     pub(super) fn property_override(&self, path: &str) -> Option<Value> {
-        self.find(path).map(|o| o.value)
+        self.find(path).map(|o| o.value.clone())
     }
 
     pub(super) fn let_override(&self, name: &str) -> Option<Value> {
@@ -157,7 +157,7 @@ impl CompileOptions {
     pub(super) fn sweep_override(&self, name: &str) -> Option<f64> {
         match self.find(name)?.value {
             Value::Number(x) => Some(x),
-            Value::Pair(..) | Value::Choice(_) => None,
+            _ => None,
         }
     }
 
@@ -230,9 +230,9 @@ impl CompileOptions {
     ) -> Vec<Diagnostic> {
         let mut found: Vec<Diagnostic> = Vec::new();
         for (_, spec) in targets {
-            let units = properties::check_units(spec, &o.expr, o.value, o.value_span.start);
+            let units = properties::check_units(spec, &o.expr, &o.value, o.value_span.start);
             let mut problems: Vec<Diagnostic> = units;
-            if let Err(d) = properties::check_value(spec, o.value, o.value_span) {
+            if let Err(d) = properties::check_value(spec, &o.value, o.value_span) {
                 problems.push(d);
             }
             for d in problems {

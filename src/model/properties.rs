@@ -125,7 +125,7 @@ impl<'b> Properties<'b> {
         let index = self.index(name);
         let header = self.block.header_span();
         let (replaced, value_span, span) = match &self.written[index] {
-            Some(w) => (w.value, w.value_span, w.span),
+            Some(w) => (w.value.clone(), w.value_span, w.span),
             None => (None, header, header),
         };
         self.written[index] = Some(Written {
@@ -150,10 +150,10 @@ impl<'b> Properties<'b> {
             return Ok(None);
         };
         let spec = &self.schema.properties[self.index(name)];
-        match written.value {
+        match &written.value {
             None => Err(()),
             Some(value) => match check_value(spec, value, written.value_span) {
-                Ok(()) => Ok(Some(value)),
+                Ok(()) => Ok(Some(value.clone())),
                 Err(d) => {
                     report(d);
                     Err(())
@@ -192,7 +192,7 @@ impl<'b> Properties<'b> {
         match self.checked(name, report)? {
             Some(Value::Number(x)) => Ok(Some(x)),
             // The schema's type was checked: a number property holds a number.
-            Some(Value::Pair(..) | Value::Choice(_)) => Err(()),
+            Some(_) => Err(()),
             None => self.unwritten(name, report),
         }
     }
@@ -214,7 +214,7 @@ impl<'b> Properties<'b> {
     ) -> Result<(f64, f64), ()> {
         match self.checked(name, report)? {
             Some(Value::Pair(x, y)) => Ok((x, y)),
-            Some(Value::Number(_) | Value::Choice(_)) => Err(()),
+            Some(_) => Err(()),
             None => self.unwritten(name, report).and(Err(())),
         }
     }
@@ -227,7 +227,7 @@ impl<'b> Properties<'b> {
     ) -> Result<&'static str, ()> {
         match self.checked(name, report)? {
             Some(Value::Choice(word)) => Ok(word),
-            Some(Value::Number(_) | Value::Pair(..)) => Err(()),
+            Some(_) => Err(()),
             None => match self.schema.properties[self.index(name)].default {
                 DefaultValue::Word(word) => Ok(word),
                 _ => self.unwritten(name, report).and(Err(())),
@@ -240,14 +240,30 @@ impl<'b> Properties<'b> {
 /// `span` (in the file, or in the `--set` line for an override).
 pub(super) fn check_value(
     spec: &schema::Property,
-    value: Value,
+    value: &Value,
     span: Span,
 ) -> Result<(), Diagnostic> {
     // Every property of every obstacle passes here: the texts of the
     // diagnostics are made only when one is reported.
     let (components, count) = match (spec.value_type, value) {
-        (ValueType::Number, Value::Number(x)) => ([x, x], 1),
-        (ValueType::Pair, Value::Pair(x, y)) => ([x, y], 2),
+        (ValueType::Number, &Value::Number(x)) => ([x, x], 1),
+        (ValueType::Pair, &Value::Pair(x, y)) => ([x, y], 2),
+        (ValueType::Bool, Value::Bool(_)) => return Ok(()),
+        (ValueType::Points, Value::Points(points)) => {
+            return match points
+                .iter()
+                .flat_map(|&(x, y)| [x, y])
+                .find(|&x| !spec.range.admits(x))
+            {
+                Some(x) => Err(diag::out_of_range(
+                    span,
+                    &format!("each coordinate of `{}`", spec.name),
+                    spec.range.requirement(x),
+                    x,
+                )),
+                None => Ok(()),
+            };
+        }
         // Words are resolved against the choices where they are read.
         (ValueType::Choice(_), Value::Choice(_)) => return Ok(()),
         (ValueType::Choice(words), found) => {
@@ -270,8 +286,8 @@ pub(super) fn check_value(
     match components[..count].iter().find(|&&x| !spec.range.admits(x)) {
         Some(&x) => {
             let what = match spec.value_type {
-                ValueType::Number | ValueType::Choice(_) => format!("`{}`", spec.name),
                 ValueType::Pair => format!("each component of `{}`", spec.name),
+                _ => format!("`{}`", spec.name),
             };
             Err(diag::out_of_range(
                 span,
@@ -314,6 +330,16 @@ pub(super) fn evaluate(
     if let ExprKind::Text(word) = &expr.kind {
         return choice(spec, word, expr.span).map_err(report).ok();
     }
+    // `[1, 1]` for a pair: say so before its elements are judged as points.
+    if matches!(expr.kind, ExprKind::List(_)) && spec.value_type != ValueType::Points {
+        report(diag::wrong_type(
+            expr.span,
+            spec.value_type.name(),
+            "a list",
+            &format!("`{}`", spec.name),
+        ));
+        return None;
+    }
     let value = match eval::finite(expr, scope) {
         Ok(value) => value,
         Err(d) => {
@@ -321,7 +347,7 @@ pub(super) fn evaluate(
             return None;
         }
     };
-    let mut found = check_units(spec, expr, value, 0);
+    let mut found = check_units(spec, expr, &value, 0);
     let failed = found.iter().any(Diagnostic::is_error);
     found.drain(..).for_each(&mut *report);
     (!failed).then_some(value)
@@ -332,7 +358,7 @@ pub(super) fn evaluate(
 pub(super) fn check_units(
     spec: &schema::Property,
     expr: &Expr,
-    value: Value,
+    value: &Value,
     offset: usize,
 ) -> Vec<Diagnostic> {
     let units = eval::written_units(expr);
@@ -354,7 +380,7 @@ pub(super) fn check_units(
             .collect();
     }
     match value {
-        Value::Number(x) if units.is_empty() && x.abs() > std::f64::consts::TAU => {
+        &Value::Number(x) if units.is_empty() && x.abs() > std::f64::consts::TAU => {
             vec![diag::angle_looks_like_degrees(
                 shift(expr.span),
                 spec.name,

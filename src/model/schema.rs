@@ -19,6 +19,10 @@ use super::{Law, SolverSettings};
 pub enum ValueType {
     Number,
     Pair,
+    /// `[(x, y), …]`.
+    Points,
+    /// `true` or `false`.
+    Bool,
     /// One of these words, written in double quotes: `turn = "gradient"`.
     Choice(&'static [&'static str]),
 }
@@ -29,6 +33,8 @@ impl ValueType {
         match self {
             ValueType::Number => "a number",
             ValueType::Pair => "a pair",
+            ValueType::Points => "a list of points",
+            ValueType::Bool => "true or false",
             ValueType::Choice(_) => "a string",
         }
     }
@@ -37,6 +43,7 @@ impl ValueType {
     fn describe(self) -> String {
         match self {
             ValueType::Choice(words) => quoted_words(words),
+            ValueType::Bool => "`true` or `false`".to_owned(),
             other => other.name().trim_start_matches("a ").to_owned(),
         }
     }

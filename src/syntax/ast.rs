@@ -192,6 +192,8 @@ pub enum ExprKind {
     /// Boxed, so that an expression is half the size: calls are rare.
     Call(Box<Call>),
     Pair(Box<Expr>, Box<Expr>),
+    /// `[e1, e2, …]`; the span covers the brackets.
+    List(Vec<Expr>),
     /// `first op operand op operand …`, evaluated left to right.
     Chain {
         first: Box<Expr>,

@@ -54,7 +54,6 @@ pub(super) fn explain(source: &str, error: &pest::error::Error<Rule>) -> SyntaxE
     let expects = |name: &str| expected.iter().any(|e| e == name);
     error.hint = match found.as_str() {
         "`:`" if expects("`=`") => Some(Hint::ColonForEquals),
-        "`[`" if expects("an expression") => Some(Hint::SquareBrackets),
         _ if expects("`scenario`") => top_level_hint(source, offset, &found),
         _ => None,
     }
@@ -251,8 +250,8 @@ fn expected_names(positives: &[Rule]) -> Vec<String> {
         names.extend(["a property", "a block"]);
     }
     if names.contains(&"an expression") {
-        // The beginnings of an expression, said once.
-        names.retain(|n| !matches!(*n, "a name" | "`(`"));
+        // The beginnings of an expression (a list's `[` among them), said once.
+        names.retain(|n| !matches!(*n, "a name" | "`(`" | "`[`"));
     }
     if names.contains(&"`=`") && names.contains(&"`{`") {
         // After a name in a body: `name = value` or `name … { … }`.
@@ -306,6 +305,7 @@ fn human_name(rule: Rule) -> Option<&'static str> {
         | Rule::call
         | Rule::variable
         | Rule::parenthesised
+        | Rule::list
         | Rule::number
         | Rule::minus => "an expression",
         Rule::binary_op => "an operator",

@@ -63,8 +63,6 @@ pub struct SyntaxError {
 pub enum Hint {
     /// `start: (1, 1)` instead of `start = (1, 1)`.
     ColonForEquals,
-    /// `[1, 1]` where a value (a pair is `(1, 1)`) was expected.
-    SquareBrackets,
     /// A `}` at the top level, where no block is open; `last_closed` is the
     /// block closed last before it.
     NothingOpen { last_closed: Option<Closed> },

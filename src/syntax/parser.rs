@@ -278,6 +278,7 @@ fn atom(pair: Pair<'_, Rule>) -> Expr {
                 arguments,
             }))
         }
+        Rule::list => ExprKind::List(meaningful(pair).map(expr).collect()),
         Rule::parenthesised => {
             let mut parts: Vec<Expr> = meaningful(pair).map(expr).collect();
             if parts.len() == 1 {
@@ -289,7 +290,9 @@ fn atom(pair: Pair<'_, Rule>) -> Expr {
             let first = parts.pop().expect("grammar guarantees two pair components");
             ExprKind::Pair(Box::new(first), Box::new(second))
         }
-        other => unreachable!("an atom is a number, call, variable or bracket, not {other:?}"),
+        other => {
+            unreachable!("an atom is a number, call, variable, bracket or list, not {other:?}")
+        }
     };
     Expr { kind, span }
 }

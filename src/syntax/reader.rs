@@ -284,8 +284,24 @@ impl<'s> Reader<'s> {
         })
     }
 
-    /// `[v1, v2, …]`, a trailing comma allowed.
+    /// A sweep's `[v1, v2, …]`.
     fn sweep_list(&mut self) -> Option<SweepValues> {
+        let (items, span) = self.bracketed()?;
+        Some(SweepValues::List { items, span })
+    }
+
+    /// `list`: `[e1, e2, …]`, a trailing comma allowed, as a value.
+    fn list(&mut self) -> Option<Expr> {
+        let (items, span) = self.bracketed()?;
+        Some(Expr {
+            kind: ExprKind::List(items),
+            span,
+        })
+    }
+
+    /// `[e1, e2, …]` (a sweep's values or a list value), a trailing comma
+    /// allowed, and the span of the brackets.
+    fn bracketed(&mut self) -> Option<(Vec<Expr>, Span)> {
         let start = self.eat(b'[')?.start;
         let mut items = Vec::new();
         while self.eat(b']').is_none() {
@@ -295,10 +311,7 @@ impl<'s> Reader<'s> {
                 break;
             }
         }
-        Some(SweepValues::List {
-            items,
-            span: Span::new(start, self.pos),
-        })
+        Some((items, Span::new(start, self.pos)))
     }
 
     /// `expr`: operands joined by binary operators, kept flat until
@@ -344,11 +357,12 @@ impl<'s> Reader<'s> {
         })
     }
 
-    /// `atom`: a number, string, call, variable or bracket.
+    /// `atom`: a number, string, call, variable, bracket or list.
     fn atom(&mut self) -> Option<Expr> {
         match self.peek()? {
             b'0'..=b'9' => self.number(),
             b'(' => self.parenthesised(),
+            b'[' => self.list(),
             b'"' => {
                 let label = self.label()?;
                 Some(Expr {
@@ -550,6 +564,11 @@ mod tests {
                 inner.clone().prop_map(|a| format!("-{a}")),
                 inner.clone().prop_map(|a| format!("( {a} )")),
                 (inner.clone(), inner.clone()).prop_map(|(a, b)| format!("({a},{b})")),
+                (
+                    prop::collection::vec(inner.clone(), 0..3),
+                    prop::sample::select(&["", ","][..])
+                )
+                    .prop_map(|(items, trailing)| format!("[{}{trailing}]", items.join(", "))),
                 (
                     prop::sample::select(NAMES),
                     prop::collection::vec(inner, 0..3)

@@ -105,6 +105,15 @@ fn square_brackets_for_a_pair_say_pairs_use_parentheses() {
 }
 
 #[test]
+fn a_list_where_a_number_is_expected_is_labelled_at_the_list() {
+    let source = scenario_with("circle { center = (5, 5)  radius = [(1, 2)] }");
+    let d = only(&source);
+    assert_eq!(d.code, "navsim::wrong_type");
+    assert_eq!(labelled(&source, &d), vec!["[(1, 2)]"]);
+    assert_eq!(help(&d), "write a single number, e.g. `1.5`");
+}
+
+#[test]
 fn an_extra_closing_brace_says_nothing_is_open() {
     let source = format!("scenario \"a\" {{\n{ROBOT_AND_TARGET}}}\n}}\n");
     let d = only(&source);

@@ -317,13 +317,13 @@ impl Builder<'_> {
         value: Value,
         span: Span,
     ) -> Option<f64> {
-        match (properties::check_value(spec, value, span), value) {
+        match (properties::check_value(spec, &value, span), value) {
             (Ok(()), Value::Number(x)) => Some(x),
             (Err(d), _) => {
                 self.report(d);
                 None
             }
-            (Ok(()), Value::Pair(..) | Value::Choice(_)) => None,
+            (Ok(()), _) => None,
         }
     }
 
