@@ -5,3 +5,7 @@
 mod cli;
 #[path = "tooling/fmt.rs"]
 mod fmt;
+// The helpers `tests/batch.rs` runs the binary with; not all are used here.
+#[allow(dead_code)]
+#[path = "batch/support.rs"]
+mod support;

@@ -44,14 +44,21 @@ fn with_path_hints(command: Command) -> Command {
 }
 
 fn path_hint(arg: &Arg) -> Option<ValueHint> {
-    if arg.get_value_hint() != ValueHint::Unknown {
+    // clap hints every `PathBuf` argument as any path; the name says which.
+    if !matches!(
+        arg.get_value_hint(),
+        ValueHint::AnyPath | ValueHint::Unknown
+    ) {
         return None;
     }
     let names = arg.get_value_names()?;
     names.iter().find_map(|name| match name.as_str() {
         "PATH" => Some(ValueHint::AnyPath),
         "DIR" => Some(ValueHint::DirPath),
-        name if ["FILE", "PATH|", "OUT."].iter().any(|p| name.starts_with(p)) => {
+        name if ["FILE", "PATH|", "OUT."]
+            .iter()
+            .any(|p| name.starts_with(p)) =>
+        {
             Some(ValueHint::FilePath)
         }
         _ => None,

@@ -88,7 +88,7 @@ enum Command {
     Plot(plot::PlotArgs),
     /// Search for fields where a law fails, and shrink each failure to a minimal scenario.
     Explore(explore::ExploreArgs),
-    /// Rewrite scenario files in the canonical layout (or, with --check, list those that differ).
+    /// Rewrite scenario files in the canonical layout.
     Fmt(fmt::FmtArgs),
     /// Print a shell completion script.
     Completions(completions::CompletionsArgs),

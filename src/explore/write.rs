@@ -50,9 +50,8 @@ pub fn write_directory(report: &Report, dir: &Path) -> io::Result<Vec<PathBuf>> 
         scenario.name = format!("counterexample_{number:03}");
         let header = header(report, counterexample, &name);
         let path = dir.join(&name);
-        let text = format_source(&text::render(&header, &scenario)).map_err(|_| {
-            io::Error::other(format!("{name}: the scenario's text does not parse"))
-        })?;
+        let text = format_source(&text::render(&header, &scenario))
+            .map_err(|_| io::Error::other(format!("{name}: the scenario's text does not parse")))?;
         write_atomically(&path, text.as_bytes())?;
         paths.push(path);
         let row = serde_json::to_string(&Row::new(report, counterexample, name))

@@ -8,7 +8,7 @@
 //! the grammar's `number` stops (`2e` is the number `2` and the name `e`),
 //! unlike the rough tokens of `syntax::tokens`, which glue letters on.
 
-use crate::syntax::Span;
+use crate::syntax::{name_end, numeral_end, Span};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(super) enum Kind {
@@ -117,42 +117,18 @@ fn quoted_end(bytes: &[u8], from: usize) -> usize {
     }
 }
 
-/// `ident_char*` from `from`.
-fn name_end(bytes: &[u8], from: usize) -> usize {
-    bytes[from..]
-        .iter()
-        .position(|&b| !(b.is_ascii_alphanumeric() || b == b'_'))
-        .map_or(bytes.len(), |n| from + n)
-}
-
-/// The grammar's `number`: `digits ("." digits)? (e [+-]? digits)?`, each
-/// optional part taken only when its digits follow, then `deg` or `rad`
-/// when no name character follows the unit.
+/// The grammar's `number`: its numeral, then `deg` or `rad` when no name
+/// character follows the unit.
 fn number_end(bytes: &[u8], from: usize) -> usize {
-    let digits_end = |at: usize| {
-        bytes[at..]
-            .iter()
-            .position(|&b| !(b.is_ascii_digit() || b == b'_'))
-            .map_or(bytes.len(), |n| at + n)
-    };
-    let is_digit = |at: usize| bytes.get(at).is_some_and(u8::is_ascii_digit);
-    let mut end = digits_end(from);
-    if bytes.get(end) == Some(&b'.') && is_digit(end + 1) {
-        end = digits_end(end + 1);
-    }
-    if matches!(bytes.get(end), Some(b'e' | b'E')) {
-        let sign = usize::from(matches!(bytes.get(end + 1), Some(b'+' | b'-')));
-        if is_digit(end + 1 + sign) {
-            end = digits_end(end + 1 + sign);
-        }
-    }
+    let end = numeral_end(bytes, from);
     let unit = [b"deg", b"rad"]
         .iter()
         .any(|unit| bytes[end..].starts_with(*unit));
     if unit && name_end(bytes, end) == end + 3 {
-        end += 3;
+        end + 3
+    } else {
+        end
     }
-    end
 }
 
 #[cfg(test)]

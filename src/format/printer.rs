@@ -143,7 +143,11 @@ impl<'s> Printer<'s> {
         let inside = &self.tokens[open + 1..close_index];
         let on_one_line = self.tokens[open].line == self.tokens[close_index].line
             || (body.items.is_empty() && inside.iter().all(|t| t.kind != Kind::Comment));
-        let opening = if self.current().text.is_empty() {
+        // After a comment that ended the header, the `{` opens a line of
+        // its own at the block's depth.
+        let line = self.current();
+        let opening = if line.text.is_empty() {
+            line.depth = depth;
             "{"
         } else {
             " {"

@@ -1,13 +1,11 @@
 //! The formatter on small files whose layout is spelt out, and its three
-//! properties on generated programs: idempotent, meaning-preserving and
-//! keeping every comment.
+//! properties on generated programs: idempotent, meaning-preserving (the
+//! same syntax tree, spans aside) and keeping every comment.
 
 use proptest::prelude::*;
 
 use super::format_source;
 use super::lexer::{lex, Kind};
-use crate::batch::scenario_hash;
-use crate::model;
 use crate::syntax::{self, generators};
 
 fn formatted(source: &str) -> String {
@@ -86,6 +84,16 @@ fn keywords_and_names_spelt_alike_keep_their_meaning() {
 }
 
 #[test]
+fn lists_are_spaced_like_pairs_and_lose_a_trailing_comma() {
+    assert_eq!(
+        formatted(
+            "scenario \"l\" {\n  points = [ (0,0),(4 ,-1), ]\n  none=[ ]\n  closed = true\n}"
+        ),
+        "scenario \"l\" {\n  points = [(0, 0), (4, -1)]\n  none   = []\n  closed = true\n}\n"
+    );
+}
+
+#[test]
 fn empty_bodies_close_on_their_line_and_blank_lines_collapse() {
     assert_eq!(formatted(""), "");
     assert_eq!(formatted("\n# a\n\n\n\n# b"), "# a\n\n# b\n");
@@ -105,8 +113,15 @@ fn crlf_line_ends_become_lf() {
 
 #[test]
 fn a_file_that_does_not_parse_gets_the_compilers_error() {
-    for source in ["scenario {", "scenario \"a\" { d_max = 30 deg }", &"(".repeat(100_000)] {
-        assert_eq!(format_source(source), Err(syntax::parse(source).unwrap_err()));
+    for source in [
+        "scenario {",
+        "scenario \"a\" { d_max = 30 deg }",
+        &"(".repeat(100_000),
+    ] {
+        assert_eq!(
+            format_source(source),
+            Err(syntax::parse(source).unwrap_err())
+        );
     }
 }
 
@@ -124,20 +139,6 @@ fn tree_without_spans(source: &str) -> String {
     text
 }
 
-/// What compiling says, spans aside: each scenario's name and hash, or
-/// the messages of the diagnostics.
-fn meaning(source: &str) -> Result<Vec<(String, String)>, Vec<String>> {
-    match model::compile("x.nav", source.as_bytes()) {
-        Ok(compiled) => Ok(compiled
-            .file
-            .scenarios
-            .iter()
-            .map(|scenario| (scenario.name.clone(), scenario_hash(scenario)))
-            .collect()),
-        Err(diagnostics) => Err(diagnostics.items().iter().map(ToString::to_string).collect()),
-    }
-}
-
 fn comments(source: &str) -> Vec<&str> {
     lex(source)
         .into_iter()
@@ -149,8 +150,9 @@ fn comments(source: &str) -> Vec<&str> {
 fn assert_properties(source: &str) -> Result<(), TestCaseError> {
     let once = formatted(source);
     prop_assert_eq!(&formatted(&once), &once, "not idempotent on {:?}", source);
+    // The tree is all the compiler reads (spans aside), so equal trees
+    // compile to the same model; tests/tooling compiles real files too.
     prop_assert_eq!(tree_without_spans(&once), tree_without_spans(source));
-    prop_assert_eq!(meaning(&once), meaning(source));
     prop_assert_eq!(comments(&once), comments(source));
     Ok(())
 }

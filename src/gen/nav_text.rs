@@ -39,7 +39,11 @@ fn record_spans(text: &str, scenario: &mut Scenario) {
         .collect();
     let solver = blocks.len().saturating_sub(1);
     let first_obstacle = solver.saturating_sub(scenario.obstacles.len());
-    for (obstacle, span) in scenario.obstacles.iter_mut().zip(&blocks[first_obstacle..solver]) {
+    for (obstacle, span) in scenario
+        .obstacles
+        .iter_mut()
+        .zip(&blocks[first_obstacle..solver])
+    {
         obstacle.span = *span;
     }
 }

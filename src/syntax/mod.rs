@@ -28,6 +28,7 @@ use pest::Parser as _;
 pub(crate) use reader::tests as generators;
 
 pub use nesting::MAX_NESTING;
+pub(crate) use tokens::{name_end, numeral_end};
 pub use span::Span;
 
 use nesting::Scan;

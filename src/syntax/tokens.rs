@@ -87,7 +87,8 @@ fn continues_name(byte: u8) -> bool {
     byte.is_ascii_alphanumeric() || byte == b'_'
 }
 
-fn name_end(bytes: &[u8], from: usize) -> usize {
+/// The end of the name characters from `from` (`from` itself if none).
+pub(crate) fn name_end(bytes: &[u8], from: usize) -> usize {
     bytes[from..]
         .iter()
         .position(|&b| !continues_name(b))
@@ -97,6 +98,12 @@ fn name_end(bytes: &[u8], from: usize) -> usize {
 /// Digits, a fraction (but not the `..` of a range), an exponent, and the
 /// letters glued on.
 fn number_end(bytes: &[u8], from: usize) -> usize {
+    name_end(bytes, numeral_end(bytes, from))
+}
+
+/// The grammar's `numeral` from the digit at `from`: `digits ("." digits)?
+/// (e [+-]? digits)?`, each optional part taken only when its digits follow.
+pub(crate) fn numeral_end(bytes: &[u8], from: usize) -> usize {
     let digits_end = |at: usize| {
         bytes[at..]
             .iter()
@@ -113,7 +120,7 @@ fn number_end(bytes: &[u8], from: usize) -> usize {
             end = digits_end(end + 1 + sign);
         }
     }
-    name_end(bytes, end)
+    end
 }
 
 #[cfg(test)]

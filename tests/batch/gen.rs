@@ -248,6 +248,8 @@ fn every_generated_file_compiles_without_warnings_to_the_generated_model() {
 /// drew its numbers through its own mapping from the ChaCha stream instead
 /// of `rand`'s distributions: each section of the golden file is one
 /// command's output, file by file, and must come out byte for byte again.
+/// (Since gen writes through the formatter, the files are those texts as
+/// `navsim fmt` lays them out: the same tokens, columns aligned.)
 #[test]
 fn gen_writes_the_golden_files_again() {
     let golden_path = crate::support::crate_dir().join("tests/fixtures/gen/golden.txt");

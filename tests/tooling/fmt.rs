@@ -5,21 +5,17 @@
 
 use std::path::{Path, PathBuf};
 
-use navsim::batch::scenario_hash;
+use navsim::batch::{inputs, scenario_hash};
 use navsim::format::format_source;
 use navsim::gen::{generate, GenSettings, ObstacleCount};
 use navsim::model;
 use rayon::prelude::*;
 
-fn nav_files_below(dir: &Path, found: &mut Vec<PathBuf>) {
-    for entry in std::fs::read_dir(dir).expect("the directory exists").flatten() {
-        let path = entry.path();
-        if path.is_dir() {
-            nav_files_below(&path, found);
-        } else if path.extension().is_some_and(|e| e == "nav") {
-            found.push(path);
-        }
-    }
+/// The `.nav` files below `dir`, sorted, as `check` and `batch` find them.
+fn nav_files_below(dir: &Path) -> Vec<PathBuf> {
+    inputs::files(&[dir.to_path_buf()])
+        .map(|file| file.expect("a scenario file"))
+        .collect()
 }
 
 fn crate_path(relative: &str) -> PathBuf {
@@ -36,7 +32,11 @@ fn meaning(source: &str) -> Result<Vec<(String, String)>, Vec<String>> {
             .iter()
             .map(|scenario| (scenario.name.clone(), scenario_hash(scenario)))
             .collect()),
-        Err(diagnostics) => Err(diagnostics.items().iter().map(ToString::to_string).collect()),
+        Err(diagnostics) => Err(diagnostics
+            .items()
+            .iter()
+            .map(ToString::to_string)
+            .collect()),
     }
 }
 
@@ -65,18 +65,29 @@ fn comments(source: &str) -> Vec<&str> {
 
 fn assert_formats_faithfully(name: &str, source: &str) -> String {
     let once = format_source(source).unwrap_or_else(|_| panic!("{name} parses"));
-    assert_eq!(format_source(&once).as_ref(), Ok(&once), "{name}: not idempotent");
-    assert_eq!(meaning(&once), meaning(source), "{name}: the meaning changed");
-    assert_eq!(comments(&once), comments(source), "{name}: comments changed");
+    assert_eq!(
+        format_source(&once).as_ref(),
+        Ok(&once),
+        "{name}: not idempotent"
+    );
+    assert_eq!(
+        meaning(&once),
+        meaning(source),
+        "{name}: the meaning changed"
+    );
+    assert_eq!(
+        comments(&once),
+        comments(source),
+        "{name}: comments changed"
+    );
     once
 }
 
 #[test]
 fn every_example_and_fixture_formats_faithfully_and_examples_are_canonical() {
-    let mut files = Vec::new();
-    nav_files_below(&crate_path("examples"), &mut files);
+    let mut files = nav_files_below(&crate_path("examples"));
     let examples = files.len();
-    nav_files_below(&crate_path("tests/fixtures"), &mut files);
+    files.extend(nav_files_below(&crate_path("tests/fixtures")));
     assert!(examples >= 9 && files.len() > 60, "{} files", files.len());
     let mut formatted = 0;
     for (index, path) in files.iter().enumerate() {
@@ -86,7 +97,11 @@ fn every_example_and_fixture_formats_faithfully_and_examples_are_canonical() {
             continue;
         };
         if let Err(error) = format_source(source) {
-            assert_eq!(Err(error), navsim::syntax::parse(source).map(|_| ()), "{name}");
+            assert_eq!(
+                Err(error),
+                navsim::syntax::parse(source).map(|_| ()),
+                "{name}"
+            );
             continue;
         }
         let once = assert_formats_faithfully(&name, source);
@@ -103,7 +118,10 @@ struct Dice(u64);
 
 impl Dice {
     fn roll(&mut self, sides: u64) -> u64 {
-        self.0 = self.0.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+        self.0 = self
+            .0
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
         (self.0 >> 33) % sides
     }
 }
@@ -118,7 +136,11 @@ fn shaken(text: &str, dice: &mut Dice) -> String {
             shaken.push_str(line);
         } else {
             for (index, word) in line.split(' ').filter(|w| !w.is_empty()).enumerate() {
-                let blanks = if index == 0 { dice.roll(4) } else { 1 + dice.roll(3) };
+                let blanks = if index == 0 {
+                    dice.roll(4)
+                } else {
+                    1 + dice.roll(3)
+                };
                 for _ in 0..blanks {
                     shaken.push(if dice.roll(2) == 0 { ' ' } else { '\t' });
                 }
@@ -143,7 +165,11 @@ fn ten_thousand_generated_files_are_canonical_and_come_back_from_any_blanks() {
         let text = &generated.text;
         assert_eq!(format_source(text).as_ref(), Ok(text), "gen file {index}");
         let shaken = shaken(text, &mut Dice(index as u64));
-        assert_eq!(format_source(&shaken).as_ref(), Ok(text), "gen file {index} shaken:\n{shaken}");
+        assert_eq!(
+            format_source(&shaken).as_ref(),
+            Ok(text),
+            "gen file {index} shaken:\n{shaken}"
+        );
         let compiled = model::compile("gen.nav", shaken.as_bytes()).expect("compiles");
         assert_eq!(
             scenario_hash(&compiled.file.scenarios[0]),
@@ -162,10 +188,7 @@ fn the_deepest_nesting_the_language_takes_formats() {
 
 #[test]
 fn formatted_files_are_pinned() {
-    let mut settings = insta::Settings::clone_current();
-    settings.set_snapshot_path(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/snapshots"));
-    settings.set_prepend_module_to_snapshot(true);
-    settings.bind(|| {
+    crate::support::in_snapshot_dir(|| {
         for name in ["messy", "comments"] {
             let path = crate_path(&format!("tests/fixtures/format/{name}.nav"));
             let source = std::fs::read_to_string(&path).expect("readable");
