@@ -28,8 +28,8 @@ use pest::Parser as _;
 pub(crate) use reader::tests as generators;
 
 pub use nesting::MAX_NESTING;
-pub(crate) use tokens::{name_end, numeral_end};
 pub use span::Span;
+pub(crate) use tokens::{name_end, numeral_end};
 
 use nesting::Scan;
 use parser::{NavParser, Rule};
