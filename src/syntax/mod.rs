@@ -24,8 +24,12 @@ mod tokens;
 
 use pest::Parser as _;
 
+#[cfg(test)]
+pub(crate) use reader::tests as generators;
+
 pub use nesting::MAX_NESTING;
 pub use span::Span;
+pub(crate) use tokens::{name_end, numeral_end};
 
 use nesting::Scan;
 use parser::{NavParser, Rule};
@@ -63,8 +67,6 @@ pub struct SyntaxError {
 pub enum Hint {
     /// `start: (1, 1)` instead of `start = (1, 1)`.
     ColonForEquals,
-    /// `[1, 1]` where a value (a pair is `(1, 1)`) was expected.
-    SquareBrackets,
     /// A `}` at the top level, where no block is open; `last_closed` is the
     /// block closed last before it.
     NothingOpen { last_closed: Option<Closed> },

@@ -284,8 +284,24 @@ impl<'s> Reader<'s> {
         })
     }
 
-    /// `[v1, v2, …]`, a trailing comma allowed.
+    /// A sweep's `[v1, v2, …]`.
     fn sweep_list(&mut self) -> Option<SweepValues> {
+        let (items, span) = self.bracketed()?;
+        Some(SweepValues::List { items, span })
+    }
+
+    /// `list`: `[e1, e2, …]`, a trailing comma allowed, as a value.
+    fn list(&mut self) -> Option<Expr> {
+        let (items, span) = self.bracketed()?;
+        Some(Expr {
+            kind: ExprKind::List(items),
+            span,
+        })
+    }
+
+    /// `[e1, e2, …]` (a sweep's values or a list value), a trailing comma
+    /// allowed, and the span of the brackets.
+    fn bracketed(&mut self) -> Option<(Vec<Expr>, Span)> {
         let start = self.eat(b'[')?.start;
         let mut items = Vec::new();
         while self.eat(b']').is_none() {
@@ -295,10 +311,7 @@ impl<'s> Reader<'s> {
                 break;
             }
         }
-        Some(SweepValues::List {
-            items,
-            span: Span::new(start, self.pos),
-        })
+        Some((items, Span::new(start, self.pos)))
     }
 
     /// `expr`: operands joined by binary operators, kept flat until
@@ -344,11 +357,12 @@ impl<'s> Reader<'s> {
         })
     }
 
-    /// `atom`: a number, string, call, variable or bracket.
+    /// `atom`: a number, string, call, variable, bracket or list.
     fn atom(&mut self) -> Option<Expr> {
         match self.peek()? {
             b'0'..=b'9' => self.number(),
             b'(' => self.parenthesised(),
+            b'[' => self.list(),
             b'"' => {
                 let label = self.label()?;
                 Some(Expr {
@@ -453,8 +467,10 @@ impl<'s> Reader<'s> {
     }
 }
 
+/// The reader's tests, and the program generators the formatter's
+/// property tests share (`crate::syntax::generators`).
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use proptest::prelude::*;
 
     use super::read;
@@ -530,7 +546,7 @@ mod tests {
     /// String values, which the model accepts only as a whole property value
     /// but the grammar takes as any operand.
     const STRINGS: &[&str] = &["\"gradient\"", "\"\"", "\"a b # c\""];
-    const GLUE: &[&str] = &[" ", "\n", "\t", " # c\n", " // c\n", ",", ";", "\r\n"];
+    pub(crate) const GLUE: &[&str] = &[" ", "\n", "\t", " # c\n", " // c\n", ",", ";", "\r\n"];
 
     fn expr() -> impl Strategy<Value = String> {
         let leaf = prop_oneof![
@@ -551,6 +567,11 @@ mod tests {
                 inner.clone().prop_map(|a| format!("( {a} )")),
                 (inner.clone(), inner.clone()).prop_map(|(a, b)| format!("({a},{b})")),
                 (
+                    prop::collection::vec(inner.clone(), 0..3),
+                    prop::sample::select(&["", ","][..])
+                )
+                    .prop_map(|(items, trailing)| format!("[{}{trailing}]", items.join(", "))),
+                (
                     prop::sample::select(NAMES),
                     prop::collection::vec(inner, 0..3)
                 )
@@ -559,7 +580,7 @@ mod tests {
         })
     }
 
-    fn items() -> impl Strategy<Value = Vec<String>> {
+    pub(crate) fn items() -> impl Strategy<Value = Vec<String>> {
         let simple = prop_oneof![
             (prop::sample::select(NAMES), expr()).prop_map(|(n, e)| format!("{n} = {e}")),
             (prop::sample::select(NAMES), expr()).prop_map(|(n, e)| format!("let {n} = {e}")),
@@ -588,7 +609,7 @@ mod tests {
     }
 
     /// Joins tokens with random blanks, comments and separators.
-    fn glued(parts: Vec<String>, glue: Vec<&str>) -> String {
+    pub(crate) fn glued(parts: Vec<String>, glue: Vec<&str>) -> String {
         let mut text = String::new();
         for (index, part) in parts.iter().enumerate() {
             text.push_str(part);
