@@ -9,7 +9,7 @@
 //!   → dynamics (the paper's control laws as vector fields)
 //!   → planning (the geometric facts a law is measured against: the shortest path)
 //!   → solver   (integrators, events, outcomes, Lyapunov audit, observers)
-//!   → front-ends: cli, tui, batch, gen, plot, explore
+//!   → front-ends: cli, tui, batch, gen, plot, explore, lsp (the language server)
 //! ```
 //!
 //! [`atomic_file`] is the one output helper the front-ends share.
@@ -23,6 +23,7 @@ pub mod cli;
 pub mod dynamics;
 pub mod explore;
 pub mod gen;
+pub mod lsp;
 pub mod model;
 pub mod number;
 pub mod planning;

@@ -11,6 +11,7 @@ mod compare;
 mod compile;
 mod explore;
 mod gen;
+mod lsp;
 mod overrides;
 mod plot;
 mod run;
@@ -85,6 +86,8 @@ enum Command {
     Plot(plot::PlotArgs),
     /// Search for fields where a law fails, and shrink each failure to a minimal scenario.
     Explore(explore::ExploreArgs),
+    /// Serve the language server protocol on stdin/stdout, for editors.
+    Lsp(lsp::LspArgs),
 }
 
 pub fn main() -> ExitCode {
@@ -98,6 +101,7 @@ pub fn main() -> ExitCode {
         Command::Gen(args) => gen::run(args),
         Command::Plot(args) => plot::run(args),
         Command::Explore(args) => explore::run(args),
+        Command::Lsp(args) => lsp::run(args),
     };
     exit.into()
 }

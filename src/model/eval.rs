@@ -228,6 +228,33 @@ pub(super) fn finite(expr: &Expr, scope: &Scope) -> Result<Value, Diagnostic> {
     }
 }
 
+/// Constant evaluation for tools (the language server's hover): names
+/// bound in source order, each with its value or unknown (a loop variable,
+/// a swept name), and the value of an expression when it is one constant.
+#[derive(Debug, Clone, Default)]
+pub struct Constants(Scope);
+
+impl Constants {
+    /// Binds `name` to `value`, or to an unknown value.
+    pub fn bind(&mut self, name: &str, value: Option<Value>) {
+        match value {
+            Some(value) => self.0.bind(name, value),
+            None => self.0.poison(name),
+        }
+    }
+    /// A mark to [`Constants::truncate`] back to when a scope ends.
+    pub fn mark(&self) -> usize {
+        self.0.mark()
+    }
+    pub fn truncate(&mut self, mark: usize) {
+        self.0.truncate(mark);
+    }
+    /// The value of `expr`, when it evaluates to a finite constant.
+    pub fn value(&self, expr: &Expr) -> Option<Value> {
+        finite(expr, &self.0).ok()
+    }
+}
+
 /// Evaluates a `let` into `scope`; a failure is reported and the name
 /// poisoned, so its uses stay quiet.
 pub(super) fn bind_let(

@@ -41,7 +41,7 @@ mod validate;
 use std::sync::Arc;
 
 pub use diagnostics::{Diagnostic, Diagnostics};
-pub use eval::Value;
+pub use eval::{Constants, Value};
 pub use geometry::{ellipses_overlap, Ellipse};
 pub use law_spec::{parse_law, LAW_SOURCE_NAME};
 pub use lower::{MAX_LOOP_ITERATIONS, MAX_OBSTACLES, MAX_UNROLLED_ITEMS};

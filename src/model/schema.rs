@@ -9,8 +9,6 @@
 //! it ([`markdown`]; a test keeps the doc equal to it). Adding a block is one
 //! entry here plus a builder in `lower/`.
 
-use std::fmt::Write as _;
-
 use super::diagnostics::quoted_words;
 use super::{Law, SolverSettings};
 
@@ -473,30 +471,39 @@ pub const DOC_END: &str = "<!-- END schema tables -->";
 
 /// The property tables of `docs/language.md`: one section per block.
 pub fn markdown() -> String {
-    let mut out = String::new();
-    for block in BLOCKS {
-        let heading = match block.kind {
-            SCENARIO => "`scenario`".to_owned(),
-            _ => block.title(),
-        };
-        let _ = writeln!(out, "### {heading}\n\n{}\n", block.doc);
-        out.push_str("| property | type | unit | range | default | meaning |\n");
-        out.push_str("| --- | --- | --- | --- | --- | --- |\n");
-        for p in block.properties {
-            let _ = writeln!(
-                out,
-                "| `{}` | {} | {} | {} | {} | {} |",
-                p.name,
-                p.value_type.describe(),
-                p.unit.name(),
-                p.range.describe(),
-                describe_default(p.default),
-                p.doc.replace('|', "\\|"),
-            );
-        }
-        out.push('\n');
+    BLOCKS.iter().map(block_markdown).collect()
+}
+
+/// One block's section of [`markdown`]: its heading, doc and property
+/// table (also the language server's hover on a block).
+pub fn block_markdown(block: &Block) -> String {
+    let heading = match block.kind {
+        SCENARIO => "`scenario`".to_owned(),
+        _ => block.title(),
+    };
+    let mut out = format!("### {heading}\n\n{}\n\n{PROPERTY_TABLE_HEAD}", block.doc);
+    for p in block.properties {
+        out += &property_row(p);
     }
+    out.push('\n');
     out
+}
+
+/// The head of a property table.
+pub const PROPERTY_TABLE_HEAD: &str =
+    "| property | type | unit | range | default | meaning |\n| --- | --- | --- | --- | --- | --- |\n";
+
+/// One row of a property table, with its line break.
+pub fn property_row(p: &Property) -> String {
+    format!(
+        "| `{}` | {} | {} | {} | {} | {} |\n",
+        p.name,
+        p.value_type.describe(),
+        p.unit.name(),
+        p.range.describe(),
+        describe_default(p.default),
+        p.doc.replace('|', "\\|"),
+    )
 }
 
 fn describe_default(default: DefaultValue) -> String {

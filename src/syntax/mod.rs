@@ -20,7 +20,7 @@ mod nesting;
 mod parser;
 mod reader;
 mod span;
-mod tokens;
+pub(crate) mod tokens;
 
 use pest::Parser as _;
 

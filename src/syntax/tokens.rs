@@ -9,7 +9,7 @@ use super::Span;
 
 /// What a token is, roughly.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) enum Class {
+pub(crate) enum Class {
     /// A numeral with any letters glued to it (`30`, `1e-3`, `30deg`, `3x`).
     Number,
     /// A name or keyword.
@@ -21,13 +21,13 @@ pub(super) enum Class {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) struct Token {
+pub(crate) struct Token {
     pub class: Class,
     pub span: Span,
 }
 
 /// The tokens of `source`, in order.
-pub(super) fn tokens(source: &str) -> impl Iterator<Item = Token> + '_ {
+pub(crate) fn tokens(source: &str) -> impl Iterator<Item = Token> + '_ {
     let bytes = source.as_bytes();
     let mut pos = 0;
     std::iter::from_fn(move || {
