@@ -10,14 +10,17 @@ use lsp_types::{CompletionItem, CompletionItemKind, Documentation, MarkupContent
 use super::context::{self, Context, Opened};
 use crate::model::schema::{self, Property, ValueType};
 use crate::syntax::tokens::Class;
+use crate::syntax::Span;
 
 /// The keywords that start an item in a scenario.
 const SCENARIO_KEYWORDS: &[&str] = &["let", "for", "sweep"];
 
 /// What to offer at byte `offset` of `text`.
 pub(crate) fn at(text: &str, offset: usize) -> Vec<CompletionItem> {
-    let start = context::identifier_at(text, offset).map_or(offset, |span| span.start.min(offset));
-    let before = context::before(text, start);
+    // The word being typed, if any: what is written before it and after it
+    // counts, not the word itself.
+    let typed = context::identifier_at(text, offset).unwrap_or(Span::new(offset, offset));
+    let before = context::before(text, typed.start);
     if let Some(items) = after_kind(&before).or_else(|| after_equals(&before)) {
         return items;
     }
@@ -26,9 +29,9 @@ pub(crate) fn at(text: &str, offset: usize) -> Vec<CompletionItem> {
     }
     match before.innermost().map(|frame| &frame.opened) {
         None => keywords(&["let", "scenario"]),
-        Some(Opened::Scenario | Opened::Loop) => in_scenario(text, start, &before),
+        Some(Opened::Scenario | Opened::Loop) => in_scenario(text, typed.end, &before),
         Some(Opened::Block { kind, variant }) => match schema::block(kind, *variant) {
-            Some(block) => unwritten(block.properties, text, start, &before),
+            Some(block) => unwritten(block.properties, text, typed.end, &before),
             None => Vec::new(),
         },
         Some(Opened::Other) => Vec::new(),
@@ -88,7 +91,7 @@ fn is_binding_name(before: &Context) -> bool {
     matches!(before.previous_text(), "let" | "for" | "sweep")
 }
 
-fn in_scenario(text: &str, start: usize, before: &Context) -> Vec<CompletionItem> {
+fn in_scenario(text: &str, after: usize, before: &Context) -> Vec<CompletionItem> {
     let mut items: Vec<CompletionItem> = schema::scenario_block_kinds()
         .into_iter()
         .map(|kind| {
@@ -111,21 +114,21 @@ fn in_scenario(text: &str, start: usize, before: &Context) -> Vec<CompletionItem
     // A loop's body repeats: a scenario property written in it would be
     // written twice.
     if let Some(scenario) = schema::block(schema::SCENARIO, None).filter(|_| directly_in_scenario) {
-        items.extend(unwritten(scenario.properties, text, start, before));
+        items.extend(unwritten(scenario.properties, text, after, before));
     }
     items
 }
 
 /// The properties of `properties` the open block has not written, before
-/// or after the position.
+/// the position's context or from `after` on.
 fn unwritten(
     properties: &[Property],
     text: &str,
-    start: usize,
+    after: usize,
     before: &Context,
 ) -> Vec<CompletionItem> {
     let written_before = before.innermost().map_or(&[][..], |f| &f.written[..]);
-    let written_after = context::written_after(text, start);
+    let written_after = context::written_after(text, after);
     properties
         .iter()
         .filter(|p| !written_before.contains(&p.name) && !written_after.contains(&p.name))

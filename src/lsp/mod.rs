@@ -35,10 +35,10 @@ pub use worker::DEBOUNCE;
 pub fn serve_stdio() -> std::io::Result<bool> {
     let (incoming, messages) = crossbeam_channel::unbounded();
     let (outgoing, to_write) = crossbeam_channel::unbounded();
-    let (_reader, writer) = transport::stdio(incoming, outgoing.clone(), to_write)?;
+    let writer = transport::stdio(incoming, to_write)?;
     let shut_down = serve(&messages, outgoing);
     // Everything is written before the process ends; the reader may still
-    // wait on an input the client keeps open, and is left to the exit.
+    // wait on an input the client keeps open, and ends with the process.
     let _ = writer.join();
     Ok(shut_down)
 }

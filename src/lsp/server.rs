@@ -13,7 +13,7 @@ use lsp_types::{
     CompletionResponse, DocumentSymbolResponse, GotoDefinitionResponse, Hover, HoverContents,
     HoverProviderCapability, InitializeResult, Location, MarkupContent, MarkupKind, OneOf,
     PositionEncodingKind, PublishDiagnosticsParams, ServerCapabilities, ServerInfo,
-    TextDocumentPositionParams, TextDocumentSyncCapability, TextDocumentSyncKind, Uri,
+    TextDocumentPositionParams, TextDocumentSyncCapability, TextDocumentSyncKind, TextEdit, Uri,
 };
 use serde::de::DeserializeOwned;
 use serde::Serialize;
@@ -23,6 +23,7 @@ use super::documents::Document;
 use super::transport::encode;
 use super::worker::{self, Checked, Job};
 use super::{completion, hover, symbols};
+use crate::syntax::Span;
 
 /// Where the conversation is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -133,6 +134,7 @@ impl Server {
             ask::GotoDefinition::METHOD => handle(request, |p| self.definition(p)),
             ask::References::METHOD => handle(request, |p| self.references(p)),
             ask::DocumentSymbolRequest::METHOD => handle(request, |p| self.symbols(p)),
+            ask::Formatting::METHOD => handle(request, |p| self.format(p)),
             method => Err((ErrorCode::MethodNotFound, format!("no method {method:?}"))),
         }
     }
@@ -250,7 +252,7 @@ impl Server {
     fn binding_at(
         &self,
         at: &TextDocumentPositionParams,
-    ) -> Result<Option<(crate::syntax::Span, Vec<crate::syntax::Span>)>, Refusal> {
+    ) -> Result<Option<(Span, Vec<Span>)>, Refusal> {
         let (document, offset) = self.located(at)?;
         let Some(parsed) = document.parsed() else {
             return Ok(None);
@@ -264,7 +266,7 @@ impl Server {
         }))
     }
 
-    fn location(&self, uri: &Uri, span: crate::syntax::Span) -> Location {
+    fn location(&self, uri: &Uri, span: Span) -> Location {
         let document = &self.documents[uri];
         Location::new(uri.clone(), document.lines.range(&document.text, span))
     }
@@ -300,6 +302,22 @@ impl Server {
             DocumentSymbolResponse::Nested(outline)
         }))
     }
+
+    /// The document in the layout of `navsim fmt`, as one edit of the whole
+    /// text; no edit when it is formatted already, or does not parse (its
+    /// diagnostics say why).
+    fn format(
+        &self,
+        p: lsp_types::DocumentFormattingParams,
+    ) -> Result<Option<Vec<TextEdit>>, Refusal> {
+        let document = self.document(&p.text_document.uri)?;
+        let text = &*document.text;
+        let Ok(formatted) = crate::format::format_source(text) else {
+            return Ok(None);
+        };
+        let whole = document.lines.range(text, Span::new(0, text.len()));
+        Ok((formatted != text).then(|| vec![TextEdit::new(whole, formatted)]))
+    }
 }
 
 /// Reads a request's params and runs `handler` on them.
@@ -331,6 +349,7 @@ fn initialize_result() -> InitializeResult {
             definition_provider: Some(OneOf::Left(true)),
             references_provider: Some(OneOf::Left(true)),
             document_symbol_provider: Some(OneOf::Left(true)),
+            document_formatting_provider: Some(OneOf::Left(true)),
             ..ServerCapabilities::default()
         },
         server_info: Some(ServerInfo {

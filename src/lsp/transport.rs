@@ -29,27 +29,47 @@ pub(crate) fn encode(message: &Message) -> String {
     value.to_string()
 }
 
-/// Starts the reader (stdin → `incoming`, malformed payloads answered on
-/// `outgoing`) and the writer (`outgoing` → stdout) threads.
+/// Starts the reader (stdin → `incoming`) and the writer (the server's
+/// `to_write` and the reader's answers to malformed payloads → stdout)
+/// threads. The writer ends once the server drops its end of `to_write`
+/// and all of it is written; the reader, when the input ends.
 pub(crate) fn stdio(
     incoming: Sender<Message>,
-    outgoing: Sender<String>,
     to_write: Receiver<String>,
-) -> io::Result<(thread::JoinHandle<()>, thread::JoinHandle<()>)> {
-    let reader = thread::Builder::new()
+) -> io::Result<thread::JoinHandle<()>> {
+    let (answers, answered) = crossbeam_channel::unbounded();
+    thread::Builder::new()
         .name("lsp-reader".to_owned())
-        .spawn(move || read_messages(&mut io::stdin().lock(), &incoming, &outgoing))?;
-    let writer = thread::Builder::new()
+        .spawn(move || read_messages(&mut io::stdin().lock(), &incoming, &answers))?;
+    thread::Builder::new()
         .name("lsp-writer".to_owned())
-        .spawn(move || {
-            let mut stdout = io::stdout().lock();
-            for body in to_write {
-                if write_frame(&mut stdout, &body).is_err() {
-                    break;
+        .spawn(move || write_messages(&mut io::stdout().lock(), &to_write, answered))
+}
+
+fn write_messages(
+    output: &mut impl Write,
+    to_write: &Receiver<String>,
+    mut answered: Receiver<String>,
+) {
+    loop {
+        let body = crossbeam_channel::select! {
+            recv(to_write) -> body => match body {
+                Ok(body) => body,
+                Err(_) => return,
+            },
+            recv(answered) -> body => match body {
+                Ok(body) => body,
+                // The reader is done: only the server writes from now on.
+                Err(_) => {
+                    answered = crossbeam_channel::never();
+                    continue;
                 }
-            }
-        })?;
-    Ok((reader, writer))
+            },
+        };
+        if write_frame(output, &body).is_err() {
+            return;
+        }
+    }
 }
 
 /// Reads frames until the input ends (or `incoming` is dropped).
