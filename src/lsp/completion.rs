@@ -3,7 +3,7 @@
 //! and the scenario's properties not yet written; in a block, its
 //! properties not yet written; after `robot`, `solver` or `law`, their
 //! variants (robot kinds, solver methods, law names); after a property
-//! that takes a word, its words.
+//! that takes a word (or `true`/`false`), its words.
 
 use lsp_types::{CompletionItem, CompletionItemKind, Documentation, MarkupContent, MarkupKind};
 
@@ -67,21 +67,15 @@ fn after_equals(before: &Context) -> Option<Vec<CompletionItem>> {
         return None;
     }
     let name = before.before_previous?.text;
-    let block = before
-        .frames
-        .iter()
-        .rev()
-        .find_map(|frame| match frame.opened {
-            Opened::Block { kind, variant } => schema::block(kind, variant),
-            Opened::Scenario => schema::block(schema::SCENARIO, None),
-            Opened::Loop | Opened::Other => None,
-        })?;
-    let ValueType::Choice(words) = block.property(name)?.value_type else {
-        return None;
+    let block = before.enclosing_block()?;
+    let words: Vec<String> = match block.property(name)?.value_type {
+        ValueType::Choice(words) => words.iter().map(|w| format!("\"{w}\"")).collect(),
+        ValueType::Bool => vec!["true".to_owned(), "false".to_owned()],
+        ValueType::Number | ValueType::Pair | ValueType::Points => return None,
     };
     let items = words
         .iter()
-        .map(|word| item(&format!("\"{word}\""), CompletionItemKind::VALUE, ""))
+        .map(|word| item(word, CompletionItemKind::VALUE, ""))
         .collect();
     Some(items)
 }

@@ -57,6 +57,19 @@ impl<'a> Context<'a> {
         self.frames.last()
     }
 
+    /// The block whose properties are written here: the innermost block
+    /// or scenario (a loop's body holds its scenario's items).
+    pub(crate) fn enclosing_block(&self) -> Option<&'static schema::Block> {
+        self.frames
+            .iter()
+            .rev()
+            .find_map(|frame| match frame.opened {
+                Opened::Scenario => schema::block(schema::SCENARIO, None),
+                Opened::Block { kind, variant } => schema::block(kind, variant),
+                Opened::Loop | Opened::Other => None,
+            })
+    }
+
     /// The text of the last token, or "" at the start of the file.
     pub(crate) fn previous_text(&self) -> &'a str {
         self.previous.map_or("", |w| w.text)

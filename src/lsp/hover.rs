@@ -2,7 +2,7 @@
 //! name) or a property, what the schema says of it; on a name bound by
 //! `let`, `sweep` or `for`, how it is bound and, for a constant, its value.
 
-use super::context::{self, Opened};
+use super::context;
 use super::documents::Document;
 use super::names::Binder;
 use crate::model::schema::{self, Block};
@@ -28,9 +28,8 @@ fn from_schema(text: &str, span: Span, word: &str) -> Option<String> {
     let assigned = next.is_some_and(|t| t.text == "=");
     let after_let = before.previous_text() == "let";
     if assigned && !after_let {
-        let (kind, variant) = enclosing_block(&before)?;
-        let property = schema::property_of(kind, variant, word)?;
-        let owner = schema::block(kind, variant)?;
+        let owner = before.enclosing_block()?;
+        let property = owner.property(word)?;
         return Some(format!(
             "**`{word}`**, a property of {}\n\n{}{}",
             owner.title(),
@@ -57,20 +56,6 @@ fn from_schema(text: &str, span: Span, word: &str) -> Option<String> {
     Some(blocks.into_iter().map(schema::block_markdown).collect())
 }
 
-/// The block whose properties are written at the end of `before`: the
-/// innermost block or scenario (a loop's body holds its scenario's items).
-fn enclosing_block<'a>(before: &context::Context<'a>) -> Option<(&'a str, Option<&'a str>)> {
-    before
-        .frames
-        .iter()
-        .rev()
-        .find_map(|frame| match frame.opened {
-            Opened::Scenario => Some((schema::SCENARIO, None)),
-            Opened::Block { kind, variant } => Some((kind, variant)),
-            Opened::Loop | Opened::Other => None,
-        })
-}
-
 /// How the name at `span` is bound, from the document's tree.
 fn bound_name(document: &Document, span: Span) -> Option<String> {
     let parsed = document.parsed()?;
@@ -82,16 +67,22 @@ fn bound_name(document: &Document, span: Span) -> Option<String> {
         Binder::Loop => "a loop variable",
     };
     let mut shown = format!("```navsim\n{}\n```\n{what}", written.trim_end());
-    if let Some(value) = binding.value {
+    if let Some(value) = &binding.value {
         shown += &format!(", = {}", show(value));
     }
     Some(shown)
 }
 
-fn show(value: Value) -> String {
+fn show(value: &Value) -> String {
+    let pair = |&(x, y): &(f64, f64)| format!("({}, {})", Sig(x), Sig(y));
     match value {
-        Value::Number(x) => Sig(x).to_string(),
-        Value::Pair(x, y) => format!("({}, {})", Sig(x), Sig(y)),
+        Value::Number(x) => Sig(*x).to_string(),
+        Value::Pair(x, y) => pair(&(*x, *y)),
+        Value::Points(points) => {
+            let points: Vec<String> = points.iter().map(pair).collect();
+            format!("[{}]", points.join(", "))
+        }
+        Value::Bool(flag) => flag.to_string(),
         Value::Choice(word) => format!("\"{word}\""),
     }
 }

@@ -84,7 +84,7 @@ struct Walk {
 
 impl Walk {
     fn bind(&mut self, binder: Binder, name: &ast::Ident, span: Span, value: Option<Value>) {
-        self.constants.bind(&name.text, value);
+        self.constants.bind(&name.text, value.clone());
         self.scope.push(self.names.bindings.len());
         self.names.bindings.push(Binding {
             binder,
@@ -166,6 +166,7 @@ impl Walk {
             }
             ExprKind::Number { .. } | ExprKind::Text(_) => {}
             ExprKind::Call(call) => call.arguments.iter().for_each(|e| self.expr(e)),
+            ExprKind::List(items) => items.iter().for_each(|e| self.expr(e)),
             ExprKind::Pair(x, y) => {
                 self.expr(x);
                 self.expr(y);
@@ -234,7 +235,7 @@ mod tests {
                 .bindings
                 .iter()
                 .find(|b| b.name == name)
-                .and_then(|b| b.value)
+                .and_then(|b| b.value.clone())
         };
         assert_eq!(value_of("d"), Some(Value::Number(4.0)));
         assert_eq!(value_of("i"), None);

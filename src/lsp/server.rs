@@ -41,7 +41,9 @@ type Refusal = (ErrorCode, String);
 struct Server {
     outgoing: Sender<String>,
     worker: Sender<worker::Request>,
-    documents: HashMap<Uri, Document>,
+    /// By the URI's text (`Uri` caches its parts inside, which a key
+    /// should not).
+    documents: HashMap<String, Document>,
     phase: Phase,
 }
 
@@ -145,14 +147,14 @@ impl Server {
                 if let Ok(p) = params::<lsp_types::DidOpenTextDocumentParams>(notification) {
                     let document = p.text_document;
                     let opened = Document::new(document.version, document.text);
-                    self.documents.insert(document.uri.clone(), opened);
+                    self.documents.insert(document.uri.as_str().to_owned(), opened);
                     self.compile(&document.uri);
                 }
             }
             notify::DidChangeTextDocument::METHOD => {
                 if let Ok(p) = params::<lsp_types::DidChangeTextDocumentParams>(notification) {
                     let uri = p.text_document.uri;
-                    if let Some(document) = self.documents.get_mut(&uri) {
+                    if let Some(document) = self.documents.get_mut(uri.as_str()) {
                         document.change(p.text_document.version, p.content_changes);
                         self.compile(&uri);
                     }
@@ -161,7 +163,7 @@ impl Server {
             notify::DidCloseTextDocument::METHOD => {
                 if let Ok(p) = params::<lsp_types::DidCloseTextDocumentParams>(notification) {
                     // A document closed twice is closed once.
-                    if self.documents.remove(&p.text_document.uri).is_some() {
+                    if self.documents.remove(p.text_document.uri.as_str()).is_some() {
                         let uri = p.text_document.uri;
                         let _ = self.worker.send(worker::Request::Forget(uri.clone()));
                         self.publish_diagnostics(uri, Vec::new(), None);
@@ -176,7 +178,7 @@ impl Server {
 
     /// Hands the document's current version to the worker.
     fn compile(&self, uri: &Uri) {
-        if let Some(document) = self.documents.get(uri) {
+        if let Some(document) = self.documents.get(uri.as_str()) {
             let _ = self.worker.send(worker::Request::Compile(Job {
                 uri: uri.clone(),
                 version: document.version,
@@ -189,7 +191,7 @@ impl Server {
     /// Publishes a compile's diagnostics, unless the document has changed
     /// (or closed) since that version.
     fn publish(&self, checked: Checked) {
-        let current = self.documents.get(&checked.uri).map(|d| d.version);
+        let current = self.documents.get(checked.uri.as_str()).map(|d| d.version);
         if current == Some(checked.version) {
             self.publish_diagnostics(checked.uri, checked.diagnostics, Some(checked.version));
         }
@@ -213,7 +215,7 @@ impl Server {
     }
 
     fn document(&self, uri: &Uri) -> Result<&Document, Refusal> {
-        self.documents.get(uri).ok_or_else(|| {
+        self.documents.get(uri.as_str()).ok_or_else(|| {
             (
                 ErrorCode::InvalidParams,
                 format!("no open document {}", uri.as_str()),
@@ -267,7 +269,7 @@ impl Server {
     }
 
     fn location(&self, uri: &Uri, span: Span) -> Location {
-        let document = &self.documents[uri];
+        let document = &self.documents[uri.as_str()];
         Location::new(uri.clone(), document.lines.range(&document.text, span))
     }
 

@@ -61,7 +61,7 @@ pub(crate) fn spawn(
 }
 
 fn run(requests: &Receiver<Request>, results: &Sender<Checked>) {
-    let mut waiting: HashMap<Uri, Job> = HashMap::new();
+    let mut waiting: HashMap<String, Job> = HashMap::new();
     while let Ok(request) = requests.recv() {
         take(&mut waiting, request);
         loop {
@@ -85,14 +85,15 @@ fn run(requests: &Receiver<Request>, results: &Sender<Checked>) {
     }
 }
 
-/// Records `request`: a newer version replaces an older one.
-fn take(waiting: &mut HashMap<Uri, Job>, request: Request) {
+/// Records `request`: a newer version replaces an older one. (Keyed by
+/// the URI's text: `Uri` caches its parts inside, which a key should not.)
+fn take(waiting: &mut HashMap<String, Job>, request: Request) {
     match request {
         Request::Compile(job) => {
-            waiting.insert(job.uri.clone(), job);
+            waiting.insert(job.uri.as_str().to_owned(), job);
         }
         Request::Forget(uri) => {
-            waiting.remove(&uri);
+            waiting.remove(uri.as_str());
         }
     }
 }
