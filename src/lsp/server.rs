@@ -147,7 +147,8 @@ impl Server {
                 if let Ok(p) = params::<lsp_types::DidOpenTextDocumentParams>(notification) {
                     let document = p.text_document;
                     let opened = Document::new(document.version, document.text);
-                    self.documents.insert(document.uri.as_str().to_owned(), opened);
+                    self.documents
+                        .insert(document.uri.as_str().to_owned(), opened);
                     self.compile(&document.uri);
                 }
             }
@@ -162,10 +163,9 @@ impl Server {
             }
             notify::DidCloseTextDocument::METHOD => {
                 if let Ok(p) = params::<lsp_types::DidCloseTextDocumentParams>(notification) {
+                    let uri = p.text_document.uri;
                     // A document closed twice is closed once.
-                    if self.documents.remove(p.text_document.uri.as_str()).is_some() {
-                        let uri = p.text_document.uri;
-                        let _ = self.worker.send(worker::Request::Forget(uri.clone()));
+                    if self.documents.remove(uri.as_str()).is_some() {
                         self.publish_diagnostics(uri, Vec::new(), None);
                     }
                 }
