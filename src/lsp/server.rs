@@ -166,6 +166,7 @@ impl Server {
                     let uri = p.text_document.uri;
                     // A document closed twice is closed once.
                     if self.documents.remove(uri.as_str()).is_some() {
+                        let _ = self.worker.send(worker::Request::Forget(uri.clone()));
                         self.publish_diagnostics(uri, Vec::new(), None);
                     }
                 }
