@@ -5,9 +5,9 @@
 //! payload that is not a JSON-RPC message. This one keeps its message
 //! types and answers such a payload as JSON-RPC asks, with an error whose
 //! id is `null` (`-32700` for text that is not JSON, `-32600` for JSON that
-//! is not a message, `-32600` with the request's id when only its params
-//! or shape are wrong), then reads on. A header it cannot read is skipped
-//! up to the next blank line; only the end of the input ends the reader.
+//! is not a message, with the message's id when it has one), then reads
+//! on. A header it cannot read is skipped up to the next blank line, and
+//! answered with `-32600`; only the end of the input ends the reader.
 
 use std::io::{self, BufRead, Read, Write};
 use std::thread;
