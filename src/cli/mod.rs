@@ -14,6 +14,7 @@ mod explore;
 mod fmt;
 mod gen;
 mod man;
+mod lsp;
 mod overrides;
 mod plot;
 mod run;
@@ -94,6 +95,8 @@ enum Command {
     Completions(completions::CompletionsArgs),
     /// Write the manual pages, one per subcommand.
     Man(man::ManArgs),
+    /// Serve the language server protocol on stdin/stdout, for editors.
+    Lsp(lsp::LspArgs),
 }
 
 pub fn main() -> ExitCode {
@@ -110,6 +113,7 @@ pub fn main() -> ExitCode {
         Command::Fmt(args) => fmt::run(args),
         Command::Completions(args) => completions::run(args),
         Command::Man(args) => man::run(args),
+        Command::Lsp(args) => lsp::run(args),
     };
     exit.into()
 }
