@@ -42,20 +42,14 @@ pub fn each(paths: &[PathBuf]) -> impl Iterator<Item = Result<Input, MissingInpu
     files(paths).map(|file| file.map(|path| read(&path)))
 }
 
-/// The files [`each`] reads, as paths (`-` for standard input), for a
-/// command that writes them back (`navsim fmt`).
+/// The files [`each`] reads, as paths (`-` for standard input), unread: for
+/// a command that writes them back (`navsim fmt`) or watches them.
 pub fn files(paths: &[PathBuf]) -> impl Iterator<Item = Result<PathBuf, MissingInput>> + '_ {
     let mut stdin_named = false;
     paths
         .iter()
         .filter(move |path| !(is_stdin(path) && std::mem::replace(&mut stdin_named, true)))
         .flat_map(|path| files_named_by(path))
-}
-
-/// The files `paths` name, unread, in the order of [`each`]; or the first
-/// path that names none.
-pub fn files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, MissingInput> {
-    paths.iter().flat_map(|path| files_named_by(path)).collect()
 }
 
 /// Reads the file at `path`, or standard input for `-`, up to one byte more

@@ -76,7 +76,7 @@ fn watch(args: BatchArgs) -> Exit {
         );
         return Exit::Usage;
     }
-    let files = match batch::inputs::files(&list.paths) {
+    let files = match batch::inputs::files(&list.paths).collect::<Result<Vec<_>, _>>() {
         Ok(files) => files,
         Err(missing) => {
             eprintln!("navsim batch: {missing}");
