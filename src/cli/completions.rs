@@ -34,13 +34,12 @@ pub(super) fn run(args: CompletionsArgs) -> Exit {
 /// convention every subcommand already follows, so a new one is covered
 /// without writing hints into each.
 fn with_path_hints(command: Command) -> Command {
-    let command = command
+    command
         .mut_args(|arg| match path_hint(&arg) {
             Some(hint) => arg.value_hint(hint),
             None => arg,
         })
-        .mut_subcommands(with_path_hints);
-    command
+        .mut_subcommands(with_path_hints)
 }
 
 fn path_hint(arg: &Arg) -> Option<ValueHint> {

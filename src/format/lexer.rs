@@ -48,53 +48,41 @@ pub(super) fn lex(source: &str) -> Vec<Token> {
     let mut pos = 0;
     let mut line = 0;
     while let Some(&byte) = bytes.get(pos) {
-        let start = pos;
-        let kind = match byte {
-            b'\n' => {
-                line += 1;
-                pos += 1;
-                continue;
-            }
-            b' ' | b'\t' | b'\r' => {
-                pos += 1;
-                continue;
-            }
-            b'#' => {
-                pos = line_end(bytes, pos);
-                Kind::Comment
-            }
-            b'/' if bytes.get(pos + 1) == Some(&b'/') => {
-                pos = line_end(bytes, pos);
-                Kind::Comment
-            }
-            b'0'..=b'9' => {
-                pos = number_end(bytes, pos);
-                Kind::Number
-            }
-            b'a'..=b'z' | b'A'..=b'Z' | b'_' => {
-                pos = name_end(bytes, pos);
-                Kind::Word
-            }
-            b'"' => {
-                pos = quoted_end(bytes, pos);
-                Kind::Quoted
-            }
-            b'.' if bytes.get(pos + 1) == Some(&b'.') => {
-                pos += 2;
-                Kind::Dots
-            }
+        match byte {
+            b'\n' => line += 1,
+            b' ' | b'\t' | b'\r' => {}
             _ => {
-                pos += source[start..].chars().next().map_or(1, char::len_utf8);
-                Kind::Symbol(byte)
+                let (kind, end) = token_at(source, pos);
+                tokens.push(Token {
+                    kind,
+                    span: Span::new(pos, end),
+                    line,
+                });
+                pos = end;
+                continue;
             }
-        };
-        tokens.push(Token {
-            kind,
-            span: Span::new(start, pos),
-            line,
-        });
+        }
+        pos += 1;
     }
     tokens
+}
+
+/// The kind and end of the token that starts at `pos` (not a blank).
+fn token_at(source: &str, pos: usize) -> (Kind, usize) {
+    let bytes = source.as_bytes();
+    let second = bytes.get(pos + 1).copied();
+    match bytes[pos] {
+        b'#' => (Kind::Comment, line_end(bytes, pos)),
+        b'/' if second == Some(b'/') => (Kind::Comment, line_end(bytes, pos)),
+        b'0'..=b'9' => (Kind::Number, number_end(bytes, pos)),
+        b'a'..=b'z' | b'A'..=b'Z' | b'_' => (Kind::Word, name_end(bytes, pos)),
+        b'"' => (Kind::Quoted, quoted_end(bytes, pos)),
+        b'.' if second == Some(b'.') => (Kind::Dots, pos + 2),
+        byte => {
+            let width = source[pos..].chars().next().map_or(1, char::len_utf8);
+            (Kind::Symbol(byte), pos + width)
+        }
+    }
 }
 
 /// The end of the line `from` is on (the position of its `\n`).
