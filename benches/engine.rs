@@ -58,6 +58,7 @@ fn workload(q: usize, steps: u64) -> Scenario {
             radius: 0.5,
         },
         d_max: 0.5,
+        walls: Vec::new(),
         obstacles,
         workspace: Workspace {
             min: Vec2::new(-2000.0, -2000.0),

@@ -128,3 +128,6 @@ mod cli;
 
 #[path = "engine/shortest_path.rs"]
 mod shortest_path;
+
+#[path = "engine/walls.rs"]
+mod walls;

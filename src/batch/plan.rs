@@ -140,7 +140,7 @@ pub(super) fn plan(inputs: Vec<Input>, options: &CompileOptions, laws: &Laws) ->
                     .extend(scenarios.into_iter().map(|(scenario, hash)| {
                         Entry::Run(Box::new(Run {
                             file: file.clone(),
-                            refused: model::law_refused(&scenario.robot, scenario.law),
+                            refused: model::law_refused(&scenario, scenario.law),
                             scenario,
                             hash,
                         }))

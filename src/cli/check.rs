@@ -85,7 +85,9 @@ fn check(input: Input, args: &CheckArgs, options: &model::CompileOptions) -> Exi
 /// `2 scenarios, 1–5 obstacles`, then the warnings if any.
 fn summary(compiled: &model::Compiled) -> String {
     let scenarios = &compiled.file.scenarios;
-    let counts = scenarios.iter().map(|scenario| scenario.obstacles.len());
+    let counts = scenarios
+        .iter()
+        .map(|scenario| scenario.obstacles.len() + scenario.walls.len());
     let (fewest, most) = (counts.clone().min().unwrap_or(0), counts.max().unwrap_or(0));
     let obstacles = match (scenarios.len(), fewest == most) {
         (1, _) => plural(most, "obstacle"),

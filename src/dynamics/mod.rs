@@ -12,6 +12,7 @@ pub mod laws;
 mod point_mass;
 mod rp_arm;
 pub mod shape;
+pub mod walls;
 
 use std::fmt::Debug;
 use std::ops::{Add, Mul, Sub};
@@ -49,6 +50,8 @@ impl<const N: usize> State for SVector<f64, N> {
 pub enum ObstacleId {
     /// The scenario's `l`-th ellipse (0-based, source order).
     Ellipse(usize),
+    /// The scenario's `w`-th wall (0-based among walls, source order).
+    Wall(usize),
     /// The RP arm's first link, the artificial obstacle `r ≤ 0` of Section VIII-B.
     Link,
     /// The RP arm's `max_extension`, an artificial obstacle `r ≥ r_max`.

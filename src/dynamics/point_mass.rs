@@ -9,6 +9,7 @@ use super::laws::cbf::Cbf;
 use super::laws::navigation::{self, Navigation};
 use super::laws::paper as law;
 use super::laws::Steering;
+use super::walls::{self, WallField};
 use super::EllipseShape;
 use super::{Evaluation, ObstacleId, Potential, System};
 use crate::model::{Law, PointMass, Scenario, Vec2};
@@ -21,6 +22,9 @@ pub struct PointMassSystem {
     target: Vec2,
     gain: f64,
     field: ObstacleField,
+    /// The walls, summed after the ellipses (by the paper's law only: the
+    /// compiler refuses walls under the other laws).
+    walls: WallField,
     /// `None` for the paper's law, which reads its sum `S` from the field
     /// (the field also applies its turn rule).
     other_law: Option<OtherLaw>,
@@ -78,6 +82,7 @@ impl PointMassSystem {
             target,
             gain: law::speed_gain(robot.speed, robot.start, target),
             field,
+            walls: WallField::new(&scenario.walls, robot.radius, scenario.d_max).with_turn(turn),
             other_law,
         }
     }
@@ -195,7 +200,16 @@ impl System for PointMassSystem {
         let field = self.field.accumulate(*y, self.target);
         match field.inside {
             Some(l) => Err(ObstacleId::Ellipse(l)),
-            None => Ok(law::velocity(*y, self.target, self.gain, field.sum)),
+            None if self.walls.is_empty() => {
+                Ok(law::velocity(*y, self.target, self.gain, field.sum))
+            }
+            None => {
+                let walls = self.walls.accumulate(field.sum, *y, self.target);
+                match walls.inside {
+                    Some(w) => Err(ObstacleId::Wall(w)),
+                    None => Ok(law::velocity(*y, self.target, self.gain, walls.sum)),
+                }
+            }
         }
     }
 
@@ -206,7 +220,7 @@ impl System for PointMassSystem {
         }
         let field = self.field.accumulate_full(*y, self.target);
         let velocity = law::velocity(*y, self.target, self.gain, field.sum);
-        Evaluation {
+        let evaluation = Evaluation {
             rate: velocity,
             velocity,
             potential: law::lyapunov(*y, self.target),
@@ -216,21 +230,31 @@ impl System for PointMassSystem {
             min_r: field.detail.min_r,
             nearest: field.detail.nearest.map(ObstacleId::Ellipse),
             zones: field.detail.zones,
+        };
+        if self.walls.is_empty() {
+            return evaluation;
         }
+        self.with_walls(*y, evaluation)
     }
 
     fn obstacles(&self) -> Vec<ObstacleId> {
-        (0..self.field.len()).map(ObstacleId::Ellipse).collect()
+        let walls = (0..self.walls.len()).map(ObstacleId::Wall);
+        (0..self.field.len())
+            .map(ObstacleId::Ellipse)
+            .chain(walls)
+            .collect()
     }
 
     fn obstacles_near(&self, a: &Vec2, b: &Vec2, out: &mut Vec<ObstacleId>) {
         self.field
             .for_each_near_either(*a, *b, |l| out.push(ObstacleId::Ellipse(l)));
+        out.extend((0..self.walls.len()).map(ObstacleId::Wall));
     }
 
     fn probe(&self, y: &Vec2, obstacle: ObstacleId) -> Probe {
         match obstacle {
             ObstacleId::Ellipse(l) => self.field.probe(l, *y, self.target),
+            ObstacleId::Wall(w) => self.walls.probe(w, *y, self.target),
             // A point mass has no artificial obstacles: never near one.
             ObstacleId::Link | ObstacleId::MaxExtension | ObstacleId::WorkspaceDisk => Probe {
                 zone: f64::INFINITY,
@@ -243,7 +267,33 @@ impl System for PointMassSystem {
     fn gap(&self, position: Vec2, obstacle: ObstacleId) -> Option<f64> {
         match obstacle {
             ObstacleId::Ellipse(l) => self.field.gap(l, position),
+            ObstacleId::Wall(w) => self.walls.gap(w, position),
             ObstacleId::Link | ObstacleId::MaxExtension | ObstacleId::WorkspaceDisk => None,
+        }
+    }
+}
+
+impl PointMassSystem {
+    /// The paper's `evaluation` of the ellipses at `x`, completed with the
+    /// walls' terms, collision and sensing zones.
+    fn with_walls(&self, x: Vec2, evaluation: Evaluation<Vec2>) -> Evaluation<Vec2> {
+        let sum = evaluation.paper_sum.unwrap_or(0.0);
+        let walls = self.walls.accumulate(sum, x, self.target);
+        let velocity = law::velocity(x, self.target, self.gain, walls.sum);
+        let nearer = walls.min_r < evaluation.min_r;
+        Evaluation {
+            rate: velocity,
+            velocity,
+            paper_sum: Some(walls.sum),
+            lyapunov_rate: law::lyapunov_rate(x, self.target, self.gain, walls.sum),
+            inside: evaluation.inside.or(walls.inside.map(ObstacleId::Wall)),
+            min_r: evaluation.min_r.min(walls.min_r),
+            nearest: match nearer {
+                true => walls.nearest.map(ObstacleId::Wall),
+                false => evaluation.nearest,
+            },
+            zones: walls::combined_zones(evaluation.zones, walls.zones),
+            ..evaluation
         }
     }
 }

@@ -229,8 +229,17 @@ impl System for RpArmSystem {
     }
 
     fn probe(&self, y: &Vector2<f64>, obstacle: ObstacleId) -> Probe {
-        if let ObstacleId::Ellipse(l) = obstacle {
-            return self.field.probe(l, self.position(y), self.target);
+        match obstacle {
+            ObstacleId::Ellipse(l) => return self.field.probe(l, self.position(y), self.target),
+            // The compiler refuses walls beside an arm: never near one.
+            ObstacleId::Wall(_) => {
+                return Probe {
+                    zone: f64::INFINITY,
+                    side: 0.0,
+                    body: f64::INFINITY,
+                }
+            }
+            _ => {}
         }
         let f0 = self.f0(y.y);
         let (body, side) = match obstacle {
@@ -250,7 +259,7 @@ impl System for RpArmSystem {
             ObstacleId::Ellipse(l) => self.field.gap(l, position),
             ObstacleId::Link => Some(reach - self.link),
             ObstacleId::MaxExtension => self.max_extension.map(|r_max| self.link + r_max - reach),
-            ObstacleId::WorkspaceDisk => None,
+            ObstacleId::WorkspaceDisk | ObstacleId::Wall(_) => None,
         }
     }
 }

@@ -196,7 +196,7 @@ impl Block {
 pub(super) fn default_of(kind: &str, variant: Option<&str>, name: &str) -> Option<f64> {
     match schema::property_of(kind, variant, name)?.default {
         DefaultValue::Value(value) => Some(value),
-        DefaultValue::Required { .. } | DefaultValue::Absent { .. } | DefaultValue::Word(_) => None,
+        _ => None,
     }
 }
 

@@ -332,6 +332,7 @@ impl Layout {
                 radius: self.target_radius,
             },
             d_max: self.d_max,
+            walls: Vec::new(),
             obstacles: self
                 .obstacles
                 .into_iter()

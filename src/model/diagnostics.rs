@@ -891,6 +891,50 @@ pub(super) fn unrolling_too_large(span: Span, limit: usize) -> Diagnostic {
     .help("shrink the ranges of the nested loops")
 }
 
+/// A polyline with fewer than two points.
+pub(super) fn too_few_points(span: Span, count: usize) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::too_few_points",
+        format!("a polyline needs at least two points, but this one has {count}"),
+    )
+    .label(span, "one point")
+    .help("list two or more points, e.g. `[(0, 0), (4, 0)]`; a single point is `segment { from = (x, y)  to = (x, y) }`")
+}
+
+/// An arc whose `to` is its `from` (modulo a full turn): no arc at all.
+pub(super) fn degenerate_arc(to: Span, from: Span) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::degenerate_arc",
+        "this arc ends where it starts, so it sweeps no angle",
+    )
+    .label(to, "`to` is `from` modulo a full turn")
+    .label(from, "the arc starts here")
+    .help("an arc runs counter-clockwise from `from` to `to`: give them different directions (a full ring is two arcs)")
+}
+
+/// A wall under a law that handles only ellipses so far.
+pub(super) fn law_with_walls(law: Span, name: &str, wall: Span) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::law_with_walls",
+        format!("the `{name}` law can't avoid walls yet"),
+    )
+    .label(law, "this law handles ellipses and circles only")
+    .label(wall, "a wall")
+    .help("run the paper's law (`law paper {}`, either `turn`) in a scenario with segments, polylines or arcs")
+}
+
+/// A wall beside an RP arm, whose artificial obstacles and joint map
+/// handle ellipses only.
+pub(super) fn walls_on_rp_arm(wall: Span, robot: Span) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::walls_on_rp_arm",
+        "an `rp_arm` robot can't avoid walls yet",
+    )
+    .label(wall, "a wall")
+    .label(robot, "the robot is an RP arm")
+    .help("use ellipses and circles with an `rp_arm`, or a `point_mass` robot with walls")
+}
+
 pub(super) fn too_many_obstacles(span: Span, limit: usize) -> Diagnostic {
     Diagnostic::error(
         "navsim::too_many_obstacles",

@@ -24,6 +24,7 @@
 //! [`MAX_LOOP_ITERATIONS`], [`MAX_UNROLLED_ITEMS`], [`MAX_SWEEP_INSTANCES`].
 
 mod collate;
+mod curve;
 mod diagnostics;
 mod eval;
 mod geometry;
@@ -180,6 +181,7 @@ fn scenarios(
                 continue;
             };
             replaced.push((instance.clone(), lowered.replaced.clone()));
+            found.extend(validate::walls_on_robot(&lowered));
             if let Some((problem, origin)) = validate::law_on_robot(&lowered) {
                 match origin {
                     lower::LawOrigin::CommandLine(_) => law_problems.push(problem),
@@ -197,6 +199,7 @@ fn scenarios(
                 target: lowered.target,
                 d_max: lowered.d_max,
                 obstacles: lowered.obstacles,
+                walls: lowered.walls,
                 workspace,
                 solver: lowered.solver,
                 law: lowered.law,

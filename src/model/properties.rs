@@ -167,7 +167,7 @@ impl<'b> Properties<'b> {
     fn unwritten(&self, name: &str, report: &mut dyn FnMut(Diagnostic)) -> Result<Option<f64>, ()> {
         match self.schema.properties[self.index(name)].default {
             DefaultValue::Value(x) => Ok(Some(x)),
-            DefaultValue::Absent { .. } | DefaultValue::Word(_) => Ok(None),
+            DefaultValue::Absent { .. } | DefaultValue::Word(_) | DefaultValue::Flag(_) => Ok(None),
             DefaultValue::Required { example } => {
                 if !self.suggested.contains(&name) {
                     report(diag::missing_property(
@@ -216,6 +216,31 @@ impl<'b> Properties<'b> {
             Some(Value::Pair(x, y)) => Ok((x, y)),
             Some(_) => Err(()),
             None => self.unwritten(name, report).and(Err(())),
+        }
+    }
+
+    /// A list-of-points property (required).
+    pub(super) fn points(
+        &self,
+        name: &str,
+        report: &mut dyn FnMut(Diagnostic),
+    ) -> Result<std::sync::Arc<[(f64, f64)]>, ()> {
+        match self.checked(name, report)? {
+            Some(Value::Points(points)) => Ok(points),
+            Some(_) => Err(()),
+            None => self.unwritten(name, report).and(Err(())),
+        }
+    }
+
+    /// A `true`/`false` property: as written, else its default.
+    pub(super) fn flag(&self, name: &str, report: &mut dyn FnMut(Diagnostic)) -> Result<bool, ()> {
+        match self.checked(name, report)? {
+            Some(Value::Bool(flag)) => Ok(flag),
+            Some(_) => Err(()),
+            None => match self.schema.properties[self.index(name)].default {
+                DefaultValue::Flag(flag) => Ok(flag),
+                _ => self.unwritten(name, report).and(Err(())),
+            },
         }
     }
 

@@ -35,6 +35,10 @@ pub struct Scenario {
     pub d_max: f64,
     /// Fixed obstacles in source order (loops unrolled).
     pub obstacles: Vec<Obstacle>,
+    /// Walls (segments, polylines, arcs) in source order; a list of their
+    /// own so that the ellipse field and its consumers stay as they are.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub walls: Vec<Wall>,
     pub workspace: Workspace,
     pub solver: SolverSettings,
     /// The navigation law the robot runs (the paper's unless a `law` block
@@ -169,6 +173,69 @@ impl Obstacle {
     /// The sensing margin in force for this obstacle.
     pub fn effective_d_max(&self, scenario_d_max: f64) -> f64 {
         self.d_max.unwrap_or(scenario_d_max)
+    }
+}
+
+/// A wall (issue 14): the points within `width` of a curve, avoided by the
+/// minimum-distance technique (the paper's law sees, at each point, a
+/// circle of radius `width` about the nearest point of the curve).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Wall {
+    pub label: Option<String>,
+    pub curve: Curve,
+    /// `w` (> 0): the distance from the curve to the wall's surface, half
+    /// the wall's thickness, before inflation by the robot radius.
+    pub width: f64,
+    /// This wall's own sensing margin, overriding the scenario's.
+    pub d_max: Option<f64>,
+    /// The wall's block in the source.
+    pub span: Span,
+}
+
+/// The curve a wall surrounds; its nearest-point geometry is in
+/// `curve.rs`, the one place per kind.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "shape", rename_all = "snake_case")]
+pub enum Curve {
+    /// The segment from `from` to `to` (a zero-length one is a point).
+    Segment { from: Vec2, to: Vec2 },
+    /// The chain through `points` (two or more), back to the first when
+    /// `closed`.
+    Polyline { points: Vec<Vec2>, closed: bool },
+    /// The arc of the circle about `center` with `radius` (> 0), running
+    /// counter-clockwise from angle `from` to `to` (radians), sweeping
+    /// `(to − from) mod 2π` (> 0).
+    Arc {
+        center: Vec2,
+        radius: f64,
+        from: f64,
+        to: f64,
+    },
+}
+
+impl Wall {
+    /// The label when it has one, else `wall#index` (0-based among walls),
+    /// as the run's outputs name it.
+    pub fn display_name(&self, index: usize) -> String {
+        match &self.label {
+            Some(label) => format!("\"{label}\""),
+            None => format!("wall#{index}"),
+        }
+    }
+    /// The sensing margin in force for this wall.
+    pub fn effective_d_max(&self, scenario_d_max: f64) -> f64 {
+        self.d_max.unwrap_or(scenario_d_max)
+    }
+}
+
+impl Curve {
+    /// `segment`, `polyline` or `arc`, as written in the language.
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            Curve::Segment { .. } => "segment",
+            Curve::Polyline { .. } => "polyline",
+            Curve::Arc { .. } => "arc",
+        }
     }
 }
 

@@ -134,6 +134,8 @@ pub enum DefaultValue {
     Value(f64),
     /// The default word of a choice.
     Word(&'static str),
+    /// The default of a `true`/`false` property.
+    Flag(bool),
     /// Absent is meaningful; `meaning` says what it means ("no limit").
     Absent {
         meaning: &'static str,
@@ -238,10 +240,10 @@ const fn property(
     }
 }
 
-use DefaultValue::{Absent, Required, Value, Word};
+use DefaultValue::{Absent, Flag, Required, Value, Word};
 use Range::{Any, NonNegative, ObstacleSize, Positive};
 use Unit::{Angle, Length, Speed, Time};
-use ValueType::{Choice, Number, Pair};
+use ValueType::{Bool, Choice, Number, Pair, Points};
 
 // The table is kept one property a line, so that it reads as a table.
 #[rustfmt::skip]
@@ -254,6 +256,8 @@ const TOLERANCE: Property = property("tolerance", Number, Length, Positive, Valu
 const OBSTACLE_CENTER: Property = property("center", Pair, Length, Any, Required { example: "(0, 0)" }, "the obstacle's centre");
 /// The words of the paper law's `turn`, as [`super::Turn::name`] spells them.
 pub const TURNS: &[&str] = &["centre", "gradient"];
+#[rustfmt::skip]
+const WALL_WIDTH: Property = property("width", Number, Length, ObstacleSize, Required { example: "0.2" }, "the distance `w` from the curve to the wall's surface (half its thickness)");
 #[rustfmt::skip]
 const OBSTACLE_D_MAX: Property = property("d_max", Number, Length, Positive, Absent { meaning: "the scenario's" }, "this obstacle's own sensing margin");
 
@@ -327,6 +331,48 @@ pub const BLOCKS: &[Block] = &[
         properties: &[
             OBSTACLE_CENTER,
             property("radius", Number, Length, ObstacleSize, Required { example: "1" }, "the circle's radius"),
+            OBSTACLE_D_MAX,
+        ],
+    },
+    Block {
+        kind: "segment",
+        argument: Argument::Label,
+        overridable: false,
+        doc: "A straight wall: the points within `width` of the segment from `from` to `to` \
+              (a capsule). The law avoids its nearest point (see *Walls* below).",
+        properties: &[
+            property("from", Pair, Length, Any, Required { example: "(0, 0)" }, "one end of the segment"),
+            property("to", Pair, Length, Any, Required { example: "(4, 0)" }, "the other end"),
+            WALL_WIDTH,
+            OBSTACLE_D_MAX,
+        ],
+    },
+    Block {
+        kind: "polyline",
+        argument: Argument::Label,
+        overridable: false,
+        doc: "A chain of straight walls through two or more points, one obstacle: the law \
+              avoids the nearest point of the whole chain (the earlier segment on a tie).",
+        properties: &[
+            property("points", Points, Length, Any, Required { example: "[(0, 0), (4, 0), (4, 3)]" }, "the vertices, in order"),
+            WALL_WIDTH,
+            property("closed", Bool, Unit::None, Any, Flag(false), "whether a last segment joins the last point to the first"),
+            OBSTACLE_D_MAX,
+        ],
+    },
+    Block {
+        kind: "arc",
+        argument: Argument::Label,
+        overridable: false,
+        doc: "A curved wall: the points within `width` of the arc of the circle about \
+              `center`, counter-clockwise from angle `from` to angle `to` (so `from = -60deg \
+              to = 60deg` crosses angle 0).",
+        properties: &[
+            property("center", Pair, Length, Any, Required { example: "(0, 0)" }, "the centre of the arc's circle"),
+            property("radius", Number, Length, ObstacleSize, Required { example: "3" }, "the radius of the arc's circle"),
+            property("from", Number, Angle, Any, Required { example: "0deg" }, "where the arc starts"),
+            property("to", Number, Angle, Any, Required { example: "90deg" }, "where it ends, counter-clockwise from `from`"),
+            WALL_WIDTH,
             OBSTACLE_D_MAX,
         ],
     },
@@ -511,6 +557,7 @@ fn describe_default(default: DefaultValue) -> String {
         Required { .. } => "required".to_owned(),
         Value(x) => format!("{x}"),
         Word(word) => format!("`\"{word}\"`"),
+        Flag(flag) => format!("`{flag}`"),
         Absent { meaning } => meaning.to_owned(),
     }
 }

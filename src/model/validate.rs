@@ -9,7 +9,9 @@
 use super::diagnostics::{self as diag, Diagnostic};
 use super::geometry::{self, Ellipse};
 use super::lower::{LawOrigin, Lowered};
-use super::{Law, Robot, SolverSettings, Vec2, Workspace};
+use super::{Law, Robot, Scenario, SolverSettings, Vec2, Workspace};
+
+mod walls;
 
 /// At most this many overlapping pairs are reported one by one; the rest
 /// are counted in one more warning.
@@ -54,6 +56,24 @@ pub(super) fn check(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) -> O
             );
         }
     }
+    for (index, wall) in scenario.walls.iter().enumerate() {
+        let reach = wall.width + radius;
+        let header = scenario.wall_headers[index];
+        if wall.distance_to_curve(start) <= reach {
+            let name = wall.display_name(index);
+            error(
+                diag::start_inside_obstacle(start_span, header, &name, radius > 0.0),
+                report,
+            );
+        }
+        if wall.distance_to_curve(target) <= reach {
+            let name = wall.display_name(index);
+            error(
+                diag::target_inside_obstacle(target_span, header, &name),
+                report,
+            );
+        }
+    }
     if let Robot::RpArm(arm) = &scenario.robot {
         for (point, which, span) in [
             (start, "start", start_span),
@@ -80,7 +100,9 @@ pub(super) fn check(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) -> O
         return None;
     }
     warn_overlaps(scenario, report);
+    walls::warn_overlaps(scenario, report);
     warn_sensing_zones(scenario, report);
+    walls::warn_sensing_zones(scenario, report);
     warn_step_cap(scenario, report);
     let workspace = match &scenario.workspace {
         Some((workspace, span)) => {
@@ -100,31 +122,54 @@ pub(super) fn check(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) -> O
 }
 
 /// A law other than the paper's on an RP arm, whose joint dynamics run
-/// only the paper's law: the error, at the law's origin (the `law` block,
-/// or the `--law` text), and that origin.
+/// only the paper's law, or in a scenario with walls, which only the
+/// paper's law avoids so far: the error, at the law's origin (the `law`
+/// block, or the `--law` text), and that origin.
 pub(super) fn law_on_robot(scenario: &Lowered) -> Option<(Diagnostic, LawOrigin)> {
     let law = scenario.law;
+    let first_wall = scenario.wall_headers.first().copied();
     let span = match scenario.law_origin {
-        _ if runs_law(&scenario.robot, law) => return None,
+        _ if runs_law(&scenario.robot, law, first_wall.is_some()) => return None,
         LawOrigin::Written(span) | LawOrigin::CommandLine(span) => span,
         // The default is the paper's law.
         LawOrigin::Default => return None,
     };
-    let problem = diag::law_on_rp_arm(span, law.name(), scenario.robot_header);
+    let problem = match first_wall {
+        Some(wall) if !matches!(law, Law::Paper { .. }) => {
+            diag::law_with_walls(span, law.name(), wall)
+        }
+        _ => diag::law_on_rp_arm(span, law.name(), scenario.robot_header),
+    };
     Some((problem, scenario.law_origin))
 }
 
-/// Whether `robot` can run `law`: the RP arm runs the paper's law only.
-fn runs_law(robot: &Robot, law: Law) -> bool {
-    !matches!(robot, Robot::RpArm(_)) || matches!(law, Law::Paper { .. })
+/// An RP arm beside walls: its artificial obstacles and joint map know
+/// ellipses only.
+pub(super) fn walls_on_robot(scenario: &Lowered) -> Option<Diagnostic> {
+    let wall = *scenario.wall_headers.first()?;
+    matches!(scenario.robot, Robot::RpArm(_))
+        .then(|| diag::walls_on_rp_arm(wall, scenario.robot_header))
 }
 
-/// Why `robot` can't run `law`, in the words of the compiler's diagnostic,
-/// for a front-end that replaces laws after compiling (`navsim compare`);
-/// `None` when it can.
-pub fn law_refused(robot: &Robot, law: Law) -> Option<String> {
-    (!runs_law(robot, law)).then(|| {
-        diag::law_on_rp_arm(Default::default(), law.name(), Default::default()).to_string()
+/// Whether `robot` can run `law` (beside walls, when `walls`): the RP arm
+/// runs the paper's law only, and only the paper's law avoids walls.
+fn runs_law(robot: &Robot, law: Law, walls: bool) -> bool {
+    let paper = matches!(law, Law::Paper { .. });
+    (paper || !matches!(robot, Robot::RpArm(_))) && (paper || !walls)
+}
+
+/// Why `scenario`'s robot can't run `law`, in the words of the compiler's
+/// diagnostic, for a front-end that replaces laws after compiling
+/// (`navsim compare`); `None` when it can.
+pub fn law_refused(scenario: &Scenario, law: Law) -> Option<String> {
+    let walls = !scenario.walls.is_empty();
+    (!runs_law(&scenario.robot, law, walls)).then(|| {
+        let none = Default::default();
+        match walls {
+            true => diag::law_with_walls(none, law.name(), none),
+            false => diag::law_on_rp_arm(none, law.name(), none),
+        }
+        .to_string()
     })
 }
 
@@ -207,6 +252,11 @@ pub(super) fn default_workspace(scenario: &Lowered) -> Workspace {
             .ellipse()
             .grown(radius + obstacle.effective_d_max(scenario.d_max));
         include(zone.center, zone.half_extent());
+    }
+    for wall in &scenario.walls {
+        let (min, max) = wall.curve.bounds();
+        let reach = wall.width + radius + wall.effective_d_max(scenario.d_max);
+        include((min + max) / 2.0, (max - min) / 2.0 + Vec2::repeat(reach));
     }
     let margin = (0.1 * (hi - lo).max()).max(1.0);
     Workspace {

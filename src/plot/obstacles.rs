@@ -1,6 +1,8 @@
 //! The obstacles on the map: each inflated body filled, its sensing zone
 //! dashed and its label written, with outlines as fine as their size on
 //! screen needs; those too small to see merge into the density raster.
+//! Walls are thick strokes along their curves with round joints and ends
+//! (the capsule shape), their sensing zone a pale wider stroke beneath.
 
 use plotters::coord::types::RangedCoordf64;
 use plotters::element::DashedPathElement;
@@ -11,7 +13,7 @@ use super::density::Density;
 use super::font::FAMILY;
 use super::legend::{Ink, FAINT, SOLID};
 use super::view::View;
-use crate::model::{Ellipse, Scenario, Vec2};
+use crate::model::{Ellipse, Scenario, Vec2, Wall};
 
 pub(super) const OBSTACLE_FILL: RGBColor = RGBColor(150, 150, 150);
 const ZONE_STROKE: RGBColor = RGBColor(90, 90, 90);
@@ -78,7 +80,50 @@ pub(super) fn draw<DB: DrawingBackend>(
             ))?;
         }
     }
+    for wall in &scenario.walls {
+        draw_wall(area, wall, inflation, scenario.d_max, view, ink)?;
+    }
     Ok(density)
+}
+
+/// The sensing zone of a wall, drawn beneath bodies: a pale band.
+const WALL_ZONE_FILL: RGBColor = RGBColor(228, 228, 228);
+
+/// One wall: its sensing zone as a pale band of half-width `w + r_p +
+/// d_max`, its inflated body as a grey one of half-width `w + r_p`, each a
+/// stroke along the curve with disks at its vertices for round joints and
+/// ends, and its label at the middle of the curve.
+fn draw_wall<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    wall: &Wall,
+    inflation: f64,
+    d_max: f64,
+    view: &View,
+    ink: &mut Ink,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let scale = view.pixels_per_unit();
+    let body = wall.width + inflation;
+    let zone = body + wall.effective_d_max(d_max);
+    let points = wall.curve.sample(body.max(1.0 / scale));
+    let path: Vec<(f64, f64)> = points.iter().map(|p| (p.x, p.y)).collect();
+    for (half_width, color, weight) in [(zone, WALL_ZONE_FILL, FAINT), (body, OBSTACLE_FILL, SOLID)] {
+        let pixels = (half_width * scale).max(0.5);
+        let style = color.filled().stroke_width((2.0 * pixels).round().max(1.0) as u32);
+        area.draw(&PathElement::new(path.clone(), style))?;
+        for &point in &path {
+            area.draw(&Circle::new(point, pixels.round() as i32, color.filled()))?;
+        }
+        for &point in &points {
+            ink.mark(view.to_pixel(point), weight);
+        }
+    }
+    let Some(label) = wall.label.as_deref() else {
+        return Ok(());
+    };
+    let style = TextStyle::from((FAMILY, LABEL_FONT).into_font())
+        .color(&LABEL)
+        .pos(Pos::new(HPos::Center, VPos::Center));
+    area.draw(&Text::new(label, path[path.len() / 2], &style))
 }
 
 /// Enough vertices for the outline of `zone` to look smooth at `scale`

@@ -159,6 +159,12 @@ pub fn scenario_shortest_path(scenario: &Scenario) -> Result<planning::ShortestP
             "not computed for the RP arm (its link is an obstacle that moves with it)".to_owned(),
         );
     };
+    if !scenario.walls.is_empty() {
+        return Err(
+            "not computed among walls yet (the planner knows convex ellipses; a polyline is not convex)"
+                .to_owned(),
+        );
+    }
     let shapes: Vec<EllipseShape> = scenario
         .obstacles
         .iter()

@@ -7,7 +7,12 @@ use std::fmt::{self, Display, Formatter};
 use serde::Serialize;
 
 use crate::dynamics::ObstacleId;
-use crate::model::{ObstacleShape, Scenario};
+use crate::model::{Curve, ObstacleShape, Scenario};
+
+/// The name of an unlabelled wall: `wall#0` (0-based among walls).
+fn wall_name(index: usize) -> String {
+    format!("wall#{index}")
+}
 
 /// What kind of obstacle an [`ObstacleRef`] is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
@@ -21,6 +26,9 @@ pub enum ObstacleKind {
     MaxExtension,
     /// The navigation function's workspace disk (its obstacle 0).
     WorkspaceDisk,
+    Segment,
+    Polyline,
+    Arc,
 }
 
 /// An obstacle as every output names it. JSON:
@@ -59,6 +67,7 @@ impl Display for ObstacleRef {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ObstacleNames {
     ellipses: Vec<(ObstacleShape, Option<String>)>,
+    walls: Vec<(ObstacleKind, Option<String>)>,
 }
 
 impl ObstacleNames {
@@ -68,6 +77,18 @@ impl ObstacleNames {
                 .obstacles
                 .iter()
                 .map(|obstacle| (obstacle.shape, obstacle.label.clone()))
+                .collect(),
+            walls: scenario
+                .walls
+                .iter()
+                .map(|wall| {
+                    let kind = match wall.curve {
+                        Curve::Segment { .. } => ObstacleKind::Segment,
+                        Curve::Polyline { .. } => ObstacleKind::Polyline,
+                        Curve::Arc { .. } => ObstacleKind::Arc,
+                    };
+                    (kind, wall.label.clone())
+                })
                 .collect(),
         }
     }
@@ -85,6 +106,19 @@ impl ObstacleNames {
             ObstacleId::Link => artificial(ObstacleKind::Link, "link"),
             ObstacleId::MaxExtension => artificial(ObstacleKind::MaxExtension, "max_extension"),
             ObstacleId::WorkspaceDisk => artificial(ObstacleKind::WorkspaceDisk, "workspace_disk"),
+            ObstacleId::Wall(index) => {
+                let (kind, label) = self
+                    .walls
+                    .get(index)
+                    .cloned()
+                    .unwrap_or((ObstacleKind::Segment, None));
+                ObstacleRef {
+                    kind,
+                    index: Some(index),
+                    name: label.clone().unwrap_or_else(|| wall_name(index)),
+                    label,
+                }
+            }
             ObstacleId::Ellipse(index) => {
                 let (shape, label) = self
                     .ellipses
@@ -115,7 +149,26 @@ mod tests {
                 (ObstacleShape::Ellipse, Some("shelf".to_owned())),
                 (ObstacleShape::Circle, None),
             ],
+            walls: vec![
+                (ObstacleKind::Polyline, None),
+                (ObstacleKind::Arc, Some("bend".to_owned())),
+            ],
         }
+    }
+
+    #[test]
+    fn walls_are_named_apart_from_ellipses() {
+        let first = names().get(ObstacleId::Wall(0));
+        assert_eq!(
+            (first.kind, first.name.as_str()),
+            (ObstacleKind::Polyline, "wall#0")
+        );
+        assert_eq!(first.to_string(), "wall#0");
+        let bend = names().get(ObstacleId::Wall(1));
+        assert_eq!(
+            (bend.kind, bend.to_string()),
+            (ObstacleKind::Arc, "\"bend\"".to_owned())
+        );
     }
 
     #[test]

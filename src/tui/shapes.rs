@@ -1,11 +1,11 @@
 //! Canvas shapes for the workspace: ellipse outlines (rotated, optionally
-//! dashed), filled disks and polylines, drawn dot by dot so that their size
-//! follows the viewport.
+//! dashed), wall outlines, filled disks and polylines, drawn dot by dot so
+//! that their size follows the viewport.
 
 use ratatui::style::Color;
 use ratatui::widgets::canvas::{Painter, Shape};
 
-use crate::model::Vec2;
+use crate::model::{Curve, Vec2};
 
 /// An ellipse outline with semi-axes `(a, b)`, its `a` axis rotated by `angle`.
 #[derive(Debug, Clone, Copy)]
@@ -44,6 +44,47 @@ impl Shape for EllipseOutline {
                 painter.paint(dot.0, dot.1, self.color);
             }
             painted += 1;
+        }
+    }
+}
+
+/// The outline of the points within `reach` of a wall's curve (a capsule
+/// round a segment), optionally dashed: circles of radius `reach` about
+/// points along the curve, keeping the dots no nearer the curve than
+/// `reach`, so that only the outer boundary shows.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct WallOutline<'a> {
+    pub curve: &'a Curve,
+    pub reach: f64,
+    /// Paint one dot out of this many (1 = solid).
+    pub dash: usize,
+    pub color: Color,
+}
+
+/// At most this many points along a wall's curve are used to draw it.
+const MAX_WALL_SAMPLES: usize = 2_000;
+
+impl Shape for WallOutline<'_> {
+    fn draw(&self, painter: &mut Painter) {
+        let unit = dot_size(painter);
+        let (lo, hi) = self.curve.bounds();
+        let length = (hi - lo).norm() + self.reach;
+        let spacing = (unit * 0.5).max(length / MAX_WALL_SAMPLES as f64);
+        let around = ((std::f64::consts::TAU * self.reach / spacing).ceil() as usize).clamp(8, 256);
+        let mut painted = 0usize;
+        for center in self.curve.sample(spacing) {
+            for k in 0..around {
+                let phi = std::f64::consts::TAU * k as f64 / around as f64;
+                let point = center + Vec2::new(phi.cos(), phi.sin()) * self.reach;
+                let distance = (point - self.curve.nearest(point)).norm();
+                if distance < self.reach - unit * 0.5 {
+                    continue;
+                }
+                if painted.is_multiple_of(self.dash.max(1)) {
+                    paint_world(painter, point, self.color);
+                }
+                painted += 1;
+            }
         }
     }
 }

@@ -14,7 +14,7 @@ use crate::model::{Robot, Scenario, Vec2};
 
 use super::app::LawRun;
 use super::scale::{nice_step, tick_label, ticks, Viewport, DOTS_PER_CELL};
-use super::shapes::{Cross, Disk, EllipseOutline, Polyline};
+use super::shapes::{Cross, Disk, EllipseOutline, Polyline, WallOutline};
 use super::theme::Theme;
 use super::trace::Trace;
 use crate::solver::Sample;
@@ -156,6 +156,20 @@ impl WorkspacePanel<'_> {
                 dash: 1,
                 color: theme.obstacle,
             });
+        }
+        for wall in &scenario.walls {
+            let sensing = inflation + wall.effective_d_max(scenario.d_max);
+            for (reach, dash, color) in [
+                (wall.width + sensing, SENSING_DASH, theme.sensing_zone),
+                (wall.width, 1, theme.obstacle),
+            ] {
+                ctx.draw(&WallOutline {
+                    curve: &wall.curve,
+                    reach,
+                    dash,
+                    color,
+                });
+            }
         }
         if let Robot::RpArm(arm) = &scenario.robot {
             // The artificial obstacle of Section VIII.B and its sensing zone.

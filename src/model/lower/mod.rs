@@ -13,6 +13,7 @@ mod obstacle;
 mod robot;
 mod solver;
 mod target;
+mod wall;
 mod workspace;
 
 use std::collections::HashMap;
@@ -22,7 +23,8 @@ use super::eval::{self, Scope, Value};
 use super::properties::{self, Properties};
 use super::schema;
 use super::{
-    CompileOptions, Law, Obstacle, Robot, SolverSettings, Span, SweepValue, Target, Vec2, Workspace,
+    CompileOptions, Law, Obstacle, Robot, SolverSettings, Span, SweepValue, Target, Vec2, Wall,
+    Workspace,
 };
 use crate::syntax::ast::{self, Block, BlockArgument, Body, Ident, Item};
 
@@ -74,6 +76,9 @@ pub(super) struct Lowered {
     /// Each obstacle's block header (`ellipse "big"`), for labels that
     /// should not quote the whole block.
     pub obstacle_headers: Vec<Span>,
+    pub walls: Vec<Wall>,
+    /// Each wall's block header.
+    pub wall_headers: Vec<Span>,
     pub workspace: Option<(Workspace, Span)>,
     pub solver: SolverSettings,
     /// The `solver` block (the scenario's header when it has none).
@@ -104,6 +109,8 @@ struct Builder<'a> {
     law: Option<(Option<Law>, Span)>,
     obstacles: Vec<Obstacle>,
     obstacle_headers: Vec<Span>,
+    walls: Vec<Wall>,
+    wall_headers: Vec<Span>,
     unrolled_items: usize,
     loop_depth: usize,
 }
@@ -178,6 +185,8 @@ impl<'a> Builder<'a> {
             law: None,
             obstacles: Vec::new(),
             obstacle_headers: Vec::new(),
+            walls: Vec::new(),
+            wall_headers: Vec::new(),
             unrolled_items: 0,
             loop_depth: 0,
         }
@@ -365,21 +374,25 @@ impl Builder<'_> {
                 }
             }
             "ellipse" | "circle" => {
-                let label = match &block.argument {
-                    Some(BlockArgument::Label(label)) => Some(label.text.clone()),
-                    _ => None,
-                };
-                let span = block.span;
+                let (label, span) = (label_of(block), block.span);
                 let obstacle = self.build(block, scope, |props, report| {
                     obstacle::obstacle(props, label, span, report)
                 });
                 if let Some(obstacle) = obstacle {
-                    if self.obstacles.len() == MAX_OBSTACLES {
-                        self.report(diag::too_many_obstacles(block.header_span(), MAX_OBSTACLES));
-                        return Err(Stop::Scenario);
-                    }
+                    self.make_room_for_obstacle(block)?;
                     self.obstacles.push(obstacle);
                     self.obstacle_headers.push(block.header_span());
+                }
+            }
+            "segment" | "polyline" | "arc" => {
+                let (label, span) = (label_of(block), block.span);
+                let wall = self.build(block, scope, |props, report| {
+                    wall::wall(props, label, span, report)
+                });
+                if let Some(wall) = wall {
+                    self.make_room_for_obstacle(block)?;
+                    self.walls.push(wall);
+                    self.wall_headers.push(block.header_span());
                 }
             }
             kind => {
@@ -397,6 +410,16 @@ impl Builder<'_> {
             }
         }
         Ok(())
+    }
+
+    /// Stops the scenario, reported at `block`, when it already has
+    /// [`MAX_OBSTACLES`] obstacles (walls included).
+    fn make_room_for_obstacle(&mut self, block: &Block) -> Result<(), Stop> {
+        if self.obstacles.len() + self.walls.len() < MAX_OBSTACLES {
+            return Ok(());
+        }
+        self.report(diag::too_many_obstacles(block.header_span(), MAX_OBSTACLES));
+        Err(Stop::Scenario)
     }
 
     /// Whether this is the first block of its kind; reports a second one.
@@ -575,6 +598,8 @@ impl Builder<'_> {
             d_max,
             obstacles: self.obstacles,
             obstacle_headers: self.obstacle_headers,
+            walls: self.walls,
+            wall_headers: self.wall_headers,
             workspace,
             solver,
             solver_span,
@@ -639,6 +664,14 @@ fn solver_settings(props: &Properties, report: Report) -> Option<SolverSettings>
     match props.schema().variant() {
         Some("dopri5") => solver::dopri5(props, report),
         _ => solver::rk4(props, report),
+    }
+}
+
+/// An obstacle's label, `ellipse "big"`, when it has one.
+fn label_of(block: &Block) -> Option<String> {
+    match &block.argument {
+        Some(BlockArgument::Label(label)) => Some(label.text.clone()),
+        _ => None,
     }
 }
 

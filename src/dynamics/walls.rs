@@ -1,0 +1,201 @@
+//! Walls in the paper's law, by the minimum-distance technique (issue 14;
+//! Raghuwaiya, Sharma & Vanualailai 2018): at a point `x` a wall of width
+//! `w` about a curve `C` is the paper's circle of radius `w` centred at the
+//! curve's nearest point `c(x)`. With `d = x − c(x)` and `δ = ‖d‖`:
+//!
+//! ```text
+//! R_w = δ²/w² − 1                  (distance measure, > 0 outside)
+//! D_w = δ²/(w + d_max)²            (sensing zone: D_w < 1)
+//! f_w = d × (e − x)                (β_w = +1 if f_w ≤ 0, −1 if f_w > 0)
+//! ```
+//!
+//! inflated like every obstacle: `w → w + r_p`. The forms are those of
+//! [`QuadraticForm::ellipse`] with equal axes, evaluated on `d`, so a
+//! zero-length segment is the paper's circle to the last bit. The terms go
+//! through the very functions of [`super::laws::paper`].
+//!
+//! Walls are a plain list beside the ellipses' SIMD groups: a field without
+//! walls pays one emptiness test. Each wall is first tested against its box
+//! (the curve's bounding box grown by `w + d_max`), outside of which `D_w ≥ 1`
+//! and nothing is computed.
+
+use super::field::{Probe, ZoneKey};
+use super::laws::paper as law;
+use super::shape::QuadraticForm;
+use crate::model::{Curve, Turn, Vec2, Wall};
+
+/// One wall, inflated, as the law sees it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WallShape {
+    pub curve: Curve,
+    /// `w + r_p`.
+    pub width: f64,
+    pub d_max: f64,
+    /// `R_w = body.value(d) − 1`.
+    body: QuadraticForm,
+    /// `D_w = zone.value(d)`.
+    zone: QuadraticForm,
+    /// The box outside which `D_w ≥ 1`.
+    reach_min: Vec2,
+    reach_max: Vec2,
+}
+
+impl WallShape {
+    pub fn new(wall: &Wall, robot_radius: f64, scenario_d_max: f64) -> Self {
+        let width = wall.width + robot_radius;
+        let d_max = wall.effective_d_max(scenario_d_max);
+        let (min, max) = wall.curve.bounds();
+        let reach = Vec2::repeat(width + d_max);
+        WallShape {
+            curve: wall.curve.clone(),
+            width,
+            d_max,
+            body: QuadraticForm::ellipse(width, width, 0.0),
+            zone: QuadraticForm::ellipse(width + d_max, width + d_max, 0.0),
+            reach_min: min - reach,
+            reach_max: max + reach,
+        }
+    }
+
+    /// `d = x − c(x)`, the offset from the curve's nearest point.
+    pub fn offset(&self, x: Vec2) -> Vec2 {
+        x - self.curve.nearest(x)
+    }
+
+    /// `R_w(x)`.
+    pub fn body_value(&self, x: Vec2) -> f64 {
+        self.body.value(self.offset(x)) - 1.0
+    }
+
+    /// Whether `x` is in the box outside of which `D_w ≥ 1`.
+    fn may_sense(&self, x: Vec2) -> bool {
+        x.x > self.reach_min.x
+            && x.x < self.reach_max.x
+            && x.y > self.reach_min.y
+            && x.y < self.reach_max.y
+    }
+}
+
+/// The walls of a scenario, with the turn rule of the law.
+#[derive(Debug, Clone)]
+pub struct WallField {
+    shapes: Vec<WallShape>,
+    turn: Option<Turn>,
+}
+
+/// What the walls add at one point: the paper's sum continued past the
+/// ellipses, and the facts the solver keeps for events and clearance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WallSum {
+    pub sum: f64,
+    /// The first wall (lowest index) with `R_w ≤ 0`.
+    pub inside: Option<usize>,
+    /// The smallest `R_w` among walls whose sensing zone holds the point.
+    pub min_r: f64,
+    pub nearest: Option<usize>,
+    /// The fingerprint of the walls' sensing zones holding the point.
+    pub zones: ZoneKey,
+}
+
+/// Fingerprint ids of walls start here, far above any ellipse's index.
+const WALL_KEY_BASE: u64 = 1 << 62;
+
+impl WallField {
+    pub fn new(walls: &[Wall], robot_radius: f64, d_max: f64) -> Self {
+        WallField {
+            shapes: walls
+                .iter()
+                .map(|wall| WallShape::new(wall, robot_radius, d_max))
+                .collect(),
+            turn: Some(Turn::Centre),
+        }
+    }
+
+    /// The same walls choosing `β_w` by `turn` (`None`: no turning).
+    pub fn with_turn(mut self, turn: Option<Turn>) -> Self {
+        self.turn = turn;
+        self
+    }
+
+    pub fn len(&self) -> usize {
+        self.shapes.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.shapes.is_empty()
+    }
+
+    pub fn shapes(&self) -> &[WallShape] {
+        &self.shapes
+    }
+
+    /// The sum `sum + Σ_w α_w β_w / R_w` over the walls whose sensing zone
+    /// holds `x`, in increasing wall index, with target `e`.
+    pub fn accumulate(&self, sum: f64, x: Vec2, e: Vec2) -> WallSum {
+        let mut acc = WallSum {
+            sum,
+            inside: None,
+            min_r: f64::INFINITY,
+            nearest: None,
+            zones: ZoneKey::default(),
+        };
+        for (index, shape) in self.shapes.iter().enumerate() {
+            if !shape.may_sense(x) {
+                continue;
+            }
+            let d = shape.offset(x);
+            let zone = shape.zone.value(d);
+            if zone >= 1.0 {
+                continue;
+            }
+            let r = shape.body.value(d) - 1.0;
+            if r <= 0.0 && acc.inside.is_none() {
+                acc.inside = Some(index);
+            }
+            let beta = law::beta(self.side(shape, d, e - x));
+            acc.sum += law::avoidance_term(zone, beta, r);
+            if r < acc.min_r {
+                (acc.min_r, acc.nearest) = (r, Some(index));
+            }
+            acc.zones.insert(WALL_KEY_BASE + index as u64, beta);
+        }
+        acc
+    }
+
+    /// The quantity whose sign gives `β_w` at offset `d` with goal offset
+    /// `goal = e − x`: `f_w`, or `∇R_w × (e − x)` for `turn = "gradient"`
+    /// (the same sign: `∇R_w = 2d/w²` points along `d`).
+    fn side(&self, shape: &WallShape, d: Vec2, goal: Vec2) -> f64 {
+        match self.turn {
+            Some(Turn::Centre) => law::side(d, goal),
+            Some(Turn::Gradient) => law::side(shape.body.gradient(d), goal),
+            None => 0.0,
+        }
+    }
+
+    /// `D_w − 1`, `f_w` and `R_w` of wall `index` at `x`.
+    pub fn probe(&self, index: usize, x: Vec2, e: Vec2) -> Probe {
+        let shape = &self.shapes[index];
+        let d = shape.offset(x);
+        Probe {
+            zone: shape.zone.value(d) - 1.0,
+            side: self.side(shape, d, e - x),
+            body: shape.body.value(d) - 1.0,
+        }
+    }
+
+    /// The Euclidean distance from `x` to the inflated wall `index` (0
+    /// inside it).
+    pub fn gap(&self, index: usize, x: Vec2) -> Option<f64> {
+        let shape = self.shapes.get(index)?;
+        Some((shape.offset(x).norm() - shape.width).max(0.0))
+    }
+}
+
+/// Adds the walls' fingerprint to the ellipses'.
+pub fn combined_zones(ellipses: ZoneKey, walls: ZoneKey) -> ZoneKey {
+    ZoneKey {
+        members: ellipses.members.wrapping_add(walls.members),
+        turning_right: ellipses.turning_right.wrapping_add(walls.turning_right),
+    }
+}
