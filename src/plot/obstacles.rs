@@ -106,9 +106,12 @@ fn draw_wall<DB: DrawingBackend>(
     let zone = body + wall.effective_d_max(d_max);
     let points = wall.curve.sample(body.max(1.0 / scale));
     let path: Vec<(f64, f64)> = points.iter().map(|p| (p.x, p.y)).collect();
-    for (half_width, color, weight) in [(zone, WALL_ZONE_FILL, FAINT), (body, OBSTACLE_FILL, SOLID)] {
+    for (half_width, color, weight) in [(zone, WALL_ZONE_FILL, FAINT), (body, OBSTACLE_FILL, SOLID)]
+    {
         let pixels = (half_width * scale).max(0.5);
-        let style = color.filled().stroke_width((2.0 * pixels).round().max(1.0) as u32);
+        let style = color
+            .filled()
+            .stroke_width((2.0 * pixels).round().max(1.0) as u32);
         area.draw(&PathElement::new(path.clone(), style))?;
         for &point in &path {
             area.draw(&Circle::new(point, pixels.round() as i32, color.filled()))?;

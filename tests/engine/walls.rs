@@ -106,8 +106,11 @@ fn compare_with_formulas(scenario: &Scenario, nearest: impl Fn(Vec2) -> Vec2, w:
     let mut in_zone = 0;
     for x in grid(v(10.0, 10.0), 6.0, 61) {
         let c = nearest(x);
-        if (x - c).norm() <= w * (1.0 + 1e-9) {
-            assert!(sys.rate(&x).is_err(), "inside at {x}");
+        let delta = (x - c).norm();
+        if delta <= w * (1.0 + 1e-9) {
+            // Grid points on the boundary itself may round either way.
+            let clearly_inside = delta < w * (1.0 - 1e-9);
+            assert!(!clearly_inside || sys.rate(&x).is_err(), "inside at {x}");
             continue;
         }
         let expected = paper_velocity(x, e, start, c, w, scenario.d_max);
