@@ -155,7 +155,7 @@ pub(super) fn walls_on_robot(scenario: &Lowered) -> Option<Diagnostic> {
 /// runs the paper's law only, and only the paper's law avoids walls.
 fn runs_law(robot: &Robot, law: Law, walls: bool) -> bool {
     let paper = matches!(law, Law::Paper { .. });
-    (paper || !matches!(robot, Robot::RpArm(_))) && (paper || !walls)
+    paper || (!matches!(robot, Robot::RpArm(_)) && !walls)
 }
 
 /// Why `scenario`'s robot can't run `law`, in the words of the compiler's
