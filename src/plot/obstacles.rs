@@ -80,8 +80,22 @@ pub(super) fn draw<DB: DrawingBackend>(
             ))?;
         }
     }
+    // Every wall's zone first, so that no zone covers another wall's body.
     for wall in &scenario.walls {
-        draw_wall(area, wall, inflation, scenario.d_max, view, ink)?;
+        let zone = wall.width + inflation + wall.effective_d_max(scenario.d_max);
+        draw_band(area, wall, zone, WALL_ZONE_FILL, view, ink, FAINT)?;
+    }
+    for wall in &scenario.walls {
+        draw_band(
+            area,
+            wall,
+            wall.width + inflation,
+            OBSTACLE_FILL,
+            view,
+            ink,
+            SOLID,
+        )?;
+        draw_wall_label(area, wall)?;
     }
     Ok(density)
 }
@@ -89,44 +103,49 @@ pub(super) fn draw<DB: DrawingBackend>(
 /// The sensing zone of a wall, drawn beneath bodies: a pale band.
 const WALL_ZONE_FILL: RGBColor = RGBColor(228, 228, 228);
 
-/// One wall: its sensing zone as a pale band of half-width `w + r_p +
-/// d_max`, its inflated body as a grey one of half-width `w + r_p`, each a
-/// stroke along the curve with disks at its vertices for round joints and
-/// ends, and its label at the middle of the curve.
-fn draw_wall<DB: DrawingBackend>(
+/// The points within `half_width` of `wall`'s curve: a stroke along it,
+/// with disks at its vertices for round joints and ends, marked in `ink`
+/// with `weight`.
+fn draw_band<DB: DrawingBackend>(
     area: &DrawingArea<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
     wall: &Wall,
-    inflation: f64,
-    d_max: f64,
+    half_width: f64,
+    color: RGBColor,
     view: &View,
     ink: &mut Ink,
+    weight: f64,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let scale = view.pixels_per_unit();
-    let body = wall.width + inflation;
-    let zone = body + wall.effective_d_max(d_max);
-    let points = wall.curve.sample(body.max(1.0 / scale));
+    let points = wall.curve.sample((wall.width / 2.0).max(1.0 / scale));
     let path: Vec<(f64, f64)> = points.iter().map(|p| (p.x, p.y)).collect();
-    for (half_width, color, weight) in [(zone, WALL_ZONE_FILL, FAINT), (body, OBSTACLE_FILL, SOLID)]
-    {
-        let pixels = (half_width * scale).max(0.5);
-        let style = color
-            .filled()
-            .stroke_width((2.0 * pixels).round().max(1.0) as u32);
-        area.draw(&PathElement::new(path.clone(), style))?;
-        for &point in &path {
-            area.draw(&Circle::new(point, pixels.round() as i32, color.filled()))?;
-        }
-        for &point in &points {
-            ink.mark(view.to_pixel(point), weight);
-        }
+    let pixels = (half_width * scale).max(0.5);
+    let style = color
+        .filled()
+        .stroke_width((2.0 * pixels).round().max(1.0) as u32);
+    area.draw(&PathElement::new(path.clone(), style))?;
+    for &point in &path {
+        area.draw(&Circle::new(point, pixels.round() as i32, color.filled()))?;
     }
+    for &point in &points {
+        ink.mark(view.to_pixel(point), weight);
+    }
+    Ok(())
+}
+
+/// A wall's label, at the middle of its curve.
+fn draw_wall_label<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    wall: &Wall,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let Some(label) = wall.label.as_deref() else {
         return Ok(());
     };
+    let points = wall.curve.sample(wall.width);
+    let middle = points[points.len() / 2];
     let style = TextStyle::from((FAMILY, LABEL_FONT).into_font())
         .color(&LABEL)
         .pos(Pos::new(HPos::Center, VPos::Center));
-    area.draw(&Text::new(label, path[path.len() / 2], &style))
+    area.draw(&Text::new(label, (middle.x, middle.y), &style))
 }
 
 /// Enough vertices for the outline of `zone` to look smooth at `scale`
