@@ -9,6 +9,7 @@ use super::laws::cbf::Cbf;
 use super::laws::navigation::{self, Navigation};
 use super::laws::paper as law;
 use super::laws::Steering;
+use super::walls::{self, WallField};
 use super::EllipseShape;
 use super::{Evaluation, LawValue, ObstacleId, Potential, System};
 use crate::model::{Law, PointMass, Scenario, Vec2};
@@ -21,6 +22,9 @@ pub struct PointMassSystem {
     target: Vec2,
     gain: f64,
     field: ObstacleField,
+    /// The walls, summed after the ellipses (by the paper's law only: the
+    /// compiler refuses walls under the other laws).
+    walls: WallField,
     /// `None` for the paper's law, which reads its sum `S` from the field
     /// (the field also applies its turn rule).
     other_law: Option<OtherLaw>,
@@ -78,6 +82,7 @@ impl PointMassSystem {
             target,
             gain: law::speed_gain(robot.speed, robot.start, target),
             field,
+            walls: WallField::new(&scenario.walls, robot.radius, scenario.d_max).with_turn(turn),
             other_law,
         }
     }
@@ -202,7 +207,16 @@ impl System for PointMassSystem {
         let field = self.field.accumulate(*y, self.target);
         match field.inside {
             Some(l) => Err(ObstacleId::Ellipse(l)),
-            None => Ok(law::velocity(*y, self.target, self.gain, field.sum)),
+            None if self.walls.is_empty() => {
+                Ok(law::velocity(*y, self.target, self.gain, field.sum))
+            }
+            None => {
+                let walls = self.walls.accumulate(field.sum, *y, self.target);
+                match walls.inside {
+                    Some(w) => Err(ObstacleId::Wall(w)),
+                    None => Ok(law::velocity(*y, self.target, self.gain, walls.sum)),
+                }
+            }
         }
     }
 
@@ -212,14 +226,18 @@ impl System for PointMassSystem {
             return self.evaluate_other(other, *y);
         }
         let field = self.field.accumulate_full(*y, self.target);
-        Evaluation {
+        let evaluation = Evaluation {
             rate: law::velocity(*y, self.target, self.gain, field.sum),
             law: LawValue::Paper { sum: field.sum },
             inside: field.inside.map(ObstacleId::Ellipse),
             min_r: field.detail.min_r,
             nearest: field.detail.nearest.map(ObstacleId::Ellipse),
             zones: field.detail.zones,
+        };
+        if self.walls.is_empty() {
+            return evaluation;
         }
+        self.with_walls(*y, evaluation)
     }
 
     #[inline(always)]
@@ -231,17 +249,23 @@ impl System for PointMassSystem {
     }
 
     fn obstacles(&self) -> Vec<ObstacleId> {
-        (0..self.field.len()).map(ObstacleId::Ellipse).collect()
+        let walls = (0..self.walls.len()).map(ObstacleId::Wall);
+        (0..self.field.len())
+            .map(ObstacleId::Ellipse)
+            .chain(walls)
+            .collect()
     }
 
     fn obstacles_near(&self, a: &Vec2, b: &Vec2, out: &mut Vec<ObstacleId>) {
         self.field
             .for_each_near_either(*a, *b, |l| out.push(ObstacleId::Ellipse(l)));
+        out.extend((0..self.walls.len()).map(ObstacleId::Wall));
     }
 
     fn probe(&self, y: &Vec2, obstacle: ObstacleId) -> Probe {
         match obstacle {
             ObstacleId::Ellipse(l) => self.field.probe(l, *y, self.target),
+            ObstacleId::Wall(w) => self.walls.probe(w, *y, self.target),
             // A point mass has no artificial obstacles: never near one.
             ObstacleId::Link | ObstacleId::MaxExtension | ObstacleId::WorkspaceDisk => Probe {
                 zone: f64::INFINITY,
@@ -254,7 +278,34 @@ impl System for PointMassSystem {
     fn gap(&self, position: Vec2, obstacle: ObstacleId) -> Option<f64> {
         match obstacle {
             ObstacleId::Ellipse(l) => self.field.gap(l, position),
+            ObstacleId::Wall(w) => self.walls.gap(w, position),
             ObstacleId::Link | ObstacleId::MaxExtension | ObstacleId::WorkspaceDisk => None,
+        }
+    }
+}
+
+impl PointMassSystem {
+    /// The paper's `evaluation` of the ellipses at `x`, completed with the
+    /// walls' terms, collision and sensing zones.
+    fn with_walls(&self, x: Vec2, evaluation: Evaluation<Vec2>) -> Evaluation<Vec2> {
+        // The other laws are refused beside walls when the model is built
+        // (`navsim::law_with_walls`), so only the paper's sum meets them.
+        let LawValue::Paper { sum } = evaluation.law else {
+            return evaluation;
+        };
+        let walls = self.walls.accumulate(sum, x, self.target);
+        let nearer = walls.min_r < evaluation.min_r;
+        Evaluation {
+            rate: law::velocity(x, self.target, self.gain, walls.sum),
+            law: LawValue::Paper { sum: walls.sum },
+            inside: evaluation.inside.or(walls.inside.map(ObstacleId::Wall)),
+            min_r: evaluation.min_r.min(walls.min_r),
+            nearest: match nearer {
+                true => walls.nearest.map(ObstacleId::Wall),
+                false => evaluation.nearest,
+            },
+            zones: walls::combined_zones(evaluation.zones, walls.zones),
+            ..evaluation
         }
     }
 }

@@ -1,6 +1,8 @@
 //! The obstacles on the map: each inflated body filled, its sensing zone
 //! dashed and its label written, with outlines as fine as their size on
 //! screen needs; those too small to see merge into the density raster.
+//! Walls are thick strokes along their curves with round joints and ends
+//! (the capsule shape), their sensing zone a pale wider stroke beneath.
 
 use plotters::coord::types::RangedCoordf64;
 use plotters::element::DashedPathElement;
@@ -11,7 +13,7 @@ use super::density::Density;
 use super::font::FAMILY;
 use super::legend::{Ink, FAINT, SOLID};
 use super::view::View;
-use crate::model::{Ellipse, Scenario, Vec2};
+use crate::model::{Ellipse, Scenario, Vec2, Wall};
 
 pub(super) const OBSTACLE_FILL: RGBColor = RGBColor(150, 150, 150);
 const ZONE_STROKE: RGBColor = RGBColor(90, 90, 90);
@@ -78,7 +80,72 @@ pub(super) fn draw<DB: DrawingBackend>(
             ))?;
         }
     }
+    // Every wall's zone first, so that no zone covers another wall's body.
+    for wall in &scenario.walls {
+        let zone = wall.width + inflation + wall.effective_d_max(scenario.d_max);
+        draw_band(area, wall, zone, WALL_ZONE_FILL, view, ink, FAINT)?;
+    }
+    for wall in &scenario.walls {
+        draw_band(
+            area,
+            wall,
+            wall.width + inflation,
+            OBSTACLE_FILL,
+            view,
+            ink,
+            SOLID,
+        )?;
+        draw_wall_label(area, wall)?;
+    }
     Ok(density)
+}
+
+/// The sensing zone of a wall, drawn beneath bodies: a pale band.
+const WALL_ZONE_FILL: RGBColor = RGBColor(228, 228, 228);
+
+/// The points within `half_width` of `wall`'s curve: a stroke along it,
+/// with disks at its vertices for round joints and ends, marked in `ink`
+/// with `weight`.
+fn draw_band<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    wall: &Wall,
+    half_width: f64,
+    color: RGBColor,
+    view: &View,
+    ink: &mut Ink,
+    weight: f64,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let scale = view.pixels_per_unit();
+    let points = wall.curve.sample((wall.width / 2.0).max(1.0 / scale));
+    let path: Vec<(f64, f64)> = points.iter().map(|p| (p.x, p.y)).collect();
+    let pixels = (half_width * scale).max(0.5);
+    let style = color
+        .filled()
+        .stroke_width((2.0 * pixels).round().max(1.0) as u32);
+    area.draw(&PathElement::new(path.clone(), style))?;
+    for &point in &path {
+        area.draw(&Circle::new(point, pixels.round() as i32, color.filled()))?;
+    }
+    for &point in &points {
+        ink.mark(view.to_pixel(point), weight);
+    }
+    Ok(())
+}
+
+/// A wall's label, at the middle of its curve.
+fn draw_wall_label<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    wall: &Wall,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let Some(label) = wall.label.as_deref() else {
+        return Ok(());
+    };
+    let points = wall.curve.sample(wall.width);
+    let middle = points[points.len() / 2];
+    let style = TextStyle::from((FAMILY, LABEL_FONT).into_font())
+        .color(&LABEL)
+        .pos(Pos::new(HPos::Center, VPos::Center));
+    area.draw(&Text::new(label, (middle.x, middle.y), &style))
 }
 
 /// Enough vertices for the outline of `zone` to look smooth at `scale`
