@@ -305,7 +305,6 @@ impl PointMassSystem {
                 false => evaluation.nearest,
             },
             zones: walls::combined_zones(evaluation.zones, walls.zones),
-            ..evaluation
         }
     }
 }
