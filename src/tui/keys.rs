@@ -1,7 +1,7 @@
 //! The key list, shared by the help overlay, the status bar and the docs.
 
 /// Every key binding and what it does, in the order the help shows them.
-pub const KEYS: [(&str, &str); 12] = [
+pub const KEYS: [(&str, &str); 14] = [
     ("space", "pause / resume (at the end: play again)"),
     ("+ / -", "playback speed up / down"),
     ("← / →", "step back / forward (pauses)"),
@@ -12,6 +12,8 @@ pub const KEYS: [(&str, &str); 12] = [
     ("Shift-Tab / p", "previous scenario"),
     ("?", "this help (any key closes it)"),
     ("w", "the file's compile warnings, if any"),
+    ("e", "--watch: show / hide the compile errors"),
+    ("↑ / ↓, PgUp / PgDn", "--watch: scroll the compile errors"),
     ("q / Esc", "quit"),
     ("Ctrl-C", "quit"),
 ];
