@@ -41,6 +41,23 @@ pub(super) struct Printer<'s> {
     next: usize,
     previous: Option<Role>,
     lines: Vec<Line>,
+    /// The lists being printed one element per line (their `[` and `]` are
+    /// on different lines in the source), innermost last.
+    open_lists: Vec<OpenList>,
+    /// How deep the brackets around the next token are.
+    nesting: usize,
+    /// The depth of the line the next token starts, when a list element or
+    /// a list's `]` must begin one.
+    line_break: Option<usize>,
+}
+
+/// A list laid out one element per line.
+#[derive(Debug, Clone, Copy)]
+struct OpenList {
+    /// The index of its `]`.
+    close: usize,
+    /// The bracket nesting inside it: a `,` at this nesting ends an element.
+    nesting: usize,
 }
 
 impl<'s> Printer<'s> {
@@ -52,6 +69,9 @@ impl<'s> Printer<'s> {
             next: 0,
             previous: None,
             lines: Vec::new(),
+            open_lists: Vec::new(),
+            nesting: 0,
+            line_break: None,
         }
     }
 
@@ -227,21 +247,75 @@ impl<'s> Printer<'s> {
             let index = self.next;
             let trailing = self.on_line_of_previous(token);
             self.next += 1;
+            let continuation = depth + self.open_lists.len().max(1);
             match token.kind {
                 Kind::Comment => {
                     if !trailing && !self.current().text.is_empty() {
-                        self.lines.push(Line::new(depth + 1, false));
+                        self.lines.push(Line::new(continuation, false));
                     }
                     self.current().comment = Some(token.span);
-                    self.lines.push(Line::new(depth + 1, false));
+                    self.lines.push(Line::new(continuation, false));
                 }
                 Kind::Symbol(b',') if self.list_closes_next() => {}
-                _ => self.push_token(index, token),
+                _ => self.list_token(index, token, depth),
             }
         }
     }
 
+    /// Prints a token of an item, breaking the line inside a list written
+    /// over several lines: after its `[` and after each element's `,`
+    /// (one element per line, one level deeper), and before its `]` (back
+    /// at the depth of the line that opened it).
+    fn list_token(&mut self, index: usize, token: Token, depth: usize) {
+        let open = self.open_lists.last().copied();
+        if open.is_some_and(|list| list.close == index) {
+            self.open_lists.pop();
+            self.line_break = Some(depth + self.open_lists.len());
+        }
+        self.push_token(index, token);
+        match token.kind {
+            Kind::Symbol(b'(' | b'[') => self.nesting += 1,
+            Kind::Symbol(b')' | b']') => self.nesting = self.nesting.saturating_sub(1),
+            _ => {}
+        }
+        if token.is(b'[') {
+            if let Some(close) = self.close_on_a_later_line(index) {
+                self.open_lists.push(OpenList {
+                    close,
+                    nesting: self.nesting,
+                });
+                self.line_break = Some(depth + self.open_lists.len());
+            }
+        } else if token.is(b',') && open.is_some_and(|list| list.nesting == self.nesting) {
+            self.line_break = Some(depth + self.open_lists.len());
+        }
+    }
+
+    /// The index of the `]` that closes the `[` at `open`, when it stands
+    /// on a later line of the source.
+    fn close_on_a_later_line(&self, open: usize) -> Option<usize> {
+        let mut nesting = 0usize;
+        for (index, token) in self.tokens.iter().enumerate().skip(open) {
+            match token.kind {
+                Kind::Symbol(b'(' | b'[') => nesting += 1,
+                Kind::Symbol(b')' | b']') => nesting -= 1,
+                _ => continue,
+            }
+            if nesting == 0 {
+                return (token.line > self.tokens[open].line).then_some(index);
+            }
+        }
+        None
+    }
+
     fn push_token(&mut self, index: usize, token: Token) {
+        if let Some(depth) = self.line_break.take() {
+            if self.current().text.is_empty() {
+                self.current().depth = depth;
+            } else {
+                self.lines.push(Line::new(depth, false));
+            }
+        }
         let role = self.role_of(index, token);
         let blank = self
             .previous

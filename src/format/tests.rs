@@ -57,6 +57,40 @@ scenario \"b\" {  # opens
 }
 
 #[test]
+fn a_list_written_over_lines_gets_one_element_per_line_and_one_on_a_line_stays() {
+    let source = "\
+scenario \"u\" {
+  polyline \"U\" {
+    points = [(2, 8),   # top left
+   (2, 3), (8, 3),
+  # the right arm
+  (8, 8),
+    ]
+    width = 0.2
+  }
+  polyline { points = [(20, 20), (21, 21),]  width = 0.1 }
+}
+";
+    let expected = "\
+scenario \"u\" {
+  polyline \"U\" {
+    points = [
+      (2, 8),  # top left
+      (2, 3),
+      (8, 3),
+      # the right arm
+      (8, 8)
+    ]
+    width = 0.2
+  }
+  polyline { points = [(20, 20), (21, 21)]  width = 0.1 }
+}
+";
+    assert_eq!(formatted(source), expected);
+    assert_eq!(formatted(expected), expected);
+}
+
+#[test]
 fn consecutive_trailing_comments_share_a_column() {
     let source = "robot rp_arm {\n link = 5 # l\n start = (4.3, 8.4) # end\n speed = 1.0\n}";
     assert_eq!(
