@@ -187,39 +187,48 @@ pub trait System {
     /// Which function [`Evaluation::potential`] is.
     fn potential(&self) -> Potential;
 
-    /// The vector field at an integrator stage, or the obstacle the point is
-    /// inside. This is the hot path.
-    fn rate(&self, y: &Self::State) -> Result<Self::State, ObstacleId>;
+    /// The vector field at an integrator stage at time `t` (the stage's own
+    /// time: obstacles may move), or the obstacle the point is inside. This
+    /// is the hot path.
+    fn rate(&self, t: f64, y: &Self::State) -> Result<Self::State, ObstacleId>;
 
-    /// The vector field and its details, once per step.
-    fn evaluate(&self, y: &Self::State) -> Evaluation<Self::State>;
+    /// The vector field and its details at time `t`, once per step.
+    fn evaluate(&self, t: f64, y: &Self::State) -> Evaluation<Self::State>;
 
-    /// Whether an integrator's step from `from` to `to`, `h` long, keeps
+    /// Whether an integrator's step from `from` at time `t` to `to`, `h` long, keeps
     /// what the law promises in continuous time, to the margin the law
     /// states (the CBF filter's barriers, [`laws::cbf::Cbf::keeps_barriers`]);
     /// rk4 re-does a step that does not in halves. The default, for laws
     /// that promise nothing a step can check, accepts every step.
     #[inline(always)]
-    fn keeps_promise(&self, _from: &Self::State, _to: &Self::State, _h: f64) -> bool {
+    fn keeps_promise(&self, _t: f64, _from: &Self::State, _to: &Self::State, _h: f64) -> bool {
         true
     }
 
     /// Every obstacle, artificial ones included, for event scans.
     fn obstacles(&self) -> Vec<ObstacleId>;
 
-    /// Appends to `out` the obstacles that can have an event between states
-    /// `a` and `b` (those whose sensing zone may contain either end), in the
+    /// Appends to `out` the obstacles that can have an event between state
+    /// `a` at time `t` and state `b` at `t + h` (those whose sensing zone may
+    /// contain either end at any time between), in the
     /// order of [`obstacles`](Self::obstacles). The default is all of them;
     /// systems with a spatial index return only the nearby ones, so an event
     /// scan costs the same with 10 obstacles as with 100 000.
-    fn obstacles_near(&self, _a: &Self::State, _b: &Self::State, out: &mut Vec<ObstacleId>) {
+    fn obstacles_near(
+        &self,
+        _t: f64,
+        _h: f64,
+        _a: &Self::State,
+        _b: &Self::State,
+        out: &mut Vec<ObstacleId>,
+    ) {
         out.extend(self.obstacles());
     }
 
-    /// `D − 1`, `f` and `R` of one obstacle at state `y`.
-    fn probe(&self, y: &Self::State, obstacle: ObstacleId) -> Probe;
+    /// `D − 1`, `f` and `R` of one obstacle at state `y` and time `t`.
+    fn probe(&self, t: f64, y: &Self::State, obstacle: ObstacleId) -> Probe;
 
     /// The Euclidean distance from `position` to `obstacle` (inflated by the
-    /// robot radius), when the robot has that obstacle.
-    fn gap(&self, position: Vec2, obstacle: ObstacleId) -> Option<f64>;
+    /// robot radius) at time `t`, when the robot has that obstacle.
+    fn gap(&self, t: f64, position: Vec2, obstacle: ObstacleId) -> Option<f64>;
 }

@@ -200,7 +200,7 @@ impl System for PointMassSystem {
     }
 
     #[inline(always)]
-    fn rate(&self, y: &Vec2) -> Result<Vec2, ObstacleId> {
+    fn rate(&self, _t: f64, y: &Vec2) -> Result<Vec2, ObstacleId> {
         if let Some(other) = &self.other_law {
             return self.steer(other, *y).map(|steering| steering.velocity);
         }
@@ -221,7 +221,7 @@ impl System for PointMassSystem {
     }
 
     #[inline(always)]
-    fn evaluate(&self, y: &Vec2) -> Evaluation<Vec2> {
+    fn evaluate(&self, _t: f64, y: &Vec2) -> Evaluation<Vec2> {
         if let Some(other) = &self.other_law {
             return self.evaluate_other(other, *y);
         }
@@ -241,7 +241,7 @@ impl System for PointMassSystem {
     }
 
     #[inline(always)]
-    fn keeps_promise(&self, from: &Vec2, to: &Vec2, h: f64) -> bool {
+    fn keeps_promise(&self, _t: f64, from: &Vec2, to: &Vec2, h: f64) -> bool {
         match &self.other_law {
             Some(OtherLaw::Cbf(cbf)) => cbf.keeps_barriers(self.field.shapes(), *from, *to, h),
             _ => true,
@@ -256,13 +256,13 @@ impl System for PointMassSystem {
             .collect()
     }
 
-    fn obstacles_near(&self, a: &Vec2, b: &Vec2, out: &mut Vec<ObstacleId>) {
+    fn obstacles_near(&self, _t: f64, _h: f64, a: &Vec2, b: &Vec2, out: &mut Vec<ObstacleId>) {
         self.field
             .for_each_near_either(*a, *b, |l| out.push(ObstacleId::Ellipse(l)));
         out.extend((0..self.walls.len()).map(ObstacleId::Wall));
     }
 
-    fn probe(&self, y: &Vec2, obstacle: ObstacleId) -> Probe {
+    fn probe(&self, _t: f64, y: &Vec2, obstacle: ObstacleId) -> Probe {
         match obstacle {
             ObstacleId::Ellipse(l) => self.field.probe(l, *y, self.target),
             ObstacleId::Wall(w) => self.walls.probe(w, *y, self.target),
@@ -275,7 +275,7 @@ impl System for PointMassSystem {
         }
     }
 
-    fn gap(&self, position: Vec2, obstacle: ObstacleId) -> Option<f64> {
+    fn gap(&self, _t: f64, position: Vec2, obstacle: ObstacleId) -> Option<f64> {
         match obstacle {
             ObstacleId::Ellipse(l) => self.field.gap(l, position),
             ObstacleId::Wall(w) => self.walls.gap(w, position),

@@ -163,7 +163,7 @@ impl System for RpArmSystem {
         Potential::Lyapunov
     }
 
-    fn rate(&self, y: &Vector2<f64>) -> Result<Vector2<f64>, ObstacleId> {
+    fn rate(&self, _t: f64, y: &Vector2<f64>) -> Result<Vector2<f64>, ObstacleId> {
         let p = self.position(y);
         let field = self.field.accumulate(p, self.target);
         if let Some(l) = field.inside {
@@ -179,7 +179,7 @@ impl System for RpArmSystem {
         Ok(self.joint_rates(y, law::velocity(p, self.target, self.gain, sum)))
     }
 
-    fn evaluate(&self, y: &Vector2<f64>) -> Evaluation<Vector2<f64>> {
+    fn evaluate(&self, _t: f64, y: &Vector2<f64>) -> Evaluation<Vector2<f64>> {
         let p = self.position(y);
         let field = self.field.accumulate_full(p, self.target);
         let mut eval = Evaluation {
@@ -216,14 +216,21 @@ impl System for RpArmSystem {
         ids
     }
 
-    fn obstacles_near(&self, a: &Vector2<f64>, b: &Vector2<f64>, out: &mut Vec<ObstacleId>) {
+    fn obstacles_near(
+        &self,
+        _t: f64,
+        _h: f64,
+        a: &Vector2<f64>,
+        b: &Vector2<f64>,
+        out: &mut Vec<ObstacleId>,
+    ) {
         let (pa, pb) = (self.position(a), self.position(b));
         self.field
             .for_each_near_either(pa, pb, |l| out.push(ObstacleId::Ellipse(l)));
         out.extend(self.artificial_ids());
     }
 
-    fn probe(&self, y: &Vector2<f64>, obstacle: ObstacleId) -> Probe {
+    fn probe(&self, _t: f64, y: &Vector2<f64>, obstacle: ObstacleId) -> Probe {
         match obstacle {
             ObstacleId::Ellipse(l) => return self.field.probe(l, self.position(y), self.target),
             // The compiler refuses walls beside an arm: never near one.
@@ -248,7 +255,7 @@ impl System for RpArmSystem {
         }
     }
 
-    fn gap(&self, position: Vec2, obstacle: ObstacleId) -> Option<f64> {
+    fn gap(&self, _t: f64, position: Vec2, obstacle: ObstacleId) -> Option<f64> {
         let reach = position.norm();
         match obstacle {
             ObstacleId::Ellipse(l) => self.field.gap(l, position),

@@ -13,6 +13,11 @@ use super::summary::Stats;
 use crate::dynamics::{Evaluation, ObstacleId, State, System};
 
 // Butcher tableau (the system is autonomous, so the nodes c_i are not needed).
+/// The stages' times as fractions of the step (`c_i` of the tableau).
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
 const A21: f64 = 1.0 / 5.0;
 const A31: f64 = 3.0 / 40.0;
 const A32: f64 = 9.0 / 40.0;
@@ -107,7 +112,7 @@ impl<St: State> Dopri5<St> {
     fn initial_step<Sys: System<State = St>>(
         &self,
         sys: &Sys,
-        y: &St,
+        (t, y): (f64, &St),
         k1: &St,
         span: f64,
         stats: &mut Stats,
@@ -120,7 +125,7 @@ impl<St: State> Dopri5<St> {
             0.01 * d0 / d1
         };
         stats.evaluations += 1;
-        let Ok(k2) = sys.rate(&(*y + *k1 * h0)) else {
+        let Ok(k2) = sys.rate(t + h0, &(*y + *k1 * h0)) else {
             return h0.min(span);
         };
         let d2 = self.norm(&(k2 - *k1), y, y) / h0;
@@ -135,19 +140,25 @@ impl<St: State> Dopri5<St> {
     fn trial<Sys: System<State = St>>(
         &self,
         sys: &Sys,
-        y: &St,
+        (t, y): (f64, &St),
         k1: &St,
         h: f64,
         stats: &mut Stats,
     ) -> Result<Trial<St>, ObstacleId> {
         stats.evaluations += 6;
-        let k2 = sys.rate(&(*y + *k1 * (h * A21)))?;
-        let k3 = sys.rate(&(*y + (*k1 * A31 + k2 * A32) * h))?;
-        let k4 = sys.rate(&(*y + (*k1 * A41 + k2 * A42 + k3 * A43) * h))?;
-        let k5 = sys.rate(&(*y + (*k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * h))?;
-        let k6 = sys.rate(&(*y + (*k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * h))?;
+        let k2 = sys.rate(t + C2 * h, &(*y + *k1 * (h * A21)))?;
+        let k3 = sys.rate(t + C3 * h, &(*y + (*k1 * A31 + k2 * A32) * h))?;
+        let k4 = sys.rate(t + C4 * h, &(*y + (*k1 * A41 + k2 * A42 + k3 * A43) * h))?;
+        let k5 = sys.rate(
+            t + C5 * h,
+            &(*y + (*k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * h),
+        )?;
+        let k6 = sys.rate(
+            t + h,
+            &(*y + (*k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * h),
+        )?;
         let y1 = *y + (*k1 * A71 + k3 * A73 + k4 * A74 + k5 * A75 + k6 * A76) * h;
-        let eval = sys.evaluate(&y1);
+        let eval = sys.evaluate(t + h, &y1);
         if let Some(obstacle) = eval.inside {
             return Err(obstacle);
         }
@@ -184,7 +195,7 @@ impl<Sys: System> Integrator<Sys> for Dopri5<Sys::State> {
         let span = t_end - t;
         let mut h = match self.h {
             Some(h) => h,
-            None => self.initial_step(sys, y, &eval.rate, span, stats),
+            None => self.initial_step(sys, (t, y), &eval.rate, span, stats),
         };
         let mut rejected_before = false;
         loop {
@@ -195,7 +206,7 @@ impl<Sys: System> Integrator<Sys> for Dopri5<Sys::State> {
             if h < self.min_step {
                 return Advance::Failed(NumericalIssue::StepUnderflow);
             }
-            match self.trial(sys, y, &eval.rate, h, stats) {
+            match self.trial(sys, (t, y), &eval.rate, h, stats) {
                 Err(obstacle) => {
                     stats.rejected += 1;
                     rejected_before = true;

@@ -128,7 +128,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
                 law::lyapunov(start, sys.target())
             }
             Potential::ApfPotential | Potential::NavigationFunction => {
-                let eval = sys.evaluate(&sys.initial_state());
+                let eval = sys.evaluate(0.0, &sys.initial_state());
                 eval.law.potential(start, sys.target())
             }
         };
@@ -182,7 +182,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         let started = Instant::now();
         self.observer.start(self.scenario);
         let y = self.sys.initial_state();
-        let eval = self.sys.evaluate(&y);
+        let eval = self.sys.evaluate(0.0, &y);
         self.stats.evaluations += 1;
         let mut here = self.point(0.0, y, eval);
         self.record(&here);
@@ -314,7 +314,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         let y = integrator
             .state_within(self.sys, tau, &mut self.stats)
             .ok()?;
-        let eval = self.sys.evaluate(&y);
+        let eval = self.sys.evaluate(here.t + tau, &y);
         self.stats.evaluations += 1;
         Some(self.point(here.t + tau, y, eval))
     }
@@ -397,7 +397,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         let y = integrator
             .state_within(self.sys, t - from.t, &mut Stats::default())
             .ok()?;
-        let eval = self.sys.evaluate(&y);
+        let eval = self.sys.evaluate(t, &y);
         Some(self.point(t, y, eval))
     }
 
@@ -435,20 +435,22 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         let tolerance = self.scenario.solver.tolerance();
         let radius = self.scenario.target.radius;
         if from.distance > radius && to.distance <= radius {
-            let tau = self.locate(integrator, h, |sys, y| {
+            let tau = self.locate(integrator, from.t, h, |sys, _, y| {
                 (sys.position(y) - target).norm() <= radius
             });
             self.pending.push((tau, EventKind::EnteredTarget));
         }
         if to.distance <= tolerance {
-            let tau = self.locate(integrator, h, |sys, y| {
+            let tau = self.locate(integrator, from.t, h, |sys, _, y| {
                 (sys.position(y) - target).norm() <= tolerance
             });
             self.pending.push((tau, EventKind::Converged));
         }
         let workspace = &self.scenario.workspace;
         if from.in_workspace && !to.in_workspace {
-            let tau = self.locate(integrator, h, |sys, y| !workspace.contains(sys.position(y)));
+            let tau = self.locate(integrator, from.t, h, |sys, _, y| {
+                !workspace.contains(sys.position(y))
+            });
             self.pending.push((tau, EventKind::LeftWorkspace));
         }
         if from.eval.zones != to.eval.zones {
@@ -467,14 +469,15 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         let h = to.t - from.t;
         let mut nearby = std::mem::take(&mut self.nearby);
         nearby.clear();
-        self.sys.obstacles_near(&from.y, &to.y, &mut nearby);
+        self.sys
+            .obstacles_near(from.t, h, &from.y, &to.y, &mut nearby);
         for &obstacle in &nearby {
-            let before = self.sys.probe(&from.y, obstacle);
-            let after = self.sys.probe(&to.y, obstacle);
+            let before = self.sys.probe(from.t, &from.y, obstacle);
+            let after = self.sys.probe(to.t, &to.y, obstacle);
             let (was_in, is_in) = (before.zone < 0.0, after.zone < 0.0);
             if was_in != is_in {
-                let tau = self.locate(integrator, h, |sys, y| {
-                    (sys.probe(y, obstacle).zone < 0.0) == is_in
+                let tau = self.locate(integrator, from.t, h, |sys, t, y| {
+                    (sys.probe(t, y, obstacle).zone < 0.0) == is_in
                 });
                 let kind = if is_in {
                     EventKind::EnteredSensingZone { obstacle }
@@ -485,8 +488,8 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             }
             let new_beta = beta(after.side);
             if (was_in || is_in) && beta(before.side) != new_beta {
-                let tau = self.locate(integrator, h, |sys, y| {
-                    beta(sys.probe(y, obstacle).side) == new_beta
+                let tau = self.locate(integrator, from.t, h, |sys, t, y| {
+                    beta(sys.probe(t, y, obstacle).side) == new_beta
                 });
                 self.pending.push((
                     tau,
@@ -500,20 +503,22 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         self.nearby = nearby;
     }
 
-    /// The first offset into the current step of size `h` at which `reached`
-    /// holds, by bisection to [`EVENT_TIME_TOLERANCE`], given that it does
-    /// not hold at the start and holds at the end.
+    /// The first offset into the current step (from time `t`, of size `h`)
+    /// at which `reached(sys, time, state)` holds, by bisection to
+    /// [`EVENT_TIME_TOLERANCE`], given that it does not hold at the start
+    /// and holds at the end.
     fn locate<I: Integrator<Sys>>(
         &mut self,
         integrator: &I,
+        t: f64,
         h: f64,
-        reached: impl Fn(&Sys, &Sys::State) -> bool,
+        reached: impl Fn(&Sys, f64, &Sys::State) -> bool,
     ) -> f64 {
         let (mut lo, mut hi) = (0.0, h);
         while hi - lo > EVENT_TIME_TOLERANCE {
             let mid = 0.5 * (lo + hi);
             match integrator.state_within(self.sys, mid, &mut self.stats) {
-                Ok(y) if reached(self.sys, &y) => hi = mid,
+                Ok(y) if reached(self.sys, t + mid, &y) => hi = mid,
                 Ok(_) => lo = mid,
                 Err(_) => hi = mid,
             }
@@ -534,7 +539,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         let (mut lo, mut hi) = (0.0, h);
         while hi - lo > EVENT_TIME_TOLERANCE {
             let mid = 0.5 * (lo + hi);
-            match self.free_state_within(integrator, mid) {
+            match self.free_state_within(integrator, here.t, mid) {
                 Ok(()) => lo = mid,
                 Err(id) => {
                     obstacle = id;
@@ -550,16 +555,17 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         self.collide(here, obstacle)
     }
 
-    /// Whether the state `tau` into the step and every stage leading to it
-    /// lie outside all obstacles.
+    /// Whether the state `tau` into the step from time `t` and every stage
+    /// leading to it lie outside all obstacles.
     fn free_state_within<I: Integrator<Sys>>(
         &mut self,
         integrator: &I,
+        t: f64,
         tau: f64,
     ) -> Result<(), ObstacleId> {
         let y = integrator.state_within(self.sys, tau, &mut self.stats)?;
         self.stats.evaluations += 1;
-        self.sys.rate(&y).map(|_| ())
+        self.sys.rate(t + tau, &y).map(|_| ())
     }
 
     fn collide(&mut self, here: &Point<Sys::State>, obstacle: ObstacleId) -> Outcome {
@@ -630,7 +636,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             obstacle: self.names.get(c.obstacle),
             t: c.t,
             position: c.position,
-            gap: self.sys.gap(c.position, c.obstacle),
+            gap: self.sys.gap(c.t, c.position, c.obstacle),
         });
         let path_ratio = match &self.shortest_path {
             Ok(shortest) if outcome.is_converged() && *shortest > 0.0 => {

@@ -27,8 +27,8 @@ pub(crate) struct Rk4<St> {
     /// Index of the last accepted step, and of the step that reaches `t_end`.
     n: u64,
     n_last: u64,
-    /// The start `y_n` and slope `k1 = f(y_n)` of the current step.
-    start: Option<(St, St)>,
+    /// The start `t_n`, `y_n` and slope `k1 = f(t_n, y_n)` of the current step.
+    start: Option<(f64, St, St)>,
     /// When the current step was re-done in sub-steps: each one's offset
     /// into the step, start and slope, in time order; empty otherwise.
     pieces: Vec<(f64, St, St)>,
@@ -53,42 +53,51 @@ impl<St> Rk4<St> {
 }
 
 impl<St: crate::dynamics::State> Rk4<St> {
-    /// One rk4 step of size `h` from `y` with slope `k1`; fails when a stage
-    /// lands inside an obstacle, where the field is undefined.
+    /// One rk4 step of size `h` from `y` at time `t` with slope `k1`; fails
+    /// when a stage lands inside an obstacle, where the field is undefined.
     #[inline(always)]
-    fn step<Sys: System<State = St>>(sys: &Sys, y: &St, k1: &St, h: f64) -> Result<St, ObstacleId> {
+    fn step<Sys: System<State = St>>(
+        sys: &Sys,
+        t: f64,
+        y: &St,
+        k1: &St,
+        h: f64,
+    ) -> Result<St, ObstacleId> {
         let half = 0.5 * h;
-        let k2 = sys.rate(&(*y + *k1 * half))?;
-        let k3 = sys.rate(&(*y + k2 * half))?;
-        let k4 = sys.rate(&(*y + k3 * h))?;
+        let k2 = sys.rate(t + half, &(*y + *k1 * half))?;
+        let k3 = sys.rate(t + half, &(*y + k2 * half))?;
+        let k4 = sys.rate(t + h, &(*y + k3 * h))?;
         Ok(*y + (*k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0))
     }
 
-    /// The step of size `h` from `y`, re-done in halves when its end breaks
-    /// the law's promise (see the module's doc).
+    /// The step of size `h` from `y` at time `t`, re-done in halves when its
+    /// end breaks the law's promise (see the module's doc).
     fn kept_step<Sys: System<State = St>>(
         &mut self,
         sys: &Sys,
-        y: &St,
+        (t, y): (f64, &St),
         k1: &St,
         h: f64,
         stats: &mut Stats,
     ) -> Result<St, ObstacleId> {
         self.pieces.clear();
         stats.evaluations += 3;
-        let next = Self::step(sys, y, k1, h)?;
-        if sys.keeps_promise(y, &next, h) {
+        let next = Self::step(sys, t, y, k1, h)?;
+        if sys.keeps_promise(t, y, &next, h) {
             return Ok(next);
         }
-        self.halves(sys, (*y, *k1), 0.0, h, 1, stats)
+        self.halves(sys, t, (*y, *k1), 0.0, h, 1, stats)
     }
 
-    /// The sub-step of size `h` at `offset` into the step from `start`, as
-    /// two halves, each halved again (to `depth` [`MAX_HALVINGS`]) while it
-    /// breaks the law's promise; the sub-steps kept go to `pieces`.
+    /// The sub-step of size `h` at `offset` into the step from `start` (at
+    /// time `t`), as two halves, each halved again (to `depth`
+    /// [`MAX_HALVINGS`]) while it breaks the law's promise; the sub-steps
+    /// kept go to `pieces`.
+    #[allow(clippy::too_many_arguments)]
     fn halves<Sys: System<State = St>>(
         &mut self,
         sys: &Sys,
+        t: f64,
         start: (St, St),
         offset: f64,
         h: f64,
@@ -96,17 +105,19 @@ impl<St: crate::dynamics::State> Rk4<St> {
         stats: &mut Stats,
     ) -> Result<St, ObstacleId> {
         let half = 0.5 * h;
-        let middle = self.sub_step(sys, start, offset, half, depth, stats)?;
+        let middle = self.sub_step(sys, t, start, offset, half, depth, stats)?;
         stats.evaluations += 1;
-        let slope = sys.rate(&middle)?;
-        self.sub_step(sys, (middle, slope), offset + half, half, depth, stats)
+        let slope = sys.rate(t + offset + half, &middle)?;
+        self.sub_step(sys, t, (middle, slope), offset + half, half, depth, stats)
     }
 
     /// One sub-step, kept when it keeps the promise or is as short as
     /// halving goes, else split again.
+    #[allow(clippy::too_many_arguments)]
     fn sub_step<Sys: System<State = St>>(
         &mut self,
         sys: &Sys,
+        t: f64,
         (y, k1): (St, St),
         offset: f64,
         h: f64,
@@ -114,12 +125,12 @@ impl<St: crate::dynamics::State> Rk4<St> {
         stats: &mut Stats,
     ) -> Result<St, ObstacleId> {
         stats.evaluations += 3;
-        let end = Self::step(sys, &y, &k1, h)?;
-        if depth >= MAX_HALVINGS || sys.keeps_promise(&y, &end, h) {
+        let end = Self::step(sys, t + offset, &y, &k1, h)?;
+        if depth >= MAX_HALVINGS || sys.keeps_promise(t + offset, &y, &end, h) {
             self.pieces.push((offset, y, k1));
             return Ok(end);
         }
-        self.halves(sys, (y, k1), offset, h, depth + 1, stats)
+        self.halves(sys, t, (y, k1), offset, h, depth + 1, stats)
     }
 }
 
@@ -128,19 +139,21 @@ impl<Sys: System> Integrator<Sys> for Rk4<Sys::State> {
     fn advance(
         &mut self,
         sys: &Sys,
-        _t: f64,
+        t: f64,
         y: &Sys::State,
         eval: &crate::dynamics::Evaluation<Sys::State>,
         _t_end: f64,
         stats: &mut Stats,
     ) -> Advance<Sys::State> {
         let h = self.dt;
-        self.start = Some((*y, eval.rate));
-        let next = match self.kept_step(sys, y, &eval.rate, h, stats) {
+        self.start = Some((t, *y, eval.rate));
+        let next = match self.kept_step(sys, (t, y), &eval.rate, h, stats) {
             Ok(next) => next,
             Err(obstacle) => return Advance::Blocked { h, obstacle },
         };
-        let end = sys.evaluate(&next);
+        // The grid time `n · dt`, not `t + h`, so no rounding accumulates.
+        let t_next = (self.n + 1) as f64 * self.dt;
+        let end = sys.evaluate(t_next, &next);
         stats.evaluations += 1;
         if let Some(obstacle) = end.inside {
             return Advance::Blocked { h, obstacle };
@@ -148,7 +161,7 @@ impl<Sys: System> Integrator<Sys> for Rk4<Sys::State> {
         self.n += 1;
         stats.steps += 1;
         Advance::Accepted {
-            t: self.n as f64 * self.dt,
+            t: t_next,
             y: next,
             eval: end,
             last: self.n >= self.n_last,
@@ -161,15 +174,15 @@ impl<Sys: System> Integrator<Sys> for Rk4<Sys::State> {
         tau: f64,
         stats: &mut Stats,
     ) -> Result<Sys::State, ObstacleId> {
-        let Some((y, k1)) = &self.start else {
+        let Some((t, y, k1)) = &self.start else {
             unreachable!("state_within is only called after advance");
         };
         stats.evaluations += 3;
         // Within a step re-done in sub-steps, from the start of the one
         // holding `tau`, so the dense output follows the kept trajectory.
         match self.pieces.iter().rev().find(|(offset, ..)| *offset <= tau) {
-            Some((offset, y, k1)) => Self::step(sys, y, k1, tau - offset),
-            None => Self::step(sys, y, k1, tau),
+            Some((offset, y, k1)) => Self::step(sys, t + offset, y, k1, tau - offset),
+            None => Self::step(sys, *t, y, k1, tau),
         }
     }
 }

@@ -67,7 +67,7 @@ fn a_zero_length_segment_is_the_papers_circle_bit_for_bit() {
     let (circle, segment) = (system(&as_circle), system(&as_segment));
     let mut in_zone = 0;
     for x in grid(o, 3.5, 41) {
-        let (a, b) = (circle.evaluate(&x), segment.evaluate(&x));
+        let (a, b) = (circle.evaluate(0.0, &x), segment.evaluate(0.0, &x));
         assert_eq!(a.rate, b.rate, "at {x}");
         assert_eq!(a.law, b.law, "at {x}");
         assert_eq!(a.min_r.to_bits(), b.min_r.to_bits(), "at {x}");
@@ -110,16 +110,19 @@ fn compare_with_formulas(scenario: &Scenario, nearest: impl Fn(Vec2) -> Vec2, w:
         if delta <= w * (1.0 + 1e-9) {
             // Grid points on the boundary itself may round either way.
             let clearly_inside = delta < w * (1.0 - 1e-9);
-            assert!(!clearly_inside || sys.rate(&x).is_err(), "inside at {x}");
+            assert!(
+                !clearly_inside || sys.rate(0.0, &x).is_err(),
+                "inside at {x}"
+            );
             continue;
         }
         let expected = paper_velocity(x, e, start, c, w, scenario.d_max);
-        let rate = sys.rate(&x).expect("outside the wall");
+        let rate = sys.rate(0.0, &x).expect("outside the wall");
         assert!(
             (rate - expected).norm() < 1e-12,
             "at {x}: {rate} vs {expected}"
         );
-        in_zone += usize::from(sys.evaluate(&x).law != LawValue::Paper { sum: 0.0 });
+        in_zone += usize::from(sys.evaluate(0.0, &x).law != LawValue::Paper { sum: 0.0 });
     }
     in_zone
 }
