@@ -223,4 +223,15 @@ fn watch_refuses_standard_input_and_batch_file_outputs() {
     let (code, stderr) = refused(&["batch", "examples", "--watch", "--out", "rows.jsonl"]);
     assert_eq!(code, Some(2));
     assert!(stderr.contains("--out -"), "{stderr}");
+    // A file missing at the start is a typo, not a file about to appear:
+    // refused at once as without --watch, instead of waiting for ever, in
+    // the terminal view as headless.
+    for mode in [&["--watch", "--headless"][..], &["--watch"][..]] {
+        let (code, stderr) = refused(&[&["run", "examples/fig11.nav"][..], mode].concat());
+        assert_eq!(code, Some(2), "{stderr}");
+        assert!(
+            stderr.contains("cannot read examples/fig11.nav"),
+            "{stderr}"
+        );
+    }
 }

@@ -22,6 +22,13 @@ pub(in crate::cli) fn run(args: &RunArgs, mode: Mode) -> Exit {
         Ok(each_options) => each_options,
         Err(exit) => return exit,
     };
+    // A file missing at the start is a typo more often than one about to
+    // appear: refuse it as a run without `--watch` does, rather than wait
+    // for ever. (A file deleted later is waited for: an editor's save.)
+    if let Err(error) = super::super::check::read_input(&args.file) {
+        eprintln!("navsim: {error}");
+        return Exit::Usage;
+    }
     let (watcher, now) = match FileWatcher::start(std::slice::from_ref(&args.file)) {
         Ok(started) => started,
         Err(error) => {
