@@ -45,11 +45,21 @@ fn write_pages(command: &Command, dir: &Path) -> Result<usize, String> {
     for subcommand in command.get_subcommands().filter(|s| !s.is_hide_set()) {
         count += write_pages(subcommand, dir)?;
     }
-    let page = clap_mangen::Man::new(command.clone());
+    let page = clap_mangen::Man::new(with_usage_as_synopsis(command.clone()));
     let path = dir.join(page.get_filename());
     let mut roff = Vec::new();
     page.render(&mut roff)
         .and_then(|()| write_atomically(&path, &roff))
         .map_err(|error| format!("cannot write {}: {error}", path.display()))?;
     Ok(count + 1)
+}
+
+/// `command` with clap's own usage line (what `--help` prints) as its
+/// synopsis: clap_mangen's drops the `...` of a repeatable argument
+/// (`<PATH>` for `<PATH>...`), so a reader could not tell `fmt` takes
+/// several files.
+fn with_usage_as_synopsis(mut command: Command) -> Command {
+    let usage = command.render_usage().to_string();
+    let usage = usage.strip_prefix("Usage: ").unwrap_or(&usage).to_owned();
+    command.override_usage(usage)
 }

@@ -239,4 +239,11 @@ fn man_writes_one_page_per_subcommand() {
         "roff: {fmt_page}"
     );
     assert!(fmt_page.contains("check"), "the page documents --check");
+    // The synopsis says the files repeat, as `--help`'s usage line does.
+    let synopsis = fmt_page
+        .split(".SH SYNOPSIS")
+        .nth(1)
+        .and_then(|rest| rest.split(".SH").next())
+        .expect("a synopsis section");
+    assert!(synopsis.contains("<PATH>..."), "synopsis: {synopsis}");
 }
