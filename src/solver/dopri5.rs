@@ -6,13 +6,24 @@
 //! and halves it; when the step falls below the floor that way, the robot is
 //! at the obstacle and the run ends as a collision. When it falls below the
 //! floor for the error test, the run ends as a numerical error.
+//!
+//! A step that passes the error test but breaks what the law promises in
+//! continuous time ([`System::keeps_promise`]: the CBF filter's barriers) is
+//! rejected and halved too, at most [`MAX_PROMISE_HALVINGS`] times in a row,
+//! as rk4 re-does such a step in halves: the error test bounds the local
+//! error to the tolerances, not to the barrier's margin.
 
 use super::integrator::{Advance, Integrator};
 use super::outcome::NumericalIssue;
 use super::summary::Stats;
 use crate::dynamics::{Evaluation, ObstacleId, State, System};
 
-// Butcher tableau (the system is autonomous, so the nodes c_i are not needed).
+// Butcher tableau.
+/// How often in a row a step that keeps to the tolerances but breaks the
+/// law's promise may be halved, rk4's cap (`MAX_HALVINGS`): what still
+/// breaks it then is not truncation error, and the step is kept.
+const MAX_PROMISE_HALVINGS: u32 = 8;
+
 /// The stages' times as fractions of the step (`c_i` of the tableau).
 const C2: f64 = 1.0 / 5.0;
 const C3: f64 = 3.0 / 10.0;
@@ -198,6 +209,7 @@ impl<Sys: System> Integrator<Sys> for Dopri5<Sys::State> {
             None => self.initial_step(sys, (t, y), &eval.rate, span, stats),
         };
         let mut rejected_before = false;
+        let mut promise_halvings = 0;
         loop {
             let last = h >= span;
             if last {
@@ -217,6 +229,16 @@ impl<Sys: System> Integrator<Sys> for Dopri5<Sys::State> {
                 }
                 Ok(trial) if !trial.error.is_finite() || !trial.y.is_finite() => {
                     return Advance::Failed(NumericalIssue::NotFinite);
+                }
+                Ok(trial)
+                    if trial.error <= 1.0
+                        && promise_halvings < MAX_PROMISE_HALVINGS
+                        && !sys.keeps_promise(t, y, &trial.y, h) =>
+                {
+                    stats.rejected += 1;
+                    rejected_before = true;
+                    promise_halvings += 1;
+                    h *= 0.5;
                 }
                 Ok(trial) => {
                     let growth = trial.error.powf(0.2 - 0.75 * PI_BETA);

@@ -67,3 +67,37 @@ fn at_gamma_4_gen_0217_rounds_the_slender_tip_without_contact() {
     let closest = summary.clearance.unwrap();
     assert_eq!(closest.obstacle.index, Some(7));
 }
+
+/// dopri5 rejects a step that passes its error test but breaks the barrier
+/// check, as rk4 re-does one: `examples/dopri5.nav` under `cbf` ended a step
+/// at `R_2 = −5.9e-10` before (inside the collision rule's −1e-9, not the
+/// margin `B`).
+#[test]
+fn dopri5_keeps_the_barriers_to_the_margin_too() {
+    let text = std::fs::read("examples/dopri5.nav").unwrap();
+    let mut scenario = compile("dopri5.nav", &text)
+        .unwrap()
+        .file
+        .scenarios
+        .remove(0);
+    assert_eq!(scenario.solver.method_name(), "dopri5");
+    scenario.law = navsim::model::Law::Cbf { gamma: 1.0 };
+    let mut recorder = Recorder::default();
+    let summary = simulate(&scenario, &mut recorder);
+    assert!(summary.outcome.is_converged(), "{:?}", summary.outcome);
+    let closest = summary.clearance.unwrap();
+    assert!(
+        closest.min_r < 1e-9,
+        "never slid along a boundary: {closest:?}"
+    );
+    let deepest = recorder
+        .samples
+        .iter()
+        .map(|s| s.min_r)
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        deepest >= -STEP_MARGIN - 1e-13,
+        "a step end at R = {deepest:e}"
+    );
+    assert!(summary.stats.rejected > 0);
+}
