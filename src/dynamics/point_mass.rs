@@ -9,7 +9,7 @@ use super::laws::cbf::Cbf;
 use super::laws::navigation::{self, Navigation};
 use super::laws::paper as law;
 use super::laws::Steering;
-use super::walls::{self, WallField};
+use super::walls::{self, WallField, WallShape, WallSum};
 use super::EllipseShape;
 use super::{Evaluation, LawValue, ObstacleId, Potential, System};
 use crate::model::{Law, PointMass, Scenario, Vec2};
@@ -22,8 +22,7 @@ pub struct PointMassSystem {
     target: Vec2,
     gain: f64,
     field: ObstacleField,
-    /// The walls, summed after the ellipses (by the paper's law only: the
-    /// compiler refuses walls under the other laws).
+    /// The walls, summed after the ellipses by every law.
     walls: WallField,
     /// `None` for the paper's law, which reads its sum `S` from the field
     /// (the field also applies its turn rule).
@@ -92,6 +91,7 @@ impl PointMassSystem {
     /// collisions are judged at step ends).
     fn steer(&self, other: &OtherLaw, x: Vec2) -> Result<Steering, ObstacleId> {
         let (e, gain, shapes) = (self.target, self.gain, self.field.shapes());
+        let walls = self.walls.shapes();
         match other {
             OtherLaw::Apf(apf, reach) => {
                 let candidates = || {
@@ -106,13 +106,17 @@ impl PointMassSystem {
                 {
                     return Err(ObstacleId::Ellipse(l));
                 }
-                Ok(apf.steer(x, e, gain, candidates().map(|(_, (shape, _))| shape)))
+                if let Some(w) = first_inside_wall(walls, x, 0.0) {
+                    return Err(ObstacleId::Wall(w));
+                }
+                Ok(apf.steer(x, e, gain, candidates().map(|(_, (shape, _))| shape), walls))
             }
-            OtherLaw::Cbf(cbf) => Ok(cbf.steer(x, e, gain, shapes)),
+            OtherLaw::Cbf(cbf) => Ok(cbf.steer(x, e, gain, shapes, walls)),
             OtherLaw::Navigation(navigation, world) => navigation
-                .steer(x, e, gain, world, shapes)
+                .steer(x, e, gain, world, shapes, walls)
                 .map_err(|undefined| match undefined {
                     navigation::Undefined::InsideObstacle(l) => ObstacleId::Ellipse(l),
+                    navigation::Undefined::InsideWall(w) => ObstacleId::Wall(w),
                     navigation::Undefined::OutsideWorkspace => ObstacleId::WorkspaceDisk,
                 }),
         }
@@ -134,12 +138,10 @@ impl PointMassSystem {
             ),
         };
         let inside = match other {
-            OtherLaw::Cbf(_) => {
-                first_inside(self.field.shapes(), x, -CBF_COLLISION_DEPTH).map(ObstacleId::Ellipse)
-            }
+            OtherLaw::Cbf(_) => self.cbf_collision(x),
             _ => inside,
         };
-        Evaluation {
+        let evaluation = Evaluation {
             rate: steering.velocity,
             law: LawValue::Other {
                 velocity: steering.velocity,
@@ -149,7 +151,23 @@ impl PointMassSystem {
             min_r: field.detail.min_r,
             nearest: field.detail.nearest.map(ObstacleId::Ellipse),
             zones: field.detail.zones,
+        };
+        if self.walls.is_empty() {
+            return evaluation;
         }
+        // The walls' sum of the paper's terms is not this law's, nor is
+        // their collision rule the CBF filter's: only their nearest wall and
+        // sensing zones are kept.
+        merge_walls(evaluation, self.walls.accumulate(0.0, x, self.target))
+    }
+
+    /// The obstacle the CBF filter has breached at `x`: `R ≤ −`
+    /// [`CBF_COLLISION_DEPTH`], ellipses first.
+    fn cbf_collision(&self, x: Vec2) -> Option<ObstacleId> {
+        let depth = -CBF_COLLISION_DEPTH;
+        first_inside(self.field.shapes(), x, depth)
+            .map(ObstacleId::Ellipse)
+            .or_else(|| first_inside_wall(self.walls.shapes(), x, depth).map(ObstacleId::Wall))
     }
 
     /// The same system summing over every obstacle at every evaluation: the
@@ -243,7 +261,9 @@ impl System for PointMassSystem {
     #[inline(always)]
     fn keeps_promise(&self, _t: f64, from: &Vec2, to: &Vec2, h: f64) -> bool {
         match &self.other_law {
-            Some(OtherLaw::Cbf(cbf)) => cbf.keeps_barriers(self.field.shapes(), *from, *to, h),
+            Some(OtherLaw::Cbf(cbf)) => {
+                cbf.keeps_barriers(self.field.shapes(), self.walls.shapes(), *from, *to, h)
+            }
             _ => true,
         }
     }
@@ -288,28 +308,43 @@ impl PointMassSystem {
     /// The paper's `evaluation` of the ellipses at `x`, completed with the
     /// walls' terms, collision and sensing zones.
     fn with_walls(&self, x: Vec2, evaluation: Evaluation<Vec2>) -> Evaluation<Vec2> {
-        // The other laws are refused beside walls when the model is built
-        // (`navsim::law_with_walls`), so only the paper's sum meets them.
         let LawValue::Paper { sum } = evaluation.law else {
             return evaluation;
         };
         let walls = self.walls.accumulate(sum, x, self.target);
-        let nearer = walls.min_r < evaluation.min_r;
         Evaluation {
             rate: law::velocity(x, self.target, self.gain, walls.sum),
             law: LawValue::Paper { sum: walls.sum },
             inside: evaluation.inside.or(walls.inside.map(ObstacleId::Wall)),
-            min_r: evaluation.min_r.min(walls.min_r),
-            nearest: match nearer {
-                true => walls.nearest.map(ObstacleId::Wall),
-                false => evaluation.nearest,
-            },
-            zones: walls::combined_zones(evaluation.zones, walls.zones),
+            ..merge_walls(evaluation, walls)
         }
+    }
+}
+
+/// `evaluation` of the ellipses with the walls' nearest obstacle and
+/// sensing zones added (an ellipse first on a tie).
+fn merge_walls(evaluation: Evaluation<Vec2>, walls: WallSum) -> Evaluation<Vec2> {
+    let nearer = walls.min_r < evaluation.min_r;
+    Evaluation {
+        min_r: evaluation.min_r.min(walls.min_r),
+        nearest: match nearer {
+            true => walls.nearest.map(ObstacleId::Wall),
+            false => evaluation.nearest,
+        },
+        zones: walls::combined_zones(evaluation.zones, walls.zones),
+        ..evaluation
     }
 }
 
 /// The first obstacle (lowest index) with `R_l(x) ≤ depth`.
 fn first_inside(shapes: &[EllipseShape], x: Vec2, depth: f64) -> Option<usize> {
     shapes.iter().position(|shape| shape.body_value(x) <= depth)
+}
+
+/// The first wall (lowest index) with `R_w(x) ≤ depth` (`depth ≤ 0`), each
+/// tested against its box first.
+fn first_inside_wall(walls: &[WallShape], x: Vec2, depth: f64) -> Option<usize> {
+    walls
+        .iter()
+        .position(|wall| wall.within(x, wall.width) && wall.body_value(x) <= depth)
 }

@@ -35,6 +35,8 @@ pub struct WallShape {
     body: QuadraticForm,
     /// `D_w = zone.value(d)`.
     zone: QuadraticForm,
+    /// The curve's bounding box `(min, max)`.
+    bounds: (Vec2, Vec2),
     /// The box outside which `D_w ≥ 1`.
     reach_min: Vec2,
     reach_max: Vec2,
@@ -52,6 +54,7 @@ impl WallShape {
             d_max,
             body: QuadraticForm::ellipse(width, width, 0.0),
             zone: QuadraticForm::ellipse(width + d_max, width + d_max, 0.0),
+            bounds: (min, max),
             reach_min: min - reach,
             reach_max: max + reach,
         }
@@ -65,6 +68,38 @@ impl WallShape {
     /// `R_w(x)`.
     pub fn body_value(&self, x: Vec2) -> f64 {
         self.body.value(self.offset(x)) - 1.0
+    }
+
+    /// `(R_w(x), ∇R_w(x))` with `∇R_w = 2d/w²`: the gradient of the squared
+    /// distance to the curve, valid wherever the nearest point is unique
+    /// (it jumps across the medial axis of a concave wall).
+    pub fn body_value_and_gradient(&self, x: Vec2) -> (f64, Vec2) {
+        let d = self.offset(x);
+        (self.body.value(d) - 1.0, self.body.gradient(d))
+    }
+
+    /// The Euclidean distance `ρ_w = δ − w` from `x` to the inflated wall
+    /// (0 inside it) and the outward normal `n_w = d/δ` (0 on the curve,
+    /// where no direction is outward).
+    pub fn distance_and_normal(&self, x: Vec2) -> (f64, Vec2) {
+        let d = self.offset(x);
+        let delta = d.norm();
+        let normal = if delta > 0.0 {
+            d / delta
+        } else {
+            Vec2::zeros()
+        };
+        ((delta - self.width).max(0.0), normal)
+    }
+
+    /// Whether `x` is in the curve's box grown by `margin` (boundary
+    /// included): outside it the curve is further than `margin` away.
+    pub fn within(&self, x: Vec2, margin: f64) -> bool {
+        let (min, max) = (
+            self.bounds.0.add_scalar(-margin),
+            self.bounds.1.add_scalar(margin),
+        );
+        x.x >= min.x && x.x <= max.x && x.y >= min.y && x.y <= max.y
     }
 
     /// Whether `x` is in the box outside of which `D_w ≥ 1`.

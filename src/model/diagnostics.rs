@@ -912,17 +912,6 @@ pub(super) fn degenerate_arc(to: Span, from: Span) -> Diagnostic {
     .help("an arc runs counter-clockwise from `from` to `to`: give them different directions (a full ring is two arcs)")
 }
 
-/// A wall under a law that handles only ellipses so far.
-pub(super) fn law_with_walls(law: Span, name: &str, wall: Span) -> Diagnostic {
-    Diagnostic::error(
-        "navsim::law_with_walls",
-        format!("the `{name}` law can't avoid walls yet"),
-    )
-    .label(law, "this law handles ellipses and circles only")
-    .label(wall, "a wall")
-    .help("run the paper's law (`law paper {}`, either `turn`) in a scenario with segments, polylines or arcs")
-}
-
 /// A wall beside an RP arm, whose artificial obstacles and joint map
 /// handle ellipses only.
 pub(super) fn walls_on_rp_arm(wall: Span, robot: Span) -> Diagnostic {

@@ -122,24 +122,16 @@ pub(super) fn check(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) -> O
 }
 
 /// A law other than the paper's on an RP arm, whose joint dynamics run
-/// only the paper's law, or in a scenario with walls, which only the
-/// paper's law avoids so far: the error, at the law's origin (the `law`
-/// block, or the `--law` text), and that origin.
+/// only the paper's law: the error, at the law's origin (the `law` block,
+/// or the `--law` text), and that origin.
 pub(super) fn law_on_robot(scenario: &Lowered) -> Option<(Diagnostic, LawOrigin)> {
-    let law = scenario.law;
-    let first_wall = scenario.wall_headers.first().copied();
     let span = match scenario.law_origin {
-        _ if runs_law(&scenario.robot, law, first_wall.is_some()) => return None,
+        _ if runs_law(&scenario.robot, scenario.law) => return None,
         LawOrigin::Written(span) | LawOrigin::CommandLine(span) => span,
         // The default is the paper's law.
         LawOrigin::Default => return None,
     };
-    let problem = match first_wall {
-        Some(wall) if !matches!(law, Law::Paper { .. }) => {
-            diag::law_with_walls(span, law.name(), wall)
-        }
-        _ => diag::law_on_rp_arm(span, law.name(), scenario.robot_header),
-    };
+    let problem = diag::law_on_rp_arm(span, scenario.law.name(), scenario.robot_header);
     Some((problem, scenario.law_origin))
 }
 
@@ -151,25 +143,19 @@ pub(super) fn walls_on_robot(scenario: &Lowered) -> Option<Diagnostic> {
         .then(|| diag::walls_on_rp_arm(wall, scenario.robot_header))
 }
 
-/// Whether `robot` can run `law` (beside walls, when `walls`): the RP arm
-/// runs the paper's law only, and only the paper's law avoids walls.
-fn runs_law(robot: &Robot, law: Law, walls: bool) -> bool {
-    let paper = matches!(law, Law::Paper { .. });
-    paper || (!matches!(robot, Robot::RpArm(_)) && !walls)
+/// Whether `robot` can run `law`: the RP arm runs the paper's law only
+/// (every law avoids walls, `crate::dynamics::laws`).
+fn runs_law(robot: &Robot, law: Law) -> bool {
+    matches!(law, Law::Paper { .. }) || !matches!(robot, Robot::RpArm(_))
 }
 
 /// Why `scenario`'s robot can't run `law`, in the words of the compiler's
 /// diagnostic, for a front-end that replaces laws after compiling
 /// (`navsim compare`); `None` when it can.
 pub fn law_refused(scenario: &Scenario, law: Law) -> Option<String> {
-    let walls = !scenario.walls.is_empty();
-    (!runs_law(&scenario.robot, law, walls)).then(|| {
+    (!runs_law(&scenario.robot, law)).then(|| {
         let none = Default::default();
-        match walls {
-            true => diag::law_with_walls(none, law.name(), none),
-            false => diag::law_on_rp_arm(none, law.name(), none),
-        }
-        .to_string()
+        diag::law_on_rp_arm(none, law.name(), none).to_string()
     })
 }
 

@@ -5,6 +5,11 @@
 //! — integrated by a plain rk4 at `dt = 0.01` and compared with the
 //! solver's samples to 1e-6.
 //!
+//! Walls are written out the same way: each kind's nearest point by its
+//! own formula (a segment's clamped projection, an arc's angle test), and
+//! at `x` a wall is the circle of radius `w` about that point, so every
+//! law's formula applies to it unchanged (docs/laws.md).
+//!
 //! Under the CBF law the engine re-does an rk4 step whose end breaks the
 //! integrated barrier condition in halves (`solver/rk4.rs`), and so does the
 //! reference, by the same rule written out here: the sub-steps move the
@@ -15,7 +20,8 @@
 use std::cell::Cell;
 
 use navsim::dynamics::laws::cbf::STEP_MARGIN;
-use navsim::model::{Law, Obstacle, Robot, Scenario, Turn, Vec2};
+use navsim::dynamics::{PointMassSystem, System};
+use navsim::model::{Curve, Law, Obstacle, Robot, Scenario, Span, Turn, Vec2, Wall};
 use navsim::solver::{simulate, Recorder};
 
 use super::scenarios::{ellipse, fig1_like, point_mass, rk4, v};
@@ -98,12 +104,86 @@ impl Body {
     }
 }
 
+/// A wall as the formulas see it: its curve, and its width and sensing
+/// margin, inflated like an ellipse.
+struct WallBody {
+    curve: Curve,
+    width: f64,
+    d_max: f64,
+}
+
+impl WallBody {
+    /// The curve's point nearest to `x`, and the gap between the two
+    /// nearest candidates (a polyline's segments, an arc's projection and
+    /// ends): near zero on the medial axis, where the tie rule decides.
+    fn nearest(&self, x: Vec2) -> (Vec2, f64) {
+        let candidates: Vec<Vec2> = match &self.curve {
+            Curve::Segment { from, to } => vec![foot(*from, *to, x)],
+            Curve::Polyline { points, closed } => {
+                let mut ends: Vec<Vec2> = points.clone();
+                if *closed {
+                    ends.push(points[0]);
+                }
+                ends.windows(2)
+                    .map(|pair| foot(pair[0], pair[1], x))
+                    .collect()
+            }
+            &Curve::Arc {
+                center,
+                radius,
+                from,
+                to,
+            } => {
+                let at = |angle: f64| center + radius * v(angle.cos(), angle.sin());
+                let turn = std::f64::consts::TAU;
+                let sweep = (to - from).rem_euclid(turn);
+                let direction = (x.y - center.y).atan2(x.x - center.x);
+                let mut candidates = vec![at(from), at(to)];
+                if (direction - from).rem_euclid(turn) <= sweep {
+                    candidates.insert(0, at(direction));
+                }
+                candidates
+            }
+        };
+        let mut order: Vec<(f64, usize)> = candidates
+            .iter()
+            .enumerate()
+            .map(|(i, c)| ((x - c).norm(), i))
+            .collect();
+        order.sort_by(|p, q| p.0.total_cmp(&q.0).then(p.1.cmp(&q.1)));
+        let gap = order
+            .get(1)
+            .map_or(f64::INFINITY, |second| second.0 - order[0].0);
+        (candidates[order[0].1], gap)
+    }
+
+    /// The circle of radius `w` about the nearest point: the wall at `x`.
+    fn at(&self, x: Vec2) -> Body {
+        Body {
+            center: self.nearest(x).0,
+            a: self.width,
+            b: self.width,
+            cos: 1.0,
+            sin: 0.0,
+            d_max: self.d_max,
+        }
+    }
+}
+
+/// The point of the segment `a`–`b` nearest to `x`.
+fn foot(a: Vec2, b: Vec2, x: Vec2) -> Vec2 {
+    let (ab, ax) = (b - a, x - a);
+    let t = (ab.x * ax.x + ab.y * ax.y) / (ab.x * ab.x + ab.y * ab.y);
+    a + ab * t.clamp(0.0, 1.0)
+}
+
 /// The law's velocity at `x`, and whether an obstacle changed it there.
 type Command = (Vec2, bool);
 
 struct Reference {
     law: Law,
-    bodies: Vec<Body>,
+    ellipses: Vec<Body>,
+    walls: Vec<WallBody>,
     target: Vec2,
     gain: f64,
     /// The workspace disk `(q_0, r_0)`, for the navigation function.
@@ -119,15 +199,47 @@ impl Reference {
         let (min, max) = (scenario.workspace.min, scenario.workspace.max);
         Reference {
             law: scenario.law,
-            bodies: scenario
+            ellipses: scenario
                 .obstacles
                 .iter()
                 .map(|o| Body::new(o, robot.radius, scenario.d_max))
+                .collect(),
+            walls: scenario
+                .walls
+                .iter()
+                .map(|wall| WallBody {
+                    curve: wall.curve.clone(),
+                    width: wall.width + robot.radius,
+                    d_max: wall.d_max.unwrap_or(scenario.d_max),
+                })
                 .collect(),
             target,
             gain: robot.speed / (robot.start - target).norm(),
             world: ((min + max) / 2.0, (max - min).norm() / 2.0),
         }
+    }
+
+    /// Every obstacle as an ellipse at `x`: the ellipses, then each wall's
+    /// circle about its nearest point.
+    fn bodies(&self, x: Vec2) -> Vec<Body> {
+        let walls = self.walls.iter().map(|wall| wall.at(x));
+        self.ellipses.iter().copied().chain(walls).collect()
+    }
+
+    /// Whether `x` is within `margin` of a wall's medial axis.
+    fn near_a_tie(&self, x: Vec2, margin: f64) -> bool {
+        self.walls.iter().any(|wall| wall.nearest(x).1 < margin)
+    }
+
+    /// Whether `x` is within `margin` (relative) of where some obstacle's
+    /// `β` of the paper's law flips: `f = (x − c) × (e − x)` or
+    /// `∇R × (e − x)` near zero.
+    fn near_a_turn(&self, x: Vec2, margin: f64) -> bool {
+        let goal = self.target - x;
+        let flat = |d: Vec2| (d.x * goal.y - d.y * goal.x).abs() < margin * d.norm() * goal.norm();
+        self.bodies(x)
+            .iter()
+            .any(|body| flat(x - body.center) || flat(body.grad_r(x)))
     }
 
     fn command(&self, x: Vec2) -> Command {
@@ -143,7 +255,7 @@ impl Reference {
     fn paper(&self, x: Vec2, turn: Turn) -> Command {
         let (g1, g2) = (self.target.x - x.x, self.target.y - x.y);
         let mut sum = 0.0;
-        for body in &self.bodies {
+        for body in &self.bodies(x) {
             let zone = body.zone(x);
             if zone >= 1.0 {
                 continue;
@@ -169,7 +281,7 @@ impl Reference {
     fn apf(&self, x: Vec2, eta: f64, rho0: Option<f64>) -> Command {
         let mut u = self.gain * (self.target - x);
         let mut engaged = false;
-        for body in &self.bodies {
+        for body in &self.bodies(x) {
             let rho0 = rho0.unwrap_or(body.d_max);
             let offset = x - body.nearest(x);
             let rho = offset.norm();
@@ -187,7 +299,7 @@ impl Reference {
     fn cbf(&self, x: Vec2, gamma: f64) -> Command {
         let nominal = self.gain * (self.target - x);
         let edges: Vec<(Vec2, f64)> = self
-            .bodies
+            .bodies(x)
             .iter()
             .map(|body| (body.grad_r(x), -gamma * body.r(x)))
             .collect();
@@ -221,7 +333,7 @@ impl Reference {
         let gamma = (x - self.target).norm_squared();
         let beta0 = r0 * r0 - (x - q0).norm_squared();
         let mut barrier = -2.0 * (x - q0) / beta0;
-        for body in &self.bodies {
+        for body in &self.bodies(x) {
             barrier += body.grad_r(x) / body.r(x);
         }
         let w = -2.0 * (x - self.target) + gamma / kappa * barrier;
@@ -250,9 +362,10 @@ impl Reference {
         };
         let decay = (-gamma * h).exp();
         let kept = self
-            .bodies
+            .bodies(end)
             .iter()
-            .all(|body| body.r(end) + STEP_MARGIN >= decay * (body.r(x) + STEP_MARGIN));
+            .zip(&self.bodies(x))
+            .all(|(late, early)| late.r(end) + STEP_MARGIN >= decay * (early.r(x) + STEP_MARGIN));
         if kept || depth == 8 {
             return end;
         }
@@ -370,4 +483,107 @@ fn apf_with_its_own_influence_distance_and_gain_matches_its_reference() {
         rho0: Some(1.5),
     };
     assert_matches_reference(rotated(), law);
+}
+
+fn wall(curve: Curve, width: f64) -> Wall {
+    Wall {
+        label: None,
+        curve,
+        width,
+        d_max: None,
+        span: Span::default(),
+    }
+}
+
+/// The rotated field with a segment across the way, an arc's convex back
+/// and a bent polyline below the path (with its own `d_max`).
+fn walled() -> Scenario {
+    let mut scenario = rotated();
+    let mut bend = wall(
+        Curve::Polyline {
+            points: vec![v(1.5, -3.0), v(3.0, -2.2), v(4.5, -3.5)],
+            closed: false,
+        },
+        0.15,
+    );
+    bend.d_max = Some(1.5);
+    scenario.walls = vec![
+        wall(
+            Curve::Segment {
+                from: v(10.0, 0.5),
+                to: v(10.6, 4.5),
+            },
+            0.2,
+        ),
+        wall(
+            Curve::Arc {
+                center: v(1.5, 2.5),
+                radius: 1.2,
+                from: 200f64.to_radians(),
+                to: 340f64.to_radians(),
+            },
+            0.1,
+        ),
+        bend,
+    ];
+    scenario
+}
+
+/// Each law's command at the points of a grid over the walled field
+/// against the reference's, to 1e-12 relative, away from the boundaries
+/// (where `ρ = δ − w` cancels), from the walls' medial axes (where the
+/// nearest point is a tie) and from where the paper's `β` flips; at enough
+/// of them the walls change it. (The target, where the navigation law's
+/// direction is undefined, is skipped.)
+#[test]
+fn every_laws_command_beside_walls_is_the_formula_at_every_point() {
+    for law in laws() {
+        let mut scenario = walled();
+        scenario.law = law;
+        let Robot::PointMass(robot) = &scenario.robot else {
+            unreachable!()
+        };
+        let system = PointMassSystem::new(robot, &scenario);
+        let reference = Reference::new(&scenario);
+        let without_walls = Reference {
+            walls: Vec::new(),
+            ..Reference::new(&scenario)
+        };
+        let (mut compared, mut walls_matter) = (0, 0);
+        for i in 1..180 {
+            for j in 1..140 {
+                let x = v(-3.0 + 0.1 * i as f64, -6.0 + 0.1 * j as f64);
+                let clear = reference.bodies(x).iter().all(|body| body.r(x) > 1e-2);
+                let at_target = (x - scenario.target.center).norm() < 1e-9;
+                let ambiguous = reference.near_a_tie(x, 1e-6) || reference.near_a_turn(x, 1e-9);
+                if !clear || ambiguous || at_target {
+                    continue;
+                }
+                let rate = system.rate(0.0, &x).expect("outside every obstacle");
+                let (expected, _) = reference.command(x);
+                let error = (rate - expected).norm();
+                assert!(
+                    error <= 1e-12 * (1.0 + expected.norm()),
+                    "{law} at {x}: {rate} vs {expected}"
+                );
+                compared += 1;
+                let (unwalled, _) = without_walls.command(x);
+                walls_matter += usize::from((unwalled - expected).norm() > 1e-9);
+            }
+        }
+        assert!(compared > 15_000, "{law}: {compared} points");
+        assert!(walls_matter > 500, "{law}: walls change {walls_matter}");
+    }
+}
+
+#[test]
+fn every_law_matches_its_reference_beside_walls() {
+    for law in laws() {
+        assert_matches_reference(walled(), law);
+    }
+    let law = Law::Apf {
+        eta: 0.5,
+        rho0: Some(1.5),
+    };
+    assert_matches_reference(walled(), law);
 }

@@ -279,3 +279,34 @@ fn the_room_and_the_bend_converge_and_the_u_trap_holds_the_robot() {
     // Against the bottom of the U (y = 3 + 0.2 + r_p 0.2), short of the target.
     assert!((position.y - 3.4).abs() < 1e-2, "{position}");
 }
+
+/// Every law through the bent corridor: rk4 at a fine step against dopri5
+/// at tight tolerances, to 1e-5 at the end and at the same outcome.
+#[test]
+fn every_law_agrees_between_integrators_in_a_bent_corridor() {
+    use navsim::model::Law;
+    let laws = [
+        Law::Apf {
+            eta: 1.0,
+            rho0: None,
+        },
+        Law::Cbf { gamma: 1.0 },
+        Law::Navigation { kappa: 4.0 },
+    ];
+    for law in laws {
+        let run = |solver| {
+            let mut scenario = bent_corridor(solver);
+            scenario.law = law;
+            simulate(&scenario, &mut ())
+        };
+        let fine = run(rk4(0.001, 200.0, 1e-3));
+        let adaptive = run(dopri5(1e-10, 1e-12, 200.0, 1e-3));
+        assert_eq!(
+            std::mem::discriminant(&fine.outcome),
+            std::mem::discriminant(&adaptive.outcome),
+            "{law}"
+        );
+        let gap = (fine.final_position - adaptive.final_position).norm();
+        assert!(gap < 1e-5, "{law}: {gap:e}");
+    }
+}

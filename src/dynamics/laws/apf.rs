@@ -11,12 +11,15 @@
 //! with `S = 0`), `ρ_l` the Euclidean distance from `x` to the inflated
 //! ellipse `l`, `c_l` the boundary point nearest to `x`, `n_l = ∇ρ_l =
 //! (x − c_l)/ρ_l` the outward normal there, and `ρ0_l` the distance of
-//! influence (the law's `rho0`, or the obstacle's `d_max`).
+//! influence (the law's `rho0`, or the obstacle's `d_max`). A wall's
+//! `ρ_w = δ − w` and `n_w = d/δ` are its distance and normal at its
+//! curve's nearest point (`super`'s doc); the sum runs over both kinds.
 //!
 //! Known failure: `U` has local minima wherever the repulsions balance the
 //! attraction (behind an obstacle, between two); the robot stops there.
 
 use super::Steering;
+use crate::dynamics::walls::WallShape;
 use crate::dynamics::EllipseShape;
 use crate::model::Vec2;
 
@@ -42,15 +45,17 @@ impl Apf {
     }
 
     /// `u = −∇U` and `U` at `x`, for the target centre `e` and the speed
-    /// gain `k = gain`. `candidates` must hold every obstacle with
+    /// gain `k = gain`. `candidates` must hold every ellipse with
     /// `ρ_l < ρ0_l` (it may hold more: the others add nothing), and `x` must
-    /// be outside all of them (`R_l > 0`), where `U` is defined.
+    /// be outside all of them and every wall (`R > 0`), where `U` is
+    /// defined; the walls follow the ellipses in the sum.
     pub fn steer<'a>(
         &self,
         x: Vec2,
         e: Vec2,
         gain: f64,
         candidates: impl IntoIterator<Item = &'a EllipseShape>,
+        walls: &[WallShape],
     ) -> Steering {
         let mut steering = Steering {
             velocity: gain * (e - x),
@@ -62,16 +67,31 @@ impl Apf {
                 continue;
             }
             let nearest = shape.nearest(x);
-            if nearest.distance >= rho0 {
+            if nearest.distance < rho0 {
+                let normal = outward_normal(shape, x, nearest.point, nearest.distance);
+                self.repel(&mut steering, nearest.distance, rho0, normal);
+            }
+        }
+        for wall in walls {
+            let rho0 = self.rho0.unwrap_or(wall.d_max);
+            if !wall.within(x, wall.width + rho0) {
                 continue;
             }
-            let rho = nearest.distance.max(TOUCHING);
-            let normal = outward_normal(shape, x, nearest.point, nearest.distance);
-            let excess = 1.0 / rho - 1.0 / rho0;
-            steering.velocity += (self.eta * excess / (rho * rho)) * normal;
-            steering.potential += 0.5 * self.eta * excess * excess;
+            let (distance, normal) = wall.distance_and_normal(x);
+            if distance < rho0 {
+                self.repel(&mut steering, distance, rho0, normal);
+            }
         }
         steering
+    }
+
+    /// Adds one obstacle's `η (1/ρ − 1/ρ0) (1/ρ²) n` to `u` and
+    /// `½ η (1/ρ − 1/ρ0)²` to `U`, for `ρ = distance < ρ0`.
+    fn repel(&self, steering: &mut Steering, distance: f64, rho0: f64, normal: Vec2) {
+        let rho = distance.max(TOUCHING);
+        let excess = 1.0 / rho - 1.0 / rho0;
+        steering.velocity += (self.eta * excess / (rho * rho)) * normal;
+        steering.potential += 0.5 * self.eta * excess * excess;
     }
 }
 
@@ -115,7 +135,7 @@ mod tests {
     fn far_from_every_obstacle_it_is_the_nominal_law() {
         let obstacles = [ellipse((0.0, 0.0), (1.0, 0.5), 0.3, 1.0)];
         let (x, e) = (Vec2::new(5.0, 5.0), Vec2::new(8.0, 3.0));
-        let steering = apf(1.0, None).steer(x, e, 0.5, &obstacles);
+        let steering = apf(1.0, None).steer(x, e, 0.5, &obstacles, &[]);
         assert_eq!(steering.velocity, 0.5 * (e - x));
         assert_eq!(steering.potential, 0.5 * 0.5 * (x - e).norm_squared());
     }
@@ -126,7 +146,7 @@ mod tests {
     fn the_repulsion_has_khatibs_magnitude_along_the_normal() {
         let obstacles = [ellipse((0.0, 0.0), (2.0, 1.0), 0.0, 1.0)];
         let x = Vec2::new(2.5, 0.0);
-        let steering = apf(2.0, Some(1.5)).steer(x, x, 1.0, &obstacles);
+        let steering = apf(2.0, Some(1.5)).steer(x, x, 1.0, &obstacles, &[]);
         let (rho, rho0) = (0.5, 1.5);
         let push = 2.0 * (1.0 / rho - 1.0 / rho0) / (rho * rho);
         assert!((steering.velocity - Vec2::new(push, 0.0)).norm() < 1e-12 * push);
@@ -149,7 +169,7 @@ mod tests {
         let e = Vec2::new(10.0, 0.0);
         let law = apf(1.0, None);
         for x in [Vec2::new(2.0 - 1e-9, 0.0), Vec2::new(2.0 + 1e-9, 0.0)] {
-            let steering = law.steer(x, e, 1.0, &obstacles);
+            let steering = law.steer(x, e, 1.0, &obstacles, &[]);
             assert!((steering.potential - 0.5 * (x - e).norm_squared()).abs() < 1e-15);
             assert!((steering.velocity - (e - x)).norm() < 1e-8);
         }
@@ -159,7 +179,7 @@ mod tests {
     fn a_point_rounding_puts_on_the_boundary_gets_a_finite_push() {
         let shape = ellipse((0.0, 0.0), (1.0, 1.0), 0.0, 1.0);
         let x = Vec2::new(1.0, 0.0);
-        let steering = apf(1.0, None).steer(x, Vec2::new(5.0, 0.0), 1.0, [&shape]);
+        let steering = apf(1.0, None).steer(x, Vec2::new(5.0, 0.0), 1.0, [&shape], &[]);
         assert!(steering.velocity.iter().all(|c| c.is_finite()));
         assert!(steering.velocity.x > 0.0);
     }
@@ -182,8 +202,8 @@ mod tests {
             .iter()
             .zip(&distances)
             .all(|(s, d)| (d - law.influence(s)).abs() > 1e-4));
-        let potential = |p: Vec2| law.steer(p, e, gain, obstacles).potential;
-        let velocity = law.steer(x, e, gain, obstacles).velocity;
+        let potential = |p: Vec2| law.steer(p, e, gain, obstacles, &[]).potential;
+        let velocity = law.steer(x, e, gain, obstacles, &[]).velocity;
         let descent = -central_gradient(potential, x, h);
         prop_assert!(
             (velocity - descent).norm() <= 1e-5 * (1.0 + velocity.norm()),

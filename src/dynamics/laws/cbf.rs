@@ -14,6 +14,14 @@
 //! forward invariant in continuous time (Ames et al., Prop. 1). The filter
 //! has no potential of its own; the audit watches `½‖x − e‖²`.
 //!
+//! Walls are barriers like the ellipses, `h_w = R_w = δ²/w² − 1` at the
+//! curve's nearest point (`super`'s doc), constrained after them. `R_w` is
+//! continuous everywhere, but `∇R_w` jumps across the medial axis of a
+//! concave wall (a polyline's inner corner, the inside of an arc), where
+//! two curve points are equally near and the filter constrains the one the
+//! tie rule picks; the integrated check below watches `R_w` itself, so a
+//! step that loses the barrier there is re-done like any other.
+//!
 //! Every obstacle is a constraint, wherever it is: `u = 0` satisfies them
 //! all outside the obstacles, so a far one is rarely cut, and an inactive
 //! one costs the solver a single dot product, about what a test proving it
@@ -42,8 +50,9 @@
 //! contradict each other; there it gives the least-violating velocity.
 
 use super::qp::{self, HalfPlane};
-use super::Steering;
+use super::{Barrier, Steering};
 use crate::dynamics::point_mass::CBF_COLLISION_DEPTH;
+use crate::dynamics::walls::WallShape;
 use crate::dynamics::EllipseShape;
 use crate::model::Vec2;
 
@@ -61,12 +70,22 @@ pub struct Cbf {
 
 impl Cbf {
     /// The filtered velocity at `x` for the target centre `e`, the speed
-    /// gain `k = gain` and every obstacle of the field.
-    pub fn steer(&self, x: Vec2, e: Vec2, gain: f64, obstacles: &[EllipseShape]) -> Steering {
+    /// gain `k = gain` and every obstacle of the field: the ellipses'
+    /// constraints, then the walls'.
+    pub fn steer(
+        &self,
+        x: Vec2,
+        e: Vec2,
+        gain: f64,
+        obstacles: &[EllipseShape],
+        walls: &[WallShape],
+    ) -> Steering {
         let nominal = gain * (e - x);
+        let count = obstacles.len() + walls.len();
         Steering {
-            velocity: qp::nearest_feasible(nominal, obstacles.len(), |l| {
-                self.barrier(&obstacles[l], x)
+            velocity: qp::nearest_feasible(nominal, count, |l| match obstacles.get(l) {
+                Some(shape) => self.barrier(shape, x),
+                None => self.barrier(&walls[l - obstacles.len()], x),
             }),
             potential: 0.5 * (x - e).norm_squared(),
         }
@@ -80,21 +99,34 @@ impl Cbf {
     /// (measured: rk4's error used all of it). The rounding of `R_l`, about
     /// 1e-15, is below the room down to sub-steps with `γh ≈ 1e-5`; a
     /// shorter one that rounding alone fails is halved to rk4's cap and kept.
-    pub fn keeps_barriers(&self, obstacles: &[EllipseShape], from: Vec2, to: Vec2, h: f64) -> bool {
+    pub fn keeps_barriers(
+        &self,
+        obstacles: &[EllipseShape],
+        walls: &[WallShape],
+        from: Vec2,
+        to: Vec2,
+        h: f64,
+    ) -> bool {
         let decay = (-self.gamma * h).exp();
-        obstacles.iter().all(|shape| {
-            let (before, after) = (shape.body_value(from), shape.body_value(to));
-            after + STEP_MARGIN >= decay * (before + STEP_MARGIN)
-        })
+        keep_all(obstacles, from, to, decay) && keep_all(walls, from, to, decay)
     }
 
     /// The constraint of obstacle `l`, `∇R_l(x) · u ≥ −γ R_l(x)`.
-    pub fn barrier(&self, shape: &EllipseShape, x: Vec2) -> HalfPlane {
+    pub fn barrier(&self, shape: &impl Barrier, x: Vec2) -> HalfPlane {
+        let (value, gradient) = shape.value_and_gradient(x);
         HalfPlane {
-            normal: shape.body_gradient(x),
-            bound: -self.gamma * shape.body_value(x),
+            normal: gradient,
+            bound: -self.gamma * value,
         }
     }
+}
+
+/// Whether every barrier keeps `R(to) + B ≥ decay (R(from) + B)`.
+fn keep_all<B: Barrier>(barriers: &[B], from: Vec2, to: Vec2, decay: f64) -> bool {
+    barriers.iter().all(|barrier| {
+        let (before, after) = (barrier.value(from), barrier.value(to));
+        after + STEP_MARGIN >= decay * (before + STEP_MARGIN)
+    })
 }
 
 #[cfg(test)]
@@ -125,7 +157,7 @@ mod tests {
         let circle = [ellipse((0.0, 0.0), (1.0, 1.0), 0.0, 1.0)];
         let h = 0.01;
         let room = (1.0 - (-CBF.gamma * h).exp()) * STEP_MARGIN;
-        let keeps = |r: f64| CBF.keeps_barriers(&circle, at_depth(0.0), at_depth(r), h);
+        let keeps = |r: f64| CBF.keeps_barriers(&circle, &[], at_depth(0.0), at_depth(r), h);
         assert!(keeps(0.0) && keeps(-0.5 * room));
         assert!(!keeps(-2.0 * room));
     }
@@ -136,7 +168,7 @@ mod tests {
         let circle = [ellipse((0.0, 0.0), (1.0, 1.0), 0.0, 1.0)];
         let h = 0.01;
         let decayed = (-CBF.gamma * h).exp();
-        let keeps = |r: f64| CBF.keeps_barriers(&circle, at_depth(1.0), at_depth(r), h);
+        let keeps = |r: f64| CBF.keeps_barriers(&circle, &[], at_depth(1.0), at_depth(r), h);
         assert!(keeps(decayed + 1e-9));
         assert!(!keeps(decayed - 1e-9));
     }
@@ -145,7 +177,7 @@ mod tests {
     fn far_from_the_obstacles_it_is_the_nominal_law() {
         let obstacles = [ellipse((0.0, 0.0), (1.0, 0.5), 0.3, 1.0)];
         let (x, e) = (Vec2::new(5.0, 5.0), Vec2::new(8.0, 3.0));
-        let steering = CBF.steer(x, e, 0.5, &obstacles);
+        let steering = CBF.steer(x, e, 0.5, &obstacles, &[]);
         assert_eq!(steering.velocity, 0.5 * (e - x));
         assert_eq!(steering.potential, 0.5 * (x - e).norm_squared());
     }
@@ -157,7 +189,7 @@ mod tests {
     fn head_on_it_slows_to_the_barrier_rate() {
         let obstacles = [ellipse((0.0, 0.0), (1.0, 1.0), 0.0, 1.0)];
         let (x, e) = (Vec2::new(-1.2, 0.0), Vec2::new(5.0, 0.0));
-        let u = CBF.steer(x, e, 1.0, &obstacles).velocity;
+        let u = CBF.steer(x, e, 1.0, &obstacles, &[]).velocity;
         let (r, gradient) = (0.44, Vec2::new(-2.4, 0.0));
         let expected = Vec2::new(-CBF.gamma * r / gradient.x, 0.0);
         assert!((u - expected).norm() < 1e-14, "{u:?} vs {expected:?}");
@@ -172,7 +204,7 @@ mod tests {
             ellipse((0.5, 0.0), (1.0, 1.0), 0.0, 1.0),
         ];
         let u = CBF
-            .steer(Vec2::zeros(), Vec2::new(0.0, 5.0), 1.0, &obstacles)
+            .steer(Vec2::zeros(), Vec2::new(0.0, 5.0), 1.0, &obstacles, &[])
             .velocity;
         assert!(u.x.is_finite() && u.y.is_finite());
         assert!(u.x.abs() < 1e-9, "symmetric, so no sideways push: {u:?}");
@@ -210,7 +242,7 @@ mod tests {
             e in point(7.0),
         ) {
             let nominal = e - x;
-            let u = CBF.steer(x, e, 1.0, &obstacles).velocity;
+            let u = CBF.steer(x, e, 1.0, &obstacles, &[]).velocity;
             prop_assert!((u - nominal).norm() <= nominal.norm() * (1.0 + 1e-12));
         }
     }
@@ -226,7 +258,7 @@ mod tests {
         obstacles: &[EllipseShape],
     ) -> Result<(), TestCaseError> {
         let nominal = gain * (e - x);
-        let u = cbf.steer(x, e, gain, obstacles).velocity;
+        let u = cbf.steer(x, e, gain, obstacles, &[]).velocity;
         let constraints: Vec<HalfPlane> = obstacles.iter().map(|s| cbf.barrier(s, x)).collect();
         for h in &constraints {
             prop_assert!(relative_slack(h, u, nominal) >= -1e-12);

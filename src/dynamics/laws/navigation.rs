@@ -22,13 +22,20 @@
 //! point, `w = 0`). `φ` itself is only the audited potential, computed in
 //! logarithms for the same reason.
 //!
+//! Walls are obstacles like the ellipses, with `R_w = δ²/w² − 1` and
+//! `∇R_w = 2d/w²` at the curve's nearest point (`super`'s doc), summed
+//! after them. `R_w` is continuous, but `∇R_w` jumps across the medial axis
+//! of a concave wall, so `φ` there is not smooth, let alone a navigation
+//! function: the robot can stall at such a ridge as at any critical point.
+//!
 //! Known failures: `φ` is a navigation function (a single minimum, at `e`)
 //! only for `κ` above a bound that grows as the obstacles crowd, and only in
 //! sphere worlds (disk obstacles); ellipses are not disks, so with them, or
 //! with `κ` too small, `φ` can have local minima the robot stalls at (see
 //! also O. Arslan, D. E. Koditschek, IJRR 38(2–3), 2019).
 
-use super::Steering;
+use super::{Barrier, Steering};
+use crate::dynamics::walls::WallShape;
 use crate::dynamics::EllipseShape;
 use crate::model::Vec2;
 
@@ -55,6 +62,9 @@ pub enum Undefined {
     /// The point is inside obstacle `l` (`R_l ≤ 0`; the first such `l`).
     #[error("the robot is inside obstacle {0} (β_l ≤ 0)")]
     InsideObstacle(usize),
+    /// The point is inside wall `w` (`R_w ≤ 0`; the first such `w`).
+    #[error("the robot is inside wall {0} (R_w ≤ 0)")]
+    InsideWall(usize),
     /// The point is outside the world disk (`β_0 ≤ 0`).
     #[error("the robot left the navigation function's world disk (β_0 ≤ 0)")]
     OutsideWorkspace,
@@ -84,9 +94,9 @@ impl Workspace {
 impl Navigation {
     /// `u` and `φ` at `x` for the target centre `e`, the speed gain
     /// `k = gain`, the world disk and every obstacle of the field, or why
-    /// `φ` is undefined at `x`: inside an obstacle (found in the same pass
-    /// over them, the first in index order, before the disk is judged) or
-    /// outside the world disk.
+    /// `φ` is undefined at `x`: inside an ellipse, then a wall (found in
+    /// the same pass over them, the first in index order, before the disk
+    /// is judged) or outside the world disk.
     pub fn steer(
         &self,
         x: Vec2,
@@ -94,27 +104,26 @@ impl Navigation {
         gain: f64,
         world: &Workspace,
         obstacles: &[EllipseShape],
+        walls: &[WallShape],
     ) -> Result<Steering, Undefined> {
         let beta0 = world.value(x);
         let gamma = (x - e).norm_squared();
-        let mut log_barrier_gradient = world.gradient(x) / beta0;
-        let mut log_beta = beta0.ln();
-        for (l, shape) in obstacles.iter().enumerate() {
-            let body = shape.body_value(x);
-            if body <= 0.0 {
-                return Err(Undefined::InsideObstacle(l));
-            }
-            log_barrier_gradient += shape.body_gradient(x) / body;
-            log_beta += body.ln();
-        }
+        let mut barriers = LogBarrier {
+            gradient: world.gradient(x) / beta0,
+            log: beta0.ln(),
+        };
+        barriers
+            .add(obstacles, x)
+            .map_err(Undefined::InsideObstacle)?;
+        barriers.add(walls, x).map_err(Undefined::InsideWall)?;
         if beta0 <= 0.0 || beta0.is_nan() {
             return Err(Undefined::OutsideWorkspace);
         }
-        let w = -2.0 * (x - e) + (gamma / self.kappa) * log_barrier_gradient;
+        let w = -2.0 * (x - e) + (gamma / self.kappa) * barriers.gradient;
         let velocity = direction(w).map_or(Vec2::zeros(), |d| (gain * gamma.sqrt()) * d);
         Ok(Steering {
             velocity,
-            potential: self.log_potential(gamma, log_beta).exp(),
+            potential: self.log_potential(gamma, barriers.log).exp(),
         })
     }
 
@@ -124,6 +133,29 @@ impl Navigation {
     /// or underflow.
     fn log_potential(&self, gamma: f64, log_beta: f64) -> f64 {
         -softplus(log_beta - self.kappa * gamma.ln()) / self.kappa
+    }
+}
+
+/// `∇ ln β = ∇β_0/β_0 + Σ ∇R/R` and `ln β = ln β_0 + Σ ln R`, summed
+/// obstacle by obstacle.
+struct LogBarrier {
+    gradient: Vec2,
+    log: f64,
+}
+
+impl LogBarrier {
+    /// Adds every barrier of `barriers`, in order, or gives the index of
+    /// the first one `x` is inside (`R ≤ 0`).
+    fn add<B: Barrier>(&mut self, barriers: &[B], x: Vec2) -> Result<(), usize> {
+        for (index, barrier) in barriers.iter().enumerate() {
+            let (body, gradient) = barrier.value_and_gradient(x);
+            if body <= 0.0 {
+                return Err(index);
+            }
+            self.gradient += gradient / body;
+            self.log += body.ln();
+        }
+        Ok(())
     }
 }
 
@@ -166,7 +198,7 @@ mod tests {
     #[test]
     fn outside_the_world_disk_is_an_error() {
         let law = Navigation { kappa: 4.0 };
-        let steer = |x| law.steer(x, Vec2::zeros(), 1.0, &WORLD, &[]);
+        let steer = |x| law.steer(x, Vec2::zeros(), 1.0, &WORLD, &[], &[]);
         assert_eq!(
             steer(Vec2::new(10.0, 0.0)),
             Err(Undefined::OutsideWorkspace)
@@ -180,7 +212,7 @@ mod tests {
         let obstacles = [ellipse((3.0, 1.0), (1.0, 0.5), 0.4, 1.0)];
         let law = Navigation { kappa: 4.0 };
         let e = Vec2::new(-2.0, 1.0);
-        let at = |x| law.steer(x, e, 1.0, &WORLD, &obstacles).unwrap();
+        let at = |x| law.steer(x, e, 1.0, &WORLD, &obstacles, &[]).unwrap();
         let target = at(e);
         assert_eq!(target.potential, 0.0);
         assert_eq!(target.velocity, Vec2::zeros());
@@ -193,7 +225,7 @@ mod tests {
     fn with_nothing_in_the_way_it_heads_for_the_target_at_the_papers_speed() {
         let law = Navigation { kappa: 4.0 };
         let e = Vec2::new(3.0, 4.0);
-        let steering = law.steer(Vec2::zeros(), e, 0.5, &WORLD, &[]).unwrap();
+        let steering = law.steer(Vec2::zeros(), e, 0.5, &WORLD, &[], &[]).unwrap();
         assert!((steering.velocity - 0.5 * e).norm() < 1e-15);
     }
 
@@ -207,7 +239,7 @@ mod tests {
         let disk = [ellipse((0.0, 0.0), (1.0, 1.0), 0.0, 1.0)];
         let e = Vec2::new(5.0, 0.0);
         let u = |s: f64| {
-            law.steer(Vec2::new(-s, 0.0), e, 1.0, &WORLD, &disk)
+            law.steer(Vec2::new(-s, 0.0), e, 1.0, &WORLD, &disk, &[])
                 .unwrap()
                 .velocity
         };
@@ -236,7 +268,7 @@ mod tests {
                 Vec2::new(-0.99, 0.01),
             ] {
                 let steering = law
-                    .steer(x, Vec2::new(5.0, 5.0), 1.0, &WORLD, &obstacles)
+                    .steer(x, Vec2::new(5.0, 5.0), 1.0, &WORLD, &obstacles, &[])
                     .unwrap();
                 assert_finite(steering);
                 assert!((0.0..=1.0).contains(&steering.potential));
@@ -266,9 +298,9 @@ mod tests {
             let law = Navigation { kappa };
             prop_assume!(obstacles.iter().all(|s| s.body_value(e) > 0.0));
             prop_assume!(obstacles.iter().all(|s| s.body_value(x) > 0.05));
-            let steering = law.steer(x, e, gain, &WORLD, &obstacles).unwrap();
+            let steering = law.steer(x, e, gain, &WORLD, &obstacles, &[]).unwrap();
             prop_assume!(steering.potential < 0.999 && (x - e).norm() > 0.1);
-            let phi = |p| law.steer(p, e, gain, &WORLD, &obstacles).unwrap().potential;
+            let phi = |p| law.steer(p, e, gain, &WORLD, &obstacles, &[]).unwrap().potential;
             let descent = -central_gradient(phi, x, 1e-6);
             prop_assume!(descent.norm() > 1e-4);
             let u = steering.velocity;
@@ -286,7 +318,7 @@ mod tests {
             kappa in 1.0..16.0f64,
         ) {
             let law = Navigation { kappa };
-            let phi = law.steer(x, e, 1.0, &WORLD, &obstacles).unwrap().potential;
+            let phi = law.steer(x, e, 1.0, &WORLD, &obstacles, &[]).unwrap().potential;
             prop_assert!((0.0..=1.0).contains(&phi));
             let beta = WORLD.value(x) * obstacles.iter().map(|s| s.body_value(x)).product::<f64>();
             if beta / (x - e).norm_squared().powf(kappa) > 1e-12 {
