@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 
 use super::Exit;
-use crate::gen::{self, GenSettings, ObstacleCount, RobotKind};
+use crate::gen::{self, GenSettings, ObstacleCount, RobotKind, ShapeKind};
 
 #[derive(Debug, clap::Args)]
 #[command(
@@ -35,6 +35,10 @@ pub(super) struct GenArgs {
     /// Side of the square workspace [default: 30, or 10·√K for more than 9 obstacles].
     #[arg(long, value_name = "W")]
     workspace: Option<f64>,
+    /// The kinds of obstacle to draw among, each equally likely, e.g.
+    /// `ellipse,segment,arc` (walls need a point_mass).
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "ellipse")]
+    shapes: Vec<ShapeKind>,
 }
 
 pub(super) fn run(args: GenArgs) -> Exit {
@@ -44,6 +48,7 @@ pub(super) fn run(args: GenArgs) -> Exit {
         obstacles: args.obstacles,
         robot: args.robot,
         workspace: args.workspace,
+        shapes: distinct(args.shapes),
         ..GenSettings::default()
     };
     if let Err(message) = prepare_out(&args.out, args.force, &GENERATED) {
@@ -71,6 +76,14 @@ pub(super) fn run(args: GenArgs) -> Exit {
             Exit::Usage
         }
     }
+}
+
+/// The kinds in their fixed order, each once (`segment,segment` draws
+/// only segments, not twice as many).
+fn distinct(mut kinds: Vec<ShapeKind>) -> Vec<ShapeKind> {
+    kinds.sort();
+    kinds.dedup();
+    kinds
 }
 
 /// The files an earlier run of a command wrote into its `--out` directory,

@@ -18,6 +18,12 @@
 //! `link + d_max` around the base. So sensing zones never overlap, the
 //! robot starts and ends outside every sensing zone, and there is always a
 //! corridor at least `gap` wide between any two zones.
+//!
+//! With `--shapes` some obstacles are walls ([`ShapeKind`]): a segment or
+//! an arc of width `w`, whose sensing zone (the points within `w + d_max`
+//! of its curve) lies inside the disk about the segment's midpoint or the
+//! arc's centre of radius (half-length or arc radius) `+ w + d_max`; those
+//! disks are placed like the ellipses', so the same promise holds.
 
 mod draw;
 mod nav_text;
@@ -27,8 +33,8 @@ use std::fmt;
 use std::str::FromStr;
 
 use crate::model::{
-    Law, Obstacle, ObstacleShape, PointMass, Robot, RpArm, Scenario, SolverSettings, Target, Vec2,
-    Workspace,
+    Curve, Law, Obstacle, ObstacleShape, PointMass, Robot, RpArm, Scenario, SolverSettings, Target,
+    Vec2, Wall, Workspace,
 };
 pub use draw::RandomStream;
 use placement::DiskGrid;
@@ -63,6 +69,32 @@ pub struct GenSettings {
     pub semi_axes: (f64, f64),
     /// Radius of the target disk (default 0.5, as in the paper's figures).
     pub target_radius: f64,
+    /// The kinds each obstacle is drawn from, uniformly (default: ellipses
+    /// only, which draws no kind at all, so the files are those of earlier
+    /// releases).
+    pub shapes: Vec<ShapeKind>,
+}
+
+/// A kind of obstacle `gen --shapes` may draw.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, clap::ValueEnum)]
+#[value(rename_all = "snake_case")]
+pub enum ShapeKind {
+    Ellipse,
+    /// A wall about a segment, its half-length drawn like a semi-axis.
+    Segment,
+    /// A wall about an arc sweeping 1 to 4.7 radians, its radius drawn like
+    /// a semi-axis.
+    Arc,
+}
+
+impl ShapeKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            ShapeKind::Ellipse => "ellipse",
+            ShapeKind::Segment => "segment",
+            ShapeKind::Arc => "arc",
+        }
+    }
 }
 
 impl Default for GenSettings {
@@ -77,6 +109,7 @@ impl Default for GenSettings {
             gap: 0.5,
             semi_axes: (0.5, 2.5),
             target_radius: 0.5,
+            shapes: vec![ShapeKind::Ellipse],
         }
     }
 }
@@ -214,9 +247,22 @@ fn header(settings: &GenSettings, index: usize) -> String {
         Some(side) => format!(" --workspace {side}"),
         None => String::new(),
     };
+    let (shapes, drawn) = match settings.shapes[..] {
+        [ShapeKind::Ellipse] => (String::new(), "ellipses".to_owned()),
+        _ => {
+            let names: Vec<&str> = settings.shapes.iter().map(|kind| kind.name()).collect();
+            let plural: Vec<String> = names.iter().map(|name| format!("{name}s")).collect();
+            let drawn = match plural.split_last() {
+                Some((last, [])) => last.clone(),
+                Some((last, rest)) => format!("{} and {last}", rest.join(", ")),
+                None => String::new(),
+            };
+            (format!(" --shapes {}", names.join(",")), drawn)
+        }
+    };
     format!(
-        "navsim gen --seed {} --obstacles {} --robot {}{workspace}: file {index}\n\
-         Random ellipses whose sensing zones (d_max = {}) keep {} apart (Assumption 1).",
+        "navsim gen --seed {} --obstacles {} --robot {}{workspace}{shapes}: file {index}\n\
+         Random {drawn} whose sensing zones (d_max = {}) keep {} apart (Assumption 1).",
         settings.seed,
         settings.obstacles,
         settings.robot.name(),
@@ -241,6 +287,18 @@ fn check_settings(settings: &GenSettings) -> Result<(), GenError> {
     if !(settings.semi_axes.1 >= settings.semi_axes.0 && settings.semi_axes.1.is_finite()) {
         return Err(GenError::Settings("the semi-axis range is empty".into()));
     }
+    if settings.shapes.is_empty() {
+        return Err(GenError::Settings("--shapes names no kind".into()));
+    }
+    let walls = settings
+        .shapes
+        .iter()
+        .any(|&kind| kind != ShapeKind::Ellipse);
+    if walls && settings.robot == RobotKind::RpArm {
+        return Err(GenError::Settings(
+            "an rp_arm can't avoid walls: give --shapes ellipse with --robot rp_arm".into(),
+        ));
+    }
     Ok(())
 }
 
@@ -253,6 +311,18 @@ struct Layout {
     d_max: f64,
     target_radius: f64,
     obstacles: Vec<(Vec2, Vec2, f64)>,
+    walls: Vec<Wall>,
+}
+
+/// A wall's curve drawn about a centre, with the distance it reaches from
+/// that centre; `None` to draw again.
+type DrawnCurve = Option<(Curve, Vec2, f64)>;
+
+/// One drawn obstacle.
+enum Drawn {
+    /// `(center, semi_axes, angle)`.
+    Ellipse(Vec2, Vec2, f64),
+    Wall(Wall),
 }
 
 impl Layout {
@@ -288,9 +358,15 @@ impl Layout {
         let count = sampler
             .random
             .count(settings.obstacles.min..=settings.obstacles.max);
-        let obstacles = (0..count)
-            .map(|_| sampler.obstacle())
-            .collect::<Result<Vec<_>, _>>()?;
+        let (mut obstacles, mut walls) = (Vec::new(), Vec::new());
+        for _ in 0..count {
+            match sampler.shape()? {
+                Drawn::Ellipse(center, semi_axes, angle) => {
+                    obstacles.push((center, semi_axes, angle))
+                }
+                Drawn::Wall(wall) => walls.push(wall),
+            }
+        }
         let robot = match settings.robot {
             RobotKind::PointMass => Robot::PointMass(PointMass {
                 start,
@@ -312,6 +388,7 @@ impl Layout {
             d_max: settings.d_max,
             target_radius: settings.target_radius,
             obstacles,
+            walls,
         })
     }
 
@@ -332,7 +409,7 @@ impl Layout {
                 radius: self.target_radius,
             },
             d_max: self.d_max,
-            walls: Vec::new(),
+            walls: self.walls,
             obstacles: self
                 .obstacles
                 .into_iter()
@@ -399,8 +476,26 @@ impl Sampler<'_> {
         Ok((start, target))
     }
 
+    /// One obstacle of a kind drawn from the settings' shapes (no draw
+    /// when there is only one kind).
+    fn shape(&mut self) -> Result<Drawn, GenError> {
+        let kinds = &self.settings.shapes;
+        let kind = match kinds.len() {
+            1 => kinds[0],
+            n => kinds[self.random.count(0..=n - 1)],
+        };
+        match kind {
+            ShapeKind::Ellipse => {
+                let (center, semi_axes, angle) = self.ellipse()?;
+                Ok(Drawn::Ellipse(center, semi_axes, angle))
+            }
+            ShapeKind::Segment => self.wall("a segment", Self::segment).map(Drawn::Wall),
+            ShapeKind::Arc => self.wall("an arc", Self::arc).map(Drawn::Wall),
+        }
+    }
+
     /// One ellipse `(center, semi_axes, angle)` whose sensing disk fits.
-    fn obstacle(&mut self) -> Result<(Vec2, Vec2, f64), GenError> {
+    fn ellipse(&mut self) -> Result<(Vec2, Vec2, f64), GenError> {
         let (smallest, largest) = self.settings.semi_axes;
         let d_max = self.settings.d_max;
         let obstacle = self.retry("an obstacle", |s| {
@@ -417,6 +512,80 @@ impl Sampler<'_> {
         let (center, semi_axes, angle, radius) = obstacle;
         self.grid.insert(center, radius);
         Ok((center, semi_axes, angle))
+    }
+
+    /// One wall whose sensing disk fits: `curve` draws, for a width `w`, a
+    /// curve about a centre and the distance it reaches from that centre
+    /// (at most the largest semi-axis less `w`, so every disk is within the
+    /// grid's largest radius).
+    fn wall(
+        &mut self,
+        what: &str,
+        curve: fn(&mut Self, f64) -> DrawnCurve,
+    ) -> Result<Wall, GenError> {
+        let smallest = self.settings.semi_axes.0;
+        let d_max = self.settings.d_max;
+        let (wall, center, radius) = self.retry(what, |s| {
+            let width = round_to(
+                s.random.in_closed_range(0.2 * smallest..=0.8 * smallest),
+                100.0,
+            );
+            let (curve, center, reach) = curve(s, width)?;
+            let radius = reach + width + d_max;
+            let clear = s.keeps_clear(center, radius) && s.grid.fits(center, radius);
+            let wall = Wall {
+                label: None,
+                curve,
+                width,
+                d_max: None,
+                span: Default::default(),
+            };
+            clear.then_some((wall, center, radius))
+        })?;
+        self.grid.insert(center, radius);
+        Ok(wall)
+    }
+
+    /// A segment through a centre, half as long as a semi-axis less
+    /// `width`: its ends are the centre plus and minus an offset drawn in
+    /// a square (no angle, so no transcendental function), rounded to
+    /// hundredths, and the reach is measured on the rounded ends.
+    fn segment(&mut self, width: f64) -> DrawnCurve {
+        let (smallest, largest) = self.settings.semi_axes;
+        let longest = largest - width;
+        let mut offset = || round_to(self.random.in_closed_range(-longest..=longest), 100.0);
+        let half = Vec2::new(offset(), offset());
+        let center = self.point_inside(half.norm() + width + self.settings.d_max);
+        let (from, to) = (round(center + half), round(center - half));
+        let reach = (from - center).norm().max((to - center).norm());
+        let long_enough = (half.norm() >= smallest - width) && reach <= longest;
+        long_enough.then_some((Curve::Segment { from, to }, center, reach))
+    }
+
+    /// An arc about a centre with a radius drawn like a semi-axis less
+    /// `width`, from an angle in `[0, 2π)` sweeping 1 to 4.7 radians, every
+    /// number rounded to thousandths of a radian.
+    fn arc(&mut self, width: f64) -> DrawnCurve {
+        let (smallest, largest) = self.settings.semi_axes;
+        let radius = round_to(
+            self.random
+                .in_closed_range(smallest - width..=largest - width),
+            100.0,
+        );
+        let from = round_to(self.random.in_range(0.0..std::f64::consts::TAU), 1000.0);
+        let sweep = self.random.in_closed_range(1.0..=4.7);
+        let to = match round_to(from + sweep, 1000.0) {
+            to if to >= std::f64::consts::TAU => round_to(to - std::f64::consts::TAU, 1000.0),
+            to => to,
+        };
+        let center = self.point_inside(radius + width + self.settings.d_max);
+        let curve = Curve::Arc {
+            center,
+            radius,
+            from,
+            to,
+        };
+        (radius > 0.0).then_some((curve, center, radius))
     }
 
     /// A point whose disk of `radius` plus the gap lies inside the workspace,
@@ -463,6 +632,11 @@ impl Sampler<'_> {
                 side: self.max.x - self.min.x,
             })
     }
+}
+
+/// Both coordinates rounded to hundredths.
+fn round(point: Vec2) -> Vec2 {
+    Vec2::new(round_to(point.x, 100.0), round_to(point.y, 100.0))
 }
 
 /// `value` rounded to a multiple of `1/scale`, never `-0`, so that its

@@ -5,7 +5,7 @@
 use std::fmt::Write;
 
 use crate::format::format_source;
-use crate::model::{Robot, Scenario, SolverSettings, Span, Vec2};
+use crate::model::{Curve, Robot, Scenario, SolverSettings, Span, Vec2, Wall};
 use crate::syntax::{self, ast};
 
 /// The `.nav` text of `scenario` under a `#` comment `header`, formatted;
@@ -17,9 +17,10 @@ pub(super) fn render(header: &str, scenario: &mut Scenario) -> String {
     text
 }
 
-/// Sets the spans of `scenario` and its obstacles to those of their blocks
-/// in `text`: the obstacles are the blocks just before the last one (the
-/// solver), in order, as [`unformatted`] writes them.
+/// Sets the spans of `scenario`, its obstacles and its walls to those of
+/// their blocks in `text`: the ellipses, then the walls, are the blocks
+/// just before the last one (the solver), in order, as [`unformatted`]
+/// writes them.
 fn record_spans(text: &str, scenario: &mut Scenario) {
     let Ok(file) = syntax::parse(text) else {
         return;
@@ -38,13 +39,17 @@ fn record_spans(text: &str, scenario: &mut Scenario) {
         })
         .collect();
     let solver = blocks.len().saturating_sub(1);
-    let first_obstacle = solver.saturating_sub(scenario.obstacles.len());
+    let first_wall = solver.saturating_sub(scenario.walls.len());
+    let first_obstacle = first_wall.saturating_sub(scenario.obstacles.len());
     for (obstacle, span) in scenario
         .obstacles
         .iter_mut()
-        .zip(&blocks[first_obstacle..solver])
+        .zip(&blocks[first_obstacle..first_wall])
     {
         obstacle.span = *span;
+    }
+    for (wall, span) in scenario.walls.iter_mut().zip(&blocks[first_wall..solver]) {
+        wall.span = *span;
     }
 }
 
@@ -85,9 +90,34 @@ fn unformatted(header: &str, scenario: &Scenario) -> String {
             ),
         );
     }
+    for wall in &scenario.walls {
+        line_to(&mut text, format_args!("  {}", wall_block(wall)));
+    }
     solver(&mut text, &scenario.solver);
     text.push_str("}\n");
     text
+}
+
+/// A segment's or an arc's block (gen draws no polylines).
+fn wall_block(wall: &Wall) -> String {
+    let width = wall.width;
+    match &wall.curve {
+        Curve::Segment { from, to } => format!(
+            "segment {{ from = {}  to = {}  width = {width} }}",
+            pair(*from),
+            pair(*to)
+        ),
+        Curve::Arc {
+            center,
+            radius,
+            from,
+            to,
+        } => format!(
+            "arc {{ center = {}  radius = {radius}  from = {from}  to = {to}  width = {width} }}",
+            pair(*center)
+        ),
+        Curve::Polyline { .. } => unreachable!("gen draws segments and arcs only"),
+    }
 }
 
 fn robot(text: &mut String, robot: &Robot) {

@@ -1,7 +1,8 @@
 //! `navsim gen`: deterministic, and every scenario respects Assumption 1.
 
-use navsim::gen::{generate, GenSettings, ObstacleCount, RobotKind};
-use navsim::model::{Obstacle, Robot, Scenario, Vec2};
+use navsim::gen::{generate, GenSettings, ObstacleCount, RobotKind, ShapeKind};
+use navsim::model::{Curve, Law, Obstacle, Robot, Scenario, Vec2, Wall};
+use navsim::solver::{simulate, Outcome};
 
 use crate::support::{assert_stderr_contains, in_snapshot_dir, names_in, navsim, stderr};
 
@@ -79,6 +80,149 @@ fn assert_respects_assumption_1(scenario: &Scenario, gap: f64) {
     if let Robot::RpArm(arm) = &scenario.robot {
         assert!(start.norm() > arm.link + d_max && target.norm() > arm.link + d_max);
     }
+    assert_walls_respect_assumption_1(scenario, gap);
+}
+
+/// Points along a wall's curve at most 0.01 apart, by its own formula (a
+/// segment's lerp, an arc's angles), with the reach of its sensing zone.
+fn wall_points(wall: &Wall, d_max: f64) -> (Vec<Vec2>, f64) {
+    let points = match wall.curve {
+        Curve::Segment { from, to } => {
+            let n = ((to - from).norm() / 0.01).ceil().max(1.0) as usize;
+            (0..=n)
+                .map(|i| from + (to - from) * (i as f64 / n as f64))
+                .collect()
+        }
+        Curve::Arc {
+            center,
+            radius,
+            from,
+            to,
+        } => {
+            let sweep = (to - from).rem_euclid(std::f64::consts::TAU);
+            let n = (sweep * radius / 0.01).ceil().max(1.0) as usize;
+            (0..=n)
+                .map(|i| {
+                    let angle = from + sweep * i as f64 / n as f64;
+                    center + radius * Vec2::new(angle.cos(), angle.sin())
+                })
+                .collect()
+        }
+        Curve::Polyline { .. } => panic!("gen draws no polylines"),
+    };
+    (points, wall.width + d_max)
+}
+
+/// The same promise for walls, by sampling their curves: each sensing zone
+/// (within `w + d_max` of the curve) keeps `gap` from the start, the target
+/// disk, the border, every ellipse's sensing disk and every other wall's
+/// zone (less the sampling's 0.01).
+fn assert_walls_respect_assumption_1(scenario: &Scenario, gap: f64) {
+    let (name, d_max, workspace) = (&scenario.name, scenario.d_max, &scenario.workspace);
+    let (start, target) = (scenario.robot.start(), scenario.target.center);
+    let sampled: Vec<(Vec<Vec2>, f64)> = scenario
+        .walls
+        .iter()
+        .map(|wall| wall_points(wall, d_max))
+        .collect();
+    for (i, (points, reach)) in sampled.iter().enumerate() {
+        for p in points {
+            let inset = reach + gap - 1e-9;
+            assert!(
+                p.x - workspace.min.x >= inset && workspace.max.x - p.x >= inset,
+                "{name}: wall #{i} pokes out"
+            );
+            assert!(p.y - workspace.min.y >= inset && workspace.max.y - p.y >= inset);
+            assert!(
+                (p - start).norm() >= reach + gap,
+                "{name}: start near wall #{i}"
+            );
+            let clear_of_target = reach + scenario.target.radius + gap;
+            assert!(
+                (p - target).norm() >= clear_of_target,
+                "{name}: target near wall #{i}"
+            );
+            for (j, obstacle) in scenario.obstacles.iter().enumerate() {
+                let clear = reach + sensing_radius(obstacle, d_max) + gap;
+                assert!(
+                    (p - obstacle.center).norm() >= clear - 1e-9,
+                    "{name}: wall #{i} near ellipse #{j}"
+                );
+            }
+            for (j, (others, other_reach)) in sampled.iter().enumerate().skip(i + 1) {
+                let clear = reach + other_reach + gap - 0.01;
+                assert!(
+                    others.iter().all(|q| (p - q).norm() >= clear),
+                    "{name}: walls #{i} and #{j} closer than the gap"
+                );
+            }
+        }
+    }
+}
+
+/// Walls among the ellipses: 40 files of 3 to 12 obstacles of every kind.
+fn with_walls() -> GenSettings {
+    GenSettings {
+        shapes: vec![ShapeKind::Ellipse, ShapeKind::Segment, ShapeKind::Arc],
+        ..settings(RobotKind::PointMass, "3..=12")
+    }
+}
+
+#[test]
+fn generated_walls_respect_assumption_1_and_every_kind_is_drawn() {
+    let settings = with_walls();
+    let (mut segments, mut arcs, mut ellipses) = (0, 0, 0);
+    for index in 0..settings.count {
+        let scenario = generate(&settings, index).expect("room").scenario;
+        assert_respects_assumption_1(&scenario, settings.gap);
+        ellipses += scenario.obstacles.len();
+        for wall in &scenario.walls {
+            match wall.curve {
+                Curve::Segment { .. } => segments += 1,
+                _ => arcs += 1,
+            }
+        }
+    }
+    // About a third of ~300 obstacles each.
+    for (kind, count) in [
+        ("ellipses", ellipses),
+        ("segments", segments),
+        ("arcs", arcs),
+    ] {
+        assert!((60..=140).contains(&count), "{count} {kind}");
+    }
+}
+
+/// The CBF filter is safe in continuous time, and its step check keeps
+/// the step ends so: not one collision on 40 generated fields with walls.
+#[test]
+fn the_cbf_filter_never_collides_on_generated_wall_fields() {
+    let settings = with_walls();
+    let mut outcomes = Vec::new();
+    for index in 0..settings.count {
+        let mut scenario = generate(&settings, index).expect("room").scenario;
+        scenario.law = Law::Cbf { gamma: 1.0 };
+        let summary = simulate(&scenario, &mut ());
+        assert!(
+            !matches!(summary.outcome, Outcome::Collision { .. }),
+            "{}: {:?}",
+            scenario.name,
+            summary.outcome
+        );
+        outcomes.push(summary.outcome.is_converged());
+    }
+    let converged = outcomes.iter().filter(|&&c| c).count();
+    assert!(converged >= 30, "only {converged} of 40 converged");
+}
+
+#[test]
+fn walls_beside_an_arm_are_refused() {
+    let settings = GenSettings {
+        shapes: vec![ShapeKind::Segment],
+        ..settings(RobotKind::RpArm, "3")
+    };
+    let error = generate(&settings, 0).expect_err("an arm can't avoid walls");
+    assert!(error.to_string().contains("rp_arm"), "{error}");
 }
 
 #[test]
@@ -196,6 +340,12 @@ fn one_generated_file_is_pinned() {
             generate(&point_mass, 0).expect("generates").text
         );
         insta::assert_snapshot!("rp_arm", generate(&arm, 0).expect("generates").text);
+        let walls = GenSettings {
+            count: 1,
+            seed: 1,
+            ..with_walls()
+        };
+        insta::assert_snapshot!("walls", generate(&walls, 0).expect("generates").text);
     });
 }
 
@@ -222,8 +372,16 @@ fn gen_rejects_bad_counts_with_a_usage_error() {
 
 #[test]
 fn every_generated_file_compiles_without_warnings_to_the_generated_model() {
-    for (robot, obstacles) in [(RobotKind::PointMass, "0..=15"), (RobotKind::RpArm, "4")] {
-        let settings = settings(robot, obstacles);
+    let every_kind = GenSettings {
+        obstacles: "0..=15".parse().expect("a count"),
+        ..with_walls()
+    };
+    let settings = [
+        settings(RobotKind::PointMass, "0..=15"),
+        settings(RobotKind::RpArm, "4"),
+        every_kind,
+    ];
+    for settings in settings {
         for index in 0..settings.count {
             let generated = generate(&settings, index).expect("generates");
             let compiled = navsim::model::compile(&generated.file_name, generated.text.as_bytes())
