@@ -158,7 +158,7 @@ impl FreeSpace {
 /// Fields with at least this many obstacles get a [`ZoneGrid`]. Below it the
 /// vectorised scan of every obstacle is as fast (measured, see
 /// `docs/performance.md`).
-const INDEX_MIN_OBSTACLES: usize = 32;
+pub(super) const INDEX_MIN_OBSTACLES: usize = 32;
 
 /// What the control law needs from the obstacles at one point.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -359,29 +359,10 @@ impl ObstacleField {
     /// zone may contain `p` or `q`: all obstacles whose zone status or `β`
     /// can differ between the two points (outside both zones an obstacle has
     /// no events). Without an index, that is every obstacle.
-    pub fn for_each_near_either(&self, p: Vec2, q: Vec2, mut visit: impl FnMut(usize)) {
-        let Some(index) = &self.index else {
-            (0..self.len).for_each(visit);
-            return;
-        };
-        let (mut a, mut b) = (
-            index.candidates(p).peekable(),
-            index.candidates(q).peekable(),
-        );
-        loop {
-            let next = match (a.peek(), b.peek()) {
-                (Some(&x), Some(&y)) if x == y => {
-                    b.next();
-                    a.next()
-                }
-                (Some(&x), Some(&y)) if y < x => b.next(),
-                (Some(_), _) => a.next(),
-                (None, _) => b.next(),
-            };
-            match next {
-                Some(l) => visit(l),
-                None => return,
-            }
+    pub fn for_each_near_either(&self, p: Vec2, q: Vec2, visit: impl FnMut(usize)) {
+        match &self.index {
+            Some(index) => index.for_each_near_either(p, q, visit),
+            None => (0..self.len).for_each(visit),
         }
     }
 

@@ -81,6 +81,25 @@ impl Aabb {
         })
     }
 
+    /// The box `[min, max]` padded by [`RELATIVE_PAD`] of its size plus a
+    /// few ulps of its coordinates, so that every point a caller's own test
+    /// of `[min, max]` accepts lies inside it; `None` unless finite and
+    /// within [`HUGE_EXTENT`].
+    pub fn padded(min: Vec2, max: Vec2) -> Option<Aabb> {
+        let pad = |low: f64, high: f64| {
+            (high - low) * RELATIVE_PAD + (low.abs().max(high.abs())) * 8.0 * f64::EPSILON
+        };
+        let margin = Vec2::new(pad(min.x, max.x), pad(min.y, max.y));
+        let boxed = Aabb {
+            min: min - margin,
+            max: max + margin,
+        };
+        let finite = [boxed.min, boxed.max]
+            .iter()
+            .all(|corner| corner.x.abs() <= HUGE_EXTENT && corner.y.abs() <= HUGE_EXTENT);
+        finite.then_some(boxed)
+    }
+
     pub fn contains(&self, p: Vec2) -> bool {
         p.x >= self.min.x && p.x <= self.max.x && p.y >= self.min.y && p.y <= self.max.y
     }
@@ -115,10 +134,20 @@ impl ZoneGrid {
     /// With more than `u32::MAX` zones, far beyond what fits in memory as
     /// obstacles anyway.
     pub fn new(zones: &[ZoneForm]) -> ZoneGrid {
-        assert!(u32::try_from(zones.len()).is_ok(), "too many obstacles");
         let boxes: Vec<Option<Aabb>> = zones.iter().map(Aabb::of_zone).collect();
+        ZoneGrid::over_boxes(&boxes)
+    }
+
+    /// The grid over `boxes`; candidate `l` stands for `boxes[l]`, and a
+    /// `None` is returned everywhere. Each box must hold every point where
+    /// its obstacle can matter.
+    ///
+    /// # Panics
+    /// With more than `u32::MAX` boxes.
+    pub fn over_boxes(boxes: &[Option<Aabb>]) -> ZoneGrid {
+        assert!(u32::try_from(boxes.len()).is_ok(), "too many obstacles");
         let Some(extent) = union(boxes.iter().flatten().copied()) else {
-            return ZoneGrid::empty((0..zones.len() as u32).collect());
+            return ZoneGrid::empty((0..boxes.len() as u32).collect());
         };
         let cell = cell_size(&extent, boxes.iter().flatten().copied());
         let mut grid = ZoneGrid {
@@ -130,7 +159,7 @@ impl ZoneGrid {
             entries: Vec::new(),
             everywhere: Vec::new(),
         };
-        grid.fill(&boxes);
+        grid.fill(boxes);
         grid
     }
 
@@ -213,6 +242,27 @@ impl ZoneGrid {
         }
         let k = fy as usize * self.cols + fx as usize;
         &self.entries[self.cell_start[k] as usize..self.cell_start[k + 1] as usize]
+    }
+
+    /// Visits, ascending and without repeats, the candidates at `p` and at
+    /// `q`.
+    pub fn for_each_near_either(&self, p: Vec2, q: Vec2, mut visit: impl FnMut(usize)) {
+        let (mut a, mut b) = (self.candidates(p).peekable(), self.candidates(q).peekable());
+        loop {
+            let next = match (a.peek(), b.peek()) {
+                (Some(&x), Some(&y)) if x == y => {
+                    b.next();
+                    a.next()
+                }
+                (Some(&x), Some(&y)) if y < x => b.next(),
+                (Some(_), _) => a.next(),
+                (None, _) => b.next(),
+            };
+            match next {
+                Some(l) => visit(l),
+                None => return,
+            }
+        }
     }
 
     /// Grid dimensions `(columns, rows)`, for reports and tests.

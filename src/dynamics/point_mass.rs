@@ -175,6 +175,7 @@ impl PointMassSystem {
     pub fn without_index(self) -> Self {
         PointMassSystem {
             field: self.field.without_index(),
+            walls: self.walls.without_index(),
             ..self
         }
     }
@@ -279,7 +280,8 @@ impl System for PointMassSystem {
     fn obstacles_near(&self, _t: f64, _h: f64, a: &Vec2, b: &Vec2, out: &mut Vec<ObstacleId>) {
         self.field
             .for_each_near_either(*a, *b, |l| out.push(ObstacleId::Ellipse(l)));
-        out.extend((0..self.walls.len()).map(ObstacleId::Wall));
+        self.walls
+            .for_each_near_either(*a, *b, |w| out.push(ObstacleId::Wall(w)));
     }
 
     fn probe(&self, _t: f64, y: &Vec2, obstacle: ObstacleId) -> Probe {

@@ -17,9 +17,14 @@
 //! Walls are a plain list beside the ellipses' SIMD groups: a field without
 //! walls pays one emptiness test. Each wall is first tested against its box
 //! (the curve's bounding box grown by `w + d_max`), outside of which `D_w ≥ 1`
-//! and nothing is computed.
+//! and nothing is computed. From [`INDEX_MIN_OBSTACLES`] walls on, those
+//! boxes (padded) go into a [`ZoneGrid`] of their own, and a point visits
+//! only the walls whose box may hold it, in increasing index, each still
+//! tested against its exact box: the same terms in the same order as the
+//! scan, so the same bits.
 
-use super::field::{Probe, ZoneKey};
+use super::field::{Probe, ZoneKey, INDEX_MIN_OBSTACLES};
+use super::grid::{Aabb, ZoneGrid};
 use super::laws::paper as law;
 use super::shape::QuadraticForm;
 use crate::model::{Curve, Turn, Vec2, Wall};
@@ -116,6 +121,8 @@ impl WallShape {
 pub struct WallField {
     shapes: Vec<WallShape>,
     turn: Option<Turn>,
+    /// The walls' sensing boxes on a grid, with many walls.
+    index: Option<ZoneGrid>,
 }
 
 /// What the walls add at one point: the paper's sum continued past the
@@ -137,12 +144,37 @@ const WALL_KEY_BASE: u64 = 1 << 62;
 
 impl WallField {
     pub fn new(walls: &[Wall], robot_radius: f64, d_max: f64) -> Self {
-        WallField {
-            shapes: walls
+        let shapes: Vec<WallShape> = walls
+            .iter()
+            .map(|wall| WallShape::new(wall, robot_radius, d_max))
+            .collect();
+        let index = (shapes.len() >= INDEX_MIN_OBSTACLES).then(|| {
+            let boxes: Vec<Option<Aabb>> = shapes
                 .iter()
-                .map(|wall| WallShape::new(wall, robot_radius, d_max))
-                .collect(),
+                .map(|shape| Aabb::padded(shape.reach_min, shape.reach_max))
+                .collect();
+            ZoneGrid::over_boxes(&boxes)
+        });
+        WallField {
+            shapes,
             turn: Some(Turn::Centre),
+            index,
+        }
+    }
+
+    /// The same walls without their spatial index: every evaluation scans
+    /// them all. The reference the index is tested against.
+    pub fn without_index(mut self) -> Self {
+        self.index = None;
+        self
+    }
+
+    /// Visits, ascending and without repeats, every wall whose sensing zone
+    /// may hold `p` or `q` (every wall without an index).
+    pub fn for_each_near_either(&self, p: Vec2, q: Vec2, visit: impl FnMut(usize)) {
+        match &self.index {
+            Some(index) => index.for_each_near_either(p, q, visit),
+            None => (0..self.shapes.len()).for_each(visit),
         }
     }
 
@@ -174,27 +206,37 @@ impl WallField {
             nearest: None,
             zones: ZoneKey::default(),
         };
-        for (index, shape) in self.shapes.iter().enumerate() {
-            if !shape.may_sense(x) {
-                continue;
-            }
-            let d = shape.offset(x);
-            let zone = shape.zone.value(d);
-            if zone >= 1.0 {
-                continue;
-            }
-            let r = shape.body.value(d) - 1.0;
-            if r <= 0.0 && acc.inside.is_none() {
-                acc.inside = Some(index);
-            }
-            let beta = law::beta(self.side(shape, d, e - x));
-            acc.sum += law::avoidance_term(zone, beta, r);
-            if r < acc.min_r {
-                (acc.min_r, acc.nearest) = (r, Some(index));
-            }
-            acc.zones.insert(WALL_KEY_BASE + index as u64, beta);
+        match &self.index {
+            Some(grid) => grid
+                .candidates(x)
+                .for_each(|w| self.add_term(&mut acc, w, x, e)),
+            None => (0..self.shapes.len()).for_each(|w| self.add_term(&mut acc, w, x, e)),
         }
         acc
+    }
+
+    /// Adds wall `index`'s term at `x` to `acc`, when its zone holds `x`.
+    #[inline]
+    fn add_term(&self, acc: &mut WallSum, index: usize, x: Vec2, e: Vec2) {
+        let shape = &self.shapes[index];
+        if !shape.may_sense(x) {
+            return;
+        }
+        let d = shape.offset(x);
+        let zone = shape.zone.value(d);
+        if zone >= 1.0 {
+            return;
+        }
+        let r = shape.body.value(d) - 1.0;
+        if r <= 0.0 && acc.inside.is_none() {
+            acc.inside = Some(index);
+        }
+        let beta = law::beta(self.side(shape, d, e - x));
+        acc.sum += law::avoidance_term(zone, beta, r);
+        if r < acc.min_r {
+            (acc.min_r, acc.nearest) = (r, Some(index));
+        }
+        acc.zones.insert(WALL_KEY_BASE + index as u64, beta);
     }
 
     /// The quantity whose sign gives `β_w` at offset `d` with goal offset

@@ -3,7 +3,7 @@
 
 use navsim::dynamics::field::FieldSum;
 use navsim::dynamics::{ObstacleField, PointMassSystem};
-use navsim::gen::{generate, GenSettings, ObstacleCount, RandomStream};
+use navsim::gen::{generate, GenSettings, ObstacleCount, RandomStream, ShapeKind};
 use navsim::model::{Robot, Scenario, Vec2};
 use navsim::solver::{simulate_system, Limits, Recorder};
 
@@ -153,5 +153,55 @@ fn whole_runs_are_bit_identical_with_and_without_the_free_space_skip() {
             a == b,
             "seed {seed}: the run with the free-space skip differs from the plain one"
         );
+    }
+}
+
+/// A generated field of `count` obstacles of every kind: about two thirds
+/// walls, far more than the index's threshold of 32.
+fn walled(count: usize, seed: u64) -> Scenario {
+    let settings = GenSettings {
+        seed,
+        obstacles: ObstacleCount {
+            min: count,
+            max: count,
+        },
+        shapes: vec![ShapeKind::Ellipse, ShapeKind::Segment, ShapeKind::Arc],
+        ..GenSettings::default()
+    };
+    let scenario = generate(&settings, 0).expect("fits").scenario;
+    assert!(scenario.walls.len() >= 64, "{} walls", scenario.walls.len());
+    scenario
+}
+
+#[test]
+fn wall_evaluations_are_bit_identical_with_and_without_the_index() {
+    use navsim::dynamics::System;
+    let scenario = walled(300, 5);
+    let indexed = PointMassSystem::new(point_mass(&scenario), &scenario);
+    let plain = indexed.clone().without_index();
+    let side = scenario.workspace.max - scenario.workspace.min;
+    let mut random = RandomStream::new(4, 0);
+    let mut near_a_wall = 0;
+    for _ in 0..20_000 {
+        let p = scenario.workspace.min + Vec2::new(random.unit() * side.x, random.unit() * side.y);
+        let (a, b) = (indexed.evaluate(0.0, &p), plain.evaluate(0.0, &p));
+        assert_eq!(format!("{a:?}"), format!("{b:?}"), "at {p:?}");
+        near_a_wall += usize::from(matches!(
+            a.nearest,
+            Some(navsim::dynamics::ObstacleId::Wall(_))
+        ));
+    }
+    assert!(near_a_wall > 1000, "{near_a_wall} probes near a wall");
+}
+
+#[test]
+fn whole_runs_among_walls_are_bit_identical_with_and_without_the_index() {
+    for seed in 0..3 {
+        let scenario = walled(150, seed);
+        let indexed = PointMassSystem::new(point_mass(&scenario), &scenario);
+        let plain = indexed.clone().without_index();
+        let (a, b) = (run_text(&indexed, &scenario), run_text(&plain, &scenario));
+        assert!(a.len() > 1000, "the run should have produced samples");
+        assert!(a == b, "seed {seed}: the indexed run differs");
     }
 }
