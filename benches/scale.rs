@@ -1,6 +1,8 @@
 //! Scale benchmarks for issue 6: an rk4 step in a field of 100 000
 //! obstacles over a 1000×1000 workspace against a step among 10, and
-//! compiling the 100 000-obstacle file (spatial index included).
+//! compiling the 100 000-obstacle file (spatial index included), and an
+//! rk4 step among 1000 walls (segments and arcs, issue 14) with the walls'
+//! index and without it.
 //!
 //! `cargo bench --bench scale`. Both fields come from `navsim gen`'s library
 //! with the same density settings, so the robot meets obstacles at the
@@ -11,7 +13,7 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use navsim::dynamics::PointMassSystem;
-use navsim::gen::{generate, GenSettings, Generated, ObstacleCount};
+use navsim::gen::{generate, GenSettings, Generated, ObstacleCount, ShapeKind};
 use navsim::model::{Robot, Scenario, SolverSettings};
 use navsim::solver::{simulate_system, Limits};
 
@@ -84,6 +86,40 @@ fn rk4_step_by_field_size(c: &mut Criterion) {
     group.finish();
 }
 
+/// 1000 walls over 100×100, the density of the 100 000-ellipse field.
+fn rk4_step_among_walls(c: &mut Criterion) {
+    let mut group = c.benchmark_group("rk4_step_among_walls");
+    group.measurement_time(Duration::from_secs(5));
+    let limits = Limits::default();
+    let settings = GenSettings {
+        shapes: vec![ShapeKind::Segment, ShapeKind::Arc],
+        seed: 3,
+        obstacles: ObstacleCount {
+            min: 1000,
+            max: 1000,
+        },
+        workspace: Some(100.0),
+        d_max: 0.4,
+        gap: 0.1,
+        semi_axes: (0.1, 0.6),
+        ..GenSettings::default()
+    };
+    let walls = fixed_steps(generate(&settings, 0).expect("the walls fit").scenario);
+    assert_eq!(walls.walls.len(), 1000);
+    let indexed = system(&walls);
+    let steps = simulate_system(&indexed, &walls, &limits, &mut ())
+        .stats
+        .steps;
+    group.throughput(Throughput::Elements(steps));
+    let plain = indexed.clone().without_index();
+    for (name, system) in [("indexed", &indexed), ("plain", &plain)] {
+        group.bench_with_input(BenchmarkId::new(name, 1000), &walls, |b, s| {
+            b.iter(|| simulate_system(system, black_box(s), &limits, &mut ()))
+        });
+    }
+    group.finish();
+}
+
 fn compile_large_field(c: &mut Criterion) {
     let text = field(100_000, 1000.0).text;
     let mut group = c.benchmark_group("compile");
@@ -102,5 +138,10 @@ fn compile_large_field(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, rk4_step_by_field_size, compile_large_field);
+criterion_group!(
+    benches,
+    rk4_step_by_field_size,
+    rk4_step_among_walls,
+    compile_large_field
+);
 criterion_main!(benches);
