@@ -21,10 +21,10 @@ use std::cell::Cell;
 
 use navsim::dynamics::laws::cbf::STEP_MARGIN;
 use navsim::dynamics::{PointMassSystem, System};
-use navsim::model::{Curve, Law, Obstacle, Robot, Scenario, Span, Turn, Vec2, Wall};
+use navsim::model::{Curve, Law, Obstacle, Robot, Scenario, Turn, Vec2};
 use navsim::solver::{simulate, Recorder};
 
-use super::scenarios::{ellipse, fig1_like, point_mass, rk4, v};
+use super::scenarios::{ellipse, fig1_like, point_mass, rk4, v, wall};
 
 const DT: f64 = 0.01;
 
@@ -483,16 +483,6 @@ fn apf_with_its_own_influence_distance_and_gain_matches_its_reference() {
         rho0: Some(1.5),
     };
     assert_matches_reference(rotated(), law);
-}
-
-fn wall(curve: Curve, width: f64) -> Wall {
-    Wall {
-        label: None,
-        curve,
-        width,
-        d_max: None,
-        span: Span::default(),
-    }
 }
 
 /// The rotated field with a segment across the way, an arc's convex back

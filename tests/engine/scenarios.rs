@@ -1,8 +1,8 @@
 //! Scenarios built by hand, independent of the language front end.
 
 use navsim::model::{
-    Obstacle, ObstacleShape, PointMass, Robot, RpArm, Scenario, SolverSettings, Span, Target, Vec2,
-    Workspace,
+    Curve, Obstacle, ObstacleShape, PointMass, Robot, RpArm, Scenario, SolverSettings, Span,
+    Target, Vec2, Wall, Workspace,
 };
 
 pub(crate) fn v(x: f64, y: f64) -> Vec2 {
@@ -33,6 +33,17 @@ pub(crate) fn ellipse(center: Vec2, a: f64, b: f64) -> Obstacle {
         center,
         semi_axes: v(a, b),
         angle: 0.0,
+        d_max: None,
+        span: Span::default(),
+    }
+}
+
+/// A wall of `width` about `curve`, with the scenario's `d_max`.
+pub(crate) fn wall(curve: Curve, width: f64) -> Wall {
+    Wall {
+        label: None,
+        curve,
+        width,
         d_max: None,
         span: Span::default(),
     }

@@ -3,20 +3,10 @@
 //! docs/language.md, and whole runs against a second integrator.
 
 use navsim::dynamics::{LawValue, PointMassSystem, System};
-use navsim::model::{Curve, Robot, Scenario, Span, Vec2, Wall};
+use navsim::model::{Curve, Robot, Scenario, Vec2, Wall};
 use navsim::solver::{simulate, ObstacleKind, Outcome};
 
 use super::scenarios::*;
-
-fn wall(curve: Curve, width: f64) -> Wall {
-    Wall {
-        label: None,
-        curve,
-        width,
-        d_max: None,
-        span: Span::default(),
-    }
-}
 
 fn segment(from: Vec2, to: Vec2, width: f64) -> Wall {
     wall(Curve::Segment { from, to }, width)
