@@ -25,6 +25,7 @@ fn ellipse(center: Vec2, a: f64, b: f64) -> Obstacle {
         semi_axes: Vec2::new(a, b),
         angle: 0.0,
         d_max: None,
+        motion: None,
         span: Span::default(),
     }
 }

@@ -115,10 +115,20 @@ impl ZoneGrid {
     /// With more than `u32::MAX` zones, far beyond what fits in memory as
     /// obstacles anyway.
     pub fn new(zones: &[ZoneForm]) -> ZoneGrid {
-        assert!(u32::try_from(zones.len()).is_ok(), "too many obstacles");
         let boxes: Vec<Option<Aabb>> = zones.iter().map(Aabb::of_zone).collect();
+        ZoneGrid::of_boxes(&boxes)
+    }
+
+    /// The grid over `boxes`; candidate `l` stands for `boxes[l]`, and a
+    /// `None` box is returned everywhere (the moving obstacles' swept boxes,
+    /// `super::moving`).
+    ///
+    /// # Panics
+    /// With more than `u32::MAX` boxes.
+    pub fn of_boxes(boxes: &[Option<Aabb>]) -> ZoneGrid {
+        assert!(u32::try_from(boxes.len()).is_ok(), "too many obstacles");
         let Some(extent) = union(boxes.iter().flatten().copied()) else {
-            return ZoneGrid::empty((0..zones.len() as u32).collect());
+            return ZoneGrid::empty((0..boxes.len() as u32).collect());
         };
         let cell = cell_size(&extent, boxes.iter().flatten().copied());
         let mut grid = ZoneGrid {
@@ -130,7 +140,7 @@ impl ZoneGrid {
             entries: Vec::new(),
             everywhere: Vec::new(),
         };
-        grid.fill(&boxes);
+        grid.fill(boxes);
         grid
     }
 

@@ -9,6 +9,7 @@
 pub mod field;
 pub mod grid;
 pub mod laws;
+pub mod moving;
 mod point_mass;
 mod rp_arm;
 pub mod shape;
@@ -71,6 +72,10 @@ pub enum Potential {
     /// The same `L` under a law that does not promise it falls (the CBF
     /// filter may move away from the target to stay safe).
     LyapunovUnpromised,
+    /// The same `L` under the paper's law among moving obstacles, which
+    /// Theorem 2 does not cover: a moving obstacle may push the robot away
+    /// from the target, so a rise is information, not a failure.
+    LyapunovMovingObstacles,
     /// Khatib's `U`: the APF law is its gradient flow.
     ApfPotential,
     /// The navigation function `φ`, which that law descends.
@@ -81,7 +86,9 @@ impl Potential {
     /// `L`, `U` or `φ`, as messages write it.
     pub fn symbol(self) -> &'static str {
         match self {
-            Potential::Lyapunov | Potential::LyapunovUnpromised => "L",
+            Potential::Lyapunov
+            | Potential::LyapunovUnpromised
+            | Potential::LyapunovMovingObstacles => "L",
             Potential::ApfPotential => "U",
             Potential::NavigationFunction => "φ",
         }
@@ -89,7 +96,10 @@ impl Potential {
 
     /// Whether the law guarantees that the function never rises.
     pub fn promised(self) -> bool {
-        self != Potential::LyapunovUnpromised
+        !matches!(
+            self,
+            Potential::LyapunovUnpromised | Potential::LyapunovMovingObstacles
+        )
     }
 }
 

@@ -9,10 +9,11 @@ use super::laws::cbf::Cbf;
 use super::laws::navigation::{self, Navigation};
 use super::laws::paper as law;
 use super::laws::Steering;
-use super::walls::{self, WallField};
+use super::moving::MovingField;
+use super::walls::{self, TermSum, WallField};
 use super::EllipseShape;
 use super::{Evaluation, LawValue, ObstacleId, Potential, System};
-use crate::model::{Law, PointMass, Scenario, Vec2};
+use crate::model::{Law, Obstacle, PointMass, Scenario, Vec2, Wall};
 
 /// System (1): `ẋ = u1, ẏ = u2` with `u` from (4) or another law; the
 /// state is `(x, y)`.
@@ -25,9 +26,49 @@ pub struct PointMassSystem {
     /// The walls, summed after the ellipses (by the paper's law only: the
     /// compiler refuses walls under the other laws).
     walls: WallField,
+    /// The moving ellipses and walls, summed after the static ones (by the
+    /// paper's law only: the compiler refuses them under the other laws).
+    moving: MovingField,
+    /// Each static ellipse's and wall's index in the scenario, when some
+    /// obstacle moves (the static fields then hold the others only); empty
+    /// when nothing moves and the indices are the scenario's.
+    static_ids: StaticIds,
+    /// Neither walls nor moving obstacles: the law sums the ellipses only.
+    ellipses_only: bool,
     /// `None` for the paper's law, which reads its sum `S` from the field
     /// (the field also applies its turn rule).
     other_law: Option<OtherLaw>,
+}
+
+/// The scenario's indices of the static fields' ellipses and walls.
+#[derive(Debug, Clone, Default)]
+struct StaticIds {
+    ellipses: Vec<usize>,
+    walls: Vec<usize>,
+}
+
+impl StaticIds {
+    /// The scenario's index of static ellipse `l` (itself when nothing moves).
+    fn ellipse(&self, l: usize) -> ObstacleId {
+        ObstacleId::Ellipse(self.ellipses.get(l).copied().unwrap_or(l))
+    }
+
+    fn wall(&self, w: usize) -> ObstacleId {
+        ObstacleId::Wall(self.walls.get(w).copied().unwrap_or(w))
+    }
+
+    /// The static fields' index of `id`, `None` when it moves.
+    fn local(&self, id: ObstacleId, moving: &MovingField) -> Option<ObstacleId> {
+        if moving.is_empty() {
+            return Some(id);
+        }
+        let find = |ids: &[usize], i: usize| ids.binary_search(&i).ok();
+        match id {
+            ObstacleId::Ellipse(l) => find(&self.ellipses, l).map(ObstacleId::Ellipse),
+            ObstacleId::Wall(w) => find(&self.walls, w).map(ObstacleId::Wall),
+            other => Some(other),
+        }
+    }
 }
 
 /// A law other than the paper's, with what it precomputes; these take the
@@ -55,8 +96,20 @@ impl PointMassSystem {
             Law::Paper { turn } => Some(turn),
             Law::Apf { .. } | Law::Cbf { .. } | Law::Navigation { .. } => None,
         };
-        let field =
-            ObstacleField::new(&scenario.obstacles, robot.radius, scenario.d_max).with_turn(turn);
+        let (statics, static_ids) = static_part(scenario);
+        let (obstacles, walls) = match &statics {
+            Some((obstacles, walls)) => (&obstacles[..], &walls[..]),
+            None => (&scenario.obstacles[..], &scenario.walls[..]),
+        };
+        let field = ObstacleField::new(obstacles, robot.radius, scenario.d_max).with_turn(turn);
+        let walls = WallField::new(walls, robot.radius, scenario.d_max).with_turn(turn);
+        let moving = MovingField::new(
+            &scenario.obstacles,
+            &scenario.walls,
+            robot.radius,
+            scenario.d_max,
+        )
+        .with_turn(turn);
         let other_law = match scenario.law {
             Law::Paper { .. } => None,
             Law::Apf { eta, rho0 } => {
@@ -82,7 +135,10 @@ impl PointMassSystem {
             target,
             gain: law::speed_gain(robot.speed, robot.start, target),
             field,
-            walls: WallField::new(&scenario.walls, robot.radius, scenario.d_max).with_turn(turn),
+            ellipses_only: walls.is_empty() && moving.is_empty(),
+            walls,
+            moving,
+            static_ids,
             other_law,
         }
     }
@@ -157,6 +213,7 @@ impl PointMassSystem {
     pub fn without_index(self) -> Self {
         PointMassSystem {
             field: self.field.without_index(),
+            moving: self.moving.without_index(),
             ..self
         }
     }
@@ -192,6 +249,7 @@ impl System for PointMassSystem {
 
     fn potential(&self) -> Potential {
         match self.other_law {
+            None if !self.moving.is_empty() => Potential::LyapunovMovingObstacles,
             None => Potential::Lyapunov,
             Some(OtherLaw::Apf(..)) => Potential::ApfPotential,
             Some(OtherLaw::Cbf(_)) => Potential::LyapunovUnpromised,
@@ -200,44 +258,37 @@ impl System for PointMassSystem {
     }
 
     #[inline(always)]
-    fn rate(&self, _t: f64, y: &Vec2) -> Result<Vec2, ObstacleId> {
+    fn rate(&self, t: f64, y: &Vec2) -> Result<Vec2, ObstacleId> {
         if let Some(other) = &self.other_law {
             return self.steer(other, *y).map(|steering| steering.velocity);
         }
         let field = self.field.accumulate(*y, self.target);
         match field.inside {
-            Some(l) => Err(ObstacleId::Ellipse(l)),
-            None if self.walls.is_empty() => {
-                Ok(law::velocity(*y, self.target, self.gain, field.sum))
-            }
-            None => {
-                let walls = self.walls.accumulate(field.sum, *y, self.target);
-                match walls.inside {
-                    Some(w) => Err(ObstacleId::Wall(w)),
-                    None => Ok(law::velocity(*y, self.target, self.gain, walls.sum)),
-                }
-            }
+            Some(l) => Err(self.static_ids.ellipse(l)),
+            None if self.ellipses_only => Ok(law::velocity(*y, self.target, self.gain, field.sum)),
+            None => self.rate_beyond_ellipses(t, *y, field.sum),
         }
     }
 
     #[inline(always)]
-    fn evaluate(&self, _t: f64, y: &Vec2) -> Evaluation<Vec2> {
+    fn evaluate(&self, t: f64, y: &Vec2) -> Evaluation<Vec2> {
         if let Some(other) = &self.other_law {
             return self.evaluate_other(other, *y);
         }
         let field = self.field.accumulate_full(*y, self.target);
+        let ids = &self.static_ids;
         let evaluation = Evaluation {
             rate: law::velocity(*y, self.target, self.gain, field.sum),
             law: LawValue::Paper { sum: field.sum },
-            inside: field.inside.map(ObstacleId::Ellipse),
+            inside: field.inside.map(|l| ids.ellipse(l)),
             min_r: field.detail.min_r,
-            nearest: field.detail.nearest.map(ObstacleId::Ellipse),
+            nearest: field.detail.nearest.map(|l| ids.ellipse(l)),
             zones: field.detail.zones,
         };
-        if self.walls.is_empty() {
+        if self.ellipses_only {
             return evaluation;
         }
-        self.with_walls(*y, evaluation)
+        self.beyond_ellipses(t, *y, evaluation)
     }
 
     #[inline(always)]
@@ -249,34 +300,44 @@ impl System for PointMassSystem {
     }
 
     fn obstacles(&self) -> Vec<ObstacleId> {
-        let walls = (0..self.walls.len()).map(ObstacleId::Wall);
+        let ids = &self.static_ids;
+        let walls = (0..self.walls.len()).map(|w| ids.wall(w));
         (0..self.field.len())
-            .map(ObstacleId::Ellipse)
+            .map(|l| ids.ellipse(l))
             .chain(walls)
+            .chain(self.moving.ids())
             .collect()
     }
 
-    fn obstacles_near(&self, _t: f64, _h: f64, a: &Vec2, b: &Vec2, out: &mut Vec<ObstacleId>) {
+    fn obstacles_near(&self, t: f64, h: f64, a: &Vec2, b: &Vec2, out: &mut Vec<ObstacleId>) {
+        let ids = &self.static_ids;
         self.field
-            .for_each_near_either(*a, *b, |l| out.push(ObstacleId::Ellipse(l)));
-        out.extend((0..self.walls.len()).map(ObstacleId::Wall));
-    }
-
-    fn probe(&self, _t: f64, y: &Vec2, obstacle: ObstacleId) -> Probe {
-        match obstacle {
-            ObstacleId::Ellipse(l) => self.field.probe(l, *y, self.target),
-            ObstacleId::Wall(w) => self.walls.probe(w, *y, self.target),
-            // A point mass has no artificial obstacles: never near one.
-            ObstacleId::Link | ObstacleId::MaxExtension | ObstacleId::WorkspaceDisk => Probe {
-                zone: f64::INFINITY,
-                side: 0.0,
-                body: f64::INFINITY,
-            },
+            .for_each_near_either(*a, *b, |l| out.push(ids.ellipse(l)));
+        out.extend((0..self.walls.len()).map(|w| ids.wall(w)));
+        if !self.moving.is_empty() {
+            let moving = &self.moving;
+            moving.for_each_near(t, t + h, *a, *b, &mut |k| out.push(moving.id(k)));
         }
     }
 
-    fn gap(&self, _t: f64, position: Vec2, obstacle: ObstacleId) -> Option<f64> {
-        match obstacle {
+    fn probe(&self, t: f64, y: &Vec2, obstacle: ObstacleId) -> Probe {
+        let Some(local) = self.static_ids.local(obstacle, &self.moving) else {
+            let probe = self.moving.probe(t, obstacle, *y, self.target);
+            return probe.unwrap_or(NEVER_NEAR);
+        };
+        match local {
+            ObstacleId::Ellipse(l) => self.field.probe(l, *y, self.target),
+            ObstacleId::Wall(w) => self.walls.probe(w, *y, self.target),
+            // A point mass has no artificial obstacles: never near one.
+            ObstacleId::Link | ObstacleId::MaxExtension | ObstacleId::WorkspaceDisk => NEVER_NEAR,
+        }
+    }
+
+    fn gap(&self, t: f64, position: Vec2, obstacle: ObstacleId) -> Option<f64> {
+        let Some(local) = self.static_ids.local(obstacle, &self.moving) else {
+            return self.moving.gap(t, obstacle, position);
+        };
+        match local {
             ObstacleId::Ellipse(l) => self.field.gap(l, position),
             ObstacleId::Wall(w) => self.walls.gap(w, position),
             ObstacleId::Link | ObstacleId::MaxExtension | ObstacleId::WorkspaceDisk => None,
@@ -284,29 +345,109 @@ impl System for PointMassSystem {
     }
 }
 
+/// The probe of an obstacle the robot can never be near (a point mass has
+/// no artificial obstacles).
+const NEVER_NEAR: Probe = Probe {
+    zone: f64::INFINITY,
+    side: 0.0,
+    body: f64::INFINITY,
+};
+
 impl PointMassSystem {
-    /// The paper's `evaluation` of the ellipses at `x`, completed with the
-    /// walls' terms, collision and sensing zones.
-    fn with_walls(&self, x: Vec2, evaluation: Evaluation<Vec2>) -> Evaluation<Vec2> {
-        // The other laws are refused beside walls when the model is built
-        // (`navsim::law_with_walls`), so only the paper's sum meets them.
+    /// The rate at `x` and time `t` once the static ellipses gave `sum`:
+    /// the walls' terms, then the moving obstacles'.
+    fn rate_beyond_ellipses(&self, t: f64, x: Vec2, sum: f64) -> Result<Vec2, ObstacleId> {
+        let walls = self.walls.accumulate(sum, x, self.target);
+        if let Some(w) = walls.inside {
+            return Err(self.static_ids.wall(w));
+        }
+        let mut sum = walls.sum;
+        if !self.moving.is_empty() {
+            let moving = self.moving.accumulate(t, sum, x, self.target);
+            if let Some(id) = moving.inside {
+                return Err(id);
+            }
+            sum = moving.sum;
+        }
+        Ok(law::velocity(x, self.target, self.gain, sum))
+    }
+
+    /// The paper's `evaluation` of the static ellipses at `x` and time `t`,
+    /// completed with the walls' and the moving obstacles' terms,
+    /// collisions and sensing zones.
+    fn beyond_ellipses(&self, t: f64, x: Vec2, evaluation: Evaluation<Vec2>) -> Evaluation<Vec2> {
+        // The other laws are refused beside walls and moving obstacles when
+        // the model is built (`navsim::law_with_walls`,
+        // `navsim::law_with_moving`), so only the paper's sum meets them.
         let LawValue::Paper { sum } = evaluation.law else {
             return evaluation;
         };
         let walls = self.walls.accumulate(sum, x, self.target);
-        let nearer = walls.min_r < evaluation.min_r;
-        Evaluation {
-            rate: law::velocity(x, self.target, self.gain, walls.sum),
-            law: LawValue::Paper { sum: walls.sum },
-            inside: evaluation.inside.or(walls.inside.map(ObstacleId::Wall)),
-            min_r: evaluation.min_r.min(walls.min_r),
-            nearest: match nearer {
-                true => walls.nearest.map(ObstacleId::Wall),
-                false => evaluation.nearest,
-            },
-            zones: walls::combined_zones(evaluation.zones, walls.zones),
+        let ids = &self.static_ids;
+        let walls = TermSum {
+            sum: walls.sum,
+            inside: walls.inside.map(|w| ids.wall(w)),
+            min_r: walls.min_r,
+            nearest: walls.nearest.map(|w| ids.wall(w)),
+            zones: walls.zones,
+        };
+        let evaluation = completed(x, self, evaluation, walls);
+        if self.moving.is_empty() {
+            return evaluation;
         }
+        let moving = self.moving.accumulate(t, walls.sum, x, self.target);
+        completed(x, self, evaluation, moving)
     }
+}
+
+/// `evaluation` with the terms of `more` (whose sum continues its own).
+fn completed(
+    x: Vec2,
+    system: &PointMassSystem,
+    evaluation: Evaluation<Vec2>,
+    more: TermSum<ObstacleId>,
+) -> Evaluation<Vec2> {
+    let nearer = more.min_r < evaluation.min_r;
+    Evaluation {
+        rate: law::velocity(x, system.target, system.gain, more.sum),
+        law: LawValue::Paper { sum: more.sum },
+        inside: evaluation.inside.or(more.inside),
+        min_r: evaluation.min_r.min(more.min_r),
+        nearest: match nearer {
+            true => more.nearest,
+            false => evaluation.nearest,
+        },
+        zones: walls::combined_zones(evaluation.zones, more.zones),
+    }
+}
+
+/// The scenario's static ellipses and walls, with their indices, when some
+/// obstacle moves; `None` when nothing does (the fields then take the
+/// scenario's lists as they are).
+fn static_part(scenario: &Scenario) -> (Option<(Vec<Obstacle>, Vec<Wall>)>, StaticIds) {
+    let moves = scenario.obstacles.iter().any(Obstacle::moves) || scenario.walls.iter().any(Wall::moves);
+    if !moves {
+        return (None, StaticIds::default());
+    }
+    let (ellipse_ids, obstacles): (Vec<usize>, Vec<Obstacle>) = scenario
+        .obstacles
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| !o.moves())
+        .map(|(l, o)| (l, o.clone()))
+        .unzip();
+    let (wall_ids, walls): (Vec<usize>, Vec<Wall>) = scenario
+        .walls
+        .iter()
+        .enumerate()
+        .filter(|(_, w)| !w.moves())
+        .map(|(w, wall)| (w, wall.clone()))
+        .unzip();
+    let ids = StaticIds {
+        ellipses: ellipse_ids,
+        walls: wall_ids,
+    };
+    (Some((obstacles, walls)), ids)
 }
 
 /// The first obstacle (lowest index) with `R_l(x) ≤ depth`.

@@ -233,6 +233,7 @@ mod tests {
             semi_axes: Vec2::new(3.0, 0.5),
             angle,
             d_max: None,
+            motion: None,
             span: Default::default(),
         };
         EllipseShape::new(&obstacle, 0.25, 1.0)

@@ -67,6 +67,66 @@ impl WallShape {
         self.body.value(self.offset(x)) - 1.0
     }
 
+    /// The same wall about `curve` (a moving wall at some time).
+    pub fn moved_to(&self, curve: Curve) -> WallShape {
+        let (min, max) = curve.bounds();
+        let reach = Vec2::repeat(self.width + self.d_max);
+        WallShape {
+            curve,
+            width: self.width,
+            d_max: self.d_max,
+            body: self.body,
+            zone: self.zone,
+            reach_min: min - reach,
+            reach_max: max + reach,
+        }
+    }
+
+    /// `D_w`, the side and `R_w` at `x` for target `e`, when `x` is in the
+    /// wall's sensing zone.
+    #[inline]
+    pub fn sense(&self, x: Vec2, e: Vec2, turn: Option<Turn>) -> Option<Sensed> {
+        if !self.may_sense(x) {
+            return None;
+        }
+        let d = self.offset(x);
+        let zone = self.zone.value(d);
+        if zone >= 1.0 {
+            return None;
+        }
+        Some(Sensed {
+            zone,
+            side: self.side(d, e - x, turn),
+            body: self.body.value(d) - 1.0,
+        })
+    }
+
+    /// `D_w − 1`, `f_w` and `R_w` at `x`.
+    pub fn probe(&self, x: Vec2, e: Vec2, turn: Option<Turn>) -> Probe {
+        let d = self.offset(x);
+        Probe {
+            zone: self.zone.value(d) - 1.0,
+            side: self.side(d, e - x, turn),
+            body: self.body.value(d) - 1.0,
+        }
+    }
+
+    /// The Euclidean distance from `x` to the inflated wall (0 inside).
+    pub fn gap(&self, x: Vec2) -> f64 {
+        (self.offset(x).norm() - self.width).max(0.0)
+    }
+
+    /// The quantity whose sign gives `β_w` at offset `d` with goal offset
+    /// `goal = e − x`: `f_w`, or `∇R_w × (e − x)` for `turn = "gradient"`
+    /// (the same sign: `∇R_w = 2d/w²` points along `d`).
+    fn side(&self, d: Vec2, goal: Vec2, turn: Option<Turn>) -> f64 {
+        match turn {
+            Some(Turn::Centre) => law::side(d, goal),
+            Some(Turn::Gradient) => law::side(self.body.gradient(d), goal),
+            None => 0.0,
+        }
+    }
+
     /// Whether `x` is in the box outside of which `D_w ≥ 1`.
     fn may_sense(&self, x: Vec2) -> bool {
         x.x > self.reach_min.x
@@ -83,18 +143,59 @@ pub struct WallField {
     turn: Option<Turn>,
 }
 
-/// What the walls add at one point: the paper's sum continued past the
-/// ellipses, and the facts the solver keeps for events and clearance.
+/// What a list of obstacles adds at one point: the paper's sum continued
+/// past the ones before, and the facts the solver keeps for events and
+/// clearance, naming obstacles by `Id`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WallSum {
+pub struct TermSum<Id> {
     pub sum: f64,
-    /// The first wall (lowest index) with `R_w ≤ 0`.
-    pub inside: Option<usize>,
-    /// The smallest `R_w` among walls whose sensing zone holds the point.
+    /// The first obstacle (lowest index) with `R ≤ 0`.
+    pub inside: Option<Id>,
+    /// The smallest `R` among obstacles whose sensing zone holds the point.
     pub min_r: f64,
-    pub nearest: Option<usize>,
-    /// The fingerprint of the walls' sensing zones holding the point.
+    pub nearest: Option<Id>,
+    /// The fingerprint of the sensing zones holding the point.
     pub zones: ZoneKey,
+}
+
+/// What the walls add at one point (walls named by their index).
+pub type WallSum = TermSum<usize>;
+
+/// One obstacle sensed at a point: `D`, the turn rule's side (`f`) and `R`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sensed {
+    pub zone: f64,
+    pub side: f64,
+    pub body: f64,
+}
+
+impl<Id: Copy> TermSum<Id> {
+    /// Nothing added yet to `sum`.
+    pub fn starting_at(sum: f64) -> Self {
+        TermSum {
+            sum,
+            inside: None,
+            min_r: f64::INFINITY,
+            nearest: None,
+            zones: ZoneKey::default(),
+        }
+    }
+
+    /// Adds the term `α β / R` of obstacle `id` (fingerprint `key`), sensed
+    /// inside its zone.
+    #[inline]
+    pub fn add(&mut self, id: Id, key: u64, sensed: Sensed) {
+        let Sensed { zone, side, body } = sensed;
+        if body <= 0.0 && self.inside.is_none() {
+            self.inside = Some(id);
+        }
+        let beta = law::beta(side);
+        self.sum += law::avoidance_term(zone, beta, body);
+        if body < self.min_r {
+            (self.min_r, self.nearest) = (body, Some(id));
+        }
+        self.zones.insert(key, beta);
+    }
 }
 
 /// Fingerprint ids of walls start here, far above any ellipse's index.
@@ -132,63 +233,24 @@ impl WallField {
     /// The sum `sum + Σ_w α_w β_w / R_w` over the walls whose sensing zone
     /// holds `x`, in increasing wall index, with target `e`.
     pub fn accumulate(&self, sum: f64, x: Vec2, e: Vec2) -> WallSum {
-        let mut acc = WallSum {
-            sum,
-            inside: None,
-            min_r: f64::INFINITY,
-            nearest: None,
-            zones: ZoneKey::default(),
-        };
+        let mut acc = WallSum::starting_at(sum);
         for (index, shape) in self.shapes.iter().enumerate() {
-            if !shape.may_sense(x) {
-                continue;
+            if let Some(sensed) = shape.sense(x, e, self.turn) {
+                acc.add(index, WALL_KEY_BASE + index as u64, sensed);
             }
-            let d = shape.offset(x);
-            let zone = shape.zone.value(d);
-            if zone >= 1.0 {
-                continue;
-            }
-            let r = shape.body.value(d) - 1.0;
-            if r <= 0.0 && acc.inside.is_none() {
-                acc.inside = Some(index);
-            }
-            let beta = law::beta(self.side(shape, d, e - x));
-            acc.sum += law::avoidance_term(zone, beta, r);
-            if r < acc.min_r {
-                (acc.min_r, acc.nearest) = (r, Some(index));
-            }
-            acc.zones.insert(WALL_KEY_BASE + index as u64, beta);
         }
         acc
     }
 
-    /// The quantity whose sign gives `β_w` at offset `d` with goal offset
-    /// `goal = e − x`: `f_w`, or `∇R_w × (e − x)` for `turn = "gradient"`
-    /// (the same sign: `∇R_w = 2d/w²` points along `d`).
-    fn side(&self, shape: &WallShape, d: Vec2, goal: Vec2) -> f64 {
-        match self.turn {
-            Some(Turn::Centre) => law::side(d, goal),
-            Some(Turn::Gradient) => law::side(shape.body.gradient(d), goal),
-            None => 0.0,
-        }
-    }
-
     /// `D_w − 1`, `f_w` and `R_w` of wall `index` at `x`.
     pub fn probe(&self, index: usize, x: Vec2, e: Vec2) -> Probe {
-        let shape = &self.shapes[index];
-        let d = shape.offset(x);
-        Probe {
-            zone: shape.zone.value(d) - 1.0,
-            side: self.side(shape, d, e - x),
-            body: shape.body.value(d) - 1.0,
-        }
+        self.shapes[index].probe(x, e, self.turn)
     }
 
     /// The Euclidean distance from `x` to the inflated wall `index` (0
     /// inside it).
     pub fn gap(&self, index: usize, x: Vec2) -> Option<f64> {
-        let shape = self.shapes.get(index)?;
-        Some((shape.offset(x).norm() - shape.width).max(0.0))
+        Some(self.shapes.get(index)?.gap(x))
     }
 }
 

@@ -109,6 +109,7 @@ fn shapes(scenario: &Scenario) -> Vec<EllipseShape> {
             semi_axes: Vec2::repeat(arm.link),
             angle: 0.0,
             d_max: None,
+            motion: None,
             span: Default::default(),
         };
         shapes.push(EllipseShape::new(&link, 0.0, scenario.d_max));

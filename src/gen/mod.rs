@@ -343,6 +343,7 @@ impl Layout {
                     semi_axes,
                     angle,
                     d_max: None,
+                    motion: None,
                     span: Default::default(),
                 })
                 .collect(),

@@ -611,6 +611,24 @@ pub(super) fn unknown_name<'a>(
         )
 }
 
+/// The time `t` in a value that must be constant.
+pub(super) fn only_positions_move(span: Span) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::only_positions_move",
+        "only positions and angles may move",
+    )
+    .label(span, "the simulation time `t` can't be used here")
+    .help(format!(
+        "`t` may appear in {}; everything else is constant (a `let t = …` or a loop variable `t` makes `t` a constant)",
+        crate::model::motion::MOVING_PROPERTIES_TEXT
+    ))
+}
+
+/// A constant inside a moving value that is not finite.
+pub(super) fn non_finite_in_motion(span: Span, value: f64) -> Diagnostic {
+    non_finite(span, value).with_help("every constant part of a moving value must be finite")
+}
+
 pub(super) fn unknown_function(span: Span, name: &str, known: &[&str]) -> Diagnostic {
     Diagnostic::error(
         "navsim::unknown_function",
@@ -933,6 +951,28 @@ pub(super) fn walls_on_rp_arm(wall: Span, robot: Span) -> Diagnostic {
     .label(wall, "a wall")
     .label(robot, "the robot is an RP arm")
     .help("use ellipses and circles with an `rp_arm`, or a `point_mass` robot with walls")
+}
+
+/// A law other than the paper's beside a moving obstacle.
+pub(super) fn law_with_moving(law: Span, name: &str, moving: Span) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::law_with_moving",
+        format!("the `{name}` law can't avoid moving obstacles yet"),
+    )
+    .label(law, "this law handles fixed obstacles only")
+    .label(moving, "an obstacle that moves")
+    .help("run the paper's law (`law paper {}`, either `turn`) in a scenario whose obstacles depend on `t`")
+}
+
+/// A moving obstacle beside an RP arm.
+pub(super) fn moving_on_rp_arm(moving: Span, robot: Span) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::moving_on_rp_arm",
+        "an `rp_arm` robot can't avoid moving obstacles yet",
+    )
+    .label(moving, "an obstacle that moves")
+    .label(robot, "the robot is an RP arm")
+    .help("make the obstacles constant (no `t`) with an `rp_arm`, or use a `point_mass` robot")
 }
 
 pub(super) fn too_many_obstacles(span: Span, limit: usize) -> Diagnostic {

@@ -65,6 +65,10 @@ pub(super) struct Scope {
     bindings: Vec<(String, Option<Value>)>,
 }
 
+/// The simulation time, which only an obstacle's position and angle may
+/// use (`motion.rs` compiles those); a `let t` or loop variable `t` shadows it.
+pub(super) const TIME: &str = "t";
+
 /// Names the language predefines; a `let` may shadow them.
 const CONSTANTS: &[(&str, f64)] = &[("pi", std::f64::consts::PI), ("tau", std::f64::consts::TAU)];
 
@@ -85,6 +89,11 @@ impl Scope {
     }
     pub(super) fn truncate(&mut self, mark: usize) {
         self.bindings.truncate(mark);
+    }
+    /// Whether `name` is bound (a `let`, a loop variable, a swept name or
+    /// a predefined constant): a bound `t` is a constant, not the time.
+    pub(super) fn binds(&self, name: &str) -> bool {
+        self.lookup(name).is_some()
     }
     /// `Some(None)` for a poisoned name.
     fn lookup(&self, name: &str) -> Option<Option<Value>> {
@@ -115,30 +124,87 @@ impl Scope {
     }
 }
 
+/// A function of the language.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Function {
+    Sqrt,
+    Sin,
+    Cos,
+    Tan,
+    Asin,
+    Acos,
+    Atan,
+    Atan2,
+    Abs,
+    Exp,
+    Ln,
+    Hypot,
+    Floor,
+    Ceil,
+    Round,
+    Min,
+    Max,
+}
+
 /// The functions of the language and how many arguments each takes
 /// (`None`: one or more).
-const FUNCTIONS: &[(&str, Option<usize>)] = &[
-    ("sqrt", Some(1)),
-    ("sin", Some(1)),
-    ("cos", Some(1)),
-    ("tan", Some(1)),
-    ("asin", Some(1)),
-    ("acos", Some(1)),
-    ("atan", Some(1)),
-    ("atan2", Some(2)),
-    ("abs", Some(1)),
-    ("exp", Some(1)),
-    ("ln", Some(1)),
-    ("hypot", Some(2)),
-    ("floor", Some(1)),
-    ("ceil", Some(1)),
-    ("round", Some(1)),
-    ("min", None),
-    ("max", None),
+const FUNCTIONS: &[(&str, Function, Option<usize>)] = &[
+    ("sqrt", Function::Sqrt, Some(1)),
+    ("sin", Function::Sin, Some(1)),
+    ("cos", Function::Cos, Some(1)),
+    ("tan", Function::Tan, Some(1)),
+    ("asin", Function::Asin, Some(1)),
+    ("acos", Function::Acos, Some(1)),
+    ("atan", Function::Atan, Some(1)),
+    ("atan2", Function::Atan2, Some(2)),
+    ("abs", Function::Abs, Some(1)),
+    ("exp", Function::Exp, Some(1)),
+    ("ln", Function::Ln, Some(1)),
+    ("hypot", Function::Hypot, Some(2)),
+    ("floor", Function::Floor, Some(1)),
+    ("ceil", Function::Ceil, Some(1)),
+    ("round", Function::Round, Some(1)),
+    ("min", Function::Min, None),
+    ("max", Function::Max, None),
 ];
 
+impl Function {
+    /// The function at `x` (and `y`, for those of two arguments; `min` and
+    /// `max` of more fold this pairwise).
+    #[inline]
+    pub(super) fn apply(self, x: f64, y: f64) -> f64 {
+        match self {
+            Function::Sqrt => x.sqrt(),
+            Function::Sin => x.sin(),
+            Function::Cos => x.cos(),
+            Function::Tan => x.tan(),
+            Function::Asin => x.asin(),
+            Function::Acos => x.acos(),
+            Function::Atan => x.atan(),
+            Function::Atan2 => x.atan2(y),
+            Function::Abs => x.abs(),
+            Function::Exp => x.exp(),
+            Function::Ln => x.ln(),
+            Function::Hypot => x.hypot(y),
+            Function::Floor => x.floor(),
+            Function::Ceil => x.ceil(),
+            Function::Round => x.round(),
+            Function::Min => x.min(y),
+            Function::Max => x.max(y),
+        }
+    }
+
+    /// How the language writes it.
+    pub(super) fn name(self) -> &'static str {
+        FUNCTIONS
+            .iter()
+            .find(|(_, f, _)| *f == self)
+            .map_or("?", |(n, _, _)| n)
+    }
+}
+
 pub(super) fn function_names() -> Vec<&'static str> {
-    FUNCTIONS.iter().map(|(n, _)| *n).collect()
+    FUNCTIONS.iter().map(|(n, _, _)| *n).collect()
 }
 
 /// Evaluates `expr`; the error is the first fault found.
@@ -151,6 +217,7 @@ pub(super) fn evaluate(expr: &Expr, scope: &Scope) -> Result<Value, Diagnostic> 
         ExprKind::Variable(name) => match scope.lookup(name) {
             Some(Some(value)) => Ok(value),
             Some(None) => Err(diag::already_reported(expr.span)),
+            None if name == TIME => Err(diag::only_positions_move(expr.span)),
             None => Err(diag::unknown_name(expr.span, name, scope.names())),
         },
         ExprKind::Pair(x, y) => Ok(Value::Pair(
@@ -356,12 +423,38 @@ fn call(
     arguments: &[Expr],
     scope: &Scope,
 ) -> Result<Value, Diagnostic> {
-    let Some(&(_, arity)) = FUNCTIONS.iter().find(|(n, _)| *n == name) else {
+    let function = function(name, name_span, span, arguments.len())?;
+    let context = format!("an argument of `{name}`");
+    let args = arguments
+        .iter()
+        .map(|a| number(a, scope, &context))
+        .collect::<Result<Vec<f64>, _>>()?;
+    Ok(Value::Number(fold(function, &args)))
+}
+
+/// `function` applied to `args` (one or more; `min` and `max` fold).
+pub(super) fn fold(function: Function, args: &[f64]) -> f64 {
+    match function {
+        Function::Min => args.iter().copied().fold(f64::INFINITY, f64::min),
+        Function::Max => args.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        _ => function.apply(args[0], args.get(1).copied().unwrap_or(f64::NAN)),
+    }
+}
+
+/// The function `name` called with `count` arguments (the call spanning
+/// `span`), or why it can't be.
+pub(super) fn function(
+    name: &str,
+    name_span: Span,
+    span: Span,
+    count: usize,
+) -> Result<Function, Diagnostic> {
+    let Some(&(_, function, arity)) = FUNCTIONS.iter().find(|(n, _, _)| *n == name) else {
         return Err(diag::unknown_function(name_span, name, &function_names()));
     };
     let count_ok = match arity {
-        Some(n) => arguments.len() == n,
-        None => !arguments.is_empty(),
+        Some(n) => count == n,
+        None => count > 0,
     };
     if !count_ok {
         let expected = match arity {
@@ -369,38 +462,9 @@ fn call(
             Some(n) => format!("{n} arguments"),
             None => "at least 1 argument".to_owned(),
         };
-        return Err(diag::wrong_argument_count(
-            span,
-            name,
-            &expected,
-            arguments.len(),
-        ));
+        return Err(diag::wrong_argument_count(span, name, &expected, count));
     }
-    let context = format!("an argument of `{name}`");
-    let args = arguments
-        .iter()
-        .map(|a| number(a, scope, &context))
-        .collect::<Result<Vec<f64>, _>>()?;
-    let x = args[0];
-    Ok(Value::Number(match name {
-        "sqrt" => x.sqrt(),
-        "sin" => x.sin(),
-        "cos" => x.cos(),
-        "tan" => x.tan(),
-        "asin" => x.asin(),
-        "acos" => x.acos(),
-        "atan" => x.atan(),
-        "atan2" => x.atan2(args[1]),
-        "abs" => x.abs(),
-        "exp" => x.exp(),
-        "ln" => x.ln(),
-        "hypot" => x.hypot(args[1]),
-        "floor" => x.floor(),
-        "ceil" => x.ceil(),
-        "round" => x.round(),
-        "min" => args.iter().copied().fold(f64::INFINITY, f64::min),
-        _ => args.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-    }))
+    Ok(function)
 }
 
 #[cfg(test)]

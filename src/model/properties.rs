@@ -4,6 +4,7 @@
 
 use super::diagnostics::{self as diag, Diagnostic};
 use super::eval::{self, Scope, Value};
+use super::motion::{self, Motion, TimeValue};
 use super::schema::{self, DefaultValue, Unit, ValueType};
 use super::Span;
 use crate::syntax::ast::{AngleUnit, Block, Expr, ExprKind, Item};
@@ -13,6 +14,9 @@ use crate::syntax::ast::{AngleUnit, Block, Expr, ExprKind, Item};
 #[derive(Debug, Clone)]
 pub(super) struct Written {
     pub value: Option<Value>,
+    /// How the value follows the time `t`, for the properties that may move
+    /// (`value` is then its value at `t = 0`).
+    pub motion: Option<TimeValue>,
     pub value_span: Span,
     pub span: Span,
 }
@@ -81,9 +85,15 @@ impl<'b> Properties<'b> {
                 continue;
             }
             let spec = &schema.properties[index];
-            let value = evaluate(&property.value, spec, scope, report);
+            let (value, motion) = match motion::may_move(schema.kind, name)
+                && motion::mentions_time(&property.value, scope)
+            {
+                true => evaluate_moving(&property.value, spec, scope, report).unzip(),
+                false => (evaluate(&property.value, spec, scope, report), None),
+            };
             written[index] = Some(Written {
                 value,
+                motion,
                 value_span: property.value.span,
                 span: property.span,
             });
@@ -130,10 +140,23 @@ impl<'b> Properties<'b> {
         };
         self.written[index] = Some(Written {
             value: Some(value),
+            motion: None,
             value_span,
             span,
         });
         replaced
+    }
+
+    /// The motions of the block's properties that move, or `None` when
+    /// none does.
+    pub(super) fn motion(&self) -> Option<Motion> {
+        let mut motion = Motion::default();
+        for (spec, written) in self.schema.properties.iter().zip(&self.written) {
+            if let Some(moving) = written.as_ref().and_then(|w| w.motion.clone()) {
+                motion.insert(spec.name, moving);
+            }
+        }
+        (motion != Motion::default()).then_some(motion)
     }
 
     /// The span to point at for this property: its value if written, else
@@ -376,6 +399,29 @@ pub(super) fn evaluate(
     let failed = found.iter().any(Diagnostic::is_error);
     found.drain(..).for_each(&mut *report);
     (!failed).then_some(value)
+}
+
+/// [`evaluate`] for a property that mentions the time `t`: its compiled
+/// motion and its value at `t = 0`, which must be finite and in range like
+/// any value (the run reports a non-finite value later as an outcome).
+fn evaluate_moving(
+    expr: &Expr,
+    spec: &schema::Property,
+    scope: &Scope,
+    report: &mut dyn FnMut(Diagnostic),
+) -> Option<(Value, TimeValue)> {
+    let motion = motion::compile(expr, scope).map_err(&mut *report).ok()?;
+    let value = motion.value_at(0.0);
+    if !value.is_finite() {
+        report(diag::non_finite(expr.span, value.non_finite_component()).with_help(
+            "the value at t = 0 must be finite: check for a division by zero or a function outside its domain",
+        ));
+        return None;
+    }
+    let mut found = check_units(spec, expr, &value, 0);
+    let failed = found.iter().any(Diagnostic::is_error);
+    found.drain(..).for_each(&mut *report);
+    (!failed).then_some((value, motion))
 }
 
 /// The unit findings of `expr` (whose spans are shifted by `offset`, for an

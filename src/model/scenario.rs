@@ -15,6 +15,8 @@ pub type Vec2 = Vector2<f64>;
 
 pub use crate::syntax::Span;
 
+use super::motion::Motion;
+
 /// Every scenario of one compiled `.nav` file, in source order.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ScenarioFile {
@@ -158,6 +160,10 @@ pub struct Obstacle {
     pub angle: f64,
     /// This obstacle's own sensing margin, overriding the scenario's.
     pub d_max: Option<f64>,
+    /// How `center` and `angle` follow the time, when they do (the fields
+    /// above then hold their values at `t = 0`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub motion: Option<Motion>,
     /// The obstacle's block in the source.
     pub span: Span,
 }
@@ -188,6 +194,10 @@ pub struct Wall {
     pub width: f64,
     /// This wall's own sensing margin, overriding the scenario's.
     pub d_max: Option<f64>,
+    /// How a segment's ends or an arc's centre and angles follow the time,
+    /// when they do (`curve` then holds the curve at `t = 0`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub motion: Option<Motion>,
     /// The wall's block in the source.
     pub span: Span,
 }

@@ -9,7 +9,7 @@
 use super::diagnostics::{self as diag, Diagnostic};
 use super::geometry::{self, Ellipse};
 use super::lower::{LawOrigin, Lowered};
-use super::{Law, Robot, Scenario, SolverSettings, Vec2, Workspace};
+use super::{Law, Robot, Scenario, SolverSettings, Span, Vec2, Workspace};
 
 mod walls;
 
@@ -128,46 +128,85 @@ pub(super) fn check(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) -> O
 pub(super) fn law_on_robot(scenario: &Lowered) -> Option<(Diagnostic, LawOrigin)> {
     let law = scenario.law;
     let first_wall = scenario.wall_headers.first().copied();
+    let first_moving = first_moving(scenario);
+    let beside = Beside {
+        walls: first_wall.is_some(),
+        moving: first_moving.is_some(),
+    };
     let span = match scenario.law_origin {
-        _ if runs_law(&scenario.robot, law, first_wall.is_some()) => return None,
+        _ if runs_law(&scenario.robot, law, beside) => return None,
         LawOrigin::Written(span) | LawOrigin::CommandLine(span) => span,
         // The default is the paper's law.
         LawOrigin::Default => return None,
     };
-    let problem = match first_wall {
-        Some(wall) if !matches!(law, Law::Paper { .. }) => {
-            diag::law_with_walls(span, law.name(), wall)
-        }
+    let paper = matches!(law, Law::Paper { .. });
+    let problem = match (first_moving, first_wall) {
+        (Some(moving), _) if !paper => diag::law_with_moving(span, law.name(), moving),
+        (_, Some(wall)) if !paper => diag::law_with_walls(span, law.name(), wall),
         _ => diag::law_on_rp_arm(span, law.name(), scenario.robot_header),
     };
     Some((problem, scenario.law_origin))
 }
 
-/// An RP arm beside walls: its artificial obstacles and joint map know
-/// ellipses only.
-pub(super) fn walls_on_robot(scenario: &Lowered) -> Option<Diagnostic> {
-    let wall = *scenario.wall_headers.first()?;
-    matches!(scenario.robot, Robot::RpArm(_))
-        .then(|| diag::walls_on_rp_arm(wall, scenario.robot_header))
+/// The header of the first moving obstacle or wall, in source order.
+fn first_moving(scenario: &Lowered) -> Option<Span> {
+    let ellipses = scenario
+        .obstacles
+        .iter()
+        .zip(&scenario.obstacle_headers)
+        .filter(|(o, _)| o.moves());
+    let walls = scenario
+        .walls
+        .iter()
+        .zip(&scenario.wall_headers)
+        .filter(|(w, _)| w.moves());
+    let headers = ellipses.map(|(_, h)| *h).chain(walls.map(|(_, h)| *h));
+    headers.min_by_key(|h| h.start)
 }
 
-/// Whether `robot` can run `law` (beside walls, when `walls`): the RP arm
-/// runs the paper's law only, and only the paper's law avoids walls.
-fn runs_law(robot: &Robot, law: Law, walls: bool) -> bool {
+/// An RP arm beside walls or moving obstacles: its artificial obstacles
+/// and joint map know fixed ellipses only.
+pub(super) fn walls_on_robot(scenario: &Lowered) -> Option<Diagnostic> {
+    if !matches!(scenario.robot, Robot::RpArm(_)) {
+        return None;
+    }
+    if let Some(moving) = first_moving(scenario) {
+        return Some(diag::moving_on_rp_arm(moving, scenario.robot_header));
+    }
+    let wall = *scenario.wall_headers.first()?;
+    Some(diag::walls_on_rp_arm(wall, scenario.robot_header))
+}
+
+/// What a scenario holds besides fixed ellipses.
+#[derive(Debug, Clone, Copy)]
+struct Beside {
+    walls: bool,
+    moving: bool,
+}
+
+/// Whether `robot` can run `law` beside what the scenario holds: the RP arm
+/// runs the paper's law only, and only the paper's law avoids walls and
+/// moving obstacles.
+fn runs_law(robot: &Robot, law: Law, beside: Beside) -> bool {
     let paper = matches!(law, Law::Paper { .. });
-    paper || (!matches!(robot, Robot::RpArm(_)) && !walls)
+    paper || (!matches!(robot, Robot::RpArm(_)) && !beside.walls && !beside.moving)
 }
 
 /// Why `scenario`'s robot can't run `law`, in the words of the compiler's
 /// diagnostic, for a front-end that replaces laws after compiling
 /// (`navsim compare`); `None` when it can.
 pub fn law_refused(scenario: &Scenario, law: Law) -> Option<String> {
-    let walls = !scenario.walls.is_empty();
-    (!runs_law(&scenario.robot, law, walls)).then(|| {
+    let beside = Beside {
+        walls: !scenario.walls.is_empty(),
+        moving: scenario.obstacles.iter().any(|o| o.moves())
+            || scenario.walls.iter().any(|w| w.moves()),
+    };
+    (!runs_law(&scenario.robot, law, beside)).then(|| {
         let none = Default::default();
-        match walls {
-            true => diag::law_with_walls(none, law.name(), none),
-            false => diag::law_on_rp_arm(none, law.name(), none),
+        match beside {
+            Beside { moving: true, .. } => diag::law_with_moving(none, law.name(), none),
+            Beside { walls: true, .. } => diag::law_with_walls(none, law.name(), none),
+            _ => diag::law_on_rp_arm(none, law.name(), none),
         }
         .to_string()
     })

@@ -194,6 +194,7 @@ mod tests {
             semi_axes: Vec2::new(a, b),
             angle,
             d_max: None,
+            motion: None,
             span: Default::default(),
         };
         Boundary::new(&EllipseShape::new(&obstacle, 0.0, 1.0))
@@ -208,6 +209,7 @@ mod tests {
             semi_axes: Vec2::new(2.0, 0.3),
             angle: 0.8,
             d_max: None,
+            motion: None,
             span: Default::default(),
         };
         let shape = EllipseShape::new(&obstacle, 0.2, 1.0);

@@ -103,6 +103,7 @@ mod tests {
             semi_axes: Vec2::new(a, b),
             angle,
             d_max: None,
+            motion: None,
             span: Default::default(),
         };
         Boundary::new(&EllipseShape::new(&obstacle, 0.0, 1.0))

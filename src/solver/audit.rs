@@ -71,7 +71,9 @@ impl Auditor {
     /// two computed values means nothing.
     pub(crate) fn record(&mut self, t: f64, position: Vec2, distance: f64, value: f64) {
         let current = match self.audit.potential {
-            Potential::Lyapunov | Potential::LyapunovUnpromised => 0.5 * distance * distance,
+            Potential::Lyapunov
+            | Potential::LyapunovUnpromised
+            | Potential::LyapunovMovingObstacles => 0.5 * distance * distance,
             Potential::ApfPotential | Potential::NavigationFunction => value,
         };
         let rise = current - self.previous;
@@ -81,7 +83,9 @@ impl Auditor {
         }
         // The floor only matters for a rise, rare enough to pay for it then.
         let floor = match self.audit.potential {
-            Potential::Lyapunov | Potential::LyapunovUnpromised => {
+            Potential::Lyapunov
+            | Potential::LyapunovUnpromised
+            | Potential::LyapunovMovingObstacles => {
                 4.0 * f64::EPSILON * distance * (position.lp_norm(1) + self.target_norm)
             }
             Potential::ApfPotential | Potential::NavigationFunction => {

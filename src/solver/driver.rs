@@ -124,7 +124,9 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         let start = sys.position(&sys.initial_state());
         let initial_distance = (start - sys.target()).norm();
         let initial_potential = match sys.potential() {
-            Potential::Lyapunov | Potential::LyapunovUnpromised => {
+            Potential::Lyapunov
+            | Potential::LyapunovUnpromised
+            | Potential::LyapunovMovingObstacles => {
                 law::lyapunov(start, sys.target())
             }
             Potential::ApfPotential | Potential::NavigationFunction => {

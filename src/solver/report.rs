@@ -18,6 +18,7 @@ impl Summary {
         let note = match &self.outcome {
             Outcome::Converged { .. } => return None,
             Outcome::Collision { .. } => match self.law {
+                Law::Paper { .. } if self.audit.potential == Potential::LyapunovMovingObstacles => "obstacles move here, which the paper's promise of collision-free convergence does not cover: the law reacts to the geometry of each instant only".to_owned(),
                 Law::Paper { .. } => "the paper's promise of collision-free convergence fails here".to_owned(),
                 Law::Cbf { .. } => "the CBF filter is safe in continuous time: a collision means the step is too coarse for it, or a bug".to_owned(),
                 Law::Apf { .. } | Law::Navigation { .. } => format!("the {} law does not keep the robot clear here", self.law.name()),
@@ -163,7 +164,9 @@ impl Display for Summary {
         let audit = &self.audit;
         let audit_text = audit_text(audit);
         let audit_row = match self.audit.potential {
-            Potential::Lyapunov | Potential::LyapunovUnpromised => "lyapunov",
+            Potential::Lyapunov
+            | Potential::LyapunovUnpromised
+            | Potential::LyapunovMovingObstacles => "lyapunov",
             Potential::ApfPotential | Potential::NavigationFunction => "potential",
         };
         row(f, audit_row, &audit_text)?;
@@ -180,6 +183,9 @@ fn audit_text(audit: &Audit) -> String {
         Potential::ApfPotential => " (the APF law is its gradient flow)",
         Potential::NavigationFunction => " (the law descends it)",
         Potential::LyapunovUnpromised => "",
+        Potential::LyapunovMovingObstacles => {
+            " (obstacles move here: Theorem 2 covers fixed obstacles only)"
+        }
     };
     match &audit.largest_rise {
         None => format!(
@@ -192,10 +198,12 @@ fn audit_text(audit: &Audit) -> String {
             Sig(rise.amount),
             Sig(rise.t),
             SigPoint(rise.position),
-            if audit.potential.promised() {
-                "not monotone"
-            } else {
-                "allowed, the law does not promise it falls"
+            match audit.potential {
+                Potential::LyapunovMovingObstacles => {
+                    "allowed, obstacles move and Theorem 2 covers fixed obstacles only"
+                }
+                potential if potential.promised() => "not monotone",
+                _ => "allowed, the law does not promise it falls",
             }
         ),
     }

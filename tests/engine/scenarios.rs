@@ -34,6 +34,7 @@ pub(crate) fn ellipse(center: Vec2, a: f64, b: f64) -> Obstacle {
         semi_axes: v(a, b),
         angle: 0.0,
         d_max: None,
+        motion: None,
         span: Span::default(),
     }
 }

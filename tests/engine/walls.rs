@@ -14,6 +14,7 @@ fn wall(curve: Curve, width: f64) -> Wall {
         curve,
         width,
         d_max: None,
+        motion: None,
         span: Span::default(),
     }
 }

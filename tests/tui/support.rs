@@ -18,6 +18,7 @@ pub(crate) fn circle(label: &str, center: (f64, f64), radius: f64) -> Obstacle {
         semi_axes: Vec2::repeat(radius),
         angle: 0.0,
         d_max: None,
+        motion: None,
         span: Span::default(),
     }
 }

@@ -31,6 +31,7 @@ pub(super) fn obstacle(
         semi_axes: vec2(semi_axes),
         angle,
         d_max: d_max.ok()?,
+        motion: props.motion(),
         span,
     })
 }

@@ -26,6 +26,7 @@ pub(super) fn wall(
         curve: curve?,
         width: width.ok()?,
         d_max: d_max.ok()?,
+        motion: props.motion(),
         span,
     })
 }

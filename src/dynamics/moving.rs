@@ -1,0 +1,445 @@
+//! Moving obstacles in the paper's law (issue 14, part 2): ellipses and
+//! walls whose position and orientation follow the simulation time `t`.
+//!
+//! At time `t` a moving obstacle is the fixed obstacle it is at that
+//! instant: the law (5) sums its term `α_l β_l / R_l` with the geometry of
+//! `t`, evaluated at each integrator stage's own time. This is the law
+//! applied to the instantaneous geometry; the paper's analysis (Theorem 2)
+//! covers fixed obstacles only, so `L` may rise (a moving obstacle can push
+//! the robot back) and the audit reports that as information.
+//!
+//! The terms go after the static ellipses' and walls', moving ellipses
+//! first, each list in increasing source index: [`TermSum`] does the
+//! arithmetic of the walls' own sum.
+//!
+//! **Spatial index.** With [`INDEX_MIN_MOVING`] or more moving obstacles,
+//! each gets, per time window `[kΔ, (k+1)Δ]`, a box holding its sensing zone
+//! at every time of the window: the interval bounds of its centre (or of
+//! its curve's points) over the window ([`TimeExpr::bounds`], rigorous),
+//! grown by its reach. A query at time `t` looks the point up in the grid of
+//! `t`'s window, rebuilt when a query's time leaves it; candidates come
+//! ascending, so the sum is the plain scan's to the last bit.
+
+use std::cell::RefCell;
+
+use super::field::Probe;
+use super::grid::{Aabb, ZoneGrid};
+use super::shape::{EllipseShape, QuadraticForm};
+use super::walls::{Sensed, TermSum, WallShape};
+use super::ObstacleId;
+use crate::model::{Curve, Obstacle, TimeExpr, Turn, Vec2, Wall};
+
+/// From this many moving obstacles on, queries go through the swept-box
+/// index; below, a plain scan is cheaper.
+pub const INDEX_MIN_MOVING: usize = 32;
+
+/// The length `Δ` of the index's time windows. An obstacle's box grows by
+/// the distance it travels in a window, so `Δ` is short against the time an
+/// obstacle takes to cross its own size at the speeds scenarios use (about
+/// the robot's), and long against a step, so a run rebuilds the grid once
+/// every `Δ / dt` steps.
+pub const WINDOW: f64 = 0.5;
+
+/// Zone fingerprints of moving obstacles start here, apart from the static
+/// ellipses' indices and the walls' keys.
+const MOVING_KEY_BASE: u64 = 1 << 61;
+
+/// Relative padding of a reach disk: the zone test evaluates `D < 1`, the
+/// disk test `‖d‖² < reach²`; the padding keeps the disk from cutting a
+/// zone point off by rounding.
+const REACH_PAD: f64 = 1e-6;
+
+/// A moving ellipse, inflated by the robot radius.
+#[derive(Debug, Clone)]
+struct MovingEllipse {
+    /// Its index among the scenario's ellipses.
+    id: usize,
+    center: [TimeExpr; 2],
+    /// `None` when only the centre moves: the forms are then fixed.
+    angle: Option<TimeExpr>,
+    /// The shape at `t = 0` (semi-axes inflated, `d_max`, body form).
+    shape: EllipseShape,
+    zone: QuadraticForm,
+    /// `max(a, b) + d_max`, padded: the zone lies in the disk of this
+    /// radius about the centre.
+    reach: f64,
+}
+
+/// A moving wall's curve: the moving parts as trees (constant trees for the
+/// parts that do not move).
+#[derive(Debug, Clone)]
+enum MovingCurve {
+    Segment {
+        from: [TimeExpr; 2],
+        to: [TimeExpr; 2],
+    },
+    Arc {
+        center: [TimeExpr; 2],
+        radius: f64,
+        from: TimeExpr,
+        to: TimeExpr,
+    },
+}
+
+#[derive(Debug, Clone)]
+struct MovingWall {
+    /// Its index among the scenario's walls.
+    id: usize,
+    curve: MovingCurve,
+    /// The wall at `t = 0`, inflated.
+    shape: WallShape,
+}
+
+/// The moving obstacles of a scenario as one robot sees them.
+#[derive(Debug, Clone)]
+pub struct MovingField {
+    ellipses: Vec<MovingEllipse>,
+    walls: Vec<MovingWall>,
+    turn: Option<Turn>,
+    /// The swept-box grid of one time window, for fields of at least
+    /// [`INDEX_MIN_MOVING`]; `None` scans them all. A run's system is its
+    /// own, so the cell is never shared between threads.
+    index: Option<RefCell<Option<Window>>>,
+}
+
+/// The index of one time window: `k` with the grid of `[kΔ, (k+1)Δ]`.
+#[derive(Debug, Clone)]
+struct Window {
+    k: i64,
+    grid: ZoneGrid,
+}
+
+/// The moving field's share of the law at one point.
+pub type MovingSum = TermSum<ObstacleId>;
+
+impl MovingField {
+    /// The moving ones of `obstacles` and `walls` (source order) for a robot
+    /// of radius `robot_radius` with scenario margin `d_max`.
+    pub fn new(obstacles: &[Obstacle], walls: &[Wall], robot_radius: f64, d_max: f64) -> Self {
+        let ellipses: Vec<MovingEllipse> = obstacles
+            .iter()
+            .enumerate()
+            .filter_map(|(id, obstacle)| {
+                let motion = obstacle.motion.as_ref()?;
+                let shape = EllipseShape::new(obstacle, robot_radius, d_max);
+                let (a, b) = (shape.semi_axes.x, shape.semi_axes.y);
+                Some(MovingEllipse {
+                    id,
+                    center: motion.pair_exprs("center", obstacle.center),
+                    angle: motion.get("angle").map(|_| motion.number_expr("angle", 0.0)),
+                    zone: QuadraticForm::ellipse(a + shape.d_max, b + shape.d_max, shape.angle),
+                    reach: (a.max(b) + shape.d_max) * (1.0 + REACH_PAD),
+                    shape,
+                })
+            })
+            .collect();
+        let walls: Vec<MovingWall> = walls
+            .iter()
+            .enumerate()
+            .filter_map(|(id, wall)| {
+                let motion = wall.motion.as_ref()?;
+                let curve = match wall.curve {
+                    Curve::Segment { from, to } => MovingCurve::Segment {
+                        from: motion.pair_exprs("from", from),
+                        to: motion.pair_exprs("to", to),
+                    },
+                    Curve::Arc {
+                        center,
+                        radius,
+                        from,
+                        to,
+                    } => MovingCurve::Arc {
+                        center: motion.pair_exprs("center", center),
+                        radius,
+                        from: motion.number_expr("from", from),
+                        to: motion.number_expr("to", to),
+                    },
+                    // A polyline's points are constant (`motion.rs`).
+                    Curve::Polyline { .. } => return None,
+                };
+                Some(MovingWall {
+                    id,
+                    curve,
+                    shape: WallShape::new(wall, robot_radius, d_max),
+                })
+            })
+            .collect();
+        let indexed = ellipses.len() + walls.len() >= INDEX_MIN_MOVING;
+        MovingField {
+            ellipses,
+            walls,
+            turn: Some(Turn::Centre),
+            index: indexed.then(|| RefCell::new(None)),
+        }
+    }
+
+    /// The same field choosing `β` by `turn` (`None`: no turning).
+    pub fn with_turn(mut self, turn: Option<Turn>) -> Self {
+        self.turn = turn;
+        self
+    }
+
+    /// The same field scanning every moving obstacle at every query: the
+    /// reference its index is tested against.
+    pub fn without_index(mut self) -> Self {
+        self.index = None;
+        self
+    }
+
+    pub fn len(&self) -> usize {
+        self.ellipses.len() + self.walls.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The moving obstacles, ellipses then walls, each in source order.
+    pub fn ids(&self) -> impl Iterator<Item = ObstacleId> + '_ {
+        let ellipses = self.ellipses.iter().map(|m| ObstacleId::Ellipse(m.id));
+        ellipses.chain(self.walls.iter().map(|m| ObstacleId::Wall(m.id)))
+    }
+
+    /// The sum `sum + Σ α β / R` over the moving obstacles whose sensing
+    /// zone holds `x` at time `t`, with target `e`.
+    pub fn accumulate(&self, t: f64, sum: f64, x: Vec2, e: Vec2) -> MovingSum {
+        let mut acc = MovingSum::starting_at(sum);
+        let mut add = |k: usize| {
+            if let Some(sensed) = self.sense(k, t, x, e) {
+                acc.add(self.id(k), MOVING_KEY_BASE + k as u64, sensed);
+            }
+        };
+        self.for_each_near(t, t, x, x, &mut add);
+        acc
+    }
+
+    /// Visits, ascending, the moving obstacles (by position in [`ids`](Self::ids))
+    /// whose sensing zone may hold `p` or `q` at some time of `[t0, t1]`.
+    pub fn for_each_near(&self, t0: f64, t1: f64, p: Vec2, q: Vec2, visit: &mut dyn FnMut(usize)) {
+        let Some(cell) = &self.index else {
+            (0..self.len()).for_each(visit);
+            return;
+        };
+        let k = (t0 / WINDOW).floor();
+        // A span across windows, or a time no window holds (NaN, huge):
+        // every obstacle.
+        let fits = k.abs() < 1e15 && t1 <= (k + 1.0) * WINDOW;
+        if !fits {
+            (0..self.len()).for_each(visit);
+            return;
+        }
+        let k = k as i64;
+        if cell.borrow().as_ref().is_none_or(|window| window.k != k) {
+            *cell.borrow_mut() = Some(self.window(k));
+        }
+        let window = cell.borrow();
+        let grid = &window.as_ref().expect("the window was just built").grid;
+        let (mut a, mut b) = (grid.candidates(p).peekable(), grid.candidates(q).peekable());
+        // The union of two ascending lists, without repeats.
+        loop {
+            let next = match (a.peek(), b.peek()) {
+                (Some(&x), Some(&y)) if x == y => {
+                    b.next();
+                    a.next()
+                }
+                (Some(&x), Some(&y)) if y < x => b.next(),
+                (Some(_), _) => a.next(),
+                (None, _) => b.next(),
+            };
+            match next {
+                Some(k) => visit(k),
+                None => return,
+            }
+        }
+    }
+
+    /// The grid of window `k`: each obstacle's box over `[kΔ, (k+1)Δ]`.
+    fn window(&self, k: i64) -> Window {
+        let (t0, t1) = (k as f64 * WINDOW, (k + 1) as f64 * WINDOW);
+        let ellipses = self.ellipses.iter().map(|m| {
+            let (lo, hi) = pair_bounds(&m.center, t0, t1);
+            grown(lo, hi, m.reach)
+        });
+        let walls = self.walls.iter().map(|m| {
+            let reach = (m.shape.width + m.shape.d_max) * (1.0 + REACH_PAD);
+            match &m.curve {
+                MovingCurve::Segment { from, to } => {
+                    let (a, b) = (pair_bounds(from, t0, t1), pair_bounds(to, t0, t1));
+                    grown(a.0.inf(&b.0), a.1.sup(&b.1), reach)
+                }
+                MovingCurve::Arc { center, radius, .. } => {
+                    let (lo, hi) = pair_bounds(center, t0, t1);
+                    grown(lo, hi, reach + radius * (1.0 + REACH_PAD))
+                }
+            }
+        });
+        let boxes: Vec<Option<Aabb>> = ellipses.chain(walls).collect();
+        Window {
+            k,
+            grid: ZoneGrid::of_boxes(&boxes),
+        }
+    }
+
+    /// The id of the `k`-th moving obstacle (in [`ids`](Self::ids)).
+    pub fn id(&self, k: usize) -> ObstacleId {
+        match self.ellipses.get(k) {
+            Some(m) => ObstacleId::Ellipse(m.id),
+            None => ObstacleId::Wall(self.walls[k - self.ellipses.len()].id),
+        }
+    }
+
+    /// The position in [`ids`](Self::ids) of `id`, when it moves.
+    fn position(&self, id: ObstacleId) -> Option<usize> {
+        match id {
+            ObstacleId::Ellipse(l) => self.ellipses.iter().position(|m| m.id == l),
+            ObstacleId::Wall(w) => self
+                .walls
+                .iter()
+                .position(|m| m.id == w)
+                .map(|k| k + self.ellipses.len()),
+            _ => None,
+        }
+    }
+
+    /// Obstacle `k` at time `t`, sensed at `x`.
+    #[inline]
+    fn sense(&self, k: usize, t: f64, x: Vec2, e: Vec2) -> Option<Sensed> {
+        match self.ellipses.get(k) {
+            Some(m) => {
+                let center = at(&m.center, t);
+                let d = x - center;
+                // Outside the reach disk the zone test fails anyway; it
+                // saves a rotating ellipse its sine and cosine.
+                if !(d.norm_squared() < m.reach * m.reach) {
+                    return None;
+                }
+                let (body, zone) = m.forms(t);
+                let zone_value = zone.value(d);
+                if zone_value >= 1.0 {
+                    return None;
+                }
+                Some(Sensed {
+                    zone: zone_value,
+                    side: self.ellipse_side(body, d, e - x),
+                    body: body.value(d) - 1.0,
+                })
+            }
+            None => self.wall_at(k, t).sense(x, e, self.turn),
+        }
+    }
+
+    /// The quantity whose sign gives `β` for an ellipse with body `body` at
+    /// offset `d` (as the static field's `side`).
+    fn ellipse_side(&self, body: QuadraticForm, d: Vec2, goal: Vec2) -> f64 {
+        use super::laws::paper as law;
+        match self.turn {
+            Some(Turn::Centre) => law::side(d, goal),
+            Some(Turn::Gradient) => law::side(body.gradient(d), goal),
+            None => 0.0,
+        }
+    }
+
+    /// Moving wall `k` (a position in [`ids`](Self::ids)) at time `t`.
+    fn wall_at(&self, k: usize, t: f64) -> WallShape {
+        let m = &self.walls[k - self.ellipses.len()];
+        let curve = match &m.curve {
+            MovingCurve::Segment { from, to } => Curve::Segment {
+                from: at(from, t),
+                to: at(to, t),
+            },
+            MovingCurve::Arc {
+                center,
+                radius,
+                from,
+                to,
+            } => Curve::Arc {
+                center: at(center, t),
+                radius: *radius,
+                from: from.at(t),
+                to: to.at(t),
+            },
+        };
+        m.shape.moved_to(curve)
+    }
+
+    /// Moving ellipse `k` at time `t`, as the other code sees an ellipse.
+    fn ellipse_at(&self, k: usize, t: f64) -> EllipseShape {
+        let m = &self.ellipses[k];
+        let (body, _) = m.forms(t);
+        EllipseShape {
+            center: at(&m.center, t),
+            angle: m.angle.as_ref().map_or(m.shape.angle, |angle| angle.at(t)),
+            body,
+            ..m.shape
+        }
+    }
+
+    /// `D − 1`, `f` and `R` of moving obstacle `id` at `x` and time `t`;
+    /// `None` when `id` does not move.
+    pub fn probe(&self, t: f64, id: ObstacleId, x: Vec2, e: Vec2) -> Option<Probe> {
+        let k = self.position(id)?;
+        if k >= self.ellipses.len() {
+            return Some(self.wall_at(k, t).probe(x, e, self.turn));
+        }
+        let m = &self.ellipses[k];
+        let d = x - at(&m.center, t);
+        let (body, zone) = m.forms(t);
+        Some(Probe {
+            zone: zone.value(d) - 1.0,
+            side: self.ellipse_side(body, d, e - x),
+            body: body.value(d) - 1.0,
+        })
+    }
+
+    /// The Euclidean distance from `x` to moving obstacle `id` (inflated)
+    /// at time `t`; `None` when `id` does not move.
+    pub fn gap(&self, t: f64, id: ObstacleId, x: Vec2) -> Option<f64> {
+        let k = self.position(id)?;
+        Some(match k < self.ellipses.len() {
+            true => self.ellipse_at(k, t).nearest(x).distance,
+            false => self.wall_at(k, t).gap(x),
+        })
+    }
+}
+
+impl MovingEllipse {
+    /// The body's and the zone's forms at time `t`.
+    #[inline]
+    fn forms(&self, t: f64) -> (QuadraticForm, QuadraticForm) {
+        let Some(angle) = &self.angle else {
+            return (self.shape.body, self.zone);
+        };
+        let (angle, (a, b), d_max) = (
+            angle.at(t),
+            (self.shape.semi_axes.x, self.shape.semi_axes.y),
+            self.shape.d_max,
+        );
+        (
+            QuadraticForm::ellipse(a, b, angle),
+            QuadraticForm::ellipse(a + d_max, b + d_max, angle),
+        )
+    }
+}
+
+/// The point of a pair of trees at `t`.
+#[inline]
+fn at(pair: &[TimeExpr; 2], t: f64) -> Vec2 {
+    Vec2::new(pair[0].at(t), pair[1].at(t))
+}
+
+/// The box of a pair of trees over `[t0, t1]`, `(lo, hi)`.
+fn pair_bounds(pair: &[TimeExpr; 2], t0: f64, t1: f64) -> (Vec2, Vec2) {
+    let (x, y) = (pair[0].bounds(t0, t1), pair[1].bounds(t0, t1));
+    (Vec2::new(x.0, y.0), Vec2::new(x.1, y.1))
+}
+
+/// `[lo, hi]` grown by `reach` on every side, and by a little more than
+/// the rounding of the zone tests, or `None` (everywhere) when it is not
+/// finite.
+fn grown(lo: Vec2, hi: Vec2, reach: f64) -> Option<Aabb> {
+    let magnitude = lo.abs().sup(&hi.abs()).max();
+    let pad = Vec2::repeat(reach * (1.0 + REACH_PAD) + magnitude * 8.0 * f64::EPSILON);
+    let (min, max) = (lo - pad, hi + pad);
+    let finite = min.iter().chain(max.iter()).all(|c| c.is_finite());
+    finite.then_some(Aabb { min, max })
+}

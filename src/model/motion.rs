@@ -1,0 +1,738 @@
+//! Moving obstacles (issue 14, part 2): the positions and angles that
+//! depend on the simulation time `t`, compiled once into small expression
+//! trees over `t`.
+//!
+//! `center = (10 + 3*sin(0.2*t), 12)` compiles to a pair of trees in which
+//! every part that does not mention `t` is already a constant (`let`s, loop
+//! variables and swept names folded): the run evaluates the trees, it never
+//! reads the text again. Each tree has [`TimeExpr::at`], which gives to the
+//! last bit what the constant evaluator gives with `t` bound to that number
+//! (the same operations in the same order), and [`TimeExpr::bounds`], a
+//! rigorous interval evaluation over a time window for the spatial index.
+//!
+//! Only the properties of [`MOVING_PROPERTIES`] may mention `t`; a `t`
+//! anywhere else is the located error `navsim::only_positions_move`
+//! (`eval.rs`). The model keeps every obstacle's value at `t = 0` in its
+//! usual fields, so that validation and every static consumer read the
+//! obstacle as it starts, and the compiled trees beside it in a [`Motion`].
+//! A motion serialises as the text of its trees, which the language reads
+//! back (`gen`, `explore` and the summary write it so).
+
+use std::collections::BTreeMap;
+use std::fmt;
+
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+use super::diagnostics::{self as diag, Diagnostic};
+use super::eval::{self, Function, Scope, Value, TIME};
+use super::{Curve, Obstacle, Vec2, Wall};
+use crate::syntax::ast::{BinaryOp, Expr, ExprKind};
+
+/// The properties that may depend on `t`, by block kind.
+const MOVING_PROPERTIES: &[(&str, &[&str])] = &[
+    ("ellipse", &["center", "angle"]),
+    ("circle", &["center"]),
+    ("segment", &["from", "to"]),
+    ("arc", &["center", "from", "to"]),
+];
+
+/// [`MOVING_PROPERTIES`] in words, for the diagnostic's help.
+pub(crate) const MOVING_PROPERTIES_TEXT: &str = "an ellipse's `center` and `angle`, a circle's `center`, a segment's `from` and `to`, and an arc's `center`, `from` and `to`";
+
+/// Whether property `name` of a `kind` block may depend on `t`.
+pub(super) fn may_move(kind: &str, name: &str) -> bool {
+    MOVING_PROPERTIES
+        .iter()
+        .any(|(k, names)| *k == kind && names.contains(&name))
+}
+
+/// A number that depends on the time: a compiled expression over `t`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimeExpr(Node);
+
+#[derive(Debug, Clone, PartialEq)]
+enum Node {
+    Constant(f64),
+    Time,
+    Negate(Box<Node>),
+    Binary(BinaryOp, Box<Node>, Box<Node>),
+    /// `base ^ exponent`.
+    Power(Box<Node>, Box<Node>),
+    /// A function of one argument, or of two (`min` and `max` of more are
+    /// nested pairwise).
+    Call(Function, Box<Node>, Option<Box<Node>>),
+}
+
+/// A moving property's value: a number (an angle) or a pair (a position).
+#[derive(Debug, Clone, PartialEq)]
+pub enum TimeValue {
+    Number(TimeExpr),
+    Pair(TimeExpr, TimeExpr),
+}
+
+impl TimeExpr {
+    /// The expression that is `value` at every time.
+    pub fn constant(value: f64) -> Self {
+        TimeExpr(Node::Constant(value))
+    }
+
+    /// The value at time `t`.
+    #[inline]
+    pub fn at(&self, t: f64) -> f64 {
+        self.0.at(t)
+    }
+
+    /// An interval `[lo, hi]` holding the value at every time of
+    /// `[t0, t1]`, rounding included; `(−∞, +∞)` where no finite bound is
+    /// known (a pole of `tan`, a division by an interval holding 0, NaN).
+    pub fn bounds(&self, t0: f64, t1: f64) -> (f64, f64) {
+        let Interval { lo, hi } = self.0.bounds(Interval::new(t0.min(t1), t0.max(t1)));
+        (lo, hi)
+    }
+
+    /// Whether the expression mentions `t` at all.
+    pub fn is_constant(&self) -> bool {
+        matches!(self.0, Node::Constant(_))
+    }
+}
+
+impl TimeValue {
+    /// The number at `t` (NaN for a pair, which a number property never is).
+    pub fn number_at(&self, t: f64) -> f64 {
+        match self {
+            TimeValue::Number(x) => x.at(t),
+            TimeValue::Pair(..) => f64::NAN,
+        }
+    }
+
+    /// The point at `t` (NaN for a number, which a pair property never is).
+    pub fn pair_at(&self, t: f64) -> Vec2 {
+        match self {
+            TimeValue::Pair(x, y) => Vec2::new(x.at(t), y.at(t)),
+            TimeValue::Number(_) => Vec2::repeat(f64::NAN),
+        }
+    }
+
+    /// The value at `t` as the constant evaluator gives it.
+    pub(super) fn value_at(&self, t: f64) -> Value {
+        match self {
+            TimeValue::Number(x) => Value::Number(x.at(t)),
+            TimeValue::Pair(x, y) => Value::Pair(x.at(t), y.at(t)),
+        }
+    }
+}
+
+impl Node {
+    fn at(&self, t: f64) -> f64 {
+        match self {
+            Node::Constant(c) => *c,
+            Node::Time => t,
+            Node::Negate(x) => -x.at(t),
+            Node::Binary(op, a, b) => {
+                let (a, b) = (a.at(t), b.at(t));
+                match op {
+                    BinaryOp::Add => a + b,
+                    BinaryOp::Subtract => a - b,
+                    BinaryOp::Multiply => a * b,
+                    BinaryOp::Divide => a / b,
+                }
+            }
+            Node::Power(base, exponent) => base.at(t).powf(exponent.at(t)),
+            Node::Call(function, x, y) => {
+                function.apply(x.at(t), y.as_ref().map_or(f64::NAN, |y| y.at(t)))
+            }
+        }
+    }
+
+    fn bounds(&self, time: Interval) -> Interval {
+        match self {
+            Node::Constant(c) => Interval::new(*c, *c),
+            Node::Time => time,
+            Node::Negate(x) => {
+                let x = x.bounds(time);
+                Interval::new(-x.hi, -x.lo)
+            }
+            Node::Binary(op, a, b) => a.bounds(time).binary(*op, b.bounds(time)),
+            Node::Power(base, exponent) => base.bounds(time).power(exponent.bounds(time)),
+            Node::Call(function, x, y) => {
+                let y = y.as_ref().map_or(Interval::ENTIRE, |y| y.bounds(time));
+                x.bounds(time).call(*function, y)
+            }
+        }
+    }
+}
+
+/// A closed interval of reals, `lo ≤ hi`; [`Interval::ENTIRE`] when unknown.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Interval {
+    lo: f64,
+    hi: f64,
+}
+
+impl Interval {
+    const ENTIRE: Interval = Interval {
+        lo: f64::NEG_INFINITY,
+        hi: f64::INFINITY,
+    };
+
+    /// `[lo, hi]`, or the entire line when either end is NaN.
+    fn new(lo: f64, hi: f64) -> Interval {
+        if lo.is_nan() || hi.is_nan() {
+            return Interval::ENTIRE;
+        }
+        Interval { lo, hi }
+    }
+
+    /// `[lo, hi]` computed in rounded arithmetic, widened outward by
+    /// `ulps` units in the last place: one covers a correctly rounded
+    /// operation, two the library's transcendental functions.
+    fn rounded(lo: f64, hi: f64, ulps: u32) -> Interval {
+        let (mut lo, mut hi) = (lo, hi);
+        for _ in 0..ulps {
+            (lo, hi) = (lo.next_down(), hi.next_up());
+        }
+        Interval::new(lo, hi)
+    }
+
+    /// The interval of the values of a function increasing on `self`.
+    fn increasing(self, f: impl Fn(f64) -> f64, ulps: u32) -> Interval {
+        Interval::rounded(f(self.lo), f(self.hi), ulps)
+    }
+
+    fn contains(self, x: f64) -> bool {
+        self.lo <= x && x <= self.hi
+    }
+
+    /// The smallest and largest of `values`, widened by one ulp; NaN (an
+    /// `∞ · 0`) makes it the entire line.
+    fn hull(values: [f64; 4]) -> Interval {
+        if values.iter().any(|v| v.is_nan()) {
+            return Interval::ENTIRE;
+        }
+        let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        Interval::rounded(lo, hi, 1)
+    }
+
+    fn binary(self, op: BinaryOp, other: Interval) -> Interval {
+        let (a, b) = (self, other);
+        match op {
+            BinaryOp::Add => Interval::rounded(a.lo + b.lo, a.hi + b.hi, 1),
+            BinaryOp::Subtract => Interval::rounded(a.lo - b.hi, a.hi - b.lo, 1),
+            BinaryOp::Multiply => {
+                Interval::hull([a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi])
+            }
+            BinaryOp::Divide if b.contains(0.0) => Interval::ENTIRE,
+            BinaryOp::Divide => Interval::hull([a.lo / b.lo, a.lo / b.hi, a.hi / b.lo, a.hi / b.hi]),
+        }
+    }
+
+    /// `self ^ exponent`: exact rules for a constant integer exponent and
+    /// for a positive base (`exp(y ln x)`, both monotone); the entire line
+    /// otherwise.
+    fn power(self, exponent: Interval) -> Interval {
+        let n = exponent.lo;
+        if exponent.lo == exponent.hi && n.fract() == 0.0 && n.abs() <= 64.0 {
+            let even = n % 2.0 == 0.0;
+            let magnitude = self.call(Function::Abs, Interval::ENTIRE);
+            return match (n >= 0.0, even) {
+                (true, true) => magnitude.increasing(|x| x.powf(n), 2),
+                (true, false) => self.increasing(|x| x.powf(n), 2),
+                // A negative power has a pole at 0.
+                _ if self.contains(0.0) => Interval::ENTIRE,
+                (false, true) => {
+                    Interval::rounded(magnitude.hi.powf(n), magnitude.lo.powf(n), 2)
+                }
+                (false, false) => Interval::rounded(self.hi.powf(n), self.lo.powf(n), 2),
+            };
+        }
+        if self.lo > 0.0 {
+            let logarithm = self.increasing(f64::ln, 2);
+            return logarithm
+                .binary(BinaryOp::Multiply, exponent)
+                .increasing(f64::exp, 2);
+        }
+        Interval::ENTIRE
+    }
+
+    fn call(self, function: Function, y: Interval) -> Interval {
+        let x = self;
+        match function {
+            Function::Sqrt if x.hi < 0.0 => Interval::ENTIRE,
+            Function::Sqrt => Interval::new(x.lo.max(0.0), x.hi).increasing(f64::sqrt, 1),
+            Function::Sin => x.sine(0.0),
+            Function::Cos => x.sine(std::f64::consts::FRAC_PI_2),
+            Function::Tan => x.tangent(),
+            Function::Asin | Function::Acos if x.hi < -1.0 || x.lo > 1.0 => Interval::ENTIRE,
+            Function::Asin => Interval::new(x.lo.max(-1.0), x.hi.min(1.0)).increasing(f64::asin, 2),
+            Function::Acos => {
+                let x = Interval::new(x.lo.max(-1.0), x.hi.min(1.0));
+                Interval::rounded(x.hi.acos(), x.lo.acos(), 2)
+            }
+            Function::Atan => x.increasing(f64::atan, 2),
+            Function::Atan2 => Interval::rounded(-std::f64::consts::PI, std::f64::consts::PI, 1),
+            Function::Abs if x.lo >= 0.0 => x,
+            Function::Abs if x.hi <= 0.0 => Interval::new(-x.hi, -x.lo),
+            Function::Abs => Interval::new(0.0, x.hi.max(-x.lo)),
+            Function::Exp => x.increasing(f64::exp, 2),
+            Function::Ln if x.hi <= 0.0 => Interval::ENTIRE,
+            Function::Ln => Interval::new(x.lo.max(0.0), x.hi).increasing(f64::ln, 2),
+            Function::Hypot => {
+                let (a, b) = (
+                    x.call(Function::Abs, Interval::ENTIRE),
+                    y.call(Function::Abs, Interval::ENTIRE),
+                );
+                Interval::rounded(a.lo.hypot(b.lo), a.hi.hypot(b.hi), 2)
+            }
+            Function::Floor => x.increasing(f64::floor, 0),
+            Function::Ceil => x.increasing(f64::ceil, 0),
+            Function::Round => x.increasing(f64::round, 0),
+            Function::Min => Interval::new(x.lo.min(y.lo), x.hi.min(y.hi)),
+            Function::Max => Interval::new(x.lo.max(y.lo), x.hi.max(y.hi)),
+        }
+    }
+
+    /// `sin(x + shift)` over `x ∈ self`: the ends, and ±1 wherever the
+    /// interval holds a crest or a trough.
+    fn sine(self, shift: f64) -> Interval {
+        use std::f64::consts::{FRAC_PI_2, TAU};
+        let (lo, hi) = (self.lo + shift, self.hi + shift);
+        if !(hi - lo < TAU) {
+            return Interval::new(-1.0, 1.0);
+        }
+        let (a, b) = match shift == 0.0 {
+            true => (self.lo.sin(), self.hi.sin()),
+            false => (self.lo.cos(), self.hi.cos()),
+        };
+        let mut out = Interval::rounded(a.min(b), a.max(b), 2);
+        // Crests at π/2 + 2kπ, troughs at −π/2 + 2kπ; the shifted ends are
+        // widened so that rounding can only add an extremum, never miss one.
+        let (lo, hi) = (lo - 1e-9 * (1.0 + lo.abs()), hi + 1e-9 * (1.0 + hi.abs()));
+        let holds = |at: f64| ((lo - at) / TAU).ceil() <= ((hi - at) / TAU).floor();
+        if holds(FRAC_PI_2) {
+            out.hi = 1.0;
+        }
+        if holds(-FRAC_PI_2) {
+            out.lo = -1.0;
+        }
+        Interval::new(out.lo.max(-1.0), out.hi.min(1.0))
+    }
+
+    /// `tan` over `self`: increasing between poles; the entire line when a
+    /// pole (π/2 + kπ) may lie inside.
+    fn tangent(self) -> Interval {
+        use std::f64::consts::{FRAC_PI_2, PI};
+        let (lo, hi) = (self.lo - 1e-9 * (1.0 + self.lo.abs()), self.hi + 1e-9 * (1.0 + self.hi.abs()));
+        let pole = ((lo - FRAC_PI_2) / PI).ceil() <= ((hi - FRAC_PI_2) / PI).floor();
+        if pole || !(self.hi - self.lo < PI) {
+            return Interval::ENTIRE;
+        }
+        self.increasing(f64::tan, 2)
+    }
+}
+
+// ------------------------------------------------------------ compiling --
+
+/// Whether `expr` mentions the time `t` (unshadowed in `scope`).
+pub(super) fn mentions_time(expr: &Expr, scope: &Scope) -> bool {
+    !scope.binds(TIME) && names_time(expr)
+}
+
+fn names_time(expr: &Expr) -> bool {
+    match &expr.kind {
+        ExprKind::Variable(name) => name == TIME,
+        ExprKind::Number { .. } | ExprKind::Text(_) => false,
+        ExprKind::Pair(x, y) => names_time(x) || names_time(y),
+        ExprKind::List(items) => items.iter().any(names_time),
+        ExprKind::Negate(inner) => names_time(inner),
+        ExprKind::Chain { first, rest } => {
+            names_time(first) || rest.iter().any(|link| names_time(&link.operand))
+        }
+        ExprKind::Power { base, exponents } => {
+            names_time(base) || exponents.iter().any(|e| names_time(&e.operand))
+        }
+        ExprKind::Call(call) => call.arguments.iter().any(names_time),
+    }
+}
+
+/// Compiles `expr`, which mentions `t`, in `scope`: the type errors are the
+/// constant evaluator's, at the same spans.
+pub(super) fn compile(expr: &Expr, scope: &Scope) -> Result<TimeValue, Diagnostic> {
+    Ok(match part(expr, scope)? {
+        Part::Number(x) => TimeValue::Number(TimeExpr(x)),
+        Part::Pair(x, y) => TimeValue::Pair(TimeExpr(x), TimeExpr(y)),
+    })
+}
+
+/// A compiled part of an expression.
+enum Part {
+    Number(Node),
+    Pair(Node, Node),
+}
+
+impl Part {
+    fn type_name(&self) -> &'static str {
+        match self {
+            Part::Number(_) => "a number",
+            Part::Pair(..) => "a pair",
+        }
+    }
+}
+
+fn part(expr: &Expr, scope: &Scope) -> Result<Part, Diagnostic> {
+    if !mentions_time(expr, scope) {
+        return constant(expr, scope);
+    }
+    match &expr.kind {
+        ExprKind::Pair(x, y) => Ok(Part::Pair(number(x, scope)?, number(y, scope)?)),
+        ExprKind::List(_) => Err(diag::wrong_type(
+            expr.span,
+            "a number or a pair",
+            "a list",
+            "a moving value",
+        )),
+        ExprKind::Negate(inner) => Ok(match part(inner, scope)? {
+            Part::Number(x) => Part::Number(negate(x)),
+            Part::Pair(x, y) => Part::Pair(negate(x), negate(y)),
+        }),
+        ExprKind::Chain { first, rest } => {
+            let mut acc = part(first, scope)?;
+            for link in rest {
+                let right = part(&link.operand, scope)?;
+                acc = binary(link.op, link.op_span, acc, right)?;
+            }
+            Ok(acc)
+        }
+        ExprKind::Power { base, exponents } => {
+            // Right to left, a sign applying after the rest is raised, as
+            // the constant evaluator does.
+            let mut acc: Option<Node> = None;
+            for exponent in exponents.iter().rev() {
+                let value = number(&exponent.operand, scope)?;
+                let raised = match acc {
+                    Some(rest) => power(value, rest),
+                    None => value,
+                };
+                acc = Some(if exponent.negated {
+                    negate(raised)
+                } else {
+                    raised
+                });
+            }
+            let base = number(base, scope)?;
+            Ok(Part::Number(power(
+                base,
+                acc.unwrap_or(Node::Constant(1.0)),
+            )))
+        }
+        ExprKind::Call(call) => {
+            let name = &call.function.text;
+            let function = eval::function(name, call.function.span, expr.span, call.arguments.len())?;
+            let mut args = call
+                .arguments
+                .iter()
+                .map(|a| number(a, scope))
+                .collect::<Result<Vec<Node>, _>>()?
+                .into_iter();
+            let first = args.next().unwrap_or(Node::Constant(f64::NAN));
+            let second = args.next();
+            let call = Node::Call(function, Box::new(first), second.map(Box::new));
+            // `min(a, b, c)` is `min(min(a, b), c)`.
+            Ok(Part::Number(args.fold(call, |acc, next| {
+                Node::Call(function, Box::new(acc), Some(Box::new(next)))
+            })))
+        }
+        ExprKind::Variable(_) => Ok(Part::Number(Node::Time)),
+        ExprKind::Number { .. } | ExprKind::Text(_) => constant(expr, scope),
+    }
+}
+
+/// A part that does not mention `t`, evaluated now.
+fn constant(expr: &Expr, scope: &Scope) -> Result<Part, Diagnostic> {
+    let value = eval::evaluate(expr, scope)?;
+    if !value.is_finite() {
+        return Err(diag::non_finite_in_motion(
+            expr.span,
+            value.non_finite_component(),
+        ));
+    }
+    match value {
+        Value::Number(x) => Ok(Part::Number(Node::Constant(x))),
+        Value::Pair(x, y) => Ok(Part::Pair(Node::Constant(x), Node::Constant(y))),
+        Value::Choice(_) => Err(diag::misplaced_string(expr.span)),
+        other => Err(diag::wrong_type(
+            expr.span,
+            "a number or a pair",
+            other.type_name(),
+            "a moving value",
+        )),
+    }
+}
+
+/// A part that must be a number.
+fn number(expr: &Expr, scope: &Scope) -> Result<Node, Diagnostic> {
+    match part(expr, scope)? {
+        Part::Number(x) => Ok(x),
+        other => Err(diag::wrong_type(
+            expr.span,
+            "a number",
+            other.type_name(),
+            "this operand",
+        )),
+    }
+}
+
+fn negate(x: Node) -> Node {
+    Node::Negate(Box::new(x))
+}
+
+fn power(base: Node, exponent: Node) -> Node {
+    Node::Power(Box::new(base), Box::new(exponent))
+}
+
+fn operation(op: BinaryOp, a: Node, b: Node) -> Node {
+    Node::Binary(op, Box::new(a), Box::new(b))
+}
+
+/// The arithmetic of the constant evaluator (`eval::binary`) on parts.
+fn binary(op: BinaryOp, span: crate::syntax::Span, left: Part, right: Part) -> Result<Part, Diagnostic> {
+    use BinaryOp::{Add, Divide, Multiply, Subtract};
+    Ok(match (op, left, right) {
+        (_, Part::Number(a), Part::Number(b)) => Part::Number(operation(op, a, b)),
+        (Add | Subtract, Part::Pair(a, b), Part::Pair(c, d)) => {
+            Part::Pair(operation(op, a, c), operation(op, b, d))
+        }
+        (Multiply, Part::Pair(a, b), Part::Number(k))
+        | (Multiply, Part::Number(k), Part::Pair(a, b)) => {
+            Part::Pair(operation(op, a, k.clone()), operation(op, b, k))
+        }
+        (Divide, Part::Pair(a, b), Part::Number(k)) => {
+            Part::Pair(operation(op, a, k.clone()), operation(op, b, k))
+        }
+        (_, left, right) => {
+            return Err(diag::invalid_operands(
+                span,
+                op.symbol(),
+                left.type_name(),
+                right.type_name(),
+            ))
+        }
+    })
+}
+
+// ------------------------------------------------------------- the text --
+
+impl fmt::Display for TimeExpr {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.0.write(f, false)
+    }
+}
+
+impl Node {
+    /// Writes the node in the language's syntax; `nested` parts that are
+    /// not atoms are parenthesised, so the text reads back to the same tree.
+    fn write(&self, f: &mut fmt::Formatter<'_>, nested: bool) -> fmt::Result {
+        let atom = match self {
+            Node::Constant(c) => *c >= 0.0,
+            Node::Time | Node::Call(..) => true,
+            _ => false,
+        };
+        let open = nested && !atom;
+        if open {
+            f.write_str("(")?;
+        }
+        match self {
+            // `{:?}` writes the shortest text that reads back to the same
+            // double (`0.1`, `1e-7`, `3.0`).
+            Node::Constant(c) => write!(f, "{c:?}")?,
+            Node::Time => f.write_str(TIME)?,
+            Node::Negate(x) => {
+                f.write_str("-")?;
+                x.write(f, true)?;
+            }
+            Node::Binary(op, a, b) => {
+                a.write(f, true)?;
+                write!(f, " {} ", op.symbol())?;
+                b.write(f, true)?;
+            }
+            Node::Power(base, exponent) => {
+                base.write(f, true)?;
+                f.write_str(" ^ ")?;
+                exponent.write(f, true)?;
+            }
+            Node::Call(function, x, y) => {
+                write!(f, "{}(", function.name())?;
+                x.write(f, false)?;
+                if let Some(y) = y {
+                    f.write_str(", ")?;
+                    y.write(f, false)?;
+                }
+                f.write_str(")")?;
+            }
+        }
+        if open {
+            f.write_str(")")?;
+        }
+        Ok(())
+    }
+}
+
+impl fmt::Display for TimeValue {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            TimeValue::Number(x) => write!(f, "{x}"),
+            TimeValue::Pair(x, y) => write!(f, "({x}, {y})"),
+        }
+    }
+}
+
+impl TimeValue {
+    /// Reads `text`, a value written with `t` and constants only, as
+    /// [`fmt::Display`] writes it.
+    pub fn parse(text: &str) -> Result<TimeValue, String> {
+        let source = format!("let value = {text}");
+        let file = crate::syntax::parse(&source).map_err(|e| format!("{e:?}"))?;
+        let Some(crate::syntax::ast::TopItem::Let(binding)) = file.items.first() else {
+            return Err(format!("not a value: {text}"));
+        };
+        compile(&binding.value, &Scope::default()).map_err(|d| d.to_string())
+    }
+}
+
+impl Serialize for TimeValue {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_str(self)
+    }
+}
+
+impl<'de> Deserialize<'de> for TimeValue {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let text = String::deserialize(deserializer)?;
+        TimeValue::parse(&text).map_err(serde::de::Error::custom)
+    }
+}
+
+// ------------------------------------------------------------ the model --
+
+/// The moving properties of one obstacle or wall, by name (`center`,
+/// `angle`, `from`, `to`); the others keep their value at every time.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct Motion {
+    properties: BTreeMap<String, TimeValue>,
+}
+
+impl Motion {
+    pub(super) fn insert(&mut self, name: &str, value: TimeValue) {
+        self.properties.insert(name.to_owned(), value);
+    }
+
+    /// The motion of property `name`, when it moves.
+    pub fn get(&self, name: &str) -> Option<&TimeValue> {
+        self.properties.get(name)
+    }
+
+    /// The moving properties and their values as text, in name order.
+    pub fn iter(&self) -> impl Iterator<Item = (&str, &TimeValue)> {
+        self.properties.iter().map(|(k, v)| (k.as_str(), v))
+    }
+
+    /// The point of property `name` at `t`, `fixed` when it does not move.
+    pub fn pair_at(&self, name: &str, t: f64, fixed: Vec2) -> Vec2 {
+        self.get(name).map_or(fixed, |value| value.pair_at(t))
+    }
+
+    /// The number of property `name` at `t`, `fixed` when it does not move.
+    pub fn number_at(&self, name: &str, t: f64, fixed: f64) -> f64 {
+        self.get(name).map_or(fixed, |value| value.number_at(t))
+    }
+
+    /// The trees of the point property `name`, constant ones standing for
+    /// `fixed` when it does not move.
+    pub fn pair_exprs(&self, name: &str, fixed: Vec2) -> [TimeExpr; 2] {
+        match self.get(name) {
+            Some(TimeValue::Pair(x, y)) => [x.clone(), y.clone()],
+            _ => [TimeExpr::constant(fixed.x), TimeExpr::constant(fixed.y)],
+        }
+    }
+
+    /// The tree of the number property `name`, a constant one standing for
+    /// `fixed` when it does not move.
+    pub fn number_expr(&self, name: &str, fixed: f64) -> TimeExpr {
+        match self.get(name) {
+            Some(TimeValue::Number(x)) => x.clone(),
+            _ => TimeExpr::constant(fixed),
+        }
+    }
+}
+
+impl Obstacle {
+    /// Whether the obstacle moves.
+    pub fn moves(&self) -> bool {
+        self.motion.is_some()
+    }
+
+    /// The centre and angle at time `t` (those of the model when it does
+    /// not move).
+    pub fn pose_at(&self, t: f64) -> (Vec2, f64) {
+        match &self.motion {
+            None => (self.center, self.angle),
+            Some(motion) => (
+                motion.pair_at("center", t, self.center),
+                motion.number_at("angle", t, self.angle),
+            ),
+        }
+    }
+
+    /// The obstacle as it is at time `t`, without its motion.
+    pub fn at(&self, t: f64) -> Obstacle {
+        let (center, angle) = self.pose_at(t);
+        Obstacle {
+            center,
+            angle,
+            motion: None,
+            ..self.clone()
+        }
+    }
+}
+
+impl Wall {
+    /// Whether the wall moves.
+    pub fn moves(&self) -> bool {
+        self.motion.is_some()
+    }
+
+    /// The curve at time `t` (the model's when the wall does not move).
+    pub fn curve_at(&self, t: f64) -> Curve {
+        let Some(motion) = &self.motion else {
+            return self.curve.clone();
+        };
+        match &self.curve {
+            &Curve::Segment { from, to } => Curve::Segment {
+                from: motion.pair_at("from", t, from),
+                to: motion.pair_at("to", t, to),
+            },
+            &Curve::Arc {
+                center,
+                radius,
+                from,
+                to,
+            } => Curve::Arc {
+                center: motion.pair_at("center", t, center),
+                radius,
+                from: motion.number_at("from", t, from),
+                to: motion.number_at("to", t, to),
+            },
+            polyline @ Curve::Polyline { .. } => polyline.clone(),
+        }
+    }
+
+    /// The wall as it is at time `t`, without its motion.
+    pub fn at(&self, t: f64) -> Wall {
+        Wall {
+            curve: self.curve_at(t),
+            motion: None,
+            ..self.clone()
+        }
+    }
+}
