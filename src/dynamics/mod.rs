@@ -73,8 +73,10 @@ pub enum Potential {
     /// filter may move away from the target to stay safe).
     LyapunovUnpromised,
     /// The same `L` under the paper's law among moving obstacles, which
-    /// Theorem 2 does not cover: a moving obstacle may push the robot away
-    /// from the target, so a rise is information, not a failure.
+    /// Theorem 2 does not cover. Its `dL/dt = −k‖x − e‖²/√(1 + S²) ≤ 0`
+    /// holds pointwise whatever the obstacles do, so `L` still falls in
+    /// continuous time; a rise the audit sees is the integrator's error on
+    /// a field that changes in time, reported as information.
     LyapunovMovingObstacles,
     /// Khatib's `U`: the APF law is its gradient flow.
     ApfPotential,
@@ -213,6 +215,14 @@ pub trait System {
     #[inline(always)]
     fn keeps_promise(&self, _t: f64, _from: &Self::State, _to: &Self::State, _h: f64) -> bool {
         true
+    }
+
+    /// The longest step an adaptive integrator may take. Its error control
+    /// sees the robot's motion only, so among moving obstacles a robot that
+    /// barely moves would let an obstacle pass through it within one step;
+    /// without them, unbounded.
+    fn max_step(&self) -> f64 {
+        f64::INFINITY
     }
 
     /// Every obstacle, artificial ones included, for event scans.

@@ -40,6 +40,12 @@ pub const INDEX_MIN_MOVING: usize = 32;
 /// every `Δ / dt` steps.
 pub const WINDOW: f64 = 0.5;
 
+/// The longest adaptive step among moving obstacles
+/// ([`super::System::max_step`]): an obstacle of reach 0.5 at speed 10
+/// still takes two such steps to cross a point, so a collision or a zone
+/// visit is seen at a stage or step end.
+pub const MAX_STEP: f64 = 0.05;
+
 /// Zone fingerprints of moving obstacles start here, apart from the static
 /// ellipses' indices and the walls' keys.
 const MOVING_KEY_BASE: u64 = 1 << 61;
@@ -126,7 +132,9 @@ impl MovingField {
                 Some(MovingEllipse {
                     id,
                     center: motion.pair_exprs("center", obstacle.center),
-                    angle: motion.get("angle").map(|_| motion.number_expr("angle", 0.0)),
+                    angle: motion
+                        .get("angle")
+                        .map(|_| motion.number_expr("angle", 0.0)),
                     zone: QuadraticForm::ellipse(a + shape.d_max, b + shape.d_max, shape.angle),
                     reach: (a.max(b) + shape.d_max) * (1.0 + REACH_PAD),
                     shape,

@@ -299,6 +299,13 @@ impl System for PointMassSystem {
         }
     }
 
+    fn max_step(&self) -> f64 {
+        match self.moving.is_empty() {
+            true => f64::INFINITY,
+            false => super::moving::MAX_STEP,
+        }
+    }
+
     fn obstacles(&self) -> Vec<ObstacleId> {
         let ids = &self.static_ids;
         let walls = (0..self.walls.len()).map(|w| ids.wall(w));
@@ -425,7 +432,8 @@ fn completed(
 /// obstacle moves; `None` when nothing does (the fields then take the
 /// scenario's lists as they are).
 fn static_part(scenario: &Scenario) -> (Option<(Vec<Obstacle>, Vec<Wall>)>, StaticIds) {
-    let moves = scenario.obstacles.iter().any(Obstacle::moves) || scenario.walls.iter().any(Wall::moves);
+    let moves =
+        scenario.obstacles.iter().any(Obstacle::moves) || scenario.walls.iter().any(Wall::moves);
     if !moves {
         return (None, StaticIds::default());
     }

@@ -223,7 +223,9 @@ impl Interval {
                 Interval::hull([a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi])
             }
             BinaryOp::Divide if b.contains(0.0) => Interval::ENTIRE,
-            BinaryOp::Divide => Interval::hull([a.lo / b.lo, a.lo / b.hi, a.hi / b.lo, a.hi / b.hi]),
+            BinaryOp::Divide => {
+                Interval::hull([a.lo / b.lo, a.lo / b.hi, a.hi / b.lo, a.hi / b.hi])
+            }
         }
     }
 
@@ -240,9 +242,7 @@ impl Interval {
                 (true, false) => self.increasing(|x| x.powf(n), 2),
                 // A negative power has a pole at 0.
                 _ if self.contains(0.0) => Interval::ENTIRE,
-                (false, true) => {
-                    Interval::rounded(magnitude.hi.powf(n), magnitude.lo.powf(n), 2)
-                }
+                (false, true) => Interval::rounded(magnitude.hi.powf(n), magnitude.lo.powf(n), 2),
                 (false, false) => Interval::rounded(self.hi.powf(n), self.lo.powf(n), 2),
             };
         }
@@ -322,7 +322,10 @@ impl Interval {
     /// pole (π/2 + kπ) may lie inside.
     fn tangent(self) -> Interval {
         use std::f64::consts::{FRAC_PI_2, PI};
-        let (lo, hi) = (self.lo - 1e-9 * (1.0 + self.lo.abs()), self.hi + 1e-9 * (1.0 + self.hi.abs()));
+        let (lo, hi) = (
+            self.lo - 1e-9 * (1.0 + self.lo.abs()),
+            self.hi + 1e-9 * (1.0 + self.hi.abs()),
+        );
         let pole = ((lo - FRAC_PI_2) / PI).ceil() <= ((hi - FRAC_PI_2) / PI).floor();
         if pole || !(self.hi - self.lo < PI) {
             return Interval::ENTIRE;
@@ -427,7 +430,8 @@ fn part(expr: &Expr, scope: &Scope) -> Result<Part, Diagnostic> {
         }
         ExprKind::Call(call) => {
             let name = &call.function.text;
-            let function = eval::function(name, call.function.span, expr.span, call.arguments.len())?;
+            let function =
+                eval::function(name, call.function.span, expr.span, call.arguments.len())?;
             let mut args = call
                 .arguments
                 .iter()
@@ -436,10 +440,10 @@ fn part(expr: &Expr, scope: &Scope) -> Result<Part, Diagnostic> {
                 .into_iter();
             let first = args.next().unwrap_or(Node::Constant(f64::NAN));
             let second = args.next();
-            let call = Node::Call(function, Box::new(first), second.map(Box::new));
             // `min(a, b, c)` is `min(min(a, b), c)`.
-            Ok(Part::Number(args.fold(call, |acc, next| {
-                Node::Call(function, Box::new(acc), Some(Box::new(next)))
+            let first_two = applied(function, first, second);
+            Ok(Part::Number(args.fold(first_two, |acc, next| {
+                applied(function, acc, Some(next))
             })))
         }
         ExprKind::Variable(_) => Ok(Part::Number(Node::Time)),
@@ -482,20 +486,49 @@ fn number(expr: &Expr, scope: &Scope) -> Result<Node, Diagnostic> {
     }
 }
 
+// The constructors fold parts whose operands are constants (a pair's
+// constant component inside a moving pair, `(t, 0) / 2`), so that a tree
+// holds `t` in every node but its leaves and its text reads back to it.
+
 fn negate(x: Node) -> Node {
-    Node::Negate(Box::new(x))
+    folded(Node::Negate(Box::new(x)))
 }
 
 fn power(base: Node, exponent: Node) -> Node {
-    Node::Power(Box::new(base), Box::new(exponent))
+    folded(Node::Power(Box::new(base), Box::new(exponent)))
 }
 
 fn operation(op: BinaryOp, a: Node, b: Node) -> Node {
-    Node::Binary(op, Box::new(a), Box::new(b))
+    folded(Node::Binary(op, Box::new(a), Box::new(b)))
+}
+
+fn applied(function: Function, x: Node, y: Option<Node>) -> Node {
+    folded(Node::Call(function, Box::new(x), y.map(Box::new)))
+}
+
+/// `node` as a constant when its operands are (the same operations, so the
+/// same bits).
+fn folded(node: Node) -> Node {
+    let constant = |n: &Node| matches!(n, Node::Constant(_));
+    let operands_constant = match &node {
+        Node::Negate(x) => constant(x),
+        Node::Binary(_, a, b) | Node::Power(a, b) => constant(a) && constant(b),
+        Node::Call(_, x, y) => constant(x) && y.as_deref().is_none_or(constant),
+        Node::Constant(_) | Node::Time => false,
+    };
+    match operands_constant {
+        true => Node::Constant(node.at(f64::NAN)),
+        false => node,
+    }
 }
 
 /// The arithmetic of the constant evaluator (`eval::binary`) on parts.
-fn binary(op: BinaryOp, span: crate::syntax::Span, left: Part, right: Part) -> Result<Part, Diagnostic> {
+fn binary(
+    op: BinaryOp,
+    span: crate::syntax::Span,
+    left: Part,
+    right: Part,
+) -> Result<Part, Diagnostic> {
     use BinaryOp::{Add, Divide, Multiply, Subtract};
     Ok(match (op, left, right) {
         (_, Part::Number(a), Part::Number(b)) => Part::Number(operation(op, a, b)),
@@ -733,6 +766,140 @@ impl Wall {
             curve: self.curve_at(t),
             motion: None,
             ..self.clone()
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// `text` compiled as a moving value, and evaluated by the constant
+    /// evaluator with `t` bound to `t`.
+    fn both(text: &str, t: f64) -> (TimeValue, Value) {
+        let source = format!("let v = {text}");
+        let file = crate::syntax::parse(&source).expect("the test expression parses");
+        let crate::syntax::ast::TopItem::Let(binding) = &file.items[0] else {
+            panic!("a let");
+        };
+        let compiled = compile(&binding.value, &Scope::default()).expect("it compiles");
+        let mut scope = Scope::default();
+        scope.bind(TIME, Value::Number(t));
+        let value = eval::evaluate(&binding.value, &scope).expect("it evaluates");
+        (compiled, value)
+    }
+
+    const EXPRESSIONS: &[&str] = &[
+        "10 + 3*sin(0.2*t)",
+        "(10 + 3*sin(0.2*t), 12)",
+        "(1, 2) + 0.5*(cos(t), sin(t)) * 2",
+        "-t ^ 2 / 3 - 2 ^ -t",
+        "atan2(t, 1 + t^2) + hypot(t, 2) - abs(t - 1)",
+        "max(t, 2, -t) + min(1, t) + floor(t) + ceil(t/3) + round(t*1.5)",
+        "sqrt(1 + t*t) + exp(-t) + ln(2 + t*t) + tan(0.1*t) + 5deg*t",
+        "asin(0.5*sin(t)) + acos(0.5*cos(t)) + atan(t)",
+        "(t, 0) / 2 - (0, t)",
+    ];
+
+    #[test]
+    fn compiled_trees_give_the_evaluators_bits() {
+        for text in EXPRESSIONS {
+            for t in [0.0, 0.37, 1.0, 2.5, 17.0, -3.25, 1e3] {
+                let (compiled, value) = both(text, t);
+                let got = compiled.value_at(t);
+                let bits = |v: &Value| match v {
+                    Value::Number(x) => vec![x.to_bits()],
+                    Value::Pair(x, y) => vec![x.to_bits(), y.to_bits()],
+                    _ => panic!("a number or a pair"),
+                };
+                assert_eq!(bits(&got), bits(&value), "{text} at t = {t}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_text_reads_back_to_the_same_tree() {
+        for text in EXPRESSIONS {
+            let (compiled, _) = both(text, 0.0);
+            let written = compiled.to_string();
+            assert_eq!(
+                TimeValue::parse(&written),
+                Ok(compiled.clone()),
+                "{text} → {written}"
+            );
+            let json = serde_json::to_string(&compiled).expect("serialises");
+            let back: TimeValue = serde_json::from_str(&json).expect("deserialises");
+            assert_eq!(back, compiled, "{json}");
+        }
+    }
+
+    #[test]
+    fn lets_and_loop_variables_are_folded_and_a_bound_t_is_a_constant() {
+        let source = "let a = 2\nlet v = a * t + a";
+        let file = crate::syntax::parse(source).expect("parses");
+        let crate::syntax::ast::TopItem::Let(binding) = &file.items[1] else {
+            panic!("a let");
+        };
+        let mut scope = Scope::default();
+        scope.bind("a", Value::Number(2.0));
+        let compiled = compile(&binding.value, &scope).expect("compiles");
+        assert_eq!(compiled.to_string(), "(2.0 * t) + 2.0");
+        scope.bind(TIME, Value::Number(1.0));
+        assert!(!mentions_time(&binding.value, &scope));
+    }
+
+    /// Random expressions over `t` of the language's operations.
+    fn expression() -> impl Strategy<Value = String> {
+        let leaf = prop_oneof![
+            Just("t".to_owned()),
+            (-5.0..5.0f64).prop_map(|c| format!("({c})")),
+        ];
+        leaf.prop_recursive(4, 24, 2, |inner| {
+            let unary = [
+                "sin", "cos", "tan", "atan", "abs", "exp", "sqrt", "ln", "floor", "asin",
+            ];
+            prop_oneof![
+                (inner.clone(), inner.clone(), 0..4usize)
+                    .prop_map(|(a, b, op)| { format!("({a} {} {b})", ["+", "-", "*", "/"][op]) }),
+                (inner.clone(), 0..unary.len())
+                    .prop_map(move |(a, f)| format!("{}({a})", unary[f])),
+                (inner.clone(), inner.clone(), 0..4usize).prop_map(|(a, b, f)| {
+                    format!("{}({a}, {b})", ["min", "max", "hypot", "atan2"][f])
+                }),
+                (inner.clone(), -3..4i32).prop_map(|(a, n)| format!("({a}) ^ {n}")),
+                (inner, 0.1..3.0f64).prop_map(|(a, p)| format!("(1 + abs({a})) ^ {p}")),
+            ]
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(400))]
+        /// Every value at a time of the window lies in the window's bounds.
+        #[test]
+        fn bounds_hold_every_value_of_the_window(
+            text in expression(),
+            t0 in -20.0..20.0f64,
+            width in 0.0..3.0f64,
+            samples in proptest::collection::vec(0.0..=1.0f64, 1..12),
+        ) {
+            let source = format!("let v = {text}");
+            let file = crate::syntax::parse(&source).expect("the test expression parses");
+            let crate::syntax::ast::TopItem::Let(binding) = &file.items[0] else {
+                panic!("a let");
+            };
+            // Constant parts that fold to a non-finite number are refused.
+            let compiled = compile(&binding.value, &Scope::default());
+            prop_assume!(compiled.is_ok());
+            let Ok(TimeValue::Number(expr)) = compiled else { panic!("a number") };
+            let (lo, hi) = expr.bounds(t0, t0 + width);
+            for s in samples.iter().chain(&[0.0, 1.0]) {
+                let t = t0 + width * s;
+                let value = expr.at(t);
+                if value.is_finite() {
+                    prop_assert!(lo <= value && value <= hi, "{text} at t = {t}: {value} outside [{lo}, {hi}]");
+                }
+            }
         }
     }
 }

@@ -196,7 +196,8 @@ impl<Sys: System> Integrator<Sys> for Dopri5<Sys::State> {
         let mut h = match self.h {
             Some(h) => h,
             None => self.initial_step(sys, (t, y), &eval.rate, span, stats),
-        };
+        }
+        .min(sys.max_step());
         let mut rejected_before = false;
         loop {
             let last = h >= span;

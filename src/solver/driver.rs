@@ -126,9 +126,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         let initial_potential = match sys.potential() {
             Potential::Lyapunov
             | Potential::LyapunovUnpromised
-            | Potential::LyapunovMovingObstacles => {
-                law::lyapunov(start, sys.target())
-            }
+            | Potential::LyapunovMovingObstacles => law::lyapunov(start, sys.target()),
             Potential::ApfPotential | Potential::NavigationFunction => {
                 let eval = sys.evaluate(0.0, &sys.initial_state());
                 eval.law.potential(start, sys.target())

@@ -184,7 +184,7 @@ fn audit_text(audit: &Audit) -> String {
         Potential::NavigationFunction => " (the law descends it)",
         Potential::LyapunovUnpromised => "",
         Potential::LyapunovMovingObstacles => {
-            " (obstacles move here: Theorem 2 covers fixed obstacles only)"
+            " (as (4) makes it among moving obstacles too; Theorem 2's collision-free promise covers fixed ones only)"
         }
     };
     match &audit.largest_rise {
@@ -200,7 +200,7 @@ fn audit_text(audit: &Audit) -> String {
             SigPoint(rise.position),
             match audit.potential {
                 Potential::LyapunovMovingObstacles => {
-                    "allowed, obstacles move and Theorem 2 covers fixed obstacles only"
+                    "obstacles move, which Theorem 2 does not cover: information, most likely the integrator's error on a field that changes fast in time"
                 }
                 potential if potential.promised() => "not monotone",
                 _ => "allowed, the law does not promise it falls",

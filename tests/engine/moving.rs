@@ -1,0 +1,217 @@
+//! Moving obstacles (issue 14, part 2): runs against a second integrator,
+//! collisions of an obstacle running into a robot that barely moves, the
+//! swept-box index against the plain scan, and the audit's wording.
+
+use navsim::dynamics::{PointMassSystem, Potential, System};
+use navsim::model::{self, Robot, Scenario, SolverSettings, Vec2};
+use navsim::solver::{simulate, simulate_system, Limits, ObstacleKind, Outcome, Recorder};
+
+fn compiled(text: &str) -> Scenario {
+    let compiled = model::compile("test.nav", text.as_bytes()).unwrap_or_else(|d| panic!("{d}"));
+    compiled
+        .file
+        .scenarios
+        .into_iter()
+        .next()
+        .expect("one scenario")
+}
+
+fn example(name: &str) -> Scenario {
+    let path = format!("{}/examples/moving/{name}", env!("CARGO_MANIFEST_DIR"));
+    compiled(&std::fs::read_to_string(path).expect("the example exists"))
+}
+
+fn system(scenario: &Scenario) -> PointMassSystem {
+    let Robot::PointMass(robot) = &scenario.robot else {
+        panic!("a point mass");
+    };
+    PointMassSystem::new(robot, scenario)
+}
+
+fn with_solver(mut scenario: Scenario, solver: SolverSettings) -> Scenario {
+    scenario.solver = solver;
+    scenario
+}
+
+/// The outcome's time and place (the end of the run for a convergence).
+fn ending(scenario: &Scenario) -> (String, f64, Vec2) {
+    let summary = simulate(scenario, &mut Recorder::default());
+    let kind = format!("{:?}", summary.outcome)
+        .split(' ')
+        .next()
+        .unwrap_or_default()
+        .to_owned();
+    (kind, summary.final_time, summary.final_position)
+}
+
+#[test]
+fn the_moving_examples_agree_between_rk4_and_dopri5() {
+    for name in ["crossing.nav", "rotating.nav", "door.nav"] {
+        let scenario = example(name);
+        let t_max = scenario.solver.t_max();
+        let tolerance = scenario.solver.tolerance();
+        let rk4 = with_solver(
+            scenario.clone(),
+            SolverSettings::Rk4 {
+                dt: 0.005,
+                t_max,
+                tolerance,
+            },
+        );
+        let dopri5 = with_solver(
+            scenario,
+            SolverSettings::Dopri5 {
+                rtol: 1e-10,
+                atol: 1e-12,
+                t_max,
+                tolerance,
+            },
+        );
+        let (a, b) = (ending(&rk4), ending(&dopri5));
+        assert_eq!(a.0, b.0, "{name}: {a:?} vs {b:?}");
+        assert!((a.1 - b.1).abs() < 1e-5, "{name}: t {a:?} vs {b:?}");
+        assert!((a.2 - b.2).norm() < 1e-5, "{name}: position {a:?} vs {b:?}");
+    }
+}
+
+/// A circle of radius 1 sweeping along y = 5 at speed 2 into a robot of
+/// radius 0.5 that crawls at 1e-6: the contact is at `|c(t) − x| = 1.5`,
+/// `c(t) = (−4 + 2t, 5)`, so at `t = (5 − 1.5 + 4) / 2 = 3.75`.
+#[test]
+fn an_obstacle_running_into_a_robot_that_stands_still_is_a_located_collision() {
+    for solver in ["rk4 { dt = 0.01  t_max = 20 }", "dopri5 { t_max = 20 }"] {
+        let scenario = compiled(&format!(
+            "scenario \"hit\" {{
+               robot point_mass {{ start = (5, 5)  speed = 1e-6  radius = 0.5 }}
+               target {{ center = (5, 9)  radius = 0.1 }}
+               d_max = 1
+               circle \"ram\" {{ center = (-4 + 2*t, 5)  radius = 1 }}
+               solver {solver}
+             }}"
+        ));
+        let summary = simulate(&scenario, &mut Recorder::default());
+        let Outcome::Collision {
+            obstacle,
+            t,
+            position,
+        } = &summary.outcome
+        else {
+            panic!("{solver}: {:?}", summary.outcome);
+        };
+        assert_eq!(
+            (obstacle.kind, obstacle.index, obstacle.label.as_deref()),
+            (ObstacleKind::Circle, Some(0), Some("ram"))
+        );
+        assert!((t - 3.75).abs() < 1e-6, "{solver}: t = {t}");
+        assert!(
+            (position - Vec2::new(5.0, 5.0)).norm() < 1e-5,
+            "{solver}: {position}"
+        );
+    }
+}
+
+/// Everything a run produced, as text (`{:?}` of each f64 reads back to
+/// the same bits).
+fn run_text(system: &PointMassSystem, scenario: &Scenario) -> String {
+    let mut recorder = Recorder::default();
+    let mut summary = simulate_system(system, scenario, &Limits::default(), &mut recorder);
+    summary.wall_time = 0.0;
+    format!("{:?}\n{:?}\n{summary:?}", recorder.samples, recorder.events)
+}
+
+/// A field of 64 moving circles and segments crossing the robot's way (and
+/// a few fixed ones), enough for the swept-box index.
+fn swarm(seed: usize) -> Scenario {
+    compiled(&format!(
+        "scenario \"swarm\" {{
+           workspace {{ min = (0, 0)  max = (40, 40) }}
+           robot point_mass {{ start = (2, 20)  radius = 0.2 }}
+           target {{ center = (38, 20)  radius = 0.3 }}
+           d_max = 1
+           for i in 0..8 {{
+             for j in 0..6 {{
+               circle {{ center = (5 + 4.3*i + 1.5*sin(0.3*t + i + {seed}), 3 + 6.5*j + 2*cos(0.2*t*(1 + j/7)))  radius = 0.4 + 0.05*j }}
+             }}
+             segment {{ from = (6 + 4*i, 36 + sin(t + i))  to = (7 + 4*i, 37)  width = 0.2 }}
+             ellipse {{ center = (7 + 4*i, 12 - 0.3*t)  axes = (0.8, 0.3)  angle = 0.4*t + i }}
+             circle {{ center = (4 + 4.5*i, 30)  radius = 0.3 }}
+           }}
+           solver rk4 {{ dt = 0.01  t_max = 120 }}
+         }}"
+    ))
+}
+
+#[test]
+fn whole_runs_are_bit_identical_with_and_without_the_swept_box_index() {
+    let mut saw_zones = 0;
+    for seed in 0..3 {
+        let scenario = swarm(seed);
+        let indexed = system(&scenario);
+        let plain = indexed.clone().without_index();
+        let (a, b) = (run_text(&indexed, &scenario), run_text(&plain, &scenario));
+        assert!(a.len() > 1000, "the run should have produced samples");
+        saw_zones += a.matches("EnteredSensingZone").count();
+        assert!(
+            a == b,
+            "seed {seed}: the indexed run differs from the plain one"
+        );
+    }
+    assert!(
+        saw_zones > 3,
+        "the runs should meet moving obstacles: {saw_zones}"
+    );
+}
+
+#[test]
+fn evaluations_are_bit_identical_with_and_without_the_swept_box_index() {
+    let scenario = swarm(1);
+    let indexed = system(&scenario);
+    let plain = indexed.clone().without_index();
+    let mut in_zone = 0;
+    for k in 0..40_000 {
+        let t = k as f64 * 0.0031;
+        let p = Vec2::new((k * 37 % 400) as f64 * 0.1, (k * 91 % 400) as f64 * 0.1);
+        let (a, b) = (indexed.evaluate(t, &p), plain.evaluate(t, &p));
+        assert_eq!(format!("{a:?}"), format!("{b:?}"), "t = {t}, p = {p}");
+        assert_eq!(indexed.rate(t, &p), plain.rate(t, &p));
+        in_zone += usize::from(a.nearest.is_some());
+    }
+    assert!(
+        in_zone > 1000,
+        "the probes should often be in a zone: {in_zone}"
+    );
+}
+
+/// The paper's `dL/dt = −k‖x − e‖²/√(1 + S²)` holds pointwise whatever the
+/// obstacles do, so `L` falls among moving obstacles too; the summary says
+/// that the promise it does not keep is Theorem 2's collision avoidance.
+#[test]
+fn the_audit_says_which_promise_moving_obstacles_void() {
+    let scenario = example("crossing.nav");
+    assert_eq!(
+        system(&scenario).potential(),
+        Potential::LyapunovMovingObstacles
+    );
+    let summary = simulate(&scenario, &mut Recorder::default());
+    assert!(summary.audit.monotonic, "{:?}", summary.audit);
+    assert!(!summary.audit.potential.promised());
+    let text = summary.to_string();
+    assert!(
+        text.contains("as (4) makes it among moving obstacles too; Theorem 2's collision-free promise covers fixed ones only")
+            && text.contains("obstacles move here, which the paper's promise of collision-free convergence does not cover"),
+        "{text}"
+    );
+}
+
+#[test]
+fn a_scenario_without_moving_obstacles_keeps_the_papers_promise() {
+    let scenario = compiled(
+        "scenario \"still\" {
+           robot point_mass { start = (0, 0) }
+           target { center = (10, 0.3) }
+           d_max = 1
+           circle { center = (5, 0)  radius = 1 }
+         }",
+    );
+    assert_eq!(system(&scenario).potential(), Potential::Lyapunov);
+}
