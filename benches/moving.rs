@@ -32,7 +32,12 @@ fn field(steps: u64) -> Scenario {
         steps as f64 * 1e-4
     );
     let compiled = model::compile("moving1000.nav", text.as_bytes()).expect("the field compiles");
-    compiled.file.scenarios.into_iter().next().expect("one scenario")
+    compiled
+        .file
+        .scenarios
+        .into_iter()
+        .next()
+        .expect("one scenario")
 }
 
 fn whole_run(c: &mut Criterion) {

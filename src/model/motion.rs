@@ -25,7 +25,7 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use super::diagnostics::{self as diag, Diagnostic};
 use super::eval::{self, Function, Scope, Value, TIME};
-use super::{Curve, Obstacle, Vec2, Wall};
+use super::{Curve, Obstacle, Scenario, Vec2, Wall};
 use crate::syntax::ast::{BinaryOp, Expr, ExprKind};
 
 /// The properties that may depend on `t`, by block kind.
@@ -724,6 +724,26 @@ impl Obstacle {
             center,
             angle,
             motion: None,
+            ..self.clone()
+        }
+    }
+}
+
+impl Scenario {
+    /// Whether some obstacle or wall moves.
+    pub fn has_moving_obstacles(&self) -> bool {
+        self.obstacles.iter().any(Obstacle::moves) || self.walls.iter().any(Wall::moves)
+    }
+
+    /// The scenario with every moving obstacle where it is at time `t`
+    /// (and still): what a static picture of that instant shows.
+    pub fn at(&self, t: f64) -> Scenario {
+        if !self.has_moving_obstacles() {
+            return self.clone();
+        }
+        Scenario {
+            obstacles: self.obstacles.iter().map(|o| o.at(t)).collect(),
+            walls: self.walls.iter().map(|w| w.at(t)).collect(),
             ..self.clone()
         }
     }

@@ -126,7 +126,15 @@ fn draw_map<DB: DrawingBackend>(
         ],
         BLACK.mix(0.3).stroke_width(1),
     )))?;
-    let density = obstacles::draw(chart.plotting_area(), scenario, &view, &mut ink)?;
+    // Moving obstacles: faded where they were at a few instants of the
+    // longest run, solid where they are at its end.
+    let end = runs
+        .iter()
+        .map(|run| run.summary.final_time)
+        .fold(0.0, f64::max);
+    obstacles::draw_earlier(chart.plotting_area(), scenario, end)?;
+    let shown = scenario.at(end);
+    let density = obstacles::draw(chart.plotting_area(), &shown, &view, &mut ink)?;
     draw_density(&chart, &density, &mut entries)?;
     if let (Robot::RpArm(arm), Some(first)) = (&scenario.robot, runs.first()) {
         draw_arm(

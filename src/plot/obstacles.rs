@@ -100,6 +100,48 @@ pub(super) fn draw<DB: DrawingBackend>(
     Ok(density)
 }
 
+/// How many faded copies of a moving obstacle the map draws before its
+/// final position.
+const EARLIER_COPIES: usize = 4;
+/// The faded copies' fill: the body's grey, mostly transparent.
+const EARLIER_OPACITY: f64 = 0.22;
+
+/// Draws every moving obstacle of `scenario` faded, as it was at
+/// `EARLIER_COPIES` instants from 0 to before `end` (the final position is
+/// drawn solid by [`draw`] on the scenario at `end`).
+pub(super) fn draw_earlier<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    scenario: &Scenario,
+    end: f64,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let inflation = scenario.robot.radius();
+    let fill = OBSTACLE_FILL.mix(EARLIER_OPACITY).filled();
+    let instants = (0..EARLIER_COPIES).map(|k| end * k as f64 / EARLIER_COPIES as f64);
+    for t in instants {
+        for obstacle in scenario.obstacles.iter().filter(|o| o.moves()) {
+            let body = obstacle.at(t).ellipse().grown(inflation);
+            area.draw(&Polygon::new(outline(&body, MAX_VERTICES / 2), fill))?;
+        }
+        for wall in scenario.walls.iter().filter(|w| w.moves()) {
+            let points: Vec<(f64, f64)> = wall
+                .curve_at(t)
+                .sample(wall.width.max(1e-3))
+                .iter()
+                .map(|p| (p.x, p.y))
+                .collect();
+            let width =
+                (2.0 * (wall.width + inflation) * area.get_x_axis_pixel_range().len() as f64
+                    / (area.get_x_range().end - area.get_x_range().start))
+                    .max(1.0);
+            let stroke = OBSTACLE_FILL
+                .mix(EARLIER_OPACITY)
+                .stroke_width(width as u32);
+            area.draw(&PathElement::new(points, stroke))?;
+        }
+    }
+    Ok(())
+}
+
 /// The sensing zone of a wall, drawn beneath bodies: a pale band.
 const WALL_ZONE_FILL: RGBColor = RGBColor(228, 228, 228);
 

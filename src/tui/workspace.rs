@@ -138,33 +138,40 @@ impl WorkspacePanel<'_> {
             });
         }
         let inflation = scenario.robot.radius();
-        for obstacle in &scenario.obstacles {
+        // Moving obstacles are drawn where they are at the playback time.
+        let poses: Vec<(Vec2, f64)> = scenario
+            .obstacles
+            .iter()
+            .map(|obstacle| obstacle.pose_at(self.clock))
+            .collect();
+        for (obstacle, &(center, angle)) in scenario.obstacles.iter().zip(&poses) {
             let sensing = inflation + obstacle.effective_d_max(scenario.d_max);
             ctx.draw(&EllipseOutline {
-                center: obstacle.center,
+                center,
                 semi_axes: obstacle.semi_axes.add_scalar(sensing),
-                angle: obstacle.angle,
+                angle,
                 dash: SENSING_DASH,
                 color: theme.sensing_zone,
             });
         }
-        for obstacle in &scenario.obstacles {
+        for (obstacle, &(center, angle)) in scenario.obstacles.iter().zip(&poses) {
             ctx.draw(&EllipseOutline {
-                center: obstacle.center,
+                center,
                 semi_axes: obstacle.semi_axes,
-                angle: obstacle.angle,
+                angle,
                 dash: 1,
                 color: theme.obstacle,
             });
         }
         for wall in &scenario.walls {
             let sensing = inflation + wall.effective_d_max(scenario.d_max);
+            let curve = wall.curve_at(self.clock);
             for (reach, dash, color) in [
                 (wall.width + sensing, SENSING_DASH, theme.sensing_zone),
                 (wall.width, 1, theme.obstacle),
             ] {
                 ctx.draw(&WallOutline {
-                    curve: &wall.curve,
+                    curve: &curve,
                     reach,
                     dash,
                     color,
