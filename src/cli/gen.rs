@@ -35,6 +35,10 @@ pub(super) struct GenArgs {
     /// Side of the square workspace [default: 30, or 10·√K for more than 9 obstacles].
     #[arg(long, value_name = "W")]
     workspace: Option<f64>,
+    /// The fraction of the ellipses that move, each swinging about its place
+    /// along a random direction by its larger semi-axis (`docs/batch.md`).
+    #[arg(long, value_name = "FRACTION", default_value_t = 0.0)]
+    moving: f64,
 }
 
 pub(super) fn run(args: GenArgs) -> Exit {
@@ -44,6 +48,7 @@ pub(super) fn run(args: GenArgs) -> Exit {
         obstacles: args.obstacles,
         robot: args.robot,
         workspace: args.workspace,
+        moving: args.moving,
         ..GenSettings::default()
     };
     if let Err(message) = prepare_out(&args.out, args.force, &GENERATED) {

@@ -27,8 +27,8 @@ use std::fmt;
 use std::str::FromStr;
 
 use crate::model::{
-    Law, Obstacle, ObstacleShape, PointMass, Robot, RpArm, Scenario, SolverSettings, Target, Vec2,
-    Workspace,
+    Law, Motion, Obstacle, ObstacleShape, PointMass, Robot, RpArm, Scenario, SolverSettings,
+    Target, TimeValue, Vec2, Workspace,
 };
 pub use draw::RandomStream;
 use placement::DiskGrid;
@@ -63,6 +63,12 @@ pub struct GenSettings {
     pub semi_axes: (f64, f64),
     /// Radius of the target disk (default 0.5, as in the paper's figures).
     pub target_radius: f64,
+    /// The fraction of the ellipses that move (default 0): each chosen one
+    /// swings back and forth along a random direction about its place,
+    /// `center = c + A·u·sin(ω t)` with `A` its larger semi-axis, `u` a unit
+    /// vector and `ω` in `[0.1, 0.5]`; at `t = 0` it is where Assumption 1
+    /// put it, afterwards it may cross others' zones and the robot's way.
+    pub moving: f64,
 }
 
 impl Default for GenSettings {
@@ -77,6 +83,7 @@ impl Default for GenSettings {
             gap: 0.5,
             semi_axes: (0.5, 2.5),
             target_radius: 0.5,
+            moving: 0.0,
         }
     }
 }
@@ -200,6 +207,7 @@ pub fn generate(settings: &GenSettings, index: usize) -> Result<Generated, GenEr
     let mut random = RandomStream::new(settings.seed, index as u64);
     let layout = Layout::sample(settings, index, &mut random)?;
     let mut scenario = layout.scenario(settings.scenario_name(index));
+    set_in_motion(&mut scenario, settings, index);
     let text = nav_text::render(&header(settings, index), &mut scenario);
     Ok(Generated {
         file_name: settings.file_name(index),
@@ -208,14 +216,48 @@ pub fn generate(settings: &GenSettings, index: usize) -> Result<Generated, GenEr
     })
 }
 
+/// Sets [`GenSettings::moving`] of the ellipses swinging, drawn from a
+/// stream of their own so that the layout is the same with or without.
+fn set_in_motion(scenario: &mut Scenario, settings: &GenSettings, index: usize) {
+    if settings.moving <= 0.0 {
+        return;
+    }
+    let mut random = RandomStream::new(settings.seed ^ MOVING_STREAM, index as u64);
+    for obstacle in &mut scenario.obstacles {
+        if random.unit() >= settings.moving {
+            continue;
+        }
+        let direction = random.in_range(0.0..std::f64::consts::PI);
+        let amplitude = obstacle.semi_axes.max();
+        let (ax, ay) = (
+            round_to(amplitude * direction.cos(), 1000.0),
+            round_to(amplitude * direction.sin(), 1000.0),
+        );
+        let omega = round_to(random.in_range(0.1..0.5), 100.0);
+        let (cx, cy) = (obstacle.center.x, obstacle.center.y);
+        let text = format!("({cx} + {ax}*sin({omega}*t), {cy} + {ay}*sin({omega}*t))");
+        let center = TimeValue::parse(&text).expect("the swing is a valid moving centre");
+        let mut motion = Motion::default();
+        motion.insert("center", center);
+        obstacle.motion = Some(motion);
+    }
+}
+
+/// Salt of the seed of the stream that chooses the moving ellipses.
+const MOVING_STREAM: u64 = 0x6d6f_7669_6e67;
+
 /// The comment atop each file: how to make it again.
 fn header(settings: &GenSettings, index: usize) -> String {
     let workspace = match settings.workspace {
         Some(side) => format!(" --workspace {side}"),
         None => String::new(),
     };
+    let moving = match settings.moving > 0.0 {
+        true => format!(" --moving {}", settings.moving),
+        false => String::new(),
+    };
     format!(
-        "navsim gen --seed {} --obstacles {} --robot {}{workspace}: file {index}\n\
+        "navsim gen --seed {} --obstacles {} --robot {}{workspace}{moving}: file {index}\n\
          Random ellipses whose sensing zones (d_max = {}) keep {} apart (Assumption 1).",
         settings.seed,
         settings.obstacles,
@@ -238,6 +280,16 @@ fn check_settings(settings: &GenSettings) -> Result<(), GenError> {
     positive(settings.gap, "the gap")?;
     positive(settings.semi_axes.0, "the smallest semi-axis")?;
     positive(settings.target_radius, "the target radius")?;
+    if !(0.0..=1.0).contains(&settings.moving) {
+        return Err(GenError::Settings(
+            "--moving must be a fraction from 0 to 1".into(),
+        ));
+    }
+    if settings.moving > 0.0 && settings.robot == RobotKind::RpArm {
+        return Err(GenError::Settings(
+            "an rp_arm can't avoid moving obstacles: --moving needs --robot point_mass".into(),
+        ));
+    }
     if !(settings.semi_axes.1 >= settings.semi_axes.0 && settings.semi_axes.1.is_finite()) {
         return Err(GenError::Settings("the semi-axis range is empty".into()));
     }

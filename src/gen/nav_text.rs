@@ -79,7 +79,10 @@ fn unformatted(header: &str, scenario: &Scenario) -> String {
             &mut text,
             format_args!(
                 "  ellipse {{ center = {}  axes = {}  angle = {} }}",
-                pair(obstacle.center),
+                match obstacle.motion.as_ref().and_then(|m| m.get("center")) {
+                    Some(moving) => moving.to_string(),
+                    None => pair(obstacle.center),
+                },
                 pair(obstacle.semi_axes),
                 obstacle.angle
             ),

@@ -656,7 +656,8 @@ pub struct Motion {
 }
 
 impl Motion {
-    pub(super) fn insert(&mut self, name: &str, value: TimeValue) {
+    /// Makes property `name` follow `value`.
+    pub fn insert(&mut self, name: &str, value: TimeValue) {
         self.properties.insert(name.to_owned(), value);
     }
 
