@@ -318,7 +318,8 @@ impl MovingField {
                 let d = x - center;
                 // Outside the reach disk the zone test fails anyway; it
                 // saves a rotating ellipse its sine and cosine.
-                if !(d.norm_squared() < m.reach * m.reach) {
+                let near = d.norm_squared() < m.reach * m.reach;
+                if !near {
                     return None;
                 }
                 let (body, zone) = m.forms(t);

@@ -428,10 +428,13 @@ fn completed(
     }
 }
 
+/// A scenario's static ellipses and walls.
+type StaticLists = (Vec<Obstacle>, Vec<Wall>);
+
 /// The scenario's static ellipses and walls, with their indices, when some
 /// obstacle moves; `None` when nothing does (the fields then take the
 /// scenario's lists as they are).
-fn static_part(scenario: &Scenario) -> (Option<(Vec<Obstacle>, Vec<Wall>)>, StaticIds) {
+fn static_part(scenario: &Scenario) -> (Option<StaticLists>, StaticIds) {
     let moves =
         scenario.obstacles.iter().any(Obstacle::moves) || scenario.walls.iter().any(Wall::moves);
     if !moves {

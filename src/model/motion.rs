@@ -297,7 +297,8 @@ impl Interval {
     fn sine(self, shift: f64) -> Interval {
         use std::f64::consts::{FRAC_PI_2, TAU};
         let (lo, hi) = (self.lo + shift, self.hi + shift);
-        if !(hi - lo < TAU) {
+        let narrow = hi - lo < TAU;
+        if !narrow {
             return Interval::new(-1.0, 1.0);
         }
         let (a, b) = match shift == 0.0 {
@@ -327,7 +328,8 @@ impl Interval {
             self.hi + 1e-9 * (1.0 + self.hi.abs()),
         );
         let pole = ((lo - FRAC_PI_2) / PI).ceil() <= ((hi - FRAC_PI_2) / PI).floor();
-        if pole || !(self.hi - self.lo < PI) {
+        let narrow = self.hi - self.lo < PI;
+        if pole || !narrow {
             return Interval::ENTIRE;
         }
         self.increasing(f64::tan, 2)
