@@ -11,7 +11,7 @@
 
 use std::cell::Cell;
 
-use super::grid::{Aabb, ZoneForm, ZoneGrid};
+use super::grid::{self, Aabb, ZoneForm, ZoneGrid};
 use super::laws::paper as law;
 use super::shape::{EllipseShape, QuadraticForm};
 use crate::model::{Obstacle, Turn, Vec2};
@@ -359,30 +359,12 @@ impl ObstacleField {
     /// zone may contain `p` or `q`: all obstacles whose zone status or `β`
     /// can differ between the two points (outside both zones an obstacle has
     /// no events). Without an index, that is every obstacle.
-    pub fn for_each_near_either(&self, p: Vec2, q: Vec2, mut visit: impl FnMut(usize)) {
+    pub fn for_each_near_either(&self, p: Vec2, q: Vec2, visit: impl FnMut(usize)) {
         let Some(index) = &self.index else {
             (0..self.len).for_each(visit);
             return;
         };
-        let (mut a, mut b) = (
-            index.candidates(p).peekable(),
-            index.candidates(q).peekable(),
-        );
-        loop {
-            let next = match (a.peek(), b.peek()) {
-                (Some(&x), Some(&y)) if x == y => {
-                    b.next();
-                    a.next()
-                }
-                (Some(&x), Some(&y)) if y < x => b.next(),
-                (Some(_), _) => a.next(),
-                (None, _) => b.next(),
-            };
-            match next {
-                Some(l) => visit(l),
-                None => return,
-            }
-        }
+        grid::for_each_in_union(index.candidates(p), index.candidates(q), visit);
     }
 
     /// The number of obstacles `q`.

@@ -237,6 +237,31 @@ impl ZoneGrid {
     }
 }
 
+/// Visits, ascending and without repeats, the union of two ascending lists
+/// of indices (the candidates of two points).
+pub fn for_each_in_union(
+    a: impl Iterator<Item = usize>,
+    b: impl Iterator<Item = usize>,
+    mut visit: impl FnMut(usize),
+) {
+    let (mut a, mut b) = (a.peekable(), b.peekable());
+    loop {
+        let next = match (a.peek(), b.peek()) {
+            (Some(&x), Some(&y)) if x == y => {
+                b.next();
+                a.next()
+            }
+            (Some(&x), Some(&y)) if y < x => b.next(),
+            (Some(_), _) => a.next(),
+            (None, _) => b.next(),
+        };
+        match next {
+            Some(l) => visit(l),
+            None => return,
+        }
+    }
+}
+
 /// Ascending obstacle indices: the merge of one cell's list with the list of
 /// obstacles returned everywhere (both ascending, disjoint).
 #[derive(Debug, Clone)]

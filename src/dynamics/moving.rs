@@ -23,7 +23,7 @@
 use std::cell::RefCell;
 
 use super::field::Probe;
-use super::grid::{Aabb, ZoneGrid};
+use super::grid::{self, Aabb, ZoneGrid};
 use super::shape::{EllipseShape, QuadraticForm};
 use super::walls::{Sensed, TermSum, WallShape};
 use super::ObstacleId;
@@ -241,24 +241,8 @@ impl MovingField {
             *cell.borrow_mut() = Some(self.window(k));
         }
         let window = cell.borrow();
-        let grid = &window.as_ref().expect("the window was just built").grid;
-        let (mut a, mut b) = (grid.candidates(p).peekable(), grid.candidates(q).peekable());
-        // The union of two ascending lists, without repeats.
-        loop {
-            let next = match (a.peek(), b.peek()) {
-                (Some(&x), Some(&y)) if x == y => {
-                    b.next();
-                    a.next()
-                }
-                (Some(&x), Some(&y)) if y < x => b.next(),
-                (Some(_), _) => a.next(),
-                (None, _) => b.next(),
-            };
-            match next {
-                Some(k) => visit(k),
-                None => return,
-            }
-        }
+        let cells = &window.as_ref().expect("the window was just built").grid;
+        grid::for_each_in_union(cells.candidates(p), cells.candidates(q), visit);
     }
 
     /// The grid of window `k`: each obstacle's box over `[kΔ, (k+1)Δ]`.

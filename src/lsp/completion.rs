@@ -71,6 +71,10 @@ fn after_equals(before: &Context) -> Option<Vec<CompletionItem>> {
     let words: Vec<String> = match block.property(name)?.value_type {
         ValueType::Choice(words) => words.iter().map(|w| format!("\"{w}\"")).collect(),
         ValueType::Bool => vec!["true".to_owned(), "false".to_owned()],
+        ValueType::Number | ValueType::Pair if crate::model::may_move(block.kind, name) => {
+            let docs = "the simulation time: a position or an angle may depend on it (`navsim::only_positions_move` anywhere else)";
+            return Some(vec![item("t", CompletionItemKind::VARIABLE, docs)]);
+        }
         ValueType::Number | ValueType::Pair | ValueType::Points => return None,
     };
     let items = words
@@ -199,6 +203,14 @@ mod tests {
         let in_loop = labels("scenario \"a\" { d_max = 1 for i in 0..2 { | } }");
         assert!(!in_loop.contains(&"sweep".to_owned()) && !in_loop.contains(&"d_max".to_owned()));
         assert_eq!(labels("|"), ["let", "scenario"]);
+    }
+
+    #[test]
+    fn a_position_that_may_move_offers_the_time() {
+        let text = "scenario \"a\" {\n  circle { center = | }\n}";
+        assert_eq!(labels(text), vec!["t"]);
+        let text = "scenario \"a\" {\n  circle { radius = | }\n}";
+        assert!(labels(text).is_empty());
     }
 
     #[test]

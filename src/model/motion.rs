@@ -40,7 +40,7 @@ const MOVING_PROPERTIES: &[(&str, &[&str])] = &[
 pub(crate) const MOVING_PROPERTIES_TEXT: &str = "an ellipse's `center` and `angle`, a circle's `center`, a segment's `from` and `to`, and an arc's `center`, `from` and `to`";
 
 /// Whether property `name` of a `kind` block may depend on `t`.
-pub(super) fn may_move(kind: &str, name: &str) -> bool {
+pub fn may_move(kind: &str, name: &str) -> bool {
     MOVING_PROPERTIES
         .iter()
         .any(|(k, names)| *k == kind && names.contains(&name))
