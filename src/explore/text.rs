@@ -84,15 +84,25 @@ fn robot(robot: &Robot) -> String {
 fn obstacle_block(obstacle: &Obstacle) -> String {
     let circle = obstacle.shape == ObstacleShape::Circle
         && obstacle.semi_axes.x == obstacle.semi_axes.y
-        && obstacle.angle == 0.0;
+        && obstacle.angle == 0.0
+        && obstacle.motion.as_ref().is_none_or(|m| m.get("angle").is_none());
     let mut block = Block::new(if circle { "circle" } else { "ellipse" }, None);
     block.label = obstacle.label.clone();
-    block.pair("center", obstacle.center);
+    // A moving value is written as its motion's text, which reads back to
+    // the same compiled tree.
+    let moving = |name: &str| obstacle.motion.as_ref().and_then(|m| m.get(name));
+    match moving("center") {
+        Some(center) => block.properties.push(format!("center = {center}")),
+        None => block.pair("center", obstacle.center),
+    }
     if circle {
         block.number("radius", obstacle.semi_axes.x);
     } else {
         block.pair("axes", obstacle.semi_axes);
-        block.number("angle", obstacle.angle);
+        match moving("angle") {
+            Some(angle) => block.properties.push(format!("angle = {angle}")),
+            None => block.number("angle", obstacle.angle),
+        }
     }
     if let Some(d_max) = obstacle.d_max {
         block.number("d_max", d_max);
@@ -244,6 +254,21 @@ mod tests {
             obstacle.span = original.span;
         }
         assert_eq!(&back, scenario);
+    }
+
+    #[test]
+    fn a_moving_obstacle_is_written_with_its_motion_and_read_back() {
+        let source = FIELD.replace(
+            "ellipse \"slab\" { center = (10, 11)  axes = (3, 0.5)  angle = 0.3 }",
+            "ellipse \"slab\" { center = (10 + sin(0.2*t), 11)  axes = (3, 0.5)  angle = 0.3 + 0.1*t }",
+        );
+        let compiled = compile("field.nav", source.as_bytes()).expect("compiles");
+        let scenario = &compiled.file.scenarios[0];
+        let text = render("", scenario);
+        let again = compile("again.nav", text.as_bytes()).expect("compiles again");
+        let back = &again.file.scenarios[0].obstacles[0];
+        assert_eq!(back.motion, scenario.obstacles[0].motion, "{text}");
+        assert!(back.motion.is_some());
     }
 
     #[test]
