@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 
 use super::Exit;
-use crate::gen::{self, GenSettings, ObstacleCount, RobotKind};
+use crate::gen::{self, GenSettings, ObstacleCount, RobotKind, ShapeKind};
 
 #[derive(Debug, clap::Args)]
 #[command(
@@ -39,6 +39,10 @@ pub(super) struct GenArgs {
     /// along a random direction by its larger semi-axis (`docs/batch.md`).
     #[arg(long, value_name = "FRACTION", default_value_t = 0.0)]
     moving: f64,
+    /// The kinds of obstacle to draw among, each equally likely, e.g.
+    /// `ellipse,segment,arc` (walls need a point_mass).
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "ellipse")]
+    shapes: Vec<ShapeKind>,
 }
 
 pub(super) fn run(args: GenArgs) -> Exit {
@@ -49,6 +53,7 @@ pub(super) fn run(args: GenArgs) -> Exit {
         robot: args.robot,
         workspace: args.workspace,
         moving: args.moving,
+        shapes: distinct(args.shapes),
         ..GenSettings::default()
     };
     if let Err(message) = prepare_out(&args.out, args.force, &GENERATED) {
@@ -76,6 +81,14 @@ pub(super) fn run(args: GenArgs) -> Exit {
             Exit::Usage
         }
     }
+}
+
+/// The kinds in their fixed order, each once (`segment,segment` draws
+/// only segments, not twice as many).
+fn distinct(mut kinds: Vec<ShapeKind>) -> Vec<ShapeKind> {
+    kinds.sort();
+    kinds.dedup();
+    kinds
 }
 
 /// The files an earlier run of a command wrote into its `--out` directory,

@@ -11,7 +11,7 @@
 
 use std::cell::Cell;
 
-use super::grid::{self, Aabb, ZoneForm, ZoneGrid};
+use super::grid::{Aabb, ZoneForm, ZoneGrid};
 use super::laws::paper as law;
 use super::shape::{EllipseShape, QuadraticForm};
 use crate::model::{Obstacle, Turn, Vec2};
@@ -158,7 +158,7 @@ impl FreeSpace {
 /// Fields with at least this many obstacles get a [`ZoneGrid`]. Below it the
 /// vectorised scan of every obstacle is as fast (measured, see
 /// `docs/performance.md`).
-const INDEX_MIN_OBSTACLES: usize = 32;
+pub(super) const INDEX_MIN_OBSTACLES: usize = 32;
 
 /// What the control law needs from the obstacles at one point.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -360,11 +360,10 @@ impl ObstacleField {
     /// can differ between the two points (outside both zones an obstacle has
     /// no events). Without an index, that is every obstacle.
     pub fn for_each_near_either(&self, p: Vec2, q: Vec2, visit: impl FnMut(usize)) {
-        let Some(index) = &self.index else {
-            (0..self.len).for_each(visit);
-            return;
-        };
-        grid::for_each_in_union(index.candidates(p), index.candidates(q), visit);
+        match &self.index {
+            Some(index) => index.for_each_near_either(p, q, visit),
+            None => (0..self.len).for_each(visit),
+        }
     }
 
     /// The number of obstacles `q`.

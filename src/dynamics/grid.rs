@@ -81,6 +81,25 @@ impl Aabb {
         })
     }
 
+    /// The box `[min, max]` padded by [`RELATIVE_PAD`] of its size plus a
+    /// few ulps of its coordinates, so that every point a caller's own test
+    /// of `[min, max]` accepts lies inside it; `None` unless finite and
+    /// within [`HUGE_EXTENT`].
+    pub fn padded(min: Vec2, max: Vec2) -> Option<Aabb> {
+        let pad = |low: f64, high: f64| {
+            (high - low) * RELATIVE_PAD + (low.abs().max(high.abs())) * 8.0 * f64::EPSILON
+        };
+        let margin = Vec2::new(pad(min.x, max.x), pad(min.y, max.y));
+        let boxed = Aabb {
+            min: min - margin,
+            max: max + margin,
+        };
+        let finite = [boxed.min, boxed.max]
+            .iter()
+            .all(|corner| corner.x.abs() <= HUGE_EXTENT && corner.y.abs() <= HUGE_EXTENT);
+        finite.then_some(boxed)
+    }
+
     pub fn contains(&self, p: Vec2) -> bool {
         p.x >= self.min.x && p.x <= self.max.x && p.y >= self.min.y && p.y <= self.max.y
     }
@@ -116,16 +135,16 @@ impl ZoneGrid {
     /// obstacles anyway.
     pub fn new(zones: &[ZoneForm]) -> ZoneGrid {
         let boxes: Vec<Option<Aabb>> = zones.iter().map(Aabb::of_zone).collect();
-        ZoneGrid::of_boxes(&boxes)
+        ZoneGrid::over_boxes(&boxes)
     }
 
     /// The grid over `boxes`; candidate `l` stands for `boxes[l]`, and a
-    /// `None` box is returned everywhere (the moving obstacles' swept boxes,
-    /// `super::moving`).
+    /// `None` is returned everywhere. Each box must hold every point where
+    /// its obstacle can matter.
     ///
     /// # Panics
     /// With more than `u32::MAX` boxes.
-    pub fn of_boxes(boxes: &[Option<Aabb>]) -> ZoneGrid {
+    pub fn over_boxes(boxes: &[Option<Aabb>]) -> ZoneGrid {
         assert!(u32::try_from(boxes.len()).is_ok(), "too many obstacles");
         let Some(extent) = union(boxes.iter().flatten().copied()) else {
             return ZoneGrid::empty((0..boxes.len() as u32).collect());
@@ -225,6 +244,27 @@ impl ZoneGrid {
         &self.entries[self.cell_start[k] as usize..self.cell_start[k + 1] as usize]
     }
 
+    /// Visits, ascending and without repeats, the candidates at `p` and at
+    /// `q`.
+    pub fn for_each_near_either(&self, p: Vec2, q: Vec2, mut visit: impl FnMut(usize)) {
+        let (mut a, mut b) = (self.candidates(p).peekable(), self.candidates(q).peekable());
+        loop {
+            let next = match (a.peek(), b.peek()) {
+                (Some(&x), Some(&y)) if x == y => {
+                    b.next();
+                    a.next()
+                }
+                (Some(&x), Some(&y)) if y < x => b.next(),
+                (Some(_), _) => a.next(),
+                (None, _) => b.next(),
+            };
+            match next {
+                Some(l) => visit(l),
+                None => return,
+            }
+        }
+    }
+
     /// Grid dimensions `(columns, rows)`, for reports and tests.
     pub fn dimensions(&self) -> (usize, usize) {
         (self.cols, self.rows)
@@ -234,31 +274,6 @@ impl ZoneGrid {
     /// grid's memory in units of one `u32`.
     pub fn stored_entries(&self) -> usize {
         self.entries.len() + self.everywhere.len() + self.cell_start.len()
-    }
-}
-
-/// Visits, ascending and without repeats, the union of two ascending lists
-/// of indices (the candidates of two points).
-pub fn for_each_in_union(
-    a: impl Iterator<Item = usize>,
-    b: impl Iterator<Item = usize>,
-    mut visit: impl FnMut(usize),
-) {
-    let (mut a, mut b) = (a.peekable(), b.peekable());
-    loop {
-        let next = match (a.peek(), b.peek()) {
-            (Some(&x), Some(&y)) if x == y => {
-                b.next();
-                a.next()
-            }
-            (Some(&x), Some(&y)) if y < x => b.next(),
-            (Some(_), _) => a.next(),
-            (None, _) => b.next(),
-        };
-        match next {
-            Some(l) => visit(l),
-            None => return,
-        }
     }
 }
 

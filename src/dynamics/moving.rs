@@ -23,7 +23,7 @@
 use std::cell::RefCell;
 
 use super::field::Probe;
-use super::grid::{self, Aabb, ZoneGrid};
+use super::grid::{Aabb, ZoneGrid};
 use super::shape::{EllipseShape, QuadraticForm};
 use super::walls::{Sensed, TermSum, WallShape};
 use super::ObstacleId;
@@ -242,7 +242,7 @@ impl MovingField {
         }
         let window = cell.borrow();
         let cells = &window.as_ref().expect("the window was just built").grid;
-        grid::for_each_in_union(cells.candidates(p), cells.candidates(q), visit);
+        cells.for_each_near_either(p, q, visit);
     }
 
     /// The grid of window `k`: each obstacle's box over `[kΔ, (k+1)Δ]`.
@@ -268,7 +268,7 @@ impl MovingField {
         let boxes: Vec<Option<Aabb>> = ellipses.chain(walls).collect();
         Window {
             k,
-            grid: ZoneGrid::of_boxes(&boxes),
+            grid: ZoneGrid::over_boxes(&boxes),
         }
     }
 

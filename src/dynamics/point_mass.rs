@@ -10,7 +10,7 @@ use super::laws::navigation::{self, Navigation};
 use super::laws::paper as law;
 use super::laws::Steering;
 use super::moving::MovingField;
-use super::walls::{self, TermSum, WallField};
+use super::walls::{self, TermSum, WallField, WallShape, WallSum};
 use super::EllipseShape;
 use super::{Evaluation, LawValue, ObstacleId, Potential, System};
 use crate::model::{Law, Obstacle, PointMass, Scenario, Vec2, Wall};
@@ -23,8 +23,7 @@ pub struct PointMassSystem {
     target: Vec2,
     gain: f64,
     field: ObstacleField,
-    /// The walls, summed after the ellipses (by the paper's law only: the
-    /// compiler refuses walls under the other laws).
+    /// The walls, summed after the ellipses by every law.
     walls: WallField,
     /// The moving ellipses and walls, summed after the static ones (by the
     /// paper's law only: the compiler refuses them under the other laws).
@@ -148,6 +147,7 @@ impl PointMassSystem {
     /// collisions are judged at step ends).
     fn steer(&self, other: &OtherLaw, x: Vec2) -> Result<Steering, ObstacleId> {
         let (e, gain, shapes) = (self.target, self.gain, self.field.shapes());
+        let walls = self.walls.shapes();
         match other {
             OtherLaw::Apf(apf, reach) => {
                 let candidates = || {
@@ -162,13 +162,17 @@ impl PointMassSystem {
                 {
                     return Err(ObstacleId::Ellipse(l));
                 }
-                Ok(apf.steer(x, e, gain, candidates().map(|(_, (shape, _))| shape)))
+                if let Some(w) = first_inside_wall(walls, x, 0.0) {
+                    return Err(ObstacleId::Wall(w));
+                }
+                Ok(apf.steer(x, e, gain, candidates().map(|(_, (shape, _))| shape), walls))
             }
-            OtherLaw::Cbf(cbf) => Ok(cbf.steer(x, e, gain, shapes)),
+            OtherLaw::Cbf(cbf) => Ok(cbf.steer(x, e, gain, shapes, walls)),
             OtherLaw::Navigation(navigation, world) => navigation
-                .steer(x, e, gain, world, shapes)
+                .steer(x, e, gain, world, shapes, walls)
                 .map_err(|undefined| match undefined {
                     navigation::Undefined::InsideObstacle(l) => ObstacleId::Ellipse(l),
+                    navigation::Undefined::InsideWall(w) => ObstacleId::Wall(w),
                     navigation::Undefined::OutsideWorkspace => ObstacleId::WorkspaceDisk,
                 }),
         }
@@ -190,12 +194,10 @@ impl PointMassSystem {
             ),
         };
         let inside = match other {
-            OtherLaw::Cbf(_) => {
-                first_inside(self.field.shapes(), x, -CBF_COLLISION_DEPTH).map(ObstacleId::Ellipse)
-            }
+            OtherLaw::Cbf(_) => self.cbf_collision(x),
             _ => inside,
         };
-        Evaluation {
+        let evaluation = Evaluation {
             rate: steering.velocity,
             law: LawValue::Other {
                 velocity: steering.velocity,
@@ -205,7 +207,23 @@ impl PointMassSystem {
             min_r: field.detail.min_r,
             nearest: field.detail.nearest.map(ObstacleId::Ellipse),
             zones: field.detail.zones,
+        };
+        if self.walls.is_empty() {
+            return evaluation;
         }
+        // The walls' sum of the paper's terms is not this law's, nor is
+        // their collision rule the CBF filter's: only their nearest wall and
+        // sensing zones are kept.
+        merge_walls(evaluation, self.walls.accumulate(0.0, x, self.target))
+    }
+
+    /// The obstacle the CBF filter has breached at `x`: `R ≤ −`
+    /// [`CBF_COLLISION_DEPTH`], ellipses first.
+    fn cbf_collision(&self, x: Vec2) -> Option<ObstacleId> {
+        let depth = -CBF_COLLISION_DEPTH;
+        first_inside(self.field.shapes(), x, depth)
+            .map(ObstacleId::Ellipse)
+            .or_else(|| first_inside_wall(self.walls.shapes(), x, depth).map(ObstacleId::Wall))
     }
 
     /// The same system summing over every obstacle at every evaluation: the
@@ -214,6 +232,7 @@ impl PointMassSystem {
         PointMassSystem {
             field: self.field.without_index(),
             moving: self.moving.without_index(),
+            walls: self.walls.without_index(),
             ..self
         }
     }
@@ -294,7 +313,9 @@ impl System for PointMassSystem {
     #[inline(always)]
     fn keeps_promise(&self, _t: f64, from: &Vec2, to: &Vec2, h: f64) -> bool {
         match &self.other_law {
-            Some(OtherLaw::Cbf(cbf)) => cbf.keeps_barriers(self.field.shapes(), *from, *to, h),
+            Some(OtherLaw::Cbf(cbf)) => {
+                cbf.keeps_barriers(self.field.shapes(), self.walls.shapes(), *from, *to, h)
+            }
             _ => true,
         }
     }
@@ -320,7 +341,8 @@ impl System for PointMassSystem {
         let ids = &self.static_ids;
         self.field
             .for_each_near_either(*a, *b, |l| out.push(ids.ellipse(l)));
-        out.extend((0..self.walls.len()).map(|w| ids.wall(w)));
+        self.walls
+            .for_each_near_either(*a, *b, |w| out.push(ids.wall(w)));
         if !self.moving.is_empty() {
             let moving = &self.moving;
             moving.for_each_near(t, t + h, *a, *b, &mut |k| out.push(moving.id(k)));
@@ -461,7 +483,30 @@ fn static_part(scenario: &Scenario) -> (Option<StaticLists>, StaticIds) {
     (Some((obstacles, walls)), ids)
 }
 
+/// `evaluation` of the ellipses with the walls' nearest obstacle and
+/// sensing zones added (an ellipse first on a tie).
+fn merge_walls(evaluation: Evaluation<Vec2>, walls: WallSum) -> Evaluation<Vec2> {
+    let nearer = walls.min_r < evaluation.min_r;
+    Evaluation {
+        min_r: evaluation.min_r.min(walls.min_r),
+        nearest: match nearer {
+            true => walls.nearest.map(ObstacleId::Wall),
+            false => evaluation.nearest,
+        },
+        zones: walls::combined_zones(evaluation.zones, walls.zones),
+        ..evaluation
+    }
+}
+
 /// The first obstacle (lowest index) with `R_l(x) ≤ depth`.
 fn first_inside(shapes: &[EllipseShape], x: Vec2, depth: f64) -> Option<usize> {
     shapes.iter().position(|shape| shape.body_value(x) <= depth)
+}
+
+/// The first wall (lowest index) with `R_w(x) ≤ depth` (`depth ≤ 0`), each
+/// tested against its box first.
+fn first_inside_wall(walls: &[WallShape], x: Vec2, depth: f64) -> Option<usize> {
+    walls
+        .iter()
+        .position(|wall| wall.within(x, wall.width) && wall.body_value(x) <= depth)
 }

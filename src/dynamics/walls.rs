@@ -17,9 +17,14 @@
 //! Walls are a plain list beside the ellipses' SIMD groups: a field without
 //! walls pays one emptiness test. Each wall is first tested against its box
 //! (the curve's bounding box grown by `w + d_max`), outside of which `D_w ≥ 1`
-//! and nothing is computed.
+//! and nothing is computed. From [`INDEX_MIN_OBSTACLES`] walls on, those
+//! boxes (padded) go into a [`ZoneGrid`] of their own, and a point visits
+//! only the walls whose box may hold it, in increasing index, each still
+//! tested against its exact box: the same terms in the same order as the
+//! scan, so the same bits.
 
-use super::field::{Probe, ZoneKey};
+use super::field::{Probe, ZoneKey, INDEX_MIN_OBSTACLES};
+use super::grid::{Aabb, ZoneGrid};
 use super::laws::paper as law;
 use super::shape::QuadraticForm;
 use crate::model::{Curve, Turn, Vec2, Wall};
@@ -35,6 +40,8 @@ pub struct WallShape {
     body: QuadraticForm,
     /// `D_w = zone.value(d)`.
     zone: QuadraticForm,
+    /// The curve's bounding box `(min, max)`.
+    bounds: (Vec2, Vec2),
     /// The box outside which `D_w ≥ 1`.
     reach_min: Vec2,
     reach_max: Vec2,
@@ -52,6 +59,7 @@ impl WallShape {
             d_max,
             body: QuadraticForm::ellipse(width, width, 0.0),
             zone: QuadraticForm::ellipse(width + d_max, width + d_max, 0.0),
+            bounds: (min, max),
             reach_min: min - reach,
             reach_max: max + reach,
         }
@@ -77,6 +85,7 @@ impl WallShape {
             d_max: self.d_max,
             body: self.body,
             zone: self.zone,
+            bounds: (min, max),
             reach_min: min - reach,
             reach_max: max + reach,
         }
@@ -127,6 +136,38 @@ impl WallShape {
         }
     }
 
+    /// `(R_w(x), ∇R_w(x))` with `∇R_w = 2d/w²`: the gradient of the squared
+    /// distance to the curve, valid wherever the nearest point is unique
+    /// (it jumps across the medial axis of a concave wall).
+    pub fn body_value_and_gradient(&self, x: Vec2) -> (f64, Vec2) {
+        let d = self.offset(x);
+        (self.body.value(d) - 1.0, self.body.gradient(d))
+    }
+
+    /// The Euclidean distance `ρ_w = δ − w` from `x` to the inflated wall
+    /// (0 inside it) and the outward normal `n_w = d/δ` (0 on the curve,
+    /// where no direction is outward).
+    pub fn distance_and_normal(&self, x: Vec2) -> (f64, Vec2) {
+        let d = self.offset(x);
+        let delta = d.norm();
+        let normal = if delta > 0.0 {
+            d / delta
+        } else {
+            Vec2::zeros()
+        };
+        ((delta - self.width).max(0.0), normal)
+    }
+
+    /// Whether `x` is in the curve's box grown by `margin` (boundary
+    /// included): outside it the curve is further than `margin` away.
+    pub fn within(&self, x: Vec2, margin: f64) -> bool {
+        let (min, max) = (
+            self.bounds.0.add_scalar(-margin),
+            self.bounds.1.add_scalar(margin),
+        );
+        x.x >= min.x && x.x <= max.x && x.y >= min.y && x.y <= max.y
+    }
+
     /// Whether `x` is in the box outside of which `D_w ≥ 1`.
     fn may_sense(&self, x: Vec2) -> bool {
         x.x > self.reach_min.x
@@ -141,6 +182,8 @@ impl WallShape {
 pub struct WallField {
     shapes: Vec<WallShape>,
     turn: Option<Turn>,
+    /// The walls' sensing boxes on a grid, with many walls.
+    index: Option<ZoneGrid>,
 }
 
 /// What a list of obstacles adds at one point: the paper's sum continued
@@ -203,12 +246,37 @@ const WALL_KEY_BASE: u64 = 1 << 62;
 
 impl WallField {
     pub fn new(walls: &[Wall], robot_radius: f64, d_max: f64) -> Self {
-        WallField {
-            shapes: walls
+        let shapes: Vec<WallShape> = walls
+            .iter()
+            .map(|wall| WallShape::new(wall, robot_radius, d_max))
+            .collect();
+        let index = (shapes.len() >= INDEX_MIN_OBSTACLES).then(|| {
+            let boxes: Vec<Option<Aabb>> = shapes
                 .iter()
-                .map(|wall| WallShape::new(wall, robot_radius, d_max))
-                .collect(),
+                .map(|shape| Aabb::padded(shape.reach_min, shape.reach_max))
+                .collect();
+            ZoneGrid::over_boxes(&boxes)
+        });
+        WallField {
+            shapes,
             turn: Some(Turn::Centre),
+            index,
+        }
+    }
+
+    /// The same walls without their spatial index: every evaluation scans
+    /// them all. The reference the index is tested against.
+    pub fn without_index(mut self) -> Self {
+        self.index = None;
+        self
+    }
+
+    /// Visits, ascending and without repeats, every wall whose sensing zone
+    /// may hold `p` or `q` (every wall without an index).
+    pub fn for_each_near_either(&self, p: Vec2, q: Vec2, visit: impl FnMut(usize)) {
+        match &self.index {
+            Some(index) => index.for_each_near_either(p, q, visit),
+            None => (0..self.shapes.len()).for_each(visit),
         }
     }
 
@@ -234,10 +302,14 @@ impl WallField {
     /// holds `x`, in increasing wall index, with target `e`.
     pub fn accumulate(&self, sum: f64, x: Vec2, e: Vec2) -> WallSum {
         let mut acc = WallSum::starting_at(sum);
-        for (index, shape) in self.shapes.iter().enumerate() {
-            if let Some(sensed) = shape.sense(x, e, self.turn) {
-                acc.add(index, WALL_KEY_BASE + index as u64, sensed);
+        let mut add = |w: usize| {
+            if let Some(sensed) = self.shapes[w].sense(x, e, self.turn) {
+                acc.add(w, WALL_KEY_BASE + w as u64, sensed);
             }
+        };
+        match &self.index {
+            Some(grid) => grid.candidates(x).for_each(&mut add),
+            None => (0..self.shapes.len()).for_each(&mut add),
         }
         acc
     }

@@ -85,7 +85,10 @@ fn obstacle_block(obstacle: &Obstacle) -> String {
     let circle = obstacle.shape == ObstacleShape::Circle
         && obstacle.semi_axes.x == obstacle.semi_axes.y
         && obstacle.angle == 0.0
-        && obstacle.motion.as_ref().is_none_or(|m| m.get("angle").is_none());
+        && obstacle
+            .motion
+            .as_ref()
+            .is_none_or(|m| m.get("angle").is_none());
     let mut block = Block::new(if circle { "circle" } else { "ellipse" }, None);
     block.label = obstacle.label.clone();
     // A moving value is written as its motion's text, which reads back to

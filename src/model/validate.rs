@@ -122,27 +122,21 @@ pub(super) fn check(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) -> O
 }
 
 /// A law other than the paper's on an RP arm, whose joint dynamics run
-/// only the paper's law, or in a scenario with walls, which only the
-/// paper's law avoids so far: the error, at the law's origin (the `law`
-/// block, or the `--law` text), and that origin.
+/// only the paper's law: the error, at the law's origin (the `law` block,
+/// or the `--law` text), and that origin.
 pub(super) fn law_on_robot(scenario: &Lowered) -> Option<(Diagnostic, LawOrigin)> {
     let law = scenario.law;
-    let first_wall = scenario.wall_headers.first().copied();
     let first_moving = first_moving(scenario);
-    let beside = Beside {
-        walls: first_wall.is_some(),
-        moving: first_moving.is_some(),
-    };
     let span = match scenario.law_origin {
-        _ if runs_law(&scenario.robot, law, beside) => return None,
+        _ if runs_law(&scenario.robot, law, first_moving.is_some()) => return None,
         LawOrigin::Written(span) | LawOrigin::CommandLine(span) => span,
         // The default is the paper's law.
         LawOrigin::Default => return None,
     };
-    let paper = matches!(law, Law::Paper { .. });
-    let problem = match (first_moving, first_wall) {
-        (Some(moving), _) if !paper => diag::law_with_moving(span, law.name(), moving),
-        (_, Some(wall)) if !paper => diag::law_with_walls(span, law.name(), wall),
+    let problem = match first_moving {
+        Some(moving) if !matches!(law, Law::Paper { .. }) => {
+            diag::law_with_moving(span, law.name(), moving)
+        }
         _ => diag::law_on_rp_arm(span, law.name(), scenario.robot_header),
     };
     Some((problem, scenario.law_origin))
@@ -177,36 +171,24 @@ pub(super) fn walls_on_robot(scenario: &Lowered) -> Option<Diagnostic> {
     Some(diag::walls_on_rp_arm(wall, scenario.robot_header))
 }
 
-/// What a scenario holds besides fixed ellipses.
-#[derive(Debug, Clone, Copy)]
-struct Beside {
-    walls: bool,
-    moving: bool,
-}
-
-/// Whether `robot` can run `law` beside what the scenario holds: the RP arm
-/// runs the paper's law only, and only the paper's law avoids walls and
-/// moving obstacles.
-fn runs_law(robot: &Robot, law: Law, beside: Beside) -> bool {
-    let paper = matches!(law, Law::Paper { .. });
-    paper || (!matches!(robot, Robot::RpArm(_)) && !beside.walls && !beside.moving)
+/// Whether `robot` can run `law` (beside moving obstacles, when `moving`):
+/// the RP arm runs the paper's law only, every law avoids walls
+/// (`crate::dynamics::laws`), and only the paper's law avoids moving
+/// obstacles.
+fn runs_law(robot: &Robot, law: Law, moving: bool) -> bool {
+    matches!(law, Law::Paper { .. }) || (!matches!(robot, Robot::RpArm(_)) && !moving)
 }
 
 /// Why `scenario`'s robot can't run `law`, in the words of the compiler's
 /// diagnostic, for a front-end that replaces laws after compiling
 /// (`navsim compare`); `None` when it can.
 pub fn law_refused(scenario: &Scenario, law: Law) -> Option<String> {
-    let beside = Beside {
-        walls: !scenario.walls.is_empty(),
-        moving: scenario.obstacles.iter().any(|o| o.moves())
-            || scenario.walls.iter().any(|w| w.moves()),
-    };
-    (!runs_law(&scenario.robot, law, beside)).then(|| {
+    let moving = scenario.has_moving_obstacles();
+    (!runs_law(&scenario.robot, law, moving)).then(|| {
         let none = Default::default();
-        match beside {
-            Beside { moving: true, .. } => diag::law_with_moving(none, law.name(), none),
-            Beside { walls: true, .. } => diag::law_with_walls(none, law.name(), none),
-            _ => diag::law_on_rp_arm(none, law.name(), none),
+        match moving {
+            true => diag::law_with_moving(none, law.name(), none),
+            false => diag::law_on_rp_arm(none, law.name(), none),
         }
         .to_string()
     })
