@@ -35,6 +35,10 @@ pub(super) struct GenArgs {
     /// Side of the square workspace [default: 30, or 10·√K for more than 9 obstacles].
     #[arg(long, value_name = "W")]
     workspace: Option<f64>,
+    /// The fraction of the ellipses that move, each swinging about its place
+    /// along a random direction by its larger semi-axis (`docs/batch.md`).
+    #[arg(long, value_name = "FRACTION", default_value_t = 0.0)]
+    moving: f64,
     /// The kinds of obstacle to draw among, each equally likely, e.g.
     /// `ellipse,segment,arc` (walls need a point_mass).
     #[arg(long, value_enum, value_delimiter = ',', default_value = "ellipse")]
@@ -48,6 +52,7 @@ pub(super) fn run(args: GenArgs) -> Exit {
         obstacles: args.obstacles,
         robot: args.robot,
         workspace: args.workspace,
+        moving: args.moving,
         shapes: distinct(args.shapes),
         ..GenSettings::default()
     };

@@ -9,6 +9,7 @@
 pub mod field;
 pub mod grid;
 pub mod laws;
+pub mod moving;
 mod point_mass;
 mod rp_arm;
 pub mod shape;
@@ -71,6 +72,12 @@ pub enum Potential {
     /// The same `L` under a law that does not promise it falls (the CBF
     /// filter may move away from the target to stay safe).
     LyapunovUnpromised,
+    /// The same `L` under the paper's law among moving obstacles, which
+    /// Theorem 2 does not cover. Its `dL/dt = −k‖x − e‖²/√(1 + S²) ≤ 0`
+    /// holds pointwise whatever the obstacles do, so `L` still falls in
+    /// continuous time; a rise the audit sees is the integrator's error on
+    /// a field that changes in time, reported as information.
+    LyapunovMovingObstacles,
     /// Khatib's `U`: the APF law is its gradient flow.
     ApfPotential,
     /// The navigation function `φ`, which that law descends.
@@ -81,7 +88,9 @@ impl Potential {
     /// `L`, `U` or `φ`, as messages write it.
     pub fn symbol(self) -> &'static str {
         match self {
-            Potential::Lyapunov | Potential::LyapunovUnpromised => "L",
+            Potential::Lyapunov
+            | Potential::LyapunovUnpromised
+            | Potential::LyapunovMovingObstacles => "L",
             Potential::ApfPotential => "U",
             Potential::NavigationFunction => "φ",
         }
@@ -89,7 +98,10 @@ impl Potential {
 
     /// Whether the law guarantees that the function never rises.
     pub fn promised(self) -> bool {
-        self != Potential::LyapunovUnpromised
+        !matches!(
+            self,
+            Potential::LyapunovUnpromised | Potential::LyapunovMovingObstacles
+        )
     }
 }
 
@@ -203,6 +215,14 @@ pub trait System {
     #[inline(always)]
     fn keeps_promise(&self, _t: f64, _from: &Self::State, _to: &Self::State, _h: f64) -> bool {
         true
+    }
+
+    /// The longest step an adaptive integrator may take. Its error control
+    /// sees the robot's motion only, so among moving obstacles a robot that
+    /// barely moves would let an obstacle pass through it within one step;
+    /// without them, unbounded.
+    fn max_step(&self) -> f64 {
+        f64::INFINITY
     }
 
     /// Every obstacle, artificial ones included, for event scans.

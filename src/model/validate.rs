@@ -9,7 +9,7 @@
 use super::diagnostics::{self as diag, Diagnostic};
 use super::geometry::{self, Ellipse};
 use super::lower::{LawOrigin, Lowered};
-use super::{Law, Robot, Scenario, SolverSettings, Vec2, Workspace};
+use super::{Law, Robot, Scenario, SolverSettings, Span, Vec2, Workspace};
 
 mod walls;
 
@@ -125,37 +125,72 @@ pub(super) fn check(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) -> O
 /// only the paper's law: the error, at the law's origin (the `law` block,
 /// or the `--law` text), and that origin.
 pub(super) fn law_on_robot(scenario: &Lowered) -> Option<(Diagnostic, LawOrigin)> {
+    let law = scenario.law;
+    let first_moving = first_moving(scenario);
     let span = match scenario.law_origin {
-        _ if runs_law(&scenario.robot, scenario.law) => return None,
+        _ if runs_law(&scenario.robot, law, first_moving.is_some()) => return None,
         LawOrigin::Written(span) | LawOrigin::CommandLine(span) => span,
         // The default is the paper's law.
         LawOrigin::Default => return None,
     };
-    let problem = diag::law_on_rp_arm(span, scenario.law.name(), scenario.robot_header);
+    let problem = match first_moving {
+        Some(moving) if !matches!(law, Law::Paper { .. }) => {
+            diag::law_with_moving(span, law.name(), moving)
+        }
+        _ => diag::law_on_rp_arm(span, law.name(), scenario.robot_header),
+    };
     Some((problem, scenario.law_origin))
 }
 
-/// An RP arm beside walls: its artificial obstacles and joint map know
-/// ellipses only.
-pub(super) fn walls_on_robot(scenario: &Lowered) -> Option<Diagnostic> {
-    let wall = *scenario.wall_headers.first()?;
-    matches!(scenario.robot, Robot::RpArm(_))
-        .then(|| diag::walls_on_rp_arm(wall, scenario.robot_header))
+/// The header of the first moving obstacle or wall, in source order.
+fn first_moving(scenario: &Lowered) -> Option<Span> {
+    let ellipses = scenario
+        .obstacles
+        .iter()
+        .zip(&scenario.obstacle_headers)
+        .filter(|(o, _)| o.moves());
+    let walls = scenario
+        .walls
+        .iter()
+        .zip(&scenario.wall_headers)
+        .filter(|(w, _)| w.moves());
+    let headers = ellipses.map(|(_, h)| *h).chain(walls.map(|(_, h)| *h));
+    headers.min_by_key(|h| h.start)
 }
 
-/// Whether `robot` can run `law`: the RP arm runs the paper's law only
-/// (every law avoids walls, `crate::dynamics::laws`).
-fn runs_law(robot: &Robot, law: Law) -> bool {
-    matches!(law, Law::Paper { .. }) || !matches!(robot, Robot::RpArm(_))
+/// An RP arm beside walls or moving obstacles: its artificial obstacles
+/// and joint map know fixed ellipses only.
+pub(super) fn walls_on_robot(scenario: &Lowered) -> Option<Diagnostic> {
+    if !matches!(scenario.robot, Robot::RpArm(_)) {
+        return None;
+    }
+    if let Some(moving) = first_moving(scenario) {
+        return Some(diag::moving_on_rp_arm(moving, scenario.robot_header));
+    }
+    let wall = *scenario.wall_headers.first()?;
+    Some(diag::walls_on_rp_arm(wall, scenario.robot_header))
+}
+
+/// Whether `robot` can run `law` (beside moving obstacles, when `moving`):
+/// the RP arm runs the paper's law only, every law avoids walls
+/// (`crate::dynamics::laws`), and only the paper's law avoids moving
+/// obstacles.
+fn runs_law(robot: &Robot, law: Law, moving: bool) -> bool {
+    matches!(law, Law::Paper { .. }) || (!matches!(robot, Robot::RpArm(_)) && !moving)
 }
 
 /// Why `scenario`'s robot can't run `law`, in the words of the compiler's
 /// diagnostic, for a front-end that replaces laws after compiling
 /// (`navsim compare`); `None` when it can.
 pub fn law_refused(scenario: &Scenario, law: Law) -> Option<String> {
-    (!runs_law(&scenario.robot, law)).then(|| {
+    let moving = scenario.has_moving_obstacles();
+    (!runs_law(&scenario.robot, law, moving)).then(|| {
         let none = Default::default();
-        diag::law_on_rp_arm(none, law.name(), none).to_string()
+        match moving {
+            true => diag::law_with_moving(none, law.name(), none),
+            false => diag::law_on_rp_arm(none, law.name(), none),
+        }
+        .to_string()
     })
 }
 

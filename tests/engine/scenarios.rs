@@ -34,6 +34,7 @@ pub(crate) fn ellipse(center: Vec2, a: f64, b: f64) -> Obstacle {
         semi_axes: v(a, b),
         angle: 0.0,
         d_max: None,
+        motion: None,
         span: Span::default(),
     }
 }
@@ -45,6 +46,7 @@ pub(crate) fn wall(curve: Curve, width: f64) -> Wall {
         curve,
         width,
         d_max: None,
+        motion: None,
         span: Span::default(),
     }
 }
