@@ -333,6 +333,7 @@ impl Layout {
             },
             d_max: self.d_max,
             walls: Vec::new(),
+            fleet: Vec::new(),
             obstacles: self
                 .obstacles
                 .into_iter()

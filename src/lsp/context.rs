@@ -89,6 +89,8 @@ fn word<'a>(text: &'a str, token: Token) -> Word<'a> {
 pub(crate) fn before<'a>(text: &'a str, offset: usize) -> Context<'a> {
     let mut context = Context::default();
     let mut pending_loop = false;
+    // The token before `before_previous`: `robot` in `robot point_mass "a" {`.
+    let mut third_last: Option<Word> = None;
     for token in tokens(text).take_while(|t| t.span.end <= offset) {
         let current = word(text, token);
         match current.class {
@@ -96,7 +98,7 @@ pub(crate) fn before<'a>(text: &'a str, offset: usize) -> Context<'a> {
                 let opened = if std::mem::take(&mut pending_loop) {
                     Opened::Loop
                 } else {
-                    opened_by(context.before_previous, context.previous)
+                    opened_by(third_last, context.before_previous, context.previous)
                 };
                 context.frames.push(Frame {
                     opened,
@@ -116,6 +118,7 @@ pub(crate) fn before<'a>(text: &'a str, offset: usize) -> Context<'a> {
             Class::Word if current.text == "for" => pending_loop = true,
             _ => {}
         }
+        third_last = context.before_previous;
         context.before_previous = context.previous;
         context.previous = Some(current);
     }
@@ -130,15 +133,24 @@ fn assigned<'a>(before_name: Option<Word<'a>>, name: Option<Word<'a>>) -> Option
     (!is_let).then_some(name.text)
 }
 
-/// What a `{` after these two tokens opens.
-fn opened_by<'a>(before_last: Option<Word<'a>>, last: Option<Word<'a>>) -> Opened<'a> {
+/// What a `{` after these three tokens opens.
+fn opened_by<'a>(
+    third_last: Option<Word<'a>>,
+    before_last: Option<Word<'a>>,
+    last: Option<Word<'a>>,
+) -> Opened<'a> {
     let Some(last) = last else {
         return Opened::Other;
     };
-    let kind_before = before_last
-        .filter(|w| w.class == Class::Word)
-        .map(|w| w.text);
+    let as_word = |w: Option<Word<'a>>| w.filter(|w| w.class == Class::Word).map(|w| w.text);
+    let kind_before = as_word(before_last);
     let block = match (last.class, kind_before) {
+        // `robot point_mass "a" {`: a kind word, its variant, a label.
+        (Class::Label, Some(variant))
+            if as_word(third_last).is_some_and(|kind| schema::variants(kind).contains(&variant)) =>
+        {
+            (as_word(third_last).unwrap_or_default(), Some(variant))
+        }
         (Class::Label, Some(kind)) => (kind, None),
         (Class::Word, Some(kind)) if !schema::variants(kind).is_empty() => (kind, Some(last.text)),
         (Class::Word, _) => (last.text, None),

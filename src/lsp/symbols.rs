@@ -64,7 +64,12 @@ impl Outline<'_> {
                     Some(BlockArgument::Label(label)) => {
                         format!("{} \"{}\"", block.kind.text, label.text)
                     }
-                    Some(BlockArgument::Word(word)) => format!("{} {}", block.kind.text, word.text),
+                    Some(BlockArgument::Word(word)) => match &block.label {
+                        Some(label) => {
+                            format!("{} {} \"{}\"", block.kind.text, word.text, label.text)
+                        }
+                        None => format!("{} {}", block.kind.text, word.text),
+                    },
                     None => block.kind.text.clone(),
                 };
                 self.symbol(

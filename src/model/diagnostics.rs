@@ -1247,3 +1247,132 @@ pub(super) fn outside_workspace(point: Span, workspace: Span, which: &str) -> Di
     .label(workspace, "the workspace")
     .help(format!("enlarge the workspace or move the {which}"))
 }
+
+// ----------------------------------------------------------------- fleets --
+
+/// An RP arm with a label: fleets are of point masses.
+pub(super) fn rp_arm_in_fleet(robot: Span) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::rp_arm_in_fleet",
+        "an `rp_arm` can't be a robot of a fleet",
+    )
+    .label(robot, "a labelled robot is one of several")
+    .help("fleets are made of `point_mass` robots; run the arm alone: `robot rp_arm { … }` without a label")
+}
+
+/// A labelled robot without a `target` block of its own.
+pub(super) fn robot_without_target(robot: Span, label: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::robot_without_target",
+        format!("robot \"{label}\" has no target"),
+    )
+    .label(robot, "no `target` block inside this robot")
+    .help("each robot of a fleet carries its own: add `target { center = (x, y) }` inside its block")
+}
+
+/// An unlabelled robot beside labelled ones.
+pub(super) fn unlabelled_robot_in_fleet(unlabelled: Span, labelled: Span) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::unlabelled_robot_in_fleet",
+        "a scenario with labelled robots can't also have an unlabelled one",
+    )
+    .label(unlabelled, "this robot has no label")
+    .label(labelled, "a labelled robot")
+    .help("label it, `robot point_mass \"b\" { … }`, and give it its own `target` block")
+}
+
+/// The scenario-level `target` in a fleet, whose robots have their own.
+pub(super) fn scenario_target_in_fleet(target: Span, labelled: Span) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::scenario_target_in_fleet",
+        "a scenario with labelled robots has no scenario-level target",
+    )
+    .label(target, "this target belongs to no robot")
+    .label(labelled, "a labelled robot")
+    .help("move the `target` block inside the robot it belongs to (two robots can't both end at one point)")
+}
+
+pub(super) fn too_many_robots(extra: Span, limit: usize) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::too_many_robots",
+        format!("a fleet has at most {limit} robots"),
+    )
+    .label(extra, format!("robot number {}", limit + 1))
+    .help(format!("remove robots until there are {limit} at most"))
+}
+
+pub(super) fn duplicate_robot(second: Span, first: Span, label: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::duplicate_robot",
+        format!("two robots are labelled \"{label}\""),
+    )
+    .label(second, "the second one")
+    .label(first, "the first one")
+    .help("give every robot its own label: outputs and events name robots by it")
+}
+
+/// A robot of a fleet of several without a radius.
+pub(super) fn fleet_robot_without_radius(robot: Span, label: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::fleet_robot_without_radius",
+        format!("robot \"{label}\" has no radius"),
+    )
+    .label(robot, "radius 0: a point")
+    .help("two points never collide, so the robots could not avoid each other: add `radius = 0.3` (any radius > 0)")
+}
+
+/// Two robots that touch or overlap at the start.
+pub(super) fn robots_overlap_at_start(
+    second: Span,
+    first: Span,
+    labels: (&str, &str),
+) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::robots_overlap_at_start",
+        format!(
+            "robots \"{}\" and \"{}\" start inside each other",
+            labels.0, labels.1
+        ),
+    )
+    .label(second, "this robot's disk")
+    .label(first, "overlaps this one's")
+    .help("move the starts apart by more than the sum of the two radii")
+}
+
+/// Two robots whose target centres are closer than their radii allow: both
+/// can't converge.
+pub(super) fn targets_too_close(
+    second: Span,
+    first: Span,
+    labels: (&str, &str),
+    gap: (f64, f64),
+) -> Diagnostic {
+    Diagnostic::warning(
+        "navsim::targets_too_close",
+        format!(
+            "robots \"{}\" and \"{}\" can't both reach their targets' centres",
+            labels.0, labels.1
+        ),
+    )
+    .label(second, "this target's centre")
+    .label(
+        first,
+        format!(
+            "is {} from this one, less than the radii's sum {}",
+            Sig(gap.0),
+            Sig(gap.1)
+        ),
+    )
+    .help("move the targets apart: at their centres the two robots would overlap")
+}
+
+/// A fleet under a law other than the paper's.
+pub(super) fn law_with_robots(law: Span, name: &str, robot: Span) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::law_with_robots",
+        format!("the `{name}` law can't steer a fleet yet"),
+    )
+    .label(law, "not the paper's law")
+    .label(robot, "a robot of a fleet")
+    .help("run the paper's law (`law paper {}`, either `turn`) in a scenario with several robots")
+}

@@ -200,6 +200,7 @@ fn scenarios(
                 d_max: lowered.d_max,
                 obstacles: lowered.obstacles,
                 walls: lowered.walls,
+                fleet: lowered.fleet.into_iter().map(|r| r.robot).collect(),
                 workspace,
                 solver: lowered.solver,
                 law: lowered.law,

@@ -29,8 +29,19 @@ pub struct Scenario {
     /// The values bound by `sweep` for this instance, in declaration order;
     /// empty when the scenario has no sweep.
     pub sweep: Vec<SweepValue>,
+    /// The robot, or for a fleet its first robot (as a point mass), kept so
+    /// that what needs one start, radius or target (the default workspace,
+    /// warnings, drawings) reads it as before.
     pub robot: Robot,
+    /// The scenario's `target`, or for a fleet its first robot's.
     pub target: Target,
+    /// The robots of a fleet (`robot point_mass "a" { … target { … } }`),
+    /// in source order; empty for the single-robot form, which `robot` and
+    /// `target` describe alone. A front-end that runs a scenario must run
+    /// every robot of a non-empty fleet ([`crate::solver::simulate`] does)
+    /// or refuse it ([`Scenario::refuse_fleet`]): never robot 0 alone.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub fleet: Vec<FleetRobot>,
     /// The scenario-wide sensing margin `d_max` (> 0), Definition 3.
     pub d_max: f64,
     /// Fixed obstacles in source order (loops unrolled).
@@ -46,6 +57,42 @@ pub struct Scenario {
     pub law: Law,
     /// The whole `scenario "…" { … }` block.
     pub span: Span,
+}
+
+/// The most robots one fleet may have: the engine's state is a fixed-size
+/// `Copy` vector of `2 · MAX_ROBOTS` numbers (see `dynamics::fleet`).
+pub const MAX_ROBOTS: usize = 16;
+
+/// One robot of a fleet: a labelled point mass with its own target.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FleetRobot {
+    pub label: String,
+    pub robot: PointMass,
+    pub target: Target,
+    /// The robot's block in the source.
+    pub span: Span,
+}
+
+impl Scenario {
+    /// Whether this scenario has several robots (a fleet, even of one).
+    pub fn is_fleet(&self) -> bool {
+        !self.fleet.is_empty()
+    }
+
+    /// For a front-end that runs one robot only: an error naming the
+    /// front-end when the scenario is a fleet, so that it never runs robot
+    /// 0 alone.
+    pub fn refuse_fleet(&self, front_end: &str) -> Result<(), String> {
+        match self.is_fleet() {
+            false => Ok(()),
+            true => Err(format!(
+                "scenario \"{}\" has {} robots: {front_end} runs single-robot scenarios only so far \
+                 (`navsim run --headless`, `navsim check` and the summary/trajectory outputs handle fleets)",
+                self.name,
+                self.fleet.len()
+            )),
+        }
+    }
 }
 
 /// One `NAME = value` binding of a sweep instance.

@@ -9,8 +9,9 @@
 use super::diagnostics::{self as diag, Diagnostic};
 use super::geometry::{self, Ellipse};
 use super::lower::{LawOrigin, Lowered};
-use super::{Law, Robot, Scenario, SolverSettings, Vec2, Workspace};
+use super::{Law, Robot, Scenario, SolverSettings, Span, Vec2, Workspace};
 
+mod fleet;
 mod walls;
 
 /// At most this many overlapping pairs are reported one by one; the rest
@@ -28,52 +29,12 @@ pub(super) fn check(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) -> O
         report(d);
     };
     let start = scenario.robot.start();
-    let radius = scenario.robot.radius();
     let target = scenario.target.center;
     let (start_span, target_span) = (scenario.robot_spans.start, scenario.target_span);
-    if start == target {
-        error(diag::start_at_target(start_span, target_span), report);
+    for placed in placed_robots(scenario) {
+        check_placement(scenario, &placed, &mut |d| error(d, report));
     }
-    for (index, obstacle) in scenario.obstacles.iter().enumerate() {
-        let inflated = obstacle.ellipse().grown(radius);
-        if inflated.contains(start) {
-            let name = obstacle.display_name(index);
-            error(
-                diag::start_inside_obstacle(
-                    start_span,
-                    scenario.obstacle_headers[index],
-                    &name,
-                    radius > 0.0,
-                ),
-                report,
-            );
-        }
-        if inflated.contains(target) {
-            let name = obstacle.display_name(index);
-            error(
-                diag::target_inside_obstacle(target_span, scenario.obstacle_headers[index], &name),
-                report,
-            );
-        }
-    }
-    for (index, wall) in scenario.walls.iter().enumerate() {
-        let reach = wall.width + radius;
-        let header = scenario.wall_headers[index];
-        if wall.distance_to_curve(start) <= reach {
-            let name = wall.display_name(index);
-            error(
-                diag::start_inside_obstacle(start_span, header, &name, radius > 0.0),
-                report,
-            );
-        }
-        if wall.distance_to_curve(target) <= reach {
-            let name = wall.display_name(index);
-            error(
-                diag::target_inside_obstacle(target_span, header, &name),
-                report,
-            );
-        }
-    }
+    fleet::check_overlaps(scenario, &mut |d| error(d, report));
     if let Robot::RpArm(arm) = &scenario.robot {
         for (point, which, span) in [
             (start, "start", start_span),
@@ -104,6 +65,7 @@ pub(super) fn check(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) -> O
     warn_sensing_zones(scenario, report);
     walls::warn_sensing_zones(scenario, report);
     warn_step_cap(scenario, report);
+    fleet::warn_targets(scenario, report);
     let workspace = match &scenario.workspace {
         Some((workspace, span)) => {
             for (point, which, point_span) in [
@@ -121,6 +83,94 @@ pub(super) fn check(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) -> O
     Some(workspace)
 }
 
+/// Where one robot starts and ends, with its radius and the spans to label.
+struct Placed {
+    start: Vec2,
+    radius: f64,
+    target: Vec2,
+    start_span: Span,
+    target_span: Span,
+}
+
+/// The scenario's robot, or every robot of its fleet.
+fn placed_robots(scenario: &Lowered) -> Vec<Placed> {
+    if scenario.fleet.is_empty() {
+        return vec![Placed {
+            start: scenario.robot.start(),
+            radius: scenario.robot.radius(),
+            target: scenario.target.center,
+            start_span: scenario.robot_spans.start,
+            target_span: scenario.target_span,
+        }];
+    }
+    scenario
+        .fleet
+        .iter()
+        .map(|r| Placed {
+            start: r.robot.robot.start,
+            radius: r.robot.robot.radius,
+            target: r.robot.target.center,
+            start_span: r.start_span,
+            target_span: r.target_span,
+        })
+        .collect()
+}
+
+/// A robot starting at its target, or its start or target inside an
+/// (inflated) obstacle or wall.
+fn check_placement(scenario: &Lowered, placed: &Placed, error: &mut dyn FnMut(Diagnostic)) {
+    let Placed {
+        start,
+        radius,
+        target,
+        start_span,
+        target_span,
+    } = *placed;
+    if start == target {
+        error(diag::start_at_target(start_span, target_span));
+    }
+    for (index, obstacle) in scenario.obstacles.iter().enumerate() {
+        let inflated = obstacle.ellipse().grown(radius);
+        if inflated.contains(start) {
+            let name = obstacle.display_name(index);
+            error(
+                diag::start_inside_obstacle(
+                    start_span,
+                    scenario.obstacle_headers[index],
+                    &name,
+                    radius > 0.0,
+                ),
+                
+            );
+        }
+        if inflated.contains(target) {
+            let name = obstacle.display_name(index);
+            error(
+                diag::target_inside_obstacle(target_span, scenario.obstacle_headers[index], &name),
+                
+            );
+        }
+    }
+    for (index, wall) in scenario.walls.iter().enumerate() {
+        let reach = wall.width + radius;
+        let header = scenario.wall_headers[index];
+        if wall.distance_to_curve(start) <= reach {
+            let name = wall.display_name(index);
+            error(
+                diag::start_inside_obstacle(start_span, header, &name, radius > 0.0),
+                
+            );
+        }
+        if wall.distance_to_curve(target) <= reach {
+            let name = wall.display_name(index);
+            error(
+                diag::target_inside_obstacle(target_span, header, &name),
+                
+            );
+        }
+    }
+}
+
 /// A law other than the paper's on an RP arm, whose joint dynamics run
 /// only the paper's law, or in a scenario with walls, which only the
 /// paper's law avoids so far: the error, at the law's origin (the `law`
@@ -128,6 +178,9 @@ pub(super) fn check(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) -> O
 pub(super) fn law_on_robot(scenario: &Lowered) -> Option<(Diagnostic, LawOrigin)> {
     let law = scenario.law;
     let first_wall = scenario.wall_headers.first().copied();
+    if let Some(problem) = fleet::law_on_fleet(scenario) {
+        return Some((problem, scenario.law_origin));
+    }
     let span = match scenario.law_origin {
         _ if runs_law(&scenario.robot, law, first_wall.is_some()) => return None,
         LawOrigin::Written(span) | LawOrigin::CommandLine(span) => span,
@@ -162,9 +215,12 @@ fn runs_law(robot: &Robot, law: Law, walls: bool) -> bool {
 /// diagnostic, for a front-end that replaces laws after compiling
 /// (`navsim compare`); `None` when it can.
 pub fn law_refused(scenario: &Scenario, law: Law) -> Option<String> {
+    let none = Default::default();
+    if scenario.is_fleet() && !matches!(law, Law::Paper { .. }) {
+        return Some(diag::law_with_robots(none, law.name(), none).to_string());
+    }
     let walls = !scenario.walls.is_empty();
     (!runs_law(&scenario.robot, law, walls)).then(|| {
-        let none = Default::default();
         match walls {
             true => diag::law_with_walls(none, law.name(), none),
             false => diag::law_on_rp_arm(none, law.name(), none),
@@ -243,6 +299,11 @@ pub(super) fn default_workspace(scenario: &Lowered) -> Workspace {
     };
     let target = &scenario.target;
     include(target.center, Vec2::repeat(target.radius));
+    for robot in &scenario.fleet {
+        let (start, target) = (robot.robot.robot.start, &robot.robot.target);
+        include(start, Vec2::repeat(robot.robot.robot.radius));
+        include(target.center, Vec2::repeat(target.radius));
+    }
     if let Robot::RpArm(arm) = &scenario.robot {
         include(Vec2::zeros(), Vec2::repeat(arm.link));
     }

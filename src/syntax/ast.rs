@@ -82,11 +82,14 @@ pub struct Property {
     pub span: Span,
 }
 
-/// `KIND ARGUMENT? { … }`.
+/// `KIND ARGUMENT? { … }`, or `KIND WORD "LABEL" { … }`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Block {
     pub kind: Ident,
     pub argument: Option<BlockArgument>,
+    /// The label after a kind word, `robot point_mass "a"` (the block's
+    /// second argument; a label standing alone is `argument`).
+    pub label: Option<Label>,
     pub body: Body,
     pub span: Span,
 }
@@ -95,16 +98,17 @@ impl Block {
     /// The block's header, `KIND ARGUMENT?`, for labels that point at a block
     /// without underlining its whole body.
     pub fn header_span(&self) -> Span {
-        let end = match &self.argument {
-            Some(BlockArgument::Label(label)) => label.span.end,
-            Some(BlockArgument::Word(word)) => word.span.end,
-            None => self.kind.span.end,
+        let end = match (&self.argument, &self.label) {
+            (_, Some(label)) | (Some(BlockArgument::Label(label)), None) => label.span.end,
+            (Some(BlockArgument::Word(word)), None) => word.span.end,
+            (None, None) => self.kind.span.end,
         };
         Span::new(self.kind.span.start, end)
     }
 }
 
-/// What may follow a block's kind: `"big"` or `point_mass`.
+/// What may follow a block's kind: `"big"` or `point_mass` (which a label
+/// may follow in turn, [`Block::label`]).
 #[derive(Debug, Clone, PartialEq)]
 pub enum BlockArgument {
     Label(Label),

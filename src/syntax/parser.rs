@@ -170,9 +170,11 @@ fn block(pair: Pair<'_, Rule>) -> Block {
     let mut inner = meaningful(pair);
     let kind = ident(next_of(&mut inner, "block"));
     let mut argument = None;
+    let mut second_label = None;
     let mut block_body = None;
     for p in inner {
         match p.as_rule() {
+            Rule::string if argument.is_some() => second_label = Some(label(p)),
             Rule::string => argument = Some(BlockArgument::Label(label(p))),
             Rule::name => argument = Some(BlockArgument::Word(ident(p))),
             Rule::body => block_body = Some(body(p)),
@@ -182,6 +184,7 @@ fn block(pair: Pair<'_, Rule>) -> Block {
     Block {
         kind,
         argument,
+        label: second_label,
         body: block_body.expect("grammar guarantees a block body"),
         span,
     }

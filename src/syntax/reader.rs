@@ -219,16 +219,23 @@ impl<'s> Reader<'s> {
 
     /// `block`, after its kind.
     fn block(&mut self, kind: Ident) -> Option<Block> {
-        let argument = match self.peek()? {
-            b'"' => Some(BlockArgument::Label(self.label()?)),
-            b'{' => None,
-            _ => Some(BlockArgument::Word(self.name()?)),
+        let (argument, label) = match self.peek()? {
+            b'"' => (Some(BlockArgument::Label(self.label()?)), None),
+            b'{' => (None, None),
+            _ => {
+                let word = Some(BlockArgument::Word(self.name()?));
+                match self.peek()? {
+                    b'"' => (word, Some(self.label()?)),
+                    _ => (word, None),
+                }
+            }
         };
         let body = self.body()?;
         Some(Block {
             span: Span::new(kind.span.start, self.pos),
             kind,
             argument,
+            label,
             body,
         })
     }
@@ -597,7 +604,7 @@ pub(crate) mod tests {
             prop_oneof![
                 (
                     prop::sample::select(NAMES),
-                    prop::sample::select(&["", "\"big\" ", "kind "][..]),
+                    prop::sample::select(&["", "\"big\" ", "kind ", "kind \"a\" "][..]),
                     body.clone()
                 )
                     .prop_map(|(k, arg, b)| format!("{k} {arg}{{ {b} }}")),

@@ -23,8 +23,8 @@ use super::eval::{self, Scope, Value};
 use super::properties::{self, Properties};
 use super::schema;
 use super::{
-    CompileOptions, Law, Obstacle, Robot, SolverSettings, Span, SweepValue, Target, Vec2, Wall,
-    Workspace,
+    CompileOptions, FleetRobot, Law, Obstacle, Robot, SolverSettings, Span, SweepValue, Target,
+    Vec2, Wall, Workspace, MAX_ROBOTS,
 };
 use crate::syntax::ast::{self, Block, BlockArgument, Body, Ident, Item};
 
@@ -85,6 +85,19 @@ pub(super) struct Lowered {
     pub solver_span: Span,
     pub law: Law,
     pub law_origin: LawOrigin,
+    /// The robots of a fleet, with their spans; empty for one robot.
+    pub fleet: Vec<LoweredRobot>,
+}
+
+/// A robot of a fleet with the spans its diagnostics point at.
+#[derive(Debug, Clone)]
+pub(super) struct LoweredRobot {
+    pub robot: FleetRobot,
+    /// `robot point_mass "a"`.
+    pub header: Span,
+    pub start_span: Span,
+    /// The centre of its target (its `target` header when not written).
+    pub target_span: Span,
 }
 
 /// Something already reported stops the current item; unrolling limits stop
@@ -111,6 +124,7 @@ struct Builder<'a> {
     obstacle_headers: Vec<Span>,
     walls: Vec<Wall>,
     wall_headers: Vec<Span>,
+    fleet: Vec<LoweredRobot>,
     unrolled_items: usize,
     loop_depth: usize,
 }
@@ -153,6 +167,7 @@ pub(super) fn standalone_law(
             span: variant.span,
         },
         argument: Some(BlockArgument::Word(variant.clone())),
+        label: None,
         body: spec.body.clone().unwrap_or(Body {
             items: Vec::new(),
             open: end,
@@ -187,6 +202,7 @@ impl<'a> Builder<'a> {
             obstacle_headers: Vec::new(),
             walls: Vec::new(),
             wall_headers: Vec::new(),
+            fleet: Vec::new(),
             unrolled_items: 0,
             loop_depth: 0,
         }
@@ -337,7 +353,15 @@ impl Builder<'_> {
     }
 
     fn block(&mut self, block: &Block, scope: &Scope) -> Result<(), Stop> {
+        if let Some(label) = &block.label {
+            if block.kind.text != "robot" {
+                let kind = &block.kind.text;
+                self.report(diag::unexpected_argument(label.span, kind, "label"));
+                return Ok(());
+            }
+        }
         match block.kind.text.as_str() {
+            "robot" if block.label.is_some() => self.fleet_robot(block, scope),
             "robot" => {
                 if self.once("robot", self.robot.as_ref().map(|r| r.1), block) {
                     let robot = self.build(block, scope, |props, report| {
@@ -410,6 +434,81 @@ impl Builder<'_> {
             }
         }
         Ok(())
+    }
+
+    /// `robot point_mass "a" { … target { … } }`: a robot of a fleet, its
+    /// target read from the block inside it.
+    fn fleet_robot(&mut self, block: &Block, scope: &Scope) {
+        if let Some(BlockArgument::Word(word)) = &block.argument {
+            if word.text == "rp_arm" {
+                self.report(diag::rp_arm_in_fleet(block.header_span()));
+                return;
+            }
+        }
+        let (own, targets) = robot::split_targets(block);
+        let targets: Vec<(Option<(Target, Span)>, Span)> = targets
+            .iter()
+            .map(|target| {
+                let built = self.build(target, scope, target::target);
+                (built, target.header_span())
+            })
+            .collect();
+        let robot = self.build(&own, scope, robot::fleet_point_mass);
+        if let Some(second) = targets.get(1) {
+            self.report(diag::duplicate_block(second.1, targets[0].1, "target").with_help(
+                "a robot of a fleet has exactly one `target` block",
+            ));
+            return;
+        }
+        let Some(label) = block.label.clone() else {
+            return;
+        };
+        let Some(first) = targets.into_iter().next() else {
+            self.report(diag::robot_without_target(block.header_span(), &label.text));
+            return;
+        };
+        let (Some((robot, start_span)), (Some((target, target_span)), _)) = (robot, first) else {
+            return;
+        };
+        self.fleet.push(LoweredRobot {
+            robot: FleetRobot {
+                label: label.text,
+                robot,
+                target,
+                span: block.span,
+            },
+            header: block.header_span(),
+            start_span,
+            target_span,
+        });
+    }
+
+    /// The fleet's own errors: labels, radii, mixing with the single-robot
+    /// form, its size.
+    fn check_fleet(&mut self) {
+        let Some(first) = self.fleet.first().map(|r| r.header) else {
+            return;
+        };
+        if let Some((_, unlabelled)) = self.robot {
+            self.report(diag::unlabelled_robot_in_fleet(unlabelled, first));
+        }
+        if let Some((_, shared)) = self.target {
+            self.report(diag::scenario_target_in_fleet(shared, first));
+        }
+        if let Some(extra) = self.fleet.get(MAX_ROBOTS) {
+            self.report(diag::too_many_robots(extra.header, MAX_ROBOTS));
+        }
+        let mut problems = Vec::new();
+        for (index, robot) in self.fleet.iter().enumerate() {
+            let label = &robot.robot.label;
+            if let Some(earlier) = self.fleet[..index].iter().find(|r| &r.robot.label == label) {
+                problems.push(diag::duplicate_robot(robot.header, earlier.header, label));
+            }
+            if self.fleet.len() > 1 && robot.robot.robot.radius == 0.0 {
+                problems.push(diag::fleet_robot_without_radius(robot.header, label));
+            }
+        }
+        self.diagnostics.extend(problems);
     }
 
     /// Stops the scenario, reported at `block`, when it already has
@@ -536,11 +635,13 @@ impl Builder<'_> {
         let header = Span::new(decl.span.start, decl.name.span.end);
         let name = decl.name.text.as_str();
         let law_written = self.law.is_some();
+        self.check_fleet();
         if completed {
-            if self.robot.is_none() {
+            let fleet = !self.fleet.is_empty();
+            if self.robot.is_none() && !fleet {
                 self.report(diag::missing_robot(header, name));
             }
-            if self.target.is_none() {
+            if self.target.is_none() && !fleet {
                 self.report(diag::missing_target(header, name));
             }
             if self.d_max.is_none() {
@@ -572,9 +673,13 @@ impl Builder<'_> {
         {
             return None;
         }
-        let (robot, robot_header) = self.robot?;
-        let (robot, robot_spans) = robot?;
-        let (target, target_span) = self.target?.0?;
+        let ((robot, robot_spans), robot_header, (target, target_span)) = match self.fleet.first() {
+            Some(first) => first_of_fleet(first),
+            None => {
+                let (robot, robot_header) = self.robot?;
+                (robot?, robot_header, self.target?.0?)
+            }
+        };
         let d_max = self.d_max?.0?;
         let workspace = match self.workspace {
             Some((workspace, span)) => Some((workspace?, span)),
@@ -605,6 +710,7 @@ impl Builder<'_> {
             solver_span,
             law,
             law_origin,
+            fleet: self.fleet,
         })
     }
 
@@ -625,6 +731,7 @@ impl Builder<'_> {
                 span: header,
             },
             argument: None,
+            label: None,
             body: Body {
                 items: Vec::new(),
                 open: header,
@@ -636,6 +743,20 @@ impl Builder<'_> {
         let props = self.properties(&unwritten, spec, context, &Scope::default());
         build(&props, &mut |d| self.diagnostics.push(d))
     }
+}
+
+/// What the single-robot fields of a fleet's scenario hold: its first robot.
+fn first_of_fleet(first: &LoweredRobot) -> ((Robot, RobotSpans), Span, (Target, Span)) {
+    let spans = RobotSpans {
+        start: first.start_span,
+        link: first.start_span,
+        max_extension: first.start_span,
+    };
+    (
+        (Robot::PointMass(first.robot.robot.clone()), spans),
+        first.header,
+        (first.robot.target.clone(), first.target_span),
+    )
 }
 
 /// The scenario's own properties.

@@ -2,7 +2,34 @@
 
 use super::{vec2, Report, RobotSpans};
 use crate::model::properties::Properties;
-use crate::model::{PointMass, Robot, RpArm};
+use crate::model::{PointMass, Robot, RpArm, Span};
+use crate::syntax::ast::{Block, Body, Item};
+
+/// A fleet robot's block without the `target` blocks inside it, and those
+/// target blocks, in source order.
+pub(super) fn split_targets(block: &Block) -> (Block, Vec<Block>) {
+    let mut own = Vec::new();
+    let mut targets = Vec::new();
+    for item in &block.body.items {
+        match item {
+            Item::Block(inner) if inner.kind.text == "target" => targets.push(inner.clone()),
+            other => own.push(other.clone()),
+        }
+    }
+    let body = Body {
+        items: own,
+        open: block.body.open,
+    };
+    (Block { body, ..block.clone() }, targets)
+}
+
+/// A fleet's point mass and the span of its start.
+pub(super) fn fleet_point_mass(props: &Properties, report: Report) -> Option<(PointMass, Span)> {
+    match point_mass(props, report)? {
+        (Robot::PointMass(robot), spans) => Some((robot, spans.start)),
+        (Robot::RpArm(_), _) => None,
+    }
+}
 
 /// A point mass: `start`, `speed`, `radius`.
 pub(super) fn point_mass(props: &Properties, report: Report) -> Option<(Robot, RobotSpans)> {

@@ -1,0 +1,60 @@
+//! A fleet's geometry: robots starting inside each other (an error: the
+//! run would begin with a collision), target centres too close for both
+//! robots to reach them (a warning: the run is legal, and shows it), and
+//! the law (only the paper's steers a fleet so far).
+
+use super::super::diagnostics::{self as diag, Diagnostic};
+use super::super::lower::{LawOrigin, Lowered, LoweredRobot};
+use super::super::Law;
+
+/// Every pair `(i, j)` with `j < i`, in source order.
+fn pairs(fleet: &[LoweredRobot]) -> impl Iterator<Item = (&LoweredRobot, &LoweredRobot)> {
+    fleet
+        .iter()
+        .enumerate()
+        .flat_map(move |(i, second)| fleet[..i].iter().map(move |first| (first, second)))
+}
+
+/// Reports robots whose disks overlap or touch at the start.
+pub(super) fn check_overlaps(scenario: &Lowered, error: &mut dyn FnMut(Diagnostic)) {
+    for (first, second) in pairs(&scenario.fleet) {
+        let (a, b) = (&first.robot, &second.robot);
+        let reach = a.robot.radius + b.robot.radius;
+        if (a.robot.start - b.robot.start).norm() <= reach {
+            error(diag::robots_overlap_at_start(
+                second.start_span,
+                first.start_span,
+                (&b.label, &a.label),
+            ));
+        }
+    }
+}
+
+/// Warns about target centres closer than the two robots' radii.
+pub(super) fn warn_targets(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) {
+    for (first, second) in pairs(&scenario.fleet) {
+        let (a, b) = (&first.robot, &second.robot);
+        let reach = a.robot.radius + b.robot.radius;
+        let gap = (a.target.center - b.target.center).norm();
+        if gap < reach {
+            report(diag::targets_too_close(
+                second.target_span,
+                first.target_span,
+                (&b.label, &a.label),
+                (gap, reach),
+            ));
+        }
+    }
+}
+
+/// A fleet under a law other than the paper's, whose robot-to-robot terms
+/// only the paper's law has: the error, at the law's origin.
+pub(super) fn law_on_fleet(scenario: &Lowered) -> Option<Diagnostic> {
+    let first = scenario.fleet.first()?;
+    let span = match scenario.law_origin {
+        _ if matches!(scenario.law, Law::Paper { .. }) => return None,
+        LawOrigin::Written(span) | LawOrigin::CommandLine(span) => span,
+        LawOrigin::Default => return None,
+    };
+    Some(diag::law_with_robots(span, scenario.law.name(), first.header))
+}
