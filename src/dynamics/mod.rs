@@ -7,6 +7,7 @@
 //! unicycle, say) is one new file implementing it.
 
 pub mod field;
+pub mod fleet;
 pub mod grid;
 pub mod laws;
 mod point_mass;
@@ -22,6 +23,7 @@ use serde::Serialize;
 
 use crate::model::Vec2;
 pub use field::{ObstacleField, Probe, ZoneKey};
+pub use fleet::{FleetState, FleetSystem};
 pub use point_mass::PointMassSystem;
 pub use rp_arm::RpArmSystem;
 pub use shape::{distance_to_ellipse, EllipseShape, Nearest, QuadraticForm};
@@ -52,6 +54,9 @@ pub enum ObstacleId {
     Ellipse(usize),
     /// The scenario's `w`-th wall (0-based among walls, source order).
     Wall(usize),
+    /// Robot `j` of a fleet (0-based, source order), as another robot sees
+    /// it: a moving circle of radius `r_i + r_j`.
+    Robot(usize),
     /// The RP arm's first link, the artificial obstacle `r ≤ 0` of Section VIII-B.
     Link,
     /// The RP arm's `max_extension`, an artificial obstacle `r ≥ r_max`.

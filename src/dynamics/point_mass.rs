@@ -266,8 +266,12 @@ impl System for PointMassSystem {
         match obstacle {
             ObstacleId::Ellipse(l) => self.field.probe(l, *y, self.target),
             ObstacleId::Wall(w) => self.walls.probe(w, *y, self.target),
-            // A point mass has no artificial obstacles: never near one.
-            ObstacleId::Link | ObstacleId::MaxExtension | ObstacleId::WorkspaceDisk => Probe {
+            // A point mass alone has no artificial obstacles nor other
+            // robots: never near one.
+            ObstacleId::Link
+            | ObstacleId::MaxExtension
+            | ObstacleId::WorkspaceDisk
+            | ObstacleId::Robot(_) => Probe {
                 zone: f64::INFINITY,
                 side: 0.0,
                 body: f64::INFINITY,
@@ -279,7 +283,10 @@ impl System for PointMassSystem {
         match obstacle {
             ObstacleId::Ellipse(l) => self.field.gap(l, position),
             ObstacleId::Wall(w) => self.walls.gap(w, position),
-            ObstacleId::Link | ObstacleId::MaxExtension | ObstacleId::WorkspaceDisk => None,
+            ObstacleId::Link
+            | ObstacleId::MaxExtension
+            | ObstacleId::WorkspaceDisk
+            | ObstacleId::Robot(_) => None,
         }
     }
 }

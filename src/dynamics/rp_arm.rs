@@ -261,7 +261,7 @@ impl System for RpArmSystem {
             ObstacleId::Ellipse(l) => self.field.gap(l, position),
             ObstacleId::Link => Some(reach - self.link),
             ObstacleId::MaxExtension => self.max_extension.map(|r_max| self.link + r_max - reach),
-            ObstacleId::WorkspaceDisk | ObstacleId::Wall(_) => None,
+            ObstacleId::WorkspaceDisk | ObstacleId::Wall(_) | ObstacleId::Robot(_) => None,
         }
     }
 }

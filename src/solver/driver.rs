@@ -596,6 +596,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             epsilon: law.turning_angle(here.position, target),
             speed: law.velocity(here.position, target, gain).norm(),
             min_r: here.eval.min_r,
+            robot: None,
         }
     }
 
@@ -663,6 +664,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             clearance,
             audit: self.audit.clone().finish(),
             wall_time,
+            robots: Vec::new(),
         }
     }
 }

@@ -31,6 +31,7 @@
 mod audit;
 mod dopri5;
 mod driver;
+mod fleet;
 mod integrator;
 mod names;
 mod observer;
@@ -44,7 +45,7 @@ pub use driver::EVENT_TIME_TOLERANCE;
 pub use names::{ObstacleKind, ObstacleNames, ObstacleRef};
 pub use observer::{Observer, Recorder, Sampling};
 pub use outcome::{Event, EventKind, Headline, NumericalIssue, Outcome, Sample};
-pub use summary::{Clearance, Stats, Summary, WorkspaceExit};
+pub use summary::{Clearance, RobotSummary, Stats, Summary, WorkspaceExit};
 
 use crate::dynamics::{EllipseShape, PointMassSystem, RpArmSystem, System};
 use crate::model::{Law, Robot, Scenario, SolverSettings};
@@ -102,6 +103,9 @@ pub fn simulate_with<O: Observer>(
     limits: &Limits,
     observer: &mut O,
 ) -> Summary {
+    if scenario.is_fleet() {
+        return simulate_fleet(scenario, limits, observer);
+    }
     match &scenario.robot {
         Robot::PointMass(robot) => simulate_system(
             &PointMassSystem::new(robot, scenario),
@@ -135,6 +139,17 @@ pub fn simulate_system<Sys: System, O: Observer>(
         Err("not computed (`Limits::shortest_path` is off)".to_owned())
     };
     let driver = Driver::new(sys, scenario, limits, shortest, observer);
+    match scenario.solver {
+        SolverSettings::Rk4 { dt, t_max, .. } => driver.run(&mut Rk4::new(dt, t_max)),
+        SolverSettings::Dopri5 { rtol, atol, .. } => {
+            driver.run(&mut Dopri5::new(rtol, atol, limits.min_step))
+        }
+    }
+}
+
+/// Runs every robot of `scenario`'s fleet together (see `fleet.rs`).
+fn simulate_fleet<O: Observer>(scenario: &Scenario, limits: &Limits, observer: &mut O) -> Summary {
+    let driver = fleet::FleetDriver::new(scenario, limits, observer);
     match scenario.solver {
         SolverSettings::Rk4 { dt, t_max, .. } => driver.run(&mut Rk4::new(dt, t_max)),
         SolverSettings::Dopri5 { rtol, atol, .. } => {

@@ -29,6 +29,8 @@ pub enum ObstacleKind {
     Segment,
     Polyline,
     Arc,
+    /// Another robot of a fleet.
+    Robot,
 }
 
 /// An obstacle as every output names it. JSON:
@@ -53,6 +55,7 @@ pub struct ObstacleRef {
 impl Display for ObstacleRef {
     fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
         match (&self.label, self.kind) {
+            (Some(label), ObstacleKind::Robot) => write!(f, "robot \"{label}\""),
             (Some(label), _) => write!(f, "\"{label}\""),
             (None, ObstacleKind::Link | ObstacleKind::MaxExtension) => {
                 write!(f, "the arm's {}", self.name)
@@ -68,6 +71,8 @@ impl Display for ObstacleRef {
 pub struct ObstacleNames {
     ellipses: Vec<(ObstacleShape, Option<String>)>,
     walls: Vec<(ObstacleKind, Option<String>)>,
+    /// The labels of a fleet's robots.
+    robots: Vec<String>,
 }
 
 impl ObstacleNames {
@@ -90,6 +95,7 @@ impl ObstacleNames {
                     (kind, wall.label.clone())
                 })
                 .collect(),
+            robots: scenario.fleet.iter().map(|r| r.label.clone()).collect(),
         }
     }
 
@@ -116,6 +122,15 @@ impl ObstacleNames {
                     kind,
                     index: Some(index),
                     name: label.clone().unwrap_or_else(|| wall_name(index)),
+                    label,
+                }
+            }
+            ObstacleId::Robot(index) => {
+                let label = self.robots.get(index).cloned();
+                ObstacleRef {
+                    kind: ObstacleKind::Robot,
+                    index: Some(index),
+                    name: label.clone().unwrap_or_else(|| format!("robot#{index}")),
                     label,
                 }
             }
@@ -153,6 +168,7 @@ mod tests {
                 (ObstacleKind::Polyline, None),
                 (ObstacleKind::Arc, Some("bend".to_owned())),
             ],
+            robots: vec!["a".to_owned()],
         }
     }
 
@@ -168,6 +184,15 @@ mod tests {
         assert_eq!(
             (bend.kind, bend.to_string()),
             (ObstacleKind::Arc, "\"bend\"".to_owned())
+        );
+    }
+
+    #[test]
+    fn robots_are_named_as_robots() {
+        let robot = names().get(ObstacleId::Robot(0));
+        assert_eq!(
+            (robot.kind, robot.name.as_str(), robot.to_string()),
+            (ObstacleKind::Robot, "a", "robot \"a\"".to_owned())
         );
     }
 

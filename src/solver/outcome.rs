@@ -28,6 +28,9 @@ pub struct Sample {
     /// The smallest `R_l` among obstacles whose sensing zone contains the
     /// point; `+∞` (JSON `null`) when it is in none.
     pub min_r: f64,
+    /// Which robot of a fleet (0-based, source order); `None` for one robot.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub robot: Option<usize>,
 }
 
 impl Sample {

@@ -46,6 +46,32 @@ pub struct Summary {
     pub audit: Audit,
     /// Seconds spent integrating (not compiling or printing).
     pub wall_time: f64,
+    /// Every robot of a fleet, in source order; absent for one robot. The
+    /// fields above then sum the fleet up: `outcome` is `converged` (at the
+    /// last arrival) when every robot converged, else the first robot's that
+    /// did not; `time_to_target` is the last arrival; `path_length` the
+    /// robots' total; `final_distance` the largest; `clearance` the closest
+    /// any robot came; `audit` all robots' rises; `final_position` robot 0's.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub robots: Vec<RobotSummary>,
+}
+
+/// One robot of a fleet at the end of its run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RobotSummary {
+    pub label: String,
+    pub outcome: Outcome,
+    /// When it first entered its target disk.
+    pub time_to_target: Option<f64>,
+    pub final_position: Vec2,
+    /// `‖x_i − e_i‖` at the end.
+    pub final_distance: f64,
+    pub path_length: f64,
+    /// How close it came to an obstacle or another robot (`R` over the
+    /// sensing zones it was in).
+    pub clearance: Option<Clearance>,
+    /// Of `L_i = ½‖x_i − e_i‖²`, which the others' motion may raise.
+    pub audit: Audit,
 }
 
 /// When the robot crossed the workspace boundary outwards, and where.

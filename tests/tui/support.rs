@@ -79,6 +79,7 @@ pub(crate) fn straight_run(scenario: &Scenario, dt: f64, t_end: f64) -> Vec<Feed
                 epsilon: 0.0,
                 speed: rate * offset.norm(),
                 min_r: f64::INFINITY,
+                robot: None,
             })
         })
         .collect();
