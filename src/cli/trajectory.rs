@@ -10,6 +10,11 @@
 //! `beta_switched`, the new `β` (`+1`, `-1`); other rows leave them empty.
 //! Events at one instant share its row, their entries joined by `;`.
 //! Numbers are written in their shortest round-trip form.
+//!
+//! A fleet's trajectory is in long form: a first column `robot` (its
+//! label), then the same columns, one row per robot and instant, each
+//! robot thinned by `every` on its own (`pandas`: `df.groupby("robot")`, or
+//! `df.pivot(index="t", columns="robot")` on the step rows).
 
 use std::io::{self, Write};
 
@@ -24,11 +29,14 @@ pub struct TrajectoryCsv<W: Write> {
     out: csv::Writer<W>,
     sampling: Sampling,
     every: u64,
-    samples: u64,
+    /// Samples seen, per robot (one entry for a single robot).
+    samples: Vec<u64>,
     names: Option<ObstacleNames>,
-    /// The latest instant not yet written, so events at the same time join
-    /// it and the final state is always written.
-    pending: Option<Row>,
+    /// A fleet's robot labels; empty for one robot.
+    labels: Vec<String>,
+    /// Per robot, the latest instant not yet written, so events at the
+    /// same time join it and the final state is always written.
+    pending: Vec<Option<Row>>,
     error: Option<csv::Error>,
 }
 
@@ -61,9 +69,10 @@ impl<W: Write> TrajectoryCsv<W> {
             out: csv::Writer::from_writer(out),
             sampling,
             every: every.max(1),
-            samples: 0,
+            samples: vec![0],
             names: None,
-            pending: None,
+            labels: Vec::new(),
+            pending: vec![None],
             error: None,
         }
     }
@@ -82,9 +91,11 @@ impl<W: Write> TrajectoryCsv<W> {
         }
     }
 
-    /// Makes `row` the pending one, writing the one before it if it is due.
+    /// Makes `row` the pending one of its robot, writing the one before it
+    /// if it is due.
     fn replace_pending(&mut self, row: Row) {
-        if let Some(previous) = self.pending.replace(row) {
+        let robot = row.sample.robot.unwrap_or(0);
+        if let Some(previous) = self.pending[robot].replace(row) {
             if previous.due {
                 self.write_row(&previous);
             }
@@ -93,11 +104,14 @@ impl<W: Write> TrajectoryCsv<W> {
 
     fn write_row(&mut self, row: &Row) {
         let sample = &row.sample;
-        let mut cells: Vec<Cell> = sample
-            .values()
-            .iter()
-            .map(|&value| Cell::Number(Some(value).filter(|v| v.is_finite())))
-            .collect();
+        let label = sample.robot.and_then(|i| self.labels.get(i));
+        let mut cells: Vec<Cell> = label.map(|l| Cell::Text(l)).into_iter().collect();
+        cells.extend(
+            sample
+                .values()
+                .iter()
+                .map(|&value| Cell::Number(Some(value).filter(|v| v.is_finite()))),
+        );
         if let Some((r, theta)) = sample.joints {
             cells.extend([Cell::Number(Some(r)), Cell::Number(Some(theta))]);
         }
@@ -138,7 +152,14 @@ impl<W: Write> Observer for TrajectoryCsv<W> {
 
     fn start(&mut self, scenario: &Scenario) {
         self.names = Some(ObstacleNames::new(scenario));
-        let mut header = vec!["t", "x", "y", "L", "dL_dt", "eps", "speed", "min_R"];
+        self.labels = scenario.fleet.iter().map(|r| r.label.clone()).collect();
+        let robots = self.labels.len().max(1);
+        (self.samples, self.pending) = (vec![0; robots], (0..robots).map(|_| None).collect());
+        let mut header = match scenario.is_fleet() {
+            true => vec!["robot"],
+            false => Vec::new(),
+        };
+        header.extend(["t", "x", "y", "L", "dL_dt", "eps", "speed", "min_R"]);
         if matches!(scenario.robot, Robot::RpArm(_)) {
             header.extend(["r", "theta"]);
         }
@@ -148,9 +169,10 @@ impl<W: Write> Observer for TrajectoryCsv<W> {
     }
 
     fn step(&mut self, sample: &Sample) {
-        let due = self.samples.is_multiple_of(self.every);
-        self.samples += 1;
-        match &mut self.pending {
+        let robot = sample.robot.unwrap_or(0);
+        let due = self.samples[robot].is_multiple_of(self.every);
+        self.samples[robot] += 1;
+        match &mut self.pending[robot] {
             Some(row) if row.sample.t == sample.t => row.due |= due,
             _ => self.replace_pending(Row {
                 sample: *sample,
@@ -162,7 +184,7 @@ impl<W: Write> Observer for TrajectoryCsv<W> {
 
     fn event(&mut self, event: &Event) {
         let cells = self.cells_of(&event.kind);
-        match &mut self.pending {
+        match &mut self.pending[event.sample.robot.unwrap_or(0)] {
             Some(row) if row.sample.t == event.t() => {
                 row.events.push(cells);
                 row.due = true;
@@ -176,8 +198,10 @@ impl<W: Write> Observer for TrajectoryCsv<W> {
     }
 
     fn finish(&mut self, _summary: &Summary) {
-        if let Some(last) = self.pending.take() {
-            self.write_row(&last);
+        for robot in 0..self.pending.len() {
+            if let Some(last) = self.pending[robot].take() {
+                self.write_row(&last);
+            }
         }
     }
 }

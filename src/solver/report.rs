@@ -167,6 +167,23 @@ impl Display for Summary {
             Potential::ApfPotential | Potential::NavigationFunction => "potential",
         };
         row(f, audit_row, &audit_text)?;
+        let arrived = self.robots.iter().filter(|r| r.outcome.is_converged());
+        if !self.robots.is_empty() {
+            let count = format!("{} of {} converged", arrived.count(), self.robots.len());
+            row(f, "robots", &count)?;
+        }
+        for robot in &self.robots {
+            let arrival = match robot.time_to_target {
+                Some(t) => format!("target disk at t = {}", Sig(t)),
+                None => "never in its target disk".to_owned(),
+            };
+            let line = format!(
+                "{}; path {}, {arrival}",
+                robot.outcome,
+                Sig(robot.path_length)
+            );
+            row(f, &format!("  \"{}\"", robot.label), &line)?;
+        }
         row(f, "wall time", &format!("{} ms", Sig(self.wall_time * 1e3)))
     }
 }
