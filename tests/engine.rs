@@ -134,3 +134,6 @@ mod shortest_path;
 
 #[path = "engine/walls.rs"]
 mod walls;
+
+#[path = "engine/fleet.rs"]
+mod fleet;

@@ -1,0 +1,217 @@
+//! Several robots in one scenario: a two-robot run against an independent
+//! scalar rk4 of the formulas of `dynamics/fleet.rs`, rk4 against dopri5,
+//! a robot–robot collision located in time, and per-robot outcomes.
+
+use navsim::model::{self, Scenario, Vec2};
+use navsim::solver::{simulate, EventKind, ObstacleKind, Outcome, Recorder, Summary};
+
+fn compiled(source: &str) -> Scenario {
+    let compiled = model::compile("fleet.nav", source.as_bytes()).expect("compiles");
+    compiled.file.scenarios.into_iter().next().expect("a scenario")
+}
+
+/// Two robots nearly head-on (b is 0.2 off a's line), radius 0.3 each.
+fn head_on(solver: &str) -> Scenario {
+    compiled(&format!(
+        r#"scenario "head_on" {{
+          d_max = 1
+          robot point_mass "a" {{ start = (0, 0)  radius = 0.3  target {{ center = (10, 0) }} }}
+          robot point_mass "b" {{ start = (10, 0.2)  radius = 0.3  speed = 0.8  target {{ center = (0, 0.2) }} }}
+          {solver}
+        }}"#
+    ))
+}
+
+/// The velocity of robot `i` of the two by the paper's formulas, written
+/// out on scalars: `R = d²/ρ² − 1`, `D = d²/(ρ + d_max)²`, `β` from
+/// `f = (x_i − x_j) × (e_i − x_i)`, `S = (1 − D) β / R` inside the zone,
+/// `u = k [(g_x − g_y S), (g_y + g_x S)] / √(1 + S²)`.
+fn scalar_velocity(x: [f64; 2], other: [f64; 2], e: [f64; 2], k: f64) -> [f64; 2] {
+    let (rho, d_max) = (0.6, 1.0);
+    let (dx, dy) = (x[0] - other[0], x[1] - other[1]);
+    let (gx, gy) = (e[0] - x[0], e[1] - x[1]);
+    let d2 = dx * dx + dy * dy;
+    let zone = d2 / ((rho + d_max) * (rho + d_max));
+    let s = if zone < 1.0 {
+        let r = d2 / (rho * rho) - 1.0;
+        let f = dx * gy - dy * gx;
+        let beta = if f <= 0.0 { 1.0 } else { -1.0 };
+        (1.0 - zone) * beta / r
+    } else {
+        0.0
+    };
+    let scale = k / (1.0 + s * s).sqrt();
+    [scale * (gx - gy * s), scale * (gy + gx * s)]
+}
+
+/// The two robots by the classical rk4 on a flat `[xa, ya, xb, yb]`.
+fn scalar_rk4(steps: usize, dt: f64) -> Vec<[f64; 4]> {
+    let (ea, eb) = ([10.0, 0.0], [0.0, 0.2]);
+    let ka = 1.0 / 10.0;
+    let kb = 0.8 / 10.0;
+    let f = |y: [f64; 4]| {
+        let a = scalar_velocity([y[0], y[1]], [y[2], y[3]], ea, ka);
+        let b = scalar_velocity([y[2], y[3]], [y[0], y[1]], eb, kb);
+        [a[0], a[1], b[0], b[1]]
+    };
+    let add = |y: [f64; 4], k: [f64; 4], h: f64| std::array::from_fn(|n| y[n] + h * k[n]);
+    let mut y = [0.0, 0.0, 10.0, 0.2];
+    let mut path = vec![y];
+    for _ in 0..steps {
+        let k1 = f(y);
+        let k2 = f(add(y, k1, dt / 2.0));
+        let k3 = f(add(y, k2, dt / 2.0));
+        let k4 = f(add(y, k3, dt));
+        y = std::array::from_fn(|n| y[n] + dt / 6.0 * (k1[n] + 2.0 * k2[n] + 2.0 * k3[n] + k4[n]));
+        path.push(y);
+    }
+    path
+}
+
+/// Each robot's samples at the accepted steps, in time order.
+fn positions_of(recorder: &Recorder, robot: usize) -> Vec<(f64, Vec2)> {
+    let mut seen: Vec<(f64, Vec2)> = recorder
+        .samples
+        .iter()
+        .filter(|s| s.robot == Some(robot))
+        .map(|s| (s.t, s.position))
+        .collect();
+    seen.dedup_by(|a, b| a.0 == b.0);
+    seen
+}
+
+#[test]
+fn two_robots_follow_the_formulas_to_1e_6() {
+    let scenario = head_on("solver rk4 { dt = 0.01  t_max = 60 }");
+    let mut recorder = Recorder::default();
+    let summary = simulate(&scenario, &mut recorder);
+    let reference = scalar_rk4(6000, 0.01);
+    let (a, b) = (positions_of(&recorder, 0), positions_of(&recorder, 1));
+    assert!(a.len() > 1000, "{} samples", a.len());
+    let mut worst: f64 = 0.0;
+    let mut closest = f64::INFINITY;
+    for (n, ((t, pa), (_, pb))) in a.iter().zip(&b).enumerate() {
+        // Converged robots park: compare while both still move.
+        if summary.robots.iter().any(|r| r.outcome.t() < *t) {
+            break;
+        }
+        let y = reference[n];
+        assert!((t - n as f64 * 0.01).abs() < 1e-9);
+        worst = worst.max((pa - Vec2::new(y[0], y[1])).norm());
+        worst = worst.max((pb - Vec2::new(y[2], y[3])).norm());
+        closest = closest.min((pa - pb).norm());
+    }
+    assert!(worst < 1e-6, "the fleet is {worst} from the scalar rk4");
+    // The robots did meet: their sensing zones overlapped on the way.
+    assert!(closest < 1.6, "closest approach {closest}");
+    assert!(closest > 0.6, "the disks touched: {closest}");
+}
+
+fn arrival_times(summary: &Summary) -> Vec<f64> {
+    summary.robots.iter().map(|r| r.outcome.t()).collect()
+}
+
+#[test]
+fn rk4_and_dopri5_agree_on_the_fleet_to_1e_5() {
+    let (mut rk4_events, mut dopri5_events) = (Recorder::default(), Recorder::default());
+    let rk4 = simulate(&head_on("solver rk4 { dt = 0.005  t_max = 200 }"), &mut rk4_events);
+    let dopri5 = simulate(
+        &head_on("solver dopri5 { rtol = 1e-10  atol = 1e-12  t_max = 200 }"),
+        &mut dopri5_events,
+    );
+    // Each robot enters the other's sensing zone at one located instant.
+    let zone_entries = |recorder: &Recorder| -> Vec<(Option<usize>, f64)> {
+        recorder
+            .events
+            .iter()
+            .filter(|e| matches!(e.kind, EventKind::EnteredSensingZone { .. }))
+            .map(|e| (e.sample.robot, e.t()))
+            .collect()
+    };
+    let (a, b) = (zone_entries(&rk4_events), zone_entries(&dopri5_events));
+    assert_eq!(a.len(), 2, "{a:?}");
+    for ((robot_a, ta), (robot_b, tb)) in a.iter().zip(&b) {
+        assert_eq!(robot_a, robot_b);
+        assert!((ta - tb).abs() < 1e-5, "zone entered at {ta} and {tb}");
+    }
+    assert!(rk4.outcome.is_converged(), "{}", rk4.outcome);
+    assert!(dopri5.outcome.is_converged(), "{}", dopri5.outcome);
+    for (a, b) in arrival_times(&rk4).iter().zip(arrival_times(&dopri5)) {
+        assert!((a - b).abs() < 1e-5, "converged at {a} and {b}");
+    }
+    for (a, b) in rk4.robots.iter().zip(&dopri5.robots) {
+        let (ta, tb) = (a.time_to_target.expect("a"), b.time_to_target.expect("b"));
+        assert!((ta - tb).abs() < 1e-5, "{ta} vs {tb}");
+    }
+}
+
+#[test]
+fn four_robots_swapping_corners_collide_pairwise_located_in_time() {
+    let source = std::fs::read_to_string("examples/robots/swap4.nav").expect("the example");
+    let scenario = compiled(&source);
+    let mut recorder = Recorder::default();
+    let summary = simulate(&scenario, &mut recorder);
+    assert_eq!(summary.robots.len(), 4);
+    assert!(!summary.outcome.is_converged());
+    for (i, robot) in summary.robots.iter().enumerate() {
+        let Outcome::Collision { obstacle, t, position } = &robot.outcome else {
+            panic!("robot {i}: {}", robot.outcome);
+        };
+        assert_eq!(obstacle.kind, ObstacleKind::Robot);
+        let j = obstacle.index.expect("an index");
+        // The pair hit each other at one located instant: the last one at
+        // which the state and every rk4 stage after it are free (the
+        // engine's collision rule), so the disks are apart by less than a
+        // half step at the two robots' relative speed (≤ 2 |v0| = 2).
+        let Outcome::Collision { t: other_t, position: other, .. } = &summary.robots[j].outcome
+        else {
+            panic!("robot {j} did not collide");
+        };
+        assert_eq!(t, other_t);
+        let gap = (position - other).norm() - 0.8;
+        assert!(gap > 0.0 && gap < 2.0 * 0.01 / 2.0, "robots {i} and {j} are {gap} apart at contact");
+        let event = recorder
+            .events
+            .iter()
+            .find(|e| e.sample.robot == Some(i) && matches!(e.kind, EventKind::Collision { .. }))
+            .expect("a collision event");
+        assert_eq!(event.t(), *t);
+    }
+}
+
+#[test]
+fn each_robot_has_its_own_outcome_and_the_run_converges_only_if_all_do() {
+    let scenario = compiled(
+        r#"scenario "apart" {
+          d_max = 1
+          robot point_mass "near" { start = (0, 0)  radius = 0.3  target { center = (2, 0) } }
+          robot point_mass "far" { start = (0, 5)  radius = 0.3  speed = 0.01  target { center = (40, 5) } }
+          solver rk4 { dt = 0.01  t_max = 30 }
+        }"#,
+    );
+    let summary = simulate(&scenario, &mut ());
+    let labels: Vec<&str> = summary.robots.iter().map(|r| r.label.as_str()).collect();
+    assert_eq!(labels, ["near", "far"]);
+    assert!(summary.robots[0].outcome.is_converged(), "{}", summary.robots[0].outcome);
+    assert!(matches!(summary.robots[1].outcome, Outcome::Timeout { .. }));
+    assert_eq!(summary.outcome, summary.robots[1].outcome);
+    // A converged robot is parked: it stops adding to its path.
+    let near = &summary.robots[0];
+    assert!((near.final_position - Vec2::new(2.0, 0.0)).norm() <= 1e-3);
+    assert!(near.path_length < 2.0 + 1e-3, "{}", near.path_length);
+    let json = serde_json::to_value(&summary).expect("serialises");
+    assert_eq!(json["robots"][1]["outcome"]["kind"], "timeout");
+    assert_eq!(json["robots"][0]["label"], "near");
+}
+
+#[test]
+fn a_single_robot_summary_has_no_robots_field() {
+    let summary = simulate(
+        &compiled(
+            r#"scenario "one" { d_max = 1  robot point_mass { start = (0, 0) }  target { center = (3, 0) } }"#,
+        ),
+        &mut (),
+    );
+    let json = serde_json::to_value(&summary).expect("serialises");
+    assert!(json.get("robots").is_none());
+}
