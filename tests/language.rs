@@ -500,3 +500,6 @@ fn an_out_of_range_override_is_an_error() {
     let d = compile_with_sets(OVERRIDE_FILE, &["d_max=-1"]).expect_err("negative");
     assert!(d.codes().iter().all(|c| *c == "navsim::out_of_range"));
 }
+
+#[path = "language/fleet.rs"]
+mod fleet;
