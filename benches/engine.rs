@@ -59,7 +59,7 @@ fn workload(q: usize, steps: u64) -> Scenario {
         },
         d_max: 0.5,
         walls: Vec::new(),
-            fleet: Vec::new(),
+        fleet: Vec::new(),
         obstacles,
         workspace: Workspace {
             min: Vec2::new(-2000.0, -2000.0),

@@ -60,7 +60,11 @@ pub(super) fn run(args: PlotArgs) -> Exit {
         Ok(scenarios) => scenarios,
         Err(exit) => return exit,
     };
-    if let Some(Err(message)) = scenarios.iter().map(|s| s.refuse_fleet("`navsim plot`")).find(Result::is_err) {
+    if let Some(Err(message)) = scenarios
+        .iter()
+        .map(|s| s.refuse_fleet("`navsim plot`"))
+        .find(Result::is_err)
+    {
         eprintln!("navsim plot: {message}");
         return Exit::Usage;
     }

@@ -141,7 +141,10 @@ fn interactive(
     first: usize,
     warnings: &model::Diagnostics,
 ) -> Exit {
-    let fleet = laws.iter().flatten().map(|s| s.refuse_fleet("the terminal view"));
+    let fleet = laws
+        .iter()
+        .flatten()
+        .map(|s| s.refuse_fleet("the terminal view"));
     if let Some(Err(message)) = fleet.into_iter().find(Result::is_err) {
         eprintln!("navsim: {message}; run it with --headless");
         return Exit::Usage;

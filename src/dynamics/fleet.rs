@@ -382,11 +382,7 @@ impl FleetSystem {
                 out.push(ObstacleId::Ellipse(l))
             });
         out.extend((0..around.walls.len()).map(ObstacleId::Wall));
-        out.extend(
-            (0..self.len())
-                .filter(|&j| j != i)
-                .map(ObstacleId::Robot),
-        );
+        out.extend((0..self.len()).filter(|&j| j != i).map(ObstacleId::Robot));
     }
 }
 
@@ -488,7 +484,11 @@ impl System for FleetSystem {
     fn gap(&self, _t: f64, position: Vec2, obstacle: ObstacleId) -> Option<f64> {
         match obstacle {
             ObstacleId::Robot(_) => None,
-            _ => self.gap_for(&self.initial_state().with_position(0, position), 0, obstacle),
+            _ => self.gap_for(
+                &self.initial_state().with_position(0, position),
+                0,
+                obstacle,
+            ),
         }
     }
 }

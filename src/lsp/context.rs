@@ -147,7 +147,8 @@ fn opened_by<'a>(
     let block = match (last.class, kind_before) {
         // `robot point_mass "a" {`: a kind word, its variant, a label.
         (Class::Label, Some(variant))
-            if as_word(third_last).is_some_and(|kind| schema::variants(kind).contains(&variant)) =>
+            if as_word(third_last)
+                .is_some_and(|kind| schema::variants(kind).contains(&variant)) =>
         {
             (as_word(third_last).unwrap_or_default(), Some(variant))
         }

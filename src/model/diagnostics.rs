@@ -1267,7 +1267,9 @@ pub(super) fn robot_without_target(robot: Span, label: &str) -> Diagnostic {
         format!("robot \"{label}\" has no target"),
     )
     .label(robot, "no `target` block inside this robot")
-    .help("each robot of a fleet carries its own: add `target { center = (x, y) }` inside its block")
+    .help(
+        "each robot of a fleet carries its own: add `target { center = (x, y) }` inside its block",
+    )
 }
 
 /// An unlabelled robot beside labelled ones.

@@ -133,22 +133,20 @@ fn check_placement(scenario: &Lowered, placed: &Placed, error: &mut dyn FnMut(Di
         let inflated = obstacle.ellipse().grown(radius);
         if inflated.contains(start) {
             let name = obstacle.display_name(index);
-            error(
-                diag::start_inside_obstacle(
-                    start_span,
-                    scenario.obstacle_headers[index],
-                    &name,
-                    radius > 0.0,
-                ),
-                
-            );
+            error(diag::start_inside_obstacle(
+                start_span,
+                scenario.obstacle_headers[index],
+                &name,
+                radius > 0.0,
+            ));
         }
         if inflated.contains(target) {
             let name = obstacle.display_name(index);
-            error(
-                diag::target_inside_obstacle(target_span, scenario.obstacle_headers[index], &name),
-                
-            );
+            error(diag::target_inside_obstacle(
+                target_span,
+                scenario.obstacle_headers[index],
+                &name,
+            ));
         }
     }
     for (index, wall) in scenario.walls.iter().enumerate() {
@@ -156,17 +154,16 @@ fn check_placement(scenario: &Lowered, placed: &Placed, error: &mut dyn FnMut(Di
         let header = scenario.wall_headers[index];
         if wall.distance_to_curve(start) <= reach {
             let name = wall.display_name(index);
-            error(
-                diag::start_inside_obstacle(start_span, header, &name, radius > 0.0),
-                
-            );
+            error(diag::start_inside_obstacle(
+                start_span,
+                header,
+                &name,
+                radius > 0.0,
+            ));
         }
         if wall.distance_to_curve(target) <= reach {
             let name = wall.display_name(index);
-            error(
-                diag::target_inside_obstacle(target_span, header, &name),
-                
-            );
+            error(diag::target_inside_obstacle(target_span, header, &name));
         }
     }
 }

@@ -136,7 +136,12 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             }
             let advance = integrator.advance(&self.sys, *t, y, &eval, t_max, &mut self.stats);
             match advance {
-                Advance::Accepted { t: next_t, y: next, eval: next_eval, last } => {
+                Advance::Accepted {
+                    t: next_t,
+                    y: next,
+                    eval: next_eval,
+                    last,
+                } => {
                     if !next.is_finite() || !next_eval.rate.is_finite() {
                         return self.not_finite(*t, y);
                     }
@@ -148,13 +153,15 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
                     };
                     self.record(*t, y);
                     if last {
-                        return self.end_all(*t, y, |t, _, distance| Outcome::Timeout { t, distance });
+                        return self
+                            .end_all(*t, y, |t, _, distance| Outcome::Timeout { t, distance });
                     }
                     self.watch_stalls(*t, y);
                 }
                 Advance::Blocked { h, .. } => {
                     let tau = self.last_free_instant(integrator, *t, h);
-                    let Ok(contact) = integrator.state_within(&self.sys, tau, &mut self.stats) else {
+                    let Ok(contact) = integrator.state_within(&self.sys, tau, &mut self.stats)
+                    else {
                         return self.not_finite(*t, y);
                     };
                     if !self.collide_at(*t + tau, &contact, y) {
@@ -204,7 +211,9 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             let (before, after) = (self.distance(from, i), self.distance(to, i));
             let radius = self.members[i].target.radius;
             let e = self.sys.target_of(i);
-            let within = |r: f64| move |_: &FleetSystem, _: f64, y: &FleetState| (y.position(i) - e).norm() <= r;
+            let within = |r: f64| {
+                move |_: &FleetSystem, _: f64, y: &FleetState| (y.position(i) - e).norm() <= r
+            };
             if before > radius && after <= radius {
                 let tau = self.locate(integrator, t, h, within(radius));
                 self.pending.push((tau, i, EventKind::EnteredTarget));
@@ -267,7 +276,8 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
                     beta(sys.probe_for(y, i, obstacle).side) == new_beta
                 });
                 let beta = new_beta as i8;
-                self.pending.push((tau, i, EventKind::BetaSwitched { obstacle, beta }));
+                self.pending
+                    .push((tau, i, EventKind::BetaSwitched { obstacle, beta }));
             }
         }
     }
@@ -335,7 +345,14 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             let position = contact.position(robot);
             *y = y.with_position(robot, position);
             let obstacle = self.names.get(obstacle);
-            self.finish_robot(robot, Outcome::Collision { obstacle, t, position });
+            self.finish_robot(
+                robot,
+                Outcome::Collision {
+                    obstacle,
+                    t,
+                    position,
+                },
+            );
         }
         true
     }
@@ -383,7 +400,14 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             };
             let position = y.position(i);
             let obstacle = Some(self.names.get(nearest));
-            self.finish_robot(i, Outcome::Stalled { obstacle, t, position });
+            self.finish_robot(
+                i,
+                Outcome::Stalled {
+                    obstacle,
+                    t,
+                    position,
+                },
+            );
         }
     }
 
@@ -400,7 +424,11 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             member.audit.record(t, position, distance, 0.0);
             member.audit.record_rate(rate);
             if let Some(obstacle) = view.nearest {
-                if member.clearance.as_ref().is_none_or(|c| view.min_r < c.min_r) {
+                if member
+                    .clearance
+                    .as_ref()
+                    .is_none_or(|c| view.min_r < c.min_r)
+                {
                     member.clearance = Some(Clearance {
                         min_r: view.min_r,
                         obstacle: self.names.get(obstacle),
@@ -482,7 +510,10 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
                 .iter()
                 .map(|r| r.outcome.clone())
                 .find(|o| !o.is_converged())
-                .unwrap_or(Outcome::Timeout { t, distance: f64::NAN }),
+                .unwrap_or(Outcome::Timeout {
+                    t,
+                    distance: f64::NAN,
+                }),
         };
         let time_to_target = robots
             .iter()
@@ -530,7 +561,11 @@ fn merged_audit<'r>(audits: impl Iterator<Item = &'r Audit>) -> Audit {
         merged.rises += audit.rises;
         merged.max_rate = merged.max_rate.max(audit.max_rate);
         if let Some(rise) = &audit.largest_rise {
-            if merged.largest_rise.as_ref().is_none_or(|r| rise.amount > r.amount) {
+            if merged
+                .largest_rise
+                .as_ref()
+                .is_none_or(|r| rise.amount > r.amount)
+            {
                 merged.largest_rise = Some(rise.clone());
             }
         }

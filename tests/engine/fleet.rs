@@ -7,7 +7,12 @@ use navsim::solver::{simulate, EventKind, ObstacleKind, Outcome, Recorder, Summa
 
 fn compiled(source: &str) -> Scenario {
     let compiled = model::compile("fleet.nav", source.as_bytes()).expect("compiles");
-    compiled.file.scenarios.into_iter().next().expect("a scenario")
+    compiled
+        .file
+        .scenarios
+        .into_iter()
+        .next()
+        .expect("a scenario")
 }
 
 /// Two robots nearly head-on (b is 0.2 off a's line), radius 0.3 each.
@@ -114,7 +119,10 @@ fn arrival_times(summary: &Summary) -> Vec<f64> {
 #[test]
 fn rk4_and_dopri5_agree_on_the_fleet_to_1e_5() {
     let (mut rk4_events, mut dopri5_events) = (Recorder::default(), Recorder::default());
-    let rk4 = simulate(&head_on("solver rk4 { dt = 0.005  t_max = 200 }"), &mut rk4_events);
+    let rk4 = simulate(
+        &head_on("solver rk4 { dt = 0.005  t_max = 200 }"),
+        &mut rk4_events,
+    );
     let dopri5 = simulate(
         &head_on("solver dopri5 { rtol = 1e-10  atol = 1e-12  t_max = 200 }"),
         &mut dopri5_events,
@@ -154,7 +162,12 @@ fn four_robots_swapping_corners_collide_pairwise_located_in_time() {
     assert_eq!(summary.robots.len(), 4);
     assert!(!summary.outcome.is_converged());
     for (i, robot) in summary.robots.iter().enumerate() {
-        let Outcome::Collision { obstacle, t, position } = &robot.outcome else {
+        let Outcome::Collision {
+            obstacle,
+            t,
+            position,
+        } = &robot.outcome
+        else {
             panic!("robot {i}: {}", robot.outcome);
         };
         assert_eq!(obstacle.kind, ObstacleKind::Robot);
@@ -163,13 +176,20 @@ fn four_robots_swapping_corners_collide_pairwise_located_in_time() {
         // which the state and every rk4 stage after it are free (the
         // engine's collision rule), so the disks are apart by less than a
         // half step at the two robots' relative speed (≤ 2 |v0| = 2).
-        let Outcome::Collision { t: other_t, position: other, .. } = &summary.robots[j].outcome
+        let Outcome::Collision {
+            t: other_t,
+            position: other,
+            ..
+        } = &summary.robots[j].outcome
         else {
             panic!("robot {j} did not collide");
         };
         assert_eq!(t, other_t);
         let gap = (position - other).norm() - 0.8;
-        assert!(gap > 0.0 && gap < 2.0 * 0.01 / 2.0, "robots {i} and {j} are {gap} apart at contact");
+        assert!(
+            gap > 0.0 && gap < 2.0 * 0.01 / 2.0,
+            "robots {i} and {j} are {gap} apart at contact"
+        );
         let event = recorder
             .events
             .iter()
@@ -192,7 +212,11 @@ fn each_robot_has_its_own_outcome_and_the_run_converges_only_if_all_do() {
     let summary = simulate(&scenario, &mut ());
     let labels: Vec<&str> = summary.robots.iter().map(|r| r.label.as_str()).collect();
     assert_eq!(labels, ["near", "far"]);
-    assert!(summary.robots[0].outcome.is_converged(), "{}", summary.robots[0].outcome);
+    assert!(
+        summary.robots[0].outcome.is_converged(),
+        "{}",
+        summary.robots[0].outcome
+    );
     assert!(matches!(summary.robots[1].outcome, Outcome::Timeout { .. }));
     assert_eq!(summary.outcome, summary.robots[1].outcome);
     // A converged robot is parked: it stops adding to its path.

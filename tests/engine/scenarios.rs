@@ -60,7 +60,7 @@ pub(crate) fn point_mass(
         d_max: 1.0,
         obstacles,
         walls: Vec::new(),
-            fleet: Vec::new(),
+        fleet: Vec::new(),
         workspace: Workspace {
             min: v(-100.0, -100.0),
             max: v(100.0, 100.0),

@@ -13,7 +13,8 @@ fn scenario(body: &str) -> String {
     format!("scenario \"s\" {{\n  d_max = 1\n{body}\n}}\n")
 }
 
-const A: &str = r#"  robot point_mass "a" { start = (0, 0)  radius = 0.3  target { center = (5, 0) } }"#;
+const A: &str =
+    r#"  robot point_mass "a" { start = (0, 0)  radius = 0.3  target { center = (5, 0) } }"#;
 
 #[test]
 fn a_labelled_robot_carries_its_own_target() {
@@ -40,17 +41,50 @@ fn the_single_robot_form_has_no_fleet() {
 #[test]
 fn every_fleet_mistake_has_its_diagnostic() {
     let cases: &[(&str, &str)] = &[
-        (r#"  robot point_mass "a" { start = (0, 0)  radius = 0.3 }"#, "navsim::robot_without_target"),
-        (r#"  robot rp_arm "arm" { link = 1  start = (3, 3) }"#, "navsim::rp_arm_in_fleet"),
-        ("  robot point_mass { start = (1, 3) }", "navsim::unlabelled_robot_in_fleet"),
-        ("  target { center = (9, 9) }", "navsim::scenario_target_in_fleet"),
-        (r#"  robot point_mass "a" { start = (0, 4)  radius = 0.3  target { center = (5, 4) } }"#, "navsim::duplicate_robot"),
-        (r#"  robot point_mass "p" { start = (0, 4)  target { center = (5, 4) } }"#, "navsim::fleet_robot_without_radius"),
-        (r#"  robot point_mass "b" { start = (0.5, 0)  radius = 0.3  target { center = (5, 4) } }"#, "navsim::robots_overlap_at_start"),
-        (r#"  robot point_mass "b" { start = (0, 4)  radius = 0.3  target { center = (5, 0.4) } }"#, "navsim::targets_too_close"),
-        (r#"  robot point_mass "b" { start = (0, 4)  radius = 0.3  target { center = (5, 4) } }  law apf {}"#, "navsim::law_with_robots"),
-        (r#"  robot point_mass "b" { start = (0, 4)  radius = 0.3  target { center = (5, 4) } }  ellipse "e" { center = (0, 4)  axes = (1, 1) }"#, "navsim::start_inside_obstacle"),
-        (r#"  robot point_mass "b" { start = (0, 4)  radius = 0.3  target { center = (5, 4) } }  solver rk4 "x" {}"#, "navsim::unexpected_argument"),
+        (
+            r#"  robot point_mass "a" { start = (0, 0)  radius = 0.3 }"#,
+            "navsim::robot_without_target",
+        ),
+        (
+            r#"  robot rp_arm "arm" { link = 1  start = (3, 3) }"#,
+            "navsim::rp_arm_in_fleet",
+        ),
+        (
+            "  robot point_mass { start = (1, 3) }",
+            "navsim::unlabelled_robot_in_fleet",
+        ),
+        (
+            "  target { center = (9, 9) }",
+            "navsim::scenario_target_in_fleet",
+        ),
+        (
+            r#"  robot point_mass "a" { start = (0, 4)  radius = 0.3  target { center = (5, 4) } }"#,
+            "navsim::duplicate_robot",
+        ),
+        (
+            r#"  robot point_mass "p" { start = (0, 4)  target { center = (5, 4) } }"#,
+            "navsim::fleet_robot_without_radius",
+        ),
+        (
+            r#"  robot point_mass "b" { start = (0.5, 0)  radius = 0.3  target { center = (5, 4) } }"#,
+            "navsim::robots_overlap_at_start",
+        ),
+        (
+            r#"  robot point_mass "b" { start = (0, 4)  radius = 0.3  target { center = (5, 0.4) } }"#,
+            "navsim::targets_too_close",
+        ),
+        (
+            r#"  robot point_mass "b" { start = (0, 4)  radius = 0.3  target { center = (5, 4) } }  law apf {}"#,
+            "navsim::law_with_robots",
+        ),
+        (
+            r#"  robot point_mass "b" { start = (0, 4)  radius = 0.3  target { center = (5, 4) } }  ellipse "e" { center = (0, 4)  axes = (1, 1) }"#,
+            "navsim::start_inside_obstacle",
+        ),
+        (
+            r#"  robot point_mass "b" { start = (0, 4)  radius = 0.3  target { center = (5, 4) } }  solver rk4 "x" {}"#,
+            "navsim::unexpected_argument",
+        ),
     ];
     for (extra, code) in cases {
         let found = codes(&scenario(&format!("{A}\n{extra}")));
@@ -74,5 +108,8 @@ fn a_fleet_needs_a_radius_rendered() {
 fn the_formatter_keeps_the_second_argument() {
     let source = scenario(A);
     let formatted = navsim::format::format_source(&source).expect("formats");
-    assert!(formatted.contains(r#"robot point_mass "a" {"#), "{formatted}");
+    assert!(
+        formatted.contains(r#"robot point_mass "a" {"#),
+        "{formatted}"
+    );
 }

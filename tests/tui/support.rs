@@ -45,7 +45,7 @@ pub(crate) fn point_mass(
         d_max: 1.0,
         obstacles,
         walls: Vec::new(),
-            fleet: Vec::new(),
+        fleet: Vec::new(),
         workspace: Workspace {
             min: Vec2::zeros(),
             max: Vec2::repeat(30.0),

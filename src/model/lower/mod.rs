@@ -455,9 +455,10 @@ impl Builder<'_> {
             .collect();
         let robot = self.build(&own, scope, robot::fleet_point_mass);
         if let Some(second) = targets.get(1) {
-            self.report(diag::duplicate_block(second.1, targets[0].1, "target").with_help(
-                "a robot of a fleet has exactly one `target` block",
-            ));
+            self.report(
+                diag::duplicate_block(second.1, targets[0].1, "target")
+                    .with_help("a robot of a fleet has exactly one `target` block"),
+            );
             return;
         }
         let Some(label) = block.label.clone() else {

@@ -20,7 +20,13 @@ pub(super) fn split_targets(block: &Block) -> (Block, Vec<Block>) {
         items: own,
         open: block.body.open,
     };
-    (Block { body, ..block.clone() }, targets)
+    (
+        Block {
+            body,
+            ..block.clone()
+        },
+        targets,
+    )
 }
 
 /// A fleet's point mass and the span of its start.

@@ -56,5 +56,9 @@ pub(super) fn law_on_fleet(scenario: &Lowered) -> Option<Diagnostic> {
         LawOrigin::Written(span) | LawOrigin::CommandLine(span) => span,
         LawOrigin::Default => return None,
     };
-    Some(diag::law_with_robots(span, scenario.law.name(), first.header))
+    Some(diag::law_with_robots(
+        span,
+        scenario.law.name(),
+        first.header,
+    ))
 }
