@@ -35,6 +35,10 @@ pub(super) struct GenArgs {
     /// Side of the square workspace [default: 30, or 10·√K for more than 9 obstacles].
     #[arg(long, value_name = "W")]
     workspace: Option<f64>,
+    /// Point-mass robots per file: more than 1 writes a fleet of labelled
+    /// robots (`r0`, `r1`, …, radius 0.3), each with its own target.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    robots: usize,
 }
 
 pub(super) fn run(args: GenArgs) -> Exit {
@@ -44,6 +48,7 @@ pub(super) fn run(args: GenArgs) -> Exit {
         obstacles: args.obstacles,
         robot: args.robot,
         workspace: args.workspace,
+        robots: args.robots,
         ..GenSettings::default()
     };
     if let Err(message) = prepare_out(&args.out, args.force, &GENERATED) {

@@ -27,8 +27,8 @@ use std::fmt;
 use std::str::FromStr;
 
 use crate::model::{
-    Law, Obstacle, ObstacleShape, PointMass, Robot, RpArm, Scenario, SolverSettings, Target, Vec2,
-    Workspace,
+    FleetRobot, Law, Obstacle, ObstacleShape, PointMass, Robot, RpArm, Scenario, SolverSettings,
+    Target, Vec2, Workspace, MAX_ROBOTS,
 };
 pub use draw::RandomStream;
 use placement::DiskGrid;
@@ -63,7 +63,14 @@ pub struct GenSettings {
     pub semi_axes: (f64, f64),
     /// Radius of the target disk (default 0.5, as in the paper's figures).
     pub target_radius: f64,
+    /// Point-mass robots per file (default 1: the single-robot form); more
+    /// write a fleet of labelled robots `r0`, `r1`, … of radius
+    /// [`FLEET_ROBOT_RADIUS`], each with its own target.
+    pub robots: usize,
 }
+
+/// The radius of every robot of a generated fleet.
+pub const FLEET_ROBOT_RADIUS: f64 = 0.3;
 
 impl Default for GenSettings {
     fn default() -> Self {
@@ -77,6 +84,7 @@ impl Default for GenSettings {
             gap: 0.5,
             semi_axes: (0.5, 2.5),
             target_radius: 0.5,
+            robots: 1,
         }
     }
 }
@@ -214,8 +222,12 @@ fn header(settings: &GenSettings, index: usize) -> String {
         Some(side) => format!(" --workspace {side}"),
         None => String::new(),
     };
+    let robots = match settings.robots {
+        1 => String::new(),
+        count => format!(" --robots {count}"),
+    };
     format!(
-        "navsim gen --seed {} --obstacles {} --robot {}{workspace}: file {index}\n\
+        "navsim gen --seed {} --obstacles {} --robot {}{workspace}{robots}: file {index}\n\
          Random ellipses whose sensing zones (d_max = {}) keep {} apart (Assumption 1).",
         settings.seed,
         settings.obstacles,
@@ -238,6 +250,16 @@ fn check_settings(settings: &GenSettings) -> Result<(), GenError> {
     positive(settings.gap, "the gap")?;
     positive(settings.semi_axes.0, "the smallest semi-axis")?;
     positive(settings.target_radius, "the target radius")?;
+    if !(1..=MAX_ROBOTS).contains(&settings.robots) {
+        return Err(GenError::Settings(format!(
+            "--robots takes 1 to {MAX_ROBOTS} robots"
+        )));
+    }
+    if settings.robots > 1 && settings.robot == RobotKind::RpArm {
+        return Err(GenError::Settings(
+            "a fleet (--robots > 1) is made of point masses, not rp_arm".into(),
+        ));
+    }
     if !(settings.semi_axes.1 >= settings.semi_axes.0 && settings.semi_axes.1.is_finite()) {
         return Err(GenError::Settings("the semi-axis range is empty".into()));
     }
@@ -253,6 +275,8 @@ struct Layout {
     d_max: f64,
     target_radius: f64,
     obstacles: Vec<(Vec2, Vec2, f64)>,
+    /// The start and target of every robot of a fleet; empty for one robot.
+    fleet: Vec<(Vec2, Vec2)>,
 }
 
 impl Layout {
@@ -284,7 +308,18 @@ impl Layout {
                 settings.gap,
             ),
         };
-        let (start, target) = sampler.start_and_target()?;
+        let fleet_radius = match settings.robots {
+            1 => 0.0,
+            _ => FLEET_ROBOT_RADIUS,
+        };
+        let (start, target) = sampler.start_and_target(fleet_radius)?;
+        let mut fleet = Vec::new();
+        if settings.robots > 1 {
+            fleet.push((start, target));
+            for _ in 1..settings.robots {
+                fleet.push(sampler.start_and_target(fleet_radius)?);
+            }
+        }
         let count = sampler
             .random
             .count(settings.obstacles.min..=settings.obstacles.max);
@@ -312,11 +347,38 @@ impl Layout {
             d_max: settings.d_max,
             target_radius: settings.target_radius,
             obstacles,
+            fleet,
         })
     }
 
     fn scenario(self, name: String) -> Scenario {
-        let distance = (self.robot.start() - self.target).norm();
+        let target = |center| Target {
+            center,
+            radius: self.target_radius,
+        };
+        let fleet: Vec<FleetRobot> = self
+            .fleet
+            .iter()
+            .enumerate()
+            .map(|(i, &(start, center))| FleetRobot {
+                label: format!("r{i}"),
+                robot: PointMass {
+                    start,
+                    speed: 1.0,
+                    radius: FLEET_ROBOT_RADIUS,
+                },
+                target: target(center),
+                span: Default::default(),
+            })
+            .collect();
+        let robot = match fleet.first() {
+            Some(first) => Robot::PointMass(first.robot.clone()),
+            None => self.robot.clone(),
+        };
+        let distance = fleet
+            .iter()
+            .map(|r| (r.robot.start - r.target.center).norm())
+            .fold((self.robot.start() - self.target).norm(), f64::max);
         Scenario {
             name,
             sweep: Vec::new(),
@@ -326,14 +388,11 @@ impl Layout {
                 t_max: time_limit(distance / self.robot.speed()),
                 tolerance: 1e-3,
             },
-            robot: self.robot,
-            target: Target {
-                center: self.target,
-                radius: self.target_radius,
-            },
+            robot,
+            target: target(self.target),
             d_max: self.d_max,
             walls: Vec::new(),
-            fleet: Vec::new(),
+            fleet,
             obstacles: self
                 .obstacles
                 .into_iter()
@@ -382,19 +441,25 @@ struct Sampler<'a> {
 
 impl Sampler<'_> {
     /// Start and target at least half the workspace apart, both clear of the
-    /// arm's link; each becomes a disk the obstacles keep away from.
-    fn start_and_target(&mut self) -> Result<(Vec2, Vec2), GenError> {
+    /// arm's link; each becomes a disk the obstacles keep away from. A
+    /// robot of a fleet (`robot_radius > 0`) also keeps its start and
+    /// target a gap away from the other robots' (the grid), so that no two
+    /// disks overlap at the start nor at the targets.
+    fn start_and_target(&mut self, robot_radius: f64) -> Result<(Vec2, Vec2), GenError> {
         let target_radius = self.settings.target_radius;
+        let apart = robot_radius > 0.0;
         let start = self.retry("the start", |s| {
-            let point = s.point_inside(0.0);
-            s.keeps_clear(point, 0.0).then_some(point)
+            let point = s.point_inside(robot_radius);
+            let fits = !apart || s.grid.fits(point, robot_radius);
+            (fits && s.keeps_clear(point, robot_radius)).then_some(point)
         })?;
-        self.grid.insert(start, 0.0);
+        self.grid.insert(start, robot_radius);
         let min_distance = (self.max.x - self.min.x) / 2.0;
         let target = self.retry("the target", |s| {
             let point = s.point_inside(target_radius);
             let far = (point - start).norm_squared() >= min_distance * min_distance;
-            (far && s.keeps_clear(point, target_radius)).then_some(point)
+            let fits = !apart || s.grid.fits(point, target_radius.max(robot_radius));
+            (far && fits && s.keeps_clear(point, target_radius)).then_some(point)
         })?;
         self.grid.insert(target, target_radius);
         Ok((start, target))

@@ -17,9 +17,10 @@ pub(super) fn render(header: &str, scenario: &mut Scenario) -> String {
     text
 }
 
-/// Sets the spans of `scenario` and its obstacles to those of their blocks
-/// in `text`: the obstacles are the blocks just before the last one (the
-/// solver), in order, as [`unformatted`] writes them.
+/// Sets the spans of `scenario`, its fleet and its obstacles to those of
+/// their blocks in `text`: the robots of a fleet follow the workspace, the
+/// obstacles are the blocks just before the last one (the solver), in
+/// order, as [`unformatted`] writes them.
 fn record_spans(text: &str, scenario: &mut Scenario) {
     let Ok(file) = syntax::parse(text) else {
         return;
@@ -38,6 +39,10 @@ fn record_spans(text: &str, scenario: &mut Scenario) {
         })
         .collect();
     let solver = blocks.len().saturating_sub(1);
+    // After the workspace, as `unformatted` writes them.
+    for (robot, span) in scenario.fleet.iter_mut().zip(blocks.iter().skip(1)) {
+        robot.span = *span;
+    }
     let first_obstacle = solver.saturating_sub(scenario.obstacles.len());
     for (obstacle, span) in scenario
         .obstacles
@@ -64,15 +69,31 @@ fn unformatted(header: &str, scenario: &Scenario) -> String {
             pair(workspace.max)
         ),
     );
-    robot(&mut text, &scenario.robot);
-    line_to(
-        &mut text,
-        format_args!(
-            "  target {{ center = {}  radius = {} }}",
-            pair(scenario.target.center),
-            scenario.target.radius
-        ),
-    );
+    if scenario.fleet.is_empty() {
+        robot(&mut text, &scenario.robot);
+        line_to(
+            &mut text,
+            format_args!(
+                "  target {{ center = {}  radius = {} }}",
+                pair(scenario.target.center),
+                scenario.target.radius
+            ),
+        );
+    }
+    for member in &scenario.fleet {
+        line_to(
+            &mut text,
+            format_args!(
+                "  robot point_mass \"{}\" {{ start = {}  speed = {}  radius = {}  target {{ center = {}  radius = {} }} }}",
+                member.label,
+                pair(member.robot.start),
+                member.robot.speed,
+                member.robot.radius,
+                pair(member.target.center),
+                member.target.radius
+            ),
+        );
+    }
     line_to(&mut text, format_args!("  d_max = {}", scenario.d_max));
     for obstacle in &scenario.obstacles {
         line_to(

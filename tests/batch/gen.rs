@@ -352,3 +352,48 @@ fn gen_writes_into_an_empty_directory_that_exists() {
     assert!(output.status.success(), "{}", stderr(&output));
     assert_eq!(names_in(&dir.path().join("g")).len(), 2);
 }
+
+#[test]
+fn gen_robots_writes_fleets_that_compile_to_the_generated_model() {
+    let settings = GenSettings {
+        count: 12,
+        robots: 4,
+        ..settings(RobotKind::PointMass, "3..=8")
+    };
+    for index in 0..settings.count {
+        let generated = generate(&settings, index).expect("room for every robot");
+        let fleet = &generated.scenario.fleet;
+        let labels: Vec<&str> = fleet.iter().map(|r| r.label.as_str()).collect();
+        assert_eq!(labels, ["r0", "r1", "r2", "r3"]);
+        // Apart at the start and at the targets, by more than two radii.
+        for (i, a) in fleet.iter().enumerate() {
+            for b in &fleet[..i] {
+                assert!((a.robot.start - b.robot.start).norm() > 0.6 + settings.gap);
+                assert!((a.target.center - b.target.center).norm() > 0.6 + settings.gap);
+            }
+        }
+        let compiled = navsim::model::compile(&generated.file_name, generated.text.as_bytes())
+            .expect("a generated fleet compiles");
+        assert!(
+            compiled.warnings.is_empty(),
+            "{}",
+            navsim::model::render_plain(&compiled.warnings)
+        );
+        assert_eq!(compiled.file.scenarios, [generated.scenario]);
+    }
+}
+
+#[test]
+fn gen_robots_refuses_an_arm_fleet_and_too_many_robots() {
+    for (robot, robots) in [
+        (RobotKind::RpArm, 2),
+        (RobotKind::PointMass, 17),
+        (RobotKind::PointMass, 0),
+    ] {
+        let settings = GenSettings {
+            robots,
+            ..settings(robot, "3")
+        };
+        assert!(generate(&settings, 0).is_err(), "{robot:?} × {robots}");
+    }
+}
