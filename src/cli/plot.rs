@@ -60,14 +60,6 @@ pub(super) fn run(args: PlotArgs) -> Exit {
         Ok(scenarios) => scenarios,
         Err(exit) => return exit,
     };
-    if let Some(Err(message)) = scenarios
-        .iter()
-        .map(|s| s.refuse_fleet("`navsim plot`"))
-        .find(Result::is_err)
-    {
-        eprintln!("navsim plot: {message}");
-        return Exit::Usage;
-    }
     let overlaid = scenarios.len() > 1;
     let figure = match crate::plot::plot_laws(&scenarios, args.shortest_path || overlaid, format) {
         Ok(figure) => figure,

@@ -154,7 +154,7 @@ fn draw_map<DB: DrawingBackend>(
 /// The map's title: the lone run's outcome, or how many of the laws converged.
 fn map_title(scenario: &Scenario, runs: &[Run]) -> String {
     match runs {
-        [run] => {
+        [run] if !scenario.is_fleet() => {
             let outcome = &run.summary.outcome;
             format!(
                 "{}: {} at t = {}",
@@ -168,8 +168,13 @@ fn map_title(scenario: &Scenario, runs: &[Run]) -> String {
                 .iter()
                 .filter(|run| run.summary.outcome.is_converged())
                 .count();
+            let what = if scenario.is_fleet() {
+                "robots"
+            } else {
+                "laws"
+            };
             format!(
-                "{}: {converged} of {} laws converged",
+                "{}: {converged} of {} {what} converged",
                 scenario.name,
                 runs.len()
             )
@@ -208,13 +213,16 @@ fn draw_target_and_start<DB: DrawingBackend>(
     entries: &mut Vec<Entry>,
 ) -> Result<(), Failure<DB>> {
     let area = chart.plotting_area();
+    // A fleet's other robots: their targets and starts, unlabelled (the
+    // legend's `target` and `start` stand for all; the paths' colours tell
+    // which is whose).
+    for robot in scenario.fleet.iter().skip(1) {
+        draw_target_disk(chart, &robot.target, view, ink)?;
+        Swatch::Cross(TARGET).draw(area, (robot.target.center.x, robot.target.center.y))?;
+        Swatch::Dot(START).draw(area, (robot.robot.start.x, robot.robot.start.y))?;
+    }
     let target = &scenario.target;
-    let disk = Ellipse::circle(target.center, target.radius);
-    obstacles::mark(&disk, view, ink, SOLID);
-    area.draw(&Polygon::new(
-        obstacles::outline(&disk, CIRCLE_VERTICES),
-        TARGET.mix(0.35).filled(),
-    ))?;
+    draw_target_disk(chart, target, view, ink)?;
     place(
         chart,
         Swatch::Cross(TARGET),
@@ -233,6 +241,22 @@ fn draw_target_and_start<DB: DrawingBackend>(
         ink,
         entries,
     )
+}
+
+/// A target disk, filled, marked as ink.
+fn draw_target_disk<DB: DrawingBackend>(
+    chart: &MapChart<'_, DB>,
+    target: &crate::model::Target,
+    view: &View,
+    ink: &mut Ink,
+) -> Result<(), Failure<DB>> {
+    let disk = Ellipse::circle(target.center, target.radius);
+    obstacles::mark(&disk, view, ink, SOLID);
+    chart.plotting_area().draw(&Polygon::new(
+        obstacles::outline(&disk, CIRCLE_VERTICES),
+        TARGET.mix(0.35).filled(),
+    ))?;
+    Ok(())
 }
 
 /// Draws `swatch` at `at`, marks it as a key point, and gives it a legend line.

@@ -59,7 +59,13 @@ pub fn plot_laws(
             scenarios.len()
         ));
     }
-    let runs = runs::simulate(scenarios);
+    let runs = match field.is_fleet() {
+        true if scenarios.len() > 1 => {
+            return Err("a fleet is drawn under one law: give one --law at most".to_owned())
+        }
+        true => runs::simulate_fleet(field),
+        false => runs::simulate(scenarios),
+    };
     let shortest = shortest_path
         .then(|| solver::scenario_shortest_path(field).ok())
         .flatten();

@@ -5,7 +5,7 @@ use plotters::style::RGBColor;
 
 use super::trace::{Trace, TracePoint};
 use crate::model::{Law, Scenario};
-use crate::solver::{self, Summary};
+use crate::solver::{self, Observer, Sample, Sampling, Summary};
 
 /// A lone run's path: the colour of every figure before the laws overlaid.
 pub(super) const ALONE: RGBColor = RGBColor(31, 119, 180);
@@ -31,6 +31,50 @@ pub(super) struct Run {
     pub(super) color: RGBColor,
     pub(super) points: Vec<TracePoint>,
     pub(super) summary: Summary,
+}
+
+/// The runs of a fleet: one simulation, one run per robot (its path in a
+/// colour of its own, cycling through [`PALETTE`] beyond six robots), each
+/// with the fleet's summary carrying that robot's outcome.
+pub(super) fn simulate_fleet(scenario: &Scenario) -> Vec<Run> {
+    let mut traces: Vec<Trace> = scenario
+        .fleet
+        .iter()
+        .map(|_| Trace::for_scenario(scenario))
+        .collect();
+    let summary = solver::simulate(scenario, &mut FleetTrace(&mut traces));
+    scenario
+        .fleet
+        .iter()
+        .zip(traces)
+        .enumerate()
+        .map(|(index, (robot, trace))| {
+            let mut own = summary.clone();
+            if let Some(result) = summary.robots.get(index) {
+                own.outcome = result.outcome.clone();
+            }
+            Run {
+                label: format!("robot \"{}\"", robot.label),
+                color: PALETTE[index % PALETTE.len()],
+                points: trace.points(),
+                summary: own,
+            }
+        })
+        .collect()
+}
+
+/// Routes each robot's samples to its own trace.
+struct FleetTrace<'t>(&'t mut Vec<Trace>);
+
+impl Observer for FleetTrace<'_> {
+    fn sampling(&self) -> Sampling {
+        self.0.first().map_or(Sampling::Steps, Observer::sampling)
+    }
+    fn step(&mut self, sample: &Sample) {
+        if let Some(trace) = sample.robot.and_then(|i| self.0.get_mut(i)) {
+            trace.step(sample);
+        }
+    }
 }
 
 /// Simulates every scenario of `scenarios` (the same field under different

@@ -458,3 +458,27 @@ fn two_laws_overlay_their_paths_in_distinct_colours_beside_the_shortest_path() {
         "a lone run keeps its colour: {lone_strokes:?}"
     );
 }
+
+#[test]
+fn a_fleet_figure_draws_every_robot_with_its_legend_line_and_outcome() {
+    let svg = example_svg("examples/robots/swap4.nav");
+    let texts = texts_of(&svg);
+    assert!(
+        texts.contains(&"swap4: 0 of 4 robots converged".to_owned()),
+        "{texts:?}"
+    );
+    for (robot, other) in [("a", "d"), ("b", "c"), ("c", "b"), ("d", "a")] {
+        assert!(texts.contains(&format!("robot \"{robot}\"")), "{texts:?}");
+        let collision = format!("robot \"{robot}\": collision with robot \"{other}\"");
+        assert!(texts.contains(&collision), "{collision} in {texts:?}");
+    }
+    // One path per robot, each in a colour of its own.
+    let document = parse(&svg);
+    let mut colours: Vec<&str> = elements(&document, "polyline")
+        .filter(|node| node.attribute("stroke-width") == Some("2"))
+        .filter_map(|node| node.attribute("stroke"))
+        .collect();
+    colours.sort_unstable();
+    colours.dedup();
+    assert!(colours.len() >= 4, "{colours:?}");
+}

@@ -417,7 +417,8 @@ mod cli {
         assert_eq!(code(&output), 2, "{text}");
         assert!(
             text.contains(
-                "--law does not apply to 5 files: examples/arms.nav, examples/fig4_rp_arm.nav, \
+                "--law does not apply to 7 files: examples/arms.nav, examples/fig4_rp_arm.nav, \
+                 examples/robots/corridor.nav, examples/robots/swap4.nav, \
                  examples/walls/bend.nav, examples/walls/room.nav, examples/walls/u_trap.nav"
             ),
             "{text}"
