@@ -141,12 +141,12 @@ fn interactive(
     first: usize,
     warnings: &model::Diagnostics,
 ) -> Exit {
-    let fleet = laws
-        .iter()
-        .flatten()
-        .map(|s| s.refuse_fleet("the terminal view"));
-    if let Some(Err(message)) = fleet.into_iter().find(Result::is_err) {
-        eprintln!("navsim: {message}; run it with --headless");
+    // `laws[k]` is scenario `k` under every law: a fleet's robots take the
+    // overlays' colours, so it is shown under one law.
+    if laws.iter().any(|runs| runs.len() > 1 && runs[0].is_fleet()) {
+        eprintln!(
+            "navsim: a fleet runs under one law in the terminal view: give one --law at most"
+        );
         return Exit::Usage;
     }
     match crate::tui::run(name, laws, first, warnings) {

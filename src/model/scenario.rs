@@ -39,7 +39,7 @@ pub struct Scenario {
     /// in source order; empty for the single-robot form, which `robot` and
     /// `target` describe alone. A front-end that runs a scenario must run
     /// every robot of a non-empty fleet ([`crate::solver::simulate`] does)
-    /// or refuse it ([`Scenario::refuse_fleet`]): never robot 0 alone.
+    /// or refuse it: never robot 0 alone.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub fleet: Vec<FleetRobot>,
     /// The scenario-wide sensing margin `d_max` (> 0), Definition 3.
@@ -77,21 +77,6 @@ impl Scenario {
     /// Whether this scenario has several robots (a fleet, even of one).
     pub fn is_fleet(&self) -> bool {
         !self.fleet.is_empty()
-    }
-
-    /// For a front-end that runs one robot only: an error naming the
-    /// front-end when the scenario is a fleet, so that it never runs robot
-    /// 0 alone.
-    pub fn refuse_fleet(&self, front_end: &str) -> Result<(), String> {
-        match self.is_fleet() {
-            false => Ok(()),
-            true => Err(format!(
-                "scenario \"{}\" has {} robots: {front_end} runs single-robot scenarios only so far \
-                 (`navsim run --headless`, `navsim check` and the summary/trajectory outputs handle fleets)",
-                self.name,
-                self.fleet.len()
-            )),
-        }
     }
 }
 

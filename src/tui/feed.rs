@@ -59,11 +59,14 @@ pub fn simulate_to_feed(scenario: &Scenario) -> Receiver<Feed> {
 pub struct EngineFeed {
     sender: Sender<Feed>,
     names: ObstacleNames,
-    /// Samples are kept one per time bucket of this length.
+    /// Samples are kept one per time bucket of this length, per robot.
     bucket: f64,
-    last_bucket: Option<i64>,
-    /// The latest sample not sent, so the run's last state is never lost.
-    pending: Option<Sample>,
+    last_bucket: Vec<Option<i64>>,
+    /// Per robot, the latest sample not sent, so the run's last state is
+    /// never lost.
+    pending: Vec<Option<Sample>>,
+    /// A fleet's robot labels, which the log names; empty for one robot.
+    labels: Vec<String>,
 }
 
 impl EngineFeed {
@@ -72,8 +75,9 @@ impl EngineFeed {
             sender,
             names: ObstacleNames::new(scenario),
             bucket: bucket_length(scenario.solver.t_max()),
-            last_bucket: None,
-            pending: None,
+            last_bucket: vec![None; scenario.fleet.len().max(1)],
+            pending: vec![None; scenario.fleet.len().max(1)],
+            labels: scenario.fleet.iter().map(|r| r.label.clone()).collect(),
         }
     }
 
@@ -90,14 +94,17 @@ impl EngineFeed {
     }
 
     fn send_sample(&mut self, sample: &Sample) {
-        self.last_bucket = Some(self.bucket_of(sample.t));
-        self.pending = None;
+        let robot = sample.robot.unwrap_or(0);
+        self.last_bucket[robot] = Some(self.bucket_of(sample.t));
+        self.pending[robot] = None;
         self.send(Feed::Point(*sample));
     }
 
     fn flush_pending(&mut self) {
-        if let Some(sample) = self.pending.take() {
-            self.send_sample(&sample);
+        for robot in 0..self.pending.len() {
+            if let Some(sample) = self.pending[robot].take() {
+                self.send_sample(&sample);
+            }
         }
     }
 
@@ -134,13 +141,12 @@ impl EngineFeed {
 
 impl Observer for EngineFeed {
     fn step(&mut self, sample: &Sample) {
-        let due = self
-            .last_bucket
-            .is_none_or(|last| self.bucket_of(sample.t) > last);
+        let robot = sample.robot.unwrap_or(0);
+        let due = self.last_bucket[robot].is_none_or(|last| self.bucket_of(sample.t) > last);
         if due {
             self.send_sample(sample);
         } else {
-            self.pending = Some(*sample);
+            self.pending[robot] = Some(*sample);
         }
     }
 
@@ -151,9 +157,13 @@ impl Observer for EngineFeed {
         self.send_sample(&event.sample);
         let (text, severity) = self.describe(&event.kind);
         let at = event.position();
+        let who = match event.sample.robot.and_then(|i| self.labels.get(i)) {
+            Some(label) => format!("robot \"{label}\" "),
+            None => String::new(),
+        };
         self.send(Feed::Event(TraceEvent {
             t: event.t(),
-            text: format!("{text} at ({:.3}, {:.3})", at.x, at.y),
+            text: format!("{who}{text} at ({:.3}, {:.3})", at.x, at.y),
             severity,
         }));
     }
@@ -180,7 +190,15 @@ impl Observer for EngineFeed {
 /// (the time is on the bar already), and the warning about leaving a
 /// written workspace, which makes even a convergence a problem to look at.
 fn ending(summary: &Summary) -> TraceEnd {
-    let headline = summary.outcome.headline().to_string();
+    let mut headline = summary.outcome.headline().to_string();
+    if !summary.robots.is_empty() {
+        let arrived = summary.robots.iter().filter(|r| r.outcome.is_converged());
+        headline = format!(
+            "{} of {} robots converged",
+            arrived.count(),
+            summary.robots.len()
+        );
+    }
     // The place is in the log's `left the workspace` line; the status bar
     // keeps to the time, so it fits beside the rest.
     let (outcome, severity) = match summary.left_workspace {

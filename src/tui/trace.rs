@@ -45,10 +45,14 @@ pub enum Feed {
     Finished(TraceEnd),
 }
 
-/// Everything received so far for one scenario.
+/// Everything received so far for one scenario. For a fleet, `points` is
+/// robot 0's (what the `L(t)` panel, the log's rows and playback follow)
+/// and the other robots' samples are kept apart, for the workspace.
 #[derive(Debug, Clone, Default)]
 pub struct Trace {
     points: Vec<Sample>,
+    /// Robot `i + 1`'s samples of a fleet, at `others[i]`.
+    others: Vec<Vec<Sample>>,
     events: Vec<TraceEvent>,
     end: Option<TraceEnd>,
 }
@@ -65,7 +69,15 @@ impl Trace {
         match message {
             // Samples arrive in time order; a non-finite time would break the
             // binary searches below, so such a sample is not kept.
-            Feed::Point(point) if point.t.is_finite() => self.points.push(point),
+            Feed::Point(point) if point.t.is_finite() => match point.robot {
+                None | Some(0) => self.points.push(point),
+                Some(robot) => {
+                    if self.others.len() < robot {
+                        self.others.resize(robot, Vec::new());
+                    }
+                    self.others[robot - 1].push(point);
+                }
+            },
             Feed::Point(_) => {}
             Feed::Event(event) => self.events.push(event),
             Feed::Finished(end) => self.end = Some(end),
@@ -96,6 +108,19 @@ impl Trace {
     /// The samples with `t ≤ time`.
     pub fn points_until(&self, time: f64) -> &[Sample] {
         &self.points[..self.points.partition_point(|p| p.t <= time)]
+    }
+
+    /// How many robots the trace holds samples of (1 for a single robot).
+    pub fn robot_count(&self) -> usize {
+        1 + self.others.len()
+    }
+
+    /// Robot `robot`'s samples with `t ≤ time` (robot 0's are [`points_until`](Self::points_until)).
+    pub fn robot_until(&self, robot: usize, time: f64) -> &[Sample] {
+        match robot.checked_sub(1).and_then(|i| self.others.get(i)) {
+            Some(points) => &points[..points.partition_point(|p| p.t <= time)],
+            None => self.points_until(time),
+        }
     }
 
     /// The sample shown at `time`: the last one not after it.

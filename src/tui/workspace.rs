@@ -99,9 +99,18 @@ impl WorkspacePanel<'_> {
                 .map_or(0.0, |extension| arm.link + extension);
             include(Vec2::zeros(), (arm.link + self.scenario.d_max).max(reach));
         }
+        for robot in &self.scenario.fleet {
+            include(robot.robot.start, robot.robot.radius);
+            include(robot.target.center, robot.target.radius);
+        }
         // The whole runs, not just what is shown, so the view never jumps.
         for point in self.traces().flat_map(Trace::points) {
             include(point.position, 0.0);
+        }
+        for robot in 1..self.trace.robot_count() {
+            for point in self.trace.robot_until(robot, f64::INFINITY) {
+                include(point.position, 0.0);
+            }
         }
         let margin = (max - min) * MARGIN;
         (min - margin, max + margin)
@@ -195,7 +204,8 @@ impl WorkspacePanel<'_> {
                 ctx.draw(&circle(reach, 1, theme.arm_disk));
             }
         }
-        self.paint_target(ctx, dot);
+        self.paint_target(ctx, &scenario.target, dot);
+        self.paint_fleet(ctx, dot);
         for (index, trace) in self.traces().enumerate() {
             let path = thin_path(trace.points_until(self.clock), dot * 0.5);
             ctx.draw(&Polyline {
@@ -245,8 +255,34 @@ impl WorkspacePanel<'_> {
         });
     }
 
-    fn paint_target(&self, ctx: &mut Context, dot: f64) {
-        let target = &self.scenario.target;
+    /// A fleet's robots after the first (which is drawn as the lone robot
+    /// is): each one's target, start, trail and disk in its own colour.
+    fn paint_fleet(&self, ctx: &mut Context, dot: f64) {
+        let theme = self.theme;
+        for (index, robot) in self.scenario.fleet.iter().enumerate().skip(1) {
+            self.paint_target(ctx, &robot.target, dot);
+            ctx.draw(&EllipseOutline {
+                center: robot.robot.start,
+                semi_axes: Vec2::repeat(dot * 1.5),
+                angle: 0.0,
+                dash: 1,
+                color: theme.start,
+            });
+            let shown = self.trace.robot_until(index, self.clock);
+            let path = thin_path(shown, dot * 0.5);
+            ctx.draw(&Polyline {
+                points: &path,
+                color: theme.law_path(index),
+            });
+            ctx.draw(&Disk {
+                center: shown.last().map_or(robot.robot.start, |p| p.position),
+                radius: robot.robot.radius.max(dot * 1.2),
+                color: theme.law_path(index),
+            });
+        }
+    }
+
+    fn paint_target(&self, ctx: &mut Context, target: &crate::model::Target, dot: f64) {
         if target.radius < dot * 2.0 {
             ctx.draw(&Disk {
                 center: target.center,
@@ -281,7 +317,15 @@ impl WorkspacePanel<'_> {
         .into_iter()
         .map(|(text, color)| (text.to_owned(), color))
         .collect();
-        if self.overlays.is_empty() {
+        if self.scenario.is_fleet() {
+            entries.extend(
+                self.scenario
+                    .fleet
+                    .iter()
+                    .enumerate()
+                    .map(|(index, robot)| (format!("─ {}", robot.label), theme.law_path(index))),
+            );
+        } else if self.overlays.is_empty() {
             entries.push(("─ path".to_owned(), theme.trajectory));
         } else {
             let laws = std::iter::once(&self.scenario.law)

@@ -189,3 +189,26 @@ fn workspace_alone_70x30(name: &str, scenario: &navsim::model::Scenario) -> Vec<
     snapshot(name, &rows.join("\n"));
     rows
 }
+
+/// The corridor crossing, two robots: each drawn with its trail, the log
+/// naming robots, the status bar counting arrivals.
+#[test]
+fn a_fleet_of_two_robots_frames() {
+    let mut app = engine_app("corridor.nav", example("robots/corridor.nav"));
+    // Just after they pass each other (closest at t ≈ 13.4).
+    app.seek(15.0);
+    let middle = frame(&app, 120, 40);
+    assert!(
+        middle.contains("─ east") && middle.contains("─ west"),
+        "{middle}"
+    );
+    assert!(
+        middle.contains("robot \"west\""),
+        "the log names robots:\n{middle}"
+    );
+    snapshot("corridor_middle_120x40", &middle);
+    app.seek(f64::INFINITY);
+    let end = frame(&app, 120, 40);
+    assert!(end.contains("2 of 2 robots converged"), "{end}");
+    snapshot("corridor_end_120x40", &end);
+}
