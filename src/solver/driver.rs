@@ -4,7 +4,7 @@
 use std::time::Instant;
 
 use super::audit::Auditor;
-use super::integrator::{Advance, Integrator};
+use super::integrator::{locate, Advance, Integrator};
 use super::names::ObstacleNames;
 use super::observer::{Observer, Sampling};
 use super::outcome::{Event, EventKind, NumericalIssue, Outcome, Sample};
@@ -504,9 +504,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
     }
 
     /// The first offset into the current step (from time `t`, of size `h`)
-    /// at which `reached(sys, time, state)` holds, by bisection to
-    /// [`EVENT_TIME_TOLERANCE`], given that it does not hold at the start
-    /// and holds at the end.
+    /// at which `reached` holds ([`locate`]).
     fn locate<I: Integrator<Sys>>(
         &mut self,
         integrator: &I,
@@ -514,16 +512,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         h: f64,
         reached: impl Fn(&Sys, f64, &Sys::State) -> bool,
     ) -> f64 {
-        let (mut lo, mut hi) = (0.0, h);
-        while hi - lo > EVENT_TIME_TOLERANCE {
-            let mid = 0.5 * (lo + hi);
-            match integrator.state_within(self.sys, mid, &mut self.stats) {
-                Ok(y) if reached(self.sys, t + mid, &y) => hi = mid,
-                Ok(_) => lo = mid,
-                Err(_) => hi = mid,
-            }
-        }
-        hi
+        locate(integrator, self.sys, &mut self.stats, (t, h), reached)
     }
 
     /// The step of size `h` from `here` ran into `obstacle`: finds the last

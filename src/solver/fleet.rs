@@ -20,7 +20,7 @@
 use std::time::Instant;
 
 use super::audit::Auditor;
-use super::integrator::{Advance, Integrator};
+use super::integrator::{locate, Advance, Integrator};
 use super::names::ObstacleNames;
 use super::observer::Observer;
 use super::outcome::{Event, EventKind, NumericalIssue, Outcome, Sample};
@@ -282,8 +282,8 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
         }
     }
 
-    /// The first offset into the current step at which `reached` holds, by
-    /// bisection to [`EVENT_TIME_TOLERANCE`].
+    /// The first offset into the current step at which `reached` holds
+    /// ([`locate`], as the single robot's driver does).
     fn locate<I: Integrator<FleetSystem>>(
         &mut self,
         integrator: &I,
@@ -291,16 +291,7 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
         h: f64,
         reached: impl Fn(&FleetSystem, f64, &FleetState) -> bool,
     ) -> f64 {
-        let (mut lo, mut hi) = (0.0, h);
-        while hi - lo > EVENT_TIME_TOLERANCE {
-            let mid = 0.5 * (lo + hi);
-            match integrator.state_within(&self.sys, mid, &mut self.stats) {
-                Ok(y) if reached(&self.sys, t + mid, &y) => hi = mid,
-                Ok(_) => lo = mid,
-                Err(_) => hi = mid,
-            }
-        }
-        hi
+        locate(integrator, &self.sys, &mut self.stats, (t, h), reached)
     }
 
     /// The last offset into a blocked step of size `h` at which the state

@@ -53,3 +53,27 @@ pub(crate) trait Integrator<Sys: System> {
         stats: &mut Stats,
     ) -> Result<Sys::State, ObstacleId>;
 }
+
+/// The first offset into `integrator`'s current step (from time `t`, of
+/// size `h`) at which `reached(sys, time, state)` holds, by bisection to
+/// [`super::EVENT_TIME_TOLERANCE`], given that it does not hold at the
+/// start and holds at the end; a state the dense output can't give counts
+/// as reached. Both drivers locate their events with it.
+pub(crate) fn locate<Sys: System, I: Integrator<Sys>>(
+    integrator: &I,
+    sys: &Sys,
+    stats: &mut Stats,
+    (t, h): (f64, f64),
+    reached: impl Fn(&Sys, f64, &Sys::State) -> bool,
+) -> f64 {
+    let (mut lo, mut hi) = (0.0, h);
+    while hi - lo > super::EVENT_TIME_TOLERANCE {
+        let mid = 0.5 * (lo + hi);
+        match integrator.state_within(sys, mid, stats) {
+            Ok(y) if reached(sys, t + mid, &y) => hi = mid,
+            Ok(_) => lo = mid,
+            Err(_) => hi = mid,
+        }
+    }
+    hi
+}
