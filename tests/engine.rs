@@ -135,5 +135,7 @@ mod shortest_path;
 #[path = "engine/walls.rs"]
 mod walls;
 
+#[path = "engine/fleet.rs"]
+mod fleet;
 #[path = "engine/moving.rs"]
 mod moving;

@@ -43,6 +43,10 @@ pub(super) struct GenArgs {
     /// `ellipse,segment,arc` (walls need a point_mass).
     #[arg(long, value_enum, value_delimiter = ',', default_value = "ellipse")]
     shapes: Vec<ShapeKind>,
+    /// Point-mass robots per file: more than 1 writes a fleet of labelled
+    /// robots (`r0`, `r1`, …, radius 0.3), each with its own target.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    robots: usize,
 }
 
 pub(super) fn run(args: GenArgs) -> Exit {
@@ -54,6 +58,7 @@ pub(super) fn run(args: GenArgs) -> Exit {
         workspace: args.workspace,
         moving: args.moving,
         shapes: distinct(args.shapes),
+        robots: args.robots,
         ..GenSettings::default()
     };
     if let Err(message) = prepare_out(&args.out, args.force, &GENERATED) {

@@ -357,8 +357,12 @@ impl System for PointMassSystem {
         match local {
             ObstacleId::Ellipse(l) => self.field.probe(l, *y, self.target),
             ObstacleId::Wall(w) => self.walls.probe(w, *y, self.target),
-            // A point mass has no artificial obstacles: never near one.
-            ObstacleId::Link | ObstacleId::MaxExtension | ObstacleId::WorkspaceDisk => NEVER_NEAR,
+            // A point mass alone has no artificial obstacles nor other
+            // robots: never near one.
+            ObstacleId::Link
+            | ObstacleId::MaxExtension
+            | ObstacleId::WorkspaceDisk
+            | ObstacleId::Robot(_) => NEVER_NEAR,
         }
     }
 
@@ -369,7 +373,10 @@ impl System for PointMassSystem {
         match local {
             ObstacleId::Ellipse(l) => self.field.gap(l, position),
             ObstacleId::Wall(w) => self.walls.gap(w, position),
-            ObstacleId::Link | ObstacleId::MaxExtension | ObstacleId::WorkspaceDisk => None,
+            ObstacleId::Link
+            | ObstacleId::MaxExtension
+            | ObstacleId::WorkspaceDisk
+            | ObstacleId::Robot(_) => None,
         }
     }
 }

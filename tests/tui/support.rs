@@ -46,6 +46,7 @@ pub(crate) fn point_mass(
         d_max: 1.0,
         obstacles,
         walls: Vec::new(),
+        fleet: Vec::new(),
         workspace: Workspace {
             min: Vec2::zeros(),
             max: Vec2::repeat(30.0),
@@ -79,6 +80,7 @@ pub(crate) fn straight_run(scenario: &Scenario, dt: f64, t_end: f64) -> Vec<Feed
                 epsilon: 0.0,
                 speed: rate * offset.norm(),
                 min_r: f64::INFINITY,
+                robot: None,
             })
         })
         .collect();
