@@ -125,6 +125,9 @@ struct Builder<'a> {
     walls: Vec<Wall>,
     wall_headers: Vec<Span>,
     fleet: Vec<LoweredRobot>,
+    /// Whether a labelled robot block was written, even one that failed:
+    /// then the scenario is a fleet and has no single robot to miss.
+    fleet_written: bool,
     unrolled_items: usize,
     loop_depth: usize,
 }
@@ -203,6 +206,7 @@ impl<'a> Builder<'a> {
             walls: Vec::new(),
             wall_headers: Vec::new(),
             fleet: Vec::new(),
+            fleet_written: false,
             unrolled_items: 0,
             loop_depth: 0,
         }
@@ -439,6 +443,7 @@ impl Builder<'_> {
     /// `robot point_mass "a" { … target { … } }`: a robot of a fleet, its
     /// target read from the block inside it.
     fn fleet_robot(&mut self, block: &Block, scope: &Scope) {
+        self.fleet_written = true;
         if let Some(BlockArgument::Word(word)) = &block.argument {
             if word.text == "rp_arm" {
                 self.report(diag::rp_arm_in_fleet(block.header_span()));
@@ -638,7 +643,7 @@ impl Builder<'_> {
         let law_written = self.law.is_some();
         self.check_fleet();
         if completed {
-            let fleet = !self.fleet.is_empty();
+            let fleet = self.fleet_written;
             if self.robot.is_none() && !fleet {
                 self.report(diag::missing_robot(header, name));
             }
