@@ -314,6 +314,15 @@ enum Layout {
 }
 
 fn headless(args: &RunArgs, scenario: &Scenario, layout: Layout) -> Exit {
+    if args.every_t.is_some() && scenario.is_fleet() {
+        // The fleet's driver samples at its accepted steps only: refuse
+        // rather than silently write every step.
+        eprintln!(
+            "navsim: --every-t is not applied to fleets yet (scenario \"{}\" has several robots); use --every N",
+            scenario.name
+        );
+        return Exit::Usage;
+    }
     if let Some(dt) = args.every_t {
         let rows = scenario.solver.t_max() / dt;
         if rows > SolverSettings::MAX_STEPS as f64 {

@@ -109,6 +109,19 @@ fn usage_and_io_errors_exit_2() {
         "/no/such/dir/t.csv",
     ]);
     assert_eq!(unwritable.status.code(), Some(2));
+    // A fleet's driver samples at its steps only: --every-t is refused,
+    // not silently replaced by every step.
+    let fleet_every_t = navsim(&[
+        "run",
+        "examples/robots/corridor.nav",
+        "--headless",
+        "--trajectory",
+        "-",
+        "--every-t",
+        "1",
+    ]);
+    assert_eq!(fleet_every_t.status.code(), Some(2));
+    assert!(stderr(&fleet_every_t).contains("--every-t is not applied to fleets"));
 }
 
 /// A trajectory CSV: its header and its rows as maps from column to cell.
