@@ -16,9 +16,10 @@ use super::{Evaluation, LawValue, ObstacleId, Potential, System};
 use crate::model::{Law, Obstacle, PointMass, Scenario, Vec2, Wall};
 
 /// System (1): `ẋ = u1, ẏ = u2` with `u` from (4) or another law; the
-/// state is `(x, y)`.
+/// state is `(x, y)`. `PAPER_LAW` says the law is the paper's in the type
+/// itself ([`PointMassSystem::paper_law`]), so the step loop never tests it.
 #[derive(Debug, Clone)]
-pub struct PointMassSystem {
+pub struct PointMassSystem<const PAPER_LAW: bool = false> {
     start: Vec2,
     target: Vec2,
     gain: f64,
@@ -142,6 +143,29 @@ impl PointMassSystem {
         }
     }
 
+    /// The same system with the law fixed to the paper's in its type, when
+    /// it runs the paper's law: its `rate` and `evaluate` then hold no test
+    /// of the law at all, so the law choice costs the paper's law nothing in
+    /// the step loop (the solver dispatches once per run).
+    pub fn paper_law(self) -> Result<PointMassSystem<true>, Self> {
+        if self.other_law.is_some() {
+            return Err(self);
+        }
+        Ok(PointMassSystem {
+            start: self.start,
+            target: self.target,
+            gain: self.gain,
+            field: self.field,
+            walls: self.walls,
+            moving: self.moving,
+            static_ids: self.static_ids,
+            ellipses_only: self.ellipses_only,
+            other_law: None,
+        })
+    }
+}
+
+impl<const PAPER_LAW: bool> PointMassSystem<PAPER_LAW> {
     /// The command of `other` at `x`, or the obstacle `x` is inside (for
     /// the CBF filter, whose field is defined inside obstacles, never: its
     /// collisions are judged at step ends).
@@ -247,7 +271,7 @@ impl PointMassSystem {
     }
 }
 
-impl System for PointMassSystem {
+impl<const PAPER_LAW: bool> System for PointMassSystem<PAPER_LAW> {
     type State = Vector2<f64>;
 
     fn initial_state(&self) -> Vec2 {
@@ -278,7 +302,7 @@ impl System for PointMassSystem {
 
     #[inline(always)]
     fn rate(&self, t: f64, y: &Vec2) -> Result<Vec2, ObstacleId> {
-        if let Some(other) = &self.other_law {
+        if let (false, Some(other)) = (PAPER_LAW, &self.other_law) {
             return self.steer(other, *y).map(|steering| steering.velocity);
         }
         let field = self.field.accumulate(*y, self.target);
@@ -291,7 +315,7 @@ impl System for PointMassSystem {
 
     #[inline(always)]
     fn evaluate(&self, t: f64, y: &Vec2) -> Evaluation<Vec2> {
-        if let Some(other) = &self.other_law {
+        if let (false, Some(other)) = (PAPER_LAW, &self.other_law) {
             return self.evaluate_other(other, *y);
         }
         let field = self.field.accumulate_full(*y, self.target);
@@ -312,6 +336,9 @@ impl System for PointMassSystem {
 
     #[inline(always)]
     fn keeps_promise(&self, _t: f64, from: &Vec2, to: &Vec2, h: f64) -> bool {
+        if PAPER_LAW {
+            return true;
+        }
         match &self.other_law {
             Some(OtherLaw::Cbf(cbf)) => {
                 cbf.keeps_barriers(self.field.shapes(), self.walls.shapes(), *from, *to, h)
@@ -389,7 +416,7 @@ const NEVER_NEAR: Probe = Probe {
     body: f64::INFINITY,
 };
 
-impl PointMassSystem {
+impl<const PAPER_LAW: bool> PointMassSystem<PAPER_LAW> {
     /// The rate at `x` and time `t` once the static ellipses gave `sum`:
     /// the walls' terms, then the moving obstacles'.
     fn rate_beyond_ellipses(&self, t: f64, x: Vec2, sum: f64) -> Result<Vec2, ObstacleId> {
@@ -437,9 +464,9 @@ impl PointMassSystem {
 }
 
 /// `evaluation` with the terms of `more` (whose sum continues its own).
-fn completed(
+fn completed<const PAPER_LAW: bool>(
     x: Vec2,
-    system: &PointMassSystem,
+    system: &PointMassSystem<PAPER_LAW>,
     evaluation: Evaluation<Vec2>,
     more: TermSum<ObstacleId>,
 ) -> Evaluation<Vec2> {

@@ -107,12 +107,12 @@ pub fn simulate_with<O: Observer>(
         return simulate_fleet(scenario, limits, observer);
     }
     match &scenario.robot {
-        Robot::PointMass(robot) => simulate_system(
-            &PointMassSystem::new(robot, scenario),
-            scenario,
-            limits,
-            observer,
-        ),
+        // The law is chosen here, once per run: the paper's law runs a
+        // system whose type fixes it, with no test of the law per step.
+        Robot::PointMass(robot) => match PointMassSystem::new(robot, scenario).paper_law() {
+            Ok(paper) => simulate_system(&paper, scenario, limits, observer),
+            Err(other) => simulate_system(&other, scenario, limits, observer),
+        },
         Robot::RpArm(arm) if !matches!(scenario.law, Law::Paper { .. }) => {
             let paper = Scenario {
                 law: Law::default(),
