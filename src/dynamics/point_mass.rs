@@ -143,15 +143,15 @@ impl PointMassSystem {
         }
     }
 
-    /// The same system with the law fixed to the paper's in its type, when
-    /// it runs the paper's law: its `rate` and `evaluate` then hold no test
-    /// of the law at all, so the law choice costs the paper's law nothing in
-    /// the step loop (the solver dispatches once per run).
-    pub fn paper_law(self) -> Result<PointMassSystem<true>, Self> {
+    /// The same system with its law chosen in its type: the paper's law
+    /// becomes a `PointMassSystem<true>`, whose `rate` and `evaluate` hold
+    /// no test of the law at all, so the law choice costs the paper's law
+    /// nothing in the step loop (the solver dispatches once per run).
+    pub fn with_law_chosen(self) -> ChosenLaw {
         if self.other_law.is_some() {
-            return Err(self);
+            return ChosenLaw::Other(self);
         }
-        Ok(PointMassSystem {
+        ChosenLaw::Paper(PointMassSystem {
             start: self.start,
             target: self.target,
             gain: self.gain,
@@ -163,6 +163,13 @@ impl PointMassSystem {
             other_law: None,
         })
     }
+}
+
+/// A point-mass system whose law is fixed in its type, or any other law.
+#[derive(Debug, Clone)]
+pub enum ChosenLaw {
+    Paper(PointMassSystem<true>),
+    Other(PointMassSystem),
 }
 
 impl<const PAPER_LAW: bool> PointMassSystem<PAPER_LAW> {

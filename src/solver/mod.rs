@@ -47,7 +47,7 @@ pub use observer::{Observer, Recorder, Sampling};
 pub use outcome::{Event, EventKind, Headline, NumericalIssue, Outcome, Sample};
 pub use summary::{Clearance, RobotSummary, Stats, Summary, WorkspaceExit};
 
-use crate::dynamics::{EllipseShape, PointMassSystem, RpArmSystem, System};
+use crate::dynamics::{ChosenLaw, EllipseShape, PointMassSystem, RpArmSystem, System};
 use crate::model::{Law, Robot, Scenario, SolverSettings};
 use crate::planning;
 use dopri5::Dopri5;
@@ -109,9 +109,9 @@ pub fn simulate_with<O: Observer>(
     match &scenario.robot {
         // The law is chosen here, once per run: the paper's law runs a
         // system whose type fixes it, with no test of the law per step.
-        Robot::PointMass(robot) => match PointMassSystem::new(robot, scenario).paper_law() {
-            Ok(paper) => simulate_system(&paper, scenario, limits, observer),
-            Err(other) => simulate_system(&other, scenario, limits, observer),
+        Robot::PointMass(robot) => match PointMassSystem::new(robot, scenario).with_law_chosen() {
+            ChosenLaw::Paper(paper) => simulate_system(&paper, scenario, limits, observer),
+            ChosenLaw::Other(other) => simulate_system(&other, scenario, limits, observer),
         },
         Robot::RpArm(arm) if !matches!(scenario.law, Law::Paper { .. }) => {
             let paper = Scenario {
