@@ -27,6 +27,23 @@ fn assert_rounds_the_tip(name: &str, dt: f64) -> Summary {
         "{name}: {:?}",
         summary.outcome
     );
+    assert_slides_within_the_margin(name, &summary, &recorder);
+    let collided = recorder
+        .events
+        .iter()
+        .any(|e| matches!(e.kind, EventKind::Collision { .. }));
+    assert!(!collided, "{name}");
+    let (last, grid) = recorder.samples.split_last().unwrap();
+    for (n, sample) in grid.iter().enumerate() {
+        assert_eq!(sample.t, n as f64 * dt, "{name}: sample {n} off the grid");
+    }
+    assert_eq!(last.t, summary.final_time);
+    summary
+}
+
+/// The run slid along an obstacle (its closest approach is within 1e-9 of
+/// it), and no step end lies deeper than `B` (plus rounding) inside one.
+fn assert_slides_within_the_margin(name: &str, summary: &Summary, recorder: &Recorder) {
     let closest = summary.clearance.as_ref().unwrap();
     assert!(
         closest.min_r < 1e-9,
@@ -41,17 +58,6 @@ fn assert_rounds_the_tip(name: &str, dt: f64) -> Summary {
         deepest >= -STEP_MARGIN - 1e-13,
         "{name}: a step end at R = {deepest:e}"
     );
-    let collided = recorder
-        .events
-        .iter()
-        .any(|e| matches!(e.kind, EventKind::Collision { .. }));
-    assert!(!collided, "{name}");
-    let (last, grid) = recorder.samples.split_last().unwrap();
-    for (n, sample) in grid.iter().enumerate() {
-        assert_eq!(sample.t, n as f64 * dt, "{name}: sample {n} off the grid");
-    }
-    assert_eq!(last.t, summary.final_time);
-    summary
 }
 
 #[test]
@@ -85,19 +91,6 @@ fn dopri5_keeps_the_barriers_to_the_margin_too() {
     let mut recorder = Recorder::default();
     let summary = simulate(&scenario, &mut recorder);
     assert!(summary.outcome.is_converged(), "{:?}", summary.outcome);
-    let closest = summary.clearance.unwrap();
-    assert!(
-        closest.min_r < 1e-9,
-        "never slid along a boundary: {closest:?}"
-    );
-    let deepest = recorder
-        .samples
-        .iter()
-        .map(|s| s.min_r)
-        .fold(f64::INFINITY, f64::min);
-    assert!(
-        deepest >= -STEP_MARGIN - 1e-13,
-        "a step end at R = {deepest:e}"
-    );
+    assert_slides_within_the_margin("dopri5", &summary, &recorder);
     assert!(summary.stats.rejected > 0);
 }

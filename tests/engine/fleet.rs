@@ -2,18 +2,9 @@
 //! scalar rk4 of the formulas of `dynamics/fleet.rs`, rk4 against dopri5,
 //! a robot–robot collision located in time, and per-robot outcomes.
 
-use navsim::model::{self, Scenario, Vec2};
+use super::scenarios::compiled;
+use navsim::model::{Scenario, Vec2};
 use navsim::solver::{simulate, EventKind, ObstacleKind, Outcome, Recorder, Summary};
-
-fn compiled(source: &str) -> Scenario {
-    let compiled = model::compile("fleet.nav", source.as_bytes()).expect("compiles");
-    compiled
-        .file
-        .scenarios
-        .into_iter()
-        .next()
-        .expect("a scenario")
-}
 
 /// Two robots nearly head-on (b is 0.2 off a's line), radius 0.3 each.
 fn head_on(solver: &str) -> Scenario {

@@ -2,19 +2,10 @@
 //! collisions of an obstacle running into a robot that barely moves, the
 //! swept-box index against the plain scan, and the audit's wording.
 
+use super::scenarios::compiled;
 use navsim::dynamics::{PointMassSystem, Potential, System};
-use navsim::model::{self, Robot, Scenario, SolverSettings, Vec2};
+use navsim::model::{Robot, Scenario, SolverSettings, Vec2};
 use navsim::solver::{simulate, simulate_system, Limits, ObstacleKind, Outcome, Recorder};
-
-fn compiled(text: &str) -> Scenario {
-    let compiled = model::compile("test.nav", text.as_bytes()).unwrap_or_else(|d| panic!("{d}"));
-    compiled
-        .file
-        .scenarios
-        .into_iter()
-        .next()
-        .expect("one scenario")
-}
 
 fn example(name: &str) -> Scenario {
     let path = format!("{}/examples/moving/{name}", env!("CARGO_MANIFEST_DIR"));

@@ -108,3 +108,16 @@ pub(crate) fn fig1_like(solver: SolverSettings) -> Scenario {
         solver,
     )
 }
+
+/// The only scenario of a `.nav` text that compiles (named `test.nav` in
+/// its diagnostics).
+pub(crate) fn compiled(text: &str) -> Scenario {
+    let compiled = navsim::model::compile("test.nav", text.as_bytes())
+        .unwrap_or_else(|diagnostics| panic!("{diagnostics}"));
+    compiled
+        .file
+        .scenarios
+        .into_iter()
+        .next()
+        .expect("one scenario")
+}
