@@ -4,13 +4,15 @@
 use std::time::Instant;
 
 use super::audit::Auditor;
-use super::integrator::{locate, Advance, Integrator};
+use super::books::{Books, StallWatch};
+use super::events::{StepScan, TheRobot};
+use super::integrator::{Advance, Integrator};
 use super::names::ObstacleNames;
 use super::observer::{Observer, Sampling};
 use super::outcome::{Event, EventKind, NumericalIssue, Outcome, Sample};
-use super::summary::{Clearance, Stats, Summary, WorkspaceExit};
+use super::summary::{Stats, Summary};
 use super::Limits;
-use crate::dynamics::laws::paper::{self as law, beta};
+use crate::dynamics::laws::paper as law;
 use crate::dynamics::{Evaluation, ObstacleId, Potential, State, System};
 use crate::model::{Law, Scenario, Vec2};
 
@@ -28,47 +30,6 @@ struct Point<St> {
     /// Whether `position` lies in the workspace, found once per point (a
     /// step's end is the next one's start).
     in_workspace: bool,
-}
-
-/// The closest approach to an obstacle so far.
-#[derive(Debug, Clone, Copy)]
-struct Closest {
-    min_r: f64,
-    obstacle: ObstacleId,
-    t: f64,
-    position: Vec2,
-}
-
-/// Watches for the distance to the target no longer falling meaningfully.
-#[derive(Debug, Clone, Copy)]
-struct StallWatch {
-    window: f64,
-    keep: f64,
-    floor: f64,
-    /// Only a robot in a sensing zone can be held (the paper's law, which
-    /// outside every zone moves straight at the target). The other laws'
-    /// critical points may lie anywhere.
-    in_zones_only: bool,
-    since_t: f64,
-    since_distance: f64,
-}
-
-impl StallWatch {
-    /// Whether a full window has passed in which the distance fell by less
-    /// than the configured fraction (in a sensing zone, if `in_zones_only`);
-    /// then `Some` of the obstacle holding the robot, the nearest one whose
-    /// sensing zone it is in, if any.
-    fn stalled<St>(&mut self, here: &Point<St>) -> Option<Option<ObstacleId>> {
-        if here.t - self.since_t < self.window {
-            return None;
-        }
-        let crawling =
-            here.distance > self.floor && here.distance > self.keep * self.since_distance;
-        self.since_t = here.t;
-        self.since_distance = here.distance;
-        let held = !self.in_zones_only || here.eval.nearest.is_some();
-        (crawling && held).then_some(here.eval.nearest)
-    }
 }
 
 /// Where the uniform samples of [`Sampling::Uniform`] stand.
@@ -100,12 +61,7 @@ pub(crate) struct Driver<'a, Sys: System, O: Observer> {
     last_sample_t: Option<f64>,
     max_steps: u64,
     stats: Stats,
-    path_length: f64,
-    time_to_target: Option<f64>,
-    left_workspace: Option<WorkspaceExit>,
-    audit: Auditor,
-    closest: Option<Closest>,
-    stall: StallWatch,
+    books: Books,
     /// Reused buffer for the obstacles an event scan probes.
     nearby: Vec<ObstacleId>,
     pending: Vec<(f64, EventKind)>,
@@ -154,24 +110,20 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             observer,
             max_steps: limits.max_steps,
             stats: Stats::default(),
-            path_length: 0.0,
-            time_to_target: None,
-            left_workspace: None,
-            audit: Auditor::new(
-                sys.potential(),
-                initial_potential,
-                sys.target(),
-                f64::NEG_INFINITY,
+            books: Books::new(
+                Auditor::new(
+                    sys.potential(),
+                    initial_potential,
+                    sys.target(),
+                    f64::NEG_INFINITY,
+                ),
+                StallWatch::new(
+                    limits,
+                    sys.gain(),
+                    initial_distance,
+                    matches!(scenario.law, Law::Paper { .. }),
+                ),
             ),
-            closest: None,
-            stall: StallWatch {
-                window: limits.stall_window / sys.gain(),
-                keep: 1.0 - limits.stall_progress,
-                floor: 1e-12 * initial_distance,
-                in_zones_only: matches!(scenario.law, Law::Paper { .. }),
-                since_t: 0.0,
-                since_distance: initial_distance,
-            },
             nearby: Vec::new(),
             pending: Vec::new(),
             shortest_path,
@@ -237,7 +189,8 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
                             distance: here.distance,
                         };
                     }
-                    if let Some(nearest) = self.stall.stalled(here) {
+                    let nearest = || here.eval.nearest;
+                    if let Some(nearest) = self.books.stall.stalled(here.t, here.distance, nearest) {
                         return Outcome::Stalled {
                             obstacle: nearest.map(|id| self.names.get(id)),
                             t: here.t,
@@ -331,7 +284,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             self.emit_uniform_samples(integrator, here, &next);
             self.emit_samples_within(integrator, here, next.t);
         }
-        self.path_length += (next.position - here.position).norm();
+        self.books.path_length += (next.position - here.position).norm();
         *here = next;
         self.record(here);
         if self.uniform.is_none() {
@@ -405,20 +358,13 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
     fn record(&mut self, here: &Point<Sys::State>) {
         let (law, target) = (here.eval.law, self.sys.target());
         let potential = law.potential(here.position, target);
-        self.audit
-            .record(here.t, here.position, here.distance, potential);
-        self.audit
-            .record_rate(law.lyapunov_rate(here.position, target, self.sys.gain()));
-        if let Some(obstacle) = here.eval.nearest {
-            if self.closest.is_none_or(|c| here.eval.min_r < c.min_r) {
-                self.closest = Some(Closest {
-                    min_r: here.eval.min_r,
-                    obstacle,
-                    t: here.t,
-                    position: here.position,
-                });
-            }
-        }
+        let rate = law.lyapunov_rate(here.position, target, self.sys.gain());
+        self.books.record(
+            (here.t, here.position, here.distance),
+            (potential, rate),
+            here.eval.nearest,
+            here.eval.min_r,
+        );
     }
 
     /// Fills `pending` with the events of the step `from → to`, each with its
@@ -430,89 +376,31 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         to: &Point<Sys::State>,
     ) {
         self.pending.clear();
-        let h = to.t - from.t;
-        let target = self.sys.target();
-        let tolerance = self.scenario.solver.tolerance();
-        let radius = self.scenario.target.radius;
-        if from.distance > radius && to.distance <= radius {
-            let tau = self.locate(integrator, from.t, h, |sys, _, y| {
-                (sys.position(y) - target).norm() <= radius
-            });
-            self.pending.push((tau, EventKind::EnteredTarget));
-        }
-        if to.distance <= tolerance {
-            let tau = self.locate(integrator, from.t, h, |sys, _, y| {
-                (sys.position(y) - target).norm() <= tolerance
-            });
-            self.pending.push((tau, EventKind::Converged));
-        }
+        let target = (
+            self.sys.target(),
+            self.scenario.target.radius,
+            self.scenario.solver.tolerance(),
+        );
+        let pending = &mut self.pending;
+        let mut found = |tau, kind| pending.push((tau, kind));
+        let mut scan = StepScan {
+            integrator,
+            sys: self.sys,
+            stats: &mut self.stats,
+            robot: TheRobot,
+            t: from.t,
+            h: to.t - from.t,
+        };
+        scan.target_events(target, (from.distance, to.distance), &mut found);
         let workspace = &self.scenario.workspace;
-        if from.in_workspace && !to.in_workspace {
-            let tau = self.locate(integrator, from.t, h, |sys, _, y| {
-                !workspace.contains(sys.position(y))
-            });
-            self.pending.push((tau, EventKind::LeftWorkspace));
-        }
+        scan.workspace_exit(workspace, (from.in_workspace, to.in_workspace), &mut found);
         if from.eval.zones != to.eval.zones {
-            self.find_zone_events(integrator, from, to);
+            let nearby = &mut self.nearby;
+            nearby.clear();
+            self.sys
+                .obstacles_near(from.t, scan.h, &from.y, &to.y, nearby);
+            scan.zone_events(((from.t, &from.y), (to.t, &to.y)), nearby, &mut found);
         }
-    }
-
-    /// Sensing-zone entries and exits and `β` switches, found by probing
-    /// every obstacle near the step at both of its ends.
-    fn find_zone_events<I: Integrator<Sys>>(
-        &mut self,
-        integrator: &I,
-        from: &Point<Sys::State>,
-        to: &Point<Sys::State>,
-    ) {
-        let h = to.t - from.t;
-        let mut nearby = std::mem::take(&mut self.nearby);
-        nearby.clear();
-        self.sys
-            .obstacles_near(from.t, h, &from.y, &to.y, &mut nearby);
-        for &obstacle in &nearby {
-            let before = self.sys.probe(from.t, &from.y, obstacle);
-            let after = self.sys.probe(to.t, &to.y, obstacle);
-            let (was_in, is_in) = (before.zone < 0.0, after.zone < 0.0);
-            if was_in != is_in {
-                let tau = self.locate(integrator, from.t, h, |sys, t, y| {
-                    (sys.probe(t, y, obstacle).zone < 0.0) == is_in
-                });
-                let kind = if is_in {
-                    EventKind::EnteredSensingZone { obstacle }
-                } else {
-                    EventKind::LeftSensingZone { obstacle }
-                };
-                self.pending.push((tau, kind));
-            }
-            let new_beta = beta(after.side);
-            if (was_in || is_in) && beta(before.side) != new_beta {
-                let tau = self.locate(integrator, from.t, h, |sys, t, y| {
-                    beta(sys.probe(t, y, obstacle).side) == new_beta
-                });
-                self.pending.push((
-                    tau,
-                    EventKind::BetaSwitched {
-                        obstacle,
-                        beta: new_beta as i8,
-                    },
-                ));
-            }
-        }
-        self.nearby = nearby;
-    }
-
-    /// The first offset into the current step (from time `t`, of size `h`)
-    /// at which `reached` holds ([`locate`]).
-    fn locate<I: Integrator<Sys>>(
-        &mut self,
-        integrator: &I,
-        t: f64,
-        h: f64,
-        reached: impl Fn(&Sys, f64, &Sys::State) -> bool,
-    ) -> f64 {
-        locate(integrator, self.sys, &mut self.stats, (t, h), reached)
     }
 
     /// The step of size `h` from `here` ran into `obstacle`: finds the last
@@ -599,20 +487,9 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
 
     /// Sends the event, noting in the summary what it changes there.
     fn emit_event(&mut self, kind: EventKind, at: &Point<Sys::State>) {
-        match kind {
-            EventKind::EnteredTarget if self.time_to_target.is_none() => {
-                self.time_to_target = Some(at.t);
-            }
-            EventKind::LeftWorkspace
-                if self.scenario.workspace.explicit && self.left_workspace.is_none() =>
-            {
-                self.left_workspace = Some(WorkspaceExit {
-                    t: at.t,
-                    position: at.position,
-                });
-            }
-            _ => {}
-        }
+        let explicit = self.scenario.workspace.explicit;
+        self.books
+            .note_event(kind, (at.t, at.position), explicit);
         let event = Event {
             kind,
             sample: self.sample(at),
@@ -621,39 +498,43 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
     }
 
     fn summary(&self, outcome: Outcome, here: &Point<Sys::State>, wall_time: f64) -> Summary {
-        let clearance = self.closest.map(|c| Clearance {
-            min_r: c.min_r,
-            obstacle: self.names.get(c.obstacle),
-            t: c.t,
-            position: c.position,
-            gap: self.sys.gap(c.t, c.position, c.obstacle),
+        let books = &self.books;
+        let clearance = books.clearance(&self.names, |c| {
+            self.sys.gap(c.t, c.position, c.obstacle)
         });
-        let path_ratio = match &self.shortest_path {
-            Ok(shortest) if outcome.is_converged() && *shortest > 0.0 => {
-                Some(self.path_length / shortest)
-            }
-            _ => None,
-        };
+        let path_ratio = path_ratio(&outcome, books.path_length, &self.shortest_path);
         Summary {
             scenario: self.scenario.name.clone(),
             robot: self.scenario.robot.kind_name().to_owned(),
             solver: self.scenario.solver.clone(),
             law: self.scenario.law,
             outcome,
-            left_workspace: self.left_workspace,
-            time_to_target: self.time_to_target,
+            left_workspace: books.left_workspace,
+            time_to_target: books.time_to_target,
             final_time: here.t,
             final_position: here.position,
             final_distance: here.distance,
             stats: self.stats,
-            path_length: self.path_length,
+            path_length: books.path_length,
             path_ratio,
             shortest_path: self.shortest_path.clone().ok(),
             shortest_path_missing: self.shortest_path.clone().err(),
             clearance,
-            audit: self.audit.clone().finish(),
+            audit: books.audit(),
             wall_time,
             robots: Vec::new(),
         }
+    }
+}
+
+/// `path_length / shortest`, for a converged run with a shortest path.
+pub(super) fn path_ratio(
+    outcome: &Outcome,
+    path_length: f64,
+    shortest: &Result<f64, String>,
+) -> Option<f64> {
+    match shortest {
+        Ok(shortest) if outcome.is_converged() && *shortest > 0.0 => Some(path_length / shortest),
+        _ => None,
     }
 }

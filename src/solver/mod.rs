@@ -29,8 +29,10 @@
 //!   ([`Limits::max_steps`]).
 
 mod audit;
+mod books;
 mod dopri5;
 mod driver;
+mod events;
 mod fleet;
 mod integrator;
 mod names;
