@@ -16,7 +16,9 @@
 //! S_i  = Σ_l α_l β_l / R_l  +  Σ_w …  +  Σ_{j ≠ i} (1 − D_ij) β_ij / R_ij
 //! ```
 //!
-//! each term through [`laws::paper`]. The circle is where robot `j` is at
+//! each term through [`laws::paper`]. Moving ellipses and walls come after
+//! the walls, where they are at the stage's time (one [`MovingField`] per
+//! distinct radius, as the single robot's). The circle is where robot `j` is at
 //! the stage's own time: the paper's analysis covers fixed obstacles only,
 //! so `L_i = ½‖x_i − e_i‖²` is not promised to fall ([`Potential::LyapunovUnpromised`]).
 //!
@@ -34,6 +36,8 @@ use std::ops::{Add, Mul, Sub};
 
 use super::field::{ObstacleField, Probe, ZoneKey};
 use super::laws::paper as law;
+use super::moving::{self, MovingField};
+use super::point_mass::{static_part, StaticIds, NEVER_NEAR};
 use super::walls::{self, WallField};
 use super::{Evaluation, LawValue, ObstacleId, Potential, State, System};
 use crate::model::{Law, Scenario, Turn, Vec2, MAX_ROBOTS};
@@ -120,12 +124,14 @@ impl State for FleetState {
     }
 }
 
-/// The static obstacles as robots of one radius see them.
+/// The obstacles as robots of one radius see them: the static ellipses and
+/// walls, and the moving ones.
 #[derive(Debug, Clone)]
 struct Surroundings {
     radius: f64,
     field: ObstacleField,
     walls: WallField,
+    moving: MovingField,
 }
 
 /// One robot of the fleet.
@@ -162,6 +168,8 @@ const ROBOT_KEY_BASE: u64 = 3 << 61;
 pub struct FleetSystem {
     members: Vec<Member>,
     surroundings: Vec<Surroundings>,
+    /// The scenario's indices of the static fields' ellipses and walls.
+    static_ids: StaticIds,
     d_max: f64,
     /// Robots that have their outcome, by index.
     stopped: [bool; MAX_ROBOTS],
@@ -174,18 +182,24 @@ impl FleetSystem {
             Law::Paper { turn } => turn,
             Law::Apf { .. } | Law::Cbf { .. } | Law::Navigation { .. } => Turn::Centre,
         };
+        let (statics, static_ids) = static_part(scenario);
+        let (obstacles, static_walls) = match &statics {
+            Some((obstacles, walls)) => (&obstacles[..], &walls[..]),
+            None => (&scenario.obstacles[..], &scenario.walls[..]),
+        };
+        let (d_max, turn) = (scenario.d_max, Some(turn));
         let mut surroundings: Vec<Surroundings> = Vec::new();
         let mut members = Vec::new();
         for robot in scenario.fleet.iter().take(MAX_ROBOTS) {
             let radius = robot.robot.radius;
             let shared = surroundings.iter().position(|s| s.radius == radius);
             let index = shared.unwrap_or_else(|| {
+                let moving = MovingField::new(&scenario.obstacles, &scenario.walls, radius, d_max);
                 surroundings.push(Surroundings {
                     radius,
-                    field: ObstacleField::new(&scenario.obstacles, radius, scenario.d_max)
-                        .with_turn(Some(turn)),
-                    walls: WallField::new(&scenario.walls, radius, scenario.d_max)
-                        .with_turn(Some(turn)),
+                    field: ObstacleField::new(obstacles, radius, d_max).with_turn(turn),
+                    walls: WallField::new(static_walls, radius, d_max).with_turn(turn),
+                    moving: moving.with_turn(turn),
                 });
                 surroundings.len() - 1
             });
@@ -201,7 +215,8 @@ impl FleetSystem {
         FleetSystem {
             members,
             surroundings,
-            d_max: scenario.d_max,
+            static_ids,
+            d_max,
             stopped: [false; MAX_ROBOTS],
         }
     }
@@ -248,32 +263,35 @@ impl FleetSystem {
         }
     }
 
-    /// What robot `i` sees at state `y`; `FULL` also finds the nearest
-    /// sensing zone and the zones' fingerprint (once per step).
+    /// What robot `i` sees at state `y` and time `t`; `FULL` also finds the
+    /// nearest sensing zone and the zones' fingerprint (once per step).
     #[inline(always)]
-    fn view<const FULL: bool>(&self, y: &FleetState, i: usize) -> RobotView {
+    fn view<const FULL: bool>(&self, t: f64, y: &FleetState, i: usize) -> RobotView {
         let member = &self.members[i];
         let (x, e) = (y.position(i), member.target);
         let around = &self.surroundings[member.surroundings];
+        let ids = &self.static_ids;
         let field = match FULL {
             true => around.field.accumulate_full(x, e),
             false => around.field.accumulate(x, e),
         };
         let mut view = RobotView {
             sum: field.sum,
-            inside: field.inside.map(ObstacleId::Ellipse),
+            inside: field.inside.map(|l| ids.ellipse(l)),
             min_r: field.detail.min_r,
-            nearest: field.detail.nearest.map(ObstacleId::Ellipse),
+            nearest: field.detail.nearest.map(|l| ids.ellipse(l)),
             zones: field.detail.zones,
         };
         if !around.walls.is_empty() {
             let walls = around.walls.accumulate(view.sum, x, e);
-            view.sum = walls.sum;
-            view.inside = view.inside.or(walls.inside.map(ObstacleId::Wall));
-            if walls.min_r < view.min_r {
-                (view.min_r, view.nearest) = (walls.min_r, walls.nearest.map(ObstacleId::Wall));
-            }
+            let wall = |w| ids.wall(w);
+            view.add(walls.sum, walls.inside.map(wall), walls.min_r, walls.nearest.map(wall));
             view.zones = walls::combined_zones(view.zones, walls.zones);
+        }
+        if !around.moving.is_empty() {
+            let moving = around.moving.accumulate(t, view.sum, x, e);
+            view.add(moving.sum, moving.inside, moving.min_r, moving.nearest);
+            view.zones = walls::combined_zones(view.zones, moving.zones);
         }
         for j in (0..self.members.len()).filter(|&j| j != i) {
             let probe = self.robot_probe(i, y, j);
@@ -296,9 +314,9 @@ impl FleetSystem {
         view
     }
 
-    /// What robot `i` sees at state `y`, in full.
-    pub fn robot_view(&self, y: &FleetState, i: usize) -> RobotView {
-        self.view::<true>(y, i)
+    /// What robot `i` sees at state `y` and time `t`, in full.
+    pub fn robot_view(&self, t: f64, y: &FleetState, i: usize) -> RobotView {
+        self.view::<true>(t, y, i)
     }
 
     /// Robot `i`'s velocity `u_i` for the sum `sum` at state `y` (zero once
@@ -313,14 +331,14 @@ impl FleetSystem {
         }
     }
 
-    /// The moving robot and obstacle nearest to contact at `y` (the
-    /// smallest `R` among the moving robots' surroundings): which robot
-    /// hit what, once a collision is located just past `y`.
-    pub fn closest_contact(&self, y: &FleetState) -> Option<(usize, ObstacleId)> {
+    /// The moving robot and obstacle nearest to contact at `y` and time `t`
+    /// (the smallest `R` among the moving robots' surroundings): which
+    /// robot hit what, once a collision is located just past `y`.
+    pub fn closest_contact(&self, t: f64, y: &FleetState) -> Option<(usize, ObstacleId)> {
         (0..self.len())
             .filter(|&i| !self.stopped[i])
             .filter_map(|i| {
-                let view = self.robot_view(y, i);
+                let view = self.robot_view(t, y, i);
                 let id = view.inside.or(view.nearest)?;
                 let r = if view.inside.is_some() {
                     f64::NEG_INFINITY
@@ -333,63 +351,99 @@ impl FleetSystem {
             .map(|(_, i, id)| (i, id))
     }
 
-    /// `D − 1`, `f` and `R` of `obstacle` as robot `i` sees it at `y`.
-    pub fn probe_for(&self, y: &FleetState, i: usize, obstacle: ObstacleId) -> Probe {
+    /// `D − 1`, `f` and `R` of `obstacle` as robot `i` sees it at `y` and
+    /// time `t`.
+    pub fn probe_for(&self, t: f64, y: &FleetState, i: usize, obstacle: ObstacleId) -> Probe {
         let member = &self.members[i];
         let (x, e) = (y.position(i), member.target);
         let around = &self.surroundings[member.surroundings];
-        match obstacle {
+        let Some(local) = self.static_ids.local(obstacle, &around.moving) else {
+            return around.moving.probe(t, obstacle, x, e).unwrap_or(NEVER_NEAR);
+        };
+        match local {
             ObstacleId::Ellipse(l) => around.field.probe(l, x, e),
             ObstacleId::Wall(w) => around.walls.probe(w, x, e),
             ObstacleId::Robot(j) => self.robot_probe(i, y, j),
-            ObstacleId::Link | ObstacleId::MaxExtension | ObstacleId::WorkspaceDisk => Probe {
-                zone: f64::INFINITY,
-                side: 0.0,
-                body: f64::INFINITY,
-            },
+            ObstacleId::Link | ObstacleId::MaxExtension | ObstacleId::WorkspaceDisk => NEVER_NEAR,
         }
     }
 
-    /// The Euclidean distance from robot `i` at `y` to `obstacle`
-    /// (inflated by `r_i`; for robot `j`, the gap between the two disks).
-    pub fn gap_for(&self, y: &FleetState, i: usize, obstacle: ObstacleId) -> Option<f64> {
+    /// The Euclidean distance from robot `i` at `position` and time `t` to
+    /// `obstacle` (inflated by `r_i`), whose `R` there is `r`: for robot
+    /// `j`, the gap between the two disks, `ρ (√(1 + R) − 1)` with
+    /// `ρ = r_i + r_j`, as `R = ‖x_i − x_j‖²/ρ² − 1`.
+    pub fn gap_at(
+        &self,
+        t: f64,
+        i: usize,
+        position: Vec2,
+        obstacle: ObstacleId,
+        r: f64,
+    ) -> Option<f64> {
         let member = &self.members[i];
-        let x = y.position(i);
         let around = &self.surroundings[member.surroundings];
-        match obstacle {
-            ObstacleId::Ellipse(l) => around.field.gap(l, x),
-            ObstacleId::Wall(w) => around.walls.gap(w, x),
+        let Some(local) = self.static_ids.local(obstacle, &around.moving) else {
+            return around.moving.gap(t, obstacle, position);
+        };
+        match local {
+            ObstacleId::Ellipse(l) => around.field.gap(l, position),
+            ObstacleId::Wall(w) => around.walls.gap(w, position),
             ObstacleId::Robot(j) => {
                 let rho = member.radius + self.members[j].radius;
-                Some(((x - y.position(j)).norm() - rho).max(0.0))
+                Some((rho * ((1.0 + r).sqrt() - 1.0)).max(0.0))
             }
             ObstacleId::Link | ObstacleId::MaxExtension | ObstacleId::WorkspaceDisk => None,
         }
     }
 
-    /// The obstacles robot `i`'s zone events are about: every ellipse near
-    /// its two positions, every wall, every other robot.
+    /// The obstacles robot `i`'s zone events in the step `t0 → t1` are
+    /// about: every ellipse near its two positions, every wall, every
+    /// moving obstacle whose zone may reach them, every other robot.
     pub fn obstacles_near_robot(
         &self,
+        (t0, t1): (f64, f64),
         (a, b): (&FleetState, &FleetState),
         i: usize,
         out: &mut Vec<ObstacleId>,
     ) {
         let around = &self.surroundings[self.members[i].surroundings];
+        let (ids, p, q) = (&self.static_ids, a.position(i), b.position(i));
         around
             .field
-            .for_each_near_either(a.position(i), b.position(i), |l| {
-                out.push(ObstacleId::Ellipse(l))
-            });
-        out.extend((0..around.walls.len()).map(ObstacleId::Wall));
+            .for_each_near_either(p, q, |l| out.push(ids.ellipse(l)));
+        out.extend((0..around.walls.len()).map(|w| ids.wall(w)));
+        let moving = &around.moving;
+        if !moving.is_empty() {
+            moving.for_each_near(t0, t1, p, q, &mut |k| out.push(moving.id(k)));
+        }
         out.extend((0..self.len()).filter(|&j| j != i).map(ObstacleId::Robot));
+    }
+}
+
+impl RobotView {
+    /// The view with a further sum `sum` (which includes the view's), and
+    /// the obstacle inside, the smallest `R` and its obstacle of the terms
+    /// added; an earlier obstacle inside, or an equal `R`, stays.
+    #[inline(always)]
+    fn add(
+        &mut self,
+        sum: f64,
+        inside: Option<ObstacleId>,
+        min_r: f64,
+        nearest: Option<ObstacleId>,
+    ) {
+        self.sum = sum;
+        self.inside = self.inside.or(inside);
+        if min_r < self.min_r {
+            (self.min_r, self.nearest) = (min_r, nearest);
+        }
     }
 }
 
 /// The fleet as one [`System`] for the integrators. What a `System` says
 /// of *the* robot (`position`, `target`, `gain`, `probe`, `gap`) is about
 /// robot 0; the fleet's driver asks per robot ([`FleetSystem::robot_view`],
-/// [`FleetSystem::probe_for`], [`FleetSystem::gap_for`]).
+/// [`FleetSystem::probe_for`], [`FleetSystem::gap_at`]).
 impl System for FleetSystem {
     type State = FleetState;
 
@@ -418,10 +472,10 @@ impl System for FleetSystem {
     }
 
     #[inline]
-    fn rate(&self, _t: f64, y: &FleetState) -> Result<FleetState, ObstacleId> {
+    fn rate(&self, t: f64, y: &FleetState) -> Result<FleetState, ObstacleId> {
         let mut rate = FleetState::zeros(self.len());
         for i in (0..self.len()).filter(|&i| !self.stopped[i]) {
-            let view = self.view::<false>(y, i);
+            let view = self.view::<false>(t, y, i);
             if let Some(obstacle) = view.inside {
                 return Err(obstacle);
             }
@@ -430,7 +484,7 @@ impl System for FleetSystem {
         Ok(rate)
     }
 
-    fn evaluate(&self, _t: f64, y: &FleetState) -> Evaluation<FleetState> {
+    fn evaluate(&self, t: f64, y: &FleetState) -> Evaluation<FleetState> {
         let mut rate = FleetState::zeros(self.len());
         let mut evaluation = Evaluation {
             rate,
@@ -441,7 +495,7 @@ impl System for FleetSystem {
             zones: ZoneKey::default(),
         };
         for i in 0..self.len() {
-            let view = self.robot_view(y, i);
+            let view = self.robot_view(t, y, i);
             if i == 0 {
                 evaluation.law = LawValue::Paper { sum: view.sum };
             }
@@ -465,30 +519,36 @@ impl System for FleetSystem {
         evaluation
     }
 
+    fn max_step(&self) -> f64 {
+        match self.surroundings.iter().all(|s| s.moving.is_empty()) {
+            true => f64::INFINITY,
+            false => moving::MAX_STEP,
+        }
+    }
+
     fn obstacles(&self) -> Vec<ObstacleId> {
         let Some(around) = self.surroundings.first() else {
             return Vec::new();
         };
+        let ids = &self.static_ids;
         (0..around.field.len())
-            .map(ObstacleId::Ellipse)
-            .chain((0..around.walls.len()).map(ObstacleId::Wall))
+            .map(|l| ids.ellipse(l))
+            .chain((0..around.walls.len()).map(|w| ids.wall(w)))
+            .chain(around.moving.ids())
             .chain((0..self.len()).map(ObstacleId::Robot))
             .collect()
     }
 
-    fn probe(&self, _t: f64, y: &FleetState, obstacle: ObstacleId) -> Probe {
-        self.probe_for(y, 0, obstacle)
+    fn probe(&self, t: f64, y: &FleetState, obstacle: ObstacleId) -> Probe {
+        self.probe_for(t, y, 0, obstacle)
     }
 
-    /// The gap to a static obstacle (a robot's moves: see [`FleetSystem::gap_for`]).
-    fn gap(&self, _t: f64, position: Vec2, obstacle: ObstacleId) -> Option<f64> {
+    /// The gap to a fixed or moving obstacle (a robot's moves: see
+    /// [`FleetSystem::gap_at`]).
+    fn gap(&self, t: f64, position: Vec2, obstacle: ObstacleId) -> Option<f64> {
         match obstacle {
             ObstacleId::Robot(_) => None,
-            _ => self.gap_for(
-                &self.initial_state().with_position(0, position),
-                0,
-                obstacle,
-            ),
+            _ => self.gap_at(t, 0, position, obstacle, f64::NAN),
         }
     }
 }

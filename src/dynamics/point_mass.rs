@@ -42,23 +42,23 @@ pub struct PointMassSystem<const PAPER_LAW: bool = false> {
 
 /// The scenario's indices of the static fields' ellipses and walls.
 #[derive(Debug, Clone, Default)]
-struct StaticIds {
+pub(super) struct StaticIds {
     ellipses: Vec<usize>,
     walls: Vec<usize>,
 }
 
 impl StaticIds {
     /// The scenario's index of static ellipse `l` (itself when nothing moves).
-    fn ellipse(&self, l: usize) -> ObstacleId {
+    pub(super) fn ellipse(&self, l: usize) -> ObstacleId {
         ObstacleId::Ellipse(self.ellipses.get(l).copied().unwrap_or(l))
     }
 
-    fn wall(&self, w: usize) -> ObstacleId {
+    pub(super) fn wall(&self, w: usize) -> ObstacleId {
         ObstacleId::Wall(self.walls.get(w).copied().unwrap_or(w))
     }
 
     /// The static fields' index of `id`, `None` when it moves.
-    fn local(&self, id: ObstacleId, moving: &MovingField) -> Option<ObstacleId> {
+    pub(super) fn local(&self, id: ObstacleId, moving: &MovingField) -> Option<ObstacleId> {
         if moving.is_empty() {
             return Some(id);
         }
@@ -417,7 +417,7 @@ impl<const PAPER_LAW: bool> System for PointMassSystem<PAPER_LAW> {
 
 /// The probe of an obstacle the robot can never be near (a point mass has
 /// no artificial obstacles).
-const NEVER_NEAR: Probe = Probe {
+pub(super) const NEVER_NEAR: Probe = Probe {
     zone: f64::INFINITY,
     side: 0.0,
     body: f64::INFINITY,
@@ -492,12 +492,12 @@ fn completed<const PAPER_LAW: bool>(
 }
 
 /// A scenario's static ellipses and walls.
-type StaticLists = (Vec<Obstacle>, Vec<Wall>);
+pub(super) type StaticLists = (Vec<Obstacle>, Vec<Wall>);
 
 /// The scenario's static ellipses and walls, with their indices, when some
 /// obstacle moves; `None` when nothing does (the fields then take the
 /// scenario's lists as they are).
-fn static_part(scenario: &Scenario) -> (Option<StaticLists>, StaticIds) {
+pub(super) fn static_part(scenario: &Scenario) -> (Option<StaticLists>, StaticIds) {
     let moves =
         scenario.obstacles.iter().any(Obstacle::moves) || scenario.walls.iter().any(Wall::moves);
     if !moves {

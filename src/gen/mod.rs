@@ -348,11 +348,6 @@ fn check_settings(settings: &GenSettings) -> Result<(), GenError> {
             "an rp_arm can't avoid moving obstacles: --moving needs --robot point_mass".into(),
         ));
     }
-    if settings.moving > 0.0 && settings.robots > 1 {
-        return Err(GenError::Settings(
-            "a fleet's robots see fixed obstacles only: --moving needs --robots 1".into(),
-        ));
-    }
     if !(1..=MAX_ROBOTS).contains(&settings.robots) {
         return Err(GenError::Settings(format!(
             "--robots takes 1 to {MAX_ROBOTS} robots"

@@ -1397,17 +1397,6 @@ pub(super) fn targets_too_close(
     .help("move the targets apart: at their centres the two robots would overlap")
 }
 
-/// A fleet under a law other than the paper's.
-pub(super) fn moving_in_fleet(moving: Span, robot: Span) -> Diagnostic {
-    Diagnostic::error(
-        "navsim::moving_in_fleet",
-        "a fleet's robots can't avoid moving obstacles yet",
-    )
-    .label(moving, "this obstacle moves")
-    .label(robot, "a robot of a fleet")
-    .help("give the obstacle constant positions and angles, or run one robot (the single-robot form) among moving obstacles")
-}
-
 pub(super) fn law_with_robots(law: Span, name: &str, robot: Span) -> Diagnostic {
     Diagnostic::error(
         "navsim::law_with_robots",

@@ -35,9 +35,6 @@ pub(super) fn check(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) -> O
         check_placement(scenario, &placed, &mut |d| error(d, report));
     }
     fleet::check_overlaps(scenario, &mut |d| error(d, report));
-    if let (Some(robot), Some(moving)) = (scenario.fleet.first(), first_moving(scenario)) {
-        error(diag::moving_in_fleet(moving, robot.header), report);
-    }
     if let Robot::RpArm(arm) = &scenario.robot {
         for (point, which, span) in [
             (start, "start", start_span),

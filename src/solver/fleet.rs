@@ -14,35 +14,51 @@
 //! its outcome, or at `t_max` (`timeout` for those still moving).
 //!
 //! Samples come at the accepted steps, one per robot ([`Sample::robot`]),
-//! whatever [`super::Sampling`] the observer asks for; `left_workspace` is
-//! not watched for fleets.
+//! whatever [`super::Sampling`] the observer asks for. Each robot's books
+//! ([`Books`]) and event scan ([`StepScan`]) are the single robot's.
 
 use std::time::Instant;
 
 use super::audit::Auditor;
-use super::integrator::{locate, Advance, Integrator};
+use super::books::{Books, StallWatch};
+use super::driver::path_ratio;
+use super::events::{StepScan, Watched};
+use super::integrator::{Advance, Integrator};
 use super::names::ObstacleNames;
 use super::observer::Observer;
 use super::outcome::{Event, EventKind, NumericalIssue, Outcome, Sample};
-use super::summary::{Clearance, RobotSummary, Stats, Summary};
+use super::summary::{RobotSummary, Stats, Summary, WorkspaceExit};
 use super::{Audit, Limits, EVENT_TIME_TOLERANCE};
-use crate::dynamics::laws::paper::{self as law, beta};
-use crate::dynamics::{FleetState, FleetSystem, ObstacleId, Potential, State, System};
-use crate::model::{Scenario, Target};
+use crate::dynamics::laws::paper as law;
+use crate::dynamics::{FleetState, FleetSystem, ObstacleId, Potential, Probe, State, System};
+use crate::model::{Scenario, Target, Vec2};
 
-/// One robot's books.
+/// One robot of the fleet and its books.
 struct Member {
     label: String,
     target: Target,
     outcome: Option<Outcome>,
-    time_to_target: Option<f64>,
-    path_length: f64,
-    clearance: Option<Clearance>,
-    audit: Auditor,
-    /// The stall watch: a window of `window` time units, and the time and
-    /// distance at its start.
-    window: f64,
-    since: (f64, f64),
+    books: Books,
+    /// Whether it was in the workspace at the last accepted step.
+    in_workspace: bool,
+    /// The length of its own shortest path, or why there is none.
+    shortest_path: Result<f64, String>,
+}
+
+/// Robot `i` of the fleet, for the shared event scan.
+#[derive(Debug, Clone, Copy)]
+struct Robot(usize);
+
+impl Watched<FleetSystem> for Robot {
+    #[inline(always)]
+    fn position(self, _: &FleetSystem, y: &FleetState) -> Vec2 {
+        y.position(self.0)
+    }
+
+    #[inline(always)]
+    fn probe(self, sys: &FleetSystem, t: f64, y: &FleetState, obstacle: ObstacleId) -> Probe {
+        sys.probe_for(t, y, self.0, obstacle)
+    }
 }
 
 pub(crate) struct FleetDriver<'a, O: Observer> {
@@ -53,10 +69,9 @@ pub(crate) struct FleetDriver<'a, O: Observer> {
     members: Vec<Member>,
     stats: Stats,
     max_steps: u64,
-    /// A stall is a window in which the distance fell by less than this
-    /// fraction of itself.
-    stall_progress: f64,
     pending: Vec<(f64, usize, EventKind)>,
+    /// Reused buffer for the obstacles an event scan probes.
+    nearby: Vec<ObstacleId>,
 }
 
 impl<'a, O: Observer> FleetDriver<'a, O> {
@@ -69,21 +84,22 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             .map(|(i, robot)| {
                 let start = robot.robot.start;
                 let e = robot.target.center;
+                let audit = Auditor::new(
+                    Potential::LyapunovUnpromised,
+                    law::lyapunov(start, e),
+                    e,
+                    f64::NEG_INFINITY,
+                );
+                let stall = StallWatch::new(limits, sys.gain_of(i), (start - e).norm(), true);
                 Member {
                     label: robot.label.clone(),
                     target: robot.target.clone(),
                     outcome: None,
-                    time_to_target: None,
-                    path_length: 0.0,
-                    clearance: None,
-                    audit: Auditor::new(
-                        Potential::LyapunovUnpromised,
-                        law::lyapunov(start, e),
-                        e,
-                        f64::NEG_INFINITY,
-                    ),
-                    window: limits.stall_window / sys.gain_of(i),
-                    since: (0.0, (start - e).norm()),
+                    books: Books::new(audit, stall),
+                    in_workspace: scenario.workspace.contains(start),
+                    shortest_path: super::planned_shortest_path(limits, || {
+                        super::robot_shortest_path(scenario, &robot.robot, e)
+                    }),
                 }
             })
             .collect();
@@ -95,8 +111,8 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             members,
             stats: Stats::default(),
             max_steps: limits.max_steps,
-            stall_progress: limits.stall_progress,
             pending: Vec::new(),
+            nearby: Vec::new(),
         }
     }
 
@@ -205,24 +221,8 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
         (next_t, to): (f64, &FleetState),
     ) -> bool {
         self.pending.clear();
-        let h = next_t - t;
-        let tolerance = self.scenario.solver.tolerance();
         for i in self.moving().collect::<Vec<_>>() {
-            let (before, after) = (self.distance(from, i), self.distance(to, i));
-            let radius = self.members[i].target.radius;
-            let e = self.sys.target_of(i);
-            let within = |r: f64| {
-                move |_: &FleetSystem, _: f64, y: &FleetState| (y.position(i) - e).norm() <= r
-            };
-            if before > radius && after <= radius {
-                let tau = self.locate(integrator, t, h, within(radius));
-                self.pending.push((tau, i, EventKind::EnteredTarget));
-            }
-            if after <= tolerance {
-                let tau = self.locate(integrator, t, h, within(tolerance));
-                self.pending.push((tau, i, EventKind::Converged));
-            }
-            self.find_zone_events(integrator, (t, from), (next_t, to), i);
+            self.find_events(integrator, (t, from), (next_t, to), i);
         }
         self.pending.sort_by(|a, b| a.0.total_cmp(&b.0));
         let pending = std::mem::take(&mut self.pending);
@@ -240,58 +240,46 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
         self.pending = pending;
         for i in 0..self.members.len() {
             let moved = (to.position(i) - from.position(i)).norm();
-            self.members[i].path_length += moved;
+            self.members[i].books.path_length += moved;
         }
         stopped
     }
 
-    /// Robot `i`'s sensing-zone entries, exits and `β` switches in the step.
-    fn find_zone_events<I: Integrator<FleetSystem>>(
+    /// Adds robot `i`'s events in the step to `pending`: its target, its
+    /// workspace exit, its sensing zones.
+    fn find_events<I: Integrator<FleetSystem>>(
         &mut self,
         integrator: &I,
         (t, from): (f64, &FleetState),
         (next_t, to): (f64, &FleetState),
         i: usize,
     ) {
-        let h = next_t - t;
-        let mut nearby = Vec::new();
-        self.sys.obstacles_near_robot((from, to), i, &mut nearby);
-        for obstacle in nearby {
-            let before = self.sys.probe_for(from, i, obstacle);
-            let after = self.sys.probe_for(to, i, obstacle);
-            let (was_in, is_in) = (before.zone < 0.0, after.zone < 0.0);
-            if was_in != is_in {
-                let tau = self.locate(integrator, t, h, |sys, _, y| {
-                    (sys.probe_for(y, i, obstacle).zone < 0.0) == is_in
-                });
-                let kind = match is_in {
-                    true => EventKind::EnteredSensingZone { obstacle },
-                    false => EventKind::LeftSensingZone { obstacle },
-                };
-                self.pending.push((tau, i, kind));
-            }
-            let new_beta = beta(after.side);
-            if (was_in || is_in) && beta(before.side) != new_beta {
-                let tau = self.locate(integrator, t, h, |sys, _, y| {
-                    beta(sys.probe_for(y, i, obstacle).side) == new_beta
-                });
-                let beta = new_beta as i8;
-                self.pending
-                    .push((tau, i, EventKind::BetaSwitched { obstacle, beta }));
-            }
-        }
-    }
-
-    /// The first offset into the current step at which `reached` holds
-    /// ([`locate`], as the single robot's driver does).
-    fn locate<I: Integrator<FleetSystem>>(
-        &mut self,
-        integrator: &I,
-        t: f64,
-        h: f64,
-        reached: impl Fn(&FleetSystem, f64, &FleetState) -> bool,
-    ) -> f64 {
-        locate(integrator, &self.sys, &mut self.stats, (t, h), reached)
+        let target = (
+            self.sys.target_of(i),
+            self.members[i].target.radius,
+            self.scenario.solver.tolerance(),
+        );
+        let distances = (self.distance(from, i), self.distance(to, i));
+        let workspace = &self.scenario.workspace;
+        let ends_in = (self.members[i].in_workspace, workspace.contains(to.position(i)));
+        self.members[i].in_workspace = ends_in.1;
+        let mut nearby = std::mem::take(&mut self.nearby);
+        nearby.clear();
+        self.sys.obstacles_near_robot((t, next_t), (from, to), i, &mut nearby);
+        let pending = &mut self.pending;
+        let mut found = |tau, kind| pending.push((tau, i, kind));
+        let mut scan = StepScan {
+            integrator,
+            sys: &self.sys,
+            stats: &mut self.stats,
+            robot: Robot(i),
+            t,
+            h: next_t - t,
+        };
+        scan.target_events(target, distances, &mut found);
+        scan.workspace_exit(workspace, ends_in, &mut found);
+        scan.zone_events(((t, from), (next_t, to)), &nearby, &mut found);
+        self.nearby = nearby;
     }
 
     /// The last offset into a blocked step of size `h` at which the state
@@ -322,7 +310,7 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
     /// start) is updated with their positions. False when no robot is
     /// near anything (a blocked step nobody explains).
     fn collide_at(&mut self, t: f64, contact: &FleetState, y: &mut FleetState) -> bool {
-        let Some((i, obstacle)) = self.sys.closest_contact(contact) else {
+        let Some((i, obstacle)) = self.sys.closest_contact(t, contact) else {
             return false;
         };
         let mut hit = vec![(i, obstacle)];
@@ -380,17 +368,13 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
     fn watch_stalls(&mut self, t: f64, y: &FleetState) {
         for i in self.moving().collect::<Vec<_>>() {
             let distance = self.distance(y, i);
-            let member = &mut self.members[i];
-            if t - member.since.0 < member.window {
-                continue;
-            }
-            let crawling = distance > (1.0 - self.stall_progress) * member.since.1;
-            member.since = (t, distance);
-            let Some(nearest) = self.sys.robot_view(y, i).nearest.filter(|_| crawling) else {
+            let sys = &self.sys;
+            let nearest = || sys.robot_view(t, y, i).nearest;
+            let Some(nearest) = self.members[i].books.stall.stalled(t, distance, nearest) else {
                 continue;
             };
+            let obstacle = nearest.map(|id| self.names.get(id));
             let position = y.position(i);
-            let obstacle = Some(self.names.get(nearest));
             self.finish_robot(
                 i,
                 Outcome::Stalled {
@@ -406,35 +390,22 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
     /// the samples.
     fn record(&mut self, t: f64, y: &FleetState) {
         for i in self.moving().collect::<Vec<_>>() {
-            let view = self.sys.robot_view(y, i);
+            let view = self.sys.robot_view(t, y, i);
             let (position, distance) = (y.position(i), self.distance(y, i));
             let e = self.sys.target_of(i);
             let rate = (position - e).dot(&self.sys.velocity_of(y, i, view.sum));
-            let gap = view.nearest.and_then(|id| self.sys.gap_for(y, i, id));
-            let member = &mut self.members[i];
-            member.audit.record(t, position, distance, 0.0);
-            member.audit.record_rate(rate);
-            if let Some(obstacle) = view.nearest {
-                if member
-                    .clearance
-                    .as_ref()
-                    .is_none_or(|c| view.min_r < c.min_r)
-                {
-                    member.clearance = Some(Clearance {
-                        min_r: view.min_r,
-                        obstacle: self.names.get(obstacle),
-                        t,
-                        position,
-                        gap,
-                    });
-                }
-            }
+            self.members[i].books.record(
+                (t, position, distance),
+                (0.0, rate),
+                view.nearest,
+                view.min_r,
+            );
         }
         self.emit_samples(t, y);
     }
 
     fn sample(&self, i: usize, t: f64, y: &FleetState) -> Sample {
-        let view = self.sys.robot_view(y, i);
+        let view = self.sys.robot_view(t, y, i);
         let (position, e) = (y.position(i), self.sys.target_of(i));
         let velocity = self.sys.velocity_of(y, i, view.sum);
         let distance = (position - e).norm();
@@ -462,9 +433,10 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
     }
 
     fn emit_event(&mut self, i: usize, kind: EventKind, t: f64, y: &FleetState) {
-        if kind == EventKind::EnteredTarget && self.members[i].time_to_target.is_none() {
-            self.members[i].time_to_target = Some(t);
-        }
+        let explicit = self.scenario.workspace.explicit;
+        self.members[i]
+            .books
+            .note_event(kind, (t, y.position(i)), explicit);
         let event = Event {
             kind,
             sample: self.sample(i, t, y),
@@ -472,24 +444,35 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
         self.observer.event(&event);
     }
 
+    fn robot_summary(&self, i: usize, t: f64, y: &FleetState) -> RobotSummary {
+        let member = &self.members[i];
+        let books = &member.books;
+        let outcome = member.outcome.clone().unwrap_or(Outcome::Timeout {
+            t,
+            distance: self.distance(y, i),
+        });
+        let clearance = books.clearance(&self.names, |c| {
+            self.sys.gap_at(c.t, i, c.position, c.obstacle, c.min_r)
+        });
+        RobotSummary {
+            label: member.label.clone(),
+            path_ratio: path_ratio(&outcome, books.path_length, &member.shortest_path),
+            outcome,
+            left_workspace: books.left_workspace,
+            time_to_target: books.time_to_target,
+            final_position: y.position(i),
+            final_distance: self.distance(y, i),
+            path_length: books.path_length,
+            shortest_path: member.shortest_path.clone().ok(),
+            shortest_path_missing: member.shortest_path.clone().err(),
+            clearance,
+            audit: books.audit(),
+        }
+    }
+
     fn summary(&self, t: f64, y: &FleetState, wall_time: f64) -> Summary {
-        let robots: Vec<RobotSummary> = self
-            .members
-            .iter()
-            .enumerate()
-            .map(|(i, member)| RobotSummary {
-                label: member.label.clone(),
-                outcome: member.outcome.clone().unwrap_or(Outcome::Timeout {
-                    t,
-                    distance: self.distance(y, i),
-                }),
-                time_to_target: member.time_to_target,
-                final_position: y.position(i),
-                final_distance: self.distance(y, i),
-                path_length: member.path_length,
-                clearance: member.clearance.clone(),
-                audit: member.audit.clone().finish(),
-            })
+        let robots: Vec<RobotSummary> = (0..self.members.len())
+            .map(|i| self.robot_summary(i, t, y))
             .collect();
         let last_arrival = robots
             .iter()
@@ -516,7 +499,7 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             solver: self.scenario.solver.clone(),
             law: self.scenario.law,
             outcome,
-            left_workspace: None,
+            left_workspace: first_exit(&robots),
             time_to_target,
             final_time: t,
             final_position: y.position(0),
@@ -524,7 +507,7 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             stats: self.stats,
             path_length: robots.iter().map(|r| r.path_length).sum(),
             shortest_path: None,
-            shortest_path_missing: Some("not computed for a fleet".to_owned()),
+            shortest_path_missing: Some("per robot, see `robots`".to_owned()),
             path_ratio: None,
             clearance: robots
                 .iter()
@@ -535,6 +518,14 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             robots,
         }
     }
+}
+
+/// The first time a robot left the written workspace.
+fn first_exit(robots: &[RobotSummary]) -> Option<WorkspaceExit> {
+    robots
+        .iter()
+        .filter_map(|r| r.left_workspace)
+        .min_by(|a, b| a.t.total_cmp(&b.t))
 }
 
 /// The fleet's audit: monotonic when every robot's was, all rises counted,

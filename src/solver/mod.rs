@@ -50,7 +50,7 @@ pub use outcome::{Event, EventKind, Headline, NumericalIssue, Outcome, Sample};
 pub use summary::{Clearance, RobotSummary, Stats, Summary, WorkspaceExit};
 
 use crate::dynamics::{ChosenLaw, EllipseShape, PointMassSystem, RpArmSystem, System};
-use crate::model::{Law, Robot, Scenario, SolverSettings};
+use crate::model::{Law, PointMass, Robot, Scenario, SolverSettings, Vec2};
 use crate::planning;
 use dopri5::Dopri5;
 use driver::Driver;
@@ -135,11 +135,7 @@ pub fn simulate_system<Sys: System, O: Observer>(
     limits: &Limits,
     observer: &mut O,
 ) -> Summary {
-    let shortest = if limits.shortest_path {
-        shortest_path(scenario)
-    } else {
-        Err("not computed (`Limits::shortest_path` is off)".to_owned())
-    };
+    let shortest = planned_shortest_path(limits, || scenario_shortest_path(scenario));
     let driver = Driver::new(sys, scenario, limits, shortest, observer);
     match scenario.solver {
         SolverSettings::Rk4 { dt, t_max, .. } => driver.run(&mut Rk4::new(dt, t_max)),
@@ -160,11 +156,16 @@ fn simulate_fleet<O: Observer>(scenario: &Scenario, limits: &Limits, observer: &
     }
 }
 
-/// The length of the shortest collision-free path from the start to the
-/// target centre among the obstacles inflated by the robot radius, or why
-/// there is none to report.
-fn shortest_path(scenario: &Scenario) -> Result<f64, String> {
-    scenario_shortest_path(scenario).map(|path| path.length)
+/// The length of the shortest path `plan` finds, or why there is none to
+/// report (`limits` may skip it).
+fn planned_shortest_path(
+    limits: &Limits,
+    plan: impl FnOnce() -> Result<planning::ShortestPath, String>,
+) -> Result<f64, String> {
+    if !limits.shortest_path {
+        return Err("not computed (`Limits::shortest_path` is off)".to_owned());
+    }
+    plan().map(|path| path.length)
 }
 
 /// The shortest collision-free path of `scenario` (as [`Summary`]'s
@@ -176,6 +177,16 @@ pub fn scenario_shortest_path(scenario: &Scenario) -> Result<planning::ShortestP
             "not computed for the RP arm (its link is an obstacle that moves with it)".to_owned(),
         );
     };
+    robot_shortest_path(scenario, robot, scenario.target.center)
+}
+
+/// The shortest path of a point-mass `robot` from its start to `target`
+/// among `scenario`'s fixed obstacles inflated by its radius.
+pub(crate) fn robot_shortest_path(
+    scenario: &Scenario,
+    robot: &PointMass,
+    target: Vec2,
+) -> Result<planning::ShortestPath, String> {
     if !scenario.walls.is_empty() {
         return Err(
             "not computed among walls yet (the planner knows convex ellipses; a polyline is not convex)"
@@ -187,6 +198,5 @@ pub fn scenario_shortest_path(scenario: &Scenario) -> Result<planning::ShortestP
         .iter()
         .map(|obstacle| EllipseShape::new(obstacle, robot.radius, scenario.d_max))
         .collect();
-    planning::try_shortest_path(robot.start, scenario.target.center, &shapes)
-        .map_err(|why| why.to_string())
+    planning::try_shortest_path(robot.start, target, &shapes).map_err(|why| why.to_string())
 }

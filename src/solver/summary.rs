@@ -51,7 +51,9 @@ pub struct Summary {
     /// last arrival) when every robot converged, else the first robot's that
     /// did not; `time_to_target` is the last arrival; `path_length` the
     /// robots' total; `final_distance` the largest; `clearance` the closest
-    /// any robot came; `audit` all robots' rises; `final_position` robot 0's.
+    /// any robot came; `audit` all robots' rises; `final_position` robot 0's;
+    /// `left_workspace` the first robot's exit; the shortest path is per
+    /// robot only.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub robots: Vec<RobotSummary>,
 }
@@ -61,12 +63,23 @@ pub struct Summary {
 pub struct RobotSummary {
     pub label: String,
     pub outcome: Outcome,
+    /// When and where it first left a written `workspace` (as
+    /// [`Summary::left_workspace`]).
+    pub left_workspace: Option<WorkspaceExit>,
     /// When it first entered its target disk.
     pub time_to_target: Option<f64>,
     pub final_position: Vec2,
     /// `‖x_i − e_i‖` at the end.
     pub final_distance: f64,
     pub path_length: f64,
+    /// Its own shortest path from its start to its target centre among the
+    /// fixed obstacles inflated by its radius, the other robots ignored (as
+    /// [`Summary::shortest_path`]).
+    pub shortest_path: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shortest_path_missing: Option<String>,
+    /// `path_length / shortest_path`, when it converged.
+    pub path_ratio: Option<f64>,
     /// How close it came to an obstacle or another robot (`R` over the
     /// sensing zones it was in).
     pub clearance: Option<Clearance>,
