@@ -285,7 +285,12 @@ impl FleetSystem {
         if !around.walls.is_empty() {
             let walls = around.walls.accumulate(view.sum, x, e);
             let wall = |w| ids.wall(w);
-            view.add(walls.sum, walls.inside.map(wall), walls.min_r, walls.nearest.map(wall));
+            view.add(
+                walls.sum,
+                walls.inside.map(wall),
+                walls.min_r,
+                walls.nearest.map(wall),
+            );
             view.zones = walls::combined_zones(view.zones, walls.zones);
         }
         if !around.moving.is_empty() {

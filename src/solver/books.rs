@@ -36,7 +36,12 @@ pub(super) struct StallWatch {
 impl StallWatch {
     /// The watch of a robot of gain `gain` starting `initial_distance` from
     /// its target.
-    pub(super) fn new(limits: &Limits, gain: f64, initial_distance: f64, in_zones_only: bool) -> Self {
+    pub(super) fn new(
+        limits: &Limits,
+        gain: f64,
+        initial_distance: f64,
+        in_zones_only: bool,
+    ) -> Self {
         StallWatch {
             window: limits.stall_window / gain,
             keep: 1.0 - limits.stall_progress,

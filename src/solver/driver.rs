@@ -190,7 +190,8 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
                         };
                     }
                     let nearest = || here.eval.nearest;
-                    if let Some(nearest) = self.books.stall.stalled(here.t, here.distance, nearest) {
+                    if let Some(nearest) = self.books.stall.stalled(here.t, here.distance, nearest)
+                    {
                         return Outcome::Stalled {
                             obstacle: nearest.map(|id| self.names.get(id)),
                             t: here.t,
@@ -488,8 +489,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
     /// Sends the event, noting in the summary what it changes there.
     fn emit_event(&mut self, kind: EventKind, at: &Point<Sys::State>) {
         let explicit = self.scenario.workspace.explicit;
-        self.books
-            .note_event(kind, (at.t, at.position), explicit);
+        self.books.note_event(kind, (at.t, at.position), explicit);
         let event = Event {
             kind,
             sample: self.sample(at),
@@ -499,9 +499,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
 
     fn summary(&self, outcome: Outcome, here: &Point<Sys::State>, wall_time: f64) -> Summary {
         let books = &self.books;
-        let clearance = books.clearance(&self.names, |c| {
-            self.sys.gap(c.t, c.position, c.obstacle)
-        });
+        let clearance = books.clearance(&self.names, |c| self.sys.gap(c.t, c.position, c.obstacle));
         let path_ratio = path_ratio(&outcome, books.path_length, &self.shortest_path);
         Summary {
             scenario: self.scenario.name.clone(),

@@ -61,8 +61,8 @@ impl<Sys: System, I: Integrator<Sys>, R: Watched<Sys>> StepScan<'_, Sys, I, R> {
         found: &mut impl FnMut(f64, EventKind),
     ) {
         let robot = self.robot;
-        let within = |r: f64| move |sys: &Sys, _: f64, y: &Sys::State| {
-            (robot.position(sys, y) - target).norm() <= r
+        let within = |r: f64| {
+            move |sys: &Sys, _: f64, y: &Sys::State| (robot.position(sys, y) - target).norm() <= r
         };
         if before > radius && after <= radius {
             found(self.locate(within(radius)), EventKind::EnteredTarget);
@@ -102,7 +102,8 @@ impl<Sys: System, I: Integrator<Sys>, R: Watched<Sys>> StepScan<'_, Sys, I, R> {
             let after = robot.probe(self.sys, to.0, to.1, obstacle);
             let (was_in, is_in) = (before.zone < 0.0, after.zone < 0.0);
             if was_in != is_in {
-                let tau = self.locate(|sys, t, y| (robot.probe(sys, t, y, obstacle).zone < 0.0) == is_in);
+                let tau =
+                    self.locate(|sys, t, y| (robot.probe(sys, t, y, obstacle).zone < 0.0) == is_in);
                 let kind = match is_in {
                     true => EventKind::EnteredSensingZone { obstacle },
                     false => EventKind::LeftSensingZone { obstacle },
@@ -111,7 +112,8 @@ impl<Sys: System, I: Integrator<Sys>, R: Watched<Sys>> StepScan<'_, Sys, I, R> {
             }
             let new_beta = beta(after.side);
             if (was_in || is_in) && beta(before.side) != new_beta {
-                let tau = self.locate(|sys, t, y| beta(robot.probe(sys, t, y, obstacle).side) == new_beta);
+                let tau = self
+                    .locate(|sys, t, y| beta(robot.probe(sys, t, y, obstacle).side) == new_beta);
                 let beta = new_beta as i8;
                 found(tau, EventKind::BetaSwitched { obstacle, beta });
             }

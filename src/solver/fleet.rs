@@ -98,6 +98,9 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
                     books: Books::new(audit, stall),
                     in_workspace: scenario.workspace.contains(start),
                     shortest_path: super::planned_shortest_path(limits, || {
+                        if scenario.has_moving_obstacles() {
+                            return Err("not computed among moving obstacles".to_owned());
+                        }
                         super::robot_shortest_path(scenario, &robot.robot, e)
                     }),
                 }
@@ -261,11 +264,15 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
         );
         let distances = (self.distance(from, i), self.distance(to, i));
         let workspace = &self.scenario.workspace;
-        let ends_in = (self.members[i].in_workspace, workspace.contains(to.position(i)));
+        let ends_in = (
+            self.members[i].in_workspace,
+            workspace.contains(to.position(i)),
+        );
         self.members[i].in_workspace = ends_in.1;
         let mut nearby = std::mem::take(&mut self.nearby);
         nearby.clear();
-        self.sys.obstacles_near_robot((t, next_t), (from, to), i, &mut nearby);
+        self.sys
+            .obstacles_near_robot((t, next_t), (from, to), i, &mut nearby);
         let pending = &mut self.pending;
         let mut found = |tau, kind| pending.push((tau, i, kind));
         let mut scan = StepScan {

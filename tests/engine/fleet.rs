@@ -230,3 +230,176 @@ fn a_single_robot_summary_has_no_robots_field() {
     let json = serde_json::to_value(&summary).expect("serialises");
     assert!(json.get("robots").is_none());
 }
+
+/// Two robots below a circle that falls at speed 2 across both their ways.
+fn under_a_falling_circle(solver: &str) -> Scenario {
+    compiled(&format!(
+        r#"scenario "hit" {{
+          d_max = 0.5
+          robot point_mass "a" {{ start = (0, 0)  radius = 0.3  target {{ center = (10, 0) }} }}
+          robot point_mass "b" {{ start = (0, -6)  radius = 0.3  target {{ center = (10, -6) }} }}
+          circle "falling" {{ center = (4, 9 - 2*t)  radius = 1 }}
+          {solver}
+        }}"#
+    ))
+}
+
+#[test]
+fn a_moving_obstacle_hits_each_robot_at_a_located_instant() {
+    let mut recorder = Recorder::default();
+    let summary = simulate(
+        &under_a_falling_circle("solver rk4 { dt = 0.01  t_max = 60 }"),
+        &mut recorder,
+    );
+    for (i, robot) in summary.robots.iter().enumerate() {
+        let Outcome::Collision {
+            obstacle,
+            t,
+            position,
+        } = &robot.outcome
+        else {
+            panic!("robot {i}: {}", robot.outcome);
+        };
+        assert_eq!(obstacle.kind, ObstacleKind::Circle);
+        // Where the circle is at that instant: the disks are apart by less
+        // than a half step at the relative speed (≤ 2 + 1).
+        let center = Vec2::new(4.0, 9.0 - 2.0 * t);
+        let gap = (position - center).norm() - 1.3;
+        assert!(gap > 0.0 && gap < 3.0 * 0.01 / 2.0, "robot {i}: gap {gap}");
+        let event = recorder
+            .events
+            .iter()
+            .find(|e| e.sample.robot == Some(i) && matches!(e.kind, EventKind::Collision { .. }))
+            .expect("a collision event");
+        assert_eq!(event.t(), *t);
+    }
+    // The circle reaches the lower robot's way later.
+    assert!(summary.robots[0].outcome.t() + 1.0 < summary.robots[1].outcome.t());
+}
+
+#[test]
+fn rk4_and_dopri5_agree_on_a_fleet_among_moving_obstacles_to_1e_5() {
+    let scenario = |solver: &str| {
+        compiled(&format!(
+            r#"scenario "fleet_moving" {{
+              d_max = 1
+              robot point_mass "a" {{ start = (1, 5)  radius = 0.3  target {{ center = (9, 5) }} }}
+              robot point_mass "b" {{ start = (9, 1)  radius = 0.3  target {{ center = (1, 1) }} }}
+              circle "drifter" {{ center = (5, 8 - 0.2*t)  radius = 1 }}
+              {solver}
+            }}"#
+        ))
+    };
+    let (mut rk4_events, mut dopri5_events) = (Recorder::default(), Recorder::default());
+    let rk4 = simulate(
+        &scenario("solver rk4 { dt = 0.005  t_max = 100 }"),
+        &mut rk4_events,
+    );
+    let dopri5 = simulate(
+        &scenario("solver dopri5 { rtol = 1e-10  atol = 1e-12  t_max = 100 }"),
+        &mut dopri5_events,
+    );
+    assert!(rk4.outcome.is_converged(), "{}", rk4.outcome);
+    assert!(dopri5.outcome.is_converged(), "{}", dopri5.outcome);
+    // The drifter's sensing zone, entered and left by robot a as it passes.
+    let drifter_events = |recorder: &Recorder| -> Vec<(Option<usize>, f64)> {
+        recorder
+            .events
+            .iter()
+            .filter(|e| match e.kind {
+                EventKind::EnteredSensingZone { obstacle }
+                | EventKind::LeftSensingZone { obstacle } => {
+                    obstacle == navsim::dynamics::ObstacleId::Ellipse(0)
+                }
+                _ => false,
+            })
+            .map(|e| (e.sample.robot, e.t()))
+            .collect()
+    };
+    let (a, b) = (drifter_events(&rk4_events), drifter_events(&dopri5_events));
+    assert!(a.len() >= 2, "{a:?}");
+    assert_eq!(a.len(), b.len(), "{a:?} vs {b:?}");
+    for ((robot_a, ta), (robot_b, tb)) in a.iter().zip(&b) {
+        assert_eq!(robot_a, robot_b);
+        assert!((ta - tb).abs() < 1e-5, "drifter's zone at {ta} and {tb}");
+    }
+    for (a, b) in arrival_times(&rk4).iter().zip(arrival_times(&dopri5)) {
+        assert!((a - b).abs() < 1e-5, "converged at {a} and {b}");
+    }
+    // The drifter's clearance is measured where it was at that instant.
+    let clearance = rk4.robots[0].clearance.as_ref().expect("a clearance");
+    let center = Vec2::new(5.0, 8.0 - 0.2 * clearance.t);
+    let gap = (clearance.position - center).norm() - 1.3;
+    assert!((clearance.gap.expect("a gap") - gap).abs() < 1e-9);
+}
+
+#[test]
+fn each_robot_notes_its_own_workspace_exit() {
+    let scenario = compiled(
+        r#"scenario "out" {
+          workspace { min = (-1, -1)  max = (11, 3) }
+          d_max = 1
+          robot point_mass "inside" { start = (0, 0)  radius = 0.2  target { center = (10, 0) } }
+          robot point_mass "outside" { start = (0, 2)  radius = 0.2  target { center = (10, 2) } }
+          circle { center = (5, 2)  radius = 0.5 }
+          solver rk4 { dt = 0.01  t_max = 100 }
+        }"#,
+    );
+    let mut recorder = Recorder::default();
+    let summary = simulate(&scenario, &mut recorder);
+    assert!(summary.robots[0].left_workspace.is_none());
+    let exit = summary.robots[1].left_workspace.expect("robot 1 left");
+    assert!((exit.position.y - 3.0).abs() < 1e-6, "{exit:?}");
+    assert_eq!(summary.left_workspace, Some(exit));
+    let event = recorder
+        .events
+        .iter()
+        .find(|e| e.kind == EventKind::LeftWorkspace)
+        .expect("the event");
+    assert_eq!((event.sample.robot, event.t()), (Some(1), exit.t));
+}
+
+#[test]
+fn each_robot_has_its_own_shortest_path_and_ratio() {
+    let field = "d_max = 1  circle { center = (5, 0.2)  radius = 1 }  solver rk4 { dt = 0.01  t_max = 200 }";
+    let robots = [
+        ("thin", "(0, 0)", 0.1, "(10, 0)"),
+        ("wide", "(0, 5)", 0.6, "(10, -1)"),
+    ];
+    let fleet: String = robots
+        .iter()
+        .map(|(label, start, radius, target)| {
+            format!("robot point_mass \"{label}\" {{ start = {start}  radius = {radius}  target {{ center = {target} }} }}\n")
+        })
+        .collect();
+    let summary = simulate(
+        &compiled(&format!(r#"scenario "two" {{ {field} {fleet} }}"#)),
+        &mut (),
+    );
+    for (i, (_, start, radius, target)) in robots.iter().enumerate() {
+        let alone = format!(
+            r#"scenario "one" {{ {field} robot point_mass {{ start = {start}  radius = {radius} }}  target {{ center = {target} }} }}"#
+        );
+        let alone = simulate(&compiled(&alone), &mut ());
+        let member = &summary.robots[i];
+        assert_eq!(member.shortest_path, alone.shortest_path, "robot {i}");
+        let shortest = member.shortest_path.expect("a shortest path");
+        assert!(member.outcome.is_converged(), "{}", member.outcome);
+        assert_eq!(member.path_ratio, Some(member.path_length / shortest));
+        assert!(member.path_ratio.expect("a ratio") >= 1.0);
+    }
+    assert_ne!(
+        summary.robots[0].shortest_path,
+        summary.robots[1].shortest_path
+    );
+    let json = serde_json::to_value(&summary).expect("serialises");
+    assert!(json["robots"][1]["path_ratio"].is_number());
+    // Among moving obstacles there is no fixed field to plan in.
+    let moving = simulate(
+        &under_a_falling_circle("solver rk4 { dt = 0.01  t_max = 60 }"),
+        &mut (),
+    );
+    assert!(moving.robots.iter().all(|r| r.shortest_path.is_none()));
+    let why = moving.robots[0].shortest_path_missing.as_deref();
+    assert_eq!(why, Some("not computed among moving obstacles"));
+}
