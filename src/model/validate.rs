@@ -247,8 +247,21 @@ pub fn law_refused(scenario: &Scenario, law: Law) -> Option<String> {
     })
 }
 
+/// The radius the obstacles are inflated by in the overlap warnings and
+/// the default workspace: the robot's, or a fleet's largest (what overlaps
+/// for any robot overlaps for the widest, whose zones reach farthest).
+pub(super) fn widest_radius(scenario: &Lowered) -> f64 {
+    match scenario.fleet.is_empty() {
+        true => scenario.robot.radius(),
+        false => placed_robots(scenario)
+            .iter()
+            .map(|placed| placed.radius)
+            .fold(0.0, f64::max),
+    }
+}
+
 fn warn_overlaps(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) {
-    let radius = scenario.robot.radius();
+    let radius = widest_radius(scenario);
     let ellipses: Vec<Ellipse> = scenario
         .obstacles
         .iter()
@@ -273,20 +286,23 @@ fn warn_overlaps(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) {
     }
 }
 
+/// Each robot's target centre inside an obstacle's sensing zone, inflated
+/// by that robot's radius.
 fn warn_sensing_zones(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) {
-    let radius = scenario.robot.radius();
-    let target = scenario.target.center;
-    let inside = scenario.obstacles.iter().enumerate().filter(|(_, o)| {
-        o.ellipse()
-            .grown(radius + o.effective_d_max(scenario.d_max))
-            .contains(target)
-    });
-    for (index, obstacle) in inside.take(MAX_SENSING_REPORTS) {
-        report(diag::target_in_sensing_zone(
-            scenario.target_span,
-            scenario.obstacle_headers[index],
-            &obstacle.display_name(index),
-        ));
+    for placed in placed_robots(scenario) {
+        let (radius, target) = (placed.radius, placed.target);
+        let inside = scenario.obstacles.iter().enumerate().filter(|(_, o)| {
+            o.ellipse()
+                .grown(radius + o.effective_d_max(scenario.d_max))
+                .contains(target)
+        });
+        for (index, obstacle) in inside.take(MAX_SENSING_REPORTS) {
+            report(diag::target_in_sensing_zone(
+                placed.target_span,
+                scenario.obstacle_headers[index],
+                &obstacle.display_name(index),
+            ));
+        }
     }
 }
 
@@ -325,7 +341,7 @@ pub(super) fn default_workspace(scenario: &Lowered) -> Workspace {
     if let Robot::RpArm(arm) = &scenario.robot {
         include(Vec2::zeros(), Vec2::repeat(arm.link));
     }
-    let radius = scenario.robot.radius();
+    let radius = widest_radius(scenario);
     for obstacle in &scenario.obstacles {
         let zone = obstacle
             .ellipse()

@@ -417,9 +417,9 @@ mod cli {
         assert_eq!(code(&output), 2, "{text}");
         assert!(
             text.contains(
-                "--law does not apply to 7 files: examples/arms.nav, examples/fig4_rp_arm.nav, \
+                "--law does not apply to 8 files: examples/arms.nav, examples/fig4_rp_arm.nav, \
                  examples/moving/crossing.nav, examples/moving/door.nav, examples/moving/rotating.nav, \
-                 examples/robots/corridor.nav, examples/robots/swap4.nav\n"
+                 examples/robots/corridor.nav, examples/robots/door.nav, examples/robots/swap4.nav\n"
             ),
             "{text}"
         );

@@ -18,7 +18,7 @@ use super::{MAX_OVERLAP_REPORTS, MAX_SENSING_REPORTS};
 type Overlap = (usize, usize, String, String);
 
 pub(super) fn warn_overlaps(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) {
-    let radius = scenario.robot.radius();
+    let radius = super::widest_radius(scenario);
     let mut pairs: Vec<Overlap> = Vec::new();
     let headers = &scenario.wall_headers;
     for (j, wall) in scenario.walls.iter().enumerate() {
@@ -100,18 +100,21 @@ fn boxes_meet(first: &Wall, second: &Wall, reach: f64) -> bool {
     gap.x <= reach && gap.y <= reach
 }
 
+/// Each robot's target centre inside a wall's sensing zone, inflated by
+/// that robot's radius.
 pub(super) fn warn_sensing_zones(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) {
-    let radius = scenario.robot.radius();
-    let target = scenario.target.center;
-    let inside = scenario.walls.iter().enumerate().filter(|(_, wall)| {
-        let reach = wall.width + radius + wall.effective_d_max(scenario.d_max);
-        wall.distance_to_curve(target) < reach
-    });
-    for (index, wall) in inside.take(MAX_SENSING_REPORTS) {
-        report(diag::target_in_sensing_zone(
-            scenario.target_span,
-            scenario.wall_headers[index],
-            &wall.display_name(index),
-        ));
+    for placed in super::placed_robots(scenario) {
+        let (radius, target) = (placed.radius, placed.target);
+        let inside = scenario.walls.iter().enumerate().filter(|(_, wall)| {
+            let reach = wall.width + radius + wall.effective_d_max(scenario.d_max);
+            wall.distance_to_curve(target) < reach
+        });
+        for (index, wall) in inside.take(MAX_SENSING_REPORTS) {
+            report(diag::target_in_sensing_zone(
+                placed.target_span,
+                scenario.wall_headers[index],
+                &wall.display_name(index),
+            ));
+        }
     }
 }
