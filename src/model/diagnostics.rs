@@ -1026,6 +1026,27 @@ pub(super) fn unknown_override(span: Span, name: &str, candidates: &[String]) ->
     }))
 }
 
+/// `--set robot.LABEL.…` with a label no robot of the file has.
+pub(super) fn unknown_robot_label(span: Span, label: &str, labels: &[String]) -> Diagnostic {
+    let refs = labels.iter().map(String::as_str);
+    let help = match labels.is_empty() {
+        true => {
+            "the file has no fleet: `robot.speed`, `robot.radius` … set its one robot".to_owned()
+        }
+        false => did_you_mean(label, refs).unwrap_or_else(|| {
+            let quoted: Vec<String> = labels.iter().map(|l| format!("`{l}`")).collect();
+            let quoted: Vec<&str> = quoted.iter().map(String::as_str).collect();
+            format!("the robots are labelled {}", one_of(&quoted))
+        }),
+    };
+    Diagnostic::error(
+        "navsim::unknown_robot_label",
+        format!("no robot of the file is labelled \"{label}\""),
+    )
+    .label(span, "no robot has this label")
+    .help(help)
+}
+
 /// A note about the file under a `--set` error, labelled at `span`; its
 /// source is set with [`Diagnostic::in_source`] where the file is known.
 pub(super) fn file_note(span: Span, message: &str, label: &str) -> Diagnostic {

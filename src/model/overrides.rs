@@ -7,6 +7,10 @@
 //! the language evaluated without names other than constants (`30deg`,
 //! `(1, 2)`, `1e-3`). An override replaces what the file writes, or supplies
 //! it when the file leaves it to its default, in every scenario of a file.
+//! In a fleet `robot.speed` and `target.radius` apply to every robot;
+//! `robot.LABEL.speed` and `robot.LABEL.target.radius` to the robot labelled
+//! `LABEL` only (`robot."my robot".speed` for a label with a space or a
+//! dot), over the form for every robot.
 //!
 //! Every diagnostic about an override points into the overrides' own text
 //! (the `--set` arguments joined by spaces, source name `--set`), with a
@@ -27,6 +31,8 @@ use crate::syntax::{self, ast};
 pub struct Override {
     pub name: String,
     pub value: Value,
+    /// For `robot.LABEL.…`: the label and the path every robot shares.
+    robot: Option<RobotPath>,
     /// The value as written, for the unit checks.
     expr: ast::Expr,
     /// Where `NAME` and `VALUE` stand in [`CompileOptions::overrides_text`];
@@ -40,6 +46,53 @@ impl Override {
     fn span(&self) -> Span {
         Span::new(self.name_span.start, self.value_span.end)
     }
+}
+
+/// `robot.LABEL.property` split: one robot's label and the path every
+/// robot shares (`robot.property`, `target.property`).
+#[derive(Debug, Clone, PartialEq)]
+struct RobotPath {
+    label: String,
+    /// Where the label stands in the overrides' text.
+    label_span: Span,
+    shared: String,
+}
+
+impl RobotPath {
+    /// The robot `name` addresses, when it addresses one by label; `start`
+    /// is where `name` stands in the overrides' text.
+    fn parse(name: &str, start: usize) -> Option<Self> {
+        let rest = name.strip_prefix("robot.")?;
+        let (label, tail, quotes) = match rest.strip_prefix('"') {
+            Some(quoted) => {
+                let end = quoted.find('"')?;
+                (&quoted[..end], quoted[end + 1..].strip_prefix('.')?, 1)
+            }
+            None => {
+                let (label, tail) = rest.split_once('.')?;
+                (label, tail, 0)
+            }
+        };
+        if label.is_empty() || tail.is_empty() {
+            return None;
+        }
+        let shared = match tail.strip_prefix("target.") {
+            Some(property) => format!("target.{property}"),
+            None => format!("robot.{tail}"),
+        };
+        let label_start = start + "robot.".len() + quotes;
+        Some(RobotPath {
+            label: label.to_owned(),
+            label_span: Span::new(label_start, label_start + label.len()),
+            shared,
+        })
+    }
+}
+
+/// The path `--set NAME` reaches in the schema: `NAME` itself, or the
+/// shared path of a `robot.LABEL.…`.
+fn schema_path(name: &str) -> String {
+    RobotPath::parse(name, 0).map_or_else(|| name.to_owned(), |path| path.shared)
 }
 
 /// What `compile_with` may change about a file; the default changes nothing.
@@ -141,11 +194,28 @@ impl CompileOptions {
     }
 
     fn find(&self, name: &str) -> Option<&Override> {
-        self.overrides.iter().rev().find(|o| o.name == name)
+        self.overrides
+            .iter()
+            .rev()
+            .find(|o| o.robot.is_none() && o.name == name)
     }
 
     pub(super) fn property_override(&self, path: &str) -> Option<Value> {
         self.find(path).map(|o| o.value.clone())
+    }
+
+    /// The override of `path` (`robot.speed`, `target.radius`) for the robot
+    /// labelled `label` alone, and how it is written.
+    pub(super) fn robot_override(&self, label: &str, path: &str) -> Option<(String, Value)> {
+        self.overrides
+            .iter()
+            .rev()
+            .find(|o| {
+                o.robot
+                    .as_ref()
+                    .is_some_and(|r| r.label == label && r.shared == path)
+            })
+            .map(|o| (o.name.clone(), o.value.clone()))
     }
 
     pub(super) fn let_override(&self, name: &str) -> Option<Value> {
@@ -173,7 +243,7 @@ impl CompileOptions {
         block: &'a schema::Block,
     ) -> impl Iterator<Item = (&'a str, Span)> + 'a {
         self.overrides.iter().filter_map(move |o| {
-            let (prefix, property) = o.name.split_once('.')?;
+            let (prefix, property) = o.name.split_once('.').filter(|_| o.robot.is_none())?;
             (prefix == block.kind && block.property(property).is_none())
                 .then_some((o.name.as_str(), o.span()))
         })
@@ -188,11 +258,16 @@ impl CompileOptions {
         }
         let lets = file_lets(file);
         let swept = swept_names(file);
+        let labels = robot_labels(file);
         let mut candidates: Vec<String> = lets.clone();
         candidates.extend(swept.iter().cloned());
         candidates.extend(schema::override_paths());
         let mut problems = Vec::new();
         for o in &self.overrides {
+            if let Some(robot) = &o.robot {
+                problems.extend(robot_problems(o, robot, &labels, &candidates));
+                continue;
+            }
             let targets = schema::overridden(&o.name);
             if targets.is_empty() {
                 if lets.contains(&o.name) {
@@ -211,7 +286,7 @@ impl CompileOptions {
                 problems.push(diag::unknown_override(o.name_span, &o.name, &candidates));
                 continue;
             }
-            problems.extend(self.value_problems(o, &targets));
+            problems.extend(value_problems(o, &targets));
         }
         if problems.is_empty() {
             Ok(())
@@ -219,30 +294,75 @@ impl CompileOptions {
             Err(self.diagnostics(problems))
         }
     }
+}
 
-    /// What is wrong with `o`'s value for the properties it reaches (the
-    /// variants that share a name share its type, range and unit; the
-    /// first finding of each is enough).
-    fn value_problems(
-        &self,
-        o: &Override,
-        targets: &[(&schema::Block, &'static schema::Property)],
-    ) -> Vec<Diagnostic> {
-        let mut found: Vec<Diagnostic> = Vec::new();
-        for (_, spec) in targets {
-            let units = properties::check_units(spec, &o.expr, &o.value, o.value_span.start);
-            let mut problems: Vec<Diagnostic> = units;
-            if let Err(d) = properties::check_value(spec, &o.value, o.value_span) {
-                problems.push(d);
-            }
-            for d in problems {
-                if !found.iter().any(|f| f.code == d.code) {
-                    found.push(d);
-                }
+/// What is wrong with `o`'s value for the properties it reaches (the
+/// variants that share a name share its type, range and unit; the first
+/// finding of each is enough).
+fn value_problems(
+    o: &Override,
+    targets: &[(&schema::Block, &'static schema::Property)],
+) -> Vec<Diagnostic> {
+    let mut found: Vec<Diagnostic> = Vec::new();
+    for (_, spec) in targets {
+        let units = properties::check_units(spec, &o.expr, &o.value, o.value_span.start);
+        let mut problems: Vec<Diagnostic> = units;
+        if let Err(d) = properties::check_value(spec, &o.value, o.value_span) {
+            problems.push(d);
+        }
+        for d in problems {
+            if !found.iter().any(|f| f.code == d.code) {
+                found.push(d);
             }
         }
-        found
     }
+    found
+}
+
+/// What is wrong with `o`, which addresses one robot of a fleet: a label no
+/// robot of the file has, a path a fleet's robot (a point mass) lacks, or
+/// its value.
+fn robot_problems(
+    o: &Override,
+    robot: &RobotPath,
+    labels: &[String],
+    candidates: &[String],
+) -> Vec<Diagnostic> {
+    if !labels.contains(&robot.label) {
+        return vec![diag::unknown_robot_label(
+            robot.label_span,
+            &robot.label,
+            labels,
+        )];
+    }
+    let mut targets = schema::overridden(&robot.shared);
+    targets.retain(|(block, _)| block.argument != schema::Argument::Variant("rp_arm"));
+    if targets.is_empty() {
+        return vec![diag::unknown_override(o.name_span, &o.name, candidates)];
+    }
+    value_problems(o, &targets)
+}
+
+/// The labels of the fleets' robots, in every scenario of `file`.
+fn robot_labels(file: &ast::File) -> Vec<String> {
+    fn walk(body: &ast::Body, labels: &mut Vec<String>) {
+        for item in &body.items {
+            match item {
+                ast::Item::Block(block) if block.kind.text == "robot" => {
+                    labels.extend(block.label.as_ref().map(|l| l.text.clone()));
+                }
+                ast::Item::For(for_loop) => walk(&for_loop.body, labels),
+                _ => {}
+            }
+        }
+    }
+    let mut labels = Vec::new();
+    for item in &file.items {
+        if let ast::TopItem::Scenario(decl) = item {
+            walk(&decl.body, &mut labels);
+        }
+    }
+    labels
 }
 
 /// The names of the file-level `let`s.
@@ -302,13 +422,16 @@ fn parse_one(set: &str, offset: usize) -> Result<Override, Diagnostic> {
     let expr = syntax::parse_expression(value_text)
         .map_err(|e| shift(super::syntax_diagnostic(&e, e.span), value_offset))?;
     let value = match &expr.kind {
-        ast::ExprKind::Text(word) => word_override(name, name_span, word, value_span)?,
+        ast::ExprKind::Text(word) => {
+            word_override((name, &schema_path(name)), name_span, word, value_span)?
+        }
         _ => eval::evaluate(&expr, &Scope::default()).map_err(|d| shift(d, value_offset))?,
     };
     if !value.is_finite() {
         return Err(diag::non_finite(value_span, value.non_finite_component()));
     }
     Ok(Override {
+        robot: RobotPath::parse(name, name_start),
         name: name.to_owned(),
         value,
         expr,
@@ -318,9 +441,14 @@ fn parse_one(set: &str, offset: usize) -> Result<Override, Diagnostic> {
 }
 
 /// A word given to `--set NAME`: one of the choices of the property `NAME`
-/// reaches (`law.turn="gradient"`).
-fn word_override(name: &str, name_span: Span, word: &str, span: Span) -> Result<Value, Diagnostic> {
-    let targets = schema::overridden(name);
+/// reaches through its schema path `path` (`law.turn="gradient"`).
+fn word_override(
+    (name, path): (&str, &str),
+    name_span: Span,
+    word: &str,
+    span: Span,
+) -> Result<Value, Diagnostic> {
+    let targets = schema::overridden(path);
     let Some((_, first)) = targets.first() else {
         return Err(diag::unknown_override(
             name_span,

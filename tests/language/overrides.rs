@@ -102,3 +102,42 @@ fn an_override_the_block_lacks_quotes_the_override_and_notes_the_block() {
     let source = "scenario \"lab\" {\n  robot point_mass { start = (0, 0) }\n  target { center = (10, 0) }\n  d_max = 0.8\n  solver dopri5 { }\n}\n";
     assert_rendered!(override_error(source, &["solver.dt=0.1"], "solver.dt=0.1"));
 }
+
+const PAIR: &str = "scenario \"pair\" {\n  d_max = 1\n  robot point_mass \"east\" { start = (0, 0)  radius = 0.3  target { center = (10, 0) } }\n  robot point_mass \"far west\" { start = (10, 2)  radius = 0.3  target { center = (0, 2) } }\n}\n";
+
+/// `robot.speed` sets every robot of a fleet; `robot.LABEL.speed` (quoted
+/// when the label has a space) one robot, over the form for all.
+#[test]
+fn a_robot_of_a_fleet_is_set_by_its_label_and_every_robot_without_one() {
+    let speeds = |sets: &[&str]| -> Vec<f64> {
+        let compiled = compile(PAIR, sets).expect("valid");
+        let fleet = &compiled.file.scenarios[0].fleet;
+        fleet.iter().map(|r| r.robot.speed).collect()
+    };
+    assert_eq!(speeds(&["robot.speed=2"]), [2.0, 2.0]);
+    assert_eq!(speeds(&["robot.east.speed=3"]), [3.0, 1.0]);
+    assert_eq!(
+        speeds(&["robot.\"far west\".speed=3", "robot.speed=2"]),
+        [2.0, 3.0]
+    );
+    let compiled =
+        compile(PAIR, &["robot.east.target.radius=0.5", "target.radius=0.2"]).expect("valid");
+    let radii: Vec<f64> = compiled.file.scenarios[0]
+        .fleet
+        .iter()
+        .map(|r| r.target.radius)
+        .collect();
+    assert_eq!(radii, [0.5, 0.2]);
+}
+
+#[test]
+fn an_unknown_robot_label_suggests_the_closest() {
+    let rendered = override_error(PAIR, &["robot.eats.speed=2"], "eats");
+    assert!(rendered.contains("did you mean `east`?"), "{rendered}");
+    assert_rendered!(rendered);
+    let alone = override_error(LAB, &["robot.east.speed=2"], "east");
+    assert!(alone.contains("the file has no fleet"), "{alone}");
+    // A fleet's robot is a point mass: no arm's `link`, and values are checked.
+    override_error(PAIR, &["robot.east.link=2"], "robot.east.link");
+    override_error(PAIR, &["robot.east.speed=-1"], "-1");
+}

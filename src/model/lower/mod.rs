@@ -128,6 +128,9 @@ struct Builder<'a> {
     /// Whether a labelled robot block was written, even one that failed:
     /// then the scenario is a fleet and has no single robot to miss.
     fleet_written: bool,
+    /// The label of the fleet's robot being read, whose own `--set
+    /// robot.LABEL.…` overrides apply to it and its target.
+    robot_label: Option<String>,
     unrolled_items: usize,
     loop_depth: usize,
 }
@@ -207,6 +210,7 @@ impl<'a> Builder<'a> {
             wall_headers: Vec::new(),
             fleet: Vec::new(),
             fleet_written: false,
+            robot_label: None,
             unrolled_items: 0,
             loop_depth: 0,
         }
@@ -451,6 +455,7 @@ impl Builder<'_> {
             }
         }
         let (own, targets) = robot::split_targets(block);
+        self.robot_label = block.label.as_ref().map(|label| label.text.clone());
         let targets: Vec<(Option<(Target, Span)>, Span)> = targets
             .iter()
             .map(|target| {
@@ -459,6 +464,7 @@ impl Builder<'_> {
             })
             .collect();
         let robot = self.build(&own, scope, robot::fleet_point_mass);
+        self.robot_label = None;
         if let Some(second) = targets.get(1) {
             self.report(
                 diag::duplicate_block(second.1, targets[0].1, "target")
@@ -617,12 +623,24 @@ impl Builder<'_> {
         }
         for property in spec.properties {
             let path = spec.override_path(property.name);
-            if let Some(value) = self.options.property_override(&path) {
+            if let Some((path, value)) = self.override_of(path) {
                 let replaced = properties.override_value(property.name, value);
                 self.replaced.push((path, replaced));
             }
         }
         properties
+    }
+
+    /// The `--set` of `path` for the block being read, and its name: the
+    /// fleet robot's own (`robot.LABEL.speed`) before every robot's
+    /// (`robot.speed`).
+    fn override_of(&self, path: String) -> Option<(String, Value)> {
+        let label = self.robot_label.as_deref();
+        let own = label.and_then(|label| self.options.robot_override(label, &path));
+        own.or_else(|| {
+            let value = self.options.property_override(&path)?;
+            Some((path, value))
+        })
     }
 
     /// Reads `block` against its schema and builds it with `build`.
