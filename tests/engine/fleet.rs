@@ -4,7 +4,7 @@
 
 use super::scenarios::compiled;
 use navsim::model::{Scenario, Vec2};
-use navsim::solver::{simulate, EventKind, ObstacleKind, Outcome, Recorder, Summary};
+use navsim::solver::{simulate, EventKind, ObstacleKind, ObstacleRef, Outcome, Recorder, Summary};
 
 /// Two robots nearly head-on (b is 0.2 off a's line), radius 0.3 each.
 fn head_on(solver: &str) -> Scenario {
@@ -152,42 +152,42 @@ fn four_robots_swapping_corners_collide_pairwise_located_in_time() {
     let summary = simulate(&scenario, &mut recorder);
     assert_eq!(summary.robots.len(), 4);
     assert!(!summary.outcome.is_converged());
-    for (i, robot) in summary.robots.iter().enumerate() {
-        let Outcome::Collision {
-            obstacle,
-            t,
-            position,
-        } = &robot.outcome
-        else {
-            panic!("robot {i}: {}", robot.outcome);
-        };
+    for i in 0..4 {
+        let (obstacle, t, position) = collision_of(&summary, &recorder, i);
         assert_eq!(obstacle.kind, ObstacleKind::Robot);
         let j = obstacle.index.expect("an index");
         // The pair hit each other at one located instant: the last one at
         // which the state and every rk4 stage after it are free (the
         // engine's collision rule), so the disks are apart by less than a
         // half step at the two robots' relative speed (≤ 2 |v0| = 2).
-        let Outcome::Collision {
-            t: other_t,
-            position: other,
-            ..
-        } = &summary.robots[j].outcome
-        else {
-            panic!("robot {j} did not collide");
-        };
+        let (_, other_t, other) = collision_of(&summary, &recorder, j);
         assert_eq!(t, other_t);
         let gap = (position - other).norm() - 0.8;
         assert!(
             gap > 0.0 && gap < 2.0 * 0.01 / 2.0,
             "robots {i} and {j} are {gap} apart at contact"
         );
-        let event = recorder
-            .events
-            .iter()
-            .find(|e| e.sample.robot == Some(i) && matches!(e.kind, EventKind::Collision { .. }))
-            .expect("a collision event");
-        assert_eq!(event.t(), *t);
     }
+}
+
+/// Robot `i`'s collision: what it hit, when and where; its collision event
+/// comes at that very instant.
+fn collision_of(summary: &Summary, recorder: &Recorder, i: usize) -> (ObstacleRef, f64, Vec2) {
+    let Outcome::Collision {
+        obstacle,
+        t,
+        position,
+    } = &summary.robots[i].outcome
+    else {
+        panic!("robot {i}: {}", summary.robots[i].outcome);
+    };
+    let event = recorder
+        .events
+        .iter()
+        .find(|e| e.sample.robot == Some(i) && matches!(e.kind, EventKind::Collision { .. }))
+        .expect("a collision event");
+    assert_eq!(event.t(), *t);
+    (obstacle.clone(), *t, *position)
 }
 
 #[test]
@@ -251,27 +251,14 @@ fn a_moving_obstacle_hits_each_robot_at_a_located_instant() {
         &under_a_falling_circle("solver rk4 { dt = 0.01  t_max = 60 }"),
         &mut recorder,
     );
-    for (i, robot) in summary.robots.iter().enumerate() {
-        let Outcome::Collision {
-            obstacle,
-            t,
-            position,
-        } = &robot.outcome
-        else {
-            panic!("robot {i}: {}", robot.outcome);
-        };
+    for i in 0..2 {
+        let (obstacle, t, position) = collision_of(&summary, &recorder, i);
         assert_eq!(obstacle.kind, ObstacleKind::Circle);
         // Where the circle is at that instant: the disks are apart by less
         // than a half step at the relative speed (≤ 2 + 1).
         let center = Vec2::new(4.0, 9.0 - 2.0 * t);
         let gap = (position - center).norm() - 1.3;
         assert!(gap > 0.0 && gap < 3.0 * 0.01 / 2.0, "robot {i}: gap {gap}");
-        let event = recorder
-            .events
-            .iter()
-            .find(|e| e.sample.robot == Some(i) && matches!(e.kind, EventKind::Collision { .. }))
-            .expect("a collision event");
-        assert_eq!(event.t(), *t);
     }
     // The circle reaches the lower robot's way later.
     assert!(summary.robots[0].outcome.t() + 1.0 < summary.robots[1].outcome.t());
