@@ -511,15 +511,24 @@ fn gen_writes_into_an_empty_directory_that_exists() {
     assert_eq!(names_in(&dir.path().join("g")).len(), 2);
 }
 
+/// Fleets, among fixed obstacles and among moving ones (`--moving`).
 #[test]
 fn gen_robots_writes_fleets_that_compile_to_the_generated_model() {
-    let settings = GenSettings {
-        count: 12,
-        robots: 4,
-        ..settings(RobotKind::PointMass, "3..=8")
-    };
+    for moving in [0.0, 0.5] {
+        let settings = GenSettings {
+            count: 12,
+            robots: 4,
+            moving,
+            ..settings(RobotKind::PointMass, "3..=8")
+        };
+        gen_fleets_compile(&settings);
+    }
+}
+
+fn gen_fleets_compile(settings: &GenSettings) {
+    let mut moved = 0;
     for index in 0..settings.count {
-        let generated = generate(&settings, index).expect("room for every robot");
+        let generated = generate(settings, index).expect("room for every robot");
         let fleet = &generated.scenario.fleet;
         let labels: Vec<&str> = fleet.iter().map(|r| r.label.as_str()).collect();
         assert_eq!(labels, ["r0", "r1", "r2", "r3"]);
@@ -537,8 +546,14 @@ fn gen_robots_writes_fleets_that_compile_to_the_generated_model() {
             "{}",
             navsim::model::render_plain(&compiled.warnings)
         );
+        moved += usize::from(generated.scenario.has_moving_obstacles());
         assert_eq!(compiled.file.scenarios, [generated.scenario]);
     }
+    assert_eq!(
+        moved > 0,
+        settings.moving > 0.0,
+        "{moved} files with moving obstacles"
+    );
 }
 
 #[test]
