@@ -16,6 +16,9 @@ pub(super) trait Watched<Sys: System>: Copy {
     fn probe(self, sys: &Sys, t: f64, y: &Sys::State, obstacle: ObstacleId) -> Probe;
 }
 
+/// A state with its time.
+type Timed<'s, St> = (f64, &'s St);
+
 /// The one robot of a single robot's system.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct TheRobot;
@@ -92,7 +95,7 @@ impl<Sys: System, I: Integrator<Sys>, R: Watched<Sys>> StepScan<'_, Sys, I, R> {
     /// `to`, each with its time).
     pub(super) fn zone_events(
         &mut self,
-        (from, to): ((f64, &Sys::State), (f64, &Sys::State)),
+        (from, to): (Timed<'_, Sys::State>, Timed<'_, Sys::State>),
         obstacles: &[ObstacleId],
         found: &mut impl FnMut(f64, EventKind),
     ) {
