@@ -85,8 +85,14 @@ pub enum Potential {
     LyapunovMovingObstacles,
     /// Khatib's `U`: the APF law is its gradient flow.
     ApfPotential,
+    /// The same `U` among moving obstacles: the law descends the potential
+    /// of each instant, which rises when an obstacle closes in, so its
+    /// rises are information, not a broken promise.
+    ApfPotentialMovingObstacles,
     /// The navigation function `φ`, which that law descends.
     NavigationFunction,
+    /// The same `φ` among moving obstacles, which may rise as `U` does.
+    NavigationFunctionMovingObstacles,
 }
 
 impl Potential {
@@ -96,16 +102,30 @@ impl Potential {
             Potential::Lyapunov
             | Potential::LyapunovUnpromised
             | Potential::LyapunovMovingObstacles => "L",
-            Potential::ApfPotential => "U",
-            Potential::NavigationFunction => "φ",
+            Potential::ApfPotential | Potential::ApfPotentialMovingObstacles => "U",
+            Potential::NavigationFunction | Potential::NavigationFunctionMovingObstacles => "φ",
         }
+    }
+
+    /// Whether the function is `L = ½‖x − e‖²` (else the law's own `U` or
+    /// `φ`, which the evaluation reports).
+    pub fn is_lyapunov(self) -> bool {
+        matches!(
+            self,
+            Potential::Lyapunov
+                | Potential::LyapunovUnpromised
+                | Potential::LyapunovMovingObstacles
+        )
     }
 
     /// Whether the law guarantees that the function never rises.
     pub fn promised(self) -> bool {
         !matches!(
             self,
-            Potential::LyapunovUnpromised | Potential::LyapunovMovingObstacles
+            Potential::LyapunovUnpromised
+                | Potential::LyapunovMovingObstacles
+                | Potential::ApfPotentialMovingObstacles
+                | Potential::NavigationFunctionMovingObstacles
         )
     }
 }

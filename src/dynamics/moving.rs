@@ -115,6 +115,20 @@ struct Window {
     grid: ZoneGrid,
 }
 
+/// A moving obstacle's distance measure at one point and time: the
+/// barrier `R`, its gradient in `x`, and its rate `∂R/∂t` at fixed `x`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimedBarrier {
+    pub value: f64,
+    pub gradient: Vec2,
+    pub rate: f64,
+}
+
+/// The relative time step `δ` of [`MovingField::barrier`]'s central
+/// difference: about `ε^{1/3}`, which balances its truncation error
+/// (`∝ δ²`) against the rounding of `R` (`∝ 1/δ`).
+pub const RATE_STEP: f64 = 6e-6;
+
 /// The moving field's share of the law at one point.
 pub type MovingSum = TermSum<ObstacleId>;
 
@@ -364,6 +378,76 @@ impl MovingField {
             angle: m.angle.as_ref().map_or(m.shape.angle, |angle| angle.at(t)),
             body,
             ..m.shape
+        }
+    }
+
+    /// The moving ellipses at time `t`, in the order of [`ids`](Self::ids).
+    pub fn ellipses_at(&self, t: f64) -> impl Iterator<Item = EllipseShape> + '_ {
+        (0..self.ellipses.len()).map(move |k| self.ellipse_at(k, t))
+    }
+
+    /// The moving walls at time `t`, in the order of [`ids`](Self::ids).
+    pub fn walls_at(&self, t: f64) -> impl Iterator<Item = WallShape> + '_ {
+        (self.ellipses.len()..self.len()).map(move |k| self.wall_at(k, t))
+    }
+
+    /// How many of the moving obstacles are ellipses (they come first in
+    /// [`ids`](Self::ids)).
+    pub fn ellipse_count(&self) -> usize {
+        self.ellipses.len()
+    }
+
+    /// The first moving obstacle (in [`ids`](Self::ids)) with `R(x) ≤ depth`
+    /// at time `t`, each wall tested against its box first.
+    pub fn first_inside(&self, t: f64, x: Vec2, depth: f64) -> Option<ObstacleId> {
+        let ellipse = (0..self.ellipses.len()).find(|&k| self.body_value(k, t, x) <= depth);
+        let inside_wall = |&k: &usize| {
+            let wall = self.wall_at(k, t);
+            wall.within(x, wall.width) && wall.body_value(x) <= depth
+        };
+        let k = ellipse.or_else(|| (self.ellipses.len()..self.len()).find(inside_wall))?;
+        Some(self.id(k))
+    }
+
+    /// `R(x)` of moving obstacle `k` (a position in [`ids`](Self::ids)) at time `t`.
+    pub fn body_value(&self, k: usize, t: f64, x: Vec2) -> f64 {
+        match self.ellipses.get(k) {
+            Some(m) => m.forms(t).0.value(x - at(&m.center, t)) - 1.0,
+            None => self.wall_at(k, t).body_value(x),
+        }
+    }
+
+    /// `R`, `∇R` and `∂R/∂t` (at fixed `x`) of moving obstacle `k` at `x`
+    /// and time `t`: the time-varying barrier of the CBF filter. The rate
+    /// is the central difference `(R(t + δ) − R(t − δ)) / 2δ` with
+    /// `δ =` [`RATE_STEP`]`·max(1, |t|)`, whose error is at most
+    /// `δ²/6 · max|∂³R/∂t³| + ε_R/δ` (`ε_R` the rounding of `R`, about
+    /// `1e-16 (|R| + 1)`): about 1e-11 for obstacles that cross their own
+    /// size in a unit of time or more slowly (docs/laws.md).
+    pub fn barrier(&self, k: usize, t: f64, x: Vec2) -> TimedBarrier {
+        let (value, gradient) = match self.ellipses.get(k) {
+            Some(_) => {
+                let shape = self.ellipse_at(k, t);
+                (shape.body_value(x), shape.body_gradient(x))
+            }
+            None => self.wall_at(k, t).body_value_and_gradient(x),
+        };
+        let delta = RATE_STEP * t.abs().max(1.0);
+        let (late, early) = (
+            self.body_value(k, t + delta, x),
+            self.body_value(k, t - delta, x),
+        );
+        let central = (late - early) / (2.0 * delta);
+        // A motion undefined before its start (`sqrt(t)` at `t = 0`): the
+        // one-sided difference, with error `δ/2 · max|∂²R/∂t²|`.
+        let rate = match central.is_finite() {
+            true => central,
+            false => (late - value) / delta,
+        };
+        TimedBarrier {
+            value,
+            gradient,
+            rate,
         }
     }
 

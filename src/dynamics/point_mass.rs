@@ -1,6 +1,8 @@
 //! The point-mass robot of Section II, `ẋ = u`, under the law of Section V,
 //! eq. (1)–(5), or under one of the other laws of [`super::laws`].
 
+use std::borrow::Cow;
+
 use nalgebra::Vector2;
 
 use super::field::{ObstacleField, Probe};
@@ -8,9 +10,9 @@ use super::laws::apf::Apf;
 use super::laws::cbf::Cbf;
 use super::laws::navigation::{self, Navigation};
 use super::laws::paper as law;
-use super::laws::Steering;
+use super::laws::{Obstacles, Steering};
 use super::moving::MovingField;
-use super::walls::{self, TermSum, WallField, WallShape, WallSum};
+use super::walls::{self, TermSum, WallField, WallShape};
 use super::EllipseShape;
 use super::{Evaluation, LawValue, ObstacleId, Potential, System};
 use crate::model::{Law, Obstacle, PointMass, Scenario, Vec2, Wall};
@@ -26,8 +28,7 @@ pub struct PointMassSystem<const PAPER_LAW: bool = false> {
     field: ObstacleField,
     /// The walls, summed after the ellipses by every law.
     walls: WallField,
-    /// The moving ellipses and walls, summed after the static ones (by the
-    /// paper's law only: the compiler refuses them under the other laws).
+    /// The moving ellipses and walls, after the static ones in every law.
     moving: MovingField,
     /// Each static ellipse's and wall's index in the scenario, when some
     /// obstacle moves (the static fields then hold the others only); empty
@@ -173,16 +174,26 @@ pub enum ChosenLaw {
 }
 
 impl<const PAPER_LAW: bool> PointMassSystem<PAPER_LAW> {
-    /// The command of `other` at `x`, or the obstacle `x` is inside (for
-    /// the CBF filter, whose field is defined inside obstacles, never: its
-    /// collisions are judged at step ends).
-    fn steer(&self, other: &OtherLaw, x: Vec2) -> Result<Steering, ObstacleId> {
-        let (e, gain, shapes) = (self.target, self.gain, self.field.shapes());
-        let walls = self.walls.shapes();
+    /// Every obstacle as the other laws see it at time `t`.
+    fn obstacles_at(&self, t: f64) -> Obstacles<'_> {
+        Obstacles {
+            ellipses: self.field.shapes(),
+            walls: self.walls.shapes(),
+            moving: (!self.moving.is_empty()).then_some((&self.moving, t)),
+        }
+    }
+
+    /// The command of `other` at `x` and time `t`, or the obstacle `x` is
+    /// inside (for the CBF filter, whose field is defined inside obstacles,
+    /// never: its collisions are judged at step ends).
+    fn steer(&self, other: &OtherLaw, t: f64, x: Vec2) -> Result<Steering, ObstacleId> {
+        let (e, gain, obstacles) = (self.target, self.gain, self.obstacles_at(t));
+        let ids = &self.static_ids;
         match other {
             OtherLaw::Apf(apf, reach) => {
                 let candidates = || {
-                    shapes
+                    obstacles
+                        .ellipses
                         .iter()
                         .zip(reach)
                         .enumerate()
@@ -191,30 +202,49 @@ impl<const PAPER_LAW: bool> PointMassSystem<PAPER_LAW> {
                 if let Some((l, _)) =
                     candidates().find(|(_, (shape, _))| shape.body_value(x) <= 0.0)
                 {
-                    return Err(ObstacleId::Ellipse(l));
+                    return Err(ids.ellipse(l));
                 }
-                if let Some(w) = first_inside_wall(walls, x, 0.0) {
-                    return Err(ObstacleId::Wall(w));
+                if let Some(w) = first_inside_wall(obstacles.walls, x, 0.0) {
+                    return Err(ids.wall(w));
                 }
-                Ok(apf.steer(x, e, gain, candidates().map(|(_, (shape, _))| shape), walls))
+                if let Some(id) = self.moving.first_inside(t, x, 0.0) {
+                    return Err(id);
+                }
+                let moving = self.moving.ellipses_at(t).map(Cow::Owned);
+                let ellipses = candidates()
+                    .map(|(_, (shape, _))| Cow::Borrowed(shape))
+                    .chain(moving);
+                Ok(apf.steer(x, e, gain, ellipses, obstacles.walls()))
             }
-            OtherLaw::Cbf(cbf) => Ok(cbf.steer(x, e, gain, shapes, walls)),
+            OtherLaw::Cbf(cbf) => Ok(cbf.steer(x, e, gain, &obstacles)),
             OtherLaw::Navigation(navigation, world) => navigation
-                .steer(x, e, gain, world, shapes, walls)
-                .map_err(|undefined| match undefined {
-                    navigation::Undefined::InsideObstacle(l) => ObstacleId::Ellipse(l),
-                    navigation::Undefined::InsideWall(w) => ObstacleId::Wall(w),
-                    navigation::Undefined::OutsideWorkspace => ObstacleId::WorkspaceDisk,
-                }),
+                .steer(x, e, gain, world, &obstacles)
+                .map_err(|undefined| self.undefined_at(undefined)),
         }
     }
 
-    /// The full evaluation under a law other than the paper's: its command
-    /// and potential, with the field's sensing-zone facts for events and
-    /// clearance.
-    fn evaluate_other(&self, other: &OtherLaw, x: Vec2) -> Evaluation<Vec2> {
+    /// The obstacle the navigation function is undefined in, from its
+    /// index in [`Obstacles::ellipses`] or [`Obstacles::walls`] (the static
+    /// ones, then the moving ones).
+    fn undefined_at(&self, undefined: navigation::Undefined) -> ObstacleId {
+        let (ids, ellipses, walls) = (&self.static_ids, self.field.len(), self.walls.len());
+        match undefined {
+            navigation::Undefined::InsideObstacle(l) if l < ellipses => ids.ellipse(l),
+            navigation::Undefined::InsideObstacle(l) => self.moving.id(l - ellipses),
+            navigation::Undefined::InsideWall(w) if w < walls => ids.wall(w),
+            navigation::Undefined::InsideWall(w) => {
+                self.moving.id(self.moving.ellipse_count() + w - walls)
+            }
+            navigation::Undefined::OutsideWorkspace => ObstacleId::WorkspaceDisk,
+        }
+    }
+
+    /// The full evaluation under a law other than the paper's at time `t`:
+    /// its command and potential, with the fields' sensing-zone facts for
+    /// events and clearance.
+    fn evaluate_other(&self, other: &OtherLaw, t: f64, x: Vec2) -> Evaluation<Vec2> {
         let field = self.field.accumulate_full(x, self.target);
-        let (steering, inside) = match self.steer(other, x) {
+        let (steering, inside) = match self.steer(other, t, x) {
             Ok(steering) => (steering, None),
             Err(id) => (
                 Steering {
@@ -225,10 +255,11 @@ impl<const PAPER_LAW: bool> PointMassSystem<PAPER_LAW> {
             ),
         };
         let inside = match other {
-            OtherLaw::Cbf(_) => self.cbf_collision(x),
+            OtherLaw::Cbf(_) => self.cbf_collision(t, x),
             _ => inside,
         };
-        let evaluation = Evaluation {
+        let ids = &self.static_ids;
+        let mut evaluation = Evaluation {
             rate: steering.velocity,
             law: LawValue::Other {
                 velocity: steering.velocity,
@@ -236,25 +267,44 @@ impl<const PAPER_LAW: bool> PointMassSystem<PAPER_LAW> {
             },
             inside,
             min_r: field.detail.min_r,
-            nearest: field.detail.nearest.map(ObstacleId::Ellipse),
+            nearest: field.detail.nearest.map(|l| ids.ellipse(l)),
             zones: field.detail.zones,
         };
-        if self.walls.is_empty() {
-            return evaluation;
+        // The walls' and moving obstacles' sums of the paper's terms are
+        // not this law's, nor is their collision rule the CBF filter's:
+        // only their nearest obstacle and sensing zones are kept.
+        if !self.walls.is_empty() {
+            evaluation = with_sensing(evaluation, &self.wall_terms(0.0, x));
         }
-        // The walls' sum of the paper's terms is not this law's, nor is
-        // their collision rule the CBF filter's: only their nearest wall and
-        // sensing zones are kept.
-        merge_walls(evaluation, self.walls.accumulate(0.0, x, self.target))
+        if !self.moving.is_empty() {
+            let moving = self.moving.accumulate(t, 0.0, x, self.target);
+            evaluation = with_sensing(evaluation, &moving);
+        }
+        evaluation
     }
 
-    /// The obstacle the CBF filter has breached at `x`: `R ≤ −`
-    /// [`CBF_COLLISION_DEPTH`], ellipses first.
-    fn cbf_collision(&self, x: Vec2) -> Option<ObstacleId> {
-        let depth = -CBF_COLLISION_DEPTH;
+    /// The walls' terms continuing `sum` at `x`, named by scenario index.
+    fn wall_terms(&self, sum: f64, x: Vec2) -> TermSum<ObstacleId> {
+        let walls = self.walls.accumulate(sum, x, self.target);
+        let ids = &self.static_ids;
+        TermSum {
+            sum: walls.sum,
+            inside: walls.inside.map(|w| ids.wall(w)),
+            min_r: walls.min_r,
+            nearest: walls.nearest.map(|w| ids.wall(w)),
+            zones: walls.zones,
+        }
+    }
+
+    /// The obstacle the CBF filter has breached at `x` and time `t`: `R ≤ −`
+    /// [`CBF_COLLISION_DEPTH`], static ellipses, static walls, then the
+    /// moving obstacles.
+    fn cbf_collision(&self, t: f64, x: Vec2) -> Option<ObstacleId> {
+        let (depth, ids) = (-CBF_COLLISION_DEPTH, &self.static_ids);
         first_inside(self.field.shapes(), x, depth)
-            .map(ObstacleId::Ellipse)
-            .or_else(|| first_inside_wall(self.walls.shapes(), x, depth).map(ObstacleId::Wall))
+            .map(|l| ids.ellipse(l))
+            .or_else(|| first_inside_wall(self.walls.shapes(), x, depth).map(|w| ids.wall(w)))
+            .or_else(|| self.moving.first_inside(t, x, depth))
     }
 
     /// The same system summing over every obstacle at every evaluation: the
@@ -298,19 +348,24 @@ impl<const PAPER_LAW: bool> System for PointMassSystem<PAPER_LAW> {
     }
 
     fn potential(&self) -> Potential {
-        match self.other_law {
-            None if !self.moving.is_empty() => Potential::LyapunovMovingObstacles,
-            None => Potential::Lyapunov,
-            Some(OtherLaw::Apf(..)) => Potential::ApfPotential,
-            Some(OtherLaw::Cbf(_)) => Potential::LyapunovUnpromised,
-            Some(OtherLaw::Navigation(..)) => Potential::NavigationFunction,
+        let fixed = self.moving.is_empty();
+        match (&self.other_law, fixed) {
+            (None, true) => Potential::Lyapunov,
+            (None, false) => Potential::LyapunovMovingObstacles,
+            (Some(OtherLaw::Apf(..)), true) => Potential::ApfPotential,
+            (Some(OtherLaw::Apf(..)), false) => Potential::ApfPotentialMovingObstacles,
+            (Some(OtherLaw::Cbf(_)), _) => Potential::LyapunovUnpromised,
+            (Some(OtherLaw::Navigation(..)), true) => Potential::NavigationFunction,
+            (Some(OtherLaw::Navigation(..)), false) => {
+                Potential::NavigationFunctionMovingObstacles
+            }
         }
     }
 
     #[inline(always)]
     fn rate(&self, t: f64, y: &Vec2) -> Result<Vec2, ObstacleId> {
         if let (false, Some(other)) = (PAPER_LAW, &self.other_law) {
-            return self.steer(other, *y).map(|steering| steering.velocity);
+            return self.steer(other, t, *y).map(|steering| steering.velocity);
         }
         let field = self.field.accumulate(*y, self.target);
         match field.inside {
@@ -323,7 +378,7 @@ impl<const PAPER_LAW: bool> System for PointMassSystem<PAPER_LAW> {
     #[inline(always)]
     fn evaluate(&self, t: f64, y: &Vec2) -> Evaluation<Vec2> {
         if let (false, Some(other)) = (PAPER_LAW, &self.other_law) {
-            return self.evaluate_other(other, *y);
+            return self.evaluate_other(other, t, *y);
         }
         let field = self.field.accumulate_full(*y, self.target);
         let ids = &self.static_ids;
@@ -342,14 +397,12 @@ impl<const PAPER_LAW: bool> System for PointMassSystem<PAPER_LAW> {
     }
 
     #[inline(always)]
-    fn keeps_promise(&self, _t: f64, from: &Vec2, to: &Vec2, h: f64) -> bool {
+    fn keeps_promise(&self, t: f64, from: &Vec2, to: &Vec2, h: f64) -> bool {
         if PAPER_LAW {
             return true;
         }
         match &self.other_law {
-            Some(OtherLaw::Cbf(cbf)) => {
-                cbf.keeps_barriers(self.field.shapes(), self.walls.shapes(), *from, *to, h)
-            }
+            Some(OtherLaw::Cbf(cbf)) => cbf.keeps_barriers(&self.obstacles_at(t), *from, *to, h),
             _ => true,
         }
     }
@@ -446,21 +499,12 @@ impl<const PAPER_LAW: bool> PointMassSystem<PAPER_LAW> {
     /// completed with the walls' and the moving obstacles' terms,
     /// collisions and sensing zones.
     fn beyond_ellipses(&self, t: f64, x: Vec2, evaluation: Evaluation<Vec2>) -> Evaluation<Vec2> {
-        // The other laws are refused beside walls and moving obstacles when
-        // the model is built (`navsim::law_with_walls`,
-        // `navsim::law_with_moving`), so only the paper's sum meets them.
+        // The other laws complete their evaluation in `evaluate_other`,
+        // so only the paper's sum comes here.
         let LawValue::Paper { sum } = evaluation.law else {
             return evaluation;
         };
-        let walls = self.walls.accumulate(sum, x, self.target);
-        let ids = &self.static_ids;
-        let walls = TermSum {
-            sum: walls.sum,
-            inside: walls.inside.map(|w| ids.wall(w)),
-            min_r: walls.min_r,
-            nearest: walls.nearest.map(|w| ids.wall(w)),
-            zones: walls.zones,
-        };
+        let walls = self.wall_terms(sum, x);
         let evaluation = completed(x, self, evaluation, walls);
         if self.moving.is_empty() {
             return evaluation;
@@ -477,17 +521,26 @@ fn completed<const PAPER_LAW: bool>(
     evaluation: Evaluation<Vec2>,
     more: TermSum<ObstacleId>,
 ) -> Evaluation<Vec2> {
-    let nearer = more.min_r < evaluation.min_r;
     Evaluation {
         rate: law::velocity(x, system.target, system.gain, more.sum),
         law: LawValue::Paper { sum: more.sum },
         inside: evaluation.inside.or(more.inside),
+        ..with_sensing(evaluation, &more)
+    }
+}
+
+/// `evaluation` with the nearest obstacle and the sensing zones of `more`
+/// added (the earlier one first on a tie).
+fn with_sensing(evaluation: Evaluation<Vec2>, more: &TermSum<ObstacleId>) -> Evaluation<Vec2> {
+    let nearer = more.min_r < evaluation.min_r;
+    Evaluation {
         min_r: evaluation.min_r.min(more.min_r),
         nearest: match nearer {
             true => more.nearest,
             false => evaluation.nearest,
         },
         zones: walls::combined_zones(evaluation.zones, more.zones),
+        ..evaluation
     }
 }
 
@@ -522,21 +575,6 @@ fn static_part(scenario: &Scenario) -> (Option<StaticLists>, StaticIds) {
         walls: wall_ids,
     };
     (Some((obstacles, walls)), ids)
-}
-
-/// `evaluation` of the ellipses with the walls' nearest obstacle and
-/// sensing zones added (an ellipse first on a tie).
-fn merge_walls(evaluation: Evaluation<Vec2>, walls: WallSum) -> Evaluation<Vec2> {
-    let nearer = walls.min_r < evaluation.min_r;
-    Evaluation {
-        min_r: evaluation.min_r.min(walls.min_r),
-        nearest: match nearer {
-            true => walls.nearest.map(ObstacleId::Wall),
-            false => evaluation.nearest,
-        },
-        zones: walls::combined_zones(evaluation.zones, walls.zones),
-        ..evaluation
-    }
 }
 
 /// The first obstacle (lowest index) with `R_l(x) ≤ depth`.

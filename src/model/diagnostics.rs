@@ -942,17 +942,6 @@ pub(super) fn walls_on_rp_arm(wall: Span, robot: Span) -> Diagnostic {
     .help("use ellipses and circles with an `rp_arm`, or a `point_mass` robot with walls")
 }
 
-/// A law other than the paper's beside a moving obstacle.
-pub(super) fn law_with_moving(law: Span, name: &str, moving: Span) -> Diagnostic {
-    Diagnostic::error(
-        "navsim::law_with_moving",
-        format!("the `{name}` law can't avoid moving obstacles yet"),
-    )
-    .label(law, "this law handles fixed obstacles only")
-    .label(moving, "an obstacle that moves")
-    .help("run the paper's law (`law paper {}`, either `turn`) in a scenario whose obstacles depend on `t`")
-}
-
 /// A moving obstacle beside an RP arm.
 pub(super) fn moving_on_rp_arm(moving: Span, robot: Span) -> Diagnostic {
     Diagnostic::error(

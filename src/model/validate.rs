@@ -179,19 +179,13 @@ pub(super) fn law_on_robot(scenario: &Lowered) -> Option<(Diagnostic, LawOrigin)
     if let Some(problem) = fleet::law_on_fleet(scenario) {
         return Some((problem, scenario.law_origin));
     }
-    let first_moving = first_moving(scenario);
     let span = match scenario.law_origin {
-        _ if runs_law(&scenario.robot, law, first_moving.is_some()) => return None,
+        _ if runs_law(&scenario.robot, law) => return None,
         LawOrigin::Written(span) | LawOrigin::CommandLine(span) => span,
         // The default is the paper's law.
         LawOrigin::Default => return None,
     };
-    let problem = match first_moving {
-        Some(moving) if !matches!(law, Law::Paper { .. }) => {
-            diag::law_with_moving(span, law.name(), moving)
-        }
-        _ => diag::law_on_rp_arm(span, law.name(), scenario.robot_header),
-    };
+    let problem = diag::law_on_rp_arm(span, law.name(), scenario.robot_header);
     Some((problem, scenario.law_origin))
 }
 
@@ -224,12 +218,10 @@ pub(super) fn walls_on_robot(scenario: &Lowered) -> Option<Diagnostic> {
     Some(diag::walls_on_rp_arm(wall, scenario.robot_header))
 }
 
-/// Whether `robot` can run `law` (beside moving obstacles, when `moving`):
-/// the RP arm runs the paper's law only, every law avoids walls
-/// (`crate::dynamics::laws`), and only the paper's law avoids moving
-/// obstacles.
-fn runs_law(robot: &Robot, law: Law, moving: bool) -> bool {
-    matches!(law, Law::Paper { .. }) || (!matches!(robot, Robot::RpArm(_)) && !moving)
+/// Whether `robot` can run `law`: the RP arm runs the paper's law only;
+/// every law avoids walls and moving obstacles (`crate::dynamics::laws`).
+fn runs_law(robot: &Robot, law: Law) -> bool {
+    matches!(law, Law::Paper { .. }) || !matches!(robot, Robot::RpArm(_))
 }
 
 /// Why `scenario`'s robot can't run `law`, in the words of the compiler's
@@ -240,14 +232,7 @@ pub fn law_refused(scenario: &Scenario, law: Law) -> Option<String> {
     if scenario.is_fleet() && !matches!(law, Law::Paper { .. }) {
         return Some(diag::law_with_robots(none, law.name(), none).to_string());
     }
-    let moving = scenario.has_moving_obstacles();
-    (!runs_law(&scenario.robot, law, moving)).then(|| {
-        match moving {
-            true => diag::law_with_moving(none, law.name(), none),
-            false => diag::law_on_rp_arm(none, law.name(), none),
-        }
-        .to_string()
-    })
+    (!runs_law(&scenario.robot, law)).then(|| diag::law_on_rp_arm(none, law.name(), none).to_string())
 }
 
 fn warn_overlaps(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) {

@@ -70,11 +70,9 @@ impl Auditor {
     /// many rounded terms, `64 ε |V|`. Below that the sign of a difference of
     /// two computed values means nothing.
     pub(crate) fn record(&mut self, t: f64, position: Vec2, distance: f64, value: f64) {
-        let current = match self.audit.potential {
-            Potential::Lyapunov
-            | Potential::LyapunovUnpromised
-            | Potential::LyapunovMovingObstacles => 0.5 * distance * distance,
-            Potential::ApfPotential | Potential::NavigationFunction => value,
+        let current = match self.audit.potential.is_lyapunov() {
+            true => 0.5 * distance * distance,
+            false => value,
         };
         let rise = current - self.previous;
         self.previous = current;
@@ -82,15 +80,9 @@ impl Auditor {
             return;
         }
         // The floor only matters for a rise, rare enough to pay for it then.
-        let floor = match self.audit.potential {
-            Potential::Lyapunov
-            | Potential::LyapunovUnpromised
-            | Potential::LyapunovMovingObstacles => {
-                4.0 * f64::EPSILON * distance * (position.lp_norm(1) + self.target_norm)
-            }
-            Potential::ApfPotential | Potential::NavigationFunction => {
-                64.0 * f64::EPSILON * value.abs()
-            }
+        let floor = match self.audit.potential.is_lyapunov() {
+            true => 4.0 * f64::EPSILON * distance * (position.lp_norm(1) + self.target_norm),
+            false => 64.0 * f64::EPSILON * value.abs(),
         };
         if rise > floor {
             self.audit.monotonic = false;

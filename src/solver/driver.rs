@@ -11,7 +11,7 @@ use super::outcome::{Event, EventKind, NumericalIssue, Outcome, Sample};
 use super::summary::{Clearance, Stats, Summary, WorkspaceExit};
 use super::Limits;
 use crate::dynamics::laws::paper::{self as law, beta};
-use crate::dynamics::{Evaluation, ObstacleId, Potential, State, System};
+use crate::dynamics::{Evaluation, ObstacleId, State, System};
 use crate::model::{Law, Scenario, Vec2};
 
 /// Events and crossings are located to this many time units.
@@ -123,11 +123,9 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
     ) -> Self {
         let start = sys.position(&sys.initial_state());
         let initial_distance = (start - sys.target()).norm();
-        let initial_potential = match sys.potential() {
-            Potential::Lyapunov
-            | Potential::LyapunovUnpromised
-            | Potential::LyapunovMovingObstacles => law::lyapunov(start, sys.target()),
-            Potential::ApfPotential | Potential::NavigationFunction => {
+        let initial_potential = match sys.potential().is_lyapunov() {
+            true => law::lyapunov(start, sys.target()),
+            false => {
                 let eval = sys.evaluate(0.0, &sys.initial_state());
                 eval.law.potential(start, sys.target())
             }

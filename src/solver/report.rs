@@ -163,11 +163,9 @@ impl Display for Summary {
         row(f, "clearance", &clearance_text)?;
         let audit = &self.audit;
         let audit_text = audit_text(audit);
-        let audit_row = match self.audit.potential {
-            Potential::Lyapunov
-            | Potential::LyapunovUnpromised
-            | Potential::LyapunovMovingObstacles => "lyapunov",
-            Potential::ApfPotential | Potential::NavigationFunction => "potential",
+        let audit_row = match self.audit.potential.is_lyapunov() {
+            true => "lyapunov",
+            false => "potential",
         };
         row(f, audit_row, &audit_text)?;
         let arrived = self.robots.iter().filter(|r| r.outcome.is_converged());
@@ -199,6 +197,9 @@ fn audit_text(audit: &Audit) -> String {
         Potential::Lyapunov => " (Theorem 2 holds on this run)",
         Potential::ApfPotential => " (the APF law is its gradient flow)",
         Potential::NavigationFunction => " (the law descends it)",
+        Potential::ApfPotentialMovingObstacles | Potential::NavigationFunctionMovingObstacles => {
+            " (the law descends the potential of each instant: it rises when an obstacle closes in)"
+        }
         Potential::LyapunovUnpromised => "",
         Potential::LyapunovMovingObstacles => {
             " (as (4) makes it among moving obstacles too; Theorem 2's collision-free promise covers fixed ones only)"

@@ -18,6 +18,8 @@
 //! Known failure: `U` has local minima wherever the repulsions balance the
 //! attraction (behind an obstacle, between two); the robot stops there.
 
+use std::borrow::Borrow;
+
 use super::Steering;
 use crate::dynamics::walls::WallShape;
 use crate::dynamics::EllipseShape;
@@ -48,20 +50,23 @@ impl Apf {
     /// gain `k = gain`. `candidates` must hold every ellipse with
     /// `ρ_l < ρ0_l` (it may hold more: the others add nothing), and `x` must
     /// be outside all of them and every wall (`R > 0`), where `U` is
-    /// defined; the walls follow the ellipses in the sum.
-    pub fn steer<'a>(
+    /// defined; the walls follow the ellipses in the sum. Among moving
+    /// obstacles these are the shapes of the stage's instant, and `U` that
+    /// instant's potential, which the robot need not descend.
+    pub fn steer(
         &self,
         x: Vec2,
         e: Vec2,
         gain: f64,
-        candidates: impl IntoIterator<Item = &'a EllipseShape>,
-        walls: &[WallShape],
+        candidates: impl IntoIterator<Item = impl Borrow<EllipseShape>>,
+        walls: impl IntoIterator<Item = impl Borrow<WallShape>>,
     ) -> Steering {
         let mut steering = Steering {
             velocity: gain * (e - x),
             potential: 0.5 * gain * (x - e).norm_squared(),
         };
         for shape in candidates {
+            let shape = shape.borrow();
             let rho0 = self.influence(shape);
             if beyond_influence(shape, x, rho0) {
                 continue;
@@ -73,6 +78,7 @@ impl Apf {
             }
         }
         for wall in walls {
+            let wall = wall.borrow();
             let rho0 = self.rho0.unwrap_or(wall.d_max);
             if !wall.within(x, wall.width + rho0) {
                 continue;
@@ -127,6 +133,8 @@ mod tests {
         central_gradient, ellipse, field, near_first_obstacle, obstacle, outside_all, point,
     };
 
+    const NO_WALLS: &[WallShape] = &[];
+
     fn apf(eta: f64, rho0: Option<f64>) -> Apf {
         Apf { eta, rho0 }
     }
@@ -135,7 +143,7 @@ mod tests {
     fn far_from_every_obstacle_it_is_the_nominal_law() {
         let obstacles = [ellipse((0.0, 0.0), (1.0, 0.5), 0.3, 1.0)];
         let (x, e) = (Vec2::new(5.0, 5.0), Vec2::new(8.0, 3.0));
-        let steering = apf(1.0, None).steer(x, e, 0.5, &obstacles, &[]);
+        let steering = apf(1.0, None).steer(x, e, 0.5, &obstacles, NO_WALLS);
         assert_eq!(steering.velocity, 0.5 * (e - x));
         assert_eq!(steering.potential, 0.5 * 0.5 * (x - e).norm_squared());
     }
@@ -146,7 +154,7 @@ mod tests {
     fn the_repulsion_has_khatibs_magnitude_along_the_normal() {
         let obstacles = [ellipse((0.0, 0.0), (2.0, 1.0), 0.0, 1.0)];
         let x = Vec2::new(2.5, 0.0);
-        let steering = apf(2.0, Some(1.5)).steer(x, x, 1.0, &obstacles, &[]);
+        let steering = apf(2.0, Some(1.5)).steer(x, x, 1.0, &obstacles, NO_WALLS);
         let (rho, rho0) = (0.5, 1.5);
         let push = 2.0 * (1.0 / rho - 1.0 / rho0) / (rho * rho);
         assert!((steering.velocity - Vec2::new(push, 0.0)).norm() < 1e-12 * push);
@@ -169,7 +177,7 @@ mod tests {
         let e = Vec2::new(10.0, 0.0);
         let law = apf(1.0, None);
         for x in [Vec2::new(2.0 - 1e-9, 0.0), Vec2::new(2.0 + 1e-9, 0.0)] {
-            let steering = law.steer(x, e, 1.0, &obstacles, &[]);
+            let steering = law.steer(x, e, 1.0, &obstacles, NO_WALLS);
             assert!((steering.potential - 0.5 * (x - e).norm_squared()).abs() < 1e-15);
             assert!((steering.velocity - (e - x)).norm() < 1e-8);
         }
@@ -179,7 +187,7 @@ mod tests {
     fn a_point_rounding_puts_on_the_boundary_gets_a_finite_push() {
         let shape = ellipse((0.0, 0.0), (1.0, 1.0), 0.0, 1.0);
         let x = Vec2::new(1.0, 0.0);
-        let steering = apf(1.0, None).steer(x, Vec2::new(5.0, 0.0), 1.0, [&shape], &[]);
+        let steering = apf(1.0, None).steer(x, Vec2::new(5.0, 0.0), 1.0, [&shape], NO_WALLS);
         assert!(steering.velocity.iter().all(|c| c.is_finite()));
         assert!(steering.velocity.x > 0.0);
     }
@@ -202,8 +210,8 @@ mod tests {
             .iter()
             .zip(&distances)
             .all(|(s, d)| (d - law.influence(s)).abs() > 1e-4));
-        let potential = |p: Vec2| law.steer(p, e, gain, obstacles, &[]).potential;
-        let velocity = law.steer(x, e, gain, obstacles, &[]).velocity;
+        let potential = |p: Vec2| law.steer(p, e, gain, obstacles, NO_WALLS).potential;
+        let velocity = law.steer(x, e, gain, obstacles, NO_WALLS).velocity;
         let descent = -central_gradient(potential, x, h);
         prop_assert!(
             (velocity - descent).norm() <= 1e-5 * (1.0 + velocity.norm()),

@@ -42,6 +42,29 @@
 //! reaches 1e-10 per step of 0.01, while the exact flow's pull back,
 //! `γ h |R_l|`, is only 1e-11 at `R_l = −1e-9` (measured: docs/laws.md).
 //!
+//! **Moving obstacles** make the barriers time-varying, `h_l = R_l(x, t)`,
+//! and the condition becomes `dR_l/dt = ∇R_l · u + ∂R_l/∂t ≥ −γ R_l`
+//! (Ames et al. 2017, Section III, for `h(x, t)`; X. Xu, "Constrained
+//! control of input-output linearizable systems using control sharing
+//! barrier functions", Automatica 87, 2018, for time-varying barriers):
+//!
+//! ```text
+//! ∇R_l(x, t) · u ≥ −γ R_l(x, t) − ∂R_l/∂t(x, t)     for every moving l
+//! ```
+//!
+//! with `∂R_l/∂t` at fixed `x` from the obstacle's motion
+//! ([`MovingField::barrier`](crate::dynamics::moving::MovingField::barrier),
+//! a central difference with a stated error, far below the step check's
+//! room). The comparison lemma gives `R_l(x(t), t) ≥ e^{−γt} R_l(x(0), 0)`
+//! as before, and the step check compares `R_l(to, t + h)` with
+//! `R_l(from, t)`. `u = 0` no longer satisfies a constraint whose obstacle
+//! approaches (`∂R/∂t < −γR`), and the QP has no speed bound, so one
+//! obstacle alone is always escaped (by running as fast as it comes); two
+//! whose constraints contradict (an obstacle pushing the robot into a wall
+//! or another obstacle) leave the QP empty, and the filter gives its
+//! least-violating velocity ([`qp`]'s doc): the run then reports the
+//! collision it cannot prevent.
+//!
 //! Known failures: the filter stalls at equilibria on obstacle boundaries
 //! where `u_nom` is normal to the boundary (M. F. Reis, A. P. Aguiar,
 //! P. Tabuada, "Control barrier function-based quadratic programs introduce
@@ -50,10 +73,9 @@
 //! contradict each other; there it gives the least-violating velocity.
 
 use super::qp::{self, HalfPlane};
-use super::{Barrier, Steering};
+use super::{Barrier, Obstacles, Steering};
+use crate::dynamics::moving::TimedBarrier;
 use crate::dynamics::point_mass::CBF_COLLISION_DEPTH;
-use crate::dynamics::walls::WallShape;
-use crate::dynamics::EllipseShape;
 use crate::model::Vec2;
 
 /// The shift `B` of the barriers a step is checked against: a step end may
@@ -70,63 +92,68 @@ pub struct Cbf {
 
 impl Cbf {
     /// The filtered velocity at `x` for the target centre `e`, the speed
-    /// gain `k = gain` and every obstacle of the field: the ellipses'
-    /// constraints, then the walls'.
-    pub fn steer(
-        &self,
-        x: Vec2,
-        e: Vec2,
-        gain: f64,
-        obstacles: &[EllipseShape],
-        walls: &[WallShape],
-    ) -> Steering {
+    /// gain `k = gain` and every obstacle of the field at its instant: the
+    /// fixed ellipses' constraints, the fixed walls', then the moving ones'.
+    pub fn steer(&self, x: Vec2, e: Vec2, gain: f64, obstacles: &Obstacles) -> Steering {
         let nominal = gain * (e - x);
-        let count = obstacles.len() + walls.len();
         Steering {
-            velocity: qp::nearest_feasible(nominal, count, |l| match obstacles.get(l) {
-                Some(shape) => self.barrier(shape, x),
-                None => self.barrier(&walls[l - obstacles.len()], x),
+            velocity: qp::nearest_feasible(nominal, obstacles.count(), |i| {
+                self.constraint(obstacles.barrier(i, x))
             }),
             potential: 0.5 * (x - e).norm_squared(),
         }
     }
 
-    /// Whether a step from `from` to `to`, `h` long, keeps every shifted
-    /// barrier: `R_l(to) + B ≥ e^{−γh} (R_l(from) + B)`, which the exact flow
-    /// keeps with room `(1 − e^{−γh}) B` to spare (see the module's doc).
+    /// Whether a step from `from` at time `t` (the obstacles' instant) to
+    /// `to` at `t + h` keeps every shifted barrier: `R_l(to, t + h) + B ≥
+    /// e^{−γh} (R_l(from, t) + B)`, which the exact flow keeps with room
+    /// `(1 − e^{−γh}) B` to spare (see the module's doc).
     /// No allowance for rounding: one that let every step end fall short
     /// by `a` would let the bound on the depth grow to `B + a / (1 − e^{−γh})`
     /// (measured: rk4's error used all of it). The rounding of `R_l`, about
     /// 1e-15, is below the room down to sub-steps with `γh ≈ 1e-5`; a
     /// shorter one that rounding alone fails is halved to rk4's cap and kept.
-    pub fn keeps_barriers(
-        &self,
-        obstacles: &[EllipseShape],
-        walls: &[WallShape],
-        from: Vec2,
-        to: Vec2,
-        h: f64,
-    ) -> bool {
+    pub fn keeps_barriers(&self, obstacles: &Obstacles, from: Vec2, to: Vec2, h: f64) -> bool {
         let decay = (-self.gamma * h).exp();
-        keep_all(obstacles, from, to, decay) && keep_all(walls, from, to, decay)
+        let keeps = |before: f64, after: f64| after + STEP_MARGIN >= decay * (before + STEP_MARGIN);
+        let fixed = keep_all(obstacles.ellipses, from, to, keeps)
+            && keep_all(obstacles.walls, from, to, keeps);
+        fixed
+            && obstacles.moving.is_none_or(|(field, t)| {
+                (0..field.len())
+                    .all(|k| keeps(field.body_value(k, t, from), field.body_value(k, t + h, to)))
+            })
     }
 
-    /// The constraint of obstacle `l`, `∇R_l(x) · u ≥ −γ R_l(x)`.
+    /// The constraint of one obstacle, `∇R · u ≥ −γ R − ∂R/∂t`.
+    pub fn constraint(&self, barrier: TimedBarrier) -> HalfPlane {
+        HalfPlane {
+            normal: barrier.gradient,
+            bound: -self.gamma * barrier.value - barrier.rate,
+        }
+    }
+
+    /// The constraint of fixed obstacle `l`, `∇R_l(x) · u ≥ −γ R_l(x)`.
     pub fn barrier(&self, shape: &impl Barrier, x: Vec2) -> HalfPlane {
         let (value, gradient) = shape.value_and_gradient(x);
-        HalfPlane {
-            normal: gradient,
-            bound: -self.gamma * value,
-        }
+        self.constraint(TimedBarrier {
+            value,
+            gradient,
+            rate: 0.0,
+        })
     }
 }
 
-/// Whether every barrier keeps `R(to) + B ≥ decay (R(from) + B)`.
-fn keep_all<B: Barrier>(barriers: &[B], from: Vec2, to: Vec2, decay: f64) -> bool {
-    barriers.iter().all(|barrier| {
-        let (before, after) = (barrier.value(from), barrier.value(to));
-        after + STEP_MARGIN >= decay * (before + STEP_MARGIN)
-    })
+/// Whether every fixed barrier `keeps` its value from `from` to `to`.
+fn keep_all<B: Barrier>(
+    barriers: &[B],
+    from: Vec2,
+    to: Vec2,
+    keeps: impl Fn(f64, f64) -> bool,
+) -> bool {
+    barriers
+        .iter()
+        .all(|barrier| keeps(barrier.value(from), barrier.value(to)))
 }
 
 #[cfg(test)]
@@ -134,6 +161,7 @@ mod tests {
     use proptest::prelude::*;
 
     use super::*;
+    use crate::dynamics::EllipseShape;
     use crate::dynamics::laws::testing::{ellipse, field, near_first_obstacle, outside_all, point};
 
     const CBF: Cbf = Cbf { gamma: 1.0 };
@@ -157,7 +185,7 @@ mod tests {
         let circle = [ellipse((0.0, 0.0), (1.0, 1.0), 0.0, 1.0)];
         let h = 0.01;
         let room = (1.0 - (-CBF.gamma * h).exp()) * STEP_MARGIN;
-        let keeps = |r: f64| CBF.keeps_barriers(&circle, &[], at_depth(0.0), at_depth(r), h);
+        let keeps = |r: f64| CBF.keeps_barriers(&Obstacles::fixed(&circle, &[]), at_depth(0.0), at_depth(r), h);
         assert!(keeps(0.0) && keeps(-0.5 * room));
         assert!(!keeps(-2.0 * room));
     }
@@ -168,7 +196,7 @@ mod tests {
         let circle = [ellipse((0.0, 0.0), (1.0, 1.0), 0.0, 1.0)];
         let h = 0.01;
         let decayed = (-CBF.gamma * h).exp();
-        let keeps = |r: f64| CBF.keeps_barriers(&circle, &[], at_depth(1.0), at_depth(r), h);
+        let keeps = |r: f64| CBF.keeps_barriers(&Obstacles::fixed(&circle, &[]), at_depth(1.0), at_depth(r), h);
         assert!(keeps(decayed + 1e-9));
         assert!(!keeps(decayed - 1e-9));
     }
@@ -177,7 +205,7 @@ mod tests {
     fn far_from_the_obstacles_it_is_the_nominal_law() {
         let obstacles = [ellipse((0.0, 0.0), (1.0, 0.5), 0.3, 1.0)];
         let (x, e) = (Vec2::new(5.0, 5.0), Vec2::new(8.0, 3.0));
-        let steering = CBF.steer(x, e, 0.5, &obstacles, &[]);
+        let steering = CBF.steer(x, e, 0.5, &Obstacles::fixed(&obstacles, &[]));
         assert_eq!(steering.velocity, 0.5 * (e - x));
         assert_eq!(steering.potential, 0.5 * (x - e).norm_squared());
     }
@@ -189,7 +217,7 @@ mod tests {
     fn head_on_it_slows_to_the_barrier_rate() {
         let obstacles = [ellipse((0.0, 0.0), (1.0, 1.0), 0.0, 1.0)];
         let (x, e) = (Vec2::new(-1.2, 0.0), Vec2::new(5.0, 0.0));
-        let u = CBF.steer(x, e, 1.0, &obstacles, &[]).velocity;
+        let u = CBF.steer(x, e, 1.0, &Obstacles::fixed(&obstacles, &[])).velocity;
         let (r, gradient) = (0.44, Vec2::new(-2.4, 0.0));
         let expected = Vec2::new(-CBF.gamma * r / gradient.x, 0.0);
         assert!((u - expected).norm() < 1e-14, "{u:?} vs {expected:?}");
@@ -204,7 +232,7 @@ mod tests {
             ellipse((0.5, 0.0), (1.0, 1.0), 0.0, 1.0),
         ];
         let u = CBF
-            .steer(Vec2::zeros(), Vec2::new(0.0, 5.0), 1.0, &obstacles, &[])
+            .steer(Vec2::zeros(), Vec2::new(0.0, 5.0), 1.0, &Obstacles::fixed(&obstacles, &[]))
             .velocity;
         assert!(u.x.is_finite() && u.y.is_finite());
         assert!(u.x.abs() < 1e-9, "symmetric, so no sideways push: {u:?}");
@@ -242,7 +270,7 @@ mod tests {
             e in point(7.0),
         ) {
             let nominal = e - x;
-            let u = CBF.steer(x, e, 1.0, &obstacles, &[]).velocity;
+            let u = CBF.steer(x, e, 1.0, &Obstacles::fixed(&obstacles, &[])).velocity;
             prop_assert!((u - nominal).norm() <= nominal.norm() * (1.0 + 1e-12));
         }
     }
@@ -258,7 +286,7 @@ mod tests {
         obstacles: &[EllipseShape],
     ) -> Result<(), TestCaseError> {
         let nominal = gain * (e - x);
-        let u = cbf.steer(x, e, gain, obstacles, &[]).velocity;
+        let u = cbf.steer(x, e, gain, &Obstacles::fixed(obstacles, &[])).velocity;
         let constraints: Vec<HalfPlane> = obstacles.iter().map(|s| cbf.barrier(s, x)).collect();
         for h in &constraints {
             prop_assert!(relative_slack(h, u, nominal) >= -1e-12);

@@ -15,6 +15,14 @@
 //! distance, valid wherever `c(x)` is unique), and its Euclidean distance
 //! `ρ_w = δ − w` with normal `n_w = d/δ`. [`Barrier`] gives the CBF filter
 //! and the navigation function both kinds of obstacle alike.
+//!
+//! Moving obstacles (`super::moving`) enter every law as the obstacle they
+//! are at the stage's own time `t`: [`Obstacles`] hands a law the fixed
+//! slices and the moving field's geometry of that instant, borrowing the
+//! former (nothing is allocated per evaluation). Only the CBF filter uses
+//! more than the instant's geometry: its barriers vary in time, and it
+//! reads `∂R/∂t` too ([`cbf`]'s doc). No law's guarantee covers moving
+//! obstacles (docs/laws.md, "moving obstacles").
 
 pub mod apf;
 pub mod cbf;
@@ -24,6 +32,9 @@ pub mod qp;
 #[cfg(test)]
 mod testing;
 
+use std::borrow::Cow;
+
+use super::moving::{MovingField, TimedBarrier};
 use super::walls::WallShape;
 use super::EllipseShape;
 use crate::model::Vec2;
@@ -57,6 +68,72 @@ impl Barrier for WallShape {
 
     fn value_and_gradient(&self, x: Vec2) -> (f64, Vec2) {
         self.body_value_and_gradient(x)
+    }
+}
+
+/// Every obstacle a law avoids, as it is at one instant: the fixed
+/// ellipses and walls, and the moving ones at time `t`.
+#[derive(Debug, Clone, Copy)]
+pub struct Obstacles<'a> {
+    pub ellipses: &'a [EllipseShape],
+    pub walls: &'a [WallShape],
+    /// The moving obstacles and the time, when some obstacle moves.
+    pub moving: Option<(&'a MovingField, f64)>,
+}
+
+impl<'a> Obstacles<'a> {
+    /// Fixed obstacles only.
+    pub fn fixed(ellipses: &'a [EllipseShape], walls: &'a [WallShape]) -> Self {
+        Obstacles {
+            ellipses,
+            walls,
+            moving: None,
+        }
+    }
+
+    /// The ellipses: the fixed ones, then the moving ones at `t`.
+    pub fn ellipses(&self) -> impl Iterator<Item = Cow<'a, EllipseShape>> + 'a {
+        let moving = self.moving.into_iter().flat_map(|(field, t)| field.ellipses_at(t));
+        self.ellipses
+            .iter()
+            .map(Cow::Borrowed)
+            .chain(moving.map(Cow::Owned))
+    }
+
+    /// The walls: the fixed ones, then the moving ones at `t`.
+    pub fn walls(&self) -> impl Iterator<Item = Cow<'a, WallShape>> + 'a {
+        let moving = self.moving.into_iter().flat_map(|(field, t)| field.walls_at(t));
+        self.walls
+            .iter()
+            .map(Cow::Borrowed)
+            .chain(moving.map(Cow::Owned))
+    }
+
+    /// How many obstacles [`barrier`](Self::barrier) numbers.
+    pub fn count(&self) -> usize {
+        let moving = self.moving.map_or(0, |(field, _)| field.len());
+        self.ellipses.len() + self.walls.len() + moving
+    }
+
+    /// `R`, `∇R` and `∂R/∂t` of obstacle `i` at `x`, numbered fixed
+    /// ellipses, fixed walls, then the moving obstacles (ellipses, walls);
+    /// `∂R/∂t = 0` for a fixed one.
+    #[inline]
+    pub fn barrier(&self, i: usize, x: Vec2) -> TimedBarrier {
+        let fixed = |(value, gradient)| TimedBarrier {
+            value,
+            gradient,
+            rate: 0.0,
+        };
+        if let Some(shape) = self.ellipses.get(i) {
+            return fixed(shape.value_and_gradient(x));
+        }
+        let i = i - self.ellipses.len();
+        if let Some(wall) = self.walls.get(i) {
+            return fixed(wall.value_and_gradient(x));
+        }
+        let (field, t) = self.moving.expect("an index below `count`");
+        field.barrier(i - self.walls.len(), t, x)
     }
 }
 

@@ -34,9 +34,9 @@
 //! with `κ` too small, `φ` can have local minima the robot stalls at (see
 //! also O. Arslan, D. E. Koditschek, IJRR 38(2–3), 2019).
 
-use super::{Barrier, Steering};
-use crate::dynamics::walls::WallShape;
-use crate::dynamics::EllipseShape;
+use std::borrow::Cow;
+
+use super::{Barrier, Obstacles, Steering};
 use crate::model::Vec2;
 
 /// `law navigation { kappa = … }`.
@@ -93,18 +93,19 @@ impl Workspace {
 
 impl Navigation {
     /// `u` and `φ` at `x` for the target centre `e`, the speed gain
-    /// `k = gain`, the world disk and every obstacle of the field, or why
-    /// `φ` is undefined at `x`: inside an ellipse, then a wall (found in
-    /// the same pass over them, the first in index order, before the disk
-    /// is judged) or outside the world disk.
+    /// `k = gain`, the world disk and every obstacle of the field at its
+    /// instant, or why `φ` is undefined at `x`: inside an ellipse, then a
+    /// wall (found in the same pass over them, the first in the order of
+    /// [`Obstacles::ellipses`] and [`Obstacles::walls`], before the disk is
+    /// judged) or outside the world disk. Among moving obstacles `φ` is
+    /// that of the instant's geometry, which the robot need not descend.
     pub fn steer(
         &self,
         x: Vec2,
         e: Vec2,
         gain: f64,
         world: &Workspace,
-        obstacles: &[EllipseShape],
-        walls: &[WallShape],
+        obstacles: &Obstacles,
     ) -> Result<Steering, Undefined> {
         let beta0 = world.value(x);
         let gamma = (x - e).norm_squared();
@@ -113,9 +114,11 @@ impl Navigation {
             log: beta0.ln(),
         };
         barriers
-            .add(obstacles, x)
+            .add(obstacles.ellipses(), x)
             .map_err(Undefined::InsideObstacle)?;
-        barriers.add(walls, x).map_err(Undefined::InsideWall)?;
+        barriers
+            .add(obstacles.walls(), x)
+            .map_err(Undefined::InsideWall)?;
         if beta0 <= 0.0 || beta0.is_nan() {
             return Err(Undefined::OutsideWorkspace);
         }
@@ -146,8 +149,12 @@ struct LogBarrier {
 impl LogBarrier {
     /// Adds every barrier of `barriers`, in order, or gives the index of
     /// the first one `x` is inside (`R ≤ 0`).
-    fn add<B: Barrier>(&mut self, barriers: &[B], x: Vec2) -> Result<(), usize> {
-        for (index, barrier) in barriers.iter().enumerate() {
+    fn add<'a, B: Barrier + Clone + 'a>(
+        &mut self,
+        barriers: impl Iterator<Item = Cow<'a, B>>,
+        x: Vec2,
+    ) -> Result<(), usize> {
+        for (index, barrier) in barriers.enumerate() {
             let (body, gradient) = barrier.value_and_gradient(x);
             if body <= 0.0 {
                 return Err(index);
@@ -198,7 +205,7 @@ mod tests {
     #[test]
     fn outside_the_world_disk_is_an_error() {
         let law = Navigation { kappa: 4.0 };
-        let steer = |x| law.steer(x, Vec2::zeros(), 1.0, &WORLD, &[], &[]);
+        let steer = |x| law.steer(x, Vec2::zeros(), 1.0, &WORLD, &Obstacles::fixed(&[], &[]));
         assert_eq!(
             steer(Vec2::new(10.0, 0.0)),
             Err(Undefined::OutsideWorkspace)
@@ -212,7 +219,7 @@ mod tests {
         let obstacles = [ellipse((3.0, 1.0), (1.0, 0.5), 0.4, 1.0)];
         let law = Navigation { kappa: 4.0 };
         let e = Vec2::new(-2.0, 1.0);
-        let at = |x| law.steer(x, e, 1.0, &WORLD, &obstacles, &[]).unwrap();
+        let at = |x| law.steer(x, e, 1.0, &WORLD, &Obstacles::fixed(&obstacles, &[])).unwrap();
         let target = at(e);
         assert_eq!(target.potential, 0.0);
         assert_eq!(target.velocity, Vec2::zeros());
@@ -225,7 +232,7 @@ mod tests {
     fn with_nothing_in_the_way_it_heads_for_the_target_at_the_papers_speed() {
         let law = Navigation { kappa: 4.0 };
         let e = Vec2::new(3.0, 4.0);
-        let steering = law.steer(Vec2::zeros(), e, 0.5, &WORLD, &[], &[]).unwrap();
+        let steering = law.steer(Vec2::zeros(), e, 0.5, &WORLD, &Obstacles::fixed(&[], &[])).unwrap();
         assert!((steering.velocity - 0.5 * e).norm() < 1e-15);
     }
 
@@ -239,7 +246,7 @@ mod tests {
         let disk = [ellipse((0.0, 0.0), (1.0, 1.0), 0.0, 1.0)];
         let e = Vec2::new(5.0, 0.0);
         let u = |s: f64| {
-            law.steer(Vec2::new(-s, 0.0), e, 1.0, &WORLD, &disk, &[])
+            law.steer(Vec2::new(-s, 0.0), e, 1.0, &WORLD, &Obstacles::fixed(&disk, &[]))
                 .unwrap()
                 .velocity
         };
@@ -268,7 +275,7 @@ mod tests {
                 Vec2::new(-0.99, 0.01),
             ] {
                 let steering = law
-                    .steer(x, Vec2::new(5.0, 5.0), 1.0, &WORLD, &obstacles, &[])
+                    .steer(x, Vec2::new(5.0, 5.0), 1.0, &WORLD, &Obstacles::fixed(&obstacles, &[]))
                     .unwrap();
                 assert_finite(steering);
                 assert!((0.0..=1.0).contains(&steering.potential));
@@ -298,9 +305,9 @@ mod tests {
             let law = Navigation { kappa };
             prop_assume!(obstacles.iter().all(|s| s.body_value(e) > 0.0));
             prop_assume!(obstacles.iter().all(|s| s.body_value(x) > 0.05));
-            let steering = law.steer(x, e, gain, &WORLD, &obstacles, &[]).unwrap();
+            let steering = law.steer(x, e, gain, &WORLD, &Obstacles::fixed(&obstacles, &[])).unwrap();
             prop_assume!(steering.potential < 0.999 && (x - e).norm() > 0.1);
-            let phi = |p| law.steer(p, e, gain, &WORLD, &obstacles, &[]).unwrap().potential;
+            let phi = |p| law.steer(p, e, gain, &WORLD, &Obstacles::fixed(&obstacles, &[])).unwrap().potential;
             let descent = -central_gradient(phi, x, 1e-6);
             prop_assume!(descent.norm() > 1e-4);
             let u = steering.velocity;
@@ -318,7 +325,7 @@ mod tests {
             kappa in 1.0..16.0f64,
         ) {
             let law = Navigation { kappa };
-            let phi = law.steer(x, e, 1.0, &WORLD, &obstacles, &[]).unwrap().potential;
+            let phi = law.steer(x, e, 1.0, &WORLD, &Obstacles::fixed(&obstacles, &[])).unwrap().potential;
             prop_assert!((0.0..=1.0).contains(&phi));
             let beta = WORLD.value(x) * obstacles.iter().map(|s| s.body_value(x)).product::<f64>();
             if beta / (x - e).norm_squared().powf(kappa) > 1e-12 {
