@@ -188,6 +188,7 @@ mod tests {
 
     use super::*;
     use crate::dynamics::laws::testing::{central_gradient, ellipse, field, outside_all, point};
+    use crate::dynamics::EllipseShape;
 
     const WORLD: Workspace = Workspace {
         center: Vec2::new(0.0, 0.0),
