@@ -24,7 +24,7 @@ use navsim::dynamics::{PointMassSystem, System};
 use navsim::model::{Curve, Law, Obstacle, Robot, Scenario, Turn, Vec2};
 use navsim::solver::{simulate, Recorder};
 
-use super::scenarios::{ellipse, fig1_like, point_mass, rk4, v, wall};
+use super::scenarios::{compiled, ellipse, fig1_like, point_mass, rk4, v, wall};
 
 const DT: f64 = 0.01;
 
@@ -181,6 +181,8 @@ fn foot(a: Vec2, b: Vec2, x: Vec2) -> Vec2 {
 type Command = (Vec2, bool);
 
 struct Reference {
+    /// The scenario, whose moving obstacles are read at each stage's time.
+    scenario: Scenario,
     law: Law,
     ellipses: Vec<Body>,
     walls: Vec<WallBody>,
@@ -198,6 +200,7 @@ impl Reference {
         let target = scenario.target.center;
         let (min, max) = (scenario.workspace.min, scenario.workspace.max);
         Reference {
+            scenario: scenario.clone(),
             law: scenario.law,
             ellipses: scenario
                 .obstacles
@@ -219,9 +222,13 @@ impl Reference {
         }
     }
 
-    /// Every obstacle as an ellipse at `x`: the ellipses, then each wall's
-    /// circle about its nearest point.
-    fn bodies(&self, x: Vec2) -> Vec<Body> {
+    /// Every obstacle as an ellipse at `x` and time `t`: the ellipses, then
+    /// each wall's circle about its nearest point (the moving ones where
+    /// the model puts them at `t`, `Scenario::at`).
+    fn bodies(&self, t: f64, x: Vec2) -> Vec<Body> {
+        if self.scenario.has_moving_obstacles() {
+            return Reference::new(&self.scenario.at(t)).bodies(t, x);
+        }
         let walls = self.walls.iter().map(|wall| wall.at(x));
         self.ellipses.iter().copied().chain(walls).collect()
     }
@@ -237,25 +244,25 @@ impl Reference {
     fn near_a_turn(&self, x: Vec2, margin: f64) -> bool {
         let goal = self.target - x;
         let flat = |d: Vec2| (d.x * goal.y - d.y * goal.x).abs() < margin * d.norm() * goal.norm();
-        self.bodies(x)
+        self.bodies(0.0, x)
             .iter()
             .any(|body| flat(x - body.center) || flat(body.grad_r(x)))
     }
 
-    fn command(&self, x: Vec2) -> Command {
+    fn command(&self, t: f64, x: Vec2) -> Command {
         match self.law {
-            Law::Paper { turn } => self.paper(x, turn),
-            Law::Apf { eta, rho0 } => self.apf(x, eta, rho0),
-            Law::Cbf { gamma } => self.cbf(x, gamma),
-            Law::Navigation { kappa } => self.navigation(x, kappa),
+            Law::Paper { turn } => self.paper(t, x, turn),
+            Law::Apf { eta, rho0 } => self.apf(t, x, eta, rho0),
+            Law::Cbf { gamma } => self.cbf(t, x, gamma),
+            Law::Navigation { kappa } => self.navigation(t, x, kappa),
         }
     }
 
     /// `S = Σ α β / R` over the sensing zones, `u = k [(g1 − g2 S), (g2 + g1 S)] / √(1 + S²)`.
-    fn paper(&self, x: Vec2, turn: Turn) -> Command {
+    fn paper(&self, t: f64, x: Vec2, turn: Turn) -> Command {
         let (g1, g2) = (self.target.x - x.x, self.target.y - x.y);
         let mut sum = 0.0;
-        for body in &self.bodies(x) {
+        for body in &self.bodies(t, x) {
             let zone = body.zone(x);
             if zone >= 1.0 {
                 continue;
@@ -278,10 +285,10 @@ impl Reference {
     }
 
     /// `u = k (e − x) + η Σ_{ρ < ρ0} (1/ρ − 1/ρ0) (1/ρ²) (x − c)/ρ`.
-    fn apf(&self, x: Vec2, eta: f64, rho0: Option<f64>) -> Command {
+    fn apf(&self, t: f64, x: Vec2, eta: f64, rho0: Option<f64>) -> Command {
         let mut u = self.gain * (self.target - x);
         let mut engaged = false;
-        for body in &self.bodies(x) {
+        for body in &self.bodies(t, x) {
             let rho0 = rho0.unwrap_or(body.d_max);
             let offset = x - body.nearest(x);
             let rho = offset.norm();
@@ -295,13 +302,15 @@ impl Reference {
 
     /// The nearest to `u_nom` of the candidates of a 2-D QP (u_nom, the
     /// foot on each edge, each vertex) that satisfies every
-    /// `∇R · u + γ R ≥ 0`.
-    fn cbf(&self, x: Vec2, gamma: f64) -> Command {
+    /// `∇R · u + ∂R/∂t + γ R ≥ 0`.
+    fn cbf(&self, t: f64, x: Vec2, gamma: f64) -> Command {
         let nominal = self.gain * (self.target - x);
+        let rates = self.barrier_rates(t, x);
         let edges: Vec<(Vec2, f64)> = self
-            .bodies(x)
+            .bodies(t, x)
             .iter()
-            .map(|body| (body.grad_r(x), -gamma * body.r(x)))
+            .zip(rates)
+            .map(|(body, rate)| (body.grad_r(x), -gamma * body.r(x) - rate))
             .collect();
         let mut candidates = vec![nominal];
         for (i, &(a, b)) in edges.iter().enumerate() {
@@ -327,13 +336,30 @@ impl Reference {
         (u, u != nominal)
     }
 
+    /// Each obstacle's `∂R/∂t` at fixed `x`: 0 when nothing moves, else the
+    /// five-point difference `(−R(t + 2δ) + 8R(t + δ) − 8R(t − δ) + R(t − 2δ)) / 12δ`
+    /// with `δ = 1e-3` (error `O(δ⁴)`, about 1e-12 here: a different
+    /// formula from the engine's central difference).
+    fn barrier_rates(&self, t: f64, x: Vec2) -> Vec<f64> {
+        let count = self.ellipses.len() + self.walls.len();
+        if !self.scenario.has_moving_obstacles() {
+            return vec![0.0; count];
+        }
+        let delta = 1e-3;
+        let r = |s: f64| -> Vec<f64> { self.bodies(t + s * delta, x).iter().map(|b| b.r(x)).collect() };
+        let (far_late, late, early, far_early) = (r(2.0), r(1.0), r(-1.0), r(-2.0));
+        (0..count)
+            .map(|i| (-far_late[i] + 8.0 * late[i] - 8.0 * early[i] + far_early[i]) / (12.0 * delta))
+            .collect()
+    }
+
     /// `w = −2 (x − e) + (γ/κ) (−2 (x − q_0)/β_0 + Σ ∇R/R)`, `u = k ‖x − e‖ w/‖w‖`.
-    fn navigation(&self, x: Vec2, kappa: f64) -> Command {
+    fn navigation(&self, t: f64, x: Vec2, kappa: f64) -> Command {
         let (q0, r0) = self.world;
         let gamma = (x - self.target).norm_squared();
         let beta0 = r0 * r0 - (x - q0).norm_squared();
         let mut barrier = -2.0 * (x - q0) / beta0;
-        for body in &self.bodies(x) {
+        for body in &self.bodies(t, x) {
             barrier += body.grad_r(x) / body.r(x);
         }
         let w = -2.0 * (x - self.target) + gamma / kappa * barrier;
@@ -345,44 +371,44 @@ impl Reference {
     fn integrate(&self, start: Vec2, n: usize) -> (Vec<Vec2>, bool) {
         let engaged = Cell::new(false);
         let mut states = vec![start];
-        for _ in 0..n {
+        for step in 0..n {
             let x = *states.last().unwrap();
-            states.push(self.kept_step(x, DT, 0, &engaged));
+            states.push(self.kept_step(step as f64 * DT, x, DT, 0, &engaged));
         }
         (states, engaged.get())
     }
 
-    /// The rk4 step of size `h` from `x`; under the CBF law, while its end
-    /// breaks `R + B ≥ e^{−γh} (R + B)` for some obstacle, the same in two
-    /// halves, each checked again, down to `DT / 2⁸`.
-    fn kept_step(&self, x: Vec2, h: f64, depth: u32, engaged: &Cell<bool>) -> Vec2 {
-        let end = self.rk4_step(x, h, engaged);
+    /// The rk4 step of size `h` from `x` at time `t`; under the CBF law,
+    /// while its end breaks `R(t + h) + B ≥ e^{−γh} (R(t) + B)` for some
+    /// obstacle, the same in two halves, each checked again, down to `DT / 2⁸`.
+    fn kept_step(&self, t: f64, x: Vec2, h: f64, depth: u32, engaged: &Cell<bool>) -> Vec2 {
+        let end = self.rk4_step(t, x, h, engaged);
         let Law::Cbf { gamma } = self.law else {
             return end;
         };
         let decay = (-gamma * h).exp();
         let kept = self
-            .bodies(end)
+            .bodies(t + h, end)
             .iter()
-            .zip(&self.bodies(x))
+            .zip(&self.bodies(t, x))
             .all(|(late, early)| late.r(end) + STEP_MARGIN >= decay * (early.r(x) + STEP_MARGIN));
         if kept || depth == 8 {
             return end;
         }
-        let middle = self.kept_step(x, h / 2.0, depth + 1, engaged);
-        self.kept_step(middle, h / 2.0, depth + 1, engaged)
+        let middle = self.kept_step(t, x, h / 2.0, depth + 1, engaged);
+        self.kept_step(t + h / 2.0, middle, h / 2.0, depth + 1, engaged)
     }
 
-    fn rk4_step(&self, x: Vec2, h: f64, engaged: &Cell<bool>) -> Vec2 {
-        let rate = |x: Vec2| {
-            let (u, near) = self.command(x);
+    fn rk4_step(&self, t: f64, x: Vec2, h: f64, engaged: &Cell<bool>) -> Vec2 {
+        let rate = |t: f64, x: Vec2| {
+            let (u, near) = self.command(t, x);
             engaged.set(engaged.get() | near);
             u
         };
-        let k1 = rate(x);
-        let k2 = rate(x + k1 * (h / 2.0));
-        let k3 = rate(x + k2 * (h / 2.0));
-        let k4 = rate(x + k3 * h);
+        let k1 = rate(t, x);
+        let k2 = rate(t + h / 2.0, x + k1 * (h / 2.0));
+        let k3 = rate(t + h / 2.0, x + k2 * (h / 2.0));
+        let k4 = rate(t + h, x + k3 * h);
         x + (k1 + 2.0 * k2 + 2.0 * k3 + k4) * (h / 6.0)
     }
 }
@@ -543,21 +569,21 @@ fn every_laws_command_beside_walls_is_the_formula_at_every_point() {
         for i in 1..180 {
             for j in 1..140 {
                 let x = v(-3.0 + 0.1 * i as f64, -6.0 + 0.1 * j as f64);
-                let clear = reference.bodies(x).iter().all(|body| body.r(x) > 1e-2);
+                let clear = reference.bodies(0.0, x).iter().all(|body| body.r(x) > 1e-2);
                 let at_target = (x - scenario.target.center).norm() < 1e-9;
                 let ambiguous = reference.near_a_tie(x, 1e-6) || reference.near_a_turn(x, 1e-9);
                 if !clear || ambiguous || at_target {
                     continue;
                 }
                 let rate = system.rate(0.0, &x).expect("outside every obstacle");
-                let (expected, _) = reference.command(x);
+                let (expected, _) = reference.command(0.0, x);
                 let error = (rate - expected).norm();
                 assert!(
                     error <= 1e-12 * (1.0 + expected.norm()),
                     "{law} at {x}: {rate} vs {expected}"
                 );
                 compared += 1;
-                let (unwalled, _) = without_walls.command(x);
+                let (unwalled, _) = without_walls.command(0.0, x);
                 walls_matter += usize::from((unwalled - expected).norm() > 1e-9);
             }
         }
@@ -576,4 +602,33 @@ fn every_law_matches_its_reference_beside_walls() {
         rho0: Some(1.5),
     };
     assert_matches_reference(walled(), law);
+}
+
+/// Crossing the diagonal among moving obstacles: a circle rising across the
+/// path, an ellipse turning about its centre, a fixed ellipse, and a
+/// segment wall sliding down beside the target.
+fn moving() -> Scenario {
+    compiled(
+        "scenario \"moving\" {
+           workspace { min = (-3, -6)  max = (15, 8) }
+           robot point_mass { start = (0, 0)  speed = 2  radius = 0.2 }
+           target { center = (12, 3)  radius = 0.2 }
+           d_max = 1
+           circle \"riser\" { center = (4, -4 + 0.8 * t)  radius = 1 }
+           ellipse \"turner\" { center = (8, 1.8)  axes = (1.4, 0.5)  angle = 0.4 * t }
+           ellipse { center = (6, -1.5)  axes = (1, 1) }
+           segment \"slider\" { from = (10.5, 6 - 0.3 * t)  to = (10.5, 4.2 - 0.3 * t)  width = 0.1 }
+           solver rk4 { dt = 0.01  t_max = 12  tolerance = 1e-3 }
+         }",
+    )
+}
+
+/// Every law among moving obstacles against its reference, which reads
+/// each obstacle at the stage's time and (for the CBF filter) differentiates
+/// `R` in time by its own five-point formula.
+#[test]
+fn every_law_matches_its_reference_among_moving_obstacles() {
+    for law in laws() {
+        assert_matches_reference(moving(), law);
+    }
 }

@@ -4,7 +4,7 @@
 
 use super::scenarios::compiled;
 use navsim::dynamics::{PointMassSystem, Potential, System};
-use navsim::model::{Robot, Scenario, SolverSettings, Vec2};
+use navsim::model::{Law, Robot, Scenario, SolverSettings, Vec2};
 use navsim::solver::{simulate, simulate_system, Limits, ObstacleKind, Outcome, Recorder};
 
 fn example(name: &str) -> Scenario {
@@ -205,4 +205,127 @@ fn a_scenario_without_moving_obstacles_keeps_the_papers_promise() {
          }",
     );
     assert_eq!(system(&scenario).potential(), Potential::Lyapunov);
+}
+
+/// The three laws besides the paper's, as `navsim compare` writes them.
+fn other_laws() -> [Law; 3] {
+    [
+        Law::Apf {
+            eta: 1.0,
+            rho0: None,
+        },
+        Law::Cbf { gamma: 1.0 },
+        Law::Navigation { kappa: 4.0 },
+    ]
+}
+
+/// Each other law on each moving example, rk4 at `dt = 0.005` against
+/// dopri5 at `rtol = 1e-10`, over the first 30 units of time (the
+/// encounters with the moving obstacles; the rest is the slow approach of
+/// the target).
+#[test]
+fn every_law_agrees_between_rk4_and_dopri5_on_the_moving_examples() {
+    let t_max = 30.0;
+    for law in other_laws() {
+        for name in ["crossing.nav", "rotating.nav", "door.nav"] {
+            let mut scenario = example(name);
+            scenario.law = law;
+            let tolerance = scenario.solver.tolerance();
+            let rk4 = SolverSettings::Rk4 {
+                dt: 0.005,
+                t_max,
+                tolerance,
+            };
+            let dopri5 = SolverSettings::Dopri5 {
+                rtol: 1e-10,
+                atol: 1e-12,
+                t_max,
+                tolerance,
+            };
+            let a = ending(&with_solver(scenario.clone(), rk4));
+            let b = ending(&with_solver(scenario, dopri5));
+            assert_eq!(a.0, b.0, "{law} {name}: {a:?} vs {b:?}");
+            assert!((a.1 - b.1).abs() < 1e-5, "{law} {name}: t {a:?} vs {b:?}");
+            assert!(
+                (a.2 - b.2).norm() < 1e-5,
+                "{law} {name}: position {a:?} vs {b:?}"
+            );
+        }
+    }
+}
+
+/// The CBF filter keeps clear of the crossing circle, the turning blade
+/// and the closing door, where the paper's law hits the first two: its
+/// time-varying barriers never fall below the step check's margin.
+#[test]
+fn the_cbf_filter_never_collides_on_the_moving_examples() {
+    for name in ["crossing.nav", "rotating.nav", "door.nav"] {
+        let mut scenario = example(name);
+        scenario.law = Law::Cbf { gamma: 1.0 };
+        let mut recorder = Recorder::default();
+        let summary = simulate(&scenario, &mut recorder);
+        assert!(
+            !matches!(summary.outcome, Outcome::Collision { .. }),
+            "{name}: {:?}",
+            summary.outcome
+        );
+        let clearance = summary.clearance.as_ref().expect("it meets the obstacles");
+        assert!(clearance.min_r > 0.0, "{name}: {clearance:?}");
+    }
+}
+
+/// A circle overtakes the robot from behind at three times its speed. The
+/// robot moves away from it, so a fixed barrier (`∇R · u ≥ −γR`) would not
+/// constrain it and it would be hit; the rate `∂R/∂t < 0` of the approaching
+/// barrier makes the filter sidestep or outrun it.
+#[test]
+fn the_cbf_filter_escapes_an_obstacle_that_overtakes_it() {
+    let scenario = compiled(
+        "scenario \"overtaken\" {
+           robot point_mass { start = (0, 0)  speed = 0.5  radius = 0.2 }
+           target { center = (10, 0)  radius = 0.2 }
+           d_max = 1
+           circle \"chaser\" { center = (-4 + 1.5 * t, 0.3)  radius = 1 }
+           law cbf { gamma = 1 }
+           solver rk4 { dt = 0.01  t_max = 30 }
+         }",
+    );
+    let summary = simulate(&scenario, &mut Recorder::default());
+    assert!(
+        !matches!(summary.outcome, Outcome::Collision { .. }),
+        "{:?}",
+        summary.outcome
+    );
+}
+
+/// Among moving obstacles the potentials of APF and of the navigation
+/// function are the instant's: their rises are information, not a broken
+/// promise, and the summary says so.
+#[test]
+fn the_audit_does_not_promise_u_or_phi_among_moving_obstacles() {
+    let expected = [
+        Potential::ApfPotentialMovingObstacles,
+        Potential::LyapunovUnpromised,
+        Potential::NavigationFunctionMovingObstacles,
+    ];
+    for (law, potential) in other_laws().into_iter().zip(expected) {
+        let mut scenario = example("crossing.nav");
+        scenario.law = law;
+        assert_eq!(system(&scenario).potential(), potential, "{law}");
+        assert!(!potential.promised(), "{law}");
+    }
+    let mut scenario = example("crossing.nav");
+    scenario.law = other_laws()[0];
+    scenario.solver = SolverSettings::Rk4 {
+        dt: 0.01,
+        t_max: 12.0,
+        tolerance: 1e-3,
+    };
+    let summary = simulate(&scenario, &mut Recorder::default());
+    assert!(summary.audit.rises > 0, "{:?}", summary.audit);
+    let text = summary.to_string();
+    assert!(
+        text.contains("allowed, the law does not promise it falls"),
+        "{text}"
+    );
 }
