@@ -380,18 +380,27 @@ impl Reference {
 
     /// The rk4 step of size `h` from `x` at time `t`; under the CBF law,
     /// while its end breaks `R(t + h) + B ≥ e^{−γh} (R(t) + B)` for some
-    /// obstacle, the same in two halves, each checked again, down to `DT / 2⁸`.
+    /// obstacle (a moving one seen as `min(R, 1)`), the same in two halves,
+    /// each checked again, down to `DT / 2⁸`.
     fn kept_step(&self, t: f64, x: Vec2, h: f64, depth: u32, engaged: &Cell<bool>) -> Vec2 {
         let end = self.rk4_step(t, x, h, engaged);
         let Law::Cbf { gamma } = self.law else {
             return end;
         };
         let decay = (-gamma * h).exp();
+        // A moving barrier is checked saturated at 1, `min(R, 1)`.
+        let moves = self.scenario.obstacles.iter().map(|o| o.moves());
+        let moves = moves.chain(self.scenario.walls.iter().map(|w| w.moves()));
+        let seen = |moves: bool, r: f64| if moves { r.min(1.0) } else { r };
         let kept = self
             .bodies(t + h, end)
             .iter()
             .zip(&self.bodies(t, x))
-            .all(|(late, early)| late.r(end) + STEP_MARGIN >= decay * (early.r(x) + STEP_MARGIN));
+            .zip(moves)
+            .all(|((late, early), moves)| {
+                seen(moves, late.r(end)) + STEP_MARGIN
+                    >= decay * (seen(moves, early.r(x)) + STEP_MARGIN)
+            });
         if kept || depth == 8 {
             return end;
         }

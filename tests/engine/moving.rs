@@ -207,7 +207,11 @@ fn a_scenario_without_moving_obstacles_keeps_the_papers_promise() {
     assert_eq!(system(&scenario).potential(), Potential::Lyapunov);
 }
 
-/// The three laws besides the paper's, as `navsim compare` writes them.
+/// The three laws besides the paper's; the navigation function at
+/// `κ = 16`, since at `κ = 4` it stalls on `door.nav` at a critical point
+/// (as with the door fixed open), where dopri5's step collapses on the
+/// field's direction flip (5 min of debug steps to its cap; not a moving
+/// obstacle's doing).
 fn other_laws() -> [Law; 3] {
     [
         Law::Apf {
@@ -215,7 +219,7 @@ fn other_laws() -> [Law; 3] {
             rho0: None,
         },
         Law::Cbf { gamma: 1.0 },
-        Law::Navigation { kappa: 4.0 },
+        Law::Navigation { kappa: 16.0 },
     ]
 }
 

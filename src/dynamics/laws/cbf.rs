@@ -83,6 +83,17 @@ use crate::model::Vec2;
 /// the depth the collision rule allows.
 pub const STEP_MARGIN: f64 = CBF_COLLISION_DEPTH / 10.0;
 
+/// The value above which a moving barrier's step check sees `min(R, 1)`:
+/// a turning slender ellipse's constraint binds at any distance (its `R`
+/// falls faster than `e^{−γt}` far away: docs/laws.md), where `R` is large
+/// and the integrator's error in it, `|∇R|` times the position's, exceeds
+/// the check's absolute room by orders of magnitude; dopri5 then halved
+/// every step to its floor. The saturated barrier keeps the induction of
+/// the module's doc (a step ending above the ceiling passes, one entering
+/// below it must keep `e^{−γh}` of the ceiling), so no step end is deeper
+/// than `B` still.
+const MOVING_CHECK_CEILING: f64 = 1.0;
+
 /// `law cbf { gamma = … }`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Cbf {
@@ -118,10 +129,13 @@ impl Cbf {
         let keeps = |before: f64, after: f64| after + STEP_MARGIN >= decay * (before + STEP_MARGIN);
         let fixed = keep_all(obstacles.ellipses, from, to, keeps)
             && keep_all(obstacles.walls, from, to, keeps);
+        let saturated = |r: f64| r.min(MOVING_CHECK_CEILING);
         fixed
             && obstacles.moving.is_none_or(|(field, t)| {
-                (0..field.len())
-                    .all(|k| keeps(field.body_value(k, t, from), field.body_value(k, t + h, to)))
+                (0..field.len()).all(|k| {
+                    let before = saturated(field.body_value(k, t, from));
+                    keeps(before, saturated(field.body_value(k, t + h, to)))
+                })
             })
     }
 
