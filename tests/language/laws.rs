@@ -417,8 +417,7 @@ mod cli {
         assert_eq!(code(&output), 2, "{text}");
         assert!(
             text.contains(
-                "--law does not apply to 7 files: examples/arms.nav, examples/fig4_rp_arm.nav, \
-                 examples/moving/crossing.nav, examples/moving/door.nav, examples/moving/rotating.nav, \
+                "--law does not apply to 4 files: examples/arms.nav, examples/fig4_rp_arm.nav, \
                  examples/robots/corridor.nav, examples/robots/swap4.nav\n"
             ),
             "{text}"
