@@ -356,9 +356,7 @@ impl<const PAPER_LAW: bool> System for PointMassSystem<PAPER_LAW> {
             (Some(OtherLaw::Apf(..)), false) => Potential::ApfPotentialMovingObstacles,
             (Some(OtherLaw::Cbf(_)), _) => Potential::LyapunovUnpromised,
             (Some(OtherLaw::Navigation(..)), true) => Potential::NavigationFunction,
-            (Some(OtherLaw::Navigation(..)), false) => {
-                Potential::NavigationFunctionMovingObstacles
-            }
+            (Some(OtherLaw::Navigation(..)), false) => Potential::NavigationFunctionMovingObstacles,
         }
     }
 

@@ -232,7 +232,8 @@ pub fn law_refused(scenario: &Scenario, law: Law) -> Option<String> {
     if scenario.is_fleet() && !matches!(law, Law::Paper { .. }) {
         return Some(diag::law_with_robots(none, law.name(), none).to_string());
     }
-    (!runs_law(&scenario.robot, law)).then(|| diag::law_on_rp_arm(none, law.name(), none).to_string())
+    (!runs_law(&scenario.robot, law))
+        .then(|| diag::law_on_rp_arm(none, law.name(), none).to_string())
 }
 
 fn warn_overlaps(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) {

@@ -346,10 +346,17 @@ impl Reference {
             return vec![0.0; count];
         }
         let delta = 1e-3;
-        let r = |s: f64| -> Vec<f64> { self.bodies(t + s * delta, x).iter().map(|b| b.r(x)).collect() };
+        let r = |s: f64| -> Vec<f64> {
+            self.bodies(t + s * delta, x)
+                .iter()
+                .map(|b| b.r(x))
+                .collect()
+        };
         let (far_late, late, early, far_early) = (r(2.0), r(1.0), r(-1.0), r(-2.0));
         (0..count)
-            .map(|i| (-far_late[i] + 8.0 * late[i] - 8.0 * early[i] + far_early[i]) / (12.0 * delta))
+            .map(|i| {
+                (-far_late[i] + 8.0 * late[i] - 8.0 * early[i] + far_early[i]) / (12.0 * delta)
+            })
             .collect()
     }
 

@@ -143,7 +143,7 @@ mod tests {
     fn far_from_every_obstacle_it_is_the_nominal_law() {
         let obstacles = [ellipse((0.0, 0.0), (1.0, 0.5), 0.3, 1.0)];
         let (x, e) = (Vec2::new(5.0, 5.0), Vec2::new(8.0, 3.0));
-        let steering = apf(1.0, None).steer(x, e, 0.5, &obstacles, NO_WALLS);
+        let steering = apf(1.0, None).steer(x, e, 0.5, obstacles, NO_WALLS);
         assert_eq!(steering.velocity, 0.5 * (e - x));
         assert_eq!(steering.potential, 0.5 * 0.5 * (x - e).norm_squared());
     }
@@ -154,7 +154,7 @@ mod tests {
     fn the_repulsion_has_khatibs_magnitude_along_the_normal() {
         let obstacles = [ellipse((0.0, 0.0), (2.0, 1.0), 0.0, 1.0)];
         let x = Vec2::new(2.5, 0.0);
-        let steering = apf(2.0, Some(1.5)).steer(x, x, 1.0, &obstacles, NO_WALLS);
+        let steering = apf(2.0, Some(1.5)).steer(x, x, 1.0, obstacles, NO_WALLS);
         let (rho, rho0) = (0.5, 1.5);
         let push = 2.0 * (1.0 / rho - 1.0 / rho0) / (rho * rho);
         assert!((steering.velocity - Vec2::new(push, 0.0)).norm() < 1e-12 * push);
@@ -177,7 +177,7 @@ mod tests {
         let e = Vec2::new(10.0, 0.0);
         let law = apf(1.0, None);
         for x in [Vec2::new(2.0 - 1e-9, 0.0), Vec2::new(2.0 + 1e-9, 0.0)] {
-            let steering = law.steer(x, e, 1.0, &obstacles, NO_WALLS);
+            let steering = law.steer(x, e, 1.0, obstacles, NO_WALLS);
             assert!((steering.potential - 0.5 * (x - e).norm_squared()).abs() < 1e-15);
             assert!((steering.velocity - (e - x)).norm() < 1e-8);
         }

@@ -175,8 +175,8 @@ mod tests {
     use proptest::prelude::*;
 
     use super::*;
-    use crate::dynamics::EllipseShape;
     use crate::dynamics::laws::testing::{ellipse, field, near_first_obstacle, outside_all, point};
+    use crate::dynamics::EllipseShape;
 
     const CBF: Cbf = Cbf { gamma: 1.0 };
 
@@ -199,7 +199,14 @@ mod tests {
         let circle = [ellipse((0.0, 0.0), (1.0, 1.0), 0.0, 1.0)];
         let h = 0.01;
         let room = (1.0 - (-CBF.gamma * h).exp()) * STEP_MARGIN;
-        let keeps = |r: f64| CBF.keeps_barriers(&Obstacles::fixed(&circle, &[]), at_depth(0.0), at_depth(r), h);
+        let keeps = |r: f64| {
+            CBF.keeps_barriers(
+                &Obstacles::fixed(&circle, &[]),
+                at_depth(0.0),
+                at_depth(r),
+                h,
+            )
+        };
         assert!(keeps(0.0) && keeps(-0.5 * room));
         assert!(!keeps(-2.0 * room));
     }
@@ -210,7 +217,14 @@ mod tests {
         let circle = [ellipse((0.0, 0.0), (1.0, 1.0), 0.0, 1.0)];
         let h = 0.01;
         let decayed = (-CBF.gamma * h).exp();
-        let keeps = |r: f64| CBF.keeps_barriers(&Obstacles::fixed(&circle, &[]), at_depth(1.0), at_depth(r), h);
+        let keeps = |r: f64| {
+            CBF.keeps_barriers(
+                &Obstacles::fixed(&circle, &[]),
+                at_depth(1.0),
+                at_depth(r),
+                h,
+            )
+        };
         assert!(keeps(decayed + 1e-9));
         assert!(!keeps(decayed - 1e-9));
     }
@@ -231,7 +245,9 @@ mod tests {
     fn head_on_it_slows_to_the_barrier_rate() {
         let obstacles = [ellipse((0.0, 0.0), (1.0, 1.0), 0.0, 1.0)];
         let (x, e) = (Vec2::new(-1.2, 0.0), Vec2::new(5.0, 0.0));
-        let u = CBF.steer(x, e, 1.0, &Obstacles::fixed(&obstacles, &[])).velocity;
+        let u = CBF
+            .steer(x, e, 1.0, &Obstacles::fixed(&obstacles, &[]))
+            .velocity;
         let (r, gradient) = (0.44, Vec2::new(-2.4, 0.0));
         let expected = Vec2::new(-CBF.gamma * r / gradient.x, 0.0);
         assert!((u - expected).norm() < 1e-14, "{u:?} vs {expected:?}");
@@ -246,7 +262,12 @@ mod tests {
             ellipse((0.5, 0.0), (1.0, 1.0), 0.0, 1.0),
         ];
         let u = CBF
-            .steer(Vec2::zeros(), Vec2::new(0.0, 5.0), 1.0, &Obstacles::fixed(&obstacles, &[]))
+            .steer(
+                Vec2::zeros(),
+                Vec2::new(0.0, 5.0),
+                1.0,
+                &Obstacles::fixed(&obstacles, &[]),
+            )
             .velocity;
         assert!(u.x.is_finite() && u.y.is_finite());
         assert!(u.x.abs() < 1e-9, "symmetric, so no sideways push: {u:?}");
@@ -300,7 +321,9 @@ mod tests {
         obstacles: &[EllipseShape],
     ) -> Result<(), TestCaseError> {
         let nominal = gain * (e - x);
-        let u = cbf.steer(x, e, gain, &Obstacles::fixed(obstacles, &[])).velocity;
+        let u = cbf
+            .steer(x, e, gain, &Obstacles::fixed(obstacles, &[]))
+            .velocity;
         let constraints: Vec<HalfPlane> = obstacles.iter().map(|s| cbf.barrier(s, x)).collect();
         for h in &constraints {
             prop_assert!(relative_slack(h, u, nominal) >= -1e-12);

@@ -93,7 +93,10 @@ impl<'a> Obstacles<'a> {
 
     /// The ellipses: the fixed ones, then the moving ones at `t`.
     pub fn ellipses(&self) -> impl Iterator<Item = Cow<'a, EllipseShape>> + 'a {
-        let moving = self.moving.into_iter().flat_map(|(field, t)| field.ellipses_at(t));
+        let moving = self
+            .moving
+            .into_iter()
+            .flat_map(|(field, t)| field.ellipses_at(t));
         self.ellipses
             .iter()
             .map(Cow::Borrowed)
@@ -102,7 +105,10 @@ impl<'a> Obstacles<'a> {
 
     /// The walls: the fixed ones, then the moving ones at `t`.
     pub fn walls(&self) -> impl Iterator<Item = Cow<'a, WallShape>> + 'a {
-        let moving = self.moving.into_iter().flat_map(|(field, t)| field.walls_at(t));
+        let moving = self
+            .moving
+            .into_iter()
+            .flat_map(|(field, t)| field.walls_at(t));
         self.walls
             .iter()
             .map(Cow::Borrowed)

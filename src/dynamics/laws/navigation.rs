@@ -220,7 +220,10 @@ mod tests {
         let obstacles = [ellipse((3.0, 1.0), (1.0, 0.5), 0.4, 1.0)];
         let law = Navigation { kappa: 4.0 };
         let e = Vec2::new(-2.0, 1.0);
-        let at = |x| law.steer(x, e, 1.0, &WORLD, &Obstacles::fixed(&obstacles, &[])).unwrap();
+        let at = |x| {
+            law.steer(x, e, 1.0, &WORLD, &Obstacles::fixed(&obstacles, &[]))
+                .unwrap()
+        };
         let target = at(e);
         assert_eq!(target.potential, 0.0);
         assert_eq!(target.velocity, Vec2::zeros());
@@ -233,7 +236,9 @@ mod tests {
     fn with_nothing_in_the_way_it_heads_for_the_target_at_the_papers_speed() {
         let law = Navigation { kappa: 4.0 };
         let e = Vec2::new(3.0, 4.0);
-        let steering = law.steer(Vec2::zeros(), e, 0.5, &WORLD, &Obstacles::fixed(&[], &[])).unwrap();
+        let steering = law
+            .steer(Vec2::zeros(), e, 0.5, &WORLD, &Obstacles::fixed(&[], &[]))
+            .unwrap();
         assert!((steering.velocity - 0.5 * e).norm() < 1e-15);
     }
 
@@ -247,9 +252,15 @@ mod tests {
         let disk = [ellipse((0.0, 0.0), (1.0, 1.0), 0.0, 1.0)];
         let e = Vec2::new(5.0, 0.0);
         let u = |s: f64| {
-            law.steer(Vec2::new(-s, 0.0), e, 1.0, &WORLD, &Obstacles::fixed(&disk, &[]))
-                .unwrap()
-                .velocity
+            law.steer(
+                Vec2::new(-s, 0.0),
+                e,
+                1.0,
+                &WORLD,
+                &Obstacles::fixed(&disk, &[]),
+            )
+            .unwrap()
+            .velocity
         };
         assert!(u(1.0001).x < 0.0, "pushed back near the disk");
         assert!(u(5.0).x > 0.0, "pulled on far behind it");
@@ -276,7 +287,13 @@ mod tests {
                 Vec2::new(-0.99, 0.01),
             ] {
                 let steering = law
-                    .steer(x, Vec2::new(5.0, 5.0), 1.0, &WORLD, &Obstacles::fixed(&obstacles, &[]))
+                    .steer(
+                        x,
+                        Vec2::new(5.0, 5.0),
+                        1.0,
+                        &WORLD,
+                        &Obstacles::fixed(&obstacles, &[]),
+                    )
                     .unwrap();
                 assert_finite(steering);
                 assert!((0.0..=1.0).contains(&steering.potential));
