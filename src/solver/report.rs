@@ -180,8 +180,12 @@ impl Display for Summary {
                 Some(t) => format!("target disk at t = {}", Sig(t)),
                 None => "never in its target disk".to_owned(),
             };
+            let ratio = robot
+                .path_ratio
+                .map(|r| format!(" (ratio {})", Sig(r)))
+                .unwrap_or_default();
             let line = format!(
-                "{}; path {}, {arrival}",
+                "{}; path {}{ratio}, {arrival}",
                 robot.outcome,
                 Sig(robot.path_length)
             );
