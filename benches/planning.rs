@@ -37,7 +37,7 @@ fn shortest_path_by_field_size(c: &mut Criterion) {
     for count in [15, 100] {
         let (start, goal, obstacles) = field(count);
         group.bench_with_input(BenchmarkId::from_parameter(count), &obstacles, |b, o| {
-            b.iter(|| shortest_path(black_box(start), black_box(goal), o))
+            b.iter(|| shortest_path(black_box(start), black_box(goal), o, &[]))
         });
     }
     group.finish();

@@ -65,6 +65,22 @@ impl Boundary {
         }
     }
 
+    /// The circle about `center`: the ellipse with equal axes and no angle.
+    pub(crate) fn circle(center: Vec2, radius: f64) -> Self {
+        Boundary {
+            center,
+            axes: Matrix2::new(radius, 0.0, 0.0, radius),
+            inverse: Matrix2::new(1.0 / radius, 0.0, 0.0, 1.0 / radius),
+            major: radius,
+            half_extent: Vec2::repeat(radius),
+        }
+    }
+
+    /// The semi-major axis: how large the ellipse is.
+    pub(crate) fn size(&self) -> f64 {
+        self.major
+    }
+
     /// `p(t)`.
     pub(crate) fn point(&self, t: f64) -> Vec2 {
         self.center + self.axes * unit(t)

@@ -6,6 +6,7 @@ mod boundary;
 mod roots;
 pub mod shortest_path;
 mod tangents;
+mod walls;
 
 pub use shortest_path::{
     shortest_path, try_shortest_path, ShortestPath, ShortestPathError, ERROR_BOUND, MAX_OBSTACLES,

@@ -45,6 +45,8 @@ use std::f64::consts::TAU;
 
 use super::boundary::Boundary;
 use super::tangents::{common_tangents, crossings, point_tangents};
+use super::walls::{pieces, Circle, Junction, WallPiece};
+use crate::dynamics::walls::WallShape;
 use crate::dynamics::EllipseShape;
 use crate::model::Vec2;
 
@@ -78,6 +80,10 @@ pub enum ShortestPathError {
     StartInside { obstacle: usize },
     #[error("the goal lies in obstacle #{obstacle}")]
     GoalInside { obstacle: usize },
+    #[error("the start lies in wall #{wall}")]
+    StartInsideWall { wall: usize },
+    #[error("the goal lies in wall #{wall}")]
+    GoalInsideWall { wall: usize },
     #[error("no collision-free path joins the start to the goal")]
     NoPath,
     #[error("{count} obstacles near the way are more than the {limit} a shortest path is computed among")]
@@ -86,54 +92,99 @@ pub enum ShortestPathError {
 
 /// The shortest path, or `None` when there is none or it was not computed;
 /// [`try_shortest_path`] says which.
-pub fn shortest_path(start: Vec2, goal: Vec2, obstacles: &[EllipseShape]) -> Option<ShortestPath> {
-    try_shortest_path(start, goal, obstacles).ok()
+pub fn shortest_path(
+    start: Vec2,
+    goal: Vec2,
+    obstacles: &[EllipseShape],
+    walls: &[WallShape],
+) -> Option<ShortestPath> {
+    try_shortest_path(start, goal, obstacles, walls).ok()
 }
 
 /// The shortest path from `start` to `goal` among the closed `obstacles`
-/// (touching a boundary is allowed, entering is not; a start or goal with
-/// `R_l ≤ 0` is inside, as the solver's collision rule has it).
+/// and `walls` (touching a boundary is allowed, entering is not; a start or
+/// goal with `R ≤ 0` is inside, as the solver's collision rule has it).
 pub fn try_shortest_path(
     start: Vec2,
     goal: Vec2,
     obstacles: &[EllipseShape],
+    walls: &[WallShape],
 ) -> Result<ShortestPath, ShortestPathError> {
-    let inside = |x: Vec2| obstacles.iter().position(|o| o.body_value(x) <= 0.0);
-    if let Some(obstacle) = inside(start) {
-        return Err(ShortestPathError::StartInside { obstacle });
-    }
-    if let Some(obstacle) = inside(goal) {
-        return Err(ShortestPathError::GoalInside { obstacle });
-    }
+    check_outside(start, goal, obstacles, walls)?;
+    let all_pieces: Vec<WallPiece> = walls.iter().flat_map(pieces).collect();
     let mut budget = BUDGET_FACTOR * (goal - start).norm();
     loop {
         let near: Vec<EllipseShape> = obstacles
             .iter()
-            .filter(|o| may_touch(o, start, goal, budget))
+            .filter(|o| may_touch((o.center, o.semi_axes.max()), start, goal, budget))
             .copied()
             .collect();
-        if near.len() > MAX_OBSTACLES {
+        let near_pieces: Vec<WallPiece> = all_pieces
+            .iter()
+            .filter(|piece| may_touch(piece.reach(), start, goal, budget))
+            .cloned()
+            .collect();
+        let circles = distinct_circles(&near_pieces);
+        let count = near.len() + circles.len();
+        if count > MAX_OBSTACLES {
             return Err(ShortestPathError::TooManyObstacles {
-                count: near.len(),
+                count,
                 limit: MAX_OBSTACLES,
             });
         }
-        let path = TangentGraph::new(start, goal, &near)
+        let everything = near.len() == obstacles.len() && near_pieces.len() == all_pieces.len();
+        let path = TangentGraph::new(start, goal, &near, &circles, near_pieces)
             .search()
             .ok_or(ShortestPathError::NoPath)?;
-        if path.length <= budget || near.len() == obstacles.len() {
+        if path.length <= budget || everything {
             return Ok(path);
         }
         budget = BUDGET_FACTOR * path.length;
     }
 }
 
+/// The start and the goal are outside every obstacle and wall.
+fn check_outside(
+    start: Vec2,
+    goal: Vec2,
+    obstacles: &[EllipseShape],
+    walls: &[WallShape],
+) -> Result<(), ShortestPathError> {
+    let inside = |x: Vec2| obstacles.iter().position(|o| o.body_value(x) <= 0.0);
+    let inside_wall = |x: Vec2| walls.iter().position(|w| w.body_value(x) <= 0.0);
+    if let Some(obstacle) = inside(start) {
+        return Err(ShortestPathError::StartInside { obstacle });
+    }
+    if let Some(obstacle) = inside(goal) {
+        return Err(ShortestPathError::GoalInside { obstacle });
+    }
+    if let Some(wall) = inside_wall(start) {
+        return Err(ShortestPathError::StartInsideWall { wall });
+    }
+    if let Some(wall) = inside_wall(goal) {
+        return Err(ShortestPathError::GoalInsideWall { wall });
+    }
+    Ok(())
+}
+
 /// False when no path from `start` to `goal` of length `budget` or less
-/// can touch the obstacle: each point `x` of it has
-/// `|x − start| + |x − goal| ≥ |c − start| + |c − goal| − 2 a_max`.
-fn may_touch(obstacle: &EllipseShape, start: Vec2, goal: Vec2, budget: f64) -> bool {
-    let (center, radius) = (obstacle.center, obstacle.semi_axes.max());
+/// can touch what lies in the disk `(center, radius)`: each point `x` of it
+/// has `|x − start| + |x − goal| ≥ |c − start| + |c − goal| − 2 radius`.
+fn may_touch((center, radius): Circle, start: Vec2, goal: Vec2, budget: f64) -> bool {
     (center - start).norm() + (center - goal).norm() - 2.0 * radius <= budget
+}
+
+/// The circles of the pieces' boundaries, each once: walls meeting at a
+/// corner, or a polyline's segments at a vertex, share a cap, and two equal
+/// circles have no common tangents to find.
+fn distinct_circles(pieces: &[WallPiece]) -> Vec<Circle> {
+    let mut circles: Vec<Circle> = Vec::new();
+    for circle in pieces.iter().flat_map(WallPiece::circles) {
+        if !circles.contains(&circle) {
+            circles.push(circle);
+        }
+    }
+    circles
 }
 
 const START: usize = 0;
@@ -141,7 +192,7 @@ const GOAL: usize = 1;
 
 struct Vertex {
     position: Vec2,
-    /// The obstacle the vertex touches (none for the start and the goal).
+    /// The boundary the vertex touches (none for the start and the goal).
     on: Option<usize>,
 }
 
@@ -165,19 +216,37 @@ struct Edge {
 }
 
 struct TangentGraph {
+    /// What a path may wrap: the ellipses, then the walls' circles.
     boundaries: Vec<Boundary>,
+    /// How many of `boundaries` are ellipses, obstacles themselves; the
+    /// circles after them only trace the walls, which `pieces` are.
+    ellipses: usize,
+    pieces: Vec<WallPiece>,
     vertices: Vec<Vertex>,
     edges: Vec<Vec<Edge>>,
     segments: Vec<Segment>,
-    /// Per obstacle, its touching points: `(parameter, vertex)`.
+    /// Per boundary, its touching points: `(parameter, vertex)`.
     touching: Vec<Vec<(f64, usize)>>,
 }
 
 impl TangentGraph {
-    fn new(start: Vec2, goal: Vec2, obstacles: &[EllipseShape]) -> Self {
-        let count = obstacles.len();
+    fn new(
+        start: Vec2,
+        goal: Vec2,
+        obstacles: &[EllipseShape],
+        circles: &[Circle],
+        pieces: Vec<WallPiece>,
+    ) -> Self {
+        let boundaries: Vec<Boundary> = obstacles
+            .iter()
+            .map(Boundary::new)
+            .chain(circles.iter().map(|&(c, r)| Boundary::circle(c, r)))
+            .collect();
+        let count = boundaries.len();
         let mut graph = TangentGraph {
-            boundaries: obstacles.iter().map(Boundary::new).collect(),
+            boundaries,
+            ellipses: obstacles.len(),
+            pieces,
             vertices: Vec::new(),
             edges: Vec::new(),
             segments: Vec::new(),
@@ -192,6 +261,7 @@ impl TangentGraph {
                 graph.add_common_tangents(first, second);
             }
         }
+        graph.add_junctions(circles);
         for obstacle in 0..count {
             graph.add_arcs(obstacle);
         }
@@ -204,16 +274,20 @@ impl TangentGraph {
         self.vertices.len() - 1
     }
 
-    /// The touching point at `t` on `obstacle`, when no other obstacle
-    /// holds it.
-    fn free_point(&self, obstacle: usize, t: f64) -> Option<Vec2> {
-        let point = self.boundaries[obstacle].point(t);
-        let covered = self
-            .boundaries
+    /// The touching point at `t` on boundary `on`, when no obstacle holds it.
+    fn free_point(&self, on: usize, t: f64) -> Option<Vec2> {
+        let point = self.boundaries[on].point(t);
+        self.is_free(point, on).then_some(point)
+    }
+
+    /// True when `point`, on boundary `on`, lies in no ellipse but that one
+    /// and in no wall.
+    fn is_free(&self, point: Vec2, on: usize) -> bool {
+        let in_ellipse = self.boundaries[..self.ellipses]
             .iter()
             .enumerate()
-            .any(|(other, boundary)| other != obstacle && boundary.contains(point));
-        (!covered).then_some(point)
+            .any(|(other, boundary)| other != on && boundary.contains(point));
+        !in_ellipse && !self.pieces.iter().any(|piece| piece.covers(point))
     }
 
     fn add_touching(&mut self, obstacle: usize, t: f64, point: Vec2) -> usize {
@@ -264,6 +338,27 @@ impl TangentGraph {
         }
     }
 
+    /// The junctions of the bands' outer circles with their end caps, as
+    /// vertices touching both, where they are free.
+    fn add_junctions(&mut self, circles: &[Circle]) {
+        let index = |circle: Circle| {
+            let k = circles.iter().position(|&c| c == circle);
+            self.ellipses + k.expect("every piece's circles are among the circles")
+        };
+        let junctions: Vec<(usize, usize, Junction)> = self
+            .pieces
+            .iter()
+            .flat_map(WallPiece::junctions)
+            .map(|junction| (index(junction.cap), index(junction.outer), junction))
+            .collect();
+        for (cap, outer, junction) in junctions {
+            if self.is_free(junction.point, cap) {
+                let vertex = self.add_touching(cap, junction.angle, junction.point);
+                self.touching[outer].push((junction.angle.rem_euclid(TAU), vertex));
+            }
+        }
+    }
+
     /// Joins each touching point of `obstacle` to the next one round the
     /// boundary, both ways, where no other obstacle covers the arc between.
     fn add_arcs(&mut self, obstacle: usize) {
@@ -273,12 +368,13 @@ impl TangentGraph {
         }
         touching.sort_by(|a, b| a.0.total_cmp(&b.0));
         let boundary = &self.boundaries[obstacle];
-        let overlapping: Vec<usize> = (0..self.boundaries.len())
+        let overlapping: Vec<usize> = (0..self.ellipses)
             .filter(|&other| other != obstacle && boundary.may_overlap(&self.boundaries[other]))
             .collect();
         let crossed: Vec<f64> = overlapping
             .iter()
             .flat_map(|&other| crossings(boundary, &self.boundaries[other]))
+            .chain(self.pieces.iter().flat_map(|piece| piece.crossings(boundary)))
             .map(|t| t.rem_euclid(TAU))
             .collect();
         let mut arcs = Vec::new();
@@ -295,7 +391,8 @@ impl TangentGraph {
             let middle = boundary.point(0.5 * (from + to));
             let covered = overlapping
                 .iter()
-                .any(|&other| self.boundaries[other].contains(middle));
+                .any(|&other| self.boundaries[other].contains(middle))
+                || self.pieces.iter().any(|piece| piece.covers(middle));
             if !crosses && !covered {
                 arcs.push((start, end, from, to, boundary.arc_length(from, to)));
             }
@@ -322,9 +419,16 @@ impl TangentGraph {
         }
         let [from, to] = self.segments[segment].ends.map(|v| &self.vertices[v]);
         let touched = [from.on, to.on];
-        let clear = !self.boundaries.iter().enumerate().any(|(k, boundary)| {
-            !touched.contains(&Some(k)) && boundary.blocks(from.position, to.position)
-        });
+        let clear = !self.boundaries[..self.ellipses]
+            .iter()
+            .enumerate()
+            .any(|(k, boundary)| {
+                !touched.contains(&Some(k)) && boundary.blocks(from.position, to.position)
+            })
+            && !self
+                .pieces
+                .iter()
+                .any(|piece| piece.blocks(from.position, to.position));
         self.segments[segment].clear = Some(clear);
         clear
     }

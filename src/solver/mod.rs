@@ -48,6 +48,7 @@ pub use outcome::{Event, EventKind, Headline, NumericalIssue, Outcome, Sample};
 pub use summary::{Clearance, RobotSummary, Stats, Summary, WorkspaceExit};
 
 use crate::dynamics::{ChosenLaw, EllipseShape, PointMassSystem, RpArmSystem, System};
+use crate::dynamics::walls::WallShape;
 use crate::model::{Law, Robot, Scenario, SolverSettings};
 use crate::planning;
 use dopri5::Dopri5;
@@ -174,9 +175,11 @@ pub fn scenario_shortest_path(scenario: &Scenario) -> Result<planning::ShortestP
             "not computed for the RP arm (its link is an obstacle that moves with it)".to_owned(),
         );
     };
-    if !scenario.walls.is_empty() {
+    let moves = scenario.obstacles.iter().any(|o| o.motion.is_some())
+        || scenario.walls.iter().any(|w| w.motion.is_some());
+    if moves {
         return Err(
-            "not computed among walls yet (the planner knows convex ellipses; a polyline is not convex)"
+            "not computed among moving obstacles (a path among their t = 0 positions is no yardstick)"
                 .to_owned(),
         );
     }
@@ -185,6 +188,11 @@ pub fn scenario_shortest_path(scenario: &Scenario) -> Result<planning::ShortestP
         .iter()
         .map(|obstacle| EllipseShape::new(obstacle, robot.radius, scenario.d_max))
         .collect();
-    planning::try_shortest_path(robot.start, scenario.target.center, &shapes)
+    let walls: Vec<WallShape> = scenario
+        .walls
+        .iter()
+        .map(|wall| WallShape::new(wall, robot.radius, scenario.d_max))
+        .collect();
+    planning::try_shortest_path(robot.start, scenario.target.center, &shapes, &walls)
         .map_err(|why| why.to_string())
 }

@@ -25,7 +25,7 @@ fn circle(center: Vec2, r: f64) -> EllipseShape {
 }
 
 fn length(start: Vec2, goal: Vec2, obstacles: &[EllipseShape]) -> f64 {
-    shortest_path(start, goal, obstacles)
+    shortest_path(start, goal, obstacles, &[])
         .expect("a path exists")
         .length
 }
@@ -48,7 +48,7 @@ fn around_circle(d: f64, r: f64) -> f64 {
 #[test]
 fn without_obstacles_the_path_is_the_straight_line() {
     let (start, goal) = (v(1.0, -2.0), v(4.0, 2.0));
-    let path = shortest_path(start, goal, &[]).unwrap();
+    let path = shortest_path(start, goal, &[], &[]).unwrap();
     assert_eq!(path.length, 5.0);
     assert_eq!(path.points, vec![start, goal]);
     assert_eq!(path.error_bound, ERROR_BOUND);
@@ -167,12 +167,12 @@ fn a_goal_enclosed_by_overlapping_obstacles_has_no_path() {
         .collect();
     let (start, goal) = (v(5.0, 0.3), v(0.1, 0.0));
     assert_eq!(
-        try_shortest_path(start, goal, &ring),
+        try_shortest_path(start, goal, &ring, &[]),
         Err(ShortestPathError::NoPath)
     );
     let mut opened = ring.clone();
     opened.remove(6);
-    let path = shortest_path(start, goal, &opened).expect("the ring has a gap");
+    let path = shortest_path(start, goal, &opened, &[]).expect("the ring has a gap");
     assert!(
         path.length > (goal - start).norm() + 4.0,
         "around to the far side"
@@ -185,15 +185,15 @@ fn a_start_or_goal_inside_an_obstacle_has_no_path() {
     let obstacles = [circle(v(5.0, 5.0), 1.0), circle(v(0.0, 0.0), 1.0)];
     let outside = v(3.0, 0.0);
     assert_eq!(
-        try_shortest_path(v(0.5, 0.0), outside, &obstacles),
+        try_shortest_path(v(0.5, 0.0), outside, &obstacles, &[]),
         Err(ShortestPathError::StartInside { obstacle: 1 })
     );
     assert_eq!(
-        try_shortest_path(outside, v(5.0, 5.5), &obstacles),
+        try_shortest_path(outside, v(5.0, 5.5), &obstacles, &[]),
         Err(ShortestPathError::GoalInside { obstacle: 0 })
     );
     let on_the_boundary = v(1.0, 0.0);
-    assert!(shortest_path(on_the_boundary, outside, &obstacles).is_none());
+    assert!(shortest_path(on_the_boundary, outside, &obstacles, &[]).is_none());
 }
 
 /// Obstacles no path of the length in question can reach are left out, so
@@ -207,7 +207,7 @@ fn too_many_obstacles_near_the_way_are_refused_not_reported_as_no_path() {
         .map(|k| circle(v(k as f64 * 100.0 / limit as f64, 0.5), 0.05))
         .collect();
     assert_eq!(
-        try_shortest_path(start, goal, &along),
+        try_shortest_path(start, goal, &along, &[]),
         Err(ShortestPathError::TooManyObstacles {
             count: limit + 1,
             limit
@@ -336,7 +336,7 @@ proptest! {
     #[test]
     fn random_fields_agree_with_polygon_bounds(field in field_strategy(), side in -1.0..1.0f64) {
         let (start, goal) = (v(-6.0, 2.0 * side), v(6.0, -side));
-        let path = shortest_path(start, goal, &field);
+        let path = shortest_path(start, goal, &field, &[]);
         let polygons = |circumscribed| -> Vec<Vec<Vec2>> {
             field.iter().map(|o| polygon(o, 48, circumscribed)).collect()
         };
