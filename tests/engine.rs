@@ -132,6 +132,9 @@ mod cli;
 #[path = "engine/shortest_path.rs"]
 mod shortest_path;
 
+#[path = "engine/shortest_path_walls.rs"]
+mod shortest_path_walls;
+
 #[path = "engine/walls.rs"]
 mod walls;
 

@@ -374,7 +374,11 @@ impl TangentGraph {
         let crossed: Vec<f64> = overlapping
             .iter()
             .flat_map(|&other| crossings(boundary, &self.boundaries[other]))
-            .chain(self.pieces.iter().flat_map(|piece| piece.crossings(boundary)))
+            .chain(
+                self.pieces
+                    .iter()
+                    .flat_map(|piece| piece.crossings(boundary)),
+            )
             .map(|t| t.rem_euclid(TAU))
             .collect();
         let mut arcs = Vec::new();

@@ -349,7 +349,11 @@ mod tests {
 
     #[test]
     fn a_polyline_has_a_capsule_per_segment_and_an_arc_three_circles() {
-        let points = vec![Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.0)];
+        let points = vec![
+            Vec2::new(0.0, 0.0),
+            Vec2::new(1.0, 0.0),
+            Vec2::new(1.0, 1.0),
+        ];
         let chain = pieces(&wall(
             Curve::Polyline {
                 points,

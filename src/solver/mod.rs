@@ -47,8 +47,8 @@ pub use observer::{Observer, Recorder, Sampling};
 pub use outcome::{Event, EventKind, Headline, NumericalIssue, Outcome, Sample};
 pub use summary::{Clearance, RobotSummary, Stats, Summary, WorkspaceExit};
 
-use crate::dynamics::{ChosenLaw, EllipseShape, PointMassSystem, RpArmSystem, System};
 use crate::dynamics::walls::WallShape;
+use crate::dynamics::{ChosenLaw, EllipseShape, PointMassSystem, RpArmSystem, System};
 use crate::model::{Law, Robot, Scenario, SolverSettings};
 use crate::planning;
 use dopri5::Dopri5;

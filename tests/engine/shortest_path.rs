@@ -3,6 +3,7 @@
 
 use std::f64::consts::PI;
 
+use navsim::dynamics::walls::WallShape;
 use navsim::dynamics::EllipseShape;
 use navsim::model::{Obstacle, Vec2};
 use navsim::planning::{shortest_path, try_shortest_path, ShortestPathError, ERROR_BOUND};
@@ -12,7 +13,7 @@ use super::scenarios::{ellipse, v};
 
 /// An obstacle with semi-axes `a`, `b` rotated by `angle`, inflated by a
 /// robot radius of 0.2.
-fn inflated(center: Vec2, a: f64, b: f64, angle: f64) -> EllipseShape {
+pub(super) fn inflated(center: Vec2, a: f64, b: f64, angle: f64) -> EllipseShape {
     let obstacle = Obstacle {
         angle,
         ..ellipse(center, a - 0.2, b - 0.2)
@@ -20,17 +21,17 @@ fn inflated(center: Vec2, a: f64, b: f64, angle: f64) -> EllipseShape {
     EllipseShape::new(&obstacle, 0.2, 1.0)
 }
 
-fn circle(center: Vec2, r: f64) -> EllipseShape {
+pub(super) fn circle(center: Vec2, r: f64) -> EllipseShape {
     inflated(center, r, r, 0.0)
 }
 
-fn length(start: Vec2, goal: Vec2, obstacles: &[EllipseShape]) -> f64 {
+pub(super) fn length(start: Vec2, goal: Vec2, obstacles: &[EllipseShape]) -> f64 {
     shortest_path(start, goal, obstacles, &[])
         .expect("a path exists")
         .length
 }
 
-fn assert_close(got: f64, want: f64) {
+pub(super) fn assert_close(got: f64, want: f64) {
     assert!(
         (got - want).abs() <= ERROR_BOUND * want,
         "{got} vs {want}: off by {:e}",
@@ -41,7 +42,7 @@ fn assert_close(got: f64, want: f64) {
 /// Around a circle of radius `r` centred between start and goal, each at
 /// distance `d` from it: two tangents and the arc between their touching
 /// points, which lie `acos(r/d)` from the axis.
-fn around_circle(d: f64, r: f64) -> f64 {
+pub(super) fn around_circle(d: f64, r: f64) -> f64 {
     2.0 * (d * d - r * r).sqrt() + r * (PI - 2.0 * (r / d).acos())
 }
 
@@ -57,7 +58,7 @@ fn without_obstacles_the_path_is_the_straight_line() {
 #[test]
 fn an_obstacle_off_the_line_changes_nothing() {
     let (start, goal) = (v(-5.0, 0.0), v(5.0, 0.0));
-    let path = shortest_path(start, goal, &[circle(v(0.0, 1.5), 1.0)]).unwrap();
+    let path = shortest_path(start, goal, &[circle(v(0.0, 1.5), 1.0)], &[]).unwrap();
     assert_eq!(path.length, 10.0);
 }
 
@@ -106,6 +107,21 @@ fn around_an_ellipse_the_length_is_between_polygon_bounds() {
 /// the convex hull of all three (Andrew's monotone chain).
 fn hull_path(start: Vec2, goal: Vec2, mut points: Vec<Vec2>) -> f64 {
     points.extend([start, goal]);
+    let hull = convex_hull(points);
+    let index = |q: Vec2| hull.iter().position(|&p| p == q).expect("on the hull");
+    let (from, to) = (index(start), index(goal));
+    let n = hull.len();
+    let chain = |from: usize, to: usize| -> f64 {
+        let steps = (to + n - from) % n;
+        (0..steps)
+            .map(|k| (hull[(from + k + 1) % n] - hull[(from + k) % n]).norm())
+            .sum()
+    };
+    chain(from, to).min(chain(to, from))
+}
+
+/// The convex hull of `points`, counter-clockwise (Andrew's monotone chain).
+pub(super) fn convex_hull(mut points: Vec<Vec2>) -> Vec<Vec2> {
     points.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
     let mut hull: Vec<Vec2> = Vec::new();
     for pass in [points.clone(), points.into_iter().rev().collect()] {
@@ -120,26 +136,17 @@ fn hull_path(start: Vec2, goal: Vec2, mut points: Vec<Vec2>) -> f64 {
         }
         hull.pop();
     }
-    let index = |q: Vec2| hull.iter().position(|&p| p == q).expect("on the hull");
-    let (from, to) = (index(start), index(goal));
-    let n = hull.len();
-    let chain = |from: usize, to: usize| -> f64 {
-        let steps = (to + n - from) % n;
-        (0..steps)
-            .map(|k| (hull[(from + k + 1) % n] - hull[(from + k) % n]).norm())
-            .sum()
-    };
-    chain(from, to).min(chain(to, from))
+    hull
 }
 
 /// `(b − a) × (c − a)`.
-fn cross(a: Vec2, b: Vec2, c: Vec2) -> f64 {
+pub(super) fn cross(a: Vec2, b: Vec2, c: Vec2) -> f64 {
     (b - a).perp(&(c - a))
 }
 
 /// The `sides`-gon inscribed in the ellipse (vertices on it), or the one
 /// circumscribed about it (sides touching it), counter-clockwise.
-fn polygon(shape: &EllipseShape, sides: usize, circumscribed: bool) -> Vec<Vec2> {
+pub(super) fn polygon(shape: &EllipseShape, sides: usize, circumscribed: bool) -> Vec<Vec2> {
     let (s, c) = shape.angle.sin_cos();
     let (a, b) = (shape.semi_axes.x, shape.semi_axes.y);
     let step = 2.0 * PI / sides as f64;
@@ -177,7 +184,7 @@ fn a_goal_enclosed_by_overlapping_obstacles_has_no_path() {
         path.length > (goal - start).norm() + 4.0,
         "around to the far side"
     );
-    assert_polyline_is_clear(&path.points, &opened);
+    assert_polyline_is_clear(&path.points, &opened, &[]);
 }
 
 #[test]
@@ -248,7 +255,11 @@ fn symmetric_problems_have_equal_lengths() {
 
 /// Every point along the polyline is outside every obstacle, up to the
 /// tolerance within which a tangent touches.
-fn assert_polyline_is_clear(points: &[Vec2], obstacles: &[EllipseShape]) {
+pub(super) fn assert_polyline_is_clear(
+    points: &[Vec2],
+    obstacles: &[EllipseShape],
+    walls: &[WallShape],
+) {
     for pair in points.windows(2) {
         for k in 0..=32 {
             let x = pair[0] + (pair[1] - pair[0]) * (k as f64 / 32.0);
@@ -256,11 +267,15 @@ fn assert_polyline_is_clear(points: &[Vec2], obstacles: &[EllipseShape]) {
                 let value = obstacle.body_value(x);
                 assert!(value > -1e-9, "{x} is inside #{l}: R = {value:e}");
             }
+            for (l, wall) in walls.iter().enumerate() {
+                let value = wall.body_value(x);
+                assert!(value > -1e-9, "{x} is inside wall#{l}: R = {value:e}");
+            }
         }
     }
 }
 
-fn polyline_length(points: &[Vec2]) -> f64 {
+pub(super) fn polyline_length(points: &[Vec2]) -> f64 {
     points.windows(2).map(|p| (p[1] - p[0]).norm()).sum()
 }
 
@@ -268,7 +283,7 @@ fn polyline_length(points: &[Vec2]) -> f64 {
 /// their visibility graph: a segment between two vertices is usable when it
 /// crosses no side and its midpoint is in no polygon (deeper than rounding:
 /// the midpoint of a side is on it).
-fn polygon_path(start: Vec2, goal: Vec2, polygons: &[Vec<Vec2>]) -> Option<f64> {
+pub(super) fn polygon_path(start: Vec2, goal: Vec2, polygons: &[Vec<Vec2>]) -> Option<f64> {
     let mut vertices = vec![start, goal];
     vertices.extend(polygons.iter().flatten());
     let sides: Vec<(Vec2, Vec2)> = polygons
@@ -352,7 +367,7 @@ proptest! {
             prop_assert!(path.length >= (goal - start).norm() * (1.0 - 1e-12));
             prop_assert_eq!(path.points[0], start);
             prop_assert_eq!(*path.points.last().unwrap(), goal);
-            assert_polyline_is_clear(&path.points, &field);
+            assert_polyline_is_clear(&path.points, &field, &[]);
             let drawn = polyline_length(&path.points);
             prop_assert!(drawn >= path.length * (1.0 - 1e-12) && drawn <= path.length * 1.001);
         }
