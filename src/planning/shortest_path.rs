@@ -1,5 +1,6 @@
 //! The shortest collision-free path from a start to a goal among inflated
-//! ellipses (the workspace ignored): the yardstick for `path_ratio`.
+//! ellipses and walls (the workspace ignored): the yardstick for
+//! `path_ratio`.
 //!
 //! The method is the exact tangent graph. A shortest path among convex
 //! obstacles is made of straight segments tangent to the obstacles it
@@ -18,6 +19,12 @@
 //! consistent estimate) finds it, testing a segment against the obstacles
 //! only when it would improve a vertex.
 //!
+//! Walls enter as the circles of their convex boundary parts, wrapped like
+//! ellipses but never obstacles themselves: every vertex and edge is tested
+//! against the walls' true pieces instead ([`super::walls`]). Where an
+//! arc's outer circle meets its end cap, a path passes from one to the
+//! other without a tangent between, so that point is a vertex of both.
+//!
 //! Error bound: the touching points are bisected to 1e-13 rad, which moves a
 //! length only at second order (a tangent is where the length is
 //! stationary); arcs are integrated by adaptive Gauss–Legendre to 1e-13 of
@@ -26,7 +33,8 @@
 //! stated [`ERROR_BOUND`], 1e-9 relative, is tested against closed forms
 //! and against circumscribed and inscribed polygons. Tangents or crossings
 //! closer together than the sampling in [`super::roots`] resolves could be
-//! missed; the sampling adapts to the ellipses' aspect ratios.
+//! missed; the sampling adapts to the ellipses' aspect ratios, and along a
+//! boundary tested against a wall, to the wall's width.
 //!
 //! Only obstacles that can touch a path of length `L` matter: such a path
 //! lies in the ellipse `|x − start| + |x − goal| ≤ L`. The search takes
@@ -35,7 +43,7 @@
 //! Without a path among the nearer obstacles there is none among all.
 //!
 //! Cost: `O(n²)` tangent searches and, in the worst case, `O(n³)` segment
-//! tests among the `n` obstacles that matter; A* usually tests far fewer.
+//! tests among the `n` boundaries that matter (a wall counts its circles); A* usually tests far fewer.
 //! More than [`MAX_OBSTACLES`] of them are refused with
 //! [`ShortestPathError::TooManyObstacles`].
 
@@ -45,7 +53,7 @@ use std::f64::consts::TAU;
 
 use super::boundary::Boundary;
 use super::tangents::{common_tangents, crossings, point_tangents};
-use super::walls::{pieces, Circle, Junction, WallPiece};
+use super::walls::{wall_pieces, Circle, Junction, WallPiece};
 use crate::dynamics::walls::WallShape;
 use crate::dynamics::EllipseShape;
 use crate::model::Vec2;
@@ -111,7 +119,7 @@ pub fn try_shortest_path(
     walls: &[WallShape],
 ) -> Result<ShortestPath, ShortestPathError> {
     check_outside(start, goal, obstacles, walls)?;
-    let all_pieces: Vec<WallPiece> = walls.iter().flat_map(pieces).collect();
+    let all_pieces: Vec<WallPiece> = walls.iter().flat_map(wall_pieces).collect();
     let mut budget = BUDGET_FACTOR * (goal - start).norm();
     loop {
         let near: Vec<EllipseShape> = obstacles

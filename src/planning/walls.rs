@@ -61,9 +61,14 @@ pub(crate) struct WallPiece {
 }
 
 /// The pieces of an inflated wall, in the curve's order.
-pub(crate) fn pieces(wall: &WallShape) -> Vec<WallPiece> {
-    let curves = match &wall.curve {
-        Curve::Arc { .. } => vec![wall.curve.clone()],
+pub(crate) fn wall_pieces(wall: &WallShape) -> Vec<WallPiece> {
+    pieces(&wall.curve, wall.width)
+}
+
+/// The pieces of the wall of (inflated) `width` about `curve`.
+fn pieces(curve: &Curve, width: f64) -> Vec<WallPiece> {
+    let curves = match curve {
+        Curve::Arc { .. } => vec![curve.clone()],
         chain => chain
             .segments()
             .into_iter()
@@ -74,10 +79,10 @@ pub(crate) fn pieces(wall: &WallShape) -> Vec<WallPiece> {
         .into_iter()
         .map(|curve| {
             let (lo, hi) = curve.bounds();
-            let grown = Vec2::repeat(wall.width);
+            let grown = Vec2::repeat(width);
             WallPiece {
                 curve,
-                width: wall.width,
+                width,
                 lo: lo - grown,
                 hi: hi + grown,
             }
@@ -285,19 +290,6 @@ fn segments_cross(p: Vec2, q: Vec2, a: Vec2, b: Vec2) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::Wall;
-
-    fn wall(curve: Curve, width: f64) -> WallShape {
-        let wall = Wall {
-            label: None,
-            curve,
-            width,
-            d_max: None,
-            motion: None,
-            span: Default::default(),
-        };
-        WallShape::new(&wall, 0.0, 1.0)
-    }
 
     /// The distance from a segment to a piece against the minimum over
     /// 20 001 points of the segment.
@@ -317,22 +309,22 @@ mod tests {
 
     #[test]
     fn segment_distances_match_sampling() {
-        let segment = &pieces(&wall(
-            Curve::Segment {
+        let segment = &pieces(
+            &Curve::Segment {
                 from: Vec2::new(0.0, 0.0),
                 to: Vec2::new(4.0, 1.0),
             },
             0.3,
-        ))[0];
-        let arc = &pieces(&wall(
-            Curve::Arc {
+        )[0];
+        let arc = &pieces(
+            &Curve::Arc {
                 center: Vec2::new(1.0, 1.0),
                 radius: 2.0,
                 from: -0.5,
                 to: 2.5,
             },
             0.3,
-        ))[0];
+        )[0];
         let probes = [
             (Vec2::new(-1.0, 3.0), Vec2::new(5.0, 3.5)),
             (Vec2::new(2.0, -2.0), Vec2::new(2.5, 4.0)),
@@ -354,23 +346,23 @@ mod tests {
             Vec2::new(1.0, 0.0),
             Vec2::new(1.0, 1.0),
         ];
-        let chain = pieces(&wall(
-            Curve::Polyline {
+        let chain = pieces(
+            &Curve::Polyline {
                 points,
                 closed: true,
             },
             0.2,
-        ));
+        );
         assert_eq!(chain.len(), 3);
-        let arc = &pieces(&wall(
-            Curve::Arc {
+        let arc = &pieces(
+            &Curve::Arc {
                 center: Vec2::zeros(),
                 radius: 1.0,
                 from: 0.0,
                 to: 1.0,
             },
             0.2,
-        ))[0];
+        )[0];
         assert_eq!(arc.circles().len(), 3);
         for junction in arc.junctions() {
             assert!(arc.value(junction.point).abs() < 1e-12);
@@ -385,13 +377,13 @@ mod tests {
     /// hair (`√tolerance` rad) past where the straight sides begin.
     #[test]
     fn a_cap_crosses_its_own_capsule_where_the_straight_sides_begin() {
-        let capsule = &pieces(&wall(
-            Curve::Segment {
+        let capsule = &pieces(
+            &Curve::Segment {
                 from: Vec2::zeros(),
                 to: Vec2::new(3.0, 0.0),
             },
             0.5,
-        ))[0];
+        )[0];
         let cap = Boundary::circle(Vec2::zeros(), 0.5);
         let crossings = capsule.crossings(&cap);
         let inside = CLEARANCE_TOLERANCE.sqrt();
