@@ -48,7 +48,7 @@
 //! [`ShortestPathError::TooManyObstacles`].
 
 use std::cmp::Ordering;
-use std::collections::BinaryHeap;
+use std::collections::{BinaryHeap, HashSet};
 use std::f64::consts::TAU;
 
 use super::boundary::Boundary;
@@ -94,7 +94,7 @@ pub enum ShortestPathError {
     GoalInsideWall { wall: usize },
     #[error("no collision-free path joins the start to the goal")]
     NoPath,
-    #[error("{count} obstacles near the way are more than the {limit} a shortest path is computed among")]
+    #[error("{count} obstacles near the way (a wall counts its circles) are more than the {limit} a shortest path is computed among")]
     TooManyObstacles { count: usize, limit: usize },
 }
 
@@ -186,13 +186,12 @@ fn may_touch((center, radius): Circle, start: Vec2, goal: Vec2, budget: f64) -> 
 /// corner, or a polyline's segments at a vertex, share a cap, and two equal
 /// circles have no common tangents to find.
 fn distinct_circles(pieces: &[WallPiece]) -> Vec<Circle> {
-    let mut circles: Vec<Circle> = Vec::new();
-    for circle in pieces.iter().flat_map(WallPiece::circles) {
-        if !circles.contains(&circle) {
-            circles.push(circle);
-        }
-    }
-    circles
+    let mut seen = HashSet::new();
+    pieces
+        .iter()
+        .flat_map(WallPiece::circles)
+        .filter(|&(c, r)| seen.insert([c.x, c.y, r].map(f64::to_bits)))
+        .collect()
 }
 
 const START: usize = 0;
