@@ -11,6 +11,7 @@ use navsim::gen::{generate, GenSettings, ObstacleCount, ShapeKind};
 use navsim::model::{Curve, Robot, Scenario, Vec2, Wall};
 use navsim::planning::{shortest_path, try_shortest_path, ShortestPathError};
 use navsim::solver::simulate;
+use proptest::prelude::*;
 
 use super::scenarios::{compiled, v, wall};
 use super::shortest_path::{
@@ -345,5 +346,66 @@ fn straight_pieces(curve: &Curve) -> (Vec<(Vec2, Vec2)>, f64) {
             (chords, radius * (1.0 - (0.5 * step).cos()))
         }
         _ => (curve.segments(), 0.0),
+    }
+}
+
+/// An ellipse, a segment wall or an arc wall somewhere in the middle.
+#[derive(Debug, Clone)]
+enum Item {
+    Ellipse(EllipseShape),
+    Wall(WallShape),
+}
+
+fn item_strategy() -> impl Strategy<Value = Item> {
+    let place = (-3.0..3.0f64, -2.0..2.0f64);
+    prop_oneof![
+        (place.clone(), 0.3..1.5f64, 0.25..1.0f64, -PI..PI)
+            .prop_map(|((x, y), a, b, angle)| { Item::Ellipse(inflated(v(x, y), a, b, angle)) }),
+        (place.clone(), 0.0..2.0f64, -PI..PI, 0.25..0.6f64).prop_map(|((x, y), half, angle, w)| {
+            let along = half * v(angle.cos(), angle.sin());
+            Item::Wall(segment(v(x, y) - along, v(x, y) + along, w))
+        }),
+        (place, 0.5..1.5f64, -PI..PI, 1.0..4.0f64, 0.3..0.6f64).prop_map(
+            |((x, y), radius, from, sweep, w)| Item::Wall(arc(
+                v(x, y),
+                radius,
+                from,
+                from + sweep,
+                w
+            ))
+        ),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(16))]
+
+    /// Random fields where walls and ellipses overlap and cross (which
+    /// generated fields never do): the path is clear, drawn a little
+    /// longer than its length, and within the polygon brackets.
+    #[test]
+    fn random_overlapping_fields_agree_with_polygon_brackets(
+        items in prop::collection::vec(item_strategy(), 1..4),
+        side in -1.0..1.0f64,
+    ) {
+        let (start, goal) = (v(-6.0, 2.0 * side), v(6.0, -side));
+        let mut obstacles = Vec::new();
+        let mut walls = Vec::new();
+        for item in items {
+            match item {
+                Item::Ellipse(e) => obstacles.push(e),
+                Item::Wall(w) => walls.push(w),
+            }
+        }
+        match shortest_path(start, goal, &obstacles, &walls) {
+            Some(path) => {
+                assert_polyline_is_clear(&path.points, &obstacles, &walls);
+                let drawn = polyline_length(&path.points);
+                prop_assert!(drawn >= path.length * (1.0 - 1e-12) && drawn <= path.length * 1.001);
+                prop_assert!(path.length >= (goal - start).norm() * (1.0 - 1e-12));
+                assert_within_brackets(start, goal, &obstacles, &walls, path.length);
+            }
+            None => prop_assert!(bracket(start, goal, &obstacles, &walls, true).is_none()),
+        }
     }
 }
