@@ -49,6 +49,7 @@ pub use observer::{Observer, Recorder, Sampling};
 pub use outcome::{Event, EventKind, Headline, NumericalIssue, Outcome, Sample};
 pub use summary::{Clearance, RobotSummary, Stats, Summary, WorkspaceExit};
 
+use crate::dynamics::walls::WallShape;
 use crate::dynamics::{ChosenLaw, EllipseShape, PointMassSystem, RpArmSystem, System};
 use crate::model::{Law, PointMass, Robot, Scenario, SolverSettings, Vec2};
 use crate::planning;
@@ -181,15 +182,17 @@ pub fn scenario_shortest_path(scenario: &Scenario) -> Result<planning::ShortestP
 }
 
 /// The shortest path of a point-mass `robot` from its start to `target`
-/// among `scenario`'s fixed obstacles inflated by its radius.
+/// among `scenario`'s fixed obstacles and walls inflated by its radius.
 pub(crate) fn robot_shortest_path(
     scenario: &Scenario,
     robot: &PointMass,
     target: Vec2,
 ) -> Result<planning::ShortestPath, String> {
-    if !scenario.walls.is_empty() {
+    let moves = scenario.obstacles.iter().any(|o| o.motion.is_some())
+        || scenario.walls.iter().any(|w| w.motion.is_some());
+    if moves {
         return Err(
-            "not computed among walls yet (the planner knows convex ellipses; a polyline is not convex)"
+            "not computed among moving obstacles (a path among their t = 0 positions is no yardstick)"
                 .to_owned(),
         );
     }
@@ -198,5 +201,10 @@ pub(crate) fn robot_shortest_path(
         .iter()
         .map(|obstacle| EllipseShape::new(obstacle, robot.radius, scenario.d_max))
         .collect();
-    planning::try_shortest_path(robot.start, target, &shapes).map_err(|why| why.to_string())
+    let walls: Vec<WallShape> = scenario
+        .walls
+        .iter()
+        .map(|wall| WallShape::new(wall, robot.radius, scenario.d_max))
+        .collect();
+    planning::try_shortest_path(robot.start, target, &shapes, &walls).map_err(|why| why.to_string())
 }
