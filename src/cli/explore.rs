@@ -9,10 +9,10 @@ use std::time::Duration;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use super::gen::{prepare_out, Earlier};
+use super::gen::{distinct, prepare_out, Earlier};
 use super::Exit;
 use crate::explore::{self, Budget, ExploreSettings, FailureKind, Progress, Report};
-use crate::gen::{ObstacleCount, RobotKind};
+use crate::gen::{ObstacleCount, RobotKind, ShapeKind};
 use crate::model::{self, Law};
 use crate::number::plural;
 
@@ -50,6 +50,17 @@ pub(super) struct ExploreArgs {
     /// Obstacles per sampled field: K, or a range A..B (B excluded) or A..=B.
     #[arg(long, value_name = "K|A..B", default_value = "5..=15")]
     obstacles: ObstacleCount,
+    /// The kinds of obstacle sampled fields draw among, as `navsim gen
+    /// --shapes` (walls need a point_mass).
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "ellipse")]
+    shapes: Vec<ShapeKind>,
+    /// The fraction of the ellipses that move, as `navsim gen --moving`.
+    #[arg(long, value_name = "FRACTION", default_value_t = 0.0)]
+    moving: f64,
+    /// Robots per sampled field, as `navsim gen --robots` (more than 1: a
+    /// fleet, which only the paper's law steers).
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    robots: usize,
     /// Search runs to make (shrinking runs not counted) [default: 1000].
     #[arg(long, value_name = "N", conflicts_with = "time", value_parser = clap::value_parser!(u64).range(1..))]
     runs: Option<u64>,
@@ -101,6 +112,9 @@ pub(super) fn run(args: ExploreArgs) -> Exit {
         },
         obstacles: args.obstacles,
         robot: args.robot,
+        shapes: distinct(args.shapes),
+        moving: args.moving,
+        robots: args.robots,
         law,
         kinds,
         jobs: args.jobs.map_or_else(default_jobs, usize::from),

@@ -90,7 +90,7 @@ pub(super) fn run(args: GenArgs) -> Exit {
 
 /// The kinds in their fixed order, each once (`segment,segment` draws
 /// only segments, not twice as many).
-fn distinct(mut kinds: Vec<ShapeKind>) -> Vec<ShapeKind> {
+pub(super) fn distinct(mut kinds: Vec<ShapeKind>) -> Vec<ShapeKind> {
     kinds.sort();
     kinds.dedup();
     kinds

@@ -34,10 +34,11 @@ pub use shrink::{round_significant, shrink, significant_digits, Shrunk};
 pub use text::render;
 pub use write::{file_name, is_explore_output, write_directory};
 
-use crate::gen::{GenError, GenSettings, ObstacleCount, RobotKind};
+use crate::gen::{GenError, GenSettings, ObstacleCount, RobotKind, ShapeKind};
 use crate::model::{self, Law, Scenario};
-use crate::solver::{simulate_with, Limits, Outcome, Summary};
+use crate::solver::{simulate_with, Limits, ObstacleKind, Outcome, Summary};
 use search::Found;
+
 
 /// The ways a run can fail that `explore` looks for (`numerical_error` is
 /// the integrator's failure, not the law's, and is never collected).
@@ -102,6 +103,13 @@ pub struct ExploreSettings {
     pub obstacles: ObstacleCount,
     /// `point_mass` (default) or `rp_arm`.
     pub robot: RobotKind,
+    /// The kinds of obstacle sampled fields draw among (default: ellipses
+    /// only), as `navsim gen --shapes`.
+    pub shapes: Vec<ShapeKind>,
+    /// The fraction of the ellipses that move (default 0), as `gen --moving`.
+    pub moving: f64,
+    /// Robots per field (default 1; more make a fleet), as `gen --robots`.
+    pub robots: usize,
     /// The law every run uses (default: the paper's).
     pub law: Law,
     /// The failures collected (default: all three kinds).
@@ -117,6 +125,9 @@ impl Default for ExploreSettings {
             budget: Budget::Runs(1000),
             obstacles: ObstacleCount { min: 5, max: 15 },
             robot: RobotKind::PointMass,
+            shapes: vec![ShapeKind::Ellipse],
+            moving: 0.0,
+            robots: 1,
             law: Law::default(),
             kinds: FailureKind::ALL.to_vec(),
             jobs: 1,
@@ -125,12 +136,16 @@ impl Default for ExploreSettings {
 }
 
 impl ExploreSettings {
-    /// The fields are `navsim gen`'s with these obstacles and robot.
+    /// The fields are `navsim gen`'s with these obstacles, shapes, motions
+    /// and robots.
     fn gen_settings(&self) -> GenSettings {
         GenSettings {
             seed: self.seed,
             obstacles: self.obstacles,
             robot: self.robot,
+            shapes: self.shapes.clone(),
+            moving: self.moving,
+            robots: self.robots,
             ..GenSettings::default()
         }
     }
@@ -144,6 +159,16 @@ impl ExploreSettings {
             self.obstacles,
             self.robot.name()
         );
+        if self.shapes != [ShapeKind::Ellipse] {
+            let shapes: Vec<&str> = self.shapes.iter().map(|kind| kind.name()).collect();
+            command.push_str(&format!(" --shapes {}", shapes.join(",")));
+        }
+        if self.moving > 0.0 {
+            command.push_str(&format!(" --moving {}", self.moving));
+        }
+        if self.robots != 1 {
+            command.push_str(&format!(" --robots {}", self.robots));
+        }
         if self.law != Law::default() {
             command.push_str(&format!(" --law '{}'", self.law));
         }
@@ -213,6 +238,10 @@ pub enum ExploreError {
     Threads(#[from] rayon::ThreadPoolBuildError),
     #[error("--kinds names no failure kind")]
     NoKinds,
+    /// The law can't run the sampled fields (a fleet or moving obstacles
+    /// under a law that does not avoid them): the compiler's words.
+    #[error("--law {law}: {reason}")]
+    LawRefused { law: Law, reason: String },
 }
 
 /// Searches, shrinks and classifies; `interrupt` (Ctrl-C) ends the search
@@ -270,7 +299,7 @@ fn shrink_found(found: &Found) -> Option<Counterexample> {
     let hint = named_obstacle(&found.summary);
     let shrunk = shrink(&found.scenario, hint, &mut fails);
     let (scenario, summary) = reproduce(&shrunk.scenario, found.kind, &Limits::default())?;
-    let classification = classify(&scenario, named_obstacle(&summary));
+    let classification = classify(&scenario, named_obstacle(&summary).and_then(Part::obstacle));
     Some(Counterexample {
         kind: found.kind,
         run: found.run,
@@ -310,9 +339,30 @@ fn reproduce(
     (FailureKind::of(&summary.outcome) == Some(kind)).then_some((scenario, summary))
 }
 
-/// The obstacle the outcome names (collision, stall), else the one the
-/// robot came closest to.
-fn named_obstacle(summary: &Summary) -> Option<usize> {
+/// A part of a field that shrinking may remove and mutations may change.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Part {
+    /// An ellipse or circle, fixed or moving: `scenario.obstacles[i]`.
+    Obstacle(usize),
+    /// `scenario.walls[i]`.
+    Wall(usize),
+    /// `scenario.fleet[i]`.
+    Robot(usize),
+}
+
+impl Part {
+    /// The ellipse's index, for what concerns ellipses only.
+    fn obstacle(self) -> Option<usize> {
+        match self {
+            Part::Obstacle(index) => Some(index),
+            Part::Wall(_) | Part::Robot(_) => None,
+        }
+    }
+}
+
+/// The part the outcome names (collision, stall), else the one the robot
+/// came closest to; `None` for the arm's artificial obstacles.
+fn named_obstacle(summary: &Summary) -> Option<Part> {
     let named = match &summary.outcome {
         Outcome::Collision { obstacle, .. } => Some(obstacle),
         Outcome::Stalled {
@@ -323,8 +373,14 @@ fn named_obstacle(summary: &Summary) -> Option<usize> {
             .clearance
             .as_ref()
             .map(|clearance| &clearance.obstacle),
-    };
-    named.and_then(|obstacle| obstacle.index)
+    }?;
+    let index = named.index?;
+    match named.kind {
+        ObstacleKind::Ellipse | ObstacleKind::Circle => Some(Part::Obstacle(index)),
+        ObstacleKind::Segment | ObstacleKind::Polyline | ObstacleKind::Arc => Some(Part::Wall(index)),
+        ObstacleKind::Robot => Some(Part::Robot(index)),
+        ObstacleKind::Link | ObstacleKind::MaxExtension | ObstacleKind::WorkspaceDisk => None,
+    }
 }
 
 /// Merges failures that shrank to the same scenario text into the first.

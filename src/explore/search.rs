@@ -14,9 +14,9 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::mutate::mutate;
-use super::{named_obstacle, Budget, ExploreSettings, FailureKind, Progress};
-use crate::gen::{self, GenError, GenSettings, RandomStream};
-use crate::model::Scenario;
+use super::{named_obstacle, Budget, Part, ExploreError, ExploreSettings, FailureKind, Progress};
+use crate::gen::{self, GenSettings, RandomStream};
+use crate::model::{self, Scenario};
 use crate::solver::{simulate, Outcome, Summary};
 
 /// Runs per round: parents change only between rounds.
@@ -63,8 +63,8 @@ pub(super) struct Searched {
 struct Parent {
     run: usize,
     scenario: Scenario,
-    /// The obstacle the run came closest to, which mutations prefer.
-    focus: Option<usize>,
+    /// The part the run came closest to, which mutations prefer.
+    focus: Option<Part>,
     nearness: f64,
 }
 
@@ -121,7 +121,7 @@ pub(super) fn search(
     settings: &ExploreSettings,
     progress: &dyn Progress,
     interrupt: &AtomicBool,
-) -> Result<Searched, GenError> {
+) -> Result<Searched, ExploreError> {
     let gen_settings = settings.gen_settings();
     let started = Instant::now();
     let mut parents = Parents::default();
@@ -174,7 +174,7 @@ fn evaluate(
     settings: &ExploreSettings,
     gen_settings: &GenSettings,
     parents: &Parents,
-) -> Result<Evaluated, GenError> {
+) -> Result<Evaluated, ExploreError> {
     let mut random = RandomStream::new(settings.seed, MUTATION_STREAMS | run as u64);
     let mutant = parents.pick(run, &mut random).and_then(|parent| {
         let mutant = mutate(&parent.scenario, parent.focus, gen_settings, &mut random)?;
@@ -185,6 +185,10 @@ fn evaluate(
         None => {
             let mut scenario = gen::generate(gen_settings, run)?.scenario;
             scenario.law = settings.law;
+            if let Some(reason) = model::law_refused(&scenario, settings.law) {
+                let law = settings.law;
+                return Err(ExploreError::LawRefused { law, reason });
+            }
             (scenario, Origin::Sampled)
         }
     };

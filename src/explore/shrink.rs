@@ -5,23 +5,29 @@
 //! pass keeps a change only when `fails` still holds, in the order the
 //! issue gives:
 //!
-//! 1. **obstacles**: the obstacle the failure names alone, else Zeller's
-//!    delta debugging (ddmin) over the list, which ends 1-minimal;
+//! 1. **parts**: the obstacle (wall, robot) the failure names alone, else
+//!    Zeller's delta debugging (ddmin) over every ellipse, wall and robot
+//!    of a fleet, which ends 1-minimal (a fleet keeps one robot at least);
 //! 2. **defaults**: each property reset to its language default (speed,
-//!    robot radius, target radius, solver settings, angle), and the written
-//!    workspace dropped for the derived one;
+//!    robot radius, target radius, of every robot of a fleet too, solver
+//!    settings, angle), and the written workspace dropped for the derived
+//!    one;
 //! 3. **digits**: every number rounded to the fewest significant digits
 //!    that still fail;
-//! 4. **simple values**: angles 0, start and target on integers.
+//! 4. **simple values**: angles 0, starts and targets on integers.
 //!
-//! The passes repeat until none changes anything, so the result is
-//! 1-minimal (removing any one remaining obstacle makes `fails` false:
-//! the last obstacle pass tried each). Every accepted change lowers the
+//! A moving obstacle's numbers are those of its motion's text, which the
+//! passes leave as they are (its semi-axes shrink like any others). The
+//! passes repeat until none changes anything, so the result is 1-minimal
+//! (removing any one remaining part makes `fails` false: the last parts
+//! pass tried each). Every accepted change lowers the
 //! obstacle count, a digit count or sets a default, so the loop ends.
 
-use crate::model::{Robot, Scenario, SolverSettings};
+use crate::model::{Curve, Robot, Scenario, SolverSettings, Vec2};
 
+use super::mutate::{mirror_first_robot, start};
 use super::text::default_of;
+use super::Part;
 
 /// A shrunk scenario and the number of times `fails` was called.
 #[derive(Debug, Clone)]
@@ -31,10 +37,11 @@ pub struct Shrunk {
 }
 
 /// Shrinks `scenario` (for which `fails` holds) while `fails` keeps
-/// holding; `hint` is the obstacle to try alone first.
+/// holding; `hint` is the part to try alone first (beside a fleet's robot
+/// that failed, for a fleet).
 pub fn shrink(
     scenario: &Scenario,
-    hint: Option<usize>,
+    hint: Option<Part>,
     fails: &mut dyn FnMut(&Scenario) -> bool,
 ) -> Shrunk {
     let mut tests = 0;
@@ -43,9 +50,9 @@ pub fn shrink(
         fails(candidate)
     };
     let mut current = scenario.clone();
-    let mut hint = hint.filter(|&index| index < current.obstacles.len());
+    let mut hint = hint.filter(|part| parts(&current).contains(part));
     loop {
-        let mut changed = remove_obstacles(&mut current, hint.take(), &mut counted);
+        let mut changed = remove_parts(&mut current, hint.take(), &mut counted);
         changed |= reset_defaults(&mut current, &mut counted);
         changed |= round_numbers(&mut current, &mut counted);
         changed |= simplify_values(&mut current, &mut counted);
@@ -59,33 +66,56 @@ pub fn shrink(
     }
 }
 
-/// Pass 1: the hinted obstacle alone, else ddmin over the obstacles.
-fn remove_obstacles(
+/// Pass 1: the hinted part alone, else ddmin over all parts.
+fn remove_parts(
     current: &mut Scenario,
-    hint: Option<usize>,
+    hint: Option<Part>,
     fails: &mut dyn FnMut(&Scenario) -> bool,
 ) -> bool {
-    let all: Vec<usize> = (0..current.obstacles.len()).collect();
-    let mut with = |kept: &[usize]| fails(&with_obstacles(current, kept));
+    let all = parts(current);
+    let mut with = |kept: &[Part]| with_parts(current, kept).is_some_and(|candidate| fails(&candidate));
     let kept = match hint {
-        Some(index) if all.len() > 1 && with(&[index]) => vec![index],
+        Some(part) if all.len() > 1 && with(&[part]) => vec![part],
         _ => ddmin(all.clone(), &mut with),
     };
-    if kept == all {
-        return false;
+    match with_parts(current, &kept) {
+        Some(candidate) if kept != all => {
+            *current = candidate;
+            true
+        }
+        _ => false,
     }
-    *current = with_obstacles(current, &kept);
-    true
 }
 
-fn with_obstacles(scenario: &Scenario, kept: &[usize]) -> Scenario {
-    Scenario {
-        obstacles: kept
-            .iter()
-            .map(|&index| scenario.obstacles[index].clone())
-            .collect(),
+/// Every ellipse, then every wall, then every robot of a fleet.
+fn parts(scenario: &Scenario) -> Vec<Part> {
+    let obstacles = (0..scenario.obstacles.len()).map(Part::Obstacle);
+    let walls = (0..scenario.walls.len()).map(Part::Wall);
+    let robots = (0..scenario.fleet.len()).map(Part::Robot);
+    obstacles.chain(walls).chain(robots).collect()
+}
+
+/// `scenario` with only the `kept` parts; `None` for a fleet left without
+/// a robot, which is no scenario.
+fn with_parts(scenario: &Scenario, kept: &[Part]) -> Option<Scenario> {
+    let mut candidate = Scenario {
+        obstacles: Vec::new(),
+        walls: Vec::new(),
+        fleet: Vec::new(),
         ..scenario.clone()
+    };
+    for &part in kept {
+        match part {
+            Part::Obstacle(index) => candidate.obstacles.push(scenario.obstacles[index].clone()),
+            Part::Wall(index) => candidate.walls.push(scenario.walls[index].clone()),
+            Part::Robot(index) => candidate.fleet.push(scenario.fleet[index].clone()),
+        }
     }
+    if scenario.is_fleet() && candidate.fleet.is_empty() {
+        return None;
+    }
+    mirror_first_robot(&mut candidate);
+    Some(candidate)
 }
 
 /// Zeller and Hildebrandt's ddmin (2002): a sublist of `items` for which
@@ -152,27 +182,59 @@ enum Knob {
     AxisA(usize),
     AxisB(usize),
     Angle(usize),
+    /// Robot `i` of a fleet: its start, target, target radius, speed, radius.
+    Member(usize, MemberNumber),
+    /// Coordinate `axis` (0 for x) of point `point` of wall `wall`: a
+    /// segment's `from` and `to`, a polyline's vertices, an arc's centre.
+    WallPoint {
+        wall: usize,
+        point: usize,
+        axis: usize,
+    },
+    WallWidth(usize),
+    ArcRadius(usize),
     Dt,
     TMax,
     Tolerance,
 }
 
+/// A number of one robot of a fleet.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum MemberNumber {
+    StartX,
+    StartY,
+    TargetX,
+    TargetY,
+    TargetRadius,
+    Speed,
+    Radius,
+}
+
 impl Knob {
-    /// Every knob of `scenario`, obstacles last.
+    /// Every knob of `scenario`: the robot's (every fleet robot's), the
+    /// field's, obstacles and walls last.
     fn all(scenario: &Scenario) -> Vec<Knob> {
-        let mut knobs = vec![
-            Knob::StartX,
-            Knob::StartY,
-            Knob::TargetX,
-            Knob::TargetY,
-            Knob::TargetRadius,
-            Knob::DMax,
-            Knob::Speed,
-            Knob::RobotRadius,
-            Knob::Dt,
-            Knob::TMax,
-            Knob::Tolerance,
-        ];
+        let mut knobs = match scenario.fleet.len() {
+            0 => vec![
+                Knob::StartX,
+                Knob::StartY,
+                Knob::TargetX,
+                Knob::TargetY,
+                Knob::TargetRadius,
+                Knob::DMax,
+                Knob::Speed,
+                Knob::RobotRadius,
+            ],
+            _ => vec![Knob::DMax],
+        };
+        for index in 0..scenario.fleet.len() {
+            use MemberNumber::*;
+            knobs.extend(
+                [StartX, StartY, TargetX, TargetY, TargetRadius, Speed, Radius]
+                    .map(|number| Knob::Member(index, number)),
+            );
+        }
+        knobs.extend([Knob::Dt, Knob::TMax, Knob::Tolerance]);
         for index in 0..scenario.obstacles.len() {
             knobs.extend([
                 Knob::CenterX(index),
@@ -182,14 +244,32 @@ impl Knob {
                 Knob::Angle(index),
             ]);
         }
+        for (wall, shape) in scenario.walls.iter().enumerate() {
+            let points = match &shape.curve {
+                Curve::Segment { .. } => 2,
+                Curve::Polyline { points, .. } => points.len(),
+                Curve::Arc { .. } => 1,
+            };
+            for point in 0..points {
+                knobs.extend((0..2).map(|axis| Knob::WallPoint { wall, point, axis }));
+            }
+            knobs.push(Knob::WallWidth(wall));
+            if matches!(shape.curve, Curve::Arc { .. }) {
+                knobs.push(Knob::ArcRadius(wall));
+            }
+        }
         knobs
     }
 
-    /// The number, if the scenario has it (an arm has no radius, dopri5 no dt).
+    /// The number, if the scenario has it (an arm has no radius, dopri5 no
+    /// dt) and it is written as a number (not a moving value's text).
     fn value(self, scenario: &mut Scenario) -> Option<&mut f64> {
+        let moves = |motion: &Option<crate::model::Motion>, name: &str| {
+            motion.as_ref().is_some_and(|m| m.get(name).is_some())
+        };
         Some(match self {
-            Knob::StartX => &mut start(scenario).x,
-            Knob::StartY => &mut start(scenario).y,
+            Knob::StartX => &mut start(&mut scenario.robot).x,
+            Knob::StartY => &mut start(&mut scenario.robot).y,
             Knob::TargetX => &mut scenario.target.center.x,
             Knob::TargetY => &mut scenario.target.center.y,
             Knob::TargetRadius => &mut scenario.target.radius,
@@ -202,11 +282,54 @@ impl Knob {
                 Robot::PointMass(point) => &mut point.radius,
                 Robot::RpArm(_) => return None,
             },
-            Knob::CenterX(index) => &mut scenario.obstacles.get_mut(index)?.center.x,
-            Knob::CenterY(index) => &mut scenario.obstacles.get_mut(index)?.center.y,
+            Knob::CenterX(index) | Knob::CenterY(index) => {
+                let obstacle = scenario.obstacles.get_mut(index)?;
+                if moves(&obstacle.motion, "center") {
+                    return None;
+                }
+                match self {
+                    Knob::CenterX(_) => &mut obstacle.center.x,
+                    _ => &mut obstacle.center.y,
+                }
+            }
             Knob::AxisA(index) => &mut scenario.obstacles.get_mut(index)?.semi_axes.x,
             Knob::AxisB(index) => &mut scenario.obstacles.get_mut(index)?.semi_axes.y,
-            Knob::Angle(index) => &mut scenario.obstacles.get_mut(index)?.angle,
+            Knob::Angle(index) => {
+                let obstacle = scenario.obstacles.get_mut(index)?;
+                if moves(&obstacle.motion, "angle") {
+                    return None;
+                }
+                &mut obstacle.angle
+            }
+            Knob::Member(index, number) => {
+                let member = scenario.fleet.get_mut(index)?;
+                match number {
+                    MemberNumber::StartX => &mut member.robot.start.x,
+                    MemberNumber::StartY => &mut member.robot.start.y,
+                    MemberNumber::TargetX => &mut member.target.center.x,
+                    MemberNumber::TargetY => &mut member.target.center.y,
+                    MemberNumber::TargetRadius => &mut member.target.radius,
+                    MemberNumber::Speed => &mut member.robot.speed,
+                    MemberNumber::Radius => &mut member.robot.radius,
+                }
+            }
+            Knob::WallPoint { wall, point, axis } => {
+                let wall = scenario.walls.get_mut(wall)?;
+                if wall.motion.is_some() {
+                    return None;
+                }
+                let coordinates: &mut Vec2 = match &mut wall.curve {
+                    Curve::Segment { from, to } => [from, to].into_iter().nth(point)?,
+                    Curve::Polyline { points, .. } => points.get_mut(point)?,
+                    Curve::Arc { center, .. } => center,
+                };
+                &mut coordinates[axis]
+            }
+            Knob::WallWidth(index) => &mut scenario.walls.get_mut(index)?.width,
+            Knob::ArcRadius(index) => match &mut scenario.walls.get_mut(index)?.curve {
+                Curve::Arc { radius, .. } => radius,
+                _ => return None,
+            },
             Knob::Dt => match &mut scenario.solver {
                 SolverSettings::Rk4 { dt, .. } => dt,
                 SolverSettings::Dopri5 { .. } => return None,
@@ -225,39 +348,34 @@ impl Knob {
     fn default(self, scenario: &Scenario) -> Option<f64> {
         let robot = Some(scenario.robot.kind_name());
         let solver = Some(scenario.solver.method_name());
+        let point_mass = Some("point_mass");
         match self {
-            Knob::TargetRadius => default_of("target", None, "radius"),
+            Knob::TargetRadius | Knob::Member(_, MemberNumber::TargetRadius) => {
+                default_of("target", None, "radius")
+            }
             Knob::Speed => default_of("robot", robot, "speed"),
             Knob::RobotRadius => default_of("robot", robot, "radius"),
+            Knob::Member(_, MemberNumber::Speed) => default_of("robot", point_mass, "speed"),
+            Knob::Member(_, MemberNumber::Radius) => default_of("robot", point_mass, "radius"),
             Knob::Angle(_) => default_of("ellipse", None, "angle"),
             Knob::Dt => default_of("solver", solver, "dt"),
             Knob::TMax => default_of("solver", solver, "t_max"),
             Knob::Tolerance => default_of("solver", solver, "tolerance"),
-            Knob::StartX
-            | Knob::StartY
-            | Knob::TargetX
-            | Knob::TargetY
-            | Knob::DMax
-            | Knob::CenterX(_)
-            | Knob::CenterY(_)
-            | Knob::AxisA(_)
-            | Knob::AxisB(_) => None,
+            _ => None,
         }
     }
 
     /// Start and target coordinates are simplest on integers.
     fn wants_integer(self) -> bool {
+        use MemberNumber::{StartX, StartY, TargetX, TargetY};
         matches!(
             self,
-            Knob::StartX | Knob::StartY | Knob::TargetX | Knob::TargetY
+            Knob::StartX
+                | Knob::StartY
+                | Knob::TargetX
+                | Knob::TargetY
+                | Knob::Member(_, StartX | StartY | TargetX | TargetY)
         )
-    }
-}
-
-fn start(scenario: &mut Scenario) -> &mut crate::model::Vec2 {
-    match &mut scenario.robot {
-        Robot::PointMass(point) => &mut point.start,
-        Robot::RpArm(arm) => &mut arm.start,
     }
 }
 
@@ -276,6 +394,7 @@ fn try_value(
         return false;
     }
     *slot = value;
+    mirror_first_robot(&mut candidate);
     if !fails(&candidate) {
         return false;
     }

@@ -6,7 +6,10 @@
 use std::fmt::Write as _;
 
 use crate::model::schema::{self, DefaultValue};
-use crate::model::{Law, Obstacle, ObstacleShape, Robot, Scenario, SolverSettings, Turn, Vec2};
+use crate::model::{
+    Curve, FleetRobot, Law, Obstacle, ObstacleShape, Robot, Scenario, SolverSettings, Target,
+    Turn, Vec2, Wall,
+};
 
 /// The text of `scenario` under the `#` comment `header` (none when empty).
 pub fn render(header: &str, scenario: &Scenario) -> String {
@@ -31,20 +34,25 @@ pub fn render(header: &str, scenario: &Scenario) -> String {
             pair(workspace.max)
         );
     }
-    line(&mut text, &robot(&scenario.robot));
-    let mut target = Block::new("target", None);
-    target.pair("center", scenario.target.center);
-    target.number("radius", scenario.target.radius);
-    line(&mut text, &target.finish());
+    if scenario.fleet.is_empty() {
+        line(&mut text, &robot(&scenario.robot));
+        line(&mut text, &target(&scenario.target));
+    }
+    for member in &scenario.fleet {
+        line(&mut text, &fleet_robot(member));
+    }
     let _ = writeln!(text, "  d_max = {}", number(scenario.d_max));
     if scenario.law != Law::default() {
         line(&mut text, &law(&scenario.law));
     }
-    if !scenario.obstacles.is_empty() {
+    if !scenario.obstacles.is_empty() || !scenario.walls.is_empty() {
         text.push('\n');
     }
     for obstacle in &scenario.obstacles {
         line(&mut text, &obstacle_block(obstacle));
+    }
+    for wall in &scenario.walls {
+        line(&mut text, &wall_block(wall));
     }
     let solver = solver(&scenario.solver);
     if solver.properties.is_empty() {
@@ -77,6 +85,73 @@ fn robot(robot: &Robot) -> String {
                 block.number("max_extension", max);
             }
         }
+    }
+    block.finish()
+}
+
+fn target(target: &Target) -> String {
+    let mut block = Block::new("target", None);
+    block.pair("center", target.center);
+    block.number("radius", target.radius);
+    block.finish()
+}
+
+/// `robot point_mass "a" { start = …  target { … } }`.
+fn fleet_robot(member: &FleetRobot) -> String {
+    let mut block = Block::new("robot", Some("point_mass"));
+    block.label = Some(member.label.clone());
+    block.pair("start", member.robot.start);
+    block.number("speed", member.robot.speed);
+    block.number("radius", member.robot.radius);
+    block.properties.push(target(&member.target));
+    block.finish()
+}
+
+/// A segment, polyline or arc block; a moving end, centre or angle is
+/// written as its motion's text.
+fn wall_block(wall: &Wall) -> String {
+    let mut block = Block::new(wall.curve.kind_name(), None);
+    block.label = wall.label.clone();
+    let motion = wall.motion.as_ref();
+    let moving = |name: &str| motion.and_then(|m| m.get(name)).map(|value| format!("{name} = {value}"));
+    match &wall.curve {
+        Curve::Segment { from, to } => {
+            for (name, point) in [("from", from), ("to", to)] {
+                match moving(name) {
+                    Some(property) => block.properties.push(property),
+                    None => block.pair(name, *point),
+                }
+            }
+        }
+        Curve::Polyline { points, closed } => {
+            let points: Vec<String> = points.iter().map(|&point| pair(point)).collect();
+            block.properties.push(format!("points = [{}]", points.join(", ")));
+            if *closed {
+                block.properties.push("closed = true".to_owned());
+            }
+        }
+        Curve::Arc {
+            center,
+            radius,
+            from,
+            to,
+        } => {
+            match moving("center") {
+                Some(property) => block.properties.push(property),
+                None => block.pair("center", *center),
+            }
+            block.properties.push(format!("radius = {}", number(*radius)));
+            for (name, angle) in [("from", from), ("to", to)] {
+                match moving(name) {
+                    Some(property) => block.properties.push(property),
+                    None => block.properties.push(format!("{name} = {}", number(*angle))),
+                }
+            }
+        }
+    }
+    block.properties.push(format!("width = {}", number(wall.width)));
+    if let Some(d_max) = wall.d_max {
+        block.number("d_max", d_max);
     }
     block.finish()
 }

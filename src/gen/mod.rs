@@ -28,6 +28,7 @@
 mod draw;
 mod nav_text;
 mod placement;
+mod wall_rules;
 
 use std::fmt;
 use std::str::FromStr;
@@ -38,6 +39,7 @@ use crate::model::{
 };
 pub use draw::RandomStream;
 use placement::DiskGrid;
+pub(crate) use wall_rules::{sensing_disk, wall_reaches, wall_sizes_fit, wall_widths};
 
 /// The most obstacles one file may hold, the language's own limit.
 pub const MAX_OBSTACLES: usize = 1_000_000;
@@ -395,9 +397,8 @@ struct Layout {
     walls: Vec<Wall>,
 }
 
-/// A wall's curve drawn about a centre, with the distance it reaches from
-/// that centre; `None` to draw again.
-type DrawnCurve = Option<(Curve, Vec2, f64)>;
+/// A wall's curve drawn for a width; `None` to draw again.
+type DrawnCurve = Option<Curve>;
 
 /// One drawn obstacle.
 enum Drawn {
@@ -638,33 +639,28 @@ impl Sampler<'_> {
         Ok((center, semi_axes, angle))
     }
 
-    /// One wall whose sensing disk fits: `curve` draws, for a width `w`, a
-    /// curve about a centre and the distance it reaches from that centre
-    /// (at most the largest semi-axis less `w`, so every disk is within the
-    /// grid's largest radius).
+    /// One wall whose sensing disk ([`sensing_disk`]) fits: `curve` draws,
+    /// for a width `w`, a curve reaching at most the largest semi-axis less
+    /// `w` from the disk's centre, so every disk is within the grid's
+    /// largest radius.
     fn wall(
         &mut self,
         what: &str,
         curve: fn(&mut Self, f64) -> DrawnCurve,
     ) -> Result<Wall, GenError> {
-        let smallest = self.settings.semi_axes.0;
         let d_max = self.settings.d_max;
         let (wall, center, radius) = self.retry(what, |s| {
-            let width = round_to(
-                s.random.in_closed_range(0.2 * smallest..=0.8 * smallest),
-                100.0,
-            );
-            let (curve, center, reach) = curve(s, width)?;
-            let radius = reach + width + d_max;
-            let clear = s.keeps_clear(center, radius) && s.grid.fits(center, radius);
+            let width = round_to(s.random.in_closed_range(wall_widths(s.settings)), 100.0);
             let wall = Wall {
                 label: None,
-                curve,
+                curve: curve(s, width)?,
                 width,
                 d_max: None,
                 motion: None,
                 span: Default::default(),
             };
+            let (center, radius) = sensing_disk(&wall, d_max);
+            let clear = s.keeps_clear(center, radius) && s.grid.fits(center, radius);
             clear.then_some((wall, center, radius))
         })?;
         self.grid.insert(center, radius);
@@ -674,43 +670,41 @@ impl Sampler<'_> {
     /// A segment through a centre, half as long as a semi-axis less
     /// `width`: its ends are the centre plus and minus an offset drawn in
     /// a square (no angle, so no transcendental function), rounded to
-    /// hundredths, and the reach is measured on the rounded ends.
+    /// hundredths, and its half-length is measured on the rounded ends.
     fn segment(&mut self, width: f64) -> DrawnCurve {
-        let (smallest, largest) = self.settings.semi_axes;
-        let longest = largest - width;
+        let reaches = wall_reaches(self.settings, width);
+        let longest = *reaches.end();
         let mut offset = || round_to(self.random.in_closed_range(-longest..=longest), 100.0);
         let half = Vec2::new(offset(), offset());
         let center = self.point_inside(half.norm() + width + self.settings.d_max);
         let (from, to) = (round(center + half), round(center - half));
-        let reach = (from - center).norm().max((to - center).norm());
-        let long_enough = (half.norm() >= smallest - width) && reach <= longest;
-        long_enough.then_some((Curve::Segment { from, to }, center, reach))
+        reaches
+            .contains(&((from - to).norm() / 2.0))
+            .then_some(Curve::Segment { from, to })
     }
 
     /// An arc about a centre with a radius drawn like a semi-axis less
     /// `width`, from an angle in `[0, 2π)` sweeping 1 to 4.7 radians, every
     /// number rounded to thousandths of a radian.
     fn arc(&mut self, width: f64) -> DrawnCurve {
-        let (smallest, largest) = self.settings.semi_axes;
         let radius = round_to(
             self.random
-                .in_closed_range(smallest - width..=largest - width),
+                .in_closed_range(wall_reaches(self.settings, width)),
             100.0,
         );
         let from = round_to(self.random.in_range(0.0..std::f64::consts::TAU), 1000.0);
-        let sweep = self.random.in_closed_range(1.0..=4.7);
+        let sweep = self.random.in_closed_range(ARC_SWEEPS);
         let to = match round_to(from + sweep, 1000.0) {
             to if to >= std::f64::consts::TAU => round_to(to - std::f64::consts::TAU, 1000.0),
             to => to,
         };
         let center = self.point_inside(radius + width + self.settings.d_max);
-        let curve = Curve::Arc {
+        (radius > 0.0).then_some(Curve::Arc {
             center,
             radius,
             from,
             to,
-        };
-        (radius > 0.0).then_some((curve, center, radius))
+        })
     }
 
     /// A point whose disk of `radius` plus the gap lies inside the workspace,
@@ -759,8 +753,11 @@ impl Sampler<'_> {
     }
 }
 
+/// The sweeps `(to − from) mod 2π` gen draws arcs with, radians.
+pub(crate) const ARC_SWEEPS: std::ops::RangeInclusive<f64> = 1.0..=4.7;
+
 /// Both coordinates rounded to hundredths.
-fn round(point: Vec2) -> Vec2 {
+pub(crate) fn round(point: Vec2) -> Vec2 {
     Vec2::new(round_to(point.x, 100.0), round_to(point.y, 100.0))
 }
 

@@ -90,6 +90,35 @@ impl TimeExpr {
         (lo, hi)
     }
 
+    /// The expression plus `offset`, folded into its outermost added or
+    /// subtracted constant when it has one (`c + f(t)` becomes
+    /// `c' + f(t)`, `f(t) − c` becomes `f(t) − c'`), else `f(t) + offset`,
+    /// so a shifted motion reads as the one it came from. `round` gives the
+    /// new constant from the exact sum (`explore` rounds as `gen` does);
+    /// the result's text reads back to the same tree like any other.
+    pub fn shifted(&self, offset: f64, round: impl Fn(f64) -> f64) -> TimeExpr {
+        let constant = |value: f64| Box::new(Node::Constant(round(value)));
+        let value_of = |node: &Node| match node {
+            Node::Constant(c) => Some(*c),
+            _ => None,
+        };
+        let appended = |node: &Node| Node::Binary(BinaryOp::Add, Box::new(node.clone()), constant(offset));
+        TimeExpr(match &self.0 {
+            Node::Constant(c) => Node::Constant(round(c + offset)),
+            Node::Binary(op @ (BinaryOp::Add | BinaryOp::Subtract), a, b) => {
+                match (value_of(a), value_of(b)) {
+                    (Some(c), _) => Node::Binary(*op, constant(c + offset), b.clone()),
+                    (None, Some(c)) if *op == BinaryOp::Add => {
+                        Node::Binary(*op, a.clone(), constant(c + offset))
+                    }
+                    (None, Some(c)) => Node::Binary(*op, a.clone(), constant(c - offset)),
+                    (None, None) => appended(&self.0),
+                }
+            }
+            other => appended(other),
+        })
+    }
+
     /// Whether the expression mentions `t` at all.
     pub fn is_constant(&self) -> bool {
         matches!(self.0, Node::Constant(_))
@@ -855,6 +884,34 @@ mod tests {
             let back: TimeValue = serde_json::from_str(&json).expect("deserialises");
             assert_eq!(back, compiled, "{json}");
         }
+    }
+
+    #[test]
+    fn a_shift_folds_into_the_outermost_constant_and_reads_back() {
+        let number = |text: &str| match TimeValue::parse(text) {
+            Ok(TimeValue::Number(x)) => x,
+            other => panic!("{text}: {other:?}"),
+        };
+        let cases = [
+            ("10 + 3*sin(0.2*t)", "10.5 + (3.0 * sin(0.2 * t))"),
+            ("3*sin(0.2*t) + 10", "(3.0 * sin(0.2 * t)) + 10.5"),
+            ("3*sin(0.2*t) - 10", "(3.0 * sin(0.2 * t)) - 9.5"),
+            ("10 - 3*t", "10.5 - (3.0 * t)"),
+            ("3*sin(t)", "(3.0 * sin(t)) + 0.5"),
+            ("t*t + t", "((t * t) + t) + 0.5"),
+        ];
+        for (text, expected) in cases {
+            let original = number(text);
+            let shifted = original.shifted(0.5, |x| x);
+            assert_eq!(shifted.to_string(), expected, "{text}");
+            assert_eq!(number(&shifted.to_string()), shifted, "{text} reads back");
+            for t in [0.0, 1.3, 7.0] {
+                let moved = shifted.at(t) - original.at(t);
+                assert!((moved - 0.5).abs() < 1e-12, "{text} at {t}: moved by {moved}");
+            }
+        }
+        let rounded = number("1.234 + t").shifted(0.1, |x| (x * 100.0).round() / 100.0);
+        assert_eq!(rounded.to_string(), "1.33 + t");
     }
 
     #[test]
