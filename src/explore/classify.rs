@@ -26,11 +26,19 @@
 //!   the grid's resolution, but no distance-non-increasing path was found:
 //!   success needs a move away from the target (or passes a gap narrower
 //!   than a cell). A `dL/dt ≤ 0` law cannot take it either.
+//! * **moving**: some obstacle moves, or other robots share the field: `F`
+//!   changes with the time, and the certificates, which are about a fixed
+//!   `F`, say nothing.
+//!
+//! Walls count like the ellipses, as the points within `w + r_p` of their
+//! curve. A wall need not be convex (an arc, a polyline), so the forced
+//! test blocks a cell by a wall only when the cell's centre lies deeper in
+//! it than the cell's half-diagonal, which holds the whole cell.
 
 use serde::Serialize;
 
 use crate::dynamics::EllipseShape;
-use crate::model::{Obstacle, ObstacleShape, Robot, Scenario, Vec2};
+use crate::model::{Curve, Obstacle, ObstacleShape, Robot, Scenario, Vec2};
 
 /// Rings of the polar grid of the avoidable test.
 pub(super) const RINGS: usize = 200;
@@ -45,6 +53,7 @@ pub enum Class {
     Forced,
     Avoidable,
     Detour,
+    Moving,
 }
 
 impl Class {
@@ -53,6 +62,7 @@ impl Class {
             Class::Forced => "forced",
             Class::Avoidable => "avoidable",
             Class::Detour => "detour",
+            Class::Moving => "moving",
         }
     }
 }
@@ -74,33 +84,97 @@ pub fn classify(scenario: &Scenario, obstacle: Option<usize>) -> Classification 
     let shapes = shapes(scenario);
     let start = scenario.robot.start();
     let target = scenario.target.center;
-    let class = if monotone_path_exists(&shapes, start, target) {
+    let class = if scenario.has_moving_obstacles() || scenario.is_fleet() {
+        Class::Moving
+    } else if monotone_path_exists(&shapes, start, target) {
         Class::Avoidable
     } else if disconnected(&shapes, start, target) {
         Class::Forced
     } else {
         Class::Detour
     };
+    let radius = scenario.robot.radius();
     let aspect_ratio = obstacle
         .filter(|&index| index < scenario.obstacles.len())
-        .map(|index| shapes[index].semi_axes.max() / shapes[index].semi_axes.min());
+        .map(|index| {
+            let axes = EllipseShape::new(&scenario.obstacles[index], radius, scenario.d_max).semi_axes;
+            axes.max() / axes.min()
+        });
     Classification {
         class,
         aspect_ratio,
-        segment_blocked: shapes
-            .iter()
-            .any(|shape| segment_meets(shape, start, target)),
+        segment_blocked: shapes.iter().any(|shape| shape.meets(start, target)),
     }
 }
 
-/// The obstacles inflated by the robot radius, in order, then the arm's link disk.
-fn shapes(scenario: &Scenario) -> Vec<EllipseShape> {
+/// An obstacle as the certificates see it.
+enum Body {
+    /// An ellipse inflated by the robot radius (the arm's link a circle).
+    Ellipse(EllipseShape),
+    /// A wall's curve and the distance from it to the inflated surface, `w + r_p`.
+    Wall(Curve, f64),
+}
+
+impl Body {
+    /// The distance from `point` to the body, 0 inside.
+    fn distance(&self, point: Vec2) -> f64 {
+        match self {
+            Body::Ellipse(shape) => shape.nearest(point).distance,
+            Body::Wall(curve, depth) => ((curve.nearest(point) - point).norm() - depth).max(0.0),
+        }
+    }
+
+    /// Whether every point within `reach` of `point` is outside the body.
+    fn clear(&self, point: Vec2, reach: f64) -> bool {
+        match self {
+            Body::Ellipse(shape) => {
+                (point - shape.center).norm() - shape.semi_axes.max() > reach
+                    || shape.nearest(point).distance > reach
+            }
+            Body::Wall(..) => self.distance(point) > reach,
+        }
+    }
+
+    /// Whether the body holds the whole cell from `low` to `high`: its four
+    /// corners inside a convex ellipse, or its centre deeper in a wall than
+    /// the half-diagonal.
+    fn holds_cell(&self, low: Vec2, high: Vec2) -> bool {
+        match self {
+            Body::Ellipse(shape) => {
+                let corners = [low, Vec2::new(high.x, low.y), Vec2::new(low.x, high.y), high];
+                corners.iter().all(|&point| shape.body_value(point) <= 0.0)
+            }
+            Body::Wall(curve, depth) => {
+                let centre = (low + high) / 2.0;
+                (curve.nearest(centre) - centre).norm() + (high - low).norm() / 2.0 <= *depth
+            }
+        }
+    }
+
+    /// Whether the segment from `from` to `to` meets the body (exactly).
+    fn meets(&self, from: Vec2, to: Vec2) -> bool {
+        match self {
+            Body::Ellipse(shape) => segment_meets(shape, from, to),
+            Body::Wall(curve, depth) => segment_distance(curve, from, to) <= *depth,
+        }
+    }
+}
+
+/// The obstacles inflated by the robot radius, in order, then the walls,
+/// then the arm's link disk.
+fn shapes(scenario: &Scenario) -> Vec<Body> {
     let radius = scenario.robot.radius();
-    let mut shapes: Vec<EllipseShape> = scenario
+    let mut shapes: Vec<Body> = scenario
         .obstacles
         .iter()
-        .map(|obstacle| EllipseShape::new(obstacle, radius, scenario.d_max))
+        .map(|obstacle| Body::Ellipse(EllipseShape::new(obstacle, radius, scenario.d_max)))
         .collect();
+    shapes.extend(
+        scenario
+            .walls
+            .iter()
+            .map(|wall| Body::Wall(wall.curve.clone(), wall.width + radius)),
+    );
     if let Robot::RpArm(arm) = &scenario.robot {
         let link = Obstacle {
             label: None,
@@ -112,19 +186,19 @@ fn shapes(scenario: &Scenario) -> Vec<EllipseShape> {
             motion: None,
             span: Default::default(),
         };
-        shapes.push(EllipseShape::new(&link, 0.0, scenario.d_max));
+        shapes.push(Body::Ellipse(EllipseShape::new(&link, 0.0, scenario.d_max)));
     }
     shapes
 }
 
 /// The avoidable certificate on the polar grid (module docs).
-fn monotone_path_exists(shapes: &[EllipseShape], start: Vec2, target: Vec2) -> bool {
+fn monotone_path_exists(shapes: &[Body], start: Vec2, target: Vec2) -> bool {
     let outer = (start - target).norm();
     let ring_width = outer / RINGS as f64;
     let sector_angle = std::f64::consts::TAU / SECTORS as f64;
     let clear_around_target = shapes
         .iter()
-        .map(|shape| shape.nearest(target).distance)
+        .map(|shape| shape.distance(target))
         .fold(f64::INFINITY, f64::min);
     let offset = start - target;
     let first = (offset.y.atan2(offset.x).rem_euclid(std::f64::consts::TAU) / sector_angle)
@@ -155,11 +229,8 @@ fn monotone_path_exists(shapes: &[EllipseShape], start: Vec2, target: Vec2) -> b
 }
 
 /// Whether every point within `reach` of `point` is outside every shape.
-fn clear_of_all(shapes: &[EllipseShape], point: Vec2, reach: f64) -> bool {
-    shapes.iter().all(|shape| {
-        (point - shape.center).norm() - shape.semi_axes.max() > reach
-            || shape.nearest(point).distance > reach
-    })
+fn clear_of_all(shapes: &[Body], point: Vec2, reach: f64) -> bool {
+    shapes.iter().all(|shape| shape.clear(point, reach))
 }
 
 /// The free cells of a ring reached from `entered` (cells reached in the
@@ -180,7 +251,7 @@ fn spread_within_ring(free: &[bool], entered: &[bool]) -> Vec<bool> {
 }
 
 /// The forced certificate on the square grid (module docs).
-fn disconnected(shapes: &[EllipseShape], start: Vec2, target: Vec2) -> bool {
+fn disconnected(shapes: &[Body], start: Vec2, target: Vec2) -> bool {
     let radius = (start - target).norm();
     let corner = target - Vec2::repeat(radius);
     let side = 2.0 * radius / CELLS as f64;
@@ -193,15 +264,7 @@ fn disconnected(shapes: &[EllipseShape], start: Vec2, target: Vec2) -> bool {
         let low = corner + Vec2::new(column as f64, row as f64) * side;
         let high = low + Vec2::repeat(side);
         let nearest_in_cell = target.sup(&low).inf(&high);
-        let corners = [
-            low,
-            Vec2::new(high.x, low.y),
-            Vec2::new(low.x, high.y),
-            high,
-        ];
-        let blocked = shapes
-            .iter()
-            .any(|shape| corners.iter().all(|&point| shape.body_value(point) <= 0.0));
+        let blocked = shapes.iter().any(|shape| shape.holds_cell(low, high));
         (nearest_in_cell - target).norm() <= radius && !blocked
     };
     let (from, to) = (cell_of(start), cell_of(target));
@@ -256,6 +319,71 @@ fn segment_meets(shape: &EllipseShape, from: Vec2, to: Vec2) -> bool {
     let along = q - p;
     let t = (-p.dot(&along) / along.norm_squared()).clamp(0.0, 1.0);
     (p + t * along).norm() <= 1.0
+}
+
+/// The distance between the segment from `a` to `b` and `curve`: the
+/// least over the pairs of segments, and for an arc over the points where
+/// the nearest-point distance can be least (the segment's ends, its
+/// crossings of the arc's circle, the foot of the perpendicular from the
+/// centre, and the points nearest to the arc's ends).
+fn segment_distance(curve: &Curve, a: Vec2, b: Vec2) -> f64 {
+    let Curve::Arc {
+        center,
+        radius,
+        from,
+        to,
+    } = *curve
+    else {
+        return curve
+            .segments()
+            .into_iter()
+            .map(|(p, q)| segments_distance(a, b, p, q))
+            .fold(f64::INFINITY, f64::min);
+    };
+    let along = b - a;
+    let length = along.norm_squared();
+    let foot = ((center - a).dot(&along) / length).clamp(0.0, 1.0);
+    // |a + s·along − c|² = R²: s² L − 2 s (c − a)·along + |a − c|² − R² = 0.
+    let half = (center - a).dot(&along) / length;
+    let discriminant = half * half - ((a - center).norm_squared() - radius * radius) / length;
+    let mut on_segment = vec![0.0, 1.0, foot];
+    if discriminant >= 0.0 {
+        let root = discriminant.sqrt();
+        on_segment.extend([half - root, half + root].into_iter().filter(|s| (0.0..=1.0).contains(s)));
+    }
+    let ends = [from, to].map(|angle| center + radius * Vec2::new(angle.cos(), angle.sin()));
+    let near_ends = ends.map(|end| (nearest_on_segment(a, b, end) - end).norm());
+    on_segment
+        .into_iter()
+        .filter(|s| s.is_finite())
+        .map(|s| {
+            let point = a + s * along;
+            (curve.nearest(point) - point).norm()
+        })
+        .chain(near_ends)
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The distance between the segments `ab` and `pq`: 0 when they cross,
+/// else the least distance from an end of one to the other.
+fn segments_distance(a: Vec2, b: Vec2, p: Vec2, q: Vec2) -> f64 {
+    let cross = |u: Vec2, v: Vec2| u.x * v.y - u.y * v.x;
+    let straddles = |a: Vec2, b: Vec2, p: Vec2, q: Vec2| cross(b - a, p - a) * cross(b - a, q - a) < 0.0;
+    if straddles(a, b, p, q) && straddles(p, q, a, b) {
+        return 0.0;
+    }
+    [
+        (nearest_on_segment(p, q, a) - a).norm(),
+        (nearest_on_segment(p, q, b) - b).norm(),
+        (nearest_on_segment(a, b, p) - p).norm(),
+        (nearest_on_segment(a, b, q) - q).norm(),
+    ]
+    .into_iter()
+    .fold(f64::INFINITY, f64::min)
+}
+
+fn nearest_on_segment(from: Vec2, to: Vec2, point: Vec2) -> Vec2 {
+    Curve::Segment { from, to }.nearest(point)
 }
 
 #[cfg(test)]

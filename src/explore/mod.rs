@@ -202,8 +202,10 @@ pub struct Counterexample {
     pub origin: Origin,
     /// Other runs whose failures shrank to the same scenario.
     pub also_found_at: Vec<usize>,
-    /// How many obstacles the field had when it failed.
+    /// How many obstacles (ellipses and walls) the field had when it failed.
     pub obstacles_found: usize,
+    /// How many robots its fleet had (0 for one robot).
+    pub robots_found: usize,
     /// The shrunk scenario and its run.
     pub scenario: Scenario,
     pub summary: Summary,
@@ -305,7 +307,8 @@ fn shrink_found(found: &Found) -> Option<Counterexample> {
         run: found.run,
         origin: found.origin,
         also_found_at: Vec::new(),
-        obstacles_found: found.scenario.obstacles.len(),
+        obstacles_found: obstacle_count(&found.scenario),
+        robots_found: found.scenario.fleet.len(),
         scenario,
         summary,
         classification,
@@ -381,6 +384,11 @@ fn named_obstacle(summary: &Summary) -> Option<Part> {
         ObstacleKind::Robot => Some(Part::Robot(index)),
         ObstacleKind::Link | ObstacleKind::MaxExtension | ObstacleKind::WorkspaceDisk => None,
     }
+}
+
+/// The obstacles of a field as its outputs count them: ellipses and walls.
+fn obstacle_count(scenario: &Scenario) -> usize {
+    scenario.obstacles.len() + scenario.walls.len()
 }
 
 /// Merges failures that shrank to the same scenario text into the first.

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use super::{text, Class, Counterexample, FailureKind, Origin, Report};
+use super::{obstacle_count, text, Class, Counterexample, FailureKind, Origin, Report};
 use crate::atomic_file::write_atomically;
 use crate::format::format_source;
 use crate::number::{plural, Sig};
@@ -97,12 +97,14 @@ fn header(report: &Report, counterexample: &Counterexample, file: &str) -> Strin
     let _ = writeln!(text, "Features: {}.", features.join("; "));
     let _ = writeln!(
         text,
-        "Found: seed {}, run {}{} with {}; shrunk to {} in {} test runs{}.",
+        "Found: seed {}, run {}{} with {}{}; shrunk to {}{} in {} test runs{}.",
         report.settings.seed,
         counterexample.run,
         origin_note(counterexample.origin),
         plural(counterexample.obstacles_found, "obstacle"),
-        counterexample.scenario.obstacles.len(),
+        robots_note(counterexample.robots_found),
+        obstacle_count(&counterexample.scenario),
+        robots_note(counterexample.scenario.fleet.len()),
         counterexample.shrink_tests,
         also_found_note(&counterexample.also_found_at),
     );
@@ -128,6 +130,10 @@ fn class_meaning(class: Class) -> &'static str {
             "the disk is connected, but every way to the target first moves away \
              from it (at the grid's resolution): no law with dL/dt ≤ 0 can succeed"
         }
+        Class::Moving => {
+            "obstacles move or robots share the field: the free space changes with \
+             the time, and the fixed-field certificates do not apply"
+        }
     }
 }
 
@@ -139,6 +145,14 @@ fn obstacle_role(outcome: &Outcome) -> &'static str {
             obstacle: Some(_), ..
         } => "holding the robot",
         _ => "the robot came closest to",
+    }
+}
+
+/// `, 4 robots` for a fleet, nothing for one robot.
+fn robots_note(robots: usize) -> String {
+    match robots {
+        0 => String::new(),
+        robots => format!(", {}", plural(robots, "robot")),
     }
 }
 
@@ -178,7 +192,11 @@ struct Row<'a> {
     class: Class,
     aspect_ratio: Option<f64>,
     segment_blocked: bool,
+    /// Ellipses and walls.
     obstacles: usize,
+    walls: usize,
+    /// The robots of a fleet; 0 for one robot.
+    robots: usize,
     obstacles_found: usize,
     law: String,
     seed: u64,
@@ -199,7 +217,9 @@ impl<'a> Row<'a> {
             class: classification.class,
             aspect_ratio: classification.aspect_ratio,
             segment_blocked: classification.segment_blocked,
-            obstacles: counterexample.scenario.obstacles.len(),
+            obstacles: obstacle_count(&counterexample.scenario),
+            walls: counterexample.scenario.walls.len(),
+            robots: counterexample.scenario.fleet.len(),
             obstacles_found: counterexample.obstacles_found,
             law: report.settings.law.to_string(),
             seed: report.settings.seed,
@@ -223,8 +243,8 @@ fn markdown(report: &Report) -> String {
         plural(distinct.len(), "distinct failure"),
     );
     text.push_str(
-        "| kind | distinct | forced | avoidable | detour | one obstacle | segment blocked |\n\
-         | --- | ---: | ---: | ---: | ---: | ---: | ---: |\n",
+        "| kind | distinct | forced | avoidable | detour | moving | one obstacle | segment blocked |\n\
+         | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n",
     );
     for kind in &report.settings.kinds {
         let of_kind: Vec<&Counterexample> = distinct.iter().filter(|c| c.kind == *kind).collect();
@@ -233,12 +253,13 @@ fn markdown(report: &Report) -> String {
         let class = |class: Class| count(&|c| c.classification.class == class);
         let _ = writeln!(
             text,
-            "| {kind} | {} | {} | {} | {} | {} | {} |",
+            "| {kind} | {} | {} | {} | {} | {} | {} | {} |",
             of_kind.len(),
             class(Class::Forced),
             class(Class::Avoidable),
             class(Class::Detour),
-            share(count(&|c| c.scenario.obstacles.len() == 1), of_kind.len()),
+            class(Class::Moving),
+            share(count(&|c| obstacle_count(&c.scenario) == 1), of_kind.len()),
             share(count(&|c| c.classification.segment_blocked), of_kind.len()),
         );
     }
@@ -256,7 +277,7 @@ fn markdown(report: &Report) -> String {
             "| {} | {} | {} ({}) | {} | {} | {} | {} |",
             file_name(index + 1, counterexample.kind),
             classification.class.name(),
-            counterexample.scenario.obstacles.len(),
+            obstacle_count(&counterexample.scenario),
             counterexample.obstacles_found,
             classification.aspect_ratio.map_or("–".to_owned(), |ratio| {
                 Sig(super::round_significant(ratio, 3)).to_string()
