@@ -84,7 +84,7 @@ pub fn classify(scenario: &Scenario, obstacle: Option<usize>) -> Classification 
     let shapes = shapes(scenario);
     let start = scenario.robot.start();
     let target = scenario.target.center;
-    let class = if scenario.has_moving_obstacles() || scenario.is_fleet() {
+    let class = if scenario.has_moving_obstacles() || scenario.fleet.len() > 1 {
         Class::Moving
     } else if monotone_path_exists(&shapes, start, target) {
         Class::Avoidable

@@ -283,7 +283,7 @@ pub(super) fn respects_assumption_1(scenario: &Scenario, settings: &GenSettings)
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::gen::{generate, RobotKind};
+    use crate::gen::{generate, RobotKind, ShapeKind};
 
     #[test]
     fn sampled_fields_respect_the_rules_and_so_do_their_mutants() {
@@ -298,7 +298,7 @@ mod tests {
                 assert!(respects_assumption_1(&field, &settings), "field {index}");
                 let mut random = RandomStream::new(7, index as u64);
                 for _ in 0..20 {
-                    let mutant = mutate(&field, Some(0), &settings, &mut random)
+                    let mutant = mutate(&field, Some(Part::Obstacle(0)), &settings, &mut random)
                         .expect("a crowded field still has valid mutants");
                     assert!(respects_assumption_1(&mutant, &settings));
                     assert_ne!(mutant, field, "a mutant differs from its parent");
@@ -306,6 +306,83 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Gen's fields with walls, moving ellipses and fleets respect the
+    /// rules, and so do their mutants, which change each kind of part.
+    #[test]
+    fn walls_moving_ellipses_and_fleets_mutate_within_the_rules() {
+        let shapes = GenSettings {
+            obstacles: "8".parse().expect("a count"),
+            shapes: vec![ShapeKind::Ellipse, ShapeKind::Segment, ShapeKind::Arc],
+            ..GenSettings::default()
+        };
+        let moving = GenSettings {
+            moving: 1.0,
+            ..shapes.clone()
+        };
+        let fleet = GenSettings {
+            robots: 3,
+            ..shapes.clone()
+        };
+        let (mut walls_changed, mut motions_shifted, mut robots_moved) = (0, 0, 0);
+        for settings in [&shapes, &moving, &fleet] {
+            for index in 0..10 {
+                let field = generate(settings, index).expect("a field").scenario;
+                assert!(respects_assumption_1(&field, settings), "field {index}");
+                let mut random = RandomStream::new(11, index as u64);
+                for _ in 0..30 {
+                    let mutant = mutate(&field, None, settings, &mut random).expect("a mutant");
+                    assert!(respects_assumption_1(&mutant, settings));
+                    assert_eq!(mutant.walls.len(), field.walls.len());
+                    assert_eq!(mutant.fleet.len(), field.fleet.len());
+                    walls_changed += usize::from(mutant.walls != field.walls);
+                    robots_moved += usize::from(mutant.fleet != field.fleet);
+                    for (after, before) in mutant.obstacles.iter().zip(&field.obstacles) {
+                        let (Some(motion), true) = (&after.motion, after.center != before.center) else {
+                            continue;
+                        };
+                        motions_shifted += 1;
+                        let center = motion.get("center").expect("a moving centre");
+                        assert_eq!(center.pair_at(0.0), after.center, "the centre at t = 0");
+                        assert_eq!(TimeValue::parse(&center.to_string()).as_ref(), Ok(center));
+                        let moved = center.pair_at(3.0) - before.motion.as_ref().expect("moves").pair_at("center", 3.0, before.center);
+                        let by = after.center - before.center;
+                        assert!((moved - by).norm() < 1e-9, "the whole motion shifts by {by}");
+                    }
+                    if let Some(first) = mutant.fleet.first() {
+                        assert_eq!(mutant.robot.start(), first.robot.start, "robot 0 mirrors the fleet's first");
+                        assert_eq!(mutant.target, first.target);
+                    }
+                }
+            }
+        }
+        assert!(walls_changed > 20, "{walls_changed} wall mutations");
+        assert!(motions_shifted > 5, "{motions_shifted} moving ellipses shifted");
+        assert!(robots_moved > 20, "{robots_moved} robot mutations");
+    }
+
+    #[test]
+    fn a_wall_in_an_ellipses_sensing_zone_or_too_wide_breaks_the_rules() {
+        let settings = GenSettings {
+            shapes: vec![ShapeKind::Ellipse, ShapeKind::Segment],
+            obstacles: "6".parse().expect("a count"),
+            ..GenSettings::default()
+        };
+        let field = (0..)
+            .map(|index| generate(&settings, index).expect("a field").scenario)
+            .find(|field| !field.walls.is_empty() && !field.obstacles.is_empty())
+            .expect("a field with both");
+        let mut crowded = field.clone();
+        let center = crowded.obstacles[0].center;
+        crowded.walls[0].curve = Curve::Segment {
+            from: center + Vec2::new(0.0, 3.0),
+            to: center + Vec2::new(1.0, 3.0),
+        };
+        assert!(!respects_assumption_1(&crowded, &settings));
+        let mut wide = field;
+        wide.walls[0].width = 1.0;
+        assert!(!respects_assumption_1(&wide, &settings), "width beyond gen's range");
     }
 
     #[test]

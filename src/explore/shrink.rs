@@ -193,6 +193,8 @@ enum Knob {
     },
     WallWidth(usize),
     ArcRadius(usize),
+    /// An arc's `from` (`to` when true).
+    ArcEnd(usize, bool),
     Dt,
     TMax,
     Tolerance,
@@ -255,7 +257,11 @@ impl Knob {
             }
             knobs.push(Knob::WallWidth(wall));
             if matches!(shape.curve, Curve::Arc { .. }) {
-                knobs.push(Knob::ArcRadius(wall));
+                knobs.extend([
+                    Knob::ArcRadius(wall),
+                    Knob::ArcEnd(wall, false),
+                    Knob::ArcEnd(wall, true),
+                ]);
             }
         }
         knobs
@@ -330,6 +336,15 @@ impl Knob {
                 Curve::Arc { radius, .. } => radius,
                 _ => return None,
             },
+            Knob::ArcEnd(index, end) => {
+                let wall = scenario.walls.get_mut(index)?;
+                let moving = moves(&wall.motion, if end { "to" } else { "from" });
+                match &mut wall.curve {
+                    Curve::Arc { to, .. } if end && !moving => to,
+                    Curve::Arc { from, .. } if !moving => from,
+                    _ => return None,
+                }
+            }
             Knob::Dt => match &mut scenario.solver {
                 SolverSettings::Rk4 { dt, .. } => dt,
                 SolverSettings::Dopri5 { .. } => return None,
@@ -402,17 +417,25 @@ fn try_value(
     true
 }
 
-/// Pass 2: every property back to its default, the workspace derived.
+/// Pass 2: every property back to its default, the workspace derived, a
+/// fleet of one robot written as the single robot it is.
 fn reset_defaults(current: &mut Scenario, fails: &mut dyn FnMut(&Scenario) -> bool) -> bool {
     let mut changed = false;
-    if current.workspace.explicit {
+    let mut simpler = |change: fn(&mut Scenario)| {
         let mut candidate = current.clone();
-        candidate.workspace.explicit = false;
-        if fails(&candidate) {
+        change(&mut candidate);
+        let accepted = candidate != *current && fails(&candidate);
+        if accepted {
             *current = candidate;
-            changed = true;
         }
-    }
+        changed |= accepted;
+    };
+    simpler(|scenario| scenario.workspace.explicit = false);
+    simpler(|scenario| {
+        if scenario.fleet.len() == 1 {
+            scenario.fleet.clear();
+        }
+    });
     changed
         | try_each_number(current, fails, &|knob, _, scenario| {
             knob.default(scenario).into_iter().collect()
@@ -489,7 +512,7 @@ pub fn significant_digits(value: f64) -> u32 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::compile;
+    use crate::model::{compile, Curve, Vec2};
 
     /// Five obstacles, a written workspace, non-default values everywhere.
     const FIELD: &str = "scenario \"field\" {
@@ -583,7 +606,7 @@ mod tests {
     fn a_right_hint_costs_one_test_for_the_obstacle_pass() {
         let alone = |scenario: &Scenario| has_obstacle_near(scenario, 20.5, 7.25);
         let mut with_hint = 0;
-        let hinted = shrink(&field(), Some(2), &mut |s: &Scenario| {
+        let hinted = shrink(&field(), Some(Part::Obstacle(2)), &mut |s: &Scenario| {
             with_hint += 1;
             alone(s)
         });
@@ -597,6 +620,71 @@ mod tests {
             unhinted.tests
         );
         assert_eq!(hinted.tests, with_hint);
+    }
+
+    /// Three walls, three robots and two ellipses.
+    const CROWD: &str = "scenario \"crowd\" {
+  d_max = 0.5
+  robot point_mass \"a\" { start = (0, 0)  radius = 0.3  target { center = (20, 0) } }
+  robot point_mass \"b\" { start = (0, 10)  radius = 0.3  target { center = (20, 10) } }
+  robot point_mass \"c\" { start = (0, 20)  radius = 0.25  target { center = (20, 20)  radius = 0.5 } }
+  ellipse { center = (10, 5)  axes = (1, 2) }
+  circle { center = (10, 15)  radius = 1.25 }
+  segment \"s\" { from = (5, -3)  to = (5.25, 3.125)  width = 0.2 }
+  arc \"bow\" { center = (15, 25)  radius = 2.5  from = 0.1234  to = 2.5  width = 0.3 }
+  polyline \"p\" { points = [(25, 0), (25, 20), (27.5, 21.25)]  width = 0.1 }
+}
+";
+
+    fn crowd() -> Scenario {
+        compile("crowd.nav", CROWD.as_bytes())
+            .expect("the crowd compiles")
+            .file
+            .scenarios
+            .remove(0)
+    }
+
+    #[test]
+    fn walls_and_robots_shrink_like_obstacles_and_a_fleet_keeps_a_robot() {
+        // Fails while the arc and robot "b" are there, the arc's radius
+        // above 2 and b's target right of x = 19.
+        let needs = |scenario: &Scenario| {
+            let arc = scenario.walls.iter().any(|wall| {
+                matches!(wall.curve, Curve::Arc { radius, .. } if radius > 2.0)
+            });
+            let b = scenario.fleet.iter().any(|member| member.label == "b" && member.target.center.x > 19.0);
+            arc && b
+        };
+        let shrunk = shrink(&crowd(), None, &mut |s: &Scenario| needs(s)).scenario;
+        assert!(needs(&shrunk));
+        assert!(shrunk.obstacles.is_empty());
+        assert_eq!(shrunk.walls.len(), 1);
+        let Curve::Arc { center, radius, from, to } = shrunk.walls[0].curve else {
+            panic!("the arc stays");
+        };
+        assert_eq!((center, radius, from, to), (Vec2::new(20.0, 30.0), 3.0, 0.1, 3.0));
+        assert_eq!(shrunk.walls[0].width, 0.3);
+        assert_eq!(shrunk.fleet.len(), 1, "b alone, still a fleet (the predicate needs its label)");
+        let b = &shrunk.fleet[0];
+        assert_eq!((b.robot.start, b.robot.radius), (Vec2::new(0.0, 10.0), 0.0));
+        assert_eq!((b.target.center, b.target.radius), (Vec2::new(20.0, 10.0), 0.1));
+        assert_eq!(shrunk.robot.start(), b.robot.start, "robot 0 mirrors b");
+        assert_eq!(shrunk.target, b.target);
+    }
+
+    #[test]
+    fn a_fleet_is_never_emptied_and_one_robot_left_becomes_the_single_form() {
+        let mut calls = 0;
+        let shrunk = shrink(&crowd(), None, &mut |s: &Scenario| {
+            calls += 1;
+            assert!(!s.is_fleet() || !s.fleet.is_empty());
+            true
+        })
+        .scenario;
+        assert!(calls > 0);
+        assert!(shrunk.obstacles.is_empty() && shrunk.walls.is_empty());
+        assert!(!shrunk.is_fleet(), "one robot left is written as the single robot");
+        assert_eq!(shrunk.robot.start(), Vec2::new(0.0, 0.0), "robot a, the first");
     }
 
     #[test]
