@@ -200,6 +200,141 @@ fn a_chosen_law_is_written_into_every_file() {
     }
 }
 
+/// Every part of `scenario` is needed: without any one ellipse, wall or
+/// robot of a fleet of several, it no longer fails with `kind`.
+fn assert_one_minimal(scenario: &Scenario, kind: FailureKind, path: &Path) {
+    let mut fewer: Vec<(String, Scenario)> = Vec::new();
+    for skip in 0..scenario.obstacles.len() {
+        let mut candidate = scenario.clone();
+        candidate.obstacles.remove(skip);
+        fewer.push((format!("obstacle #{skip}"), candidate));
+    }
+    for skip in 0..scenario.walls.len() {
+        let mut candidate = scenario.clone();
+        candidate.walls.remove(skip);
+        fewer.push((format!("wall #{skip}"), candidate));
+    }
+    if scenario.fleet.len() > 1 {
+        for skip in 0..scenario.fleet.len() {
+            let mut candidate = scenario.clone();
+            candidate.fleet.remove(skip);
+            if skip == 0 {
+                let first = &candidate.fleet[0];
+                candidate.robot = navsim::model::Robot::PointMass(first.robot.clone());
+                candidate.target = first.target.clone();
+            }
+            fewer.push((format!("robot #{skip}"), candidate));
+        }
+    }
+    for (what, candidate) in fewer {
+        assert_ne!(
+            failure_kind(&candidate),
+            Some(kind),
+            "{}: {what} is not needed",
+            path.display()
+        );
+    }
+}
+
+/// Explores fields of `gen --shapes`, `--moving` and `--robots` (one law
+/// other than the paper's among walls): every file compiles cleanly, `run`
+/// reproduces its failure, it is 1-minimal over every kind of part, and it
+/// keeps the kind of part its search was about.
+#[test]
+fn fields_with_walls_moving_obstacles_and_fleets_shrink_and_round_trip() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let searches: [(&str, &[&str], &str); 4] = [
+        (
+            "walls",
+            &[
+                "--seed",
+                "1",
+                "--obstacles",
+                "3..6",
+                "--shapes",
+                "segment,arc",
+            ],
+            "width = ",
+        ),
+        (
+            "apf",
+            &[
+                "--seed",
+                "1",
+                "--obstacles",
+                "3..6",
+                "--shapes",
+                "segment,arc",
+                "--law",
+                "apf",
+            ],
+            "law apf",
+        ),
+        (
+            "moving",
+            &["--seed", "3", "--obstacles", "3..6", "--moving", "0.5"],
+            "* t)",
+        ),
+        (
+            "fleet",
+            &["--seed", "2", "--obstacles", "0..=2", "--robots", "4"],
+            "target {",
+        ),
+    ];
+    for (out, settings, shown) in searches {
+        let mut args = vec!["explore", "--runs", "32", "--jobs", "2", "--out", out];
+        args.extend_from_slice(settings);
+        let explored = navsim(dir.path(), &args);
+        assert!(explored.status.success(), "{out}: {}", stderr(&explored));
+        let files = nav_files(&dir.path().join(out));
+        assert!(!files.is_empty(), "{out}: 32 runs find a failure");
+        let mut shows = false;
+        for path in &files {
+            let kind = kind_in_name(path);
+            let scenario = compiled_without_warnings(path);
+            let run = navsim(
+                dir.path(),
+                &["run", &path.display().to_string(), "--headless"],
+            );
+            assert_eq!(
+                run.status.code(),
+                Some(3),
+                "{}: {}",
+                path.display(),
+                stderr(&run)
+            );
+            assert_eq!(failure_kind(&scenario), Some(kind), "{}", path.display());
+            assert_one_minimal(&scenario, kind, path);
+            shows |= std::fs::read_to_string(path)
+                .expect("reads")
+                .contains(shown);
+        }
+        assert!(shows, "{out}: some file shows {shown:?}");
+    }
+    let fleet = compiled_without_warnings(&nav_files(&dir.path().join("fleet"))[0]);
+    assert!(
+        fleet.fleet.len() > 1,
+        "two robots are needed for that collision"
+    );
+}
+
+#[test]
+fn a_law_that_cannot_run_the_fields_is_refused_with_the_compilers_words() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let fleet = navsim(
+        dir.path(),
+        &[
+            "explore", "--runs", "8", "--robots", "2", "--law", "cbf", "--out", "fleet",
+        ],
+    );
+    assert_eq!(fleet.status.code(), Some(1), "{}", stderr(&fleet));
+    assert!(
+        stderr(&fleet).contains("the `cbf` law can't steer a fleet"),
+        "{}",
+        stderr(&fleet)
+    );
+}
+
 /// The three smallest failures found are kept as examples: a change that
 /// "fixes" the law shows up here.
 #[test]

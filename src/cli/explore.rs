@@ -136,7 +136,10 @@ pub(super) fn run(args: ExploreArgs) -> Exit {
         Ok(report) => report,
         Err(error) => {
             eprintln!("navsim explore: {error}");
-            return Exit::Usage;
+            return match error {
+                explore::ExploreError::LawRefused { .. } => Exit::Invalid,
+                _ => Exit::Usage,
+            };
         }
     };
     if let Err(error) = explore::write_directory(&report, &args.out) {

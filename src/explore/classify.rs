@@ -97,7 +97,8 @@ pub fn classify(scenario: &Scenario, obstacle: Option<usize>) -> Classification 
     let aspect_ratio = obstacle
         .filter(|&index| index < scenario.obstacles.len())
         .map(|index| {
-            let axes = EllipseShape::new(&scenario.obstacles[index], radius, scenario.d_max).semi_axes;
+            let axes =
+                EllipseShape::new(&scenario.obstacles[index], radius, scenario.d_max).semi_axes;
             axes.max() / axes.min()
         });
     Classification {
@@ -141,7 +142,12 @@ impl Body {
     fn holds_cell(&self, low: Vec2, high: Vec2) -> bool {
         match self {
             Body::Ellipse(shape) => {
-                let corners = [low, Vec2::new(high.x, low.y), Vec2::new(low.x, high.y), high];
+                let corners = [
+                    low,
+                    Vec2::new(high.x, low.y),
+                    Vec2::new(low.x, high.y),
+                    high,
+                ];
                 corners.iter().all(|&point| shape.body_value(point) <= 0.0)
             }
             Body::Wall(curve, depth) => {
@@ -349,7 +355,11 @@ fn segment_distance(curve: &Curve, a: Vec2, b: Vec2) -> f64 {
     let mut on_segment = vec![0.0, 1.0, foot];
     if discriminant >= 0.0 {
         let root = discriminant.sqrt();
-        on_segment.extend([half - root, half + root].into_iter().filter(|s| (0.0..=1.0).contains(s)));
+        on_segment.extend(
+            [half - root, half + root]
+                .into_iter()
+                .filter(|s| (0.0..=1.0).contains(s)),
+        );
     }
     let ends = [from, to].map(|angle| center + radius * Vec2::new(angle.cos(), angle.sin()));
     let near_ends = ends.map(|end| (nearest_on_segment(a, b, end) - end).norm());
@@ -368,7 +378,8 @@ fn segment_distance(curve: &Curve, a: Vec2, b: Vec2) -> f64 {
 /// else the least distance from an end of one to the other.
 fn segments_distance(a: Vec2, b: Vec2, p: Vec2, q: Vec2) -> f64 {
     let cross = |u: Vec2, v: Vec2| u.x * v.y - u.y * v.x;
-    let straddles = |a: Vec2, b: Vec2, p: Vec2, q: Vec2| cross(b - a, p - a) * cross(b - a, q - a) < 0.0;
+    let straddles =
+        |a: Vec2, b: Vec2, p: Vec2, q: Vec2| cross(b - a, p - a) * cross(b - a, q - a) < 0.0;
     if straddles(a, b, p, q) && straddles(p, q, a, b) {
         return 0.0;
     }

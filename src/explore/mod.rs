@@ -39,7 +39,6 @@ use crate::model::{self, Law, Scenario};
 use crate::solver::{simulate_with, Limits, ObstacleKind, Outcome, Summary};
 use search::Found;
 
-
 /// The ways a run can fail that `explore` looks for (`numerical_error` is
 /// the integrator's failure, not the law's, and is never collected).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, clap::ValueEnum)]
@@ -380,7 +379,9 @@ fn named_obstacle(summary: &Summary) -> Option<Part> {
     let index = named.index?;
     match named.kind {
         ObstacleKind::Ellipse | ObstacleKind::Circle => Some(Part::Obstacle(index)),
-        ObstacleKind::Segment | ObstacleKind::Polyline | ObstacleKind::Arc => Some(Part::Wall(index)),
+        ObstacleKind::Segment | ObstacleKind::Polyline | ObstacleKind::Arc => {
+            Some(Part::Wall(index))
+        }
         ObstacleKind::Robot => Some(Part::Robot(index)),
         ObstacleKind::Link | ObstacleKind::MaxExtension | ObstacleKind::WorkspaceDisk => None,
     }

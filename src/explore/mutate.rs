@@ -70,7 +70,12 @@ fn change(
 
 /// An index below `count`: the focus's half the time when it is a part of
 /// this kind, else uniform.
-fn pick(focus: Option<Part>, kind: fn(usize) -> Part, count: usize, random: &mut RandomStream) -> usize {
+fn pick(
+    focus: Option<Part>,
+    kind: fn(usize) -> Part,
+    count: usize,
+    random: &mut RandomStream,
+) -> usize {
     let focused = (0..count).find(|&index| focus == Some(kind(index)));
     match focused {
         Some(index) if random.count(0..=1) == 0 => index,
@@ -79,7 +84,12 @@ fn pick(focus: Option<Part>, kind: fn(usize) -> Part, count: usize, random: &mut
 }
 
 /// The start (or the target) of the robot, or of one robot of a fleet.
-fn move_point(scenario: &mut Scenario, target: bool, focus: Option<Part>, random: &mut RandomStream) {
+fn move_point(
+    scenario: &mut Scenario,
+    target: bool,
+    focus: Option<Part>,
+    random: &mut RandomStream,
+) {
     let shift = shift(random, POINT_SHIFT);
     let point = match scenario.fleet.len() {
         0 if target => &mut scenario.target.center,
@@ -132,7 +142,10 @@ fn change_ellipse(
         }
         _ => {
             let turned = obstacle.angle + random.in_range(-ROTATION..ROTATION);
-            let moving_angle = obstacle.motion.as_ref().is_some_and(|m| m.get("angle").is_some());
+            let moving_angle = obstacle
+                .motion
+                .as_ref()
+                .is_some_and(|m| m.get("angle").is_some());
             // A turning ellipse's angle is its motion's: rotating it is
             // shifting that; an angle is kept in [0, π) only while fixed.
             if !moving_angle {
@@ -190,7 +203,10 @@ fn change_wall(wall: &mut Wall, settings: &GenSettings, random: &mut RandomStrea
                 return;
             }
             let turned = |end: f64, random: &mut RandomStream| {
-                round_to((end + random.in_range(-ROTATION..ROTATION)).rem_euclid(TAU), 1000.0)
+                round_to(
+                    (end + random.in_range(-ROTATION..ROTATION)).rem_euclid(TAU),
+                    1000.0,
+                )
             };
             let (start, end) = match random.count(0..=1) {
                 0 => (turned(*from, random), *to),
@@ -257,7 +273,12 @@ pub(super) fn respects_assumption_1(scenario: &Scenario, settings: &GenSettings)
         let d_max = obstacle.effective_d_max(scenario.d_max);
         (obstacle.center, obstacle.semi_axes.max() + d_max)
     }));
-    disks.extend(scenario.walls.iter().map(|wall| sensing_disk(wall, scenario.d_max)));
+    disks.extend(
+        scenario
+            .walls
+            .iter()
+            .map(|wall| sensing_disk(wall, scenario.d_max)),
+    );
     let workspace = &scenario.workspace;
     let inside = |&(center, radius): &(Vec2, f64)| {
         workspace.contains(center - Vec2::repeat(radius))
@@ -276,7 +297,10 @@ pub(super) fn respects_assumption_1(scenario: &Scenario, settings: &GenSettings)
     let sizes = scenario.obstacles.iter().all(|obstacle| {
         let axes = obstacle.semi_axes;
         axes.min() >= smallest && axes.max() <= largest
-    }) && scenario.walls.iter().all(|wall| wall_sizes_fit(wall, settings));
+    }) && scenario
+        .walls
+        .iter()
+        .all(|wall| wall_sizes_fit(wall, settings));
     apart && sizes && disks.iter().all(|disk| inside(disk) && link_clear(disk))
 }
 
@@ -339,26 +363,42 @@ mod tests {
                     walls_changed += usize::from(mutant.walls != field.walls);
                     robots_moved += usize::from(mutant.fleet != field.fleet);
                     for (after, before) in mutant.obstacles.iter().zip(&field.obstacles) {
-                        let (Some(motion), true) = (&after.motion, after.center != before.center) else {
+                        let (Some(motion), true) = (&after.motion, after.center != before.center)
+                        else {
                             continue;
                         };
                         motions_shifted += 1;
                         let center = motion.get("center").expect("a moving centre");
                         assert_eq!(center.pair_at(0.0), after.center, "the centre at t = 0");
                         assert_eq!(TimeValue::parse(&center.to_string()).as_ref(), Ok(center));
-                        let moved = center.pair_at(3.0) - before.motion.as_ref().expect("moves").pair_at("center", 3.0, before.center);
+                        let moved = center.pair_at(3.0)
+                            - before.motion.as_ref().expect("moves").pair_at(
+                                "center",
+                                3.0,
+                                before.center,
+                            );
                         let by = after.center - before.center;
-                        assert!((moved - by).norm() < 1e-9, "the whole motion shifts by {by}");
+                        assert!(
+                            (moved - by).norm() < 1e-9,
+                            "the whole motion shifts by {by}"
+                        );
                     }
                     if let Some(first) = mutant.fleet.first() {
-                        assert_eq!(mutant.robot.start(), first.robot.start, "robot 0 mirrors the fleet's first");
+                        assert_eq!(
+                            mutant.robot.start(),
+                            first.robot.start,
+                            "robot 0 mirrors the fleet's first"
+                        );
                         assert_eq!(mutant.target, first.target);
                     }
                 }
             }
         }
         assert!(walls_changed > 20, "{walls_changed} wall mutations");
-        assert!(motions_shifted > 5, "{motions_shifted} moving ellipses shifted");
+        assert!(
+            motions_shifted > 5,
+            "{motions_shifted} moving ellipses shifted"
+        );
         assert!(robots_moved > 20, "{robots_moved} robot mutations");
     }
 
@@ -382,7 +422,10 @@ mod tests {
         assert!(!respects_assumption_1(&crowded, &settings));
         let mut wide = field;
         wide.walls[0].width = 1.0;
-        assert!(!respects_assumption_1(&wide, &settings), "width beyond gen's range");
+        assert!(
+            !respects_assumption_1(&wide, &settings),
+            "width beyond gen's range"
+        );
     }
 
     #[test]

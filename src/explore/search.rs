@@ -14,7 +14,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::mutate::mutate;
-use super::{named_obstacle, Budget, Part, ExploreError, ExploreSettings, FailureKind, Progress};
+use super::{named_obstacle, Budget, ExploreError, ExploreSettings, FailureKind, Part, Progress};
 use crate::gen::{self, GenSettings, RandomStream};
 use crate::model::{self, Scenario};
 use crate::solver::{simulate, Outcome, Summary};

@@ -73,7 +73,8 @@ fn remove_parts(
     fails: &mut dyn FnMut(&Scenario) -> bool,
 ) -> bool {
     let all = parts(current);
-    let mut with = |kept: &[Part]| with_parts(current, kept).is_some_and(|candidate| fails(&candidate));
+    let mut with =
+        |kept: &[Part]| with_parts(current, kept).is_some_and(|candidate| fails(&candidate));
     let kept = match hint {
         Some(part) if all.len() > 1 && with(&[part]) => vec![part],
         _ => ddmin(all.clone(), &mut with),
@@ -232,8 +233,16 @@ impl Knob {
         for index in 0..scenario.fleet.len() {
             use MemberNumber::*;
             knobs.extend(
-                [StartX, StartY, TargetX, TargetY, TargetRadius, Speed, Radius]
-                    .map(|number| Knob::Member(index, number)),
+                [
+                    StartX,
+                    StartY,
+                    TargetX,
+                    TargetY,
+                    TargetRadius,
+                    Speed,
+                    Radius,
+                ]
+                .map(|number| Knob::Member(index, number)),
             );
         }
         knobs.extend([Knob::Dt, Knob::TMax, Knob::Tolerance]);
@@ -649,25 +658,45 @@ mod tests {
         // Fails while the arc and robot "b" are there, the arc's radius
         // above 2 and b's target right of x = 19.
         let needs = |scenario: &Scenario| {
-            let arc = scenario.walls.iter().any(|wall| {
-                matches!(wall.curve, Curve::Arc { radius, .. } if radius > 2.0)
-            });
-            let b = scenario.fleet.iter().any(|member| member.label == "b" && member.target.center.x > 19.0);
+            let arc = scenario
+                .walls
+                .iter()
+                .any(|wall| matches!(wall.curve, Curve::Arc { radius, .. } if radius > 2.0));
+            let b = scenario
+                .fleet
+                .iter()
+                .any(|member| member.label == "b" && member.target.center.x > 19.0);
             arc && b
         };
         let shrunk = shrink(&crowd(), None, &mut |s: &Scenario| needs(s)).scenario;
         assert!(needs(&shrunk));
         assert!(shrunk.obstacles.is_empty());
         assert_eq!(shrunk.walls.len(), 1);
-        let Curve::Arc { center, radius, from, to } = shrunk.walls[0].curve else {
+        let Curve::Arc {
+            center,
+            radius,
+            from,
+            to,
+        } = shrunk.walls[0].curve
+        else {
             panic!("the arc stays");
         };
-        assert_eq!((center, radius, from, to), (Vec2::new(20.0, 30.0), 3.0, 0.1, 3.0));
+        assert_eq!(
+            (center, radius, from, to),
+            (Vec2::new(20.0, 30.0), 3.0, 0.1, 3.0)
+        );
         assert_eq!(shrunk.walls[0].width, 0.3);
-        assert_eq!(shrunk.fleet.len(), 1, "b alone, still a fleet (the predicate needs its label)");
+        assert_eq!(
+            shrunk.fleet.len(),
+            1,
+            "b alone, still a fleet (the predicate needs its label)"
+        );
         let b = &shrunk.fleet[0];
         assert_eq!((b.robot.start, b.robot.radius), (Vec2::new(0.0, 10.0), 0.0));
-        assert_eq!((b.target.center, b.target.radius), (Vec2::new(20.0, 10.0), 0.1));
+        assert_eq!(
+            (b.target.center, b.target.radius),
+            (Vec2::new(20.0, 10.0), 0.1)
+        );
         assert_eq!(shrunk.robot.start(), b.robot.start, "robot 0 mirrors b");
         assert_eq!(shrunk.target, b.target);
     }
@@ -683,8 +712,15 @@ mod tests {
         .scenario;
         assert!(calls > 0);
         assert!(shrunk.obstacles.is_empty() && shrunk.walls.is_empty());
-        assert!(!shrunk.is_fleet(), "one robot left is written as the single robot");
-        assert_eq!(shrunk.robot.start(), Vec2::new(0.0, 0.0), "robot a, the first");
+        assert!(
+            !shrunk.is_fleet(),
+            "one robot left is written as the single robot"
+        );
+        assert_eq!(
+            shrunk.robot.start(),
+            Vec2::new(0.0, 0.0),
+            "robot a, the first"
+        );
     }
 
     #[test]

@@ -7,8 +7,8 @@ use std::fmt::Write as _;
 
 use crate::model::schema::{self, DefaultValue};
 use crate::model::{
-    Curve, FleetRobot, Law, Obstacle, ObstacleShape, Robot, Scenario, SolverSettings, Target,
-    Turn, Vec2, Wall,
+    Curve, FleetRobot, Law, Obstacle, ObstacleShape, Robot, Scenario, SolverSettings, Target, Turn,
+    Vec2, Wall,
 };
 
 /// The text of `scenario` under the `#` comment `header` (none when empty).
@@ -113,7 +113,11 @@ fn wall_block(wall: &Wall) -> String {
     let mut block = Block::new(wall.curve.kind_name(), None);
     block.label = wall.label.clone();
     let motion = wall.motion.as_ref();
-    let moving = |name: &str| motion.and_then(|m| m.get(name)).map(|value| format!("{name} = {value}"));
+    let moving = |name: &str| {
+        motion
+            .and_then(|m| m.get(name))
+            .map(|value| format!("{name} = {value}"))
+    };
     match &wall.curve {
         Curve::Segment { from, to } => {
             for (name, point) in [("from", from), ("to", to)] {
@@ -125,7 +129,9 @@ fn wall_block(wall: &Wall) -> String {
         }
         Curve::Polyline { points, closed } => {
             let points: Vec<String> = points.iter().map(|&point| pair(point)).collect();
-            block.properties.push(format!("points = [{}]", points.join(", ")));
+            block
+                .properties
+                .push(format!("points = [{}]", points.join(", ")));
             if *closed {
                 block.properties.push("closed = true".to_owned());
             }
@@ -140,16 +146,22 @@ fn wall_block(wall: &Wall) -> String {
                 Some(property) => block.properties.push(property),
                 None => block.pair("center", *center),
             }
-            block.properties.push(format!("radius = {}", number(*radius)));
+            block
+                .properties
+                .push(format!("radius = {}", number(*radius)));
             for (name, angle) in [("from", from), ("to", to)] {
                 match moving(name) {
                     Some(property) => block.properties.push(property),
-                    None => block.properties.push(format!("{name} = {}", number(*angle))),
+                    None => block
+                        .properties
+                        .push(format!("{name} = {}", number(*angle))),
                 }
             }
         }
     }
-    block.properties.push(format!("width = {}", number(wall.width)));
+    block
+        .properties
+        .push(format!("width = {}", number(wall.width)));
     if let Some(d_max) = wall.d_max {
         block.number("d_max", d_max);
     }

@@ -76,7 +76,10 @@ mod tests {
                 let (center, radius) = sensing_disk(wall, scenario.d_max);
                 for point in wall.curve.sample(0.05) {
                     let reach = (point - center).norm() + wall.width + scenario.d_max;
-                    assert!(reach <= radius + 1e-12, "file {index}: the zone leaves its disk");
+                    assert!(
+                        reach <= radius + 1e-12,
+                        "file {index}: the zone leaves its disk"
+                    );
                 }
                 walls += 1;
             }

@@ -102,7 +102,8 @@ impl TimeExpr {
             Node::Constant(c) => Some(*c),
             _ => None,
         };
-        let appended = |node: &Node| Node::Binary(BinaryOp::Add, Box::new(node.clone()), constant(offset));
+        let appended =
+            |node: &Node| Node::Binary(BinaryOp::Add, Box::new(node.clone()), constant(offset));
         TimeExpr(match &self.0 {
             Node::Constant(c) => Node::Constant(round(c + offset)),
             Node::Binary(op @ (BinaryOp::Add | BinaryOp::Subtract), a, b) => {
@@ -907,7 +908,10 @@ mod tests {
             assert_eq!(number(&shifted.to_string()), shifted, "{text} reads back");
             for t in [0.0, 1.3, 7.0] {
                 let moved = shifted.at(t) - original.at(t);
-                assert!((moved - 0.5).abs() < 1e-12, "{text} at {t}: moved by {moved}");
+                assert!(
+                    (moved - 0.5).abs() < 1e-12,
+                    "{text} at {t}: moved by {moved}"
+                );
             }
         }
         let rounded = number("1.234 + t").shifted(0.1, |x| (x * 100.0).round() / 100.0);
