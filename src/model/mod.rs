@@ -47,6 +47,7 @@ pub use eval::{Constants, Value};
 pub use geometry::{ellipses_overlap, Ellipse};
 pub use law_spec::{parse_law, LAW_SOURCE_NAME};
 pub use lower::{MAX_LOOP_ITERATIONS, MAX_OBSTACLES, MAX_UNROLLED_ITEMS};
+pub(crate) use motion::MOVING_PROPERTIES_TEXT;
 pub use motion::{may_move, Motion, TimeExpr, TimeValue};
 pub use overrides::{CompileOptions, Override, OVERRIDES_SOURCE_NAME};
 pub use render::{eprint_diagnostics, render_plain, render_unicode};
