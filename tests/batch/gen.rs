@@ -1,6 +1,6 @@
 //! `navsim gen`: deterministic, and every scenario respects Assumption 1.
 
-use navsim::gen::{generate, GenSettings, ObstacleCount, RobotKind, ShapeKind};
+use navsim::gen::{generate, GenSettings, Generated, ObstacleCount, RobotKind, ShapeKind};
 use navsim::model::{Curve, Law, Obstacle, Robot, Scenario, Vec2, Wall};
 use navsim::solver::{simulate, Outcome};
 
@@ -376,30 +376,39 @@ fn every_generated_file_compiles_without_warnings_to_the_generated_model() {
         obstacles: "0..=15".parse().expect("a count"),
         ..with_walls()
     };
+    let moving = GenSettings {
+        moving: 0.5,
+        ..every_kind.clone()
+    };
     let settings = [
         settings(RobotKind::PointMass, "0..=15"),
         settings(RobotKind::RpArm, "4"),
         every_kind,
+        moving,
     ];
     for settings in settings {
         for index in 0..settings.count {
-            let generated = generate(&settings, index).expect("generates");
-            let compiled = navsim::model::compile(&generated.file_name, generated.text.as_bytes())
-                .unwrap_or_else(|errors| {
-                    panic!(
-                        "{}:\n{}",
-                        generated.text,
-                        navsim::model::render_plain(&errors)
-                    )
-                });
-            assert!(
-                compiled.warnings.is_empty(),
-                "{}",
-                navsim::model::render_plain(&compiled.warnings)
-            );
-            assert_eq!(compiled.file.scenarios, [generated.scenario]);
+            assert_compiles_cleanly_to_its_model(&generate(&settings, index).expect("generates"));
         }
     }
+}
+
+/// `generated`'s text compiles with no warning to exactly its model.
+fn assert_compiles_cleanly_to_its_model(generated: &Generated) {
+    let compiled = navsim::model::compile(&generated.file_name, generated.text.as_bytes())
+        .unwrap_or_else(|errors| {
+            panic!(
+                "{}:\n{}",
+                generated.text,
+                navsim::model::render_plain(&errors)
+            )
+        });
+    assert!(
+        compiled.warnings.is_empty(),
+        "{}",
+        navsim::model::render_plain(&compiled.warnings)
+    );
+    assert_eq!(compiled.file.scenarios, [generated.scenario.clone()]);
 }
 
 /// The files `navsim gen` wrote, for several seeds and settings, before it
@@ -530,14 +539,7 @@ fn gen_robots_writes_fleets_that_compile_to_the_generated_model() {
                 assert!((a.target.center - b.target.center).norm() > 0.6 + settings.gap);
             }
         }
-        let compiled = navsim::model::compile(&generated.file_name, generated.text.as_bytes())
-            .expect("a generated fleet compiles");
-        assert!(
-            compiled.warnings.is_empty(),
-            "{}",
-            navsim::model::render_plain(&compiled.warnings)
-        );
-        assert_eq!(compiled.file.scenarios, [generated.scenario]);
+        assert_compiles_cleanly_to_its_model(&generated);
     }
 }
 
