@@ -89,30 +89,8 @@ fn every_file_compiles_cleanly_fails_again_minimally_and_jobs_do_not_matter() {
     }
 
     for path in &files {
-        let kind = kind_in_name(path);
-        let scenario = compiled_without_warnings(path);
-        let run = navsim(
-            dir.path(),
-            &["run", &path.display().to_string(), "--headless"],
-        );
-        assert_eq!(
-            run.status.code(),
-            Some(3),
-            "{}: {}",
-            path.display(),
-            stderr(&run)
-        );
-        assert_eq!(failure_kind(&scenario), Some(kind), "{}", path.display());
-        for skip in 0..scenario.obstacles.len() {
-            let mut fewer = scenario.clone();
-            fewer.obstacles.remove(skip);
-            assert_ne!(
-                failure_kind(&fewer),
-                Some(kind),
-                "{}: obstacle #{skip} is not needed",
-                path.display()
-            );
-        }
+        let (scenario, kind) = reproduced(dir.path(), path);
+        assert_one_minimal(&scenario, kind, path);
         let text = std::fs::read_to_string(path).expect("reads");
         for needed in [
             "# Outcome: ",
@@ -198,6 +176,23 @@ fn a_chosen_law_is_written_into_every_file() {
         let scenario = compiled_without_warnings(&path);
         assert_eq!(scenario.law.to_string(), law, "{}", path.display());
     }
+}
+
+/// The file's scenario and the failure its name gives, after checking that
+/// it compiles cleanly, `navsim run` exits 3 on it and it fails that way.
+fn reproduced(dir: &Path, path: &Path) -> (Scenario, FailureKind) {
+    let kind = kind_in_name(path);
+    let scenario = compiled_without_warnings(path);
+    let run = navsim(dir, &["run", &path.display().to_string(), "--headless"]);
+    assert_eq!(
+        run.status.code(),
+        Some(3),
+        "{}: {}",
+        path.display(),
+        stderr(&run)
+    );
+    assert_eq!(failure_kind(&scenario), Some(kind), "{}", path.display());
+    (scenario, kind)
 }
 
 /// Every part of `scenario` is needed: without any one ellipse, wall or
@@ -290,20 +285,7 @@ fn fields_with_walls_moving_obstacles_and_fleets_shrink_and_round_trip() {
         assert!(!files.is_empty(), "{out}: 32 runs find a failure");
         let mut shows = false;
         for path in &files {
-            let kind = kind_in_name(path);
-            let scenario = compiled_without_warnings(path);
-            let run = navsim(
-                dir.path(),
-                &["run", &path.display().to_string(), "--headless"],
-            );
-            assert_eq!(
-                run.status.code(),
-                Some(3),
-                "{}: {}",
-                path.display(),
-                stderr(&run)
-            );
-            assert_eq!(failure_kind(&scenario), Some(kind), "{}", path.display());
+            let (scenario, kind) = reproduced(dir.path(), path);
             assert_one_minimal(&scenario, kind, path);
             shows |= std::fs::read_to_string(path)
                 .expect("reads")

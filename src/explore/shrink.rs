@@ -213,6 +213,18 @@ enum MemberNumber {
     Radius,
 }
 
+impl MemberNumber {
+    const ALL: [MemberNumber; 7] = [
+        MemberNumber::StartX,
+        MemberNumber::StartY,
+        MemberNumber::TargetX,
+        MemberNumber::TargetY,
+        MemberNumber::TargetRadius,
+        MemberNumber::Speed,
+        MemberNumber::Radius,
+    ];
+}
+
 impl Knob {
     /// Every knob of `scenario`: the robot's (every fleet robot's), the
     /// field's, obstacles and walls last.
@@ -231,19 +243,7 @@ impl Knob {
             _ => vec![Knob::DMax],
         };
         for index in 0..scenario.fleet.len() {
-            use MemberNumber::*;
-            knobs.extend(
-                [
-                    StartX,
-                    StartY,
-                    TargetX,
-                    TargetY,
-                    TargetRadius,
-                    Speed,
-                    Radius,
-                ]
-                .map(|number| Knob::Member(index, number)),
-            );
+            knobs.extend(MemberNumber::ALL.map(|number| Knob::Member(index, number)));
         }
         knobs.extend([Knob::Dt, Knob::TMax, Knob::Tolerance]);
         for index in 0..scenario.obstacles.len() {
