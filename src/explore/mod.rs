@@ -297,8 +297,7 @@ fn shrink_found(found: &Found) -> Option<Counterexample> {
     if !fails(&found.scenario) {
         return None;
     }
-    let hint = named_obstacle(&found.summary);
-    let shrunk = shrink(&found.scenario, hint, &mut fails);
+    let shrunk = shrink(&found.scenario, &hint(&found.summary), &mut fails);
     let (scenario, summary) = reproduce(&shrunk.scenario, found.kind, &Limits::default())?;
     let classification = classify(&scenario, named_obstacle(&summary).and_then(Part::obstacle));
     Some(Counterexample {
@@ -385,6 +384,20 @@ fn named_obstacle(summary: &Summary) -> Option<Part> {
         ObstacleKind::Robot => Some(Part::Robot(index)),
         ObstacleKind::Link | ObstacleKind::MaxExtension | ObstacleKind::WorkspaceDisk => None,
     }
+}
+
+/// The parts shrinking tries alone first: the one the outcome names and,
+/// in a fleet, the first robot that failed (the robot a collision or stall
+/// happened to).
+fn hint(summary: &Summary) -> Vec<Part> {
+    let failed = summary
+        .robots
+        .iter()
+        .position(|robot| FailureKind::of(&robot.outcome).is_some())
+        .map(Part::Robot);
+    let mut parts: Vec<Part> = named_obstacle(summary).into_iter().collect();
+    parts.extend(failed.filter(|robot| !parts.contains(robot)));
+    parts
 }
 
 /// The obstacles of a field as its outputs count them: ellipses and walls.

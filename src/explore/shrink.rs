@@ -37,11 +37,11 @@ pub struct Shrunk {
 }
 
 /// Shrinks `scenario` (for which `fails` holds) while `fails` keeps
-/// holding; `hint` is the part to try alone first (beside a fleet's robot
-/// that failed, for a fleet).
+/// holding; `hint` holds the parts to try alone first (the obstacle the
+/// failure names and, in a fleet, the robot that failed).
 pub fn shrink(
     scenario: &Scenario,
-    hint: Option<Part>,
+    hint: &[Part],
     fails: &mut dyn FnMut(&Scenario) -> bool,
 ) -> Shrunk {
     let mut tests = 0;
@@ -50,9 +50,14 @@ pub fn shrink(
         fails(candidate)
     };
     let mut current = scenario.clone();
-    let mut hint = hint.filter(|part| parts(&current).contains(part));
+    let all = parts(&current);
+    let mut hint: Vec<Part> = hint
+        .iter()
+        .copied()
+        .filter(|part| all.contains(part))
+        .collect();
     loop {
-        let mut changed = remove_parts(&mut current, hint.take(), &mut counted);
+        let mut changed = remove_parts(&mut current, &std::mem::take(&mut hint), &mut counted);
         changed |= reset_defaults(&mut current, &mut counted);
         changed |= round_numbers(&mut current, &mut counted);
         changed |= simplify_values(&mut current, &mut counted);
@@ -66,18 +71,19 @@ pub fn shrink(
     }
 }
 
-/// Pass 1: the hinted part alone, else ddmin over all parts.
+/// Pass 1: the hinted parts alone, else ddmin over all parts.
 fn remove_parts(
     current: &mut Scenario,
-    hint: Option<Part>,
+    hint: &[Part],
     fails: &mut dyn FnMut(&Scenario) -> bool,
 ) -> bool {
     let all = parts(current);
     let mut with =
         |kept: &[Part]| with_parts(current, kept).is_some_and(|candidate| fails(&candidate));
-    let kept = match hint {
-        Some(part) if all.len() > 1 && with(&[part]) => vec![part],
-        _ => ddmin(all.clone(), &mut with),
+    let hinted = !hint.is_empty() && all.len() > hint.len() && with(hint);
+    let kept = match hinted {
+        true => hint.to_vec(),
+        false => ddmin(all.clone(), &mut with),
     };
     match with_parts(current, &kept) {
         Some(candidate) if kept != all => {
@@ -568,7 +574,7 @@ mod tests {
 
     #[test]
     fn a_synthetic_failure_shrinks_to_its_known_minimal_case() {
-        let shrunk = shrink(&field(), None, &mut synthetic);
+        let shrunk = shrink(&field(), &[], &mut synthetic);
         let scenario = &shrunk.scenario;
         assert!(synthetic(scenario), "the shrunk scenario still fails");
         assert_eq!(
@@ -603,7 +609,7 @@ mod tests {
 
     #[test]
     fn the_result_is_one_minimal() {
-        let shrunk = shrink(&field(), None, &mut synthetic);
+        let shrunk = shrink(&field(), &[], &mut synthetic);
         for skip in 0..shrunk.scenario.obstacles.len() {
             let mut fewer = shrunk.scenario.clone();
             fewer.obstacles.remove(skip);
@@ -615,11 +621,11 @@ mod tests {
     fn a_right_hint_costs_one_test_for_the_obstacle_pass() {
         let alone = |scenario: &Scenario| has_obstacle_near(scenario, 20.5, 7.25);
         let mut with_hint = 0;
-        let hinted = shrink(&field(), Some(Part::Obstacle(2)), &mut |s: &Scenario| {
+        let hinted = shrink(&field(), &[Part::Obstacle(2)], &mut |s: &Scenario| {
             with_hint += 1;
             alone(s)
         });
-        let unhinted = shrink(&field(), None, &mut |s: &Scenario| alone(s));
+        let unhinted = shrink(&field(), &[], &mut |s: &Scenario| alone(s));
         assert_eq!(hinted.scenario.obstacles.len(), 1);
         assert_eq!(hinted.scenario, unhinted.scenario);
         assert!(
@@ -668,7 +674,13 @@ mod tests {
                 .any(|member| member.label == "b" && member.target.center.x > 19.0);
             arc && b
         };
-        let shrunk = shrink(&crowd(), None, &mut |s: &Scenario| needs(s)).scenario;
+        let shrunk = shrink(&crowd(), &[], &mut |s: &Scenario| needs(s)).scenario;
+        let hinted = shrink(
+            &crowd(),
+            &[Part::Wall(1), Part::Robot(1)],
+            &mut |s: &Scenario| needs(s),
+        );
+        assert_eq!(hinted.scenario, shrunk, "the arc and b, hinted");
         assert!(needs(&shrunk));
         assert!(shrunk.obstacles.is_empty());
         assert_eq!(shrunk.walls.len(), 1);
@@ -704,7 +716,7 @@ mod tests {
     #[test]
     fn a_fleet_is_never_emptied_and_one_robot_left_becomes_the_single_form() {
         let mut calls = 0;
-        let shrunk = shrink(&crowd(), None, &mut |s: &Scenario| {
+        let shrunk = shrink(&crowd(), &[], &mut |s: &Scenario| {
             calls += 1;
             assert!(!s.is_fleet() || !s.fleet.is_empty());
             true

@@ -156,6 +156,25 @@ mod tests {
         }
     }
 
+    /// The schema's docs, which the tables of docs/language.md and every
+    /// hover show, mention `t` exactly for the properties that may move.
+    #[test]
+    fn the_schema_says_which_properties_may_depend_on_t() {
+        for block in schema::blocks() {
+            for property in block.properties {
+                assert_eq!(
+                    property
+                        .doc
+                        .contains("may depend on the simulation time `t`"),
+                    may_move(block.kind, property.name),
+                    "{} {}",
+                    block.kind,
+                    property.name
+                );
+            }
+        }
+    }
+
     #[test]
     fn t_in_a_moving_value_is_the_time_and_a_bound_t_is_the_binding() {
         let shown = hover(MOVING, "t,", 0);

@@ -251,7 +251,7 @@ const T_MAX: Property = property("t_max", Number, Time, Positive, Value(SolverSe
 #[rustfmt::skip]
 const TOLERANCE: Property = property("tolerance", Number, Length, Positive, Value(SolverSettings::DEFAULT_TOLERANCE), "the distance from the target centre that counts as converged");
 #[rustfmt::skip]
-const OBSTACLE_CENTER: Property = property("center", Pair, Length, Any, Required { example: "(0, 0)" }, "the obstacle's centre");
+const OBSTACLE_CENTER: Property = property("center", Pair, Length, Any, Required { example: "(0, 0)" }, "the obstacle's centre; may depend on the simulation time `t`");
 /// The words of the paper law's `turn`, as [`super::Turn::name`] spells them.
 pub const TURNS: &[&str] = &["centre", "gradient"];
 #[rustfmt::skip]
@@ -317,7 +317,7 @@ pub const BLOCKS: &[Block] = &[
         properties: &[
             OBSTACLE_CENTER,
             property("axes", Pair, Length, ObstacleSize, Required { example: "(2, 1)" }, "the semi-axes `(a, b)`"),
-            property("angle", Number, Angle, Any, Value(0.0), "the rotation of the `a` axis from the x axis (0 is the paper's case)"),
+            property("angle", Number, Angle, Any, Value(0.0), "the rotation of the `a` axis from the x axis (0 is the paper's case); may depend on the simulation time `t`"),
             OBSTACLE_D_MAX,
         ],
     },
@@ -339,8 +339,8 @@ pub const BLOCKS: &[Block] = &[
         doc: "A straight wall: the points within `width` of the segment from `from` to `to` \
               (a capsule). The law avoids its nearest point (see *Walls* below).",
         properties: &[
-            property("from", Pair, Length, Any, Required { example: "(0, 0)" }, "one end of the segment"),
-            property("to", Pair, Length, Any, Required { example: "(4, 0)" }, "the other end"),
+            property("from", Pair, Length, Any, Required { example: "(0, 0)" }, "one end of the segment; may depend on the simulation time `t`"),
+            property("to", Pair, Length, Any, Required { example: "(4, 0)" }, "the other end; may depend on the simulation time `t`"),
             WALL_WIDTH,
             OBSTACLE_D_MAX,
         ],
@@ -366,10 +366,10 @@ pub const BLOCKS: &[Block] = &[
               `center`, counter-clockwise from angle `from` to angle `to` (so `from = -60deg \
               to = 60deg` crosses angle 0).",
         properties: &[
-            property("center", Pair, Length, Any, Required { example: "(0, 0)" }, "the centre of the arc's circle"),
+            property("center", Pair, Length, Any, Required { example: "(0, 0)" }, "the centre of the arc's circle; may depend on the simulation time `t`"),
             property("radius", Number, Length, ObstacleSize, Required { example: "3" }, "the radius of the arc's circle"),
-            property("from", Number, Angle, Any, Required { example: "0deg" }, "where the arc starts"),
-            property("to", Number, Angle, Any, Required { example: "90deg" }, "where it ends, counter-clockwise from `from`"),
+            property("from", Number, Angle, Any, Required { example: "0deg" }, "where the arc starts; may depend on the simulation time `t`"),
+            property("to", Number, Angle, Any, Required { example: "90deg" }, "where it ends, counter-clockwise from `from`; may depend on the simulation time `t`"),
             WALL_WIDTH,
             OBSTACLE_D_MAX,
         ],

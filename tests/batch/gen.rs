@@ -408,7 +408,10 @@ fn assert_compiles_cleanly_to_its_model(generated: &Generated) {
         "{}",
         navsim::model::render_plain(&compiled.warnings)
     );
-    assert_eq!(compiled.file.scenarios, std::slice::from_ref(&generated.scenario));
+    assert_eq!(
+        compiled.file.scenarios,
+        std::slice::from_ref(&generated.scenario)
+    );
 }
 
 /// The files `navsim gen` wrote, for several seeds and settings, before it
