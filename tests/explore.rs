@@ -238,47 +238,24 @@ fn assert_one_minimal(scenario: &Scenario, kind: FailureKind, path: &Path) {
 #[test]
 fn fields_with_walls_moving_obstacles_and_fleets_shrink_and_round_trip() {
     let dir = tempfile::tempdir().expect("a temporary directory");
-    let searches: [(&str, &[&str], &str); 4] = [
-        (
-            "walls",
-            &[
-                "--seed",
-                "1",
-                "--obstacles",
-                "3..6",
-                "--shapes",
-                "segment,arc",
-            ],
-            "width = ",
-        ),
-        (
-            "apf",
-            &[
-                "--seed",
-                "1",
-                "--obstacles",
-                "3..6",
-                "--shapes",
-                "segment,arc",
-                "--law",
-                "apf",
-            ],
-            "law apf",
-        ),
+    let walls = "--seed 1 --obstacles 3..6 --shapes segment,arc";
+    let searches = [
+        ("walls", walls.to_owned(), "width = "),
+        ("apf", format!("{walls} --law apf"), "law apf"),
         (
             "moving",
-            &["--seed", "3", "--obstacles", "3..6", "--moving", "0.5"],
+            "--seed 3 --obstacles 3..6 --moving 0.5".to_owned(),
             "* t)",
         ),
         (
             "fleet",
-            &["--seed", "2", "--obstacles", "0..=2", "--robots", "4"],
+            "--seed 2 --obstacles 0..=2 --robots 4".to_owned(),
             "target {",
         ),
     ];
     for (out, settings, shown) in searches {
         let mut args = vec!["explore", "--runs", "32", "--jobs", "2", "--out", out];
-        args.extend_from_slice(settings);
+        args.extend(settings.split_whitespace());
         let explored = navsim(dir.path(), &args);
         assert!(explored.status.success(), "{out}: {}", stderr(&explored));
         let files = nav_files(&dir.path().join(out));
