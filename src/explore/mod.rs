@@ -34,9 +34,9 @@ pub use shrink::{round_significant, shrink, significant_digits, Shrunk};
 pub use text::render;
 pub use write::{file_name, is_explore_output, write_directory};
 
-use crate::gen::{GenError, GenSettings, ObstacleCount, RobotKind};
+use crate::gen::{GenError, GenSettings, ObstacleCount, RobotKind, ShapeKind};
 use crate::model::{self, Law, Scenario};
-use crate::solver::{simulate_with, Limits, Outcome, Summary};
+use crate::solver::{simulate_with, Limits, ObstacleKind, Outcome, Summary};
 use search::Found;
 
 /// The ways a run can fail that `explore` looks for (`numerical_error` is
@@ -102,6 +102,13 @@ pub struct ExploreSettings {
     pub obstacles: ObstacleCount,
     /// `point_mass` (default) or `rp_arm`.
     pub robot: RobotKind,
+    /// The kinds of obstacle sampled fields draw among (default: ellipses
+    /// only), as `navsim gen --shapes`.
+    pub shapes: Vec<ShapeKind>,
+    /// The fraction of the ellipses that move (default 0), as `gen --moving`.
+    pub moving: f64,
+    /// Robots per field (default 1; more make a fleet), as `gen --robots`.
+    pub robots: usize,
     /// The law every run uses (default: the paper's).
     pub law: Law,
     /// The failures collected (default: all three kinds).
@@ -117,6 +124,9 @@ impl Default for ExploreSettings {
             budget: Budget::Runs(1000),
             obstacles: ObstacleCount { min: 5, max: 15 },
             robot: RobotKind::PointMass,
+            shapes: vec![ShapeKind::Ellipse],
+            moving: 0.0,
+            robots: 1,
             law: Law::default(),
             kinds: FailureKind::ALL.to_vec(),
             jobs: 1,
@@ -125,12 +135,16 @@ impl Default for ExploreSettings {
 }
 
 impl ExploreSettings {
-    /// The fields are `navsim gen`'s with these obstacles and robot.
+    /// The fields are `navsim gen`'s with these obstacles, shapes, motions
+    /// and robots.
     fn gen_settings(&self) -> GenSettings {
         GenSettings {
             seed: self.seed,
             obstacles: self.obstacles,
             robot: self.robot,
+            shapes: self.shapes.clone(),
+            moving: self.moving,
+            robots: self.robots,
             ..GenSettings::default()
         }
     }
@@ -144,6 +158,16 @@ impl ExploreSettings {
             self.obstacles,
             self.robot.name()
         );
+        if self.shapes != [ShapeKind::Ellipse] {
+            let shapes: Vec<&str> = self.shapes.iter().map(|kind| kind.name()).collect();
+            command.push_str(&format!(" --shapes {}", shapes.join(",")));
+        }
+        if self.moving > 0.0 {
+            command.push_str(&format!(" --moving {}", self.moving));
+        }
+        if self.robots != 1 {
+            command.push_str(&format!(" --robots {}", self.robots));
+        }
         if self.law != Law::default() {
             command.push_str(&format!(" --law '{}'", self.law));
         }
@@ -177,8 +201,10 @@ pub struct Counterexample {
     pub origin: Origin,
     /// Other runs whose failures shrank to the same scenario.
     pub also_found_at: Vec<usize>,
-    /// How many obstacles the field had when it failed.
+    /// How many obstacles (ellipses and walls) the field had when it failed.
     pub obstacles_found: usize,
+    /// How many robots its fleet had (0 for one robot).
+    pub robots_found: usize,
     /// The shrunk scenario and its run.
     pub scenario: Scenario,
     pub summary: Summary,
@@ -213,6 +239,10 @@ pub enum ExploreError {
     Threads(#[from] rayon::ThreadPoolBuildError),
     #[error("--kinds names no failure kind")]
     NoKinds,
+    /// The law can't run the sampled fields (a fleet or moving obstacles
+    /// under a law that does not avoid them): the compiler's words.
+    #[error("--law {law}: {reason}")]
+    LawRefused { law: Law, reason: String },
 }
 
 /// Searches, shrinks and classifies; `interrupt` (Ctrl-C) ends the search
@@ -267,16 +297,16 @@ fn shrink_found(found: &Found) -> Option<Counterexample> {
     if !fails(&found.scenario) {
         return None;
     }
-    let hint = named_obstacle(&found.summary);
-    let shrunk = shrink(&found.scenario, hint, &mut fails);
+    let shrunk = shrink(&found.scenario, &hint(&found.summary), &mut fails);
     let (scenario, summary) = reproduce(&shrunk.scenario, found.kind, &Limits::default())?;
-    let classification = classify(&scenario, named_obstacle(&summary));
+    let classification = classify(&scenario, named_obstacle(&summary).and_then(Part::obstacle));
     Some(Counterexample {
         kind: found.kind,
         run: found.run,
         origin: found.origin,
         also_found_at: Vec::new(),
-        obstacles_found: found.scenario.obstacles.len(),
+        obstacles_found: obstacle_count(&found.scenario),
+        robots_found: found.scenario.fleet.len(),
         scenario,
         summary,
         classification,
@@ -310,9 +340,30 @@ fn reproduce(
     (FailureKind::of(&summary.outcome) == Some(kind)).then_some((scenario, summary))
 }
 
-/// The obstacle the outcome names (collision, stall), else the one the
-/// robot came closest to.
-fn named_obstacle(summary: &Summary) -> Option<usize> {
+/// A part of a field that shrinking may remove and mutations may change.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Part {
+    /// An ellipse or circle, fixed or moving: `scenario.obstacles[i]`.
+    Obstacle(usize),
+    /// `scenario.walls[i]`.
+    Wall(usize),
+    /// `scenario.fleet[i]`.
+    Robot(usize),
+}
+
+impl Part {
+    /// The ellipse's index, for what concerns ellipses only.
+    fn obstacle(self) -> Option<usize> {
+        match self {
+            Part::Obstacle(index) => Some(index),
+            Part::Wall(_) | Part::Robot(_) => None,
+        }
+    }
+}
+
+/// The part the outcome names (collision, stall), else the one the robot
+/// came closest to; `None` for the arm's artificial obstacles.
+fn named_obstacle(summary: &Summary) -> Option<Part> {
     let named = match &summary.outcome {
         Outcome::Collision { obstacle, .. } => Some(obstacle),
         Outcome::Stalled {
@@ -323,8 +374,35 @@ fn named_obstacle(summary: &Summary) -> Option<usize> {
             .clearance
             .as_ref()
             .map(|clearance| &clearance.obstacle),
-    };
-    named.and_then(|obstacle| obstacle.index)
+    }?;
+    let index = named.index?;
+    match named.kind {
+        ObstacleKind::Ellipse | ObstacleKind::Circle => Some(Part::Obstacle(index)),
+        ObstacleKind::Segment | ObstacleKind::Polyline | ObstacleKind::Arc => {
+            Some(Part::Wall(index))
+        }
+        ObstacleKind::Robot => Some(Part::Robot(index)),
+        ObstacleKind::Link | ObstacleKind::MaxExtension | ObstacleKind::WorkspaceDisk => None,
+    }
+}
+
+/// The parts shrinking tries alone first: the one the outcome names and,
+/// in a fleet, the first robot that failed (the robot a collision or stall
+/// happened to).
+fn hint(summary: &Summary) -> Vec<Part> {
+    let failed = summary
+        .robots
+        .iter()
+        .position(|robot| FailureKind::of(&robot.outcome).is_some())
+        .map(Part::Robot);
+    let mut parts: Vec<Part> = named_obstacle(summary).into_iter().collect();
+    parts.extend(failed.filter(|robot| !parts.contains(robot)));
+    parts
+}
+
+/// The obstacles of a field as its outputs count them: ellipses and walls.
+fn obstacle_count(scenario: &Scenario) -> usize {
+    scenario.obstacles.len() + scenario.walls.len()
 }
 
 /// Merges failures that shrank to the same scenario text into the first.

@@ -5,23 +5,29 @@
 //! pass keeps a change only when `fails` still holds, in the order the
 //! issue gives:
 //!
-//! 1. **obstacles**: the obstacle the failure names alone, else Zeller's
-//!    delta debugging (ddmin) over the list, which ends 1-minimal;
+//! 1. **parts**: the obstacle (wall, robot) the failure names alone, else
+//!    Zeller's delta debugging (ddmin) over every ellipse, wall and robot
+//!    of a fleet, which ends 1-minimal (a fleet keeps one robot at least);
 //! 2. **defaults**: each property reset to its language default (speed,
-//!    robot radius, target radius, solver settings, angle), and the written
-//!    workspace dropped for the derived one;
+//!    robot radius, target radius, of every robot of a fleet too, solver
+//!    settings, angle), and the written workspace dropped for the derived
+//!    one;
 //! 3. **digits**: every number rounded to the fewest significant digits
 //!    that still fail;
-//! 4. **simple values**: angles 0, start and target on integers.
+//! 4. **simple values**: angles 0, starts and targets on integers.
 //!
-//! The passes repeat until none changes anything, so the result is
-//! 1-minimal (removing any one remaining obstacle makes `fails` false:
-//! the last obstacle pass tried each). Every accepted change lowers the
+//! A moving obstacle's numbers are those of its motion's text, which the
+//! passes leave as they are (its semi-axes shrink like any others). The
+//! passes repeat until none changes anything, so the result is 1-minimal
+//! (removing any one remaining part makes `fails` false: the last parts
+//! pass tried each). Every accepted change lowers the
 //! obstacle count, a digit count or sets a default, so the loop ends.
 
-use crate::model::{Robot, Scenario, SolverSettings};
+use crate::model::{Curve, Robot, Scenario, SolverSettings, Vec2};
 
+use super::mutate::{mirror_first_robot, start};
 use super::text::default_of;
+use super::Part;
 
 /// A shrunk scenario and the number of times `fails` was called.
 #[derive(Debug, Clone)]
@@ -31,10 +37,11 @@ pub struct Shrunk {
 }
 
 /// Shrinks `scenario` (for which `fails` holds) while `fails` keeps
-/// holding; `hint` is the obstacle to try alone first.
+/// holding; `hint` holds the parts to try alone first (the obstacle the
+/// failure names and, in a fleet, the robot that failed).
 pub fn shrink(
     scenario: &Scenario,
-    hint: Option<usize>,
+    hint: &[Part],
     fails: &mut dyn FnMut(&Scenario) -> bool,
 ) -> Shrunk {
     let mut tests = 0;
@@ -43,9 +50,14 @@ pub fn shrink(
         fails(candidate)
     };
     let mut current = scenario.clone();
-    let mut hint = hint.filter(|&index| index < current.obstacles.len());
+    let all = parts(&current);
+    let mut hint: Vec<Part> = hint
+        .iter()
+        .copied()
+        .filter(|part| all.contains(part))
+        .collect();
     loop {
-        let mut changed = remove_obstacles(&mut current, hint.take(), &mut counted);
+        let mut changed = remove_parts(&mut current, &std::mem::take(&mut hint), &mut counted);
         changed |= reset_defaults(&mut current, &mut counted);
         changed |= round_numbers(&mut current, &mut counted);
         changed |= simplify_values(&mut current, &mut counted);
@@ -59,33 +71,58 @@ pub fn shrink(
     }
 }
 
-/// Pass 1: the hinted obstacle alone, else ddmin over the obstacles.
-fn remove_obstacles(
+/// Pass 1: the hinted parts alone, else ddmin over all parts.
+fn remove_parts(
     current: &mut Scenario,
-    hint: Option<usize>,
+    hint: &[Part],
     fails: &mut dyn FnMut(&Scenario) -> bool,
 ) -> bool {
-    let all: Vec<usize> = (0..current.obstacles.len()).collect();
-    let mut with = |kept: &[usize]| fails(&with_obstacles(current, kept));
-    let kept = match hint {
-        Some(index) if all.len() > 1 && with(&[index]) => vec![index],
-        _ => ddmin(all.clone(), &mut with),
+    let all = parts(current);
+    let mut with =
+        |kept: &[Part]| with_parts(current, kept).is_some_and(|candidate| fails(&candidate));
+    let hinted = !hint.is_empty() && all.len() > hint.len() && with(hint);
+    let kept = match hinted {
+        true => hint.to_vec(),
+        false => ddmin(all.clone(), &mut with),
     };
-    if kept == all {
-        return false;
+    match with_parts(current, &kept) {
+        Some(candidate) if kept != all => {
+            *current = candidate;
+            true
+        }
+        _ => false,
     }
-    *current = with_obstacles(current, &kept);
-    true
 }
 
-fn with_obstacles(scenario: &Scenario, kept: &[usize]) -> Scenario {
-    Scenario {
-        obstacles: kept
-            .iter()
-            .map(|&index| scenario.obstacles[index].clone())
-            .collect(),
+/// Every ellipse, then every wall, then every robot of a fleet.
+fn parts(scenario: &Scenario) -> Vec<Part> {
+    let obstacles = (0..scenario.obstacles.len()).map(Part::Obstacle);
+    let walls = (0..scenario.walls.len()).map(Part::Wall);
+    let robots = (0..scenario.fleet.len()).map(Part::Robot);
+    obstacles.chain(walls).chain(robots).collect()
+}
+
+/// `scenario` with only the `kept` parts; `None` for a fleet left without
+/// a robot, which is no scenario.
+fn with_parts(scenario: &Scenario, kept: &[Part]) -> Option<Scenario> {
+    let mut candidate = Scenario {
+        obstacles: Vec::new(),
+        walls: Vec::new(),
+        fleet: Vec::new(),
         ..scenario.clone()
+    };
+    for &part in kept {
+        match part {
+            Part::Obstacle(index) => candidate.obstacles.push(scenario.obstacles[index].clone()),
+            Part::Wall(index) => candidate.walls.push(scenario.walls[index].clone()),
+            Part::Robot(index) => candidate.fleet.push(scenario.fleet[index].clone()),
+        }
     }
+    if scenario.is_fleet() && candidate.fleet.is_empty() {
+        return None;
+    }
+    mirror_first_robot(&mut candidate);
+    Some(candidate)
 }
 
 /// Zeller and Hildebrandt's ddmin (2002): a sublist of `items` for which
@@ -152,27 +189,69 @@ enum Knob {
     AxisA(usize),
     AxisB(usize),
     Angle(usize),
+    /// Robot `i` of a fleet: its start, target, target radius, speed, radius.
+    Member(usize, MemberNumber),
+    /// Coordinate `axis` (0 for x) of point `point` of wall `wall`: a
+    /// segment's `from` and `to`, a polyline's vertices, an arc's centre.
+    WallPoint {
+        wall: usize,
+        point: usize,
+        axis: usize,
+    },
+    WallWidth(usize),
+    ArcRadius(usize),
+    /// An arc's `from` (`to` when true).
+    ArcEnd(usize, bool),
     Dt,
     TMax,
     Tolerance,
 }
 
+/// A number of one robot of a fleet.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum MemberNumber {
+    StartX,
+    StartY,
+    TargetX,
+    TargetY,
+    TargetRadius,
+    Speed,
+    Radius,
+}
+
+impl MemberNumber {
+    const ALL: [MemberNumber; 7] = [
+        MemberNumber::StartX,
+        MemberNumber::StartY,
+        MemberNumber::TargetX,
+        MemberNumber::TargetY,
+        MemberNumber::TargetRadius,
+        MemberNumber::Speed,
+        MemberNumber::Radius,
+    ];
+}
+
 impl Knob {
-    /// Every knob of `scenario`, obstacles last.
+    /// Every knob of `scenario`: the robot's (every fleet robot's), the
+    /// field's, obstacles and walls last.
     fn all(scenario: &Scenario) -> Vec<Knob> {
-        let mut knobs = vec![
-            Knob::StartX,
-            Knob::StartY,
-            Knob::TargetX,
-            Knob::TargetY,
-            Knob::TargetRadius,
-            Knob::DMax,
-            Knob::Speed,
-            Knob::RobotRadius,
-            Knob::Dt,
-            Knob::TMax,
-            Knob::Tolerance,
-        ];
+        let mut knobs = match scenario.fleet.len() {
+            0 => vec![
+                Knob::StartX,
+                Knob::StartY,
+                Knob::TargetX,
+                Knob::TargetY,
+                Knob::TargetRadius,
+                Knob::DMax,
+                Knob::Speed,
+                Knob::RobotRadius,
+            ],
+            _ => vec![Knob::DMax],
+        };
+        for index in 0..scenario.fleet.len() {
+            knobs.extend(MemberNumber::ALL.map(|number| Knob::Member(index, number)));
+        }
+        knobs.extend([Knob::Dt, Knob::TMax, Knob::Tolerance]);
         for index in 0..scenario.obstacles.len() {
             knobs.extend([
                 Knob::CenterX(index),
@@ -182,14 +261,36 @@ impl Knob {
                 Knob::Angle(index),
             ]);
         }
+        for (wall, shape) in scenario.walls.iter().enumerate() {
+            let points = match &shape.curve {
+                Curve::Segment { .. } => 2,
+                Curve::Polyline { points, .. } => points.len(),
+                Curve::Arc { .. } => 1,
+            };
+            for point in 0..points {
+                knobs.extend((0..2).map(|axis| Knob::WallPoint { wall, point, axis }));
+            }
+            knobs.push(Knob::WallWidth(wall));
+            if matches!(shape.curve, Curve::Arc { .. }) {
+                knobs.extend([
+                    Knob::ArcRadius(wall),
+                    Knob::ArcEnd(wall, false),
+                    Knob::ArcEnd(wall, true),
+                ]);
+            }
+        }
         knobs
     }
 
-    /// The number, if the scenario has it (an arm has no radius, dopri5 no dt).
+    /// The number, if the scenario has it (an arm has no radius, dopri5 no
+    /// dt) and it is written as a number (not a moving value's text).
     fn value(self, scenario: &mut Scenario) -> Option<&mut f64> {
+        let moves = |motion: &Option<crate::model::Motion>, name: &str| {
+            motion.as_ref().is_some_and(|m| m.get(name).is_some())
+        };
         Some(match self {
-            Knob::StartX => &mut start(scenario).x,
-            Knob::StartY => &mut start(scenario).y,
+            Knob::StartX => &mut start(&mut scenario.robot).x,
+            Knob::StartY => &mut start(&mut scenario.robot).y,
             Knob::TargetX => &mut scenario.target.center.x,
             Knob::TargetY => &mut scenario.target.center.y,
             Knob::TargetRadius => &mut scenario.target.radius,
@@ -202,11 +303,63 @@ impl Knob {
                 Robot::PointMass(point) => &mut point.radius,
                 Robot::RpArm(_) => return None,
             },
-            Knob::CenterX(index) => &mut scenario.obstacles.get_mut(index)?.center.x,
-            Knob::CenterY(index) => &mut scenario.obstacles.get_mut(index)?.center.y,
+            Knob::CenterX(index) | Knob::CenterY(index) => {
+                let obstacle = scenario.obstacles.get_mut(index)?;
+                if moves(&obstacle.motion, "center") {
+                    return None;
+                }
+                match self {
+                    Knob::CenterX(_) => &mut obstacle.center.x,
+                    _ => &mut obstacle.center.y,
+                }
+            }
             Knob::AxisA(index) => &mut scenario.obstacles.get_mut(index)?.semi_axes.x,
             Knob::AxisB(index) => &mut scenario.obstacles.get_mut(index)?.semi_axes.y,
-            Knob::Angle(index) => &mut scenario.obstacles.get_mut(index)?.angle,
+            Knob::Angle(index) => {
+                let obstacle = scenario.obstacles.get_mut(index)?;
+                if moves(&obstacle.motion, "angle") {
+                    return None;
+                }
+                &mut obstacle.angle
+            }
+            Knob::Member(index, number) => {
+                let member = scenario.fleet.get_mut(index)?;
+                match number {
+                    MemberNumber::StartX => &mut member.robot.start.x,
+                    MemberNumber::StartY => &mut member.robot.start.y,
+                    MemberNumber::TargetX => &mut member.target.center.x,
+                    MemberNumber::TargetY => &mut member.target.center.y,
+                    MemberNumber::TargetRadius => &mut member.target.radius,
+                    MemberNumber::Speed => &mut member.robot.speed,
+                    MemberNumber::Radius => &mut member.robot.radius,
+                }
+            }
+            Knob::WallPoint { wall, point, axis } => {
+                let wall = scenario.walls.get_mut(wall)?;
+                if wall.motion.is_some() {
+                    return None;
+                }
+                let coordinates: &mut Vec2 = match &mut wall.curve {
+                    Curve::Segment { from, to } => [from, to].into_iter().nth(point)?,
+                    Curve::Polyline { points, .. } => points.get_mut(point)?,
+                    Curve::Arc { center, .. } => center,
+                };
+                &mut coordinates[axis]
+            }
+            Knob::WallWidth(index) => &mut scenario.walls.get_mut(index)?.width,
+            Knob::ArcRadius(index) => match &mut scenario.walls.get_mut(index)?.curve {
+                Curve::Arc { radius, .. } => radius,
+                _ => return None,
+            },
+            Knob::ArcEnd(index, end) => {
+                let wall = scenario.walls.get_mut(index)?;
+                let moving = moves(&wall.motion, if end { "to" } else { "from" });
+                match &mut wall.curve {
+                    Curve::Arc { to, .. } if end && !moving => to,
+                    Curve::Arc { from, .. } if !moving => from,
+                    _ => return None,
+                }
+            }
             Knob::Dt => match &mut scenario.solver {
                 SolverSettings::Rk4 { dt, .. } => dt,
                 SolverSettings::Dopri5 { .. } => return None,
@@ -225,39 +378,34 @@ impl Knob {
     fn default(self, scenario: &Scenario) -> Option<f64> {
         let robot = Some(scenario.robot.kind_name());
         let solver = Some(scenario.solver.method_name());
+        let point_mass = Some("point_mass");
         match self {
-            Knob::TargetRadius => default_of("target", None, "radius"),
+            Knob::TargetRadius | Knob::Member(_, MemberNumber::TargetRadius) => {
+                default_of("target", None, "radius")
+            }
             Knob::Speed => default_of("robot", robot, "speed"),
             Knob::RobotRadius => default_of("robot", robot, "radius"),
+            Knob::Member(_, MemberNumber::Speed) => default_of("robot", point_mass, "speed"),
+            Knob::Member(_, MemberNumber::Radius) => default_of("robot", point_mass, "radius"),
             Knob::Angle(_) => default_of("ellipse", None, "angle"),
             Knob::Dt => default_of("solver", solver, "dt"),
             Knob::TMax => default_of("solver", solver, "t_max"),
             Knob::Tolerance => default_of("solver", solver, "tolerance"),
-            Knob::StartX
-            | Knob::StartY
-            | Knob::TargetX
-            | Knob::TargetY
-            | Knob::DMax
-            | Knob::CenterX(_)
-            | Knob::CenterY(_)
-            | Knob::AxisA(_)
-            | Knob::AxisB(_) => None,
+            _ => None,
         }
     }
 
     /// Start and target coordinates are simplest on integers.
     fn wants_integer(self) -> bool {
+        use MemberNumber::{StartX, StartY, TargetX, TargetY};
         matches!(
             self,
-            Knob::StartX | Knob::StartY | Knob::TargetX | Knob::TargetY
+            Knob::StartX
+                | Knob::StartY
+                | Knob::TargetX
+                | Knob::TargetY
+                | Knob::Member(_, StartX | StartY | TargetX | TargetY)
         )
-    }
-}
-
-fn start(scenario: &mut Scenario) -> &mut crate::model::Vec2 {
-    match &mut scenario.robot {
-        Robot::PointMass(point) => &mut point.start,
-        Robot::RpArm(arm) => &mut arm.start,
     }
 }
 
@@ -276,6 +424,7 @@ fn try_value(
         return false;
     }
     *slot = value;
+    mirror_first_robot(&mut candidate);
     if !fails(&candidate) {
         return false;
     }
@@ -283,17 +432,25 @@ fn try_value(
     true
 }
 
-/// Pass 2: every property back to its default, the workspace derived.
+/// Pass 2: every property back to its default, the workspace derived, a
+/// fleet of one robot written as the single robot it is.
 fn reset_defaults(current: &mut Scenario, fails: &mut dyn FnMut(&Scenario) -> bool) -> bool {
     let mut changed = false;
-    if current.workspace.explicit {
+    let mut simpler = |change: fn(&mut Scenario)| {
         let mut candidate = current.clone();
-        candidate.workspace.explicit = false;
-        if fails(&candidate) {
+        change(&mut candidate);
+        let accepted = candidate != *current && fails(&candidate);
+        if accepted {
             *current = candidate;
-            changed = true;
         }
-    }
+        changed |= accepted;
+    };
+    simpler(|scenario| scenario.workspace.explicit = false);
+    simpler(|scenario| {
+        if scenario.fleet.len() == 1 {
+            scenario.fleet.clear();
+        }
+    });
     changed
         | try_each_number(current, fails, &|knob, _, scenario| {
             knob.default(scenario).into_iter().collect()
@@ -370,7 +527,7 @@ pub fn significant_digits(value: f64) -> u32 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::compile;
+    use crate::model::{compile, Curve, Vec2};
 
     /// Five obstacles, a written workspace, non-default values everywhere.
     const FIELD: &str = "scenario \"field\" {
@@ -417,7 +574,7 @@ mod tests {
 
     #[test]
     fn a_synthetic_failure_shrinks_to_its_known_minimal_case() {
-        let shrunk = shrink(&field(), None, &mut synthetic);
+        let shrunk = shrink(&field(), &[], &mut synthetic);
         let scenario = &shrunk.scenario;
         assert!(synthetic(scenario), "the shrunk scenario still fails");
         assert_eq!(
@@ -452,7 +609,7 @@ mod tests {
 
     #[test]
     fn the_result_is_one_minimal() {
-        let shrunk = shrink(&field(), None, &mut synthetic);
+        let shrunk = shrink(&field(), &[], &mut synthetic);
         for skip in 0..shrunk.scenario.obstacles.len() {
             let mut fewer = shrunk.scenario.clone();
             fewer.obstacles.remove(skip);
@@ -464,11 +621,11 @@ mod tests {
     fn a_right_hint_costs_one_test_for_the_obstacle_pass() {
         let alone = |scenario: &Scenario| has_obstacle_near(scenario, 20.5, 7.25);
         let mut with_hint = 0;
-        let hinted = shrink(&field(), Some(2), &mut |s: &Scenario| {
+        let hinted = shrink(&field(), &[Part::Obstacle(2)], &mut |s: &Scenario| {
             with_hint += 1;
             alone(s)
         });
-        let unhinted = shrink(&field(), None, &mut |s: &Scenario| alone(s));
+        let unhinted = shrink(&field(), &[], &mut |s: &Scenario| alone(s));
         assert_eq!(hinted.scenario.obstacles.len(), 1);
         assert_eq!(hinted.scenario, unhinted.scenario);
         assert!(
@@ -478,6 +635,104 @@ mod tests {
             unhinted.tests
         );
         assert_eq!(hinted.tests, with_hint);
+    }
+
+    /// Three walls, three robots and two ellipses.
+    const CROWD: &str = "scenario \"crowd\" {
+  d_max = 0.5
+  robot point_mass \"a\" { start = (0, 0)  radius = 0.3  target { center = (20, 0) } }
+  robot point_mass \"b\" { start = (0, 10)  radius = 0.3  target { center = (20, 10) } }
+  robot point_mass \"c\" { start = (0, 20)  radius = 0.25  target { center = (20, 20)  radius = 0.5 } }
+  ellipse { center = (10, 5)  axes = (1, 2) }
+  circle { center = (10, 15)  radius = 1.25 }
+  segment \"s\" { from = (5, -3)  to = (5.25, 3.125)  width = 0.2 }
+  arc \"bow\" { center = (15, 25)  radius = 2.5  from = 0.1234  to = 2.5  width = 0.3 }
+  polyline \"p\" { points = [(25, 0), (25, 20), (27.5, 21.25)]  width = 0.1 }
+}
+";
+
+    fn crowd() -> Scenario {
+        compile("crowd.nav", CROWD.as_bytes())
+            .expect("the crowd compiles")
+            .file
+            .scenarios
+            .remove(0)
+    }
+
+    #[test]
+    fn walls_and_robots_shrink_like_obstacles_and_a_fleet_keeps_a_robot() {
+        // Fails while the arc and robot "b" are there, the arc's radius
+        // above 2 and b's target right of x = 19.
+        let needs = |scenario: &Scenario| {
+            let arc = scenario
+                .walls
+                .iter()
+                .any(|wall| matches!(wall.curve, Curve::Arc { radius, .. } if radius > 2.0));
+            let b = scenario
+                .fleet
+                .iter()
+                .any(|member| member.label == "b" && member.target.center.x > 19.0);
+            arc && b
+        };
+        let shrunk = shrink(&crowd(), &[], &mut |s: &Scenario| needs(s)).scenario;
+        let hinted = shrink(
+            &crowd(),
+            &[Part::Wall(1), Part::Robot(1)],
+            &mut |s: &Scenario| needs(s),
+        );
+        assert_eq!(hinted.scenario, shrunk, "the arc and b, hinted");
+        assert!(needs(&shrunk));
+        assert!(shrunk.obstacles.is_empty());
+        assert_eq!(shrunk.walls.len(), 1);
+        let Curve::Arc {
+            center,
+            radius,
+            from,
+            to,
+        } = shrunk.walls[0].curve
+        else {
+            panic!("the arc stays");
+        };
+        assert_eq!(
+            (center, radius, from, to),
+            (Vec2::new(20.0, 30.0), 3.0, 0.1, 3.0)
+        );
+        assert_eq!(shrunk.walls[0].width, 0.3);
+        assert_eq!(
+            shrunk.fleet.len(),
+            1,
+            "b alone, still a fleet (the predicate needs its label)"
+        );
+        let b = &shrunk.fleet[0];
+        assert_eq!((b.robot.start, b.robot.radius), (Vec2::new(0.0, 10.0), 0.0));
+        assert_eq!(
+            (b.target.center, b.target.radius),
+            (Vec2::new(20.0, 10.0), 0.1)
+        );
+        assert_eq!(shrunk.robot.start(), b.robot.start, "robot 0 mirrors b");
+        assert_eq!(shrunk.target, b.target);
+    }
+
+    #[test]
+    fn a_fleet_is_never_emptied_and_one_robot_left_becomes_the_single_form() {
+        let mut calls = 0;
+        let shrunk = shrink(&crowd(), &[], &mut |s: &Scenario| {
+            calls += 1;
+            assert!(!s.is_fleet() || !s.fleet.is_empty());
+            true
+        })
+        .scenario;
+        assert!(calls > 0);
+        assert!(shrunk.obstacles.is_empty() && shrunk.walls.is_empty());
+        assert!(
+            !shrunk.is_fleet(),
+            "one robot left is written as the single robot"
+        );
+        assert_eq!(
+            shrunk.robot.start(),
+            Vec2::new(0.0, 0.0),
+            "robot a, the first"
+        );
     }
 
     #[test]
