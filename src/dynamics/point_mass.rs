@@ -1,8 +1,6 @@
 //! The point-mass robot of Section II, `ẋ = u`, under the law of Section V,
 //! eq. (1)–(5), or under one of the other laws of [`super::laws`].
 
-use std::borrow::Cow;
-
 use nalgebra::Vector2;
 
 use super::field::{ObstacleField, Probe};
@@ -207,14 +205,12 @@ impl<const PAPER_LAW: bool> PointMassSystem<PAPER_LAW> {
                 if let Some(w) = first_inside_wall(obstacles.walls, x, 0.0) {
                     return Err(ids.wall(w));
                 }
-                if let Some(id) = self.moving.first_inside(t, x, 0.0) {
-                    return Err(id);
+                let ellipses = candidates().map(|(_, (shape, _))| shape);
+                let steering = apf.steer(x, e, gain, ellipses, obstacles.walls);
+                match self.moving.is_empty() {
+                    true => Ok(steering),
+                    false => self.apf_among_moving(apf, steering, t, x),
                 }
-                let moving = self.moving.ellipses_at(t).map(Cow::Owned);
-                let ellipses = candidates()
-                    .map(|(_, (shape, _))| Cow::Borrowed(shape))
-                    .chain(moving);
-                Ok(apf.steer(x, e, gain, ellipses, obstacles.walls()))
             }
             OtherLaw::Cbf(cbf) => Ok(cbf.steer(x, e, gain, &obstacles)),
             OtherLaw::Navigation(navigation, world) => navigation
@@ -223,9 +219,28 @@ impl<const PAPER_LAW: bool> PointMassSystem<PAPER_LAW> {
         }
     }
 
+    /// `steering` of the fixed obstacles with the repulsions of the moving
+    /// ones at time `t` added, or the moving obstacle `x` is inside. Out of
+    /// line, so that the fixed obstacles' loop stays as it was inlined.
+    #[inline(never)]
+    fn apf_among_moving(
+        &self,
+        apf: &Apf,
+        mut steering: Steering,
+        t: f64,
+        x: Vec2,
+    ) -> Result<Steering, ObstacleId> {
+        let moving = &self.moving;
+        if let Some(id) = moving.first_inside(t, x, 0.0) {
+            return Err(id);
+        }
+        apf.add_repulsions(&mut steering, x, moving.ellipses_at(t), moving.walls_at(t));
+        Ok(steering)
+    }
+
     /// The obstacle the navigation function is undefined in, from its
-    /// index in [`Obstacles::ellipses`] or [`Obstacles::walls`] (the static
-    /// ones, then the moving ones).
+    /// index among the ellipses or the walls (the static ones, then the
+    /// moving ones).
     fn undefined_at(&self, undefined: navigation::Undefined) -> ObstacleId {
         let (ids, ellipses, walls) = (&self.static_ids, self.field.len(), self.walls.len());
         match undefined {

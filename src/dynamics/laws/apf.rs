@@ -65,6 +65,21 @@ impl Apf {
             velocity: gain * (e - x),
             potential: 0.5 * gain * (x - e).norm_squared(),
         };
+        self.add_repulsions(&mut steering, x, candidates, walls);
+        steering
+    }
+
+    /// Adds to `steering` at `x` the repulsions of `candidates` and `walls`
+    /// (as [`steer`](Self::steer) takes them): the moving obstacles at an
+    /// instant, after the fixed ones.
+    #[inline(always)]
+    pub fn add_repulsions(
+        &self,
+        steering: &mut Steering,
+        x: Vec2,
+        candidates: impl IntoIterator<Item = impl Borrow<EllipseShape>>,
+        walls: impl IntoIterator<Item = impl Borrow<WallShape>>,
+    ) {
         for shape in candidates {
             let shape = shape.borrow();
             let rho0 = self.influence(shape);
@@ -74,7 +89,7 @@ impl Apf {
             let nearest = shape.nearest(x);
             if nearest.distance < rho0 {
                 let normal = outward_normal(shape, x, nearest.point, nearest.distance);
-                self.repel(&mut steering, nearest.distance, rho0, normal);
+                self.repel(steering, nearest.distance, rho0, normal);
             }
         }
         for wall in walls {
@@ -85,10 +100,9 @@ impl Apf {
             }
             let (distance, normal) = wall.distance_and_normal(x);
             if distance < rho0 {
-                self.repel(&mut steering, distance, rho0, normal);
+                self.repel(steering, distance, rho0, normal);
             }
         }
-        steering
     }
 
     /// Adds one obstacle's `η (1/ρ − 1/ρ0) (1/ρ²) n` to `u` and

@@ -76,6 +76,8 @@ use super::qp::{self, HalfPlane};
 use super::{Barrier, Obstacles, Steering};
 use crate::dynamics::moving::TimedBarrier;
 use crate::dynamics::point_mass::CBF_COLLISION_DEPTH;
+use crate::dynamics::walls::WallShape;
+use crate::dynamics::EllipseShape;
 use crate::model::Vec2;
 
 /// The shift `B` of the barriers a step is checked against: a step end may
@@ -107,12 +109,40 @@ impl Cbf {
     /// fixed ellipses' constraints, the fixed walls', then the moving ones'.
     pub fn steer(&self, x: Vec2, e: Vec2, gain: f64, obstacles: &Obstacles) -> Steering {
         let nominal = gain * (e - x);
+        // Where nothing moves, the fixed slices alone, without a test of the
+        // moving part at each constraint (4 % fewer instructions a step than
+        // one closure for both: docs/performance.md).
+        let velocity = match obstacles.moving {
+            None => self.among_fixed(nominal, x, obstacles.ellipses, obstacles.walls),
+            Some(_) => self.among_moving(nominal, x, obstacles),
+        };
         Steering {
-            velocity: qp::nearest_feasible(nominal, obstacles.count(), |i| {
-                self.constraint(obstacles.barrier(i, x))
-            }),
+            velocity,
             potential: 0.5 * (x - e).norm_squared(),
         }
+    }
+
+    /// The QP's solution among fixed obstacles only.
+    fn among_fixed(
+        &self,
+        nominal: Vec2,
+        x: Vec2,
+        ellipses: &[EllipseShape],
+        walls: &[WallShape],
+    ) -> Vec2 {
+        let count = ellipses.len() + walls.len();
+        qp::nearest_feasible(nominal, count, |l| match ellipses.get(l) {
+            Some(shape) => self.barrier(shape, x),
+            None => self.barrier(&walls[l - ellipses.len()], x),
+        })
+    }
+
+    /// The QP's solution with the moving obstacles' time-varying barriers.
+    #[inline(never)]
+    fn among_moving(&self, nominal: Vec2, x: Vec2, obstacles: &Obstacles) -> Vec2 {
+        qp::nearest_feasible(nominal, obstacles.count(), |i| {
+            self.constraint(obstacles.barrier(i, x))
+        })
     }
 
     /// Whether a step from `from` at time `t` (the obstacles' instant) to
@@ -148,13 +178,14 @@ impl Cbf {
     }
 
     /// The constraint of fixed obstacle `l`, `∇R_l(x) · u ≥ −γ R_l(x)`.
+    /// (The fixed case of [`constraint`](Self::constraint) written out, so
+    /// that the static path computes no rate.)
     pub fn barrier(&self, shape: &impl Barrier, x: Vec2) -> HalfPlane {
         let (value, gradient) = shape.value_and_gradient(x);
-        self.constraint(TimedBarrier {
-            value,
-            gradient,
-            rate: 0.0,
-        })
+        HalfPlane {
+            normal: gradient,
+            bound: -self.gamma * value,
+        }
     }
 }
 

@@ -19,7 +19,9 @@
 //! Moving obstacles (`super::moving`) enter every law as the obstacle they
 //! are at the stage's own time `t`: [`Obstacles`] hands a law the fixed
 //! slices and the moving field's geometry of that instant, borrowing the
-//! former (nothing is allocated per evaluation). Only the CBF filter uses
+//! former (nothing is allocated per evaluation), and each law sums the
+//! moving ones after the fixed ones, so that a field where nothing moves
+//! runs the fixed slices' loops alone. Only the CBF filter uses
 //! more than the instant's geometry: its barriers vary in time, and it
 //! reads `∂R/∂t` too ([`cbf`]'s doc). No law's guarantee covers moving
 //! obstacles (docs/laws.md, "moving obstacles").
@@ -31,8 +33,6 @@ pub mod paper;
 pub mod qp;
 #[cfg(test)]
 mod testing;
-
-use std::borrow::Cow;
 
 use super::moving::{MovingField, TimedBarrier};
 use super::walls::WallShape;
@@ -58,6 +58,18 @@ impl Barrier for EllipseShape {
     #[inline]
     fn value_and_gradient(&self, x: Vec2) -> (f64, Vec2) {
         (self.body_value(x), self.body_gradient(x))
+    }
+}
+
+impl<B: Barrier> Barrier for &B {
+    #[inline]
+    fn value(&self, x: Vec2) -> f64 {
+        (*self).value(x)
+    }
+
+    #[inline]
+    fn value_and_gradient(&self, x: Vec2) -> (f64, Vec2) {
+        (*self).value_and_gradient(x)
     }
 }
 
@@ -89,30 +101,6 @@ impl<'a> Obstacles<'a> {
             walls,
             moving: None,
         }
-    }
-
-    /// The ellipses: the fixed ones, then the moving ones at `t`.
-    pub fn ellipses(&self) -> impl Iterator<Item = Cow<'a, EllipseShape>> + 'a {
-        let moving = self
-            .moving
-            .into_iter()
-            .flat_map(|(field, t)| field.ellipses_at(t));
-        self.ellipses
-            .iter()
-            .map(Cow::Borrowed)
-            .chain(moving.map(Cow::Owned))
-    }
-
-    /// The walls: the fixed ones, then the moving ones at `t`.
-    pub fn walls(&self) -> impl Iterator<Item = Cow<'a, WallShape>> + 'a {
-        let moving = self
-            .moving
-            .into_iter()
-            .flat_map(|(field, t)| field.walls_at(t));
-        self.walls
-            .iter()
-            .map(Cow::Borrowed)
-            .chain(moving.map(Cow::Owned))
     }
 
     /// How many obstacles [`barrier`](Self::barrier) numbers.

@@ -34,8 +34,6 @@
 //! with `κ` too small, `φ` can have local minima the robot stalls at (see
 //! also O. Arslan, D. E. Koditschek, IJRR 38(2–3), 2019).
 
-use std::borrow::Cow;
-
 use super::{Barrier, Obstacles, Steering};
 use crate::model::Vec2;
 
@@ -95,8 +93,9 @@ impl Navigation {
     /// `u` and `φ` at `x` for the target centre `e`, the speed gain
     /// `k = gain`, the world disk and every obstacle of the field at its
     /// instant, or why `φ` is undefined at `x`: inside an ellipse, then a
-    /// wall (found in the same pass over them, the first in the order of
-    /// [`Obstacles::ellipses`] and [`Obstacles::walls`], before the disk is
+    /// wall (found in the same pass over them, the first in the order
+    /// fixed ellipses, moving ellipses, then fixed and moving walls, each
+    /// list indexed from 0 across its fixed and moving part, before the disk is
     /// judged) or outside the world disk. Among moving obstacles `φ` is
     /// that of the instant's geometry, which the robot need not descend.
     pub fn steer(
@@ -113,12 +112,19 @@ impl Navigation {
             gradient: world.gradient(x) / beta0,
             log: beta0.ln(),
         };
+        let (ellipses, walls, moving) = (obstacles.ellipses, obstacles.walls, obstacles.moving);
         barriers
-            .add(obstacles.ellipses(), x)
+            .add(ellipses, x)
             .map_err(Undefined::InsideObstacle)?;
-        barriers
-            .add(obstacles.walls(), x)
-            .map_err(Undefined::InsideWall)?;
+        if let Some((field, t)) = moving {
+            let inside = |k| Undefined::InsideObstacle(ellipses.len() + k);
+            barriers.add(field.ellipses_at(t), x).map_err(inside)?;
+        }
+        barriers.add(walls, x).map_err(Undefined::InsideWall)?;
+        if let Some((field, t)) = moving {
+            let inside = |k| Undefined::InsideWall(walls.len() + k);
+            barriers.add(field.walls_at(t), x).map_err(inside)?;
+        }
         if beta0 <= 0.0 || beta0.is_nan() {
             return Err(Undefined::OutsideWorkspace);
         }
@@ -149,12 +155,12 @@ struct LogBarrier {
 impl LogBarrier {
     /// Adds every barrier of `barriers`, in order, or gives the index of
     /// the first one `x` is inside (`R ≤ 0`).
-    fn add<'a, B: Barrier + Clone + 'a>(
+    fn add<B: Barrier>(
         &mut self,
-        barriers: impl Iterator<Item = Cow<'a, B>>,
+        barriers: impl IntoIterator<Item = B>,
         x: Vec2,
     ) -> Result<(), usize> {
-        for (index, barrier) in barriers.enumerate() {
+        for (index, barrier) in barriers.into_iter().enumerate() {
             let (body, gradient) = barrier.value_and_gradient(x);
             if body <= 0.0 {
                 return Err(index);
