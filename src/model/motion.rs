@@ -317,8 +317,12 @@ impl Interval {
             Function::Floor => x.increasing(f64::floor, 0),
             Function::Ceil => x.increasing(f64::ceil, 0),
             Function::Round => x.increasing(f64::round, 0),
-            Function::Min => Interval::new(x.lo.min(y.lo), x.hi.min(y.hi)),
-            Function::Max => Interval::new(x.lo.max(y.lo), x.hi.max(y.hi)),
+            // `min` and `max` return the other operand where one is NaN
+            // (`max(hypot(t, sqrt(t)), t)` is `t` for `t < 0`), and an
+            // interval bounds only its operand's numbers, not where it is
+            // NaN: so either operand's values may come out, and the hull of
+            // both is the bound that holds.
+            Function::Min | Function::Max => Interval::new(x.lo.min(y.lo), x.hi.max(y.hi)),
         }
     }
 

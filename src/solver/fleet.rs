@@ -98,9 +98,6 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
                     books: Books::new(audit, stall),
                     in_workspace: scenario.workspace.contains(start),
                     shortest_path: super::planned_shortest_path(limits, || {
-                        if scenario.has_moving_obstacles() {
-                            return Err("not computed among moving obstacles".to_owned());
-                        }
                         super::robot_shortest_path(scenario, &robot.robot, e)
                     }),
                 }

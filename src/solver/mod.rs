@@ -188,9 +188,7 @@ pub(crate) fn robot_shortest_path(
     robot: &PointMass,
     target: Vec2,
 ) -> Result<planning::ShortestPath, String> {
-    let moves = scenario.obstacles.iter().any(|o| o.motion.is_some())
-        || scenario.walls.iter().any(|w| w.motion.is_some());
-    if moves {
+    if scenario.has_moving_obstacles() {
         return Err(
             "not computed among moving obstacles (a path among their t = 0 positions is no yardstick)"
                 .to_owned(),

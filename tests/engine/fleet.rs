@@ -388,5 +388,8 @@ fn each_robot_has_its_own_shortest_path_and_ratio() {
     );
     assert!(moving.robots.iter().all(|r| r.shortest_path.is_none()));
     let why = moving.robots[0].shortest_path_missing.as_deref();
-    assert_eq!(why, Some("not computed among moving obstacles"));
+    assert!(
+        why.is_some_and(|why| why.starts_with("not computed among moving obstacles")),
+        "{why:?}"
+    );
 }
