@@ -15,11 +15,19 @@
 //! second artificial obstacle built the same way from the other side (navsim's
 //! extension): `R = r_max − r`, `α = d_max − R` for `R < d_max`, and `β` with
 //! the sign of `f0` reversed, since that obstacle lies outward.
+//!
+//! Moving ellipses (issue 14) are summed at the end-effector where they are
+//! at each stage's own time, after the fixed ones, by the point mass's
+//! [`MovingField`]. The link's disk is the paper's artificial obstacle in
+//! joint space only: an obstacle that sweeps into the link itself, away
+//! from the end-effector, is not seen (docs/engine.md).
 
 use nalgebra::Vector2;
 
 use super::field::{ObstacleField, Probe};
 use super::laws::paper as law;
+use super::moving::{self, MovingField};
+use super::point_mass::{static_part, with_sensing, StaticIds, NEVER_NEAR};
 use super::{Evaluation, LawValue, ObstacleId, Potential, System};
 use crate::model::{Law, RpArm, Scenario, Turn, Vec2};
 
@@ -33,7 +41,12 @@ pub struct RpArmSystem {
     target: Vec2,
     gain: f64,
     d_max: f64,
+    /// The fixed ellipses (all of them when nothing moves).
     field: ObstacleField,
+    /// The moving ellipses, summed after the fixed ones.
+    moving: MovingField,
+    /// Each fixed ellipse's index in the scenario, when some obstacle moves.
+    static_ids: StaticIds,
 }
 
 /// One artificial obstacle's contribution at a joint state.
@@ -48,6 +61,9 @@ impl RpArmSystem {
     pub fn new(arm: &RpArm, scenario: &Scenario) -> Self {
         let target = scenario.target.center;
         let (r0, theta0) = arm.initial_joints();
+        let turn = Some(paper_turn(scenario.law));
+        let (statics, static_ids) = static_part(scenario);
+        let fixed = statics.as_ref().map_or(&scenario.obstacles[..], |(o, _)| &o[..]);
         RpArmSystem {
             link: arm.link,
             initial: Vector2::new(r0, theta0),
@@ -56,8 +72,10 @@ impl RpArmSystem {
             target,
             gain: law::speed_gain(arm.speed, arm.start, target),
             d_max: scenario.d_max,
-            field: ObstacleField::new(&scenario.obstacles, 0.0, scenario.d_max)
-                .with_turn(Some(paper_turn(scenario.law))),
+            field: ObstacleField::new(fixed, 0.0, scenario.d_max).with_turn(turn),
+            moving: MovingField::new(&scenario.obstacles, &scenario.walls, 0.0, scenario.d_max)
+                .with_turn(turn),
+            static_ids,
         }
     }
 
@@ -160,16 +178,26 @@ impl System for RpArmSystem {
     }
 
     fn potential(&self) -> Potential {
-        Potential::Lyapunov
+        match self.moving.is_empty() {
+            true => Potential::Lyapunov,
+            false => Potential::LyapunovMovingObstacles,
+        }
     }
 
-    fn rate(&self, _t: f64, y: &Vector2<f64>) -> Result<Vector2<f64>, ObstacleId> {
+    fn rate(&self, t: f64, y: &Vector2<f64>) -> Result<Vector2<f64>, ObstacleId> {
         let p = self.position(y);
         let field = self.field.accumulate(p, self.target);
         if let Some(l) = field.inside {
-            return Err(ObstacleId::Ellipse(l));
+            return Err(self.static_ids.ellipse(l));
         }
         let mut sum = field.sum;
+        if !self.moving.is_empty() {
+            let moving = self.moving.accumulate(t, sum, p, self.target);
+            if let Some(id) = moving.inside {
+                return Err(id);
+            }
+            sum = moving.sum;
+        }
         for (id, a) in self.artificial_terms(y).into_iter().flatten() {
             if a.body <= 0.0 {
                 return Err(id);
@@ -179,18 +207,25 @@ impl System for RpArmSystem {
         Ok(self.joint_rates(y, law::velocity(p, self.target, self.gain, sum)))
     }
 
-    fn evaluate(&self, _t: f64, y: &Vector2<f64>) -> Evaluation<Vector2<f64>> {
+    fn evaluate(&self, t: f64, y: &Vector2<f64>) -> Evaluation<Vector2<f64>> {
         let p = self.position(y);
         let field = self.field.accumulate_full(p, self.target);
+        let ids = &self.static_ids;
         let mut eval = Evaluation {
             rate: Vector2::zeros(),
             law: LawValue::Paper { sum: 0.0 },
-            inside: field.inside.map(ObstacleId::Ellipse),
+            inside: field.inside.map(|l| ids.ellipse(l)),
             min_r: field.detail.min_r,
-            nearest: field.detail.nearest.map(ObstacleId::Ellipse),
+            nearest: field.detail.nearest.map(|l| ids.ellipse(l)),
             zones: field.detail.zones,
         };
         let mut sum = field.sum;
+        if !self.moving.is_empty() {
+            let moving = self.moving.accumulate(t, sum, p, self.target);
+            eval = with_sensing(eval, &moving);
+            eval.inside = eval.inside.or(moving.inside);
+            sum = moving.sum;
+        }
         for (id, a) in self.artificial_terms(y).into_iter().flatten() {
             if a.body <= 0.0 && eval.inside.is_none() {
                 eval.inside = Some(id);
@@ -210,37 +245,48 @@ impl System for RpArmSystem {
         eval
     }
 
+    fn max_step(&self) -> f64 {
+        match self.moving.is_empty() {
+            true => f64::INFINITY,
+            false => moving::MAX_STEP,
+        }
+    }
+
     fn obstacles(&self) -> Vec<ObstacleId> {
-        let mut ids: Vec<_> = (0..self.field.len()).map(ObstacleId::Ellipse).collect();
-        ids.extend(self.artificial_ids());
-        ids
+        let ids = &self.static_ids;
+        let mut all: Vec<_> = (0..self.field.len()).map(|l| ids.ellipse(l)).collect();
+        all.extend(self.moving.ids());
+        all.extend(self.artificial_ids());
+        all
     }
 
     fn obstacles_near(
         &self,
-        _t: f64,
-        _h: f64,
+        t: f64,
+        h: f64,
         a: &Vector2<f64>,
         b: &Vector2<f64>,
         out: &mut Vec<ObstacleId>,
     ) {
-        let (pa, pb) = (self.position(a), self.position(b));
+        let (pa, pb, ids) = (self.position(a), self.position(b), &self.static_ids);
         self.field
-            .for_each_near_either(pa, pb, |l| out.push(ObstacleId::Ellipse(l)));
+            .for_each_near_either(pa, pb, |l| out.push(ids.ellipse(l)));
+        if !self.moving.is_empty() {
+            let moving = &self.moving;
+            moving.for_each_near(t, t + h, pa, pb, &mut |k| out.push(moving.id(k)));
+        }
         out.extend(self.artificial_ids());
     }
 
-    fn probe(&self, _t: f64, y: &Vector2<f64>, obstacle: ObstacleId) -> Probe {
-        match obstacle {
-            ObstacleId::Ellipse(l) => return self.field.probe(l, self.position(y), self.target),
-            // The compiler refuses walls beside an arm: never near one.
-            ObstacleId::Wall(_) => {
-                return Probe {
-                    zone: f64::INFINITY,
-                    side: 0.0,
-                    body: f64::INFINITY,
-                }
-            }
+    fn probe(&self, t: f64, y: &Vector2<f64>, obstacle: ObstacleId) -> Probe {
+        let (p, e) = (self.position(y), self.target);
+        let Some(local) = self.static_ids.local(obstacle, &self.moving) else {
+            return self.moving.probe(t, obstacle, p, e).unwrap_or(NEVER_NEAR);
+        };
+        match local {
+            ObstacleId::Ellipse(l) => return self.field.probe(l, p, e),
+            // The compiler refuses fixed walls beside an arm: never near one.
+            ObstacleId::Wall(_) => return NEVER_NEAR,
             _ => {}
         }
         let f0 = self.f0(y.y);
@@ -255,9 +301,12 @@ impl System for RpArmSystem {
         }
     }
 
-    fn gap(&self, _t: f64, position: Vec2, obstacle: ObstacleId) -> Option<f64> {
+    fn gap(&self, t: f64, position: Vec2, obstacle: ObstacleId) -> Option<f64> {
+        let Some(local) = self.static_ids.local(obstacle, &self.moving) else {
+            return self.moving.gap(t, obstacle, position);
+        };
         let reach = position.norm();
-        match obstacle {
+        match local {
             ObstacleId::Ellipse(l) => self.field.gap(l, position),
             ObstacleId::Link => Some(reach - self.link),
             ObstacleId::MaxExtension => self.max_extension.map(|r_max| self.link + r_max - reach),

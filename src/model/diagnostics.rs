@@ -942,17 +942,6 @@ pub(super) fn walls_on_rp_arm(wall: Span, robot: Span) -> Diagnostic {
     .help("use ellipses and circles with an `rp_arm`, or a `point_mass` robot with walls")
 }
 
-/// A moving obstacle beside an RP arm.
-pub(super) fn moving_on_rp_arm(moving: Span, robot: Span) -> Diagnostic {
-    Diagnostic::error(
-        "navsim::moving_on_rp_arm",
-        "an `rp_arm` robot can't avoid moving obstacles yet",
-    )
-    .label(moving, "an obstacle that moves")
-    .label(robot, "the robot is an RP arm")
-    .help("make the obstacles constant (no `t`) with an `rp_arm`, or use a `point_mass` robot")
-}
-
 pub(super) fn too_many_obstacles(span: Span, limit: usize) -> Diagnostic {
     Diagnostic::error(
         "navsim::too_many_obstacles",

@@ -186,30 +186,11 @@ pub(super) fn law_on_robot(scenario: &Lowered) -> Option<(Diagnostic, LawOrigin)
     Some((problem, scenario.law_origin))
 }
 
-/// The header of the first moving obstacle or wall, in source order.
-fn first_moving(scenario: &Lowered) -> Option<Span> {
-    let ellipses = scenario
-        .obstacles
-        .iter()
-        .zip(&scenario.obstacle_headers)
-        .filter(|(o, _)| o.moves());
-    let walls = scenario
-        .walls
-        .iter()
-        .zip(&scenario.wall_headers)
-        .filter(|(w, _)| w.moves());
-    let headers = ellipses.map(|(_, h)| *h).chain(walls.map(|(_, h)| *h));
-    headers.min_by_key(|h| h.start)
-}
-
-/// An RP arm beside walls or moving obstacles: its artificial obstacles
-/// and joint map know fixed ellipses only.
+/// An RP arm beside walls, fixed or moving: its artificial obstacles and
+/// joint map know ellipses only (fixed or moving).
 pub(super) fn walls_on_robot(scenario: &Lowered) -> Option<Diagnostic> {
     if !matches!(scenario.robot, Robot::RpArm(_)) {
         return None;
-    }
-    if let Some(moving) = first_moving(scenario) {
-        return Some(diag::moving_on_rp_arm(moving, scenario.robot_header));
     }
     let wall = *scenario.wall_headers.first()?;
     Some(diag::walls_on_rp_arm(wall, scenario.robot_header))
