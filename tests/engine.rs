@@ -142,3 +142,5 @@ mod walls;
 mod fleet;
 #[path = "engine/moving.rs"]
 mod moving;
+#[path = "engine/arm_moving.rs"]
+mod arm_moving;

@@ -1,0 +1,168 @@
+//! The RP arm among moving ellipses (issue 14, part 2): a run against an
+//! independent scalar rk4 of the arm's equations (6)–(7) with a moving
+//! circle's term, rk4 against dopri5 on the example, and a circle running
+//! into an end-effector that barely moves, located in time.
+
+use super::scenarios::compiled;
+use navsim::dynamics::ObstacleId;
+use navsim::model::{SolverSettings, Vec2};
+use navsim::solver::{simulate, ObstacleKind, Outcome, Recorder};
+
+/// The arm of Fig. 4 and a circle of radius 1 moving down-right across
+/// the end-effector's way, `c(t) = (−6 + t/2, 12 − t/2)`.
+fn crossing(solver: &str) -> navsim::model::Scenario {
+    compiled(&format!(
+        r#"scenario "arm_crossing" {{
+          robot rp_arm {{ link = 5  start = (4.3, 8.4)  speed = 1 }}
+          target {{ center = (-9.3, -1.9)  radius = 0.5 }}
+          d_max = 1.5
+          circle "crosser" {{ center = (-6 + 0.5 * t, 12 - 0.5 * t)  radius = 1 }}
+          {solver}
+        }}"#
+    ))
+}
+
+/// `(ṙ, θ̇)` at joint state `y` and time `t` by the formulas written out on
+/// scalars: the end-effector `x = (ℓ + r)(cos θ, sin θ)`; the circle's
+/// `R = d² − 1`, `D = d²/(1 + d_max)²`, `β` from `f = d × (e − x)`, term
+/// `(1 − D) β / R` for `D < 1`; the link's `(d_max − r) β0 / r` for
+/// `r < d_max`, `β0` from `f0 = p2 cos θ − p1 sin θ`; `u` by (4) and (6).
+fn scalar_rate(t: f64, y: [f64; 2]) -> [f64; 2] {
+    let (link, d_max, e) = (5.0, 1.5, [-9.3, -1.9]);
+    let k = 1.0 / ((4.3f64 + 9.3).powi(2) + (8.4f64 + 1.9).powi(2)).sqrt();
+    let beta = |f: f64| if f <= 0.0 { 1.0 } else { -1.0 };
+    let (r, theta) = (y[0], y[1]);
+    let (s, c) = theta.sin_cos();
+    let x = [(link + r) * c, (link + r) * s];
+    let (gx, gy) = (e[0] - x[0], e[1] - x[1]);
+    let (dx, dy) = (x[0] - (-6.0 + 0.5 * t), x[1] - (12.0 - 0.5 * t));
+    let d2 = dx * dx + dy * dy;
+    let zone = d2 / ((1.0 + d_max) * (1.0 + d_max));
+    let mut sum = 0.0;
+    if zone < 1.0 {
+        sum += (1.0 - zone) * beta(dx * gy - dy * gx) / (d2 - 1.0);
+    }
+    if r < d_max {
+        sum += (d_max - r) * beta(e[1] * c - e[0] * s) / r;
+    }
+    let scale = k / (1.0 + sum * sum).sqrt();
+    let u = [scale * (gx - gy * sum), scale * (gy + gx * sum)];
+    [u[0] * c + u[1] * s, (u[1] * c - u[0] * s) / (link + r)]
+}
+
+/// The joint path by the classical rk4, every step stored.
+fn scalar_rk4(steps: usize, dt: f64) -> Vec<[f64; 2]> {
+    let add = |y: [f64; 2], k: [f64; 2], h: f64| [y[0] + h * k[0], y[1] + h * k[1]];
+    let mut y = [(4.3f64.hypot(8.4)) - 5.0, 8.4f64.atan2(4.3)];
+    let mut path = vec![y];
+    for n in 0..steps {
+        let t = n as f64 * dt;
+        let k1 = scalar_rate(t, y);
+        let k2 = scalar_rate(t + dt / 2.0, add(y, k1, dt / 2.0));
+        let k3 = scalar_rate(t + dt / 2.0, add(y, k2, dt / 2.0));
+        let k4 = scalar_rate(t + dt, add(y, k3, dt));
+        y = std::array::from_fn(|i| y[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+        path.push(y);
+    }
+    path
+}
+
+#[test]
+fn an_arm_among_a_moving_circle_follows_the_formulas_to_1e_6() {
+    let dt = 0.01;
+    let scenario = crossing("solver rk4 { dt = 0.01  t_max = 30 }");
+    let mut recorder = Recorder::default();
+    simulate(&scenario, &mut recorder);
+    let reference = scalar_rk4(3000, dt);
+    let mut compared = 0;
+    let mut worst: f64 = 0.0;
+    for sample in &recorder.samples {
+        let n = (sample.t / dt).round() as usize;
+        // Event rows fall between steps: compare the steps.
+        if (sample.t - n as f64 * dt).abs() > 1e-9 {
+            continue;
+        }
+        let (r, theta) = sample.joints.expect("an arm reports its joints");
+        worst = worst.max((r - reference[n][0]).abs().max((theta - reference[n][1]).abs()));
+        compared += 1;
+    }
+    assert!(compared > 2900, "{compared} steps compared");
+    assert!(worst < 1e-6, "the arm is {worst} from the scalar rk4");
+    // The circle did matter: its zone was entered and left on the way.
+    let crosser = Some(ObstacleId::Ellipse(0));
+    let kinds: Vec<_> = recorder
+        .events
+        .iter()
+        .filter(|e| e.kind.obstacle() == crosser)
+        .map(|e| e.kind.name())
+        .collect();
+    assert!(
+        kinds.contains(&"entered_sensing_zone") && kinds.contains(&"left_sensing_zone"),
+        "{kinds:?}"
+    );
+}
+
+#[test]
+fn the_moving_arm_example_agrees_between_rk4_and_dopri5() {
+    let path = format!("{}/examples/moving/arm.nav", env!("CARGO_MANIFEST_DIR"));
+    let scenario = compiled(&std::fs::read_to_string(path).expect("the example exists"));
+    let (t_max, tolerance) = (scenario.solver.t_max(), scenario.solver.tolerance());
+    let ending = |solver| {
+        let mut scenario = scenario.clone();
+        scenario.solver = solver;
+        let summary = simulate(&scenario, &mut Recorder::default());
+        let Outcome::Converged { t } = summary.outcome else {
+            panic!("{:?}", summary.outcome);
+        };
+        (t, summary.final_position, summary.clearance)
+    };
+    let rk4 = ending(SolverSettings::Rk4 {
+        dt: 0.005,
+        t_max,
+        tolerance,
+    });
+    let dopri5 = ending(SolverSettings::Dopri5 {
+        rtol: 1e-10,
+        atol: 1e-12,
+        t_max,
+        tolerance,
+    });
+    assert!((rk4.0 - dopri5.0).abs() < 1e-5, "t {rk4:?} vs {dopri5:?}");
+    assert!((rk4.1 - dopri5.1).norm() < 1e-5, "{rk4:?} vs {dopri5:?}");
+}
+
+/// A circle of radius 1 sweeping along y = 6 at speed 2 into the
+/// end-effector at (0, 6) (link 5, r = 1) that crawls at 1e-6: contact at
+/// `|c(t) − x| = 1`, `c(t) = (−6 + 2t, 6)`, so at `t = 2.5`.
+#[test]
+fn a_circle_running_into_the_end_effector_is_a_located_collision() {
+    for solver in ["rk4 { dt = 0.01  t_max = 20 }", "dopri5 { t_max = 20 }"] {
+        let scenario = compiled(&format!(
+            r#"scenario "ram" {{
+              robot rp_arm {{ link = 5  start = (0, 6)  speed = 1e-6 }}
+              target {{ center = (0, 9) }}
+              d_max = 0.5
+              circle "ram" {{ center = (-6 + 2*t, 6)  radius = 1 }}
+              solver {solver}
+            }}"#
+        ));
+        let summary = simulate(&scenario, &mut Recorder::default());
+        let Outcome::Collision {
+            obstacle,
+            t,
+            position,
+        } = &summary.outcome
+        else {
+            panic!("{solver}: {:?}", summary.outcome);
+        };
+        assert_eq!(
+            (obstacle.kind, obstacle.index, obstacle.label.as_deref()),
+            (ObstacleKind::Circle, Some(0), Some("ram"))
+        );
+        assert!((t - 2.5).abs() < 1e-6, "{solver}: t = {t}");
+        assert!(
+            (position - Vec2::new(0.0, 6.0)).norm() < 1e-5,
+            "{solver}: {position}"
+        );
+    }
+}
