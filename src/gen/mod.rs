@@ -345,11 +345,6 @@ fn check_settings(settings: &GenSettings) -> Result<(), GenError> {
             "--moving must be a fraction from 0 to 1".into(),
         ));
     }
-    if settings.moving > 0.0 && settings.robot == RobotKind::RpArm {
-        return Err(GenError::Settings(
-            "an rp_arm can't avoid moving obstacles: --moving needs --robot point_mass".into(),
-        ));
-    }
     if !(1..=MAX_ROBOTS).contains(&settings.robots) {
         return Err(GenError::Settings(format!(
             "--robots takes 1 to {MAX_ROBOTS} robots"
