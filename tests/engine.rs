@@ -138,9 +138,9 @@ mod shortest_path_walls;
 #[path = "engine/walls.rs"]
 mod walls;
 
+#[path = "engine/arm_moving.rs"]
+mod arm_moving;
 #[path = "engine/fleet.rs"]
 mod fleet;
 #[path = "engine/moving.rs"]
 mod moving;
-#[path = "engine/arm_moving.rs"]
-mod arm_moving;

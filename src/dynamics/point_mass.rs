@@ -544,7 +544,10 @@ fn completed<const PAPER_LAW: bool>(
 
 /// `evaluation` with the nearest obstacle and the sensing zones of `more`
 /// added (the earlier one first on a tie).
-pub(super) fn with_sensing(evaluation: Evaluation<Vec2>, more: &TermSum<ObstacleId>) -> Evaluation<Vec2> {
+pub(super) fn with_sensing(
+    evaluation: Evaluation<Vec2>,
+    more: &TermSum<ObstacleId>,
+) -> Evaluation<Vec2> {
     let nearer = more.min_r < evaluation.min_r;
     Evaluation {
         min_r: evaluation.min_r.min(more.min_r),

@@ -63,7 +63,9 @@ impl RpArmSystem {
         let (r0, theta0) = arm.initial_joints();
         let turn = Some(paper_turn(scenario.law));
         let (statics, static_ids) = static_part(scenario);
-        let fixed = statics.as_ref().map_or(&scenario.obstacles[..], |(o, _)| &o[..]);
+        let fixed = statics
+            .as_ref()
+            .map_or(&scenario.obstacles[..], |(o, _)| &o[..]);
         RpArmSystem {
             link: arm.link,
             initial: Vector2::new(r0, theta0),

@@ -3,10 +3,11 @@
 //! circle's term, rk4 against dopri5 on the example, and a circle running
 //! into an end-effector that barely moves, located in time.
 
+use super::moving::assert_rammed;
 use super::scenarios::compiled;
 use navsim::dynamics::ObstacleId;
 use navsim::model::{SolverSettings, Vec2};
-use navsim::solver::{simulate, ObstacleKind, Outcome, Recorder};
+use navsim::solver::{simulate, Outcome, Recorder};
 
 /// The arm of Fig. 4 and a circle of radius 1 moving down-right across
 /// the end-effector's way, `c(t) = (−6 + t/2, 12 − t/2)`.
@@ -83,7 +84,11 @@ fn an_arm_among_a_moving_circle_follows_the_formulas_to_1e_6() {
             continue;
         }
         let (r, theta) = sample.joints.expect("an arm reports its joints");
-        worst = worst.max((r - reference[n][0]).abs().max((theta - reference[n][1]).abs()));
+        worst = worst.max(
+            (r - reference[n][0])
+                .abs()
+                .max((theta - reference[n][1]).abs()),
+        );
         compared += 1;
     }
     assert!(compared > 2900, "{compared} steps compared");
@@ -136,33 +141,12 @@ fn the_moving_arm_example_agrees_between_rk4_and_dopri5() {
 /// `|c(t) − x| = 1`, `c(t) = (−6 + 2t, 6)`, so at `t = 2.5`.
 #[test]
 fn a_circle_running_into_the_end_effector_is_a_located_collision() {
-    for solver in ["rk4 { dt = 0.01  t_max = 20 }", "dopri5 { t_max = 20 }"] {
-        let scenario = compiled(&format!(
-            r#"scenario "ram" {{
-              robot rp_arm {{ link = 5  start = (0, 6)  speed = 1e-6 }}
-              target {{ center = (0, 9) }}
-              d_max = 0.5
-              circle "ram" {{ center = (-6 + 2*t, 6)  radius = 1 }}
-              solver {solver}
-            }}"#
-        ));
-        let summary = simulate(&scenario, &mut Recorder::default());
-        let Outcome::Collision {
-            obstacle,
-            t,
-            position,
-        } = &summary.outcome
-        else {
-            panic!("{solver}: {:?}", summary.outcome);
-        };
-        assert_eq!(
-            (obstacle.kind, obstacle.index, obstacle.label.as_deref()),
-            (ObstacleKind::Circle, Some(0), Some("ram"))
-        );
-        assert!((t - 2.5).abs() < 1e-6, "{solver}: t = {t}");
-        assert!(
-            (position - Vec2::new(0.0, 6.0)).norm() < 1e-5,
-            "{solver}: {position}"
-        );
-    }
+    assert_rammed(
+        "robot rp_arm { link = 5  start = (0, 6)  speed = 1e-6 }
+         target { center = (0, 9) }
+         d_max = 0.5
+         circle \"ram\" { center = (-6 + 2*t, 6)  radius = 1 }",
+        2.5,
+        Vec2::new(0.0, 6.0),
+    );
 }

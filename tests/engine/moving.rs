@@ -70,16 +70,22 @@ fn the_moving_examples_agree_between_rk4_and_dopri5() {
 /// `c(t) = (−4 + 2t, 5)`, so at `t = (5 − 1.5 + 4) / 2 = 3.75`.
 #[test]
 fn an_obstacle_running_into_a_robot_that_stands_still_is_a_located_collision() {
+    assert_rammed(
+        "robot point_mass { start = (5, 5)  speed = 1e-6  radius = 0.5 }
+         target { center = (5, 9)  radius = 0.1 }
+         d_max = 1
+         circle \"ram\" { center = (-4 + 2*t, 5)  radius = 1 }",
+        3.75,
+        Vec2::new(5.0, 5.0),
+    );
+}
+
+/// Runs the scenario of `body` under rk4 and dopri5 and checks that each
+/// ends in a collision with its circle "ram" (the first obstacle) at time
+/// `contact` (to 1e-6) where the robot stood, `at` (to 1e-5).
+pub(super) fn assert_rammed(body: &str, contact: f64, at: Vec2) {
     for solver in ["rk4 { dt = 0.01  t_max = 20 }", "dopri5 { t_max = 20 }"] {
-        let scenario = compiled(&format!(
-            "scenario \"hit\" {{
-               robot point_mass {{ start = (5, 5)  speed = 1e-6  radius = 0.5 }}
-               target {{ center = (5, 9)  radius = 0.1 }}
-               d_max = 1
-               circle \"ram\" {{ center = (-4 + 2*t, 5)  radius = 1 }}
-               solver {solver}
-             }}"
-        ));
+        let scenario = compiled(&format!("scenario \"hit\" {{ {body}\n solver {solver} }}"));
         let summary = simulate(&scenario, &mut Recorder::default());
         let Outcome::Collision {
             obstacle,
@@ -93,11 +99,8 @@ fn an_obstacle_running_into_a_robot_that_stands_still_is_a_located_collision() {
             (obstacle.kind, obstacle.index, obstacle.label.as_deref()),
             (ObstacleKind::Circle, Some(0), Some("ram"))
         );
-        assert!((t - 3.75).abs() < 1e-6, "{solver}: t = {t}");
-        assert!(
-            (position - Vec2::new(5.0, 5.0)).norm() < 1e-5,
-            "{solver}: {position}"
-        );
+        assert!((t - contact).abs() < 1e-6, "{solver}: t = {t}");
+        assert!((position - at).norm() < 1e-5, "{solver}: {position}");
     }
 }
 
