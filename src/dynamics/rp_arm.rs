@@ -88,6 +88,16 @@ impl RpArmSystem {
         self
     }
 
+    /// The same arm summing over every obstacle at every evaluation: the
+    /// reference its spatial indices are tested against.
+    pub fn without_index(self) -> Self {
+        RpArmSystem {
+            field: self.field.without_index(),
+            moving: self.moving.without_index(),
+            ..self
+        }
+    }
+
     /// `f0 = p2 cos θ − p1 sin θ`.
     fn f0(&self, theta: f64) -> f64 {
         let (s, c) = theta.sin_cos();

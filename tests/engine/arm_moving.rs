@@ -5,9 +5,9 @@
 
 use super::moving::assert_rammed;
 use super::scenarios::compiled;
-use navsim::dynamics::ObstacleId;
-use navsim::model::{SolverSettings, Vec2};
-use navsim::solver::{simulate, Outcome, Recorder};
+use navsim::dynamics::{ObstacleId, RpArmSystem};
+use navsim::model::{Robot, SolverSettings, Vec2};
+use navsim::solver::{simulate, simulate_system, Limits, Outcome, Recorder};
 
 /// The arm of Fig. 4 and a circle of radius 1 moving down-right across
 /// the end-effector's way, `c(t) = (−6 + t/2, 12 − t/2)`.
@@ -149,4 +149,43 @@ fn a_circle_running_into_the_end_effector_is_a_located_collision() {
         2.5,
         Vec2::new(0.0, 6.0),
     );
+}
+
+/// The arm of Fig. 4 among 40 moving circles (the swept-box index's
+/// threshold is 32): 20 drifting down across its way, 20 swinging about
+/// the link's disk; one swings by the target, so the run times out near it
+/// (what is checked is the index, not the outcome).
+fn arm_swarm() -> navsim::model::Scenario {
+    compiled(
+        r#"scenario "arm_swarm" {
+          robot rp_arm { link = 5  start = (4.3, 8.4)  speed = 1 }
+          target { center = (-9.3, -1.9)  radius = 0.5 }
+          d_max = 1
+          for i in 0..20 {
+            circle { center = (-12 + 1.3*i, 14 - 0.2*t + 0.5*sin(i))  radius = 0.3 }
+            circle { center = (9*cos(0.3*i) + sin(0.2*t + i), 9*sin(0.3*i) - 4)  radius = 0.3 }
+          }
+          solver rk4 { dt = 0.01  t_max = 60 }
+        }"#,
+    )
+}
+
+#[test]
+fn an_arm_runs_bit_identically_with_and_without_the_swept_box_index() {
+    let scenario = arm_swarm();
+    let Robot::RpArm(arm) = &scenario.robot else {
+        panic!("an arm");
+    };
+    let indexed = RpArmSystem::new(arm, &scenario);
+    let plain = indexed.clone().without_index();
+    let run_text = |system: &RpArmSystem| {
+        let mut recorder = Recorder::default();
+        let mut summary = simulate_system(system, &scenario, &Limits::default(), &mut recorder);
+        summary.wall_time = 0.0;
+        format!("{:?}\n{:?}\n{summary:?}", recorder.samples, recorder.events)
+    };
+    let (a, b) = (run_text(&indexed), run_text(&plain));
+    let zones = a.matches("EnteredSensingZone { obstacle: Ellipse").count();
+    assert!(zones > 2, "the arm should meet moving circles: {zones}");
+    assert!(a == b, "the indexed run differs from the plain one");
 }
