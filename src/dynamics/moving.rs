@@ -315,9 +315,10 @@ impl MovingField {
                 let center = at(&m.center, t);
                 let d = x - center;
                 // Outside the reach disk the zone test fails anyway; it
-                // saves a rotating ellipse its sine and cosine.
-                let near = d.norm_squared() < m.reach * m.reach;
-                if !near {
+                // saves a rotating ellipse its sine and cosine. A centre a
+                // motion leaves undefined (NaN) is not outside: its NaN
+                // terms end the run as a numerical error.
+                if d.norm_squared() >= m.reach * m.reach {
                     return None;
                 }
                 let (body, zone) = m.forms(t);
@@ -331,7 +332,18 @@ impl MovingField {
                     body: body.value(d) - 1.0,
                 })
             }
-            None => self.wall_at(k, t).sense(x, e, self.turn),
+            None => {
+                let wall = self.wall_at(k, t);
+                match wall.is_finite() {
+                    true => wall.sense(x, e, self.turn),
+                    // Undefined at `t`: NaN terms, a numerical error.
+                    false => Some(Sensed {
+                        zone: f64::NAN,
+                        side: f64::NAN,
+                        body: f64::NAN,
+                    }),
+                }
+            }
         }
     }
 

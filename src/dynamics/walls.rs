@@ -75,6 +75,22 @@ impl WallShape {
         self.body.value(self.offset(x)) - 1.0
     }
 
+    /// Whether the curve is defined: a motion may leave it NaN at a time.
+    /// (Its bounds can't say: `min` and `max` pass NaN over.)
+    pub fn is_finite(&self) -> bool {
+        let finite = |p: &Vec2| p.iter().all(|c| c.is_finite());
+        match &self.curve {
+            Curve::Segment { from, to } => finite(from) && finite(to),
+            Curve::Polyline { points, .. } => points.iter().all(finite),
+            Curve::Arc {
+                center,
+                radius,
+                from,
+                to,
+            } => finite(center) && radius.is_finite() && from.is_finite() && to.is_finite(),
+        }
+    }
+
     /// The same wall about `curve` (a moving wall at some time).
     pub fn moved_to(&self, curve: Curve) -> WallShape {
         let (min, max) = curve.bounds();

@@ -336,3 +336,31 @@ fn the_audit_does_not_promise_u_or_phi_among_moving_obstacles() {
         "{text}"
     );
 }
+
+/// A motion undefined from some time on (`sqrt(1 − t)` after `t = 1`) ends
+/// the run as a numerical error there, as docs/language.md promises, even
+/// far from the robot: a NaN position is nowhere, so it is not "outside the
+/// sensing zone" either. For a moving ellipse and a moving wall alike.
+#[test]
+fn a_motion_undefined_from_some_time_on_is_a_numerical_error() {
+    for obstacle in [
+        "ellipse { center = (sqrt(1 - t), 50)  axes = (1, 1) }",
+        "segment { from = (sqrt(1 - t), 50)  to = (5, 50)  width = 0.5 }",
+    ] {
+        let scenario = compiled(&format!(
+            "scenario \"undefined\" {{ robot point_mass {{ start = (0, 0)  speed = 1 }}
+               target {{ center = (20, 0)  radius = 0.5 }}  d_max = 1  {obstacle}
+               solver rk4 {{ dt = 0.01  t_max = 50 }} }}"
+        ));
+        let summary = simulate(&scenario, &mut ());
+        let Outcome::NumericalError { reason, t, .. } = summary.outcome else {
+            panic!("{obstacle}: {:?}", summary.outcome);
+        };
+        assert_eq!(
+            reason,
+            navsim::solver::NumericalIssue::NotFinite,
+            "{obstacle}"
+        );
+        assert!((t - 1.0).abs() < 0.011, "{obstacle}: at t = {t}");
+    }
+}
