@@ -22,6 +22,20 @@
 //! the stage's own time: the paper's analysis covers fixed obstacles only,
 //! so `L_i = ½‖x_i − e_i‖²` is not promised to fall ([`Potential::LyapunovUnpromised`]).
 //!
+//! **Other laws** (`law apf`, `cbf`, `navigation`) steer robot `i` among
+//! the same fixed and moving obstacles with every other robot `j` as one
+//! more fixed ellipse of the instant: the circle of radius `ρ = r_i + r_j`
+//! about `x_j`, `R_ij = ‖x_i − x_j‖²/ρ² − 1`, whose `d_max` is the
+//! scenario's. The CBF filter's constraint of robot `j` carries no `∂R/∂t`:
+//! it is *reciprocal* (L. Wang, A. D. Ames, M. Egerstedt, "Safety barrier
+//! certificates for collisions-free multirobot systems", IEEE T-RO 33(3),
+//! 2017): `R_ij = R_ji`, robot `i` keeps `∇_{x_i}R · u_i ≥ −γR` and robot
+//! `j` keeps `∇_{x_j}R · u_j ≥ −γR`, so `dR/dt ≥ −2γR` and the pair stays
+//! apart, without either robot knowing the other's command (which would be
+//! circular: each one's `u` is the other's QP's input). A stopped robot has
+//! `u_j = 0` and `−γR ≥ −2γR` still. The step check keeps
+//! `R_ij(to) + B ≥ e^{−2γh} (R_ij(from) + B)` for every pair.
+//!
 //! A robot that has its outcome is *stopped*: its rate is zero and it stays
 //! where it is, still an obstacle for the others (converged: parked at its
 //! target; collided: where it hit).
@@ -35,12 +49,20 @@
 use std::ops::{Add, Mul, Sub};
 
 use super::field::{ObstacleField, Probe, ZoneKey};
+use super::laws::apf::Apf;
+use super::laws::cbf::{self, Cbf};
+use super::laws::navigation::{self, Navigation};
 use super::laws::paper as law;
+use super::laws::{self as laws, Obstacles, Steering};
 use super::moving::{self, MovingField};
-use super::point_mass::{static_part, StaticIds, NEVER_NEAR};
+use super::point_mass::{
+    first_inside, first_inside_wall, static_part, undefined_obstacle, StaticIds,
+    CBF_COLLISION_DEPTH, NEVER_NEAR,
+};
+use super::shape::QuadraticForm;
 use super::walls::{self, WallField};
-use super::{Evaluation, LawValue, ObstacleId, Potential, State, System};
-use crate::model::{Law, Scenario, Turn, Vec2, MAX_ROBOTS};
+use super::{EllipseShape, Evaluation, LawValue, ObstacleId, Potential, State, System};
+use crate::model::{Law, Scenario, Vec2, MAX_ROBOTS};
 
 /// The positions of every robot, `(x_0, y_0, x_1, y_1, …)`, with room for
 /// [`MAX_ROBOTS`]; the slots past `2 · len` stay zero.
@@ -162,11 +184,29 @@ pub struct RobotView {
 /// Fingerprint ids of robots start here, above the walls'.
 const ROBOT_KEY_BASE: u64 = 3 << 61;
 
-/// The fleet under the paper's law (the compiler refuses other laws:
-/// `navsim::law_with_robots`).
+/// A law other than the paper's, as every robot of the fleet runs it.
+#[derive(Debug, Clone)]
+enum OtherLaw {
+    Apf(Apf),
+    Cbf(Cbf),
+    Navigation(Navigation, navigation::Workspace),
+}
+
+/// What robot `i`'s law commands at one point: its velocity, the law's
+/// value, and the obstacle the law says it is inside.
+#[derive(Debug, Clone, Copy)]
+struct Command {
+    velocity: Vec2,
+    law: LawValue,
+    inside: Option<ObstacleId>,
+}
+
+/// The fleet under the scenario's law.
 #[derive(Debug, Clone)]
 pub struct FleetSystem {
     members: Vec<Member>,
+    /// `None` for the paper's law, which sums `S_i` in [`FleetSystem::view`].
+    other_law: Option<OtherLaw>,
     surroundings: Vec<Surroundings>,
     /// The scenario's indices of the static fields' ellipses and walls.
     static_ids: StaticIds,
@@ -178,16 +218,22 @@ pub struct FleetSystem {
 impl FleetSystem {
     /// The fleet of `scenario` (its `fleet` list; at most [`MAX_ROBOTS`]).
     pub fn new(scenario: &Scenario) -> Self {
-        let turn = match scenario.law {
-            Law::Paper { turn } => turn,
-            Law::Apf { .. } | Law::Cbf { .. } | Law::Navigation { .. } => Turn::Centre,
+        let (turn, other_law) = match scenario.law {
+            Law::Paper { turn } => (Some(turn), None),
+            Law::Apf { eta, rho0 } => (None, Some(OtherLaw::Apf(Apf { eta, rho0 }))),
+            Law::Cbf { gamma } => (None, Some(OtherLaw::Cbf(Cbf { gamma }))),
+            Law::Navigation { kappa } => {
+                let world = &scenario.workspace;
+                let workspace = navigation::Workspace::from_rectangle(world.min, world.max);
+                (None, Some(OtherLaw::Navigation(Navigation { kappa }, workspace)))
+            }
         };
         let (statics, static_ids) = static_part(scenario);
         let (obstacles, static_walls) = match &statics {
             Some((obstacles, walls)) => (&obstacles[..], &walls[..]),
             None => (&scenario.obstacles[..], &scenario.walls[..]),
         };
-        let (d_max, turn) = (scenario.d_max, Some(turn));
+        let d_max = scenario.d_max;
         let mut surroundings: Vec<Surroundings> = Vec::new();
         let mut members = Vec::new();
         for robot in scenario.fleet.iter().take(MAX_ROBOTS) {
@@ -214,6 +260,7 @@ impl FleetSystem {
         }
         FleetSystem {
             members,
+            other_law,
             surroundings,
             static_ids,
             d_max,
@@ -319,6 +366,158 @@ impl FleetSystem {
         view
     }
 
+    /// The other robots as robot `i` at state `y` sees them under a law
+    /// other than the paper's: after its fixed ellipses, robot `j` (in
+    /// increasing order, skipping `i`) as the circle of radius `r_i + r_j`
+    /// about `x_j`.
+    fn seen_ellipses(&self, y: &FleetState, i: usize) -> Vec<EllipseShape> {
+        let around = &self.surroundings[self.members[i].surroundings];
+        let fixed = around.field.shapes();
+        let mut ellipses = Vec::with_capacity(fixed.len() + self.len());
+        ellipses.extend_from_slice(fixed);
+        ellipses.extend((0..self.len()).filter(|&j| j != i).map(|j| {
+            let rho = self.members[i].radius + self.members[j].radius;
+            EllipseShape {
+                center: y.position(j),
+                semi_axes: Vec2::new(rho, rho),
+                angle: 0.0,
+                d_max: self.d_max,
+                body: QuadraticForm::ellipse(rho, rho, 0.0),
+            }
+        }));
+        ellipses
+    }
+
+    /// Robot `i`'s obstacles at time `t` with `ellipses` for its fixed ones.
+    fn obstacles_of<'a>(&'a self, i: usize, ellipses: &'a [EllipseShape], t: f64) -> Obstacles<'a> {
+        let around = &self.surroundings[self.members[i].surroundings];
+        Obstacles {
+            ellipses,
+            walls: around.walls.shapes(),
+            moving: (!around.moving.is_empty()).then_some((&around.moving, t)),
+        }
+    }
+
+    /// The obstacle at index `l` of robot `i`'s [`seen_ellipses`](Self::seen_ellipses).
+    fn seen_ellipse_id(&self, i: usize, l: usize) -> ObstacleId {
+        let around = &self.surroundings[self.members[i].surroundings];
+        match l.checked_sub(around.field.len()) {
+            None => self.static_ids.ellipse(l),
+            Some(k) if k < i => ObstacleId::Robot(k),
+            Some(k) => ObstacleId::Robot(k + 1),
+        }
+    }
+
+    /// Robot `i`'s command under `other` at state `y` and time `t`, or the
+    /// obstacle it is inside (for the CBF filter, whose field is defined
+    /// inside obstacles, the one it breached by [`CBF_COLLISION_DEPTH`]).
+    fn steer(&self, other: &OtherLaw, t: f64, y: &FleetState, i: usize) -> Command {
+        let member = &self.members[i];
+        let around = &self.surroundings[member.surroundings];
+        let (x, e, gain) = (y.position(i), member.target, member.gain);
+        let ellipses = self.seen_ellipses(y, i);
+        let obstacles = self.obstacles_of(i, &ellipses, t);
+        let steering = match other {
+            OtherLaw::Apf(apf) => self.apf(apf, &obstacles, i, x, e, gain),
+            OtherLaw::Cbf(cbf) => Ok(cbf.steer(x, e, gain, &obstacles)),
+            OtherLaw::Navigation(navigation, world) => {
+                let counts = (ellipses.len(), obstacles.walls.len());
+                let ellipse = |l| self.seen_ellipse_id(i, l);
+                let wall = |w| self.static_ids.wall(w);
+                navigation
+                    .steer(x, e, gain, world, &obstacles)
+                    .map_err(|undefined| {
+                        undefined_obstacle(undefined, counts, ellipse, wall, &around.moving)
+                    })
+            }
+        };
+        let inside = match other {
+            OtherLaw::Cbf(_) => self.cbf_collision(&obstacles, i, x, t),
+            _ => steering.err(),
+        };
+        let steering = steering.unwrap_or(Steering {
+            velocity: Vec2::zeros(),
+            potential: f64::NAN,
+        });
+        Command {
+            velocity: steering.velocity,
+            law: LawValue::Other {
+                velocity: steering.velocity,
+                potential: steering.potential,
+            },
+            inside,
+        }
+    }
+
+    /// Khatib's field at `x` among `obstacles` (robot `i`'s), or the
+    /// obstacle `x` is inside, where the field is undefined.
+    fn apf(
+        &self,
+        apf: &Apf,
+        obstacles: &Obstacles,
+        i: usize,
+        x: Vec2,
+        e: Vec2,
+        gain: f64,
+    ) -> Result<Steering, ObstacleId> {
+        if let Some(l) = first_inside(obstacles.ellipses, x, 0.0) {
+            return Err(self.seen_ellipse_id(i, l));
+        }
+        if let Some(w) = first_inside_wall(obstacles.walls, x, 0.0) {
+            return Err(self.static_ids.wall(w));
+        }
+        let mut steering = apf.steer(x, e, gain, obstacles.ellipses, obstacles.walls);
+        if let Some((moving, t)) = obstacles.moving {
+            if let Some(id) = moving.first_inside(t, x, 0.0) {
+                return Err(id);
+            }
+            apf.add_repulsions(&mut steering, x, moving.ellipses_at(t), moving.walls_at(t));
+        }
+        Ok(steering)
+    }
+
+    /// The obstacle of `obstacles` (robot `i`'s at `x` and time `t`) the
+    /// CBF filter has breached: `R ≤ −`[`CBF_COLLISION_DEPTH`].
+    fn cbf_collision(&self, obstacles: &Obstacles, i: usize, x: Vec2, t: f64) -> Option<ObstacleId> {
+        let depth = -CBF_COLLISION_DEPTH;
+        first_inside(obstacles.ellipses, x, depth)
+            .map(|l| self.seen_ellipse_id(i, l))
+            .or_else(|| first_inside_wall(obstacles.walls, x, depth).map(|w| self.static_ids.wall(w)))
+            .or_else(|| obstacles.moving.and_then(|(moving, _)| moving.first_inside(t, x, depth)))
+    }
+
+    /// Robot `i`'s command at state `y` and time `t`, where it sees `view`.
+    fn command(&self, t: f64, y: &FleetState, i: usize, view: &RobotView) -> Command {
+        match &self.other_law {
+            None => Command {
+                velocity: self.velocity_of(y, i, view.sum),
+                law: LawValue::Paper { sum: view.sum },
+                inside: view.inside,
+            },
+            Some(_) if self.stopped[i] => Command {
+                velocity: Vec2::zeros(),
+                ..self.command_of_law(t, y, i)
+            },
+            Some(_) => self.command_of_law(t, y, i),
+        }
+    }
+
+    fn command_of_law(&self, t: f64, y: &FleetState, i: usize) -> Command {
+        let other = self.other_law.as_ref().expect("a law other than the paper's");
+        self.steer(other, t, y, i)
+    }
+
+    /// Robot `i`'s velocity at state `y` and time `t` (zero once it is
+    /// stopped) and its turning angle `ε`, the paper's (5) for its law.
+    pub fn steering_of(&self, t: f64, y: &FleetState, i: usize, view: &RobotView) -> (Vec2, f64) {
+        let velocity = self.command(t, y, i, view).velocity;
+        let epsilon = match self.other_law {
+            None => law::turning_angle(view.sum),
+            Some(_) => laws::turning_angle(self.members[i].target - y.position(i), velocity),
+        };
+        (velocity, epsilon)
+    }
+
     /// What robot `i` sees at state `y` and time `t`, in full.
     pub fn robot_view(&self, t: f64, y: &FleetState, i: usize) -> RobotView {
         self.view::<true>(t, y, i)
@@ -326,7 +525,7 @@ impl FleetSystem {
 
     /// Robot `i`'s velocity `u_i` for the sum `sum` at state `y` (zero once
     /// it is stopped).
-    pub fn velocity_of(&self, y: &FleetState, i: usize, sum: f64) -> Vec2 {
+    fn velocity_of(&self, y: &FleetState, i: usize, sum: f64) -> Vec2 {
         match self.stopped[i] {
             true => Vec2::zeros(),
             false => {
@@ -479,6 +678,16 @@ impl System for FleetSystem {
     #[inline]
     fn rate(&self, t: f64, y: &FleetState) -> Result<FleetState, ObstacleId> {
         let mut rate = FleetState::zeros(self.len());
+        if let Some(other) = &self.other_law {
+            for i in (0..self.len()).filter(|&i| !self.stopped[i]) {
+                let command = self.steer(other, t, y, i);
+                match (other, command.inside) {
+                    (OtherLaw::Cbf(_), _) | (_, None) => rate.set_position(i, command.velocity),
+                    (_, Some(obstacle)) => return Err(obstacle),
+                }
+            }
+            return Ok(rate);
+        }
         for i in (0..self.len()).filter(|&i| !self.stopped[i]) {
             let view = self.view::<false>(t, y, i);
             if let Some(obstacle) = view.inside {
@@ -501,14 +710,15 @@ impl System for FleetSystem {
         };
         for i in 0..self.len() {
             let view = self.robot_view(t, y, i);
+            let command = self.command(t, y, i, &view);
             if i == 0 {
-                evaluation.law = LawValue::Paper { sum: view.sum };
+                evaluation.law = command.law;
             }
             if self.stopped[i] {
                 continue;
             }
-            rate.set_position(i, self.velocity_of(y, i, view.sum));
-            evaluation.inside = evaluation.inside.or(view.inside);
+            rate.set_position(i, command.velocity);
+            evaluation.inside = evaluation.inside.or(command.inside);
             if view.min_r < evaluation.min_r {
                 (evaluation.min_r, evaluation.nearest) = (view.min_r, view.nearest);
             }
@@ -522,6 +732,30 @@ impl System for FleetSystem {
         }
         evaluation.rate = rate;
         evaluation
+    }
+
+    /// The CBF filter's step check (the module's doc): every moving
+    /// robot's fixed and moving barriers as the single robot's, and every
+    /// pair's `R_ij` with the decay `e^{−2γh}` of the reciprocal split.
+    fn keeps_promise(&self, t: f64, from: &FleetState, to: &FleetState, h: f64) -> bool {
+        let Some(OtherLaw::Cbf(filter)) = &self.other_law else {
+            return true;
+        };
+        let moving = || (0..self.len()).filter(|&i| !self.stopped[i]);
+        let own = moving().all(|i| {
+            let around = &self.surroundings[self.members[i].surroundings];
+            let obstacles = self.obstacles_of(i, around.field.shapes(), t);
+            filter.keeps_barriers(&obstacles, from.position(i), to.position(i), h)
+        });
+        let decay = (-2.0 * filter.gamma * h).exp();
+        let margin = cbf::STEP_MARGIN;
+        own && moving().all(|i| {
+            (0..self.len()).filter(|&j| j != i).all(|j| {
+                let before = self.robot_probe(i, from, j).body;
+                let after = self.robot_probe(i, to, j).body;
+                after + margin >= decay * (before + margin)
+            })
+        })
     }
 
     fn max_step(&self) -> f64 {

@@ -242,16 +242,10 @@ impl<const PAPER_LAW: bool> PointMassSystem<PAPER_LAW> {
     /// index among the ellipses or the walls (the static ones, then the
     /// moving ones).
     fn undefined_at(&self, undefined: navigation::Undefined) -> ObstacleId {
-        let (ids, ellipses, walls) = (&self.static_ids, self.field.len(), self.walls.len());
-        match undefined {
-            navigation::Undefined::InsideObstacle(l) if l < ellipses => ids.ellipse(l),
-            navigation::Undefined::InsideObstacle(l) => self.moving.id(l - ellipses),
-            navigation::Undefined::InsideWall(w) if w < walls => ids.wall(w),
-            navigation::Undefined::InsideWall(w) => {
-                self.moving.id(self.moving.ellipse_count() + w - walls)
-            }
-            navigation::Undefined::OutsideWorkspace => ObstacleId::WorkspaceDisk,
-        }
+        let ids = &self.static_ids;
+        let counts = (self.field.len(), self.walls.len());
+        let ellipse = |l| ids.ellipse(l);
+        undefined_obstacle(undefined, counts, ellipse, |w| ids.wall(w), &self.moving)
     }
 
     /// The full evaluation under a law other than the paper's at time `t`:
@@ -590,14 +584,34 @@ pub(super) fn static_part(scenario: &Scenario) -> (Option<StaticLists>, StaticId
     (Some((obstacles, walls)), ids)
 }
 
+/// The obstacle the navigation function is undefined in, from its index
+/// among the ellipses or the walls: the `counts.0` fixed ellipses (named by
+/// `ellipse`) then the moving ones, the `counts.1` fixed walls (named by
+/// `wall`) then the moving ones.
+pub(super) fn undefined_obstacle(
+    undefined: navigation::Undefined,
+    (ellipses, walls): (usize, usize),
+    ellipse: impl Fn(usize) -> ObstacleId,
+    wall: impl Fn(usize) -> ObstacleId,
+    moving: &MovingField,
+) -> ObstacleId {
+    match undefined {
+        navigation::Undefined::InsideObstacle(l) if l < ellipses => ellipse(l),
+        navigation::Undefined::InsideObstacle(l) => moving.id(l - ellipses),
+        navigation::Undefined::InsideWall(w) if w < walls => wall(w),
+        navigation::Undefined::InsideWall(w) => moving.id(moving.ellipse_count() + w - walls),
+        navigation::Undefined::OutsideWorkspace => ObstacleId::WorkspaceDisk,
+    }
+}
+
 /// The first obstacle (lowest index) with `R_l(x) ≤ depth`.
-fn first_inside(shapes: &[EllipseShape], x: Vec2, depth: f64) -> Option<usize> {
+pub(super) fn first_inside(shapes: &[EllipseShape], x: Vec2, depth: f64) -> Option<usize> {
     shapes.iter().position(|shape| shape.body_value(x) <= depth)
 }
 
 /// The first wall (lowest index) with `R_w(x) ≤ depth` (`depth ≤ 0`), each
 /// tested against its box first.
-fn first_inside_wall(walls: &[WallShape], x: Vec2, depth: f64) -> Option<usize> {
+pub(super) fn first_inside_wall(walls: &[WallShape], x: Vec2, depth: f64) -> Option<usize> {
     walls
         .iter()
         .position(|wall| wall.within(x, wall.width) && wall.body_value(x) <= depth)

@@ -239,8 +239,8 @@ pub enum ExploreError {
     Threads(#[from] rayon::ThreadPoolBuildError),
     #[error("--kinds names no failure kind")]
     NoKinds,
-    /// The law can't run the sampled fields (a fleet or moving obstacles
-    /// under a law that does not avoid them): the compiler's words.
+    /// The law can't run the sampled fields (an RP arm under a law other
+    /// than the paper's): the compiler's words.
     #[error("--law {law}: {reason}")]
     LawRefused { law: Law, reason: String },
 }

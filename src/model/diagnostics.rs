@@ -1407,12 +1407,3 @@ pub(super) fn targets_too_close(
     .help("move the targets apart: at their centres the two robots would overlap")
 }
 
-pub(super) fn law_with_robots(law: Span, name: &str, robot: Span) -> Diagnostic {
-    Diagnostic::error(
-        "navsim::law_with_robots",
-        format!("the `{name}` law can't steer a fleet yet"),
-    )
-    .label(law, "not the paper's law")
-    .label(robot, "a robot of a fleet")
-    .help("run the paper's law (`law paper {}`, either `turn`) in a scenario with several robots")
-}

@@ -173,9 +173,6 @@ fn check_placement(scenario: &Lowered, placed: &Placed, error: &mut dyn FnMut(Di
 /// or the `--law` text), and that origin.
 pub(super) fn law_on_robot(scenario: &Lowered) -> Option<(Diagnostic, LawOrigin)> {
     let law = scenario.law;
-    if let Some(problem) = fleet::law_on_fleet(scenario) {
-        return Some((problem, scenario.law_origin));
-    }
     let span = match scenario.law_origin {
         _ if runs_law(&scenario.robot, law) => return None,
         LawOrigin::Written(span) | LawOrigin::CommandLine(span) => span,
@@ -226,9 +223,6 @@ fn runs_law(robot: &Robot, law: Law) -> bool {
 /// (`navsim compare`); `None` when it can.
 pub fn law_refused(scenario: &Scenario, law: Law) -> Option<String> {
     let none = Default::default();
-    if scenario.is_fleet() && !matches!(law, Law::Paper { .. }) {
-        return Some(diag::law_with_robots(none, law.name(), none).to_string());
-    }
     (!runs_law(&scenario.robot, law))
         .then(|| diag::law_on_rp_arm(none, law.name(), none).to_string())
 }

@@ -397,7 +397,7 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             let view = self.sys.robot_view(t, y, i);
             let (position, distance) = (y.position(i), self.distance(y, i));
             let e = self.sys.target_of(i);
-            let rate = (position - e).dot(&self.sys.velocity_of(y, i, view.sum));
+            let rate = (position - e).dot(&self.sys.steering_of(t, y, i, &view).0);
             self.members[i].books.record(
                 (t, position, distance),
                 (0.0, rate),
@@ -411,7 +411,7 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
     fn sample(&self, i: usize, t: f64, y: &FleetState) -> Sample {
         let view = self.sys.robot_view(t, y, i);
         let (position, e) = (y.position(i), self.sys.target_of(i));
-        let velocity = self.sys.velocity_of(y, i, view.sum);
+        let (velocity, epsilon) = self.sys.steering_of(t, y, i, &view);
         let distance = (position - e).norm();
         Sample {
             t,
@@ -419,7 +419,7 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             joints: None,
             lyapunov: 0.5 * distance * distance,
             lyapunov_rate: (position - e).dot(&velocity),
-            epsilon: law::turning_angle(view.sum),
+            epsilon,
             speed: velocity.norm(),
             min_r: view.min_r,
             robot: Some(i),

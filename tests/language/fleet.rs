@@ -74,10 +74,6 @@ fn every_fleet_mistake_has_its_diagnostic() {
             "navsim::targets_too_close",
         ),
         (
-            r#"  robot point_mass "b" { start = (0, 4)  radius = 0.3  target { center = (5, 4) } }  law apf {}"#,
-            "navsim::law_with_robots",
-        ),
-        (
             r#"  robot point_mass "b" { start = (0, 4)  radius = 0.3  target { center = (5, 4) } }  ellipse "e" { center = (0, 4)  axes = (1, 1) }"#,
             "navsim::start_inside_obstacle",
         ),

@@ -1,11 +1,9 @@
 //! A fleet's geometry: robots starting inside each other (an error: the
 //! run would begin with a collision), target centres too close for both
-//! robots to reach them (a warning: the run is legal, and shows it), and
-//! the law (only the paper's steers a fleet so far).
+//! robots to reach them (a warning: the run is legal, and shows it).
 
 use super::super::diagnostics::{self as diag, Diagnostic};
-use super::super::lower::{LawOrigin, Lowered, LoweredRobot};
-use super::super::Law;
+use super::super::lower::{Lowered, LoweredRobot};
 
 /// Every pair `(i, j)` with `j < i`, in source order.
 fn pairs(fleet: &[LoweredRobot]) -> impl Iterator<Item = (&LoweredRobot, &LoweredRobot)> {
@@ -47,18 +45,3 @@ pub(super) fn warn_targets(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic
     }
 }
 
-/// A fleet under a law other than the paper's, whose robot-to-robot terms
-/// only the paper's law has: the error, at the law's origin.
-pub(super) fn law_on_fleet(scenario: &Lowered) -> Option<Diagnostic> {
-    let first = scenario.fleet.first()?;
-    let span = match scenario.law_origin {
-        _ if matches!(scenario.law, Law::Paper { .. }) => return None,
-        LawOrigin::Written(span) | LawOrigin::CommandLine(span) => span,
-        LawOrigin::Default => return None,
-    };
-    Some(diag::law_with_robots(
-        span,
-        scenario.law.name(),
-        first.header,
-    ))
-}
