@@ -140,5 +140,9 @@ mod walls;
 
 #[path = "engine/fleet.rs"]
 mod fleet;
+
+#[path = "engine/fleet_laws.rs"]
+mod fleet_laws;
+
 #[path = "engine/moving.rs"]
 mod moving;
