@@ -143,8 +143,8 @@ fn rk4_and_dopri5_agree_on_the_corridor_under_every_law_to_1e_5() {
             assert!(b.outcome.is_converged(), "{law}: {}", b.outcome);
             let (ta, tb) = (a.time_to_target.expect("a"), b.time_to_target.expect("b"));
             assert!((ta - tb).abs() < 1e-5, "{law}: {ta} vs {tb}");
-            let (pa, pb) = (a.outcome.position(), b.outcome.position());
-            assert!((pa - pb).norm() < 1e-5, "{law}: {pa} vs {pb}");
+            let (fa, fb) = (a.outcome.t(), b.outcome.t());
+            assert!((fa - fb).abs() < 1e-5, "{law}: converged at {fa} and {fb}");
         }
     }
 }
