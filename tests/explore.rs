@@ -278,7 +278,24 @@ fn fields_with_walls_moving_obstacles_and_fleets_shrink_and_round_trip() {
 }
 
 #[test]
-fn a_law_that_cannot_run_the_fields_is_refused_with_the_compilers_words() {
+fn the_rp_arm_is_refused_a_law_other_than_the_papers() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let arm = navsim(
+        dir.path(),
+        &[
+            "explore", "--runs", "8", "--robot", "rp_arm", "--law", "cbf", "--out", "arm",
+        ],
+    );
+    assert_eq!(arm.status.code(), Some(1), "{}", stderr(&arm));
+    assert!(
+        stderr(&arm).contains("the RP arm runs the paper's law"),
+        "{}",
+        stderr(&arm)
+    );
+}
+
+#[test]
+fn a_fleet_is_explored_under_the_cbf_filter() {
     let dir = tempfile::tempdir().expect("a temporary directory");
     let fleet = navsim(
         dir.path(),
@@ -286,12 +303,7 @@ fn a_law_that_cannot_run_the_fields_is_refused_with_the_compilers_words() {
             "explore", "--runs", "8", "--robots", "2", "--law", "cbf", "--out", "fleet",
         ],
     );
-    assert_eq!(fleet.status.code(), Some(1), "{}", stderr(&fleet));
-    assert!(
-        stderr(&fleet).contains("the `cbf` law can't steer a fleet"),
-        "{}",
-        stderr(&fleet)
-    );
+    assert_eq!(fleet.status.code(), Some(0), "{}", stderr(&fleet));
 }
 
 /// The three smallest failures found are kept as examples: a change that

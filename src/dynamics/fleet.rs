@@ -225,7 +225,10 @@ impl FleetSystem {
             Law::Navigation { kappa } => {
                 let world = &scenario.workspace;
                 let workspace = navigation::Workspace::from_rectangle(world.min, world.max);
-                (None, Some(OtherLaw::Navigation(Navigation { kappa }, workspace)))
+                (
+                    None,
+                    Some(OtherLaw::Navigation(Navigation { kappa }, workspace)),
+                )
             }
         };
         let (statics, static_ids) = static_part(scenario);
@@ -478,12 +481,24 @@ impl FleetSystem {
 
     /// The obstacle of `obstacles` (robot `i`'s at `x` and time `t`) the
     /// CBF filter has breached: `R ≤ −`[`CBF_COLLISION_DEPTH`].
-    fn cbf_collision(&self, obstacles: &Obstacles, i: usize, x: Vec2, t: f64) -> Option<ObstacleId> {
+    fn cbf_collision(
+        &self,
+        obstacles: &Obstacles,
+        i: usize,
+        x: Vec2,
+        t: f64,
+    ) -> Option<ObstacleId> {
         let depth = -CBF_COLLISION_DEPTH;
         first_inside(obstacles.ellipses, x, depth)
             .map(|l| self.seen_ellipse_id(i, l))
-            .or_else(|| first_inside_wall(obstacles.walls, x, depth).map(|w| self.static_ids.wall(w)))
-            .or_else(|| obstacles.moving.and_then(|(moving, _)| moving.first_inside(t, x, depth)))
+            .or_else(|| {
+                first_inside_wall(obstacles.walls, x, depth).map(|w| self.static_ids.wall(w))
+            })
+            .or_else(|| {
+                obstacles
+                    .moving
+                    .and_then(|(moving, _)| moving.first_inside(t, x, depth))
+            })
     }
 
     /// Robot `i`'s command at state `y` and time `t`, where it sees `view`.
@@ -503,7 +518,10 @@ impl FleetSystem {
     }
 
     fn command_of_law(&self, t: f64, y: &FleetState, i: usize) -> Command {
-        let other = self.other_law.as_ref().expect("a law other than the paper's");
+        let other = self
+            .other_law
+            .as_ref()
+            .expect("a law other than the paper's");
         self.steer(other, t, y, i)
     }
 

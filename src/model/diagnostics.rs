@@ -1406,4 +1406,3 @@ pub(super) fn targets_too_close(
     )
     .help("move the targets apart: at their centres the two robots would overlap")
 }
-

@@ -116,7 +116,10 @@ fn two_robots_under_apf_and_cbf_follow_the_formulas_to_1e_6() {
     for (law, cbf) in [("apf {}", false), ("cbf {}", true)] {
         let (worst, closest, compared) = against_scalar_rk4(law, cbf);
         assert!(compared > 1000, "{law}: {compared} steps compared");
-        assert!(worst < 1e-6, "{law}: the fleet is {worst} from the scalar rk4");
+        assert!(
+            worst < 1e-6,
+            "{law}: the fleet is {worst} from the scalar rk4"
+        );
         // The robots met: the other robot steered each one.
         assert!(closest < 1.6, "{law}: closest approach {closest}");
         assert!(closest > 0.6, "{law}: the disks touched: {closest}");
@@ -136,7 +139,10 @@ fn corridor(law: &str, solver: &str) -> Summary {
 fn rk4_and_dopri5_agree_on_the_corridor_under_every_law_to_1e_5() {
     for law in LAWS {
         let rk4 = corridor(law, "solver rk4 { dt = 0.01  t_max = 300 }");
-        let dopri5 = corridor(law, "solver dopri5 { rtol = 1e-10  atol = 1e-12  t_max = 300 }");
+        let dopri5 = corridor(
+            law,
+            "solver dopri5 { rtol = 1e-10  atol = 1e-12  t_max = 300 }",
+        );
         assert_eq!(rk4.robots.len(), 2);
         for (a, b) in rk4.robots.iter().zip(&dopri5.robots) {
             assert!(a.outcome.is_converged(), "{law}: {}", a.outcome);

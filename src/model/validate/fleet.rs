@@ -44,4 +44,3 @@ pub(super) fn warn_targets(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic
         }
     }
 }
-
