@@ -277,33 +277,22 @@ fn fields_with_walls_moving_obstacles_and_fleets_shrink_and_round_trip() {
     );
 }
 
+/// Under the CBF filter a fleet is explored; the RP arm is refused.
 #[test]
-fn the_rp_arm_is_refused_a_law_other_than_the_papers() {
+fn the_cbf_filter_explores_fleets_and_refuses_the_rp_arm() {
     let dir = tempfile::tempdir().expect("a temporary directory");
-    let arm = navsim(
-        dir.path(),
-        &[
-            "explore", "--runs", "8", "--robot", "rp_arm", "--law", "cbf", "--out", "arm",
-        ],
-    );
-    assert_eq!(arm.status.code(), Some(1), "{}", stderr(&arm));
-    assert!(
-        stderr(&arm).contains("the RP arm runs the paper's law"),
-        "{}",
-        stderr(&arm)
-    );
-}
-
-#[test]
-fn a_fleet_is_explored_under_the_cbf_filter() {
-    let dir = tempfile::tempdir().expect("a temporary directory");
-    let fleet = navsim(
-        dir.path(),
-        &[
-            "explore", "--runs", "8", "--robots", "2", "--law", "cbf", "--out", "fleet",
-        ],
-    );
-    assert_eq!(fleet.status.code(), Some(0), "{}", stderr(&fleet));
+    let cases = [
+        ("--robots", "2", 0, ""),
+        ("--robot", "rp_arm", 1, "the RP arm runs the paper's law"),
+    ];
+    for (flag, value, status, says) in cases {
+        let args = [
+            "explore", "--runs", "8", flag, value, "--law", "cbf", "--out", value,
+        ];
+        let output = navsim(dir.path(), &args);
+        assert_eq!(output.status.code(), Some(status), "{}", stderr(&output));
+        assert!(stderr(&output).contains(says), "{}", stderr(&output));
+    }
 }
 
 /// The three smallest failures found are kept as examples: a change that

@@ -7,7 +7,7 @@ use navsim::model::{Scenario, Vec2};
 use navsim::solver::{simulate, EventKind, ObstacleKind, ObstacleRef, Outcome, Recorder, Summary};
 
 /// Two robots nearly head-on (b is 0.2 off a's line), radius 0.3 each.
-fn head_on(solver: &str) -> Scenario {
+pub(super) fn head_on(solver: &str) -> Scenario {
     compiled(&format!(
         r#"scenario "head_on" {{
           d_max = 1
@@ -50,8 +50,17 @@ fn scalar_rk4(steps: usize, dt: f64) -> Vec<[f64; 4]> {
         let b = scalar_velocity([y[2], y[3]], [y[0], y[1]], eb, kb);
         [a[0], a[1], b[0], b[1]]
     };
+    classical_rk4([0.0, 0.0, 10.0, 0.2], steps, dt, f)
+}
+
+/// The classical rk4 of `ẏ = f(y)` from `y` on a flat state, every step.
+pub(super) fn classical_rk4(
+    mut y: [f64; 4],
+    steps: usize,
+    dt: f64,
+    f: impl Fn([f64; 4]) -> [f64; 4],
+) -> Vec<[f64; 4]> {
     let add = |y: [f64; 4], k: [f64; 4], h: f64| std::array::from_fn(|n| y[n] + h * k[n]);
-    let mut y = [0.0, 0.0, 10.0, 0.2];
     let mut path = vec![y];
     for _ in 0..steps {
         let k1 = f(y);
@@ -65,7 +74,7 @@ fn scalar_rk4(steps: usize, dt: f64) -> Vec<[f64; 4]> {
 }
 
 /// Each robot's samples at the accepted steps, in time order.
-fn positions_of(recorder: &Recorder, robot: usize) -> Vec<(f64, Vec2)> {
+pub(super) fn positions_of(recorder: &Recorder, robot: usize) -> Vec<(f64, Vec2)> {
     let mut seen: Vec<(f64, Vec2)> = recorder
         .samples
         .iter()

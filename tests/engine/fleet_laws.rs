@@ -4,6 +4,7 @@
 //! `r_a + r_b`, rk4 against dopri5 on the corridor example under every law,
 //! and the CBF filter's reciprocal constraints keeping swap4's robots apart.
 
+use super::fleet::{classical_rk4, positions_of};
 use super::scenarios::compiled;
 use navsim::model::{Scenario, Vec2};
 use navsim::solver::{simulate, Outcome, Recorder, Summary};
@@ -11,17 +12,11 @@ use navsim::solver::{simulate, Outcome, Recorder, Summary};
 /// The laws of these tests, as `law` blocks.
 const LAWS: [&str; 4] = ["paper {}", "apf {}", "cbf {}", "navigation {}"];
 
-/// Two robots nearly head-on (b is 0.2 off a's line), radius 0.3 each,
-/// under `law`.
+/// `fleet.rs`'s two robots nearly head-on (b 0.2 off a's line, radius 0.3
+/// each, b at speed 0.8, `d_max = 1`) under `law`.
 fn head_on(law: &str) -> Scenario {
-    compiled(&format!(
-        r#"scenario "head_on" {{
-          d_max = 1
-          robot point_mass "a" {{ start = (0, 0)  radius = 0.3  target {{ center = (10, 0) }} }}
-          robot point_mass "b" {{ start = (10, 0.2)  radius = 0.3  speed = 0.8  target {{ center = (0, 0.2) }} }}
-          law {law}
-          solver rk4 {{ dt = 0.01  t_max = 60 }}
-        }}"#
+    super::fleet::head_on(&format!(
+        "law {law}\n  solver rk4 {{ dt = 0.01  t_max = 60 }}"
     ))
 }
 
@@ -63,30 +58,7 @@ fn scalar_rk4(cbf: bool, steps: usize, dt: f64) -> Vec<[f64; 4]> {
         let b = scalar_velocity(cbf, [y[2], y[3]], [y[0], y[1]], eb, kb);
         [a[0], a[1], b[0], b[1]]
     };
-    let add = |y: [f64; 4], k: [f64; 4], h: f64| std::array::from_fn(|n| y[n] + h * k[n]);
-    let mut y = [0.0, 0.0, 10.0, 0.2];
-    let mut path = vec![y];
-    for _ in 0..steps {
-        let k1 = f(y);
-        let k2 = f(add(y, k1, dt / 2.0));
-        let k3 = f(add(y, k2, dt / 2.0));
-        let k4 = f(add(y, k3, dt));
-        y = std::array::from_fn(|n| y[n] + dt / 6.0 * (k1[n] + 2.0 * k2[n] + 2.0 * k3[n] + k4[n]));
-        path.push(y);
-    }
-    path
-}
-
-/// Robot `robot`'s samples at the accepted steps, in time order.
-fn positions_of(recorder: &Recorder, robot: usize) -> Vec<(f64, Vec2)> {
-    let mut seen: Vec<(f64, Vec2)> = recorder
-        .samples
-        .iter()
-        .filter(|s| s.robot == Some(robot))
-        .map(|s| (s.t, s.position))
-        .collect();
-    seen.dedup_by(|a, b| a.0 == b.0);
-    seen
+    classical_rk4([0.0, 0.0, 10.0, 0.2], steps, dt, f)
 }
 
 /// The worst distance of the fleet's run under `law` from the scalar rk4
