@@ -417,8 +417,7 @@ mod cli {
         assert_eq!(code(&output), 2, "{text}");
         assert!(
             text.contains(
-                "--law does not apply to 5 files: examples/arms.nav, examples/fig4_rp_arm.nav, \
-                 examples/robots/corridor.nav, examples/robots/door.nav, examples/robots/swap4.nav\n"
+                "--law does not apply to 2 files: examples/arms.nav, examples/fig4_rp_arm.nav\n"
             ),
             "{text}"
         );
