@@ -144,14 +144,11 @@ fn the_cbf_filter_keeps_swap4s_robots_apart() {
     let paths: Vec<_> = (0..4).map(|i| positions_of(&recorder, i)).collect();
     let steps = paths.iter().map(Vec::len).min().expect("four paths");
     assert!(steps > 100, "{steps} steps");
-    let mut closest = f64::INFINITY;
-    for n in 0..steps {
-        for i in 0..4 {
-            for j in i + 1..4 {
-                closest = closest.min((paths[i][n].1 - paths[j][n].1).norm());
-            }
-        }
-    }
+    let pairs = (0..4).flat_map(|i| (i + 1..4).map(move |j| (i, j)));
+    let closest = pairs
+        .flat_map(|(i, j)| (0..steps).map(move |n| (i, j, n)))
+        .map(|(i, j, n)| (paths[i][n].1 - paths[j][n].1).norm())
+        .fold(f64::INFINITY, f64::min);
     // The disks (radius 0.4 each) never overlapped at a step end, to the
     // filter's collision depth.
     assert!(closest > 0.8 - 1e-6, "closest approach {closest}");
