@@ -142,5 +142,9 @@ mod walls;
 mod arm_moving;
 #[path = "engine/fleet.rs"]
 mod fleet;
+
+#[path = "engine/fleet_laws.rs"]
+mod fleet_laws;
+
 #[path = "engine/moving.rs"]
 mod moving;

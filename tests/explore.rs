@@ -277,21 +277,22 @@ fn fields_with_walls_moving_obstacles_and_fleets_shrink_and_round_trip() {
     );
 }
 
+/// Under the CBF filter a fleet is explored; the RP arm is refused.
 #[test]
-fn a_law_that_cannot_run_the_fields_is_refused_with_the_compilers_words() {
+fn the_cbf_filter_explores_fleets_and_refuses_the_rp_arm() {
     let dir = tempfile::tempdir().expect("a temporary directory");
-    let fleet = navsim(
-        dir.path(),
-        &[
-            "explore", "--runs", "8", "--robots", "2", "--law", "cbf", "--out", "fleet",
-        ],
-    );
-    assert_eq!(fleet.status.code(), Some(1), "{}", stderr(&fleet));
-    assert!(
-        stderr(&fleet).contains("the `cbf` law can't steer a fleet"),
-        "{}",
-        stderr(&fleet)
-    );
+    let cases = [
+        ("--robots", "2", 0, ""),
+        ("--robot", "rp_arm", 1, "the RP arm runs the paper's law"),
+    ];
+    for (flag, value, status, says) in cases {
+        let args = [
+            "explore", "--runs", "8", flag, value, "--law", "cbf", "--out", value,
+        ];
+        let output = navsim(dir.path(), &args);
+        assert_eq!(output.status.code(), Some(status), "{}", stderr(&output));
+        assert!(stderr(&output).contains(says), "{}", stderr(&output));
+    }
 }
 
 /// The three smallest failures found are kept as examples: a change that
