@@ -319,7 +319,12 @@ impl<const PAPER_LAW: bool> PointMassSystem<PAPER_LAW> {
         first_inside(self.field.shapes(), x, depth)
             .map(|l| ids.ellipse(l))
             .or_else(|| first_inside_wall(self.walls.shapes(), x, depth).map(|w| ids.wall(w)))
-            .or_else(|| self.moving.first_inside(t, x, depth))
+            // Tested for emptiness here, so that a field where nothing
+            // moves pays no call (39 instructions a step: docs/performance.md).
+            .or_else(|| match self.moving.is_empty() {
+                true => None,
+                false => self.moving.first_inside(t, x, depth),
+            })
     }
 
     /// The same system summing over every obstacle at every evaluation: the

@@ -131,7 +131,7 @@ impl Cbf {
         walls: &[WallShape],
     ) -> Vec2 {
         let count = ellipses.len() + walls.len();
-        qp::nearest_feasible(nominal, count, |l| match ellipses.get(l) {
+        qp::nearest_feasible(nominal, count, #[inline(always)] |l| match ellipses.get(l) {
             Some(shape) => self.barrier(shape, x),
             None => self.barrier(&walls[l - ellipses.len()], x),
         })
