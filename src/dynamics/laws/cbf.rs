@@ -131,10 +131,18 @@ impl Cbf {
         walls: &[WallShape],
     ) -> Vec2 {
         let count = ellipses.len() + walls.len();
-        qp::nearest_feasible(nominal, count, #[inline(always)] |l| match ellipses.get(l) {
-            Some(shape) => self.barrier(shape, x),
-            None => self.barrier(&walls[l - ellipses.len()], x),
-        })
+        // Inlined by hand: since `steer` has a second QP, LLVM no longer
+        // inlines this closure by itself, and a call per constraint cost
+        // the filter 7 % (docs/performance.md, session 7).
+        qp::nearest_feasible(
+            nominal,
+            count,
+            #[inline(always)]
+            |l| match ellipses.get(l) {
+                Some(shape) => self.barrier(shape, x),
+                None => self.barrier(&walls[l - ellipses.len()], x),
+            },
+        )
     }
 
     /// The QP's solution with the moving obstacles' time-varying barriers.
