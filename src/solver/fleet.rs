@@ -225,6 +225,14 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             self.find_events(integrator, (t, from), (next_t, to), i);
         }
         self.pending.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // A robot stops at its located convergence, like the single robot:
+        // its events later in the step never happen.
+        let mut converged = vec![false; self.members.len()];
+        self.pending.retain(|&(_, i, kind)| {
+            let before = !converged[i];
+            converged[i] |= kind == EventKind::Converged;
+            before
+        });
         let pending = std::mem::take(&mut self.pending);
         let mut stopped = false;
         for &(tau, i, kind) in &pending {

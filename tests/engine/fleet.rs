@@ -393,3 +393,42 @@ fn each_robot_has_its_own_shortest_path_and_ratio() {
         "{why:?}"
     );
 }
+
+/// rk4 with `k h = 1` shrinks the distance to the target by 0.375 a step:
+/// the step that crosses the tolerance (1e-3) also crosses the workspace's
+/// edge 7e-4 before the target's centre. Robot 0 stops at its located
+/// convergence, like a single robot, so it never leaves the workspace.
+#[test]
+fn a_robot_has_no_events_after_its_convergence_in_the_same_step() {
+    let scenario = compiled(
+        r#"scenario "past" {
+          workspace { min = (-1, -1)  max = (9.9993, 3) }
+          d_max = 0.5
+          robot point_mass "a" { start = (0, 0)  radius = 0.2  target { center = (10, 0) } }
+          robot point_mass "b" { start = (0, 2)  radius = 0.2  target { center = (9, 2) } }
+          solver rk4 { dt = 10  t_max = 1000  tolerance = 1e-3 }
+        }"#,
+    );
+    let mut recorder = Recorder::default();
+    let summary = simulate(&scenario, &mut recorder);
+    assert!(summary.robots[0].outcome.is_converged(), "{summary:?}");
+    assert!(summary.robots[0].left_workspace.is_none(), "{summary:?}");
+    let kinds: Vec<EventKind> = recorder
+        .events
+        .iter()
+        .filter(|e| e.sample.robot == Some(0))
+        .map(|e| e.kind)
+        .collect();
+    assert_eq!(kinds.last(), Some(&EventKind::Converged), "{kinds:?}");
+    // The same robot alone: the single robot's driver already stops there.
+    let alone = compiled(
+        r#"scenario "past" {
+          workspace { min = (-1, -1)  max = (9.9993, 3) }
+          d_max = 0.5
+          robot point_mass { start = (0, 0)  speed = 1 }
+          target { center = (10, 0) }
+          solver rk4 { dt = 10  t_max = 1000  tolerance = 1e-3 }
+        }"#,
+    );
+    assert!(simulate(&alone, &mut ()).left_workspace.is_none());
+}
