@@ -6,7 +6,9 @@
 //!
 //! A robot that has its outcome is stopped and stays an obstacle for the
 //! others: converged, it is parked where the step that reached its
-//! tolerance ended (within the tolerance of its target); collided, it stays
+//! tolerance ended (within the tolerance of its target), and its events
+//! later in that step are dropped (it stopped at the located convergence,
+//! as the single robot does); collided, it stays
 //! at the located instant of contact. A collision stops the robot at that
 //! point from the start of the step it happened in, and the step is taken
 //! again for the others (so rk4 keeps its grid `n · dt`): the others see the
