@@ -138,7 +138,7 @@ impl Cbf {
             nominal,
             count,
             #[inline(always)]
-            |l| match ellipses.get(l) {
+            move |l| match ellipses.get(l) {
                 Some(shape) => self.barrier(shape, x),
                 None => self.barrier(&walls[l - ellipses.len()], x),
             },
