@@ -59,10 +59,20 @@ fn system(scenario: &Scenario) -> PointMassSystem {
 
 /// The runs exclude setup (the field and its index are built once), so the
 /// figure is the cost of the steps alone.
+/// Limits that time the steps only: the shortest path the driver plans
+/// first (about 1 ms among 10 obstacles, 10 ms among 100 000) has its own
+/// bench (`planning`).
+fn steps_only() -> Limits {
+    Limits {
+        shortest_path: false,
+        ..Limits::default()
+    }
+}
+
 fn rk4_step_by_field_size(c: &mut Criterion) {
     let mut group = c.benchmark_group("rk4_step_in_field");
     group.measurement_time(Duration::from_secs(5));
-    let limits = Limits::default();
+    let limits = steps_only();
     for (count, side) in [(10, 10.0), (10, 32.0), (100_000, 1000.0)] {
         let scenario = fixed_steps(field(count, side).scenario);
         let indexed = system(&scenario);
@@ -90,7 +100,7 @@ fn rk4_step_by_field_size(c: &mut Criterion) {
 fn rk4_step_among_walls(c: &mut Criterion) {
     let mut group = c.benchmark_group("rk4_step_among_walls");
     group.measurement_time(Duration::from_secs(5));
-    let limits = Limits::default();
+    let limits = steps_only();
     let settings = GenSettings {
         shapes: vec![ShapeKind::Segment, ShapeKind::Arc],
         seed: 3,
