@@ -116,17 +116,28 @@ fn arrival_times(summary: &Summary) -> Vec<f64> {
     summary.robots.iter().map(|r| r.outcome.t()).collect()
 }
 
+/// The run of `scenario(solver)` with rk4 (dt 0.005) and with dopri5
+/// (rtol 1e-10), each with its recorded events, up to `t_max`.
+fn under_both_integrators(
+    scenario: impl Fn(&str) -> Scenario,
+    t_max: f64,
+) -> ((Summary, Recorder), (Summary, Recorder)) {
+    let run = |solver: String| {
+        let mut events = Recorder::default();
+        let summary = simulate(&scenario(&solver), &mut events);
+        (summary, events)
+    };
+    (
+        run(format!("solver rk4 {{ dt = 0.005  t_max = {t_max} }}")),
+        run(format!(
+            "solver dopri5 {{ rtol = 1e-10  atol = 1e-12  t_max = {t_max} }}"
+        )),
+    )
+}
+
 #[test]
 fn rk4_and_dopri5_agree_on_the_fleet_to_1e_5() {
-    let (mut rk4_events, mut dopri5_events) = (Recorder::default(), Recorder::default());
-    let rk4 = simulate(
-        &head_on("solver rk4 { dt = 0.005  t_max = 200 }"),
-        &mut rk4_events,
-    );
-    let dopri5 = simulate(
-        &head_on("solver dopri5 { rtol = 1e-10  atol = 1e-12  t_max = 200 }"),
-        &mut dopri5_events,
-    );
+    let ((rk4, rk4_events), (dopri5, dopri5_events)) = under_both_integrators(head_on, 200.0);
     // Each robot enters the other's sensing zone at one located instant.
     let zone_entries = |recorder: &Recorder| -> Vec<(Option<usize>, f64)> {
         recorder
@@ -286,15 +297,7 @@ fn rk4_and_dopri5_agree_on_a_fleet_among_moving_obstacles_to_1e_5() {
             }}"#
         ))
     };
-    let (mut rk4_events, mut dopri5_events) = (Recorder::default(), Recorder::default());
-    let rk4 = simulate(
-        &scenario("solver rk4 { dt = 0.005  t_max = 100 }"),
-        &mut rk4_events,
-    );
-    let dopri5 = simulate(
-        &scenario("solver dopri5 { rtol = 1e-10  atol = 1e-12  t_max = 100 }"),
-        &mut dopri5_events,
-    );
+    let ((rk4, rk4_events), (dopri5, dopri5_events)) = under_both_integrators(scenario, 100.0);
     assert!(rk4.outcome.is_converged(), "{}", rk4.outcome);
     assert!(dopri5.outcome.is_converged(), "{}", dopri5.outcome);
     // The drifter's sensing zone, entered and left by robot a as it passes.
