@@ -3,16 +3,20 @@
 //!
 //! SPL (success weighted by path length, Anderson et al., "On Evaluation
 //! of Embodied Navigation Agents", 2018): `SPL = (1/N) Σ S_i ℓ_i / max(p_i, ℓ_i)`
-//! with `S_i` = 1 when run `i` converged (a converged run had no
-//! collision: a collision ends a run), `ℓ_i` its shortest path and `p_i`
-//! its path length. Runs whose `ℓ_i` is unknown (no collision-free path,
-//! an RP arm, too many obstacles, no summary) are left out of `N` and
+//! over robot runs `i`: a single robot's run is one, a fleet's run one per
+//! robot (each with its own outcome, shortest path and path length in
+//! `summary.robots`), so `N` counts robots. `S_i` = 1 when robot `i`
+//! converged (a converged robot had no collision: a collision ends its
+//! run), `ℓ_i` its shortest path and `p_i` its path length. Robot runs
+//! whose `ℓ_i` is unknown (no collision-free path, an RP arm, moving
+//! obstacles, too many obstacles, no summary) are left out of `N` and
 //! counted apart; invalid files and unsupported runs are not runs.
 
 use std::fmt::Write as _;
 
 use super::row::{Row, Status};
 use crate::number::plural;
+use crate::solver::Summary;
 
 /// One run's term of the SPL sum.
 pub fn spl_term(success: bool, shortest_path: f64, path_length: f64) -> f64 {
@@ -23,13 +27,14 @@ pub fn spl_term(success: bool, shortest_path: f64, path_length: f64) -> f64 {
     }
 }
 
-/// The SPL of the runs seen so far.
+/// The SPL of the robot runs seen so far.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Spl {
     sum: f64,
-    /// `N`: the runs with a known shortest path.
+    /// `N`: the robot runs with a known shortest path.
     pub counted: usize,
-    /// Runs left out because their shortest path is unknown.
+    /// Robot runs left out because their shortest path is unknown (a run
+    /// without a summary counts one).
     pub unknown: usize,
 }
 
@@ -38,13 +43,18 @@ impl Spl {
         if !ran(row.status) {
             return;
         }
-        let summary = row.summary.as_ref();
-        match summary.and_then(|s| s.shortest_path.map(|l| (l, s.path_length))) {
-            Some((shortest, path)) => {
-                self.sum += spl_term(row.status == Status::Converged, shortest, path);
-                self.counted += 1;
+        let Some(summary) = &row.summary else {
+            self.unknown += 1;
+            return;
+        };
+        for robot in robot_runs(summary) {
+            match robot.shortest_path {
+                Some(shortest) => {
+                    self.sum += spl_term(robot.converged, shortest, robot.path_length);
+                    self.counted += 1;
+                }
+                None => self.unknown += 1,
             }
-            None => self.unknown += 1,
         }
     }
 
@@ -65,6 +75,37 @@ impl std::fmt::Display for Spl {
         }
         Ok(())
     }
+}
+
+/// What SPL and the path ratios read of one robot's run.
+struct RobotRun {
+    converged: bool,
+    shortest_path: Option<f64>,
+    path_length: f64,
+    path_ratio: Option<f64>,
+}
+
+/// The robot runs of a summary: itself for one robot, each robot of a
+/// fleet (whose top-level shortest path is `None`: per robot only).
+fn robot_runs(summary: &Summary) -> Vec<RobotRun> {
+    if summary.robots.is_empty() {
+        return vec![RobotRun {
+            converged: summary.outcome.is_converged(),
+            shortest_path: summary.shortest_path,
+            path_length: summary.path_length,
+            path_ratio: summary.path_ratio,
+        }];
+    }
+    summary
+        .robots
+        .iter()
+        .map(|robot| RobotRun {
+            converged: robot.outcome.is_converged(),
+            shortest_path: robot.shortest_path,
+            path_length: robot.path_length,
+            path_ratio: robot.path_ratio,
+        })
+        .collect()
 }
 
 /// Whether a row of this status is a run (not an invalid file, nor a law
@@ -121,7 +162,11 @@ impl LawRuns {
         let Some(summary) = &row.summary else {
             return;
         };
-        self.path_ratios.extend(summary.path_ratio);
+        self.path_ratios.extend(
+            robot_runs(summary)
+                .iter()
+                .filter_map(|robot| robot.path_ratio),
+        );
         self.gaps
             .extend(summary.clearance.as_ref().and_then(|c| c.gap));
         self.times_to_target.extend(summary.time_to_target);
@@ -235,8 +280,8 @@ impl Comparison {
         text + &self.notes()
     }
 
-    /// What the table leaves out: runs without a shortest path (not in
-    /// SPL) and runs the robot could not make.
+    /// What the table leaves out: robot runs without a shortest path (not
+    /// in SPL) and runs the robot could not make.
     fn notes(&self) -> String {
         let mut notes = String::new();
         for line in &self.laws {
@@ -245,7 +290,7 @@ impl Comparison {
                     notes,
                     "{}: SPL leaves out {} without a shortest path",
                     line.law,
-                    plural(line.spl.unknown, "run")
+                    plural(line.spl.unknown, "robot run")
                 );
             }
             if line.unsupported > 0 {

@@ -17,7 +17,8 @@ const DEFAULT_LAWS: [&str; 5] = [
 Without --law, compares the five laws: paper, 'paper { turn = \"gradient\" }', apf, cbf, navigation.
 Rows (one per scenario and law, scenario-major, laws in the order given) go to --out, --csv and
 --markdown; the table of the laws goes to stdout (stderr with --out -). A law the robot can't run
-(an RP arm under apf, cbf or navigation) is an `unsupported` row, not a failure.
+(an RP arm under apf, cbf or navigation) is an `unsupported` row, not a failure. SPL and the ratio
+columns count robots: a fleet's run adds one term per robot (docs/batch.md, \"SPL\").
 
 Exit status: 0 every run converged, 1 some input was invalid, 2 usage or I/O error,
 3 some run did not converge (0 with --allow-failures), 130 interrupted by Ctrl-C.

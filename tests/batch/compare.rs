@@ -237,3 +237,94 @@ fn a_bad_or_repeated_law_is_a_usage_error() {
         stderr(&output)
     );
 }
+
+/// SPL's terms of one row, computed here from its JSON: one per robot of a
+/// fleet (`summary.robots`), else the run's own; `None` for a robot
+/// without a shortest path (left out of `N`).
+fn spl_terms(row: &Value) -> Vec<Option<f64>> {
+    let summary = &row["summary"];
+    let robots = match summary["robots"].as_array() {
+        Some(robots) => robots.iter().collect(),
+        None => vec![summary],
+    };
+    robots
+        .into_iter()
+        .map(|robot| {
+            let shortest = robot["shortest_path"].as_f64()?;
+            let path = robot["path_length"].as_f64().expect("a path length");
+            let converged = robot["outcome"]["kind"] == "converged";
+            Some(if converged {
+                shortest / path.max(shortest)
+            } else {
+                0.0
+            })
+        })
+        .collect()
+}
+
+/// The cells of the table's line for `law` (a one-word law).
+fn table_line<'a>(table: &'a str, law: &str) -> Vec<&'a str> {
+    table
+        .lines()
+        .map(|line| line.split_whitespace().collect::<Vec<_>>())
+        .find(|cells| cells.first() == Some(&law))
+        .unwrap_or_else(|| panic!("no line for {law}:\n{table}"))
+}
+
+/// A fleet's robots are SPL terms and path ratios each (its top-level
+/// shortest path is null): SPL over fleets (converged, collided, among
+/// moving obstacles) and a single robot matches the sum over the rows'
+/// robots, `N` counting robots and the robots without a shortest path
+/// noted under the table.
+#[test]
+fn spl_and_ratios_count_every_robot_of_a_fleet() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let files = [
+        "examples/robots/corridor.nav",
+        "examples/robots/swap4.nav",
+        "examples/robots/door.nav",
+        "examples/fig1.nav",
+    ]
+    .map(|file| crate_dir().join(file).to_string_lossy().into_owned());
+    let mut args = vec!["compare", "--law", "paper", "--law", "cbf"];
+    args.extend(files.iter().map(String::as_str));
+    args.extend(["--out", "rows.jsonl", "--allow-failures"]);
+    let output = navsim(dir.path(), &args);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let rows = jsonl_rows(&dir.path().join("rows.jsonl"));
+    let table = stdout(&output);
+    for law in ["paper", "cbf"] {
+        let rows: Vec<&Value> = rows.iter().filter(|row| text(row, "law") == law).collect();
+        assert_eq!(rows.len(), files.len());
+        let terms: Vec<Option<f64>> = rows.iter().flat_map(|row| spl_terms(row)).collect();
+        let known: Vec<f64> = terms.iter().flatten().copied().collect();
+        // 2 + 4 + 1 robots with a shortest path; door's 2 among moving obstacles without.
+        assert_eq!((known.len(), terms.len() - known.len()), (7, 2), "{law}");
+        let spl = known.iter().sum::<f64>() / known.len() as f64;
+        let cells = table_line(&table, law);
+        assert_eq!(cells[1], "4", "runs count runs, not robots:\n{table}");
+        assert_eq!(cells[6], format!("{spl:.3}"), "{law}'s SPL:\n{table}");
+        let mut ratios: Vec<f64> = rows
+            .iter()
+            .flat_map(|row| match row["summary"]["robots"].as_array() {
+                Some(robots) => robots.iter().map(|r| r["path_ratio"].as_f64()).collect(),
+                None => vec![row["summary"]["path_ratio"].as_f64()],
+            })
+            .flatten()
+            .collect();
+        ratios.sort_by(f64::total_cmp);
+        assert!(
+            ratios.len() >= 2,
+            "{law}: the corridor's two robots converge"
+        );
+        let median = ratios[ratios.len().div_ceil(2) - 1];
+        assert_eq!(
+            cells[7],
+            format!("{median:.3}"),
+            "{law}'s ratio median:\n{table}"
+        );
+        let note = format!("{law}: SPL leaves out 2 robot runs without a shortest path");
+        assert!(table.contains(&note), "{table}");
+    }
+    in_snapshot_dir(|| insta::assert_snapshot!("compare_fleets_and_one_robot", table));
+}
