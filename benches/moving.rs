@@ -48,7 +48,11 @@ fn whole_run(c: &mut Criterion) {
     group.bench_function("1000_moving_1M_rk4_steps", |b| {
         b.iter(|| {
             let summary = simulate(black_box(&scenario), &mut ());
-            assert_eq!(summary.stats.steps, 1_000_000, "{:?}", summary.outcome);
+            assert_eq!(
+                summary.stats.steps, 1_000_000,
+                "{:?}",
+                summary.result.outcome
+            );
             summary
         })
     });

@@ -29,7 +29,11 @@ fn rk4_matches_the_exact_obstacle_free_solution() {
     let scenario = point_mass(start, target, vec![], rk4(0.01, 100.0, 1e-6));
     let mut recorder = Recorder::default();
     let summary = simulate(&scenario, &mut recorder);
-    assert!(summary.outcome.is_converged(), "{:?}", summary.outcome);
+    assert!(
+        summary.result.outcome.is_converged(),
+        "{:?}",
+        summary.result.outcome
+    );
     assert!(recorder.samples.len() > 1000);
     let error = free_space_error(&recorder, start, target);
     assert!(error < 1e-8, "max error {error:e}");
@@ -41,7 +45,11 @@ fn dopri5_matches_the_exact_obstacle_free_solution() {
     let scenario = point_mass(start, target, vec![], dopri5(1e-10, 1e-12, 100.0, 1e-6));
     let mut recorder = Recorder::default();
     let summary = simulate(&scenario, &mut recorder);
-    assert!(summary.outcome.is_converged(), "{:?}", summary.outcome);
+    assert!(
+        summary.result.outcome.is_converged(),
+        "{:?}",
+        summary.result.outcome
+    );
     let error = free_space_error(&recorder, start, target);
     assert!(error < 1e-8, "max error {error:e}");
 }
@@ -51,15 +59,15 @@ fn convergence_is_located_within_the_step() {
     let scenario = fig1_like(rk4(0.01, 400.0, 1e-3));
     let mut recorder = Recorder::default();
     let summary = simulate(&scenario, &mut recorder);
-    let Outcome::Converged { t } = summary.outcome else {
-        panic!("{:?}", summary.outcome);
+    let Outcome::Converged { t } = summary.result.outcome else {
+        panic!("{:?}", summary.result.outcome);
     };
     // The crossing is located to 1e-9 in time, and the speed there is
     // about 1e-3 / 28, so the distance matches the tolerance closely.
     assert!(
-        (summary.final_distance - 1e-3).abs() < 1e-11,
+        (summary.result.final_distance - 1e-3).abs() < 1e-11,
         "{}",
-        summary.final_distance
+        summary.result.final_distance
     );
     assert_eq!(summary.final_time, t);
     assert!((t / 0.01).fract() > 1e-6, "t = {t} fell on the grid");
@@ -69,8 +77,8 @@ fn convergence_is_located_within_the_step() {
         .filter(|e| e.kind == EventKind::Converged)
         .collect();
     assert_eq!(converged.len(), 1);
-    assert!(summary.clearance.is_some());
-    assert!(summary.audit.monotonic, "{:?}", summary.audit);
+    assert!(summary.result.clearance.is_some());
+    assert!(summary.result.audit.monotonic, "{:?}", summary.result.audit);
 }
 
 #[test]

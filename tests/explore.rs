@@ -59,7 +59,7 @@ fn compiled_without_warnings(path: &Path) -> Scenario {
 }
 
 fn failure_kind(scenario: &Scenario) -> Option<FailureKind> {
-    FailureKind::of(&simulate(scenario, &mut ()).outcome)
+    FailureKind::of(&simulate(scenario, &mut ()).result.outcome)
 }
 
 fn explore(dir: &Path, out: &str, extra: &[&str]) -> Output {

@@ -16,7 +16,6 @@ use std::fmt::Write as _;
 
 use super::row::{Row, Status};
 use crate::number::plural;
-use crate::solver::Summary;
 
 /// One run's term of the SPL sum.
 pub fn spl_term(success: bool, shortest_path: f64, path_length: f64) -> f64 {
@@ -47,10 +46,11 @@ impl Spl {
             self.unknown += 1;
             return;
         };
-        for robot in robot_runs(summary) {
+        for robot in summary.robot_results() {
             match robot.shortest_path {
                 Some(shortest) => {
-                    self.sum += spl_term(robot.converged, shortest, robot.path_length);
+                    let converged = robot.outcome.is_converged();
+                    self.sum += spl_term(converged, shortest, robot.path_length);
                     self.counted += 1;
                 }
                 None => self.unknown += 1,
@@ -75,37 +75,6 @@ impl std::fmt::Display for Spl {
         }
         Ok(())
     }
-}
-
-/// What SPL and the path ratios read of one robot's run.
-struct RobotRun {
-    converged: bool,
-    shortest_path: Option<f64>,
-    path_length: f64,
-    path_ratio: Option<f64>,
-}
-
-/// The robot runs of a summary: itself for one robot, each robot of a
-/// fleet (whose top-level shortest path is `None`: per robot only).
-fn robot_runs(summary: &Summary) -> Vec<RobotRun> {
-    if summary.robots.is_empty() {
-        return vec![RobotRun {
-            converged: summary.outcome.is_converged(),
-            shortest_path: summary.shortest_path,
-            path_length: summary.path_length,
-            path_ratio: summary.path_ratio,
-        }];
-    }
-    summary
-        .robots
-        .iter()
-        .map(|robot| RobotRun {
-            converged: robot.outcome.is_converged(),
-            shortest_path: robot.shortest_path,
-            path_length: robot.path_length,
-            path_ratio: robot.path_ratio,
-        })
-        .collect()
 }
 
 /// Whether a row of this status is a run (not an invalid file, nor a law
@@ -162,14 +131,11 @@ impl LawRuns {
         let Some(summary) = &row.summary else {
             return;
         };
-        self.path_ratios.extend(
-            robot_runs(summary)
-                .iter()
-                .filter_map(|robot| robot.path_ratio),
-        );
+        self.path_ratios
+            .extend(summary.robot_results().filter_map(|robot| robot.path_ratio));
         self.gaps
-            .extend(summary.clearance.as_ref().and_then(|c| c.gap));
-        self.times_to_target.extend(summary.time_to_target);
+            .extend(summary.result.clearance.as_ref().and_then(|c| c.gap));
+        self.times_to_target.extend(summary.result.time_to_target);
     }
 
     /// The cells under [`COLUMNS`].

@@ -83,7 +83,7 @@ pub struct Row {
 
 impl Row {
     pub fn finished(run_index: usize, run: &Run, summary: Summary) -> Row {
-        let status = Status::of(&summary.outcome);
+        let status = Status::of(&summary.result.outcome);
         let detail = detail_of(&summary);
         Row::of_run(run_index, run, status, detail, Some(summary))
     }
@@ -176,8 +176,8 @@ pub(super) fn entry_label(entry: &Entry) -> (&str, &str, String) {
 /// `; warning: left the workspace at …` when the robot did.
 fn detail_of(summary: &Summary) -> String {
     match summary.workspace_warning() {
-        Some(warning) => format!("{}; warning: {warning}", summary.outcome),
-        None => summary.outcome.to_string(),
+        Some(warning) => format!("{}; warning: {warning}", summary.result.outcome),
+        None => summary.result.outcome.to_string(),
     }
 }
 

@@ -181,6 +181,7 @@ struct FlatRow<'a> {
 impl<'a> FlatRow<'a> {
     fn of(row: &'a Row) -> FlatRow<'a> {
         let summary = row.summary.as_ref();
+        let result = summary.map(|s| &s.result);
         let (dt, rtol, atol) = match row.solver {
             Some(SolverSettings::Rk4 { dt, .. }) => (Some(dt), None, None),
             Some(SolverSettings::Dopri5 { rtol, atol, .. }) => (None, Some(rtol), Some(atol)),
@@ -201,24 +202,24 @@ impl<'a> FlatRow<'a> {
             atol,
             t_max: row.solver.as_ref().map(SolverSettings::t_max),
             tolerance: row.solver.as_ref().map(SolverSettings::tolerance),
-            time_to_target: summary.and_then(|s| s.time_to_target),
+            time_to_target: result.and_then(|r| r.time_to_target),
             final_time: summary.map(|s| s.final_time),
-            final_distance: summary.map(|s| s.final_distance),
+            final_distance: result.map(|r| r.final_distance),
             steps: summary.map(|s| s.stats.steps),
             rejected: summary.map(|s| s.stats.rejected),
             evaluations: summary.map(|s| s.stats.evaluations),
-            path_length: summary.map(|s| s.path_length),
-            shortest_path: summary.and_then(|s| s.shortest_path),
-            path_ratio: summary.and_then(|s| s.path_ratio),
-            min_clearance_r: summary.and_then(|s| s.clearance.as_ref()).map(|c| c.min_r),
-            clearance_gap: summary
-                .and_then(|s| s.clearance.as_ref())
+            path_length: result.map(|r| r.path_length),
+            shortest_path: result.and_then(|r| r.shortest_path),
+            path_ratio: result.and_then(|r| r.path_ratio),
+            min_clearance_r: result.and_then(|r| r.clearance.as_ref()).map(|c| c.min_r),
+            clearance_gap: result
+                .and_then(|r| r.clearance.as_ref())
                 .and_then(|c| c.gap),
-            left_workspace_t: summary.and_then(|s| s.left_workspace).map(|exit| exit.t),
-            lyapunov_monotonic: summary.map(|s| s.audit.monotonic),
-            lyapunov_rises: summary.map(|s| s.audit.rises),
-            lyapunov_largest_rise: summary
-                .and_then(|s| s.audit.largest_rise.as_ref())
+            left_workspace_t: result.and_then(|r| r.left_workspace).map(|exit| exit.t),
+            lyapunov_monotonic: result.map(|r| r.audit.monotonic),
+            lyapunov_rises: result.map(|r| r.audit.rises),
+            lyapunov_largest_rise: result
+                .and_then(|r| r.audit.largest_rise.as_ref())
                 .map(|rise| rise.amount),
             wall_time: summary.map(|s| s.wall_time),
             scenario_hash: row.scenario_hash.as_deref(),
@@ -255,29 +256,30 @@ fn left_aligned(column: usize) -> bool {
 fn cells(row: &Row) -> [String; 15] {
     let dash = || "-".to_string();
     let summary = row.summary.as_ref();
+    let result = summary.map(|s| &s.result);
     let number = |value: Option<f64>| value.map_or_else(dash, |v| format!("{v:.3}"));
     [
         row.file.clone(),
         row.scenario_label().to_string(),
         row.law_label().to_string(),
         row.status.name().to_string(),
-        number(summary.and_then(|s| s.time_to_target)),
+        number(result.and_then(|r| r.time_to_target)),
         number(summary.map(|s| s.final_time)),
-        summary.map_or_else(dash, |s| format!("{:.2e}", s.final_distance)),
+        result.map_or_else(dash, |r| format!("{:.2e}", r.final_distance)),
         summary.map_or_else(dash, |s| s.stats.steps.to_string()),
-        number(summary.map(|s| s.path_length)),
-        number(summary.and_then(|s| s.shortest_path)),
-        number(summary.and_then(|s| s.path_ratio)),
+        number(result.map(|r| r.path_length)),
+        number(result.and_then(|r| r.shortest_path)),
+        number(result.and_then(|r| r.path_ratio)),
         number(
-            summary
-                .and_then(|s| s.clearance.as_ref())
+            result
+                .and_then(|r| r.clearance.as_ref())
                 .and_then(|c| c.gap),
         ),
-        summary.map_or_else(dash, |s| {
-            if s.audit.monotonic {
+        result.map_or_else(dash, |r| {
+            if r.audit.monotonic {
                 "yes".to_string()
             } else {
-                format!("no ({} rises)", s.audit.rises)
+                format!("no ({} rises)", r.audit.rises)
             }
         }),
         summary.map_or_else(dash, |s| format!("{:.1}", s.wall_time * 1e3)),

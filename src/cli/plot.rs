@@ -81,7 +81,10 @@ pub(super) fn run(args: PlotArgs) -> Exit {
         } else {
             String::new()
         };
-        eprintln!("navsim plot: {}{law}: {}", scenario.name, summary.outcome);
+        eprintln!(
+            "navsim plot: {}{law}: {}",
+            scenario.name, summary.result.outcome
+        );
     }
     eprintln!("navsim plot: wrote {}", args.output.display());
     Exit::Success

@@ -378,7 +378,7 @@ fn headless(args: &RunArgs, scenario: &Scenario, layout: Layout) -> Exit {
             return io_error("the summary", &error);
         }
     }
-    if summary.outcome.is_converged() {
+    if summary.result.outcome.is_converged() {
         Exit::Success
     } else {
         Exit::NotConverged

@@ -337,7 +337,7 @@ fn reproduce(
     }
     let scenario = compiled.file.scenarios.into_iter().next()?;
     let summary = simulate_with(&scenario, limits, &mut ());
-    (FailureKind::of(&summary.outcome) == Some(kind)).then_some((scenario, summary))
+    (FailureKind::of(&summary.result.outcome) == Some(kind)).then_some((scenario, summary))
 }
 
 /// A part of a field that shrinking may remove and mutations may change.
@@ -364,13 +364,14 @@ impl Part {
 /// The part the outcome names (collision, stall), else the one the robot
 /// came closest to; `None` for the arm's artificial obstacles.
 fn named_obstacle(summary: &Summary) -> Option<Part> {
-    let named = match &summary.outcome {
+    let named = match &summary.result.outcome {
         Outcome::Collision { obstacle, .. } => Some(obstacle),
         Outcome::Stalled {
             obstacle: Some(obstacle),
             ..
         } => Some(obstacle),
         _ => summary
+            .result
             .clearance
             .as_ref()
             .map(|clearance| &clearance.obstacle),
@@ -393,7 +394,7 @@ fn hint(summary: &Summary) -> Vec<Part> {
     let failed = summary
         .robots
         .iter()
-        .position(|robot| FailureKind::of(&robot.outcome).is_some())
+        .position(|robot| FailureKind::of(&robot.result.outcome).is_some())
         .map(Part::Robot);
     let mut parts: Vec<Part> = named_obstacle(summary).into_iter().collect();
     parts.extend(failed.filter(|robot| !parts.contains(robot)));

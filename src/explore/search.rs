@@ -136,7 +136,7 @@ pub(super) fn search(
             .map(|run| evaluate(run, settings, &gen_settings, &parents))
             .collect::<Result<_, _>>()?;
         for evaluated in round {
-            let kind = FailureKind::of(&evaluated.summary.outcome)
+            let kind = FailureKind::of(&evaluated.summary.result.outcome)
                 .filter(|kind| settings.kinds.contains(kind));
             let parent = Parent {
                 run: evaluated.run,
@@ -207,15 +207,16 @@ fn evaluate(
 /// convergence time `T·ln(D/tolerance)` (`T = D/|v0|`) over the time taken.
 /// The smaller of the wanted kinds' measures.
 fn nearness(scenario: &Scenario, summary: &Summary, kinds: &[FailureKind]) -> f64 {
-    if FailureKind::of(&summary.outcome).is_some() {
+    if FailureKind::of(&summary.result.outcome).is_some() {
         return 0.0;
     }
     let gap = summary
+        .result
         .clearance
         .as_ref()
         .and_then(|clearance| clearance.gap)
         .map_or(1.0, |gap| gap / scenario.d_max);
-    let slowness = match summary.outcome {
+    let slowness = match summary.result.outcome {
         Outcome::Converged { t } => {
             let distance = (scenario.robot.start() - scenario.target.center).norm();
             let tolerance = scenario.solver.tolerance();

@@ -74,7 +74,7 @@ fn header(report: &Report, counterexample: &Counterexample, file: &str) -> Strin
          Outcome: {}.\n\
          Class: {} ({}).\n",
         counterexample.kind,
-        summary.outcome,
+        summary.result.outcome,
         classification.class.name(),
         class_meaning(classification.class),
     );
@@ -82,7 +82,7 @@ fn header(report: &Report, counterexample: &Counterexample, file: &str) -> Strin
     if let Some(ratio) = classification.aspect_ratio {
         features.push(format!(
             "the obstacle {} has aspect ratio {}",
-            obstacle_role(&summary.outcome),
+            obstacle_role(&summary.result.outcome),
             Sig(super::round_significant(ratio, 3))
         ));
     }
@@ -212,8 +212,8 @@ impl<'a> Row<'a> {
         Row {
             file,
             kind: counterexample.kind,
-            detail: counterexample.summary.outcome.to_string(),
-            outcome: &counterexample.summary.outcome,
+            detail: counterexample.summary.result.outcome.to_string(),
+            outcome: &counterexample.summary.result.outcome,
             class: classification.class,
             aspect_ratio: classification.aspect_ratio,
             segment_blocked: classification.segment_blocked,
@@ -287,7 +287,7 @@ fn markdown(report: &Report) -> String {
             } else {
                 "clear"
             },
-            counterexample.summary.outcome,
+            counterexample.summary.result.outcome,
             counterexample.run,
         );
     }

@@ -163,7 +163,7 @@ fn draw_map<DB: DrawingBackend>(
 fn map_title(scenario: &Scenario, runs: &[Run]) -> String {
     match runs {
         [run] if !scenario.is_fleet() => {
-            let outcome = &run.summary.outcome;
+            let outcome = &run.summary.result.outcome;
             format!(
                 "{}: {} at t = {}",
                 scenario.name,
@@ -174,7 +174,7 @@ fn map_title(scenario: &Scenario, runs: &[Run]) -> String {
         _ => {
             let converged = runs
                 .iter()
-                .filter(|run| run.summary.outcome.is_converged())
+                .filter(|run| run.summary.result.outcome.is_converged())
                 .count();
             let what = if scenario.is_fleet() {
                 "robots"
@@ -361,7 +361,7 @@ fn draw_outcome<DB: DrawingBackend>(
     } else {
         (COLLISION, STALL, String::new())
     };
-    match &run.summary.outcome {
+    match &run.summary.result.outcome {
         Outcome::Collision {
             obstacle, position, ..
         } => place(
@@ -561,7 +561,7 @@ mod tests {
         };
         let mut trace = super::super::Trace::for_scenario(scenario);
         let summary = simulate_with(scenario, &strict, &mut trace);
-        assert_eq!(summary.outcome.kind_name(), "stalled");
+        assert_eq!(summary.result.outcome.kind_name(), "stalled");
         let run = Run {
             label: "trajectory".to_owned(),
             color: super::super::runs::ALONE,

@@ -50,8 +50,8 @@ pub(super) fn simulate_fleet(scenario: &Scenario) -> Vec<Run> {
         .enumerate()
         .map(|(index, (robot, trace))| {
             let mut own = summary.clone();
-            if let Some(result) = summary.robots.get(index) {
-                own.outcome = result.outcome.clone();
+            if let Some(robot) = summary.robots.get(index) {
+                own.result.outcome = robot.result.outcome.clone();
             }
             Run {
                 label: format!("robot \"{}\"", robot.label),

@@ -10,7 +10,7 @@ use super::integrator::{Advance, Integrator};
 use super::names::ObstacleNames;
 use super::observer::{Observer, Sampling};
 use super::outcome::{Event, EventKind, NumericalIssue, Outcome, Sample};
-use super::summary::{Stats, Summary};
+use super::summary::{RobotResult, Stats, Summary};
 use super::Limits;
 use crate::dynamics::laws::paper as law;
 use crate::dynamics::{Evaluation, ObstacleId, State, System};
@@ -504,19 +504,21 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             robot: self.scenario.robot.kind_name().to_owned(),
             solver: self.scenario.solver.clone(),
             law: self.scenario.law,
-            outcome,
-            left_workspace: books.left_workspace,
-            time_to_target: books.time_to_target,
+            result: RobotResult {
+                outcome,
+                left_workspace: books.left_workspace,
+                time_to_target: books.time_to_target,
+                final_position: here.position,
+                final_distance: here.distance,
+                path_length: books.path_length,
+                path_ratio,
+                shortest_path: self.shortest_path.clone().ok(),
+                shortest_path_missing: self.shortest_path.clone().err(),
+                clearance,
+                audit: books.audit(),
+            },
             final_time: here.t,
-            final_position: here.position,
-            final_distance: here.distance,
             stats: self.stats,
-            path_length: books.path_length,
-            path_ratio,
-            shortest_path: self.shortest_path.clone().ok(),
-            shortest_path_missing: self.shortest_path.clone().err(),
-            clearance,
-            audit: books.audit(),
             wall_time,
             robots: Vec::new(),
         }

@@ -29,7 +29,7 @@ use super::integrator::{Advance, Integrator};
 use super::names::ObstacleNames;
 use super::observer::Observer;
 use super::outcome::{Event, EventKind, NumericalIssue, Outcome, Sample};
-use super::summary::{RobotSummary, Stats, Summary, WorkspaceExit};
+use super::summary::{RobotResult, RobotSummary, Stats, Summary, WorkspaceExit};
 use super::{Audit, Limits, EVENT_TIME_TOLERANCE};
 use crate::dynamics::laws::paper as law;
 use crate::dynamics::{FleetState, FleetSystem, ObstacleId, Potential, Probe, State, System};
@@ -470,17 +470,19 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
         });
         RobotSummary {
             label: member.label.clone(),
-            path_ratio: path_ratio(&outcome, books.path_length, &member.shortest_path),
-            outcome,
-            left_workspace: books.left_workspace,
-            time_to_target: books.time_to_target,
-            final_position: y.position(i),
-            final_distance: self.distance(y, i),
-            path_length: books.path_length,
-            shortest_path: member.shortest_path.clone().ok(),
-            shortest_path_missing: member.shortest_path.clone().err(),
-            clearance,
-            audit: books.audit(),
+            result: RobotResult {
+                path_ratio: path_ratio(&outcome, books.path_length, &member.shortest_path),
+                outcome,
+                left_workspace: books.left_workspace,
+                time_to_target: books.time_to_target,
+                final_position: y.position(i),
+                final_distance: self.distance(y, i),
+                path_length: books.path_length,
+                shortest_path: member.shortest_path.clone().ok(),
+                shortest_path_missing: member.shortest_path.clone().err(),
+                clearance,
+                audit: books.audit(),
+            },
         }
     }
 
@@ -490,13 +492,18 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             .collect();
         let last_arrival = robots
             .iter()
-            .map(|r| r.outcome.is_converged().then(|| r.outcome.t()))
+            .map(|r| {
+                r.result
+                    .outcome
+                    .is_converged()
+                    .then(|| r.result.outcome.t())
+            })
             .try_fold(0.0_f64, |latest, t| t.map(|t| latest.max(t)));
         let outcome = match last_arrival {
             Some(t) => Outcome::Converged { t },
             None => robots
                 .iter()
-                .map(|r| r.outcome.clone())
+                .map(|r| r.result.outcome.clone())
                 .find(|o| !o.is_converged())
                 .unwrap_or(Outcome::Timeout {
                     t,
@@ -505,29 +512,34 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
         };
         let time_to_target = robots
             .iter()
-            .map(|r| r.time_to_target)
+            .map(|r| r.result.time_to_target)
             .try_fold(0.0_f64, |latest, t| t.map(|t| latest.max(t)));
         Summary {
             scenario: self.scenario.name.clone(),
             robot: "point_mass".to_owned(),
             solver: self.scenario.solver.clone(),
             law: self.scenario.law,
-            outcome,
-            left_workspace: first_exit(&robots),
-            time_to_target,
+            result: RobotResult {
+                outcome,
+                left_workspace: first_exit(&robots),
+                time_to_target,
+                final_position: y.position(0),
+                final_distance: robots
+                    .iter()
+                    .map(|r| r.result.final_distance)
+                    .fold(0.0, f64::max),
+                path_length: robots.iter().map(|r| r.result.path_length).sum(),
+                shortest_path: None,
+                shortest_path_missing: Some("per robot, see `robots`".to_owned()),
+                path_ratio: None,
+                clearance: robots
+                    .iter()
+                    .filter_map(|r| r.result.clearance.clone())
+                    .min_by(|a, b| a.min_r.total_cmp(&b.min_r)),
+                audit: merged_audit(robots.iter().map(|r| &r.result.audit)),
+            },
             final_time: t,
-            final_position: y.position(0),
-            final_distance: robots.iter().map(|r| r.final_distance).fold(0.0, f64::max),
             stats: self.stats,
-            path_length: robots.iter().map(|r| r.path_length).sum(),
-            shortest_path: None,
-            shortest_path_missing: Some("per robot, see `robots`".to_owned()),
-            path_ratio: None,
-            clearance: robots
-                .iter()
-                .filter_map(|r| r.clearance.clone())
-                .min_by(|a, b| a.min_r.total_cmp(&b.min_r)),
-            audit: merged_audit(robots.iter().map(|r| &r.audit)),
             wall_time,
             robots,
         }
@@ -538,7 +550,7 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
 fn first_exit(robots: &[RobotSummary]) -> Option<WorkspaceExit> {
     robots
         .iter()
-        .filter_map(|r| r.left_workspace)
+        .filter_map(|r| r.result.left_workspace)
         .min_by(|a, b| a.t.total_cmp(&b.t))
 }
 

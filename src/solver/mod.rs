@@ -47,7 +47,7 @@ pub use driver::EVENT_TIME_TOLERANCE;
 pub use names::{ObstacleKind, ObstacleNames, ObstacleRef};
 pub use observer::{Observer, Recorder, Sampling};
 pub use outcome::{Event, EventKind, Headline, NumericalIssue, Outcome, Sample};
-pub use summary::{Clearance, RobotSummary, Stats, Summary, WorkspaceExit};
+pub use summary::{Clearance, RobotResult, RobotSummary, Stats, Summary, WorkspaceExit};
 
 use crate::dynamics::walls::WallShape;
 use crate::dynamics::{ChosenLaw, EllipseShape, PointMassSystem, RpArmSystem, System};

@@ -15,10 +15,10 @@ impl Summary {
     /// What the outcome means for the paper's claims, or what to change to
     /// get further; `None` for a convergence.
     pub fn note(&self) -> Option<String> {
-        let note = match &self.outcome {
+        let note = match &self.result.outcome {
             Outcome::Converged { .. } => return None,
             Outcome::Collision { .. } => match self.law {
-                Law::Paper { .. } if self.audit.potential == Potential::LyapunovMovingObstacles => "obstacles move here, which the paper's promise of collision-free convergence does not cover: the law reacts to the geometry of each instant only".to_owned(),
+                Law::Paper { .. } if self.result.audit.potential == Potential::LyapunovMovingObstacles => "obstacles move here, which the paper's promise of collision-free convergence does not cover: the law reacts to the geometry of each instant only".to_owned(),
                 Law::Paper { .. } => "the paper's promise of collision-free convergence fails here".to_owned(),
                 Law::Cbf { .. } => "the CBF filter is safe in continuous time: a collision means the step is too coarse for it, or a bug".to_owned(),
                 Law::Apf { .. } | Law::Navigation { .. } => format!("the {} law does not keep the robot clear here", self.law.name()),
@@ -40,7 +40,7 @@ impl Summary {
 
     /// The warning about leaving a written workspace, if the robot did.
     pub fn workspace_warning(&self) -> Option<String> {
-        self.left_workspace.map(|exit| {
+        self.result.left_workspace.map(|exit| {
             format!(
                 "left the workspace at t = {}, {}",
                 Sig(exit.t),
@@ -94,18 +94,19 @@ impl Display for Summary {
     fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
         let row =
             |f: &mut Formatter<'_>, key: &str, value: &dyn Display| writeln!(f, "{key:<16}{value}");
+        let result = &self.result;
         row(f, "scenario", &self.scenario)?;
         row(f, "robot", &self.robot)?;
         row(f, "law", &self.law)?;
         row(f, "solver", &Settings(&self.solver))?;
-        row(f, "outcome", &self.outcome)?;
+        row(f, "outcome", &result.outcome)?;
         if let Some(note) = self.note() {
             row(f, "note", &note)?;
         }
         if let Some(warning) = self.workspace_warning() {
             row(f, "warning", &warning)?;
         }
-        let target = match self.time_to_target {
+        let target = match result.time_to_target {
             Some(t) => format!("{} (entered the target disk)", Sig(t)),
             None => "never entered the target disk".to_owned(),
         };
@@ -116,8 +117,8 @@ impl Display for Summary {
             "final position",
             &format!(
                 "{}, distance {} from the target",
-                SigPoint(self.final_position),
-                Sig(self.final_distance)
+                SigPoint(result.final_position),
+                Sig(result.final_distance)
             ),
         )?;
         let stats = self.stats;
@@ -129,12 +130,12 @@ impl Display for Summary {
                 stats.steps, stats.rejected, stats.evaluations
             ),
         )?;
-        let shortest = match (self.shortest_path, self.path_ratio) {
+        let shortest = match (result.shortest_path, result.path_ratio) {
             (Some(shortest), Some(ratio)) => {
                 format!(" (shortest path {}, ratio {})", Sig(shortest), Sig(ratio))
             }
             (Some(shortest), None) => format!(" (shortest path {})", Sig(shortest)),
-            (None, _) => match &self.shortest_path_missing {
+            (None, _) => match &result.shortest_path_missing {
                 Some(why) => format!(" (shortest path: {why})"),
                 None => String::new(),
             },
@@ -142,9 +143,9 @@ impl Display for Summary {
         row(
             f,
             "path length",
-            &format!("{}{shortest}", Sig(self.path_length)),
+            &format!("{}{shortest}", Sig(result.path_length)),
         )?;
-        let clearance_text = match &self.clearance {
+        let clearance_text = match &result.clearance {
             Some(clearance) => {
                 let gap = clearance
                     .gap
@@ -161,31 +162,34 @@ impl Display for Summary {
             None => "never entered a sensing zone".to_owned(),
         };
         row(f, "clearance", &clearance_text)?;
-        let audit = &self.audit;
-        let audit_text = audit_text(audit);
-        let audit_row = match self.audit.potential.is_lyapunov() {
+        let audit_text = audit_text(&result.audit);
+        let audit_row = match result.audit.potential.is_lyapunov() {
             true => "lyapunov",
             false => "potential",
         };
         row(f, audit_row, &audit_text)?;
-        let arrived = self.robots.iter().filter(|r| r.outcome.is_converged());
+        let arrived = self
+            .robots
+            .iter()
+            .filter(|r| r.result.outcome.is_converged());
         if !self.robots.is_empty() {
             let count = format!("{} of {} converged", arrived.count(), self.robots.len());
             row(f, "robots", &count)?;
         }
         for robot in &self.robots {
-            let arrival = match robot.time_to_target {
+            let result = &robot.result;
+            let arrival = match result.time_to_target {
                 Some(t) => format!("target disk at t = {}", Sig(t)),
                 None => "never in its target disk".to_owned(),
             };
-            let ratio = robot
+            let ratio = result
                 .path_ratio
                 .map(|r| format!(" (ratio {})", Sig(r)))
                 .unwrap_or_default();
             let line = format!(
                 "{}; path {}{ratio}, {arrival}",
-                robot.outcome,
-                Sig(robot.path_length)
+                result.outcome,
+                Sig(result.path_length)
             );
             row(f, &format!("  \"{}\"", robot.label), &line)?;
         }

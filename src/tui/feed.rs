@@ -173,12 +173,12 @@ impl Observer for EngineFeed {
         // Events already announce convergence and collisions; the other
         // endings get their line in the log here, in the engine's words.
         if matches!(
-            summary.outcome,
+            summary.result.outcome,
             Outcome::Stalled { .. } | Outcome::Timeout { .. } | Outcome::NumericalError { .. }
         ) {
             self.send(Feed::Event(TraceEvent {
                 t: summary.final_time,
-                text: summary.outcome.to_string(),
+                text: summary.result.outcome.to_string(),
                 severity: Severity::Problem,
             }));
         }
@@ -190,9 +190,12 @@ impl Observer for EngineFeed {
 /// (the time is on the bar already), and the warning about leaving a
 /// written workspace, which makes even a convergence a problem to look at.
 fn ending(summary: &Summary) -> TraceEnd {
-    let mut headline = summary.outcome.headline().to_string();
+    let mut headline = summary.result.outcome.headline().to_string();
     if !summary.robots.is_empty() {
-        let arrived = summary.robots.iter().filter(|r| r.outcome.is_converged());
+        let arrived = summary
+            .robots
+            .iter()
+            .filter(|r| r.result.outcome.is_converged());
         headline = format!(
             "{} of {} robots converged",
             arrived.count(),
@@ -201,12 +204,12 @@ fn ending(summary: &Summary) -> TraceEnd {
     }
     // The place is in the log's `left the workspace` line; the status bar
     // keeps to the time, so it fits beside the rest.
-    let (outcome, severity) = match summary.left_workspace {
+    let (outcome, severity) = match summary.result.left_workspace {
         Some(exit) => (
             format!("{headline}; left the workspace at t = {}", Sig(exit.t)),
             Severity::Problem,
         ),
-        None if summary.outcome.is_converged() => (headline, Severity::Success),
+        None if summary.result.outcome.is_converged() => (headline, Severity::Success),
         None => (headline, Severity::Problem),
     };
     TraceEnd {

@@ -204,12 +204,12 @@ fn the_cbf_filter_never_collides_on_generated_wall_fields() {
         scenario.law = Law::Cbf { gamma: 1.0 };
         let summary = simulate(&scenario, &mut ());
         assert!(
-            !matches!(summary.outcome, Outcome::Collision { .. }),
+            !matches!(summary.result.outcome, Outcome::Collision { .. }),
             "{}: {:?}",
             scenario.name,
-            summary.outcome
+            summary.result.outcome
         );
-        outcomes.push(summary.outcome.is_converged());
+        outcomes.push(summary.result.outcome.is_converged());
     }
     let converged = outcomes.iter().filter(|&&c| c).count();
     assert!(converged >= 30, "only {converged} of 40 converged");

@@ -116,10 +116,10 @@ fn the_moving_arm_example_agrees_between_rk4_and_dopri5() {
         let mut scenario = scenario.clone();
         scenario.solver = solver;
         let summary = simulate(&scenario, &mut Recorder::default());
-        let Outcome::Converged { t } = summary.outcome else {
-            panic!("{:?}", summary.outcome);
+        let Outcome::Converged { t } = summary.result.outcome else {
+            panic!("{:?}", summary.result.outcome);
         };
-        (t, summary.final_position, summary.clearance)
+        (t, summary.result.final_position, summary.result.clearance)
     };
     let rk4 = ending(SolverSettings::Rk4 {
         dt: 0.005,

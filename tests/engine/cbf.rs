@@ -23,9 +23,9 @@ fn assert_rounds_the_tip(name: &str, dt: f64) -> Summary {
     let mut recorder = Recorder::default();
     let summary = simulate(&scenario, &mut recorder);
     assert!(
-        summary.outcome.is_converged(),
+        summary.result.outcome.is_converged(),
         "{name}: {:?}",
-        summary.outcome
+        summary.result.outcome
     );
     assert_slides_within_the_margin(name, &summary, &recorder);
     let collided = recorder
@@ -44,7 +44,7 @@ fn assert_rounds_the_tip(name: &str, dt: f64) -> Summary {
 /// The run slid along an obstacle (its closest approach is within 1e-9 of
 /// it), and no step end lies deeper than `B` (plus rounding) inside one.
 fn assert_slides_within_the_margin(name: &str, summary: &Summary, recorder: &Recorder) {
-    let closest = summary.clearance.as_ref().unwrap();
+    let closest = summary.result.clearance.as_ref().unwrap();
     assert!(
         closest.min_r < 1e-9,
         "{name}: never slid along a boundary: {closest:?}"
@@ -63,14 +63,14 @@ fn assert_slides_within_the_margin(name: &str, summary: &Summary, recorder: &Rec
 #[test]
 fn gen_0316_rounds_the_slender_tip_without_contact() {
     let summary = assert_rounds_the_tip("slender_tip", 0.01);
-    let closest = summary.clearance.unwrap();
+    let closest = summary.result.clearance.unwrap();
     assert_eq!(closest.obstacle.index, Some(1));
 }
 
 #[test]
 fn at_gamma_4_gen_0217_rounds_the_slender_tip_without_contact() {
     let summary = assert_rounds_the_tip("gamma_4", 0.01);
-    let closest = summary.clearance.unwrap();
+    let closest = summary.result.clearance.unwrap();
     assert_eq!(closest.obstacle.index, Some(7));
 }
 
@@ -90,7 +90,11 @@ fn dopri5_keeps_the_barriers_to_the_margin_too() {
     scenario.law = navsim::model::Law::Cbf { gamma: 1.0 };
     let mut recorder = Recorder::default();
     let summary = simulate(&scenario, &mut recorder);
-    assert!(summary.outcome.is_converged(), "{:?}", summary.outcome);
+    assert!(
+        summary.result.outcome.is_converged(),
+        "{:?}",
+        summary.result.outcome
+    );
     assert_slides_within_the_margin("dopri5", &summary, &recorder);
     assert!(summary.stats.rejected > 0);
 }

@@ -136,16 +136,17 @@ fn every_law_on_every_point_mass_example_matches_its_snapshot() {
                 &mut (),
             );
             let ratio = summary
+                .result
                 .path_ratio
                 .map_or("-".to_owned(), |r| Sig(r).to_string());
-            let closest = summary.clearance.map_or("-".to_owned(), |c| {
+            let closest = summary.result.clearance.map_or("-".to_owned(), |c| {
                 format!("{} to {}", Sig(c.min_r), c.obstacle.name)
             });
             lines.push(format!(
                 "{stem}/{} under {spec}: {}; path {} (ratio {ratio}); min R {closest}",
                 scenario.name,
-                summary.outcome,
-                Sig(summary.path_length),
+                summary.result.outcome,
+                Sig(summary.result.path_length),
             ));
         }
     }
@@ -170,8 +171,12 @@ fn dopri5_and_rk4_agree_on_every_example() {
         let (mut fixed, mut adaptive) = (Recorder::default(), Recorder::default());
         let a = simulate(&scenario, &mut fixed);
         let b = simulate(&as_dopri5(&scenario), &mut adaptive);
-        assert_eq!(a.outcome.kind_name(), b.outcome.kind_name(), "{stem}");
-        let gap = (a.final_position - b.final_position).norm();
+        assert_eq!(
+            a.result.outcome.kind_name(),
+            b.result.outcome.kind_name(),
+            "{stem}"
+        );
+        let gap = (a.result.final_position - b.result.final_position).norm();
         assert!(gap < 1e-5, "{stem}: final positions {gap:e} apart");
         // The same events in the same order, at the same places.
         let kinds = |r: &Recorder| r.events.iter().map(|e| e.kind).collect::<Vec<EventKind>>();

@@ -97,7 +97,7 @@ fn two_robots_follow_the_formulas_to_1e_6() {
     let mut closest = f64::INFINITY;
     for (n, ((t, pa), (_, pb))) in a.iter().zip(&b).enumerate() {
         // Converged robots park: compare while both still move.
-        if summary.robots.iter().any(|r| r.outcome.t() < *t) {
+        if summary.robots.iter().any(|r| r.result.outcome.t() < *t) {
             break;
         }
         let y = reference[n];
@@ -113,7 +113,11 @@ fn two_robots_follow_the_formulas_to_1e_6() {
 }
 
 fn arrival_times(summary: &Summary) -> Vec<f64> {
-    summary.robots.iter().map(|r| r.outcome.t()).collect()
+    summary
+        .robots
+        .iter()
+        .map(|r| r.result.outcome.t())
+        .collect()
 }
 
 /// The run of `scenario(solver)` with rk4 (dt 0.005) and with dopri5
@@ -153,13 +157,20 @@ fn rk4_and_dopri5_agree_on_the_fleet_to_1e_5() {
         assert_eq!(robot_a, robot_b);
         assert!((ta - tb).abs() < 1e-5, "zone entered at {ta} and {tb}");
     }
-    assert!(rk4.outcome.is_converged(), "{}", rk4.outcome);
-    assert!(dopri5.outcome.is_converged(), "{}", dopri5.outcome);
+    assert!(rk4.result.outcome.is_converged(), "{}", rk4.result.outcome);
+    assert!(
+        dopri5.result.outcome.is_converged(),
+        "{}",
+        dopri5.result.outcome
+    );
     for (a, b) in arrival_times(&rk4).iter().zip(arrival_times(&dopri5)) {
         assert!((a - b).abs() < 1e-5, "converged at {a} and {b}");
     }
     for (a, b) in rk4.robots.iter().zip(&dopri5.robots) {
-        let (ta, tb) = (a.time_to_target.expect("a"), b.time_to_target.expect("b"));
+        let (ta, tb) = (
+            a.result.time_to_target.expect("a"),
+            b.result.time_to_target.expect("b"),
+        );
         assert!((ta - tb).abs() < 1e-5, "{ta} vs {tb}");
     }
 }
@@ -171,7 +182,7 @@ fn four_robots_swapping_corners_collide_pairwise_located_in_time() {
     let mut recorder = Recorder::default();
     let summary = simulate(&scenario, &mut recorder);
     assert_eq!(summary.robots.len(), 4);
-    assert!(!summary.outcome.is_converged());
+    assert!(!summary.result.outcome.is_converged());
     for i in 0..4 {
         let (obstacle, t, position) = collision_of(&summary, &recorder, i);
         assert_eq!(obstacle.kind, ObstacleKind::Robot);
@@ -197,9 +208,9 @@ fn collision_of(summary: &Summary, recorder: &Recorder, i: usize) -> (ObstacleRe
         obstacle,
         t,
         position,
-    } = &summary.robots[i].outcome
+    } = &summary.robots[i].result.outcome
     else {
-        panic!("robot {i}: {}", summary.robots[i].outcome);
+        panic!("robot {i}: {}", summary.robots[i].result.outcome);
     };
     let event = recorder
         .events
@@ -224,16 +235,23 @@ fn each_robot_has_its_own_outcome_and_the_run_converges_only_if_all_do() {
     let labels: Vec<&str> = summary.robots.iter().map(|r| r.label.as_str()).collect();
     assert_eq!(labels, ["near", "far"]);
     assert!(
-        summary.robots[0].outcome.is_converged(),
+        summary.robots[0].result.outcome.is_converged(),
         "{}",
-        summary.robots[0].outcome
+        summary.robots[0].result.outcome
     );
-    assert!(matches!(summary.robots[1].outcome, Outcome::Timeout { .. }));
-    assert_eq!(summary.outcome, summary.robots[1].outcome);
+    assert!(matches!(
+        summary.robots[1].result.outcome,
+        Outcome::Timeout { .. }
+    ));
+    assert_eq!(summary.result.outcome, summary.robots[1].result.outcome);
     // A converged robot is parked: it stops adding to its path.
     let near = &summary.robots[0];
-    assert!((near.final_position - Vec2::new(2.0, 0.0)).norm() <= 1e-3);
-    assert!(near.path_length < 2.0 + 1e-3, "{}", near.path_length);
+    assert!((near.result.final_position - Vec2::new(2.0, 0.0)).norm() <= 1e-3);
+    assert!(
+        near.result.path_length < 2.0 + 1e-3,
+        "{}",
+        near.result.path_length
+    );
     let json = serde_json::to_value(&summary).expect("serialises");
     assert_eq!(json["robots"][1]["outcome"]["kind"], "timeout");
     assert_eq!(json["robots"][0]["label"], "near");
@@ -281,7 +299,7 @@ fn a_moving_obstacle_hits_each_robot_at_a_located_instant() {
         assert!(gap > 0.0 && gap < 3.0 * 0.01 / 2.0, "robot {i}: gap {gap}");
     }
     // The circle reaches the lower robot's way later.
-    assert!(summary.robots[0].outcome.t() + 1.0 < summary.robots[1].outcome.t());
+    assert!(summary.robots[0].result.outcome.t() + 1.0 < summary.robots[1].result.outcome.t());
 }
 
 #[test]
@@ -298,8 +316,12 @@ fn rk4_and_dopri5_agree_on_a_fleet_among_moving_obstacles_to_1e_5() {
         ))
     };
     let ((rk4, rk4_events), (dopri5, dopri5_events)) = under_both_integrators(scenario, 100.0);
-    assert!(rk4.outcome.is_converged(), "{}", rk4.outcome);
-    assert!(dopri5.outcome.is_converged(), "{}", dopri5.outcome);
+    assert!(rk4.result.outcome.is_converged(), "{}", rk4.result.outcome);
+    assert!(
+        dopri5.result.outcome.is_converged(),
+        "{}",
+        dopri5.result.outcome
+    );
     // The drifter's sensing zone, entered and left by robot a as it passes.
     let drifter_events = |recorder: &Recorder| -> Vec<(Option<usize>, f64)> {
         recorder
@@ -326,7 +348,11 @@ fn rk4_and_dopri5_agree_on_a_fleet_among_moving_obstacles_to_1e_5() {
         assert!((a - b).abs() < 1e-5, "converged at {a} and {b}");
     }
     // The drifter's clearance is measured where it was at that instant.
-    let clearance = rk4.robots[0].clearance.as_ref().expect("a clearance");
+    let clearance = rk4.robots[0]
+        .result
+        .clearance
+        .as_ref()
+        .expect("a clearance");
     let center = Vec2::new(5.0, 8.0 - 0.2 * clearance.t);
     let gap = (clearance.position - center).norm() - 1.3;
     assert!((clearance.gap.expect("a gap") - gap).abs() < 1e-9);
@@ -346,10 +372,13 @@ fn each_robot_notes_its_own_workspace_exit() {
     );
     let mut recorder = Recorder::default();
     let summary = simulate(&scenario, &mut recorder);
-    assert!(summary.robots[0].left_workspace.is_none());
-    let exit = summary.robots[1].left_workspace.expect("robot 1 left");
+    assert!(summary.robots[0].result.left_workspace.is_none());
+    let exit = summary.robots[1]
+        .result
+        .left_workspace
+        .expect("robot 1 left");
     assert!((exit.position.y - 3.0).abs() < 1e-6, "{exit:?}");
-    assert_eq!(summary.left_workspace, Some(exit));
+    assert_eq!(summary.result.left_workspace, Some(exit));
     let event = recorder
         .events
         .iter()
@@ -381,15 +410,25 @@ fn each_robot_has_its_own_shortest_path_and_ratio() {
         );
         let alone = simulate(&compiled(&alone), &mut ());
         let member = &summary.robots[i];
-        assert_eq!(member.shortest_path, alone.shortest_path, "robot {i}");
-        let shortest = member.shortest_path.expect("a shortest path");
-        assert!(member.outcome.is_converged(), "{}", member.outcome);
-        assert_eq!(member.path_ratio, Some(member.path_length / shortest));
-        assert!(member.path_ratio.expect("a ratio") >= 1.0);
+        assert_eq!(
+            member.result.shortest_path, alone.result.shortest_path,
+            "robot {i}"
+        );
+        let shortest = member.result.shortest_path.expect("a shortest path");
+        assert!(
+            member.result.outcome.is_converged(),
+            "{}",
+            member.result.outcome
+        );
+        assert_eq!(
+            member.result.path_ratio,
+            Some(member.result.path_length / shortest)
+        );
+        assert!(member.result.path_ratio.expect("a ratio") >= 1.0);
     }
     assert_ne!(
-        summary.robots[0].shortest_path,
-        summary.robots[1].shortest_path
+        summary.robots[0].result.shortest_path,
+        summary.robots[1].result.shortest_path
     );
     let json = serde_json::to_value(&summary).expect("serialises");
     assert!(json["robots"][1]["path_ratio"].is_number());
@@ -398,8 +437,11 @@ fn each_robot_has_its_own_shortest_path_and_ratio() {
         &under_a_falling_circle("solver rk4 { dt = 0.01  t_max = 60 }"),
         &mut (),
     );
-    assert!(moving.robots.iter().all(|r| r.shortest_path.is_none()));
-    let why = moving.robots[0].shortest_path_missing.as_deref();
+    assert!(moving
+        .robots
+        .iter()
+        .all(|r| r.result.shortest_path.is_none()));
+    let why = moving.robots[0].result.shortest_path_missing.as_deref();
     assert!(
         why.is_some_and(|why| why.starts_with("not computed among moving obstacles")),
         "{why:?}"
@@ -423,8 +465,14 @@ fn a_robot_has_no_events_after_its_convergence_in_the_same_step() {
     );
     let mut recorder = Recorder::default();
     let summary = simulate(&scenario, &mut recorder);
-    assert!(summary.robots[0].outcome.is_converged(), "{summary:?}");
-    assert!(summary.robots[0].left_workspace.is_none(), "{summary:?}");
+    assert!(
+        summary.robots[0].result.outcome.is_converged(),
+        "{summary:?}"
+    );
+    assert!(
+        summary.robots[0].result.left_workspace.is_none(),
+        "{summary:?}"
+    );
     let kinds: Vec<EventKind> = recorder
         .events
         .iter()
@@ -442,5 +490,5 @@ fn a_robot_has_no_events_after_its_convergence_in_the_same_step() {
           solver rk4 { dt = 10  t_max = 1000  tolerance = 1e-3 }
         }"#,
     );
-    assert!(simulate(&alone, &mut ()).left_workspace.is_none());
+    assert!(simulate(&alone, &mut ()).result.left_workspace.is_none());
 }

@@ -70,7 +70,7 @@ fn against_scalar_rk4(law: &str, cbf: bool) -> (f64, f64, usize) {
     let (a, b) = (positions_of(&recorder, 0), positions_of(&recorder, 1));
     let (mut worst, mut closest, mut compared) = (0.0f64, f64::INFINITY, 0);
     for (n, ((t, pa), (_, pb))) in a.iter().zip(&b).enumerate() {
-        if summary.robots.iter().any(|r| r.outcome.t() < *t) {
+        if summary.robots.iter().any(|r| r.result.outcome.t() < *t) {
             break;
         }
         let y = reference[n];
@@ -117,11 +117,22 @@ fn rk4_and_dopri5_agree_on_the_corridor_under_every_law_to_1e_5() {
         );
         assert_eq!(rk4.robots.len(), 2);
         for (a, b) in rk4.robots.iter().zip(&dopri5.robots) {
-            assert!(a.outcome.is_converged(), "{law}: {}", a.outcome);
-            assert!(b.outcome.is_converged(), "{law}: {}", b.outcome);
-            let (ta, tb) = (a.time_to_target.expect("a"), b.time_to_target.expect("b"));
+            assert!(
+                a.result.outcome.is_converged(),
+                "{law}: {}",
+                a.result.outcome
+            );
+            assert!(
+                b.result.outcome.is_converged(),
+                "{law}: {}",
+                b.result.outcome
+            );
+            let (ta, tb) = (
+                a.result.time_to_target.expect("a"),
+                b.result.time_to_target.expect("b"),
+            );
             assert!((ta - tb).abs() < 1e-5, "{law}: {ta} vs {tb}");
-            let (fa, fb) = (a.outcome.t(), b.outcome.t());
+            let (fa, fb) = (a.result.outcome.t(), b.result.outcome.t());
             assert!((fa - fb).abs() < 1e-5, "{law}: converged at {fa} and {fb}");
         }
     }
@@ -136,9 +147,9 @@ fn the_cbf_filter_keeps_swap4s_robots_apart() {
     assert_eq!(summary.robots.len(), 4);
     for robot in &summary.robots {
         assert!(
-            !matches!(robot.outcome, Outcome::Collision { .. }),
+            !matches!(robot.result.outcome, Outcome::Collision { .. }),
             "{}",
-            robot.outcome
+            robot.result.outcome
         );
     }
     let paths: Vec<_> = (0..4).map(|i| positions_of(&recorder, i)).collect();

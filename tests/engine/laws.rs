@@ -440,7 +440,7 @@ fn assert_matches_reference(mut scenario: Scenario, law: Law) {
     assert!(
         steps >= 500,
         "{law}: only {steps} steps, {:?}",
-        summary.outcome
+        summary.result.outcome
     );
     let reference = Reference::new(&scenario);
     let (states, engaged) = reference.integrate(scenario.robot.start(), steps);

@@ -27,12 +27,12 @@ fn with_solver(mut scenario: Scenario, solver: SolverSettings) -> Scenario {
 /// The outcome's time and place (the end of the run for a convergence).
 fn ending(scenario: &Scenario) -> (String, f64, Vec2) {
     let summary = simulate(scenario, &mut Recorder::default());
-    let kind = format!("{:?}", summary.outcome)
+    let kind = format!("{:?}", summary.result.outcome)
         .split(' ')
         .next()
         .unwrap_or_default()
         .to_owned();
-    (kind, summary.final_time, summary.final_position)
+    (kind, summary.final_time, summary.result.final_position)
 }
 
 #[test]
@@ -91,9 +91,9 @@ pub(super) fn assert_rammed(body: &str, contact: f64, at: Vec2) {
             obstacle,
             t,
             position,
-        } = &summary.outcome
+        } = &summary.result.outcome
         else {
-            panic!("{solver}: {:?}", summary.outcome);
+            panic!("{solver}: {:?}", summary.result.outcome);
         };
         assert_eq!(
             (obstacle.kind, obstacle.index, obstacle.label.as_deref()),
@@ -187,8 +187,8 @@ fn the_audit_says_which_promise_moving_obstacles_void() {
         Potential::LyapunovMovingObstacles
     );
     let summary = simulate(&scenario, &mut Recorder::default());
-    assert!(summary.audit.monotonic, "{:?}", summary.audit);
-    assert!(!summary.audit.potential.promised());
+    assert!(summary.result.audit.monotonic, "{:?}", summary.result.audit);
+    assert!(!summary.result.audit.potential.promised());
     let text = summary.to_string();
     assert!(
         text.contains("as (4) makes it among moving obstacles too; Theorem 2's collision-free promise covers fixed ones only")
@@ -272,11 +272,15 @@ fn the_cbf_filter_never_collides_on_the_moving_examples() {
         let mut recorder = Recorder::default();
         let summary = simulate(&scenario, &mut recorder);
         assert!(
-            !matches!(summary.outcome, Outcome::Collision { .. }),
+            !matches!(summary.result.outcome, Outcome::Collision { .. }),
             "{name}: {:?}",
-            summary.outcome
+            summary.result.outcome
         );
-        let clearance = summary.clearance.as_ref().expect("it meets the obstacles");
+        let clearance = summary
+            .result
+            .clearance
+            .as_ref()
+            .expect("it meets the obstacles");
         assert!(clearance.min_r > 0.0, "{name}: {clearance:?}");
     }
 }
@@ -299,9 +303,9 @@ fn the_cbf_filter_escapes_an_obstacle_that_overtakes_it() {
     );
     let summary = simulate(&scenario, &mut Recorder::default());
     assert!(
-        !matches!(summary.outcome, Outcome::Collision { .. }),
+        !matches!(summary.result.outcome, Outcome::Collision { .. }),
         "{:?}",
-        summary.outcome
+        summary.result.outcome
     );
 }
 
@@ -329,7 +333,7 @@ fn the_audit_does_not_promise_u_or_phi_among_moving_obstacles() {
         tolerance: 1e-3,
     };
     let summary = simulate(&scenario, &mut Recorder::default());
-    assert!(summary.audit.rises > 0, "{:?}", summary.audit);
+    assert!(summary.result.audit.rises > 0, "{:?}", summary.result.audit);
     let text = summary.to_string();
     assert!(
         text.contains("allowed, the law does not promise it falls"),
@@ -353,8 +357,8 @@ fn a_motion_undefined_from_some_time_on_is_a_numerical_error() {
                solver rk4 {{ dt = 0.01  t_max = 50 }} }}"
         ));
         let summary = simulate(&scenario, &mut ());
-        let Outcome::NumericalError { reason, t, .. } = summary.outcome else {
-            panic!("{obstacle}: {:?}", summary.outcome);
+        let Outcome::NumericalError { reason, t, .. } = summary.result.outcome else {
+            panic!("{obstacle}: {:?}", summary.result.outcome);
         };
         assert_eq!(
             reason,

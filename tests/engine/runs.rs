@@ -52,8 +52,8 @@ fn rk4_is_fourth_order_with_obstacles() {
 fn dopri5_and_rk4_agree_on_a_field_of_obstacles() {
     let fine = simulate(&fig1_like(rk4(0.01, 400.0, 1e-3)), &mut ());
     let adaptive = simulate(&fig1_like(dopri5(1e-10, 1e-12, 400.0, 1e-3)), &mut ());
-    assert!(fine.outcome.is_converged() && adaptive.outcome.is_converged());
-    let gap = (fine.final_position - adaptive.final_position).norm();
+    assert!(fine.result.outcome.is_converged() && adaptive.result.outcome.is_converged());
+    let gap = (fine.result.final_position - adaptive.result.final_position).norm();
     assert!(gap < 1e-5, "{gap:e}");
     assert!(
         adaptive.stats.steps * 20 < fine.stats.steps,
@@ -79,7 +79,7 @@ fn a_trap_ends_at_the_wall_never_converged() {
         for start in [v(0.0, -3.0), v(0.5, -3.0), v(-2.0, -3.0)] {
             let mut recorder = Recorder::default();
             let summary = simulate(&trap(start, solver.clone()), &mut recorder);
-            let position = match summary.outcome {
+            let position = match summary.result.outcome {
                 Outcome::Collision { position, .. } | Outcome::Stalled { position, .. } => position,
                 other => panic!("{start}: {other:?}"),
             };
@@ -88,16 +88,20 @@ fn a_trap_ends_at_the_wall_never_converged() {
             assert!((position.y + 1.0).abs() < 0.05, "{position}");
             assert!((position - v(0.0, 3.0)).norm() <= (start - v(0.0, 3.0)).norm());
             assert!(
-                summary.clearance.as_ref().is_some_and(|c| c.min_r < 1e-6),
+                summary
+                    .result
+                    .clearance
+                    .as_ref()
+                    .is_some_and(|c| c.min_r < 1e-6),
                 "{:?}",
-                summary.clearance
+                summary.result.clearance
             );
             let last = recorder.events.last().map(|e| e.kind);
             assert!(
                 matches!(last, Some(EventKind::Collision { .. })),
                 "{last:?}"
             );
-            assert!(summary.audit.monotonic);
+            assert!(summary.result.audit.monotonic);
         }
     }
 }
@@ -106,12 +110,15 @@ fn a_trap_ends_at_the_wall_never_converged() {
 fn rk4_and_dopri5_locate_the_trap_collision_alike() {
     let times: Vec<f64> = [rk4(0.01, 100.0, 1e-3), dopri5(1e-10, 1e-12, 100.0, 1e-3)]
         .into_iter()
-        .map(
-            |solver| match simulate(&trap(v(0.5, -3.0), solver), &mut ()).outcome {
+        .map(|solver| {
+            match simulate(&trap(v(0.5, -3.0), solver), &mut ())
+                .result
+                .outcome
+            {
                 Outcome::Collision { t, .. } => t,
                 other => panic!("{other:?}"),
-            },
-        )
+            }
+        })
         .collect();
     assert!((times[0] - times[1]).abs() < 1e-6, "{times:?}");
 }
@@ -179,9 +186,9 @@ fn the_stall_watch_reports_the_place_and_the_obstacle_holding_the_robot() {
         position,
         obstacle,
         t,
-    } = summary.outcome
+    } = summary.result.outcome
     else {
-        panic!("{:?}", summary.outcome);
+        panic!("{:?}", summary.result.outcome);
     };
     let obstacle = obstacle.expect("held by the ellipse");
     assert_eq!((obstacle.index, obstacle.name.as_str()), (Some(0), "#0"));
@@ -196,7 +203,7 @@ fn the_stall_watch_reports_the_place_and_the_obstacle_holding_the_robot() {
         "t = {t}"
     );
     // With the default limits the same scenario converges.
-    assert!(simulate(&scenario, &mut ()).outcome.is_converged());
+    assert!(simulate(&scenario, &mut ()).result.outcome.is_converged());
 }
 
 #[test]
@@ -210,14 +217,14 @@ fn a_step_limit_says_what_to_change_and_a_timeout_suggests_t_max() {
     let summary = simulate_with(&scenario, &few_steps, &mut ());
     assert!(
         matches!(
-            summary.outcome,
+            summary.result.outcome,
             Outcome::NumericalError {
                 reason: NumericalIssue::StepLimit,
                 ..
             }
         ),
         "{:?}",
-        summary.outcome
+        summary.result.outcome
     );
     let note = summary.note().expect("a note");
     assert_eq!(
@@ -230,15 +237,16 @@ fn a_step_limit_says_what_to_change_and_a_timeout_suggests_t_max() {
     let short = point_mass(v(5.0, 5.0), v(25.0, 25.0), vec![], rk4(0.01, 2.0, 1e-3));
     let summary = simulate(&short, &mut ());
     assert!(
-        matches!(summary.outcome, Outcome::Timeout { .. }),
+        matches!(summary.result.outcome, Outcome::Timeout { .. }),
         "{:?}",
-        summary.outcome
+        summary.result.outcome
     );
     assert_eq!(
         summary.note().as_deref(),
         Some("raise `t_max` (now 2) to let the run go on")
     );
     assert!(summary
+        .result
         .outcome
         .to_string()
         .starts_with("timeout at t = 2 (t_max), "));
@@ -271,7 +279,7 @@ fn uniform_sampling_changes_what_observers_see_not_the_run() {
             sampled.stats, plain.stats,
             "sampling is not counted as work"
         );
-        assert_eq!(sampled.outcome, plain.outcome);
+        assert_eq!(sampled.result.outcome, plain.result.outcome);
         let (last, grid) = every.1.split_last().expect("samples");
         for (k, t) in grid.iter().enumerate() {
             assert_eq!(*t, 0.25 * k as f64, "sample {k}");

@@ -208,16 +208,19 @@ fn the_wall_examples_have_their_shortest_paths() {
 #[test]
 fn summaries_carry_the_shortest_path_among_walls_not_among_moving_obstacles() {
     let bend = simulate(&example("walls/bend"), &mut ());
-    let shortest = bend.shortest_path.expect("computed among walls");
-    assert!(bend.outcome.is_converged());
-    assert_eq!(bend.path_ratio, Some(bend.path_length / shortest));
+    let shortest = bend.result.shortest_path.expect("computed among walls");
+    assert!(bend.result.outcome.is_converged());
+    assert_eq!(
+        bend.result.path_ratio,
+        Some(bend.result.path_length / shortest)
+    );
     let trap = simulate(&example("walls/u_trap"), &mut ());
-    assert!(trap.shortest_path.is_some() && trap.path_ratio.is_none());
+    assert!(trap.result.shortest_path.is_some() && trap.result.path_ratio.is_none());
     for name in ["moving/door", "moving/crossing"] {
         let summary = simulate(&example(name), &mut ());
-        assert_eq!(summary.shortest_path, None, "{name}");
-        assert_eq!(summary.path_ratio, None, "{name}");
-        let why = summary.shortest_path_missing.expect("a reason");
+        assert_eq!(summary.result.shortest_path, None, "{name}");
+        assert_eq!(summary.result.path_ratio, None, "{name}");
+        let why = summary.result.shortest_path_missing.expect("a reason");
         assert!(why.contains("moving obstacles"), "{why}");
     }
 }

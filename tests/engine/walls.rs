@@ -69,7 +69,7 @@ fn a_zero_length_segment_is_the_papers_circle_bit_for_bit() {
         simulate(&as_circle, &mut ()),
         simulate(&as_segment, &mut ()),
     );
-    assert_eq!(a.final_position, b.final_position);
+    assert_eq!(a.result.final_position, b.result.final_position);
     assert_eq!(a.stats.steps, b.stats.steps);
 }
 
@@ -201,9 +201,17 @@ fn bent_corridor(solver: navsim::model::SolverSettings) -> Scenario {
 fn rk4_and_dopri5_agree_on_a_bent_corridor() {
     let fine = simulate(&bent_corridor(rk4(0.001, 200.0, 1e-3)), &mut ());
     let adaptive = simulate(&bent_corridor(dopri5(1e-10, 1e-12, 200.0, 1e-3)), &mut ());
-    assert!(fine.outcome.is_converged(), "{:?}", fine.outcome);
-    assert!(adaptive.outcome.is_converged(), "{:?}", adaptive.outcome);
-    let gap = (fine.final_position - adaptive.final_position).norm();
+    assert!(
+        fine.result.outcome.is_converged(),
+        "{:?}",
+        fine.result.outcome
+    );
+    assert!(
+        adaptive.result.outcome.is_converged(),
+        "{:?}",
+        adaptive.result.outcome
+    );
+    let gap = (fine.result.final_position - adaptive.result.final_position).norm();
     assert!(gap < 1e-5, "{gap:e}");
 }
 
@@ -219,7 +227,7 @@ fn a_robot_driven_into_a_wall_collides_with_that_wall() {
         0.0,
     );
     let summary = simulate(&scenario, &mut ());
-    let held_by = match &summary.outcome {
+    let held_by = match &summary.result.outcome {
         Outcome::Collision { obstacle, .. } => Some(obstacle),
         Outcome::Stalled { obstacle, .. } => obstacle.as_ref(),
         other => panic!("{other:?}"),
@@ -229,7 +237,7 @@ fn a_robot_driven_into_a_wall_collides_with_that_wall() {
         (held_by.kind, held_by.name.as_str()),
         (ObstacleKind::Segment, "wall#0")
     );
-    assert!(summary.final_position.y < 5.0 - 0.3 + 1e-9);
+    assert!(summary.result.final_position.y < 5.0 - 0.3 + 1e-9);
 }
 
 /// The scenario of `examples/walls/NAME.nav`.
@@ -251,9 +259,9 @@ fn the_room_and_the_bend_converge_and_the_u_trap_holds_the_robot() {
     for name in ["room", "bend"] {
         let summary = simulate(&wall_example(name), &mut ());
         assert!(
-            summary.outcome.is_converged(),
+            summary.result.outcome.is_converged(),
             "{name}: {:?}",
-            summary.outcome
+            summary.result.outcome
         );
     }
     let summary = simulate(&wall_example("u_trap"), &mut ());
@@ -261,9 +269,9 @@ fn the_room_and_the_bend_converge_and_the_u_trap_holds_the_robot() {
         obstacle: Some(obstacle),
         position,
         ..
-    } = &summary.outcome
+    } = &summary.result.outcome
     else {
-        panic!("{:?}", summary.outcome);
+        panic!("{:?}", summary.result.outcome);
     };
     assert_eq!(obstacle.name, "U");
     // Against the bottom of the U (y = 3 + 0.2 + r_p 0.2), short of the target.
@@ -292,11 +300,11 @@ fn every_law_agrees_between_integrators_in_a_bent_corridor() {
         let fine = run(rk4(0.001, 200.0, 1e-3));
         let adaptive = run(dopri5(1e-10, 1e-12, 200.0, 1e-3));
         assert_eq!(
-            std::mem::discriminant(&fine.outcome),
-            std::mem::discriminant(&adaptive.outcome),
+            std::mem::discriminant(&fine.result.outcome),
+            std::mem::discriminant(&adaptive.result.outcome),
             "{law}"
         );
-        let gap = (fine.final_position - adaptive.final_position).norm();
+        let gap = (fine.result.final_position - adaptive.result.final_position).norm();
         assert!(gap < 1e-5, "{law}: {gap:e}");
     }
 }

@@ -69,11 +69,11 @@ fn random_valid_scenarios_all_end_in_a_defined_outcome() {
     let summaries: Vec<Summary> = (0..SCENARIOS).into_par_iter().map(run).collect();
     let converged = summaries
         .iter()
-        .filter(|s| s.outcome.is_converged())
+        .filter(|s| s.result.outcome.is_converged())
         .count();
     let numerical = summaries
         .iter()
-        .filter(|s| matches!(s.outcome, Outcome::NumericalError { .. }))
+        .filter(|s| matches!(s.result.outcome, Outcome::NumericalError { .. }))
         .count();
     // Generated scenarios respect Assumption 1, so most converge; none may
     // break the integrator.

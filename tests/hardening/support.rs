@@ -36,10 +36,10 @@ impl Observer for NoNan {
 pub(crate) fn assert_summary_defined(summary: &Summary) {
     let numbers = [
         summary.final_time,
-        summary.final_position.x,
-        summary.final_position.y,
-        summary.final_distance,
-        summary.path_length,
+        summary.result.final_position.x,
+        summary.result.final_position.y,
+        summary.result.final_distance,
+        summary.result.path_length,
     ];
     assert!(
         numbers.iter().all(|v| v.is_finite()),
