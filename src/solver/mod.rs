@@ -8,7 +8,7 @@
 //! let summary = simulate(scenario, &mut ());          // just the summary
 //! let mut recorder = Recorder::default();             // or watch every step
 //! let summary = simulate(scenario, &mut recorder);
-//! println!("{} after {} steps", summary.outcome.kind_name(), summary.stats.steps);
+//! println!("{} after {} steps", summary.result.outcome.kind_name(), summary.stats.steps);
 //! # }
 //! ```
 //!

@@ -117,22 +117,12 @@ fn rk4_and_dopri5_agree_on_the_corridor_under_every_law_to_1e_5() {
         );
         assert_eq!(rk4.robots.len(), 2);
         for (a, b) in rk4.robots.iter().zip(&dopri5.robots) {
-            assert!(
-                a.result.outcome.is_converged(),
-                "{law}: {}",
-                a.result.outcome
-            );
-            assert!(
-                b.result.outcome.is_converged(),
-                "{law}: {}",
-                b.result.outcome
-            );
-            let (ta, tb) = (
-                a.result.time_to_target.expect("a"),
-                b.result.time_to_target.expect("b"),
-            );
+            let (a, b) = (&a.result, &b.result);
+            assert!(a.outcome.is_converged(), "{law}: {}", a.outcome);
+            assert!(b.outcome.is_converged(), "{law}: {}", b.outcome);
+            let (ta, tb) = (a.time_to_target.expect("a"), b.time_to_target.expect("b"));
             assert!((ta - tb).abs() < 1e-5, "{law}: {ta} vs {tb}");
-            let (fa, fb) = (a.result.outcome.t(), b.result.outcome.t());
+            let (fa, fb) = (a.outcome.t(), b.outcome.t());
             assert!((fa - fb).abs() < 1e-5, "{law}: converged at {fa} and {fb}");
         }
     }
