@@ -34,10 +34,8 @@ fn field(steps: u64) -> Scenario {
     let compiled = model::compile("moving1000.nav", text.as_bytes()).expect("the field compiles");
     compiled
         .file
-        .scenarios
-        .into_iter()
-        .next()
-        .expect("one scenario")
+        .only_scenario()
+        .unwrap_or_else(|error| panic!("{error}"))
 }
 
 fn whole_run(c: &mut Criterion) {

@@ -23,6 +23,33 @@ pub struct ScenarioFile {
     pub scenarios: Vec<Scenario>,
 }
 
+impl ScenarioFile {
+    /// The file's one scenario, for what takes a single scenario from a
+    /// text (tests, benches); an error naming them when there are several.
+    pub fn only_scenario(self) -> Result<Scenario, NotOneScenario> {
+        let mut scenarios = self.scenarios;
+        match scenarios.len() {
+            1 => Ok(scenarios.remove(0)),
+            0 => Err(NotOneScenario::None),
+            _ => Err(NotOneScenario::Several(
+                scenarios
+                    .into_iter()
+                    .map(|scenario| scenario.name)
+                    .collect(),
+            )),
+        }
+    }
+}
+
+/// Why [`ScenarioFile::only_scenario`] found no single scenario.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum NotOneScenario {
+    #[error("the file holds no scenario")]
+    None,
+    #[error("the file holds {} scenarios ({}), not one", .0.len(), .0.join(", "))]
+    Several(Vec<String>),
+}
+
 /// One scenario (or one instance of a swept scenario), ready to simulate.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Scenario {
@@ -456,5 +483,40 @@ impl SolverSettings {
             SolverSettings::Rk4 { .. } => "rk4",
             SolverSettings::Dopri5 { .. } => "dopri5",
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn file(text: &str) -> ScenarioFile {
+        crate::model::compile("test.nav", text.as_bytes())
+            .unwrap_or_else(|diagnostics| panic!("{diagnostics}"))
+            .file
+    }
+
+    const ONE: &str = r#"scenario "one" {
+        d_max = 1
+        robot point_mass { start = (0, 0) }
+        target { center = (10, 0) }
+      }"#;
+
+    #[test]
+    fn only_scenario_takes_the_one_and_names_several() {
+        assert_eq!(file(ONE).only_scenario().map(|s| s.name), Ok("one".into()));
+        let swept = r#"scenario "two" {
+            sweep d in [1, 2]
+            d_max = d
+            robot point_mass { start = (0, 0) }
+            target { center = (10, 0) }
+          }"#;
+        let error = file(swept).only_scenario().expect_err("two instances");
+        assert_eq!(
+            error.to_string(),
+            "the file holds 2 scenarios (two[d=1], two[d=2]), not one"
+        );
+        let none = ScenarioFile { scenarios: vec![] };
+        assert_eq!(none.only_scenario(), Err(NotOneScenario::None));
     }
 }

@@ -116,8 +116,6 @@ pub(crate) fn compiled(text: &str) -> Scenario {
         .unwrap_or_else(|diagnostics| panic!("{diagnostics}"));
     compiled
         .file
-        .scenarios
-        .into_iter()
-        .next()
-        .expect("one scenario")
+        .only_scenario()
+        .unwrap_or_else(|error| panic!("{error}"))
 }

@@ -199,19 +199,11 @@ fn bent_corridor(solver: navsim::model::SolverSettings) -> Scenario {
 
 #[test]
 fn rk4_and_dopri5_agree_on_a_bent_corridor() {
-    let fine = simulate(&bent_corridor(rk4(0.001, 200.0, 1e-3)), &mut ());
-    let adaptive = simulate(&bent_corridor(dopri5(1e-10, 1e-12, 200.0, 1e-3)), &mut ());
-    assert!(
-        fine.result.outcome.is_converged(),
-        "{:?}",
-        fine.result.outcome
-    );
-    assert!(
-        adaptive.result.outcome.is_converged(),
-        "{:?}",
-        adaptive.result.outcome
-    );
-    let gap = (fine.result.final_position - adaptive.result.final_position).norm();
+    let fine = simulate(&bent_corridor(rk4(0.001, 200.0, 1e-3)), &mut ()).result;
+    let adaptive = simulate(&bent_corridor(dopri5(1e-10, 1e-12, 200.0, 1e-3)), &mut ()).result;
+    assert!(fine.outcome.is_converged(), "{:?}", fine.outcome);
+    assert!(adaptive.outcome.is_converged(), "{:?}", adaptive.outcome);
+    let gap = (fine.final_position - adaptive.final_position).norm();
     assert!(gap < 1e-5, "{gap:e}");
 }
 
@@ -248,10 +240,8 @@ fn wall_example(name: &str) -> Scenario {
     assert!(compiled.warnings.is_empty(), "{name} warns");
     compiled
         .file
-        .scenarios
-        .into_iter()
-        .next()
-        .expect("a scenario")
+        .only_scenario()
+        .unwrap_or_else(|error| panic!("{name}: {error}"))
 }
 
 #[test]
