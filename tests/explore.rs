@@ -49,13 +49,10 @@ fn compiled_without_warnings(path: &Path) -> Scenario {
         path.display(),
         compiled.warnings
     );
-    assert_eq!(compiled.file.scenarios.len(), 1);
     compiled
         .file
-        .scenarios
-        .into_iter()
-        .next()
-        .expect("one scenario")
+        .only_scenario()
+        .unwrap_or_else(|error| panic!("{}: {error}", path.display()))
 }
 
 fn failure_kind(scenario: &Scenario) -> Option<FailureKind> {
@@ -162,6 +159,18 @@ fn bad_usage_exits_2_and_a_bad_law_exits_1() {
         &["explore", "--kinds", "crash", "--out", "kinds"],
     );
     assert_eq!(kinds.status.code(), Some(2));
+    let arm_fleet = navsim(
+        dir.path(),
+        &[
+            "explore", "--robot", "rp_arm", "--robots", "2", "--out", "arm",
+        ],
+    );
+    assert_eq!(arm_fleet.status.code(), Some(2), "{}", stderr(&arm_fleet));
+    assert!(stderr(&arm_fleet).contains("a fleet (--robots > 1) is made of point masses"));
+    // A refused search creates no directory.
+    for out in ["x", "law", "kinds", "arm"] {
+        assert!(!dir.path().join(out).exists(), "{out} was created");
+    }
 }
 
 #[test]
@@ -292,6 +301,7 @@ fn the_cbf_filter_explores_fleets_and_refuses_the_rp_arm() {
         let output = navsim(dir.path(), &args);
         assert_eq!(output.status.code(), Some(status), "{}", stderr(&output));
         assert!(stderr(&output).contains(says), "{}", stderr(&output));
+        assert_eq!(dir.path().join(value).exists(), status == 0, "{value}");
     }
 }
 

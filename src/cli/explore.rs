@@ -123,6 +123,9 @@ pub(super) fn run(args: ExploreArgs) -> Exit {
         files: "the NNN_KIND.nav and summary files",
         matches: explore::is_explore_output,
     };
+    if let Err(error) = settings.check() {
+        return refused(&error);
+    }
     if let Err(message) = prepare_out(&args.out, args.force, &earlier) {
         eprintln!("navsim explore: {message}");
         return Exit::Usage;
@@ -134,13 +137,7 @@ pub(super) fn run(args: ExploreArgs) -> Exit {
     progress.finish();
     let report = match report {
         Ok(report) => report,
-        Err(error) => {
-            eprintln!("navsim explore: {error}");
-            return match error {
-                explore::ExploreError::LawRefused { .. } => Exit::Invalid,
-                _ => Exit::Usage,
-            };
-        }
+        Err(error) => return refused(&error),
     };
     if let Err(error) = explore::write_directory(&report, &args.out) {
         eprintln!(
@@ -156,6 +153,16 @@ pub(super) fn run(args: ExploreArgs) -> Exit {
         Exit::NotConverged
     } else {
         Exit::Success
+    }
+}
+
+/// Reports why explore did not run: a law the robot can't run is invalid
+/// input, other refusals are usage errors.
+fn refused(error: &explore::ExploreError) -> Exit {
+    eprintln!("navsim explore: {error}");
+    match error {
+        explore::ExploreError::LawRefused { .. } => Exit::Invalid,
+        _ => Exit::Usage,
     }
 }
 

@@ -149,6 +149,24 @@ impl ExploreSettings {
         }
     }
 
+    /// Refuses what no search can run — no failure kind, fields `navsim
+    /// gen` can't draw, a law the robot can't run (on the first field, as
+    /// every field has the same robot) — so the CLI refuses before it
+    /// creates the output directory.
+    pub fn check(&self) -> Result<(), ExploreError> {
+        if self.kinds.is_empty() {
+            return Err(ExploreError::NoKinds);
+        }
+        let first = crate::gen::generate(&self.gen_settings(), 0)?.scenario;
+        match model::law_refused(&first, self.law) {
+            Some(reason) => Err(ExploreError::LawRefused {
+                law: self.law,
+                reason,
+            }),
+            None => Ok(()),
+        }
+    }
+
     /// The command that repeats this search exactly, given the number of
     /// runs it made (a time budget is repeated as that run count).
     pub fn command(&self, runs: usize) -> String {
@@ -252,9 +270,7 @@ pub fn explore(
     progress: &dyn Progress,
     interrupt: &AtomicBool,
 ) -> Result<Report, ExploreError> {
-    if settings.kinds.is_empty() {
-        return Err(ExploreError::NoKinds);
-    }
+    settings.check()?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(settings.jobs.max(1))
         .thread_name(|index| format!("navsim-explore-{index}"))

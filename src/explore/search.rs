@@ -16,7 +16,7 @@ use serde::Serialize;
 use super::mutate::mutate;
 use super::{named_obstacle, Budget, ExploreError, ExploreSettings, FailureKind, Part, Progress};
 use crate::gen::{self, GenSettings, RandomStream};
-use crate::model::{self, Scenario};
+use crate::model::{Scenario, Vec2};
 use crate::solver::{simulate, Outcome, Summary};
 
 /// Runs per round: parents change only between rounds.
@@ -183,12 +183,9 @@ fn evaluate(
     let (scenario, origin) = match mutant {
         Some(mutant) => mutant,
         None => {
+            // The law runs on every field: `ExploreSettings::check` saw it.
             let mut scenario = gen::generate(gen_settings, run)?.scenario;
             scenario.law = settings.law;
-            if let Some(reason) = model::law_refused(&scenario, settings.law) {
-                let law = settings.law;
-                return Err(ExploreError::LawRefused { law, reason });
-            }
             (scenario, Origin::Sampled)
         }
     };
@@ -206,24 +203,43 @@ fn evaluate(
 /// obstacle over `d_max`; for stalls and timeouts the undisturbed
 /// convergence time `T·ln(D/tolerance)` (`T = D/|v0|`) over the time taken.
 /// The smaller of the wanted kinds' measures.
+/// In a fleet each measure is the nearest any robot came: the smallest gap
+/// and the slowest robot's arrival against its own undisturbed time.
 fn nearness(scenario: &Scenario, summary: &Summary, kinds: &[FailureKind]) -> f64 {
     if FailureKind::of(&summary.result.outcome).is_some() {
         return 0.0;
     }
     let gap = summary
-        .result
-        .clearance
-        .as_ref()
-        .and_then(|clearance| clearance.gap)
+        .robot_results()
+        .filter_map(|result| result.clearance.as_ref()?.gap)
+        .reduce(f64::min)
         .map_or(1.0, |gap| gap / scenario.d_max);
-    let slowness = match summary.result.outcome {
+    let tolerance = scenario.solver.tolerance();
+    let slowness = |start: Vec2, target: Vec2, speed: f64, outcome: &Outcome| match outcome {
         Outcome::Converged { t } => {
-            let distance = (scenario.robot.start() - scenario.target.center).norm();
-            let tolerance = scenario.solver.tolerance();
-            let undisturbed = distance / scenario.robot.speed() * (distance / tolerance).ln();
+            let distance = (start - target).norm();
+            let undisturbed = distance / speed * (distance / tolerance).ln();
             undisturbed / t
         }
         _ => 1.0,
+    };
+    let slowness = match scenario.is_fleet() {
+        false => slowness(
+            scenario.robot.start(),
+            scenario.target.center,
+            scenario.robot.speed(),
+            &summary.result.outcome,
+        ),
+        true => scenario
+            .fleet
+            .iter()
+            .zip(&summary.robots)
+            .map(|(member, own)| {
+                let robot = &member.robot;
+                let outcome = &own.result.outcome;
+                slowness(robot.start, member.target.center, robot.speed, outcome)
+            })
+            .fold(1.0, f64::min),
     };
     kinds
         .iter()
@@ -233,4 +249,60 @@ fn nearness(scenario: &Scenario, summary: &Summary, kinds: &[FailureKind]) -> f6
         })
         .fold(1.0, f64::min)
         .clamp(0.0, 1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model;
+
+    /// `robots` (`robot point_mass …` blocks) in a field whose one circle
+    /// lies across the line y = 5 (the robot must swerve), far from y = 0.
+    fn field(robots: &str) -> (Scenario, Summary) {
+        let text = format!(
+            "scenario \"near\" {{
+               d_max = 1
+               circle {{ center = (5, 5.8)  radius = 1 }}
+               {robots}
+               solver rk4 {{ dt = 0.05  t_max = 400 }}
+             }}"
+        );
+        let compiled = model::compile("near.nav", text.as_bytes()).expect("the field compiles");
+        let scenario = compiled.file.only_scenario().expect("one scenario");
+        let summary = simulate(&scenario, &mut ());
+        assert!(summary.result.outcome.is_converged(), "{summary}");
+        (scenario, summary)
+    }
+
+    fn near(robots: &str) -> f64 {
+        let (scenario, summary) = field(robots);
+        nearness(&scenario, &summary, &[FailureKind::Stalled])
+    }
+
+    /// A fleet is as near to stalling as its nearest robot, whichever
+    /// robot comes first: the one slowed by the circle, measured against
+    /// its own undisturbed time (not robot 0's, which starts twice as far
+    /// and arrives last).
+    #[test]
+    fn a_fleets_nearness_is_its_nearest_robots() {
+        let free = r#"robot point_mass "free" { start = (-10, 0)  radius = 0.3  target { center = (10, 0) } }"#;
+        let close = r#"robot point_mass "close" { start = (0, 5)  radius = 0.3  target { center = (10, 5) } }"#;
+        let alone = |start: &str, target: &str| {
+            near(&format!(
+                "robot point_mass {{ start = {start}  radius = 0.3 }}  target {{ center = {target} }}"
+            ))
+        };
+        let (free_alone, close_alone) = (alone("(-10, 0)", "(10, 0)"), alone("(0, 5)", "(10, 5)"));
+        assert!(
+            close_alone < free_alone - 0.005,
+            "{close_alone} vs {free_alone}"
+        );
+        for fleet in [format!("{free}\n{close}"), format!("{close}\n{free}")] {
+            let fleet_near = near(&fleet);
+            assert!(
+                (fleet_near - close_alone).abs() < 1e-6,
+                "{fleet}: {fleet_near} vs the close robot alone {close_alone}"
+            );
+        }
+    }
 }
