@@ -146,5 +146,8 @@ mod fleet;
 #[path = "engine/fleet_laws.rs"]
 mod fleet_laws;
 
+#[path = "engine/fleet_samples.rs"]
+mod fleet_samples;
+
 #[path = "engine/moving.rs"]
 mod moving;

@@ -314,17 +314,9 @@ enum Layout {
 }
 
 fn headless(args: &RunArgs, scenario: &Scenario, layout: Layout) -> Exit {
-    if args.every_t.is_some() && scenario.is_fleet() {
-        // The fleet's driver samples at its accepted steps only: refuse
-        // rather than silently write every step.
-        eprintln!(
-            "navsim: --every-t is not applied to fleets yet (scenario \"{}\" has several robots); use --every N",
-            scenario.name
-        );
-        return Exit::Usage;
-    }
     if let Some(dt) = args.every_t {
-        let rows = scenario.solver.t_max() / dt;
+        // A fleet writes a row per robot and instant.
+        let rows = scenario.solver.t_max() / dt * scenario.fleet.len().max(1) as f64;
         if rows > SolverSettings::MAX_STEPS as f64 {
             eprintln!(
                 "navsim: --every-t {} would write {} rows up to t_max = {}, more than the solver's cap of {} steps; raise --every-t",

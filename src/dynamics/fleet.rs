@@ -181,6 +181,16 @@ pub struct RobotView {
     pub zones: ZoneKey,
 }
 
+/// What robot `i`'s law commands at one point, as the driver reports it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RobotSteering {
+    pub velocity: Vec2,
+    /// The turning angle `ε`.
+    pub epsilon: f64,
+    /// The law's value: the audit's potential and `dL/dt` come from it.
+    pub law: LawValue,
+}
+
 /// Fingerprint ids of robots start here, above the walls'.
 const ROBOT_KEY_BASE: u64 = 3 << 61;
 
@@ -525,15 +535,34 @@ impl FleetSystem {
         self.steer(other, t, y, i)
     }
 
-    /// Robot `i`'s velocity at state `y` and time `t` (zero once it is
-    /// stopped) and its turning angle `ε`, the paper's (5) for its law.
-    pub fn steering_of(&self, t: f64, y: &FleetState, i: usize, view: &RobotView) -> (Vec2, f64) {
-        let velocity = self.command(t, y, i, view).velocity;
+    /// Robot `i`'s command at state `y` and time `t`, where it sees `view`:
+    /// its velocity (zero once it is stopped), its turning angle `ε` (the
+    /// paper's (5) for its law) and the law's value there.
+    pub fn steering_of(&self, t: f64, y: &FleetState, i: usize, view: &RobotView) -> RobotSteering {
+        let command = self.command(t, y, i, view);
+        let velocity = command.velocity;
         let epsilon = match self.other_law {
             None => law::turning_angle(view.sum),
             Some(_) => laws::turning_angle(self.members[i].target - y.position(i), velocity),
         };
-        (velocity, epsilon)
+        RobotSteering {
+            velocity,
+            epsilon,
+            law: command.law,
+        }
+    }
+
+    /// The moving robot nearest to leaving the navigation law's world disk
+    /// at `y` (the smallest `β_0`), under that law: the one a blocked step
+    /// that left the disk took out.
+    pub fn nearest_to_world_edge(&self, y: &FleetState) -> Option<usize> {
+        let Some(OtherLaw::Navigation(_, world)) = &self.other_law else {
+            return None;
+        };
+        let beta_0 = |i: usize| world.value(y.position(i));
+        (0..self.len())
+            .filter(|&i| !self.stopped[i])
+            .min_by(|&a, &b| beta_0(a).total_cmp(&beta_0(b)))
     }
 
     /// What robot `i` sees at state `y` and time `t`, in full.
@@ -689,8 +718,16 @@ impl System for FleetSystem {
         self.gain_of(0)
     }
 
+    /// The function each robot's audit watches, for every robot alike:
+    /// `L` under the paper's law and the CBF filter, APF's `U` and the
+    /// navigation function `φ` under theirs, which rise when another robot
+    /// closes in (each robot is a moving obstacle for the others).
     fn potential(&self) -> Potential {
-        Potential::LyapunovUnpromised
+        match self.other_law {
+            None | Some(OtherLaw::Cbf(_)) => Potential::LyapunovUnpromised,
+            Some(OtherLaw::Apf(_)) => Potential::ApfPotentialMovingObstacles,
+            Some(OtherLaw::Navigation(..)) => Potential::NavigationFunctionMovingObstacles,
+        }
     }
 
     #[inline]

@@ -24,7 +24,7 @@ use serde::Serialize;
 
 use crate::model::Vec2;
 pub use field::{ObstacleField, Probe, ZoneKey};
-pub use fleet::{FleetState, FleetSystem};
+pub use fleet::{FleetState, FleetSystem, RobotSteering};
 pub use point_mass::{ChosenLaw, PointMassSystem};
 pub use rp_arm::RpArmSystem;
 pub use shape::{distance_to_ellipse, EllipseShape, Nearest, QuadraticForm};

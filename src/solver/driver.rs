@@ -32,17 +32,34 @@ struct Point<St> {
     in_workspace: bool,
 }
 
-/// Where the uniform samples of [`Sampling::Uniform`] stand.
+/// Where the uniform samples of [`Sampling::Uniform`] stand (both drivers
+/// keep one).
 #[derive(Debug, Clone, Copy)]
-struct UniformClock {
+pub(super) struct UniformClock {
     interval: f64,
     /// The index `k` of the next sample time `k · interval`.
     next: u64,
 }
 
 impl UniformClock {
-    fn next_time(&self) -> f64 {
-        self.next as f64 * self.interval
+    /// The clock of `sampling`, `None` unless it asks for uniform times;
+    /// `t = 0` is sent before the first step.
+    pub(super) fn of(sampling: Sampling) -> Option<Self> {
+        match sampling {
+            Sampling::Uniform(interval) if interval > 0.0 => {
+                Some(UniformClock { interval, next: 1 })
+            }
+            Sampling::Uniform(_) | Sampling::Steps | Sampling::StepsAndWithin(_) => None,
+        }
+    }
+
+    /// The next sample time if it is due by `until`, counted as sent.
+    pub(super) fn take_due(&mut self, until: f64) -> Option<f64> {
+        let t = self.next as f64 * self.interval;
+        (t <= until).then(|| {
+            self.next += 1;
+            t
+        })
     }
 }
 
@@ -86,13 +103,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
                 eval.law.potential(start, sys.target())
             }
         };
-        let uniform = match observer.sampling() {
-            // `t = 0` is sent before the first step.
-            Sampling::Uniform(interval) if interval > 0.0 => {
-                Some(UniformClock { interval, next: 1 })
-            }
-            Sampling::Uniform(_) | Sampling::Steps | Sampling::StepsAndWithin(_) => None,
-        };
+        let uniform = UniformClock::of(observer.sampling());
         let samples_within_step = match observer.sampling() {
             Sampling::StepsAndWithin(count) => count,
             Sampling::Uniform(_) | Sampling::Steps => 0,
@@ -304,13 +315,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         if !self.wants_steps {
             return;
         }
-        while let Some(t) = self.uniform.map(|clock| clock.next_time()) {
-            if t > to.t {
-                break;
-            }
-            if let Some(clock) = &mut self.uniform {
-                clock.next += 1;
-            }
+        while let Some(t) = self.uniform.as_mut().and_then(|clock| clock.take_due(to.t)) {
             if t == to.t {
                 self.emit_sample(to);
             } else if let Some(sample) = self.interpolated(integrator, from, t) {

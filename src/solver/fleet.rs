@@ -5,25 +5,27 @@
 //! target and outcome.
 //!
 //! A robot that has its outcome is stopped and stays an obstacle for the
-//! others: converged, it is parked where the step that reached its
-//! tolerance ended (within the tolerance of its target), and its events
-//! later in that step are dropped (it stopped at the located convergence,
-//! as the single robot does); collided, it stays
-//! at the located instant of contact. A collision stops the robot at that
+//! others: converged, it is parked at its located convergence point
+//! (within the tolerance of its target), and its events later in that
+//! step are dropped, as the single robot's; collided, it stays at the
+//! located point of contact. A collision stops the robot at that
 //! point from the start of the step it happened in, and the step is taken
 //! again for the others (so rk4 keeps its grid `n · dt`): the others see the
 //! stopped robot at most one step early. The run ends when every robot has
 //! its outcome, or at `t_max` (`timeout` for those still moving).
 //!
-//! Samples come at the accepted steps, one per robot ([`Sample::robot`]),
-//! whatever [`super::Sampling`] the observer asks for. Each robot's books
-//! ([`Books`]) and event scan ([`StepScan`]) are the single robot's.
+//! Samples come one per robot ([`Sample::robot`]) at the accepted steps, or
+//! at the uniform times `k · dt` of [`super::Sampling::Uniform`] from the
+//! integrator's dense output (in time order with the events), a stopped
+//! robot held where it stopped; [`super::Sampling::StepsAndWithin`] is taken as
+//! the steps. Each robot's books ([`Books`]) and event scan
+//! ([`StepScan`]) are the single robot's.
 
 use std::time::Instant;
 
 use super::audit::Auditor;
 use super::books::{Books, StallWatch};
-use super::driver::path_ratio;
+use super::driver::{path_ratio, UniformClock};
 use super::events::{StepScan, Watched};
 use super::integrator::{Advance, Integrator};
 use super::names::ObstacleNames;
@@ -32,7 +34,9 @@ use super::outcome::{Event, EventKind, NumericalIssue, Outcome, Sample};
 use super::summary::{RobotSummary, Stats, Summary, WorkspaceExit};
 use super::{Audit, Limits, EVENT_TIME_TOLERANCE};
 use crate::dynamics::laws::paper as law;
-use crate::dynamics::{FleetState, FleetSystem, ObstacleId, Potential, Probe, State, System};
+use crate::dynamics::{
+    FleetState, FleetSystem, LawValue, ObstacleId, Potential, Probe, State, System,
+};
 use crate::model::{Scenario, Target, Vec2};
 
 /// One robot of the fleet and its books.
@@ -40,6 +44,8 @@ struct Member {
     label: String,
     target: Target,
     outcome: Option<Outcome>,
+    /// Where it stopped, once it has its outcome.
+    parked: Option<Vec2>,
     books: Books,
     /// Whether it was in the workspace at the last accepted step.
     in_workspace: bool,
@@ -74,11 +80,19 @@ pub(crate) struct FleetDriver<'a, O: Observer> {
     pending: Vec<(f64, usize, EventKind)>,
     /// Reused buffer for the obstacles an event scan probes.
     nearby: Vec<ObstacleId>,
+    wants_steps: bool,
+    /// `None` when samples follow the accepted steps.
+    uniform: Option<UniformClock>,
+    /// The latest instant sent to the observer (a sample or an event), so
+    /// the first and final uniform samples neither repeat nor go back in
+    /// time.
+    sent_until: Option<f64>,
 }
 
 impl<'a, O: Observer> FleetDriver<'a, O> {
     pub(crate) fn new(scenario: &'a Scenario, limits: &Limits, observer: &'a mut O) -> Self {
         let sys = FleetSystem::new(scenario);
+        let initial = sys.initial_state();
         let members = scenario
             .fleet
             .iter()
@@ -87,8 +101,8 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
                 let start = robot.robot.start;
                 let e = robot.target.center;
                 let audit = Auditor::new(
-                    Potential::LyapunovUnpromised,
-                    law::lyapunov(start, e),
+                    sys.potential(),
+                    initial_potential(&sys, &initial, i),
                     e,
                     f64::NEG_INFINITY,
                 );
@@ -97,6 +111,7 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
                     label: robot.label.clone(),
                     target: robot.target.clone(),
                     outcome: None,
+                    parked: None,
                     books: Books::new(audit, stall),
                     in_workspace: scenario.workspace.contains(start),
                     shortest_path: super::planned_shortest_path(limits, || {
@@ -109,12 +124,15 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             sys,
             scenario,
             names: ObstacleNames::new(scenario),
-            observer,
             members,
             stats: Stats::default(),
             max_steps: limits.max_steps,
             pending: Vec::new(),
             nearby: Vec::new(),
+            wants_steps: observer.wants_steps(),
+            uniform: UniformClock::of(observer.sampling()).filter(|_| observer.wants_steps()),
+            sent_until: None,
+            observer,
         }
     }
 
@@ -123,13 +141,16 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
         self.observer.start(self.scenario);
         let (mut t, mut y) = (0.0, self.sys.initial_state());
         self.record(t, &y);
+        self.emit_unsent_samples(t, &y);
         for i in 0..self.members.len() {
             if self.distance(&y, i) <= self.scenario.solver.tolerance() {
                 self.emit_event(i, EventKind::Converged, t, &y);
-                self.finish_robot(i, Outcome::Converged { t });
+                self.finish_robot(i, Outcome::Converged { t }, y.position(i));
             }
         }
         self.integrate(integrator, &mut t, &mut y);
+        // Uniform samples end on a grid time; the final state comes last.
+        self.emit_unsent_samples(t, &y);
         let summary = self.summary(t, &y, started.elapsed().as_secs_f64());
         self.observer.finish(&summary);
         summary
@@ -163,8 +184,8 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
                     if !next.is_finite() || !next_eval.rate.is_finite() {
                         return self.not_finite(*t, y);
                     }
-                    let stopped = self.finish_step(integrator, (*t, y), (next_t, &next));
-                    (*t, *y) = (next_t, next);
+                    let (held, stopped) = self.finish_step(integrator, (*t, y), (next_t, &next));
+                    (*t, *y) = (next_t, held);
                     eval = match stopped {
                         true => self.sys.evaluate(*t, y),
                         false => next_eval,
@@ -176,20 +197,23 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
                     }
                     self.watch_stalls(*t, y);
                 }
-                Advance::Blocked { h, .. } => {
-                    let tau = self.last_free_instant(integrator, *t, h);
-                    let Ok(contact) = integrator.state_within(&self.sys, tau, &mut self.stats)
+                Advance::Blocked { h, obstacle } => {
+                    let (free, obstacle) = self.last_free_instant(integrator, (*t, h), obstacle);
+                    let Ok(contact) = integrator.state_within(&self.sys, free, &mut self.stats)
                     else {
                         return self.not_finite(*t, y);
                     };
-                    if !self.collide_at(*t + tau, &contact, y) {
+                    let contact = self.held(contact);
+                    let at = (*t + free, contact);
+                    self.emit_uniform_samples(integrator, *t, at.0, at);
+                    if !self.collide_at(at, Some(obstacle), y) {
                         return self.not_finite(*t, y);
                     }
                     eval = self.sys.evaluate(*t, y);
                 }
                 Advance::Collided { .. } => {
                     let here = *y;
-                    if !self.collide_at(*t, &here, y) {
+                    if !self.collide_at((*t, here), None, y) {
                         return self.not_finite(*t, y);
                     }
                     eval = self.sys.evaluate(*t, y);
@@ -213,15 +237,16 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
         (0..self.members.len()).filter(|&i| self.members[i].outcome.is_none())
     }
 
-    /// Emits the events of the accepted step `from → to` in time order; the
-    /// robots that converged in it get their outcome and are stopped at
-    /// `to`. Whether any was.
+    /// Emits the events of the accepted step `from → to` in time order, and
+    /// the uniform samples between them; the robots that converged in it
+    /// get their outcome and are parked at their located convergence. The
+    /// step's end with them parked, and whether any was.
     fn finish_step<I: Integrator<FleetSystem>>(
         &mut self,
         integrator: &I,
         (t, from): (f64, &FleetState),
         (next_t, to): (f64, &FleetState),
-    ) -> bool {
+    ) -> (FleetState, bool) {
         self.pending.clear();
         for i in self.moving().collect::<Vec<_>>() {
             self.find_events(integrator, (t, from), (next_t, to), i);
@@ -241,18 +266,59 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             let at = integrator
                 .state_within(&self.sys, tau, &mut self.stats)
                 .unwrap_or(*to);
+            let at = self.held(at);
+            self.emit_uniform_samples(integrator, t, t + tau, (t + tau, at));
             self.emit_event(i, kind, t + tau, &at);
             if kind == EventKind::Converged {
-                self.finish_robot(i, Outcome::Converged { t: t + tau });
+                self.finish_robot(i, Outcome::Converged { t: t + tau }, at.position(i));
                 stopped = true;
             }
         }
         self.pending = pending;
+        let to = self.held(*to);
+        self.emit_uniform_samples(integrator, t, next_t, (next_t, to));
         for i in 0..self.members.len() {
             let moved = (to.position(i) - from.position(i)).norm();
             self.members[i].books.path_length += moved;
         }
-        stopped
+        (to, stopped)
+    }
+
+    /// `y` with every stopped robot where it stopped.
+    fn held(&self, mut y: FleetState) -> FleetState {
+        for (i, member) in self.members.iter().enumerate() {
+            if let Some(parked) = member.parked {
+                y = y.with_position(i, parked);
+            }
+        }
+        y
+    }
+
+    /// The uniform samples due by `until` in the current step from `t`,
+    /// whose state at `end.0` is `end.1`: from the integrator's dense
+    /// output, every stopped robot held where it stopped. Sampling is
+    /// output, not work: it is not counted in the run's statistics.
+    fn emit_uniform_samples<I: Integrator<FleetSystem>>(
+        &mut self,
+        integrator: &I,
+        t: f64,
+        until: f64,
+        end: (f64, FleetState),
+    ) {
+        while let Some(s) = self
+            .uniform
+            .as_mut()
+            .and_then(|clock| clock.take_due(until))
+        {
+            let state = match s == end.0 {
+                true => Ok(end.1),
+                false => integrator.state_within(&self.sys, s - t, &mut Stats::default()),
+            };
+            if let Ok(state) = state {
+                let state = self.held(state);
+                self.emit_samples(s, &state);
+            }
+        }
     }
 
     /// Adds robot `i`'s events in the step to `pending`: its target, its
@@ -296,14 +362,15 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
         self.nearby = nearby;
     }
 
-    /// The last offset into a blocked step of size `h` at which the state
-    /// and the stages leading to it are free, to [`EVENT_TIME_TOLERANCE`].
+    /// The last offset into the step from `t` of size `h`, blocked by
+    /// `obstacle`, at which the state and the stages leading to it are
+    /// free, to [`EVENT_TIME_TOLERANCE`], and the obstacle met just after.
     fn last_free_instant<I: Integrator<FleetSystem>>(
         &mut self,
         integrator: &I,
-        t: f64,
-        h: f64,
-    ) -> f64 {
+        (t, h): (f64, f64),
+        mut obstacle: ObstacleId,
+    ) -> (f64, ObstacleId) {
         let (mut lo, mut hi) = (0.0, h);
         while hi - lo > EVENT_TIME_TOLERANCE {
             let mid = 0.5 * (lo + hi);
@@ -313,18 +380,33 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             self.stats.evaluations += 1;
             match free {
                 Ok(_) => lo = mid,
-                Err(_) => hi = mid,
+                Err(id) => {
+                    obstacle = id;
+                    hi = mid;
+                }
             }
         }
-        lo
+        (lo, obstacle)
     }
 
     /// The robot nearest to contact at `contact` (time `t`) collides, and
     /// the robot it hit too; both are stopped there, and `y` (the step's
-    /// start) is updated with their positions. False when no robot is
-    /// near anything (a blocked step nobody explains).
-    fn collide_at(&mut self, t: f64, contact: &FleetState, y: &mut FleetState) -> bool {
-        let Some((i, obstacle)) = self.sys.closest_contact(t, contact) else {
+    /// start) is updated with their positions. The world disk, when `met`
+    /// just after, is no sensing zone: the robot nearest its edge left it.
+    /// False when no robot is near anything (a blocked step nobody
+    /// explains).
+    fn collide_at(
+        &mut self,
+        (t, contact): (f64, FleetState),
+        met: Option<ObstacleId>,
+        y: &mut FleetState,
+    ) -> bool {
+        let left_the_disk = match met {
+            Some(ObstacleId::WorkspaceDisk) => self.sys.nearest_to_world_edge(&contact),
+            _ => None,
+        };
+        let culprit = left_the_disk.map(|i| (i, ObstacleId::WorkspaceDisk));
+        let Some((i, obstacle)) = culprit.or_else(|| self.sys.closest_contact(t, &contact)) else {
             return false;
         };
         let mut hit = vec![(i, obstacle)];
@@ -334,38 +416,33 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             }
         }
         for (robot, obstacle) in hit {
-            self.emit_event(robot, EventKind::Collision { obstacle }, t, contact);
+            self.emit_event(robot, EventKind::Collision { obstacle }, t, &contact);
             let position = contact.position(robot);
             *y = y.with_position(robot, position);
             let obstacle = self.names.get(obstacle);
-            self.finish_robot(
-                robot,
-                Outcome::Collision {
-                    obstacle,
-                    t,
-                    position,
-                },
-            );
+            let outcome = Outcome::Collision {
+                obstacle,
+                t,
+                position,
+            };
+            self.finish_robot(robot, outcome, position);
         }
         true
     }
 
-    fn finish_robot(&mut self, i: usize, outcome: Outcome) {
+    /// Robot `i` has its outcome and stops at `position`.
+    fn finish_robot(&mut self, i: usize, outcome: Outcome, position: Vec2) {
         self.members[i].outcome = Some(outcome);
+        self.members[i].parked = Some(position);
         self.sys.stop(i);
     }
 
     /// Gives every robot still moving the outcome `outcome(t, position,
     /// distance)`.
-    fn end_all(
-        &mut self,
-        t: f64,
-        y: &FleetState,
-        outcome: impl Fn(f64, crate::model::Vec2, f64) -> Outcome,
-    ) {
+    fn end_all(&mut self, t: f64, y: &FleetState, outcome: impl Fn(f64, Vec2, f64) -> Outcome) {
         for i in self.moving().collect::<Vec<_>>() {
             let result = outcome(t, y.position(i), self.distance(y, i));
-            self.finish_robot(i, result);
+            self.finish_robot(i, result, y.position(i));
         }
     }
 
@@ -389,60 +466,76 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             };
             let obstacle = nearest.map(|id| self.names.get(id));
             let position = y.position(i);
-            self.finish_robot(
-                i,
-                Outcome::Stalled {
-                    obstacle,
-                    t,
-                    position,
-                },
-            );
+            let outcome = Outcome::Stalled {
+                obstacle,
+                t,
+                position,
+            };
+            self.finish_robot(i, outcome, position);
         }
     }
 
     /// Clearance and audit of every moving robot at an accepted point, and
-    /// the samples.
+    /// the samples when they follow the steps: one view of each robot.
     fn record(&mut self, t: f64, y: &FleetState) {
-        for i in self.moving().collect::<Vec<_>>() {
-            let view = self.sys.robot_view(t, y, i);
-            let (position, distance) = (y.position(i), self.distance(y, i));
-            let e = self.sys.target_of(i);
-            let rate = (position - e).dot(&self.sys.steering_of(t, y, i, &view).0);
-            self.members[i].books.record(
-                (t, position, distance),
-                (0.0, rate),
-                view.nearest,
-                view.min_r,
-            );
+        let steps = self.wants_steps && self.uniform.is_none();
+        for i in 0..self.members.len() {
+            let moving = self.members[i].outcome.is_none();
+            if !moving && !steps {
+                continue;
+            }
+            let (sample, nearest, law) = self.look(i, t, y);
+            if moving {
+                let (position, distance) = (sample.position, self.distance(y, i));
+                let value = law.potential(position, self.sys.target_of(i));
+                self.members[i].books.record(
+                    (t, position, distance),
+                    (value, sample.lyapunov_rate),
+                    nearest,
+                    sample.min_r,
+                );
+            }
+            if steps {
+                self.observer.step(&sample);
+            }
         }
-        self.emit_samples(t, y);
     }
 
-    fn sample(&self, i: usize, t: f64, y: &FleetState) -> Sample {
+    /// Robot `i`'s sample at `(t, y)`, the obstacle of the nearest sensing
+    /// zone holding it, and its law's value there.
+    fn look(&self, i: usize, t: f64, y: &FleetState) -> (Sample, Option<ObstacleId>, LawValue) {
         let view = self.sys.robot_view(t, y, i);
         let (position, e) = (y.position(i), self.sys.target_of(i));
-        let (velocity, epsilon) = self.sys.steering_of(t, y, i, &view);
+        let steering = self.sys.steering_of(t, y, i, &view);
         let distance = (position - e).norm();
-        Sample {
+        let sample = Sample {
             t,
             position,
             joints: None,
             lyapunov: 0.5 * distance * distance,
-            lyapunov_rate: (position - e).dot(&velocity),
-            epsilon,
-            speed: velocity.norm(),
+            lyapunov_rate: (position - e).dot(&steering.velocity),
+            epsilon: steering.epsilon,
+            speed: steering.velocity.norm(),
             min_r: view.min_r,
             robot: Some(i),
-        }
+        };
+        (sample, view.nearest, steering.law)
     }
 
+    /// Every robot's sample at `(t, y)`.
     fn emit_samples(&mut self, t: f64, y: &FleetState) {
-        if !self.observer.wants_steps() {
-            return;
-        }
         for i in 0..self.members.len() {
-            let sample = self.sample(i, t, y);
+            let sample = self.look(i, t, y).0;
             self.observer.step(&sample);
+        }
+        self.sent_until = Some(t);
+    }
+
+    /// Every robot's uniform sample at `(t, y)`, the start or the end of
+    /// the run, unless something at or after `t` was sent.
+    fn emit_unsent_samples(&mut self, t: f64, y: &FleetState) {
+        if self.uniform.is_some() && self.sent_until.is_none_or(|sent| t > sent) {
+            self.emit_samples(t, y);
         }
     }
 
@@ -453,9 +546,10 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             .note_event(kind, (t, y.position(i)), explicit);
         let event = Event {
             kind,
-            sample: self.sample(i, t, y),
+            sample: self.look(i, t, y).0,
         };
         self.observer.event(&event);
+        self.sent_until = Some(self.sent_until.map_or(t, |sent| sent.max(t)));
     }
 
     fn robot_summary(&self, i: usize, t: f64, y: &FleetState) -> RobotSummary {
@@ -527,7 +621,7 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
                 .iter()
                 .filter_map(|r| r.clearance.clone())
                 .min_by(|a, b| a.min_r.total_cmp(&b.min_r)),
-            audit: merged_audit(robots.iter().map(|r| &r.audit)),
+            audit: merged_audit(self.sys.potential(), robots.iter().map(|r| &r.audit)),
             wall_time,
             robots,
         }
@@ -544,9 +638,9 @@ fn first_exit(robots: &[RobotSummary]) -> Option<WorkspaceExit> {
 
 /// The fleet's audit: monotonic when every robot's was, all rises counted,
 /// the largest rise and rate of any robot.
-fn merged_audit<'r>(audits: impl Iterator<Item = &'r Audit>) -> Audit {
+fn merged_audit<'r>(potential: Potential, audits: impl Iterator<Item = &'r Audit>) -> Audit {
     let mut merged = Audit {
-        potential: Potential::LyapunovUnpromised,
+        potential,
         monotonic: true,
         rises: 0,
         largest_rise: None,
@@ -567,4 +661,16 @@ fn merged_audit<'r>(audits: impl Iterator<Item = &'r Audit>) -> Audit {
         }
     }
     merged
+}
+
+/// Robot `i`'s potential at the start `y`: `L`, or its law's own.
+fn initial_potential(sys: &FleetSystem, y: &FleetState, i: usize) -> f64 {
+    let (start, e) = (y.position(i), sys.target_of(i));
+    match sys.potential().is_lyapunov() {
+        true => law::lyapunov(start, e),
+        false => {
+            let view = sys.robot_view(0.0, y, i);
+            sys.steering_of(0.0, y, i, &view).law.potential(start, e)
+        }
+    }
 }

@@ -109,19 +109,6 @@ fn usage_and_io_errors_exit_2() {
         "/no/such/dir/t.csv",
     ]);
     assert_eq!(unwritable.status.code(), Some(2));
-    // A fleet's driver samples at its steps only: --every-t is refused,
-    // not silently replaced by every step.
-    let fleet_every_t = navsim(&[
-        "run",
-        "examples/robots/corridor.nav",
-        "--headless",
-        "--trajectory",
-        "-",
-        "--every-t",
-        "1",
-    ]);
-    assert_eq!(fleet_every_t.status.code(), Some(2));
-    assert!(stderr(&fleet_every_t).contains("--every-t is not applied to fleets"));
 }
 
 /// A trajectory CSV: its header and its rows as maps from column to cell.
@@ -286,6 +273,65 @@ fn every_t_samples_uniform_times_from_the_dense_output() {
     ]);
     assert_eq!(flood.status.code(), Some(2));
     assert_contains(&stderr(&flood), "would write 2e12 rows");
+}
+
+#[test]
+fn every_t_samples_each_robot_of_a_fleet_at_uniform_times() {
+    let output = navsim(&[
+        "run",
+        "examples/robots/corridor.nav",
+        "--trajectory",
+        "-",
+        "--every-t",
+        "5",
+    ]);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let (header, rows) = parse_csv(&stdout(&output));
+    assert_eq!(header[..2], ["robot", "t"]);
+    for robot in ["east", "west"] {
+        let own: Vec<_> = rows.iter().filter(|row| row["robot"] == robot).collect();
+        let (last, rest) = own.split_last().expect("rows");
+        let samples: Vec<f64> = rest
+            .iter()
+            .filter(|row| row["event"].is_empty())
+            .map(|row| number(row, "t"))
+            .collect();
+        // t = 0, 5, …: every instant up to the last, then the final state.
+        let final_t = number(last, "t");
+        assert_eq!(
+            samples.len(),
+            (final_t / 5.0).floor() as usize + 1,
+            "{robot}"
+        );
+        for (k, t) in samples.iter().enumerate() {
+            assert_eq!(*t, 5.0 * k as f64, "{robot}: sample {k}");
+        }
+        // Parked where it converged: the rows after hold that point.
+        let converged = own
+            .iter()
+            .position(|row| row["event"] == "converged")
+            .expect("converged");
+        let point =
+            |row: &&std::collections::HashMap<String, String>| (number(row, "x"), number(row, "y"));
+        assert!(
+            own.len() > converged + 1,
+            "{robot}: no row after converging"
+        );
+        assert!(own[converged..]
+            .iter()
+            .all(|row| point(row) == point(&own[converged])));
+    }
+    let flood = navsim(&[
+        "run",
+        "examples/robots/corridor.nav",
+        "--trajectory",
+        "-",
+        "--every-t",
+        "1e-9",
+    ]);
+    assert_eq!(flood.status.code(), Some(2));
+    // A row per robot and instant: 2 × 300 / 1e-9.
+    assert_contains(&stderr(&flood), "would write 6e11 rows");
 }
 
 #[test]
