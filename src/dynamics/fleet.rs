@@ -46,6 +46,7 @@
 //! stage of the single robot's hot path too. Beyond `MAX_ROBOTS` the
 //! compiler reports `navsim::too_many_robots`.
 
+use std::cell::{RefCell, RefMut};
 use std::ops::{Add, Mul, Sub};
 
 use super::field::{ObstacleField, Probe, ZoneKey};
@@ -154,6 +155,13 @@ struct Surroundings {
     field: ObstacleField,
     walls: WallField,
     moving: MovingField,
+    /// Under a law other than the paper's, robot `j` as the circle of
+    /// radius `radius + r_j` about the origin, by `j`.
+    circles: Vec<EllipseShape>,
+    /// Under a law other than the paper's, the static ellipses and then one
+    /// slot per other robot: [`FleetSystem::seen_ellipses`] rewrites the
+    /// slots at each stage rather than allocating the list anew.
+    seen: RefCell<Vec<EllipseShape>>,
 }
 
 /// One robot of the fleet.
@@ -259,6 +267,8 @@ impl FleetSystem {
                     field: ObstacleField::new(obstacles, radius, d_max).with_turn(turn),
                     walls: WallField::new(static_walls, radius, d_max).with_turn(turn),
                     moving: moving.with_turn(turn),
+                    circles: Vec::new(),
+                    seen: RefCell::default(),
                 });
                 surroundings.len() - 1
             });
@@ -270,6 +280,11 @@ impl FleetSystem {
                 radius,
                 surroundings: index,
             });
+        }
+        if other_law.is_some() {
+            for around in &mut surroundings {
+                around.prepare_seen(&members, d_max);
+            }
         }
         FleetSystem {
             members,
@@ -379,26 +394,21 @@ impl FleetSystem {
         view
     }
 
-    /// The other robots as robot `i` at state `y` sees them under a law
-    /// other than the paper's: after its fixed ellipses, robot `j` (in
-    /// increasing order, skipping `i`) as the circle of radius `r_i + r_j`
-    /// about `x_j`.
-    fn seen_ellipses(&self, y: &FleetState, i: usize) -> Vec<EllipseShape> {
+    /// The ellipses robot `i` at state `y` sees under a law other than the
+    /// paper's: its fixed ones, then robot `j` (in increasing order,
+    /// skipping `i`) as the circle of radius `r_i + r_j` about `x_j`,
+    /// written into its surroundings' reused list.
+    fn seen_ellipses(&self, y: &FleetState, i: usize) -> RefMut<'_, Vec<EllipseShape>> {
         let around = &self.surroundings[self.members[i].surroundings];
-        let fixed = around.field.shapes();
-        let mut ellipses = Vec::with_capacity(fixed.len() + self.len());
-        ellipses.extend_from_slice(fixed);
-        ellipses.extend((0..self.len()).filter(|&j| j != i).map(|j| {
-            let rho = self.members[i].radius + self.members[j].radius;
-            EllipseShape {
+        let mut seen = around.seen.borrow_mut();
+        let others = (0..self.len()).filter(|&j| j != i);
+        for (slot, j) in seen[around.field.len()..].iter_mut().zip(others) {
+            *slot = EllipseShape {
                 center: y.position(j),
-                semi_axes: Vec2::new(rho, rho),
-                angle: 0.0,
-                d_max: self.d_max,
-                body: QuadraticForm::ellipse(rho, rho, 0.0),
-            }
-        }));
-        ellipses
+                ..around.circles[j]
+            };
+        }
+        seen
     }
 
     /// Robot `i`'s obstacles at time `t` with `ellipses` for its fixed ones.
@@ -668,6 +678,29 @@ impl FleetSystem {
             moving.for_each_near(t0, t1, p, q, &mut |k| out.push(moving.id(k)));
         }
         out.extend((0..self.len()).filter(|&j| j != i).map(ObstacleId::Robot));
+    }
+}
+
+impl Surroundings {
+    /// The robots' circles as these robots see them, and room for all but
+    /// one of them after the static ellipses.
+    fn prepare_seen(&mut self, members: &[Member], d_max: f64) {
+        self.circles = members
+            .iter()
+            .map(|member| {
+                let rho = self.radius + member.radius;
+                EllipseShape {
+                    center: Vec2::zeros(),
+                    semi_axes: Vec2::new(rho, rho),
+                    angle: 0.0,
+                    d_max,
+                    body: QuadraticForm::ellipse(rho, rho, 0.0),
+                }
+            })
+            .collect();
+        let seen = self.seen.get_mut();
+        seen.extend_from_slice(self.field.shapes());
+        seen.extend(self.circles.iter().skip(1));
     }
 }
 

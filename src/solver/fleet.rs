@@ -37,7 +37,7 @@ use crate::dynamics::laws::paper as law;
 use crate::dynamics::{
     FleetState, FleetSystem, LawValue, ObstacleId, Potential, Probe, State, System,
 };
-use crate::model::{Scenario, Target, Vec2};
+use crate::model::{Scenario, Target, Vec2, MAX_ROBOTS};
 
 /// One robot of the fleet and its books.
 struct Member {
@@ -233,8 +233,12 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
         (y.position(i) - self.sys.target_of(i)).norm()
     }
 
-    fn moving(&self) -> impl Iterator<Item = usize> + '_ {
-        (0..self.members.len()).filter(|&i| self.members[i].outcome.is_none())
+    /// The robots moving now, by index: a copy (no allocation), so that a
+    /// loop over them may stop some.
+    fn moving(&self) -> impl Iterator<Item = usize> {
+        let moving: [bool; MAX_ROBOTS] =
+            std::array::from_fn(|i| self.members.get(i).is_some_and(|m| m.outcome.is_none()));
+        (0..self.members.len()).filter(move |&i| moving[i])
     }
 
     /// Emits the events of the accepted step `from → to` in time order, and
@@ -248,13 +252,13 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
         (next_t, to): (f64, &FleetState),
     ) -> (FleetState, bool) {
         self.pending.clear();
-        for i in self.moving().collect::<Vec<_>>() {
+        for i in self.moving() {
             self.find_events(integrator, (t, from), (next_t, to), i);
         }
         self.pending.sort_by(|a, b| a.0.total_cmp(&b.0));
         // A robot stops at its located convergence, like the single robot:
         // its events later in the step never happen.
-        let mut converged = vec![false; self.members.len()];
+        let mut converged = [false; MAX_ROBOTS];
         self.pending.retain(|&(_, i, kind)| {
             let before = !converged[i];
             converged[i] |= kind == EventKind::Converged;
@@ -440,7 +444,7 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
     /// Gives every robot still moving the outcome `outcome(t, position,
     /// distance)`.
     fn end_all(&mut self, t: f64, y: &FleetState, outcome: impl Fn(f64, Vec2, f64) -> Outcome) {
-        for i in self.moving().collect::<Vec<_>>() {
+        for i in self.moving() {
             let result = outcome(t, y.position(i), self.distance(y, i));
             self.finish_robot(i, result, y.position(i));
         }
@@ -457,7 +461,7 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
     /// Stalls: a moving robot in a sensing zone whose distance fell by less
     /// than the configured fraction over a full window.
     fn watch_stalls(&mut self, t: f64, y: &FleetState) {
-        for i in self.moving().collect::<Vec<_>>() {
+        for i in self.moving() {
             let distance = self.distance(y, i);
             let sys = &self.sys;
             let nearest = || sys.robot_view(t, y, i).nearest;
