@@ -252,7 +252,7 @@ fn a_single_robot_summary_has_no_robots_field() {
 }
 
 /// Two robots below a circle that falls at speed 2 across both their ways.
-fn under_a_falling_circle(solver: &str) -> Scenario {
+pub(super) fn under_a_falling_circle(solver: &str) -> Scenario {
     compiled(&format!(
         r#"scenario "hit" {{
           d_max = 0.5

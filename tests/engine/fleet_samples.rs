@@ -4,7 +4,7 @@
 //! convergence or contact; the audit of each law's own potential; a robot
 //! leaving the navigation law's world disk.
 
-use super::fleet::{head_on, positions_of};
+use super::fleet::{head_on, positions_of, under_a_falling_circle};
 use super::scenarios::compiled;
 use navsim::dynamics::Potential;
 use navsim::model::{Scenario, Vec2};
@@ -182,15 +182,7 @@ fn dopri5_uniform_samples_of_a_fleet_follow_a_fine_rk4_to_1e_6() {
 
 #[test]
 fn collided_robots_hold_their_contact_in_later_uniform_samples() {
-    let scenario = compiled(
-        r#"scenario "hit" {
-          d_max = 0.5
-          robot point_mass "a" { start = (0, 0)  radius = 0.3  target { center = (10, 0) } }
-          robot point_mass "b" { start = (0, -6)  radius = 0.3  target { center = (10, -6) } }
-          circle "falling" { center = (4, 9 - 2*t)  radius = 1 }
-          solver rk4 { dt = 0.01  t_max = 60 }
-        }"#,
-    );
+    let scenario = under_a_falling_circle("solver rk4 { dt = 0.01  t_max = 60 }");
     let (summary, uniform, plain, _) = sampled(&scenario, 0.25);
     check_stream(&summary, &uniform, &plain);
     for (i, robot) in summary.robots.iter().enumerate() {
