@@ -38,7 +38,8 @@
 //!
 //! A robot that has its outcome is *stopped*: its rate is zero and it stays
 //! where it is, still an obstacle for the others (converged: parked at its
-//! target; collided: where it hit).
+//! located convergence point, within the tolerance of its target;
+//! collided: where it hit).
 //!
 //! The state is a fixed-capacity `Copy` vector ([`FleetState`], room for
 //! [`MAX_ROBOTS`] robots) rather than a heap vector: the integrators take
