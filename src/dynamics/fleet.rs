@@ -38,7 +38,8 @@
 //!
 //! A robot that has its outcome is *stopped*: its rate is zero and it stays
 //! where it is, still an obstacle for the others (converged: parked at its
-//! target; collided: where it hit).
+//! located convergence point, within the tolerance of its target;
+//! collided: where it hit).
 //!
 //! The state is a fixed-capacity `Copy` vector ([`FleetState`], room for
 //! [`MAX_ROBOTS`] robots) rather than a heap vector: the integrators take
@@ -46,6 +47,7 @@
 //! stage of the single robot's hot path too. Beyond `MAX_ROBOTS` the
 //! compiler reports `navsim::too_many_robots`.
 
+use std::cell::{RefCell, RefMut};
 use std::ops::{Add, Mul, Sub};
 
 use super::field::{ObstacleField, Probe, ZoneKey};
@@ -154,6 +156,13 @@ struct Surroundings {
     field: ObstacleField,
     walls: WallField,
     moving: MovingField,
+    /// Under a law other than the paper's, robot `j` as the circle of
+    /// radius `radius + r_j` about the origin, by `j`.
+    circles: Vec<EllipseShape>,
+    /// Under a law other than the paper's, the static ellipses and then one
+    /// slot per other robot: [`FleetSystem::seen_ellipses`] rewrites the
+    /// slots at each stage rather than allocating the list anew.
+    seen: RefCell<Vec<EllipseShape>>,
 }
 
 /// One robot of the fleet.
@@ -179,6 +188,16 @@ pub struct RobotView {
     pub min_r: f64,
     pub nearest: Option<ObstacleId>,
     pub zones: ZoneKey,
+}
+
+/// What robot `i`'s law commands at one point, as the driver reports it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RobotSteering {
+    pub velocity: Vec2,
+    /// The turning angle `ε`.
+    pub epsilon: f64,
+    /// The law's value: the audit's potential and `dL/dt` come from it.
+    pub law: LawValue,
 }
 
 /// Fingerprint ids of robots start here, above the walls'.
@@ -249,6 +268,8 @@ impl FleetSystem {
                     field: ObstacleField::new(obstacles, radius, d_max).with_turn(turn),
                     walls: WallField::new(static_walls, radius, d_max).with_turn(turn),
                     moving: moving.with_turn(turn),
+                    circles: Vec::new(),
+                    seen: RefCell::default(),
                 });
                 surroundings.len() - 1
             });
@@ -260,6 +281,11 @@ impl FleetSystem {
                 radius,
                 surroundings: index,
             });
+        }
+        if other_law.is_some() {
+            for around in &mut surroundings {
+                around.prepare_seen(&members, d_max);
+            }
         }
         FleetSystem {
             members,
@@ -369,26 +395,21 @@ impl FleetSystem {
         view
     }
 
-    /// The other robots as robot `i` at state `y` sees them under a law
-    /// other than the paper's: after its fixed ellipses, robot `j` (in
-    /// increasing order, skipping `i`) as the circle of radius `r_i + r_j`
-    /// about `x_j`.
-    fn seen_ellipses(&self, y: &FleetState, i: usize) -> Vec<EllipseShape> {
+    /// The ellipses robot `i` at state `y` sees under a law other than the
+    /// paper's: its fixed ones, then robot `j` (in increasing order,
+    /// skipping `i`) as the circle of radius `r_i + r_j` about `x_j`,
+    /// written into its surroundings' reused list.
+    fn seen_ellipses(&self, y: &FleetState, i: usize) -> RefMut<'_, Vec<EllipseShape>> {
         let around = &self.surroundings[self.members[i].surroundings];
-        let fixed = around.field.shapes();
-        let mut ellipses = Vec::with_capacity(fixed.len() + self.len());
-        ellipses.extend_from_slice(fixed);
-        ellipses.extend((0..self.len()).filter(|&j| j != i).map(|j| {
-            let rho = self.members[i].radius + self.members[j].radius;
-            EllipseShape {
+        let mut seen = around.seen.borrow_mut();
+        let others = (0..self.len()).filter(|&j| j != i);
+        for (slot, j) in seen[around.field.len()..].iter_mut().zip(others) {
+            *slot = EllipseShape {
                 center: y.position(j),
-                semi_axes: Vec2::new(rho, rho),
-                angle: 0.0,
-                d_max: self.d_max,
-                body: QuadraticForm::ellipse(rho, rho, 0.0),
-            }
-        }));
-        ellipses
+                ..around.circles[j]
+            };
+        }
+        seen
     }
 
     /// Robot `i`'s obstacles at time `t` with `ellipses` for its fixed ones.
@@ -525,15 +546,34 @@ impl FleetSystem {
         self.steer(other, t, y, i)
     }
 
-    /// Robot `i`'s velocity at state `y` and time `t` (zero once it is
-    /// stopped) and its turning angle `ε`, the paper's (5) for its law.
-    pub fn steering_of(&self, t: f64, y: &FleetState, i: usize, view: &RobotView) -> (Vec2, f64) {
-        let velocity = self.command(t, y, i, view).velocity;
+    /// Robot `i`'s command at state `y` and time `t`, where it sees `view`:
+    /// its velocity (zero once it is stopped), its turning angle `ε` (the
+    /// paper's (5) for its law) and the law's value there.
+    pub fn steering_of(&self, t: f64, y: &FleetState, i: usize, view: &RobotView) -> RobotSteering {
+        let command = self.command(t, y, i, view);
+        let velocity = command.velocity;
         let epsilon = match self.other_law {
             None => law::turning_angle(view.sum),
             Some(_) => laws::turning_angle(self.members[i].target - y.position(i), velocity),
         };
-        (velocity, epsilon)
+        RobotSteering {
+            velocity,
+            epsilon,
+            law: command.law,
+        }
+    }
+
+    /// The moving robot nearest to leaving the navigation law's world disk
+    /// at `y` (the smallest `β_0`), under that law: the one a blocked step
+    /// that left the disk took out.
+    pub fn nearest_to_world_edge(&self, y: &FleetState) -> Option<usize> {
+        let Some(OtherLaw::Navigation(_, world)) = &self.other_law else {
+            return None;
+        };
+        let beta_0 = |i: usize| world.value(y.position(i));
+        (0..self.len())
+            .filter(|&i| !self.stopped[i])
+            .min_by(|&a, &b| beta_0(a).total_cmp(&beta_0(b)))
     }
 
     /// What robot `i` sees at state `y` and time `t`, in full.
@@ -642,6 +682,29 @@ impl FleetSystem {
     }
 }
 
+impl Surroundings {
+    /// The robots' circles as these robots see them, and room for all but
+    /// one of them after the static ellipses.
+    fn prepare_seen(&mut self, members: &[Member], d_max: f64) {
+        self.circles = members
+            .iter()
+            .map(|member| {
+                let rho = self.radius + member.radius;
+                EllipseShape {
+                    center: Vec2::zeros(),
+                    semi_axes: Vec2::new(rho, rho),
+                    angle: 0.0,
+                    d_max,
+                    body: QuadraticForm::ellipse(rho, rho, 0.0),
+                }
+            })
+            .collect();
+        let seen = self.seen.get_mut();
+        seen.extend_from_slice(self.field.shapes());
+        seen.extend(self.circles.iter().skip(1));
+    }
+}
+
 impl RobotView {
     /// The view with a further sum `sum` (which includes the view's), and
     /// the obstacle inside, the smallest `R` and its obstacle of the terms
@@ -689,8 +752,16 @@ impl System for FleetSystem {
         self.gain_of(0)
     }
 
+    /// The function each robot's audit watches, for every robot alike:
+    /// `L` under the paper's law and the CBF filter, APF's `U` and the
+    /// navigation function `φ` under theirs, which rise when another robot
+    /// closes in (each robot is a moving obstacle for the others).
     fn potential(&self) -> Potential {
-        Potential::LyapunovUnpromised
+        match self.other_law {
+            None | Some(OtherLaw::Cbf(_)) => Potential::LyapunovUnpromised,
+            Some(OtherLaw::Apf(_)) => Potential::ApfPotentialMovingObstacles,
+            Some(OtherLaw::Navigation(..)) => Potential::NavigationFunctionMovingObstacles,
+        }
     }
 
     #[inline]
