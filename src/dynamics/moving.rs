@@ -409,6 +409,29 @@ impl MovingField {
         self.ellipses.len()
     }
 
+    /// Whether some moving obstacle's geometry is undefined at time `t`: a
+    /// motion left its centre, angle or curve NaN (`sqrt(1 − t)` after
+    /// `t = 1`). The one answer every law reads: the paper's sum turns NaN
+    /// through [`Self::accumulate`]'s terms, the other laws steer
+    /// [`Steering::UNDEFINED`](super::laws::Steering::UNDEFINED), so each run
+    /// ends as a numerical error (not finite) at the step that reaches `t`.
+    pub fn undefined_at(&self, t: f64) -> bool {
+        let ellipse = |m: &MovingEllipse| {
+            let angle = m.angle.as_ref().map_or(0.0, |angle| angle.at(t));
+            !(at(&m.center, t).iter().all(|c| c.is_finite()) && angle.is_finite())
+        };
+        self.ellipses.iter().any(ellipse)
+            || (self.ellipses.len()..self.len()).any(|k| !self.wall_at(k, t).is_finite())
+    }
+
+    /// The first moving obstacle (in [`ids`](Self::ids)) the segment `a`–`b`
+    /// touches at time `t` (an RP arm's body), ellipses then walls.
+    pub fn first_touching_segment(&self, t: f64, a: Vec2, b: Vec2) -> Option<ObstacleId> {
+        let ellipse = (0..self.ellipses.len()).find(|&k| self.ellipse_at(k, t).touches_segment(a, b));
+        let wall = || (self.ellipses.len()..self.len()).find(|&k| self.wall_at(k, t).touches_segment(a, b));
+        Some(self.id(ellipse.or_else(wall)?))
+    }
+
     /// The first moving obstacle (in [`ids`](Self::ids)) with `R(x) ≤ depth`
     /// at time `t`, each wall tested against its box first.
     pub fn first_inside(&self, t: f64, x: Vec2, depth: f64) -> Option<ObstacleId> {

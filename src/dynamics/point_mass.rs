@@ -186,6 +186,9 @@ impl<const PAPER_LAW: bool> PointMassSystem<PAPER_LAW> {
     /// never: its collisions are judged at step ends).
     fn steer(&self, other: &OtherLaw, t: f64, x: Vec2) -> Result<Steering, ObstacleId> {
         let (e, gain, obstacles) = (self.target, self.gain, self.obstacles_at(t));
+        if !self.moving.is_empty() && self.moving.undefined_at(t) {
+            return Ok(Steering::UNDEFINED);
+        }
         let ids = &self.static_ids;
         match other {
             OtherLaw::Apf(apf, reach) => {
@@ -294,15 +297,7 @@ impl<const PAPER_LAW: bool> PointMassSystem<PAPER_LAW> {
 
     /// The walls' terms continuing `sum` at `x`, named by scenario index.
     fn wall_terms(&self, sum: f64, x: Vec2) -> TermSum<ObstacleId> {
-        let walls = self.walls.accumulate(sum, x, self.target);
-        let ids = &self.static_ids;
-        TermSum {
-            sum: walls.sum,
-            inside: walls.inside.map(|w| ids.wall(w)),
-            min_r: walls.min_r,
-            nearest: walls.nearest.map(|w| ids.wall(w)),
-            zones: walls.zones,
-        }
+        named_wall_terms(&self.walls, &self.static_ids, sum, x, self.target)
     }
 
     /// The obstacle the CBF filter has breached at `x` and time `t`: `R ≤ −`
@@ -556,6 +551,25 @@ pub(super) fn with_sensing(
         },
         zones: walls::combined_zones(evaluation.zones, more.zones),
         ..evaluation
+    }
+}
+
+/// The terms of `walls` continuing `sum` at `x` for target `e`, named by
+/// their scenario index through `ids`.
+pub(super) fn named_wall_terms(
+    walls: &WallField,
+    ids: &StaticIds,
+    sum: f64,
+    x: Vec2,
+    e: Vec2,
+) -> TermSum<ObstacleId> {
+    let terms = walls.accumulate(sum, x, e);
+    TermSum {
+        sum: terms.sum,
+        inside: terms.inside.map(|w| ids.wall(w)),
+        min_r: terms.min_r,
+        nearest: terms.nearest.map(|w| ids.wall(w)),
+        zones: terms.zones,
     }
 }
 

@@ -16,19 +16,24 @@
 //! extension): `R = r_max − r`, `α = d_max − R` for `R < d_max`, and `β` with
 //! the sign of `f0` reversed, since that obstacle lies outward.
 //!
-//! Moving ellipses (issue 14) are summed at the end-effector where they are
-//! at each stage's own time, after the fixed ones, by the point mass's
-//! [`MovingField`]. The link's disk is the paper's artificial obstacle in
-//! joint space only: an obstacle that sweeps into the link itself, away
-//! from the end-effector, is not seen (docs/engine.md).
+//! Walls (issue 14) are summed at the end-effector after the ellipses by
+//! the point mass's [`WallField`] (the minimum distance technique), and
+//! moving ellipses and walls after them, where they are at each stage's own
+//! time, by its [`MovingField`]; the artificial obstacles come last.
+//!
+//! The law steers the end-effector only. The arm's body, the segment from
+//! the base to the end-effector (both links), is checked against every
+//! obstacle, fixed or moving, ellipse or wall: touching one is a collision
+//! with it, located in time like the end-effector's (docs/engine.md).
 
 use nalgebra::Vector2;
 
 use super::field::{ObstacleField, Probe};
 use super::laws::paper as law;
 use super::moving::{self, MovingField};
-use super::point_mass::{static_part, with_sensing, StaticIds, NEVER_NEAR};
-use super::{Evaluation, LawValue, ObstacleId, Potential, System};
+use super::point_mass::{named_wall_terms, static_part, with_sensing, StaticIds, NEVER_NEAR};
+use super::walls::WallField;
+use super::{EllipseShape, Evaluation, LawValue, ObstacleId, Potential, System};
 use crate::model::{Law, RpArm, Scenario, Turn, Vec2};
 
 /// System (6) under the law (7) extended with ellipses; the state is `(r, θ)`.
@@ -43,6 +48,8 @@ pub struct RpArmSystem {
     d_max: f64,
     /// The fixed ellipses (all of them when nothing moves).
     field: ObstacleField,
+    /// The fixed walls, summed after the ellipses.
+    walls: WallField,
     /// The moving ellipses, summed after the fixed ones.
     moving: MovingField,
     /// Each fixed ellipse's index in the scenario, when some obstacle moves.
@@ -63,9 +70,10 @@ impl RpArmSystem {
         let (r0, theta0) = arm.initial_joints();
         let turn = Some(paper_turn(scenario.law));
         let (statics, static_ids) = static_part(scenario);
-        let fixed = statics
-            .as_ref()
-            .map_or(&scenario.obstacles[..], |(o, _)| &o[..]);
+        let (fixed, fixed_walls) = match &statics {
+            Some((obstacles, walls)) => (&obstacles[..], &walls[..]),
+            None => (&scenario.obstacles[..], &scenario.walls[..]),
+        };
         RpArmSystem {
             link: arm.link,
             initial: Vector2::new(r0, theta0),
@@ -75,6 +83,7 @@ impl RpArmSystem {
             gain: law::speed_gain(arm.speed, arm.start, target),
             d_max: scenario.d_max,
             field: ObstacleField::new(fixed, 0.0, scenario.d_max).with_turn(turn),
+            walls: WallField::new(fixed_walls, 0.0, scenario.d_max).with_turn(turn),
             moving: MovingField::new(&scenario.obstacles, &scenario.walls, 0.0, scenario.d_max)
                 .with_turn(turn),
             static_ids,
@@ -93,6 +102,7 @@ impl RpArmSystem {
     pub fn without_index(self) -> Self {
         RpArmSystem {
             field: self.field.without_index(),
+            walls: self.walls.without_index(),
             moving: self.moving.without_index(),
             ..self
         }
@@ -138,6 +148,25 @@ impl RpArmSystem {
         let link = self.link_obstacle.then_some(ObstacleId::Link);
         let max_extension = self.max_extension.map(|_| ObstacleId::MaxExtension);
         link.into_iter().chain(max_extension)
+    }
+
+    /// The first obstacle the arm's body, the segment from the base to the
+    /// end-effector `p`, touches at time `t`: fixed ellipses, fixed walls,
+    /// then the moving ones.
+    fn body_collision(&self, t: f64, p: Vec2) -> Option<ObstacleId> {
+        let (base, ids) = (Vec2::zeros(), &self.static_ids);
+        let touching = |shape: &EllipseShape| shape.touches_segment(base, p);
+        let ellipse = self.field.shapes().iter().position(touching);
+        let wall = || {
+            let walls = self.walls.shapes();
+            let w = walls.iter().position(|wall| wall.touches_segment(base, p))?;
+            Some(ids.wall(w))
+        };
+        let moving = || match self.moving.is_empty() {
+            true => None,
+            false => self.moving.first_touching_segment(t, base, p),
+        };
+        ellipse.map(|l| ids.ellipse(l)).or_else(wall).or_else(moving)
     }
 
     /// Joint rates (6) from the end-effector velocity `u`.
@@ -203,6 +232,13 @@ impl System for RpArmSystem {
             return Err(self.static_ids.ellipse(l));
         }
         let mut sum = field.sum;
+        if !self.walls.is_empty() {
+            let walls = named_wall_terms(&self.walls, &self.static_ids, sum, p, self.target);
+            if let Some(id) = walls.inside {
+                return Err(id);
+            }
+            sum = walls.sum;
+        }
         if !self.moving.is_empty() {
             let moving = self.moving.accumulate(t, sum, p, self.target);
             if let Some(id) = moving.inside {
@@ -215,6 +251,9 @@ impl System for RpArmSystem {
                 return Err(id);
             }
             sum += a.term;
+        }
+        if let Some(id) = self.body_collision(t, p) {
+            return Err(id);
         }
         Ok(self.joint_rates(y, law::velocity(p, self.target, self.gain, sum)))
     }
@@ -232,6 +271,12 @@ impl System for RpArmSystem {
             zones: field.detail.zones,
         };
         let mut sum = field.sum;
+        if !self.walls.is_empty() {
+            let walls = named_wall_terms(&self.walls, ids, sum, p, self.target);
+            eval = with_sensing(eval, &walls);
+            eval.inside = eval.inside.or(walls.inside);
+            sum = walls.sum;
+        }
         if !self.moving.is_empty() {
             let moving = self.moving.accumulate(t, sum, p, self.target);
             eval = with_sensing(eval, &moving);
@@ -252,6 +297,7 @@ impl System for RpArmSystem {
                 }
             }
         }
+        eval.inside = eval.inside.or_else(|| self.body_collision(t, p));
         eval.law = LawValue::Paper { sum };
         eval.rate = self.joint_rates(y, law::velocity(p, self.target, self.gain, sum));
         eval
@@ -267,6 +313,7 @@ impl System for RpArmSystem {
     fn obstacles(&self) -> Vec<ObstacleId> {
         let ids = &self.static_ids;
         let mut all: Vec<_> = (0..self.field.len()).map(|l| ids.ellipse(l)).collect();
+        all.extend((0..self.walls.len()).map(|w| ids.wall(w)));
         all.extend(self.moving.ids());
         all.extend(self.artificial_ids());
         all
@@ -283,6 +330,8 @@ impl System for RpArmSystem {
         let (pa, pb, ids) = (self.position(a), self.position(b), &self.static_ids);
         self.field
             .for_each_near_either(pa, pb, |l| out.push(ids.ellipse(l)));
+        self.walls
+            .for_each_near_either(pa, pb, |w| out.push(ids.wall(w)));
         if !self.moving.is_empty() {
             let moving = &self.moving;
             moving.for_each_near(t, t + h, pa, pb, &mut |k| out.push(moving.id(k)));
@@ -297,9 +346,10 @@ impl System for RpArmSystem {
         };
         match local {
             ObstacleId::Ellipse(l) => return self.field.probe(l, p, e),
-            // The compiler refuses fixed walls beside an arm: never near one.
-            ObstacleId::Wall(_) => return NEVER_NEAR,
-            _ => {}
+            ObstacleId::Wall(w) => return self.walls.probe(w, p, e),
+            // An arm alone has no other robots: never near one.
+            ObstacleId::WorkspaceDisk | ObstacleId::Robot(_) => return NEVER_NEAR,
+            ObstacleId::Link | ObstacleId::MaxExtension => {}
         }
         let f0 = self.f0(y.y);
         let (body, side) = match obstacle {
@@ -320,9 +370,10 @@ impl System for RpArmSystem {
         let reach = position.norm();
         match local {
             ObstacleId::Ellipse(l) => self.field.gap(l, position),
+            ObstacleId::Wall(w) => self.walls.gap(w, position),
             ObstacleId::Link => Some(reach - self.link),
             ObstacleId::MaxExtension => self.max_extension.map(|r_max| self.link + r_max - reach),
-            ObstacleId::WorkspaceDisk | ObstacleId::Wall(_) | ObstacleId::Robot(_) => None,
+            ObstacleId::WorkspaceDisk | ObstacleId::Robot(_) => None,
         }
     }
 }

@@ -90,6 +90,22 @@ impl EllipseShape {
         self.body.gradient(x - self.center)
     }
 
+    /// Whether the segment `a`–`b` meets the body (`R_l ≤ 0` somewhere on
+    /// it). Along `x(s) = a + s(b − a)` the measure is a quadratic in `s`,
+    /// `Q(d + s v) − 1 = Q(d) + 2 s B(d, v) + s² Q(v) − 1` with `d = a − o_l`,
+    /// `v = b − a` and `B` the form's bilinear part, smallest at
+    /// `s = −B(d, v)/Q(v)` clamped to `[0, 1]`.
+    pub fn touches_segment(&self, a: Vec2, b: Vec2) -> bool {
+        let (d, v, q) = (a - self.center, b - a, &self.body);
+        let along = q.value(v);
+        let cross = q.xx * d.x * v.x + 0.5 * q.xy * (d.x * v.y + d.y * v.x) + q.yy * d.y * v.y;
+        let s = match along > 0.0 {
+            true => (-cross / along).clamp(0.0, 1.0),
+            false => 0.0,
+        };
+        self.body_value(a + v * s) <= 0.0
+    }
+
     /// The boundary point nearest to `x` and the Euclidean distance to it.
     pub fn nearest(&self, x: Vec2) -> Nearest {
         let (s, c) = self.angle.sin_cos();

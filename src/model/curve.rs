@@ -25,6 +25,24 @@ impl Curve {
         }
     }
 
+    /// The smallest distance between the curve and the segment `a`–`b`
+    /// (an RP arm's body): 0 when they cross.
+    pub fn distance_to_segment(&self, a: Vec2, b: Vec2) -> f64 {
+        match self {
+            &Curve::Arc {
+                center,
+                radius,
+                from,
+                to,
+            } => arc_to_segment(center, radius, (from, to), a, b),
+            _ => self
+                .segments()
+                .into_iter()
+                .map(|(p, q)| segment_to_segment(p, q, a, b))
+                .fold(f64::INFINITY, f64::min),
+        }
+    }
+
     /// The segments of a segment or polyline, in order (a closed polyline
     /// ends with the one back to its first point); none for an arc.
     pub fn segments(&self) -> Vec<(Vec2, Vec2)> {
@@ -121,6 +139,58 @@ fn nearest_on_polyline(points: &[Vec2], closed: bool, p: Vec2) -> Vec2 {
         }
     }
     best
+}
+
+/// The smallest distance between the segments `p`–`q` and `a`–`b`: 0 when
+/// they cross, else that of an end of one to the other.
+fn segment_to_segment(p: Vec2, q: Vec2, a: Vec2, b: Vec2) -> f64 {
+    let cross = |o: Vec2, u: Vec2, w: Vec2| (u - o).perp(&(w - o));
+    let (pa, pb) = (cross(p, q, a), cross(p, q, b));
+    let (ap, aq) = (cross(a, b, p), cross(a, b, q));
+    if pa * pb < 0.0 && ap * aq < 0.0 {
+        return 0.0;
+    }
+    let to = |s: (Vec2, Vec2), x: Vec2| (x - nearest_on_segment(s.0, s.1, x)).norm();
+    [to((a, b), p), to((a, b), q), to((p, q), a), to((p, q), b)]
+        .into_iter()
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The smallest distance between the arc (`center`, `radius`, `(from, to)`)
+/// and the segment `a`–`b`. Along the segment the distance to the arc is
+/// `| ‖x − c‖ − ρ |` where `x`'s direction is within the arc and the
+/// distance to an end of the arc elsewhere, so its least value is among: the
+/// segment's ends, the arc's ends against the segment, the segment's point
+/// nearest to the centre, and the segment's crossings of the circle (0),
+/// these two when their direction is within the arc.
+fn arc_to_segment(center: Vec2, radius: f64, (from, to): (f64, f64), a: Vec2, b: Vec2) -> f64 {
+    let on_circle = |angle: f64| center + radius * Vec2::new(angle.cos(), angle.sin());
+    let within = |x: Vec2| {
+        let offset = x - center;
+        (offset.y.atan2(offset.x) - from).rem_euclid(TAU) <= arc_sweep(from, to)
+    };
+    let to_arc = |x: Vec2| (x - nearest_on_arc(center, radius, from, to, x)).norm();
+    let to_segment = |x: Vec2| (x - nearest_on_segment(a, b, x)).norm();
+    let mut least = [to_arc(a), to_arc(b), to_segment(on_circle(from)), to_segment(on_circle(to))]
+        .into_iter()
+        .fold(f64::INFINITY, f64::min);
+    let foot = nearest_on_segment(a, b, center);
+    if within(foot) {
+        least = least.min(((foot - center).norm() - radius).abs());
+    }
+    // |a + s v − c|² = ρ²: s² |v|² + 2 s (v·d) + |d|² − ρ² = 0 with d = a − c.
+    let (v, d) = (b - a, a - center);
+    let (qa, qb, qc) = (v.norm_squared(), v.dot(&d), d.norm_squared() - radius * radius);
+    let discriminant = qb * qb - qa * qc;
+    if qa > 0.0 && discriminant >= 0.0 {
+        let root = discriminant.sqrt();
+        for s in [(-qb - root) / qa, (-qb + root) / qa] {
+            if (0.0..=1.0).contains(&s) && within(a + v * s) {
+                return 0.0;
+            }
+        }
+    }
+    least
 }
 
 /// `(to − from) mod 2π`, the angle an arc sweeps counter-clockwise.

@@ -930,16 +930,15 @@ pub(super) fn degenerate_arc(to: Span, from: Span) -> Diagnostic {
     .help("an arc runs counter-clockwise from `from` to `to`: give them different directions (a full ring is two arcs)")
 }
 
-/// A wall beside an RP arm, whose artificial obstacles and joint map
-/// handle ellipses only.
-pub(super) fn walls_on_rp_arm(wall: Span, robot: Span) -> Diagnostic {
+/// An obstacle or wall over an RP arm's base, which its body always crosses.
+pub(super) fn obstacle_over_arm_base(obstacle: Span, robot: Span, name: &str) -> Diagnostic {
     Diagnostic::error(
-        "navsim::walls_on_rp_arm",
-        "an `rp_arm` robot can't avoid walls yet",
+        "navsim::obstacle_over_arm_base",
+        format!("obstacle {name} covers the RP arm's base at the origin"),
     )
-    .label(wall, "a wall")
-    .label(robot, "the robot is an RP arm")
-    .help("use ellipses and circles with an `rp_arm`, or a `point_mass` robot with walls")
+    .label(obstacle, format!("obstacle {name} holds the origin"))
+    .label(robot, "this arm is anchored at the origin")
+    .help("the arm's body runs from the origin to its end-effector, so it would start inside this obstacle: move the obstacle off the origin")
 }
 
 pub(super) fn too_many_obstacles(span: Span, limit: usize) -> Diagnostic {

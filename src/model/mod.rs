@@ -184,7 +184,6 @@ fn scenarios(
                 continue;
             };
             replaced.push((instance.clone(), lowered.replaced.clone()));
-            found.extend(validate::walls_on_robot(&lowered));
             if let Some((problem, origin)) = validate::law_on_robot(&lowered) {
                 match origin {
                     lower::LawOrigin::CommandLine(_) => law_problems.push(problem),

@@ -56,6 +56,7 @@ pub(super) fn check(scenario: &Lowered, report: &mut dyn FnMut(Diagnostic)) -> O
                 }
             }
         }
+        check_arm_base(scenario, &mut |d| error(d, report));
     }
     if errors > 0 {
         return None;
@@ -114,6 +115,24 @@ fn placed_robots(scenario: &Lowered) -> Vec<Placed> {
             target_span: r.target_span,
         })
         .collect()
+}
+
+/// An obstacle or wall (where it is at `t = 0`) over an RP arm's base, the
+/// origin: the arm's body, from the base to the end-effector, would start
+/// through it.
+fn check_arm_base(scenario: &Lowered, error: &mut dyn FnMut(Diagnostic)) {
+    let base = Vec2::zeros();
+    let ellipses = scenario.obstacles.iter().enumerate();
+    let over_base = ellipses
+        .filter(|(_, obstacle)| obstacle.ellipse().contains(base))
+        .map(|(index, obstacle)| (scenario.obstacle_headers[index], obstacle.display_name(index)));
+    let walls = scenario.walls.iter().enumerate();
+    let walls_over_base = walls
+        .filter(|(_, wall)| wall.distance_to_curve(base) <= wall.width)
+        .map(|(index, wall)| (scenario.wall_headers[index], wall.display_name(index)));
+    for (header, name) in over_base.chain(walls_over_base) {
+        error(diag::obstacle_over_arm_base(header, scenario.robot_header, &name));
+    }
 }
 
 /// A robot starting at its target, or its start or target inside an
@@ -181,16 +200,6 @@ pub(super) fn law_on_robot(scenario: &Lowered) -> Option<(Diagnostic, LawOrigin)
     };
     let problem = diag::law_on_rp_arm(span, law.name(), scenario.robot_header);
     Some((problem, scenario.law_origin))
-}
-
-/// An RP arm beside walls, fixed or moving: its artificial obstacles and
-/// joint map know ellipses only (fixed or moving).
-pub(super) fn walls_on_robot(scenario: &Lowered) -> Option<Diagnostic> {
-    if !matches!(scenario.robot, Robot::RpArm(_)) {
-        return None;
-    }
-    let wall = *scenario.wall_headers.first()?;
-    Some(diag::walls_on_rp_arm(wall, scenario.robot_header))
 }
 
 /// Whether `robot` can run `law`: the RP arm runs the paper's law only;

@@ -142,6 +142,17 @@ pub struct Steering {
     pub potential: f64,
 }
 
+impl Steering {
+    /// The command where the law is undefined because an obstacle's
+    /// geometry is ([`MovingField::undefined_at`]): NaN, which the driver
+    /// reports as a numerical error (not finite), as it does the paper's
+    /// NaN sum.
+    pub const UNDEFINED: Steering = Steering {
+        velocity: Vec2::new(f64::NAN, f64::NAN),
+        potential: f64::NAN,
+    };
+}
+
 /// The signed angle from the goal direction `goal = e − x` to the command
 /// `u`, in `(−π, π]`: the paper's `ε` of (5) for its own law (there
 /// `|ε| < π/2`), and the same measure of turning for every other law.
