@@ -140,6 +140,9 @@ mod walls;
 
 #[path = "engine/arm_moving.rs"]
 mod arm_moving;
+
+#[path = "engine/arm_walls.rs"]
+mod arm_walls;
 #[path = "engine/fleet.rs"]
 mod fleet;
 

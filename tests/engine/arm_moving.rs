@@ -152,20 +152,22 @@ fn a_circle_running_into_the_end_effector_is_a_located_collision() {
 }
 
 /// The arm of Fig. 4 among 40 moving circles (the swept-box index's
-/// threshold is 32): 20 drifting down across its way, 20 swinging about
-/// the link's disk; one swings by the target, so the run times out near it
-/// (what is checked is the index, not the outcome).
+/// threshold is 32) on two rings about the base, turning and breathing,
+/// beyond the end-effector's reach (it stays within 9.5 of the base, the
+/// circles' bodies beyond 9.7), so that their zones reach its way but none
+/// crosses its body; the end-effector meets them at the end of its way, by
+/// the target (the run, cut at t = 100, would converge at t ≈ 168.3).
 fn arm_swarm() -> navsim::model::Scenario {
     compiled(
         r#"scenario "arm_swarm" {
           robot rp_arm { link = 5  start = (4.3, 8.4)  speed = 1 }
           target { center = (-9.3, -1.9)  radius = 0.5 }
-          d_max = 1
+          d_max = 1.5
           for i in 0..20 {
-            circle { center = (-12 + 1.3*i, 14 - 0.2*t + 0.5*sin(i))  radius = 0.3 }
-            circle { center = (9*cos(0.3*i) + sin(0.2*t + i), 9*sin(0.3*i) - 4)  radius = 0.3 }
+            circle { center = ((10.1 + 0.1*sin(0.5*t + i))*cos(0.314*i + 0.01*t), (10.1 + 0.1*sin(0.5*t + i))*sin(0.314*i + 0.01*t))  radius = 0.3 }
+            circle { center = (11.2*cos(0.314*i + 0.15 - 0.02*t), 11.2*sin(0.314*i + 0.15 - 0.02*t))  radius = 0.6 }
           }
-          solver rk4 { dt = 0.01  t_max = 60 }
+          solver rk4 { dt = 0.01  t_max = 100 }
         }"#,
     )
 }

@@ -340,27 +340,34 @@ fn the_audit_does_not_promise_u_or_phi_among_moving_obstacles() {
 /// A motion undefined from some time on (`sqrt(1 − t)` after `t = 1`) ends
 /// the run as a numerical error there, as docs/language.md promises, even
 /// far from the robot: a NaN position is nowhere, so it is not "outside the
-/// sensing zone" either. For a moving ellipse and a moving wall alike.
+/// sensing zone" either. For a moving ellipse and a moving wall alike, under
+/// every law (each reads `MovingField::undefined_at`) and both integrators.
 #[test]
-fn a_motion_undefined_from_some_time_on_is_a_numerical_error() {
-    for obstacle in [
+fn a_motion_undefined_from_some_time_on_is_a_numerical_error_under_every_law() {
+    let laws = ["", "law apf {}", "law cbf {}", "law navigation {}"];
+    let obstacles = [
         "ellipse { center = (sqrt(1 - t), 50)  axes = (1, 1) }",
         "segment { from = (sqrt(1 - t), 50)  to = (5, 50)  width = 0.5 }",
-    ] {
+    ];
+    let solvers = ["rk4 { dt = 0.01  t_max = 50 }", "dopri5 { t_max = 50 }"];
+    let cases = laws.iter().flat_map(|law| {
+        let pairs = obstacles.iter().flat_map(|o| solvers.iter().map(move |s| (o, s)));
+        pairs.map(move |(obstacle, solver)| (law, obstacle, solver))
+    });
+    for (law, obstacle, solver) in cases {
         let scenario = compiled(&format!(
             "scenario \"undefined\" {{ robot point_mass {{ start = (0, 0)  speed = 1 }}
                target {{ center = (20, 0)  radius = 0.5 }}  d_max = 1  {obstacle}
-               solver rk4 {{ dt = 0.01  t_max = 50 }} }}"
+               {law} solver {solver} }}"
         ));
         let summary = simulate(&scenario, &mut ());
+        let case = format!("{law:?} {obstacle} {solver}");
         let Outcome::NumericalError { reason, t, .. } = summary.outcome else {
-            panic!("{obstacle}: {:?}", summary.outcome);
+            panic!("{case}: {:?}", summary.outcome);
         };
-        assert_eq!(
-            reason,
-            navsim::solver::NumericalIssue::NotFinite,
-            "{obstacle}"
-        );
-        assert!((t - 1.0).abs() < 0.011, "{obstacle}: at t = {t}");
+        assert_eq!(reason, navsim::solver::NumericalIssue::NotFinite, "{case}");
+        // The step that reaches past t = 1 fails: rk4's is 0.01 long,
+        // dopri5's at most `moving::MAX_STEP` = 0.05.
+        assert!(t <= 1.0 && t > 1.0 - 0.051, "{case}: at t = {t}");
     }
 }
