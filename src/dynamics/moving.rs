@@ -427,8 +427,11 @@ impl MovingField {
     /// The first moving obstacle (in [`ids`](Self::ids)) the segment `a`–`b`
     /// touches at time `t` (an RP arm's body), ellipses then walls.
     pub fn first_touching_segment(&self, t: f64, a: Vec2, b: Vec2) -> Option<ObstacleId> {
-        let ellipse = (0..self.ellipses.len()).find(|&k| self.ellipse_at(k, t).touches_segment(a, b));
-        let wall = || (self.ellipses.len()..self.len()).find(|&k| self.wall_at(k, t).touches_segment(a, b));
+        let ellipse =
+            (0..self.ellipses.len()).find(|&k| self.ellipse_at(k, t).touches_segment(a, b));
+        let wall = || {
+            (self.ellipses.len()..self.len()).find(|&k| self.wall_at(k, t).touches_segment(a, b))
+        };
         Some(self.id(ellipse.or_else(wall)?))
     }
 

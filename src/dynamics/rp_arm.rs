@@ -159,14 +159,19 @@ impl RpArmSystem {
         let ellipse = self.field.shapes().iter().position(touching);
         let wall = || {
             let walls = self.walls.shapes();
-            let w = walls.iter().position(|wall| wall.touches_segment(base, p))?;
+            let w = walls
+                .iter()
+                .position(|wall| wall.touches_segment(base, p))?;
             Some(ids.wall(w))
         };
         let moving = || match self.moving.is_empty() {
             true => None,
             false => self.moving.first_touching_segment(t, base, p),
         };
-        ellipse.map(|l| ids.ellipse(l)).or_else(wall).or_else(moving)
+        ellipse
+            .map(|l| ids.ellipse(l))
+            .or_else(wall)
+            .or_else(moving)
     }
 
     /// Joint rates (6) from the end-effector velocity `u`.

@@ -255,6 +255,25 @@ mod tests {
         EllipseShape::new(&obstacle, 0.25, 1.0)
     }
 
+    proptest! {
+        /// A segment touches the ellipse exactly when the least `R_l` over
+        /// 2 000 points along it is ≤ 0, up to segments that graze it
+        /// (least `R_l` within the sampling's reach of 0, left undecided).
+        #[test]
+        fn a_segment_touches_an_ellipse_when_some_point_of_it_is_inside(
+            angle in -3.2f64..3.2,
+            (ax, ay, bx, by) in (-6.0f64..6.0, -6.0f64..6.0, -6.0f64..6.0, -6.0f64..6.0),
+        ) {
+            let shape = rotated(angle);
+            let (a, b) = (Vec2::new(ax, ay), Vec2::new(bx, by));
+            let least = (0..=2000)
+                .map(|i| shape.body_value(a + (b - a) * (i as f64 / 2000.0)))
+                .fold(f64::INFINITY, f64::min);
+            prop_assume!(least.abs() > 1e-3);
+            prop_assert_eq!(shape.touches_segment(a, b), least <= 0.0);
+        }
+    }
+
     /// The nearest point lies on the boundary, and the offset to it is
     /// normal there (parallel to `∇R`), from every side of a rotated ellipse.
     #[test]

@@ -177,10 +177,13 @@ impl WallShape {
     /// Whether the segment `a`–`b` meets the inflated wall (an RP arm's
     /// body): the curve is within `w` of it. Its box is tested first.
     pub fn touches_segment(&self, a: Vec2, b: Vec2) -> bool {
-        let (min, max) = (self.bounds.0.add_scalar(-self.width), self.bounds.1.add_scalar(self.width));
+        let (min, max) = (
+            self.bounds.0.add_scalar(-self.width),
+            self.bounds.1.add_scalar(self.width),
+        );
         let (lo, hi) = (a.inf(&b), a.sup(&b));
         let boxes_meet = lo.x <= max.x && hi.x >= min.x && lo.y <= max.y && hi.y >= min.y;
-        boxes_meet && self.curve.distance_to_segment(a, b) <= self.width
+        boxes_meet && self.curve.squared_distance_to_segment(a, b) <= self.width * self.width
     }
 
     /// Whether `x` is in the curve's box grown by `margin` (boundary

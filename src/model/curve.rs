@@ -25,21 +25,44 @@ impl Curve {
         }
     }
 
-    /// The smallest distance between the curve and the segment `a`–`b`
-    /// (an RP arm's body): 0 when they cross.
-    pub fn distance_to_segment(&self, a: Vec2, b: Vec2) -> f64 {
-        match self {
-            &Curve::Arc {
+    /// The squared smallest distance between the curve and the segment
+    /// `p`–`q` (an RP arm's body, a shortest path's edge): 0 when they meet.
+    pub fn squared_distance_to_segment(&self, p: Vec2, q: Vec2) -> f64 {
+        let to_curve = |x: Vec2| (x - self.nearest(x)).norm_squared();
+        let from_ends = to_curve(p).min(to_curve(q));
+        if p == q {
+            return from_ends;
+        }
+        let to_segment = |x: Vec2| squared_distance_to_segment(x, p, q);
+        let segment_to_segment = |(from, to): (Vec2, Vec2)| match segments_cross(p, q, from, to) {
+            true => 0.0,
+            false => to_segment(from).min(to_segment(to)),
+        };
+        match *self {
+            Curve::Segment { from, to } => from_ends.min(segment_to_segment((from, to))),
+            Curve::Polyline { ref points, closed } => chain(points, closed)
+                .map(segment_to_segment)
+                .fold(from_ends, f64::min),
+            Curve::Arc {
                 center,
                 radius,
                 from,
                 to,
-            } => arc_to_segment(center, radius, (from, to), a, b),
-            _ => self
-                .segments()
-                .into_iter()
-                .map(|(p, q)| segment_to_segment(p, q, a, b))
-                .fold(f64::INFINITY, f64::min),
+            } => {
+                let arc = ArcSpine {
+                    center,
+                    radius,
+                    from,
+                    sweep: arc_sweep(from, to),
+                };
+                if arc.meets_segment(p, q) {
+                    return 0.0;
+                }
+                arc.candidates(p, q)
+                    .into_iter()
+                    .map(to_segment)
+                    .fold(from_ends, f64::min)
+            }
         }
     }
 
@@ -141,56 +164,70 @@ fn nearest_on_polyline(points: &[Vec2], closed: bool, p: Vec2) -> Vec2 {
     best
 }
 
-/// The smallest distance between the segments `p`–`q` and `a`–`b`: 0 when
-/// they cross, else that of an end of one to the other.
-fn segment_to_segment(p: Vec2, q: Vec2, a: Vec2, b: Vec2) -> f64 {
-    let cross = |o: Vec2, u: Vec2, w: Vec2| (u - o).perp(&(w - o));
-    let (pa, pb) = (cross(p, q, a), cross(p, q, b));
-    let (ap, aq) = (cross(a, b, p), cross(a, b, q));
-    if pa * pb < 0.0 && ap * aq < 0.0 {
-        return 0.0;
-    }
-    let to = |s: (Vec2, Vec2), x: Vec2| (x - nearest_on_segment(s.0, s.1, x)).norm();
-    [to((a, b), p), to((a, b), q), to((p, q), a), to((p, q), b)]
-        .into_iter()
-        .fold(f64::INFINITY, f64::min)
+/// An arc as its centre, radius, first angle and counter-clockwise sweep.
+struct ArcSpine {
+    center: Vec2,
+    radius: f64,
+    from: f64,
+    sweep: f64,
 }
 
-/// The smallest distance between the arc (`center`, `radius`, `(from, to)`)
-/// and the segment `a`–`b`. Along the segment the distance to the arc is
-/// `| ‖x − c‖ − ρ |` where `x`'s direction is within the arc and the
-/// distance to an end of the arc elsewhere, so its least value is among: the
-/// segment's ends, the arc's ends against the segment, the segment's point
-/// nearest to the centre, and the segment's crossings of the circle (0),
-/// these two when their direction is within the arc.
-fn arc_to_segment(center: Vec2, radius: f64, (from, to): (f64, f64), a: Vec2, b: Vec2) -> f64 {
-    let on_circle = |angle: f64| center + radius * Vec2::new(angle.cos(), angle.sin());
-    let within = |x: Vec2| {
-        let offset = x - center;
-        (offset.y.atan2(offset.x) - from).rem_euclid(TAU) <= arc_sweep(from, to)
-    };
-    let to_arc = |x: Vec2| (x - nearest_on_arc(center, radius, from, to, x)).norm();
-    let to_segment = |x: Vec2| (x - nearest_on_segment(a, b, x)).norm();
-    let mut least = [to_arc(a), to_arc(b), to_segment(on_circle(from)), to_segment(on_circle(to))]
-        .into_iter()
-        .fold(f64::INFINITY, f64::min);
-    let foot = nearest_on_segment(a, b, center);
-    if within(foot) {
-        least = least.min(((foot - center).norm() - radius).abs());
+impl ArcSpine {
+    fn holds_direction(&self, direction: Vec2) -> bool {
+        (direction.y.atan2(direction.x) - self.from).rem_euclid(TAU) <= self.sweep
     }
-    // |a + s v − c|² = ρ²: s² |v|² + 2 s (v·d) + |d|² − ρ² = 0 with d = a − c.
-    let (v, d) = (b - a, a - center);
-    let (qa, qb, qc) = (v.norm_squared(), v.dot(&d), d.norm_squared() - radius * radius);
-    let discriminant = qb * qb - qa * qc;
-    if qa > 0.0 && discriminant >= 0.0 {
+
+    /// True when the segment `p`–`q` (`p ≠ q`) meets the arc: where
+    /// `|p + s (q − p) − c|² = ρ²` with `s ∈ [0, 1]`, in the arc's angles.
+    fn meets_segment(&self, p: Vec2, q: Vec2) -> bool {
+        let (along, offset) = (q - p, p - self.center);
+        let a = along.norm_squared();
+        let b = 2.0 * along.dot(&offset);
+        let c = offset.norm_squared() - self.radius * self.radius;
+        let discriminant = b * b - 4.0 * a * c;
+        if discriminant < 0.0 {
+            return false;
+        }
         let root = discriminant.sqrt();
-        for s in [(-qb - root) / qa, (-qb + root) / qa] {
-            if (0.0..=1.0).contains(&s) && within(a + v * s) {
-                return 0.0;
+        [(-b - root) / (2.0 * a), (-b + root) / (2.0 * a)]
+            .into_iter()
+            .any(|s| (0.0..=1.0).contains(&s) && self.holds_direction(offset + along * s))
+    }
+
+    /// The arc's points where the nearest approach to a segment `p`–`q` it
+    /// does not meet can lie, besides the segment's ends: the arc's ends,
+    /// and its points whose tangent is parallel to the segment.
+    fn candidates(&self, p: Vec2, q: Vec2) -> Vec<Vec2> {
+        let unit = |angle: f64| {
+            let (s, c) = angle.sin_cos();
+            Vec2::new(c, s)
+        };
+        let normal = {
+            let along = (q - p).normalize();
+            Vec2::new(-along.y, along.x)
+        };
+        let mut points = vec![
+            self.center + self.radius * unit(self.from),
+            self.center + self.radius * unit(self.from + self.sweep),
+        ];
+        for direction in [normal, -normal] {
+            if self.holds_direction(direction) {
+                points.push(self.center + self.radius * direction);
             }
         }
+        points
     }
-    least
+}
+
+fn squared_distance_to_segment(x: Vec2, from: Vec2, to: Vec2) -> f64 {
+    (x - nearest_on_segment(from, to, x)).norm_squared()
+}
+
+/// True when the segments `p`–`q` and `a`–`b` cross at a point inside both
+/// (a touching end shows as a zero distance from it instead).
+fn segments_cross(p: Vec2, q: Vec2, a: Vec2, b: Vec2) -> bool {
+    let side = |o: Vec2, d: Vec2, x: Vec2| (d - o).perp(&(x - o));
+    side(p, q, a) * side(p, q, b) < 0.0 && side(a, b, p) * side(a, b, q) < 0.0
 }
 
 /// `(to − from) mod 2π`, the angle an arc sweeps counter-clockwise.
@@ -280,6 +317,70 @@ mod tests {
         assert!((opposite.nearest(v(-5.0, 0.0)) - v(-2.0, 0.0)).norm() < 1e-12);
         assert!((opposite.nearest(v(5.0, 0.2)) - to_end).norm() < 1e-12);
         assert_eq!(arc.nearest(v(0.0, 0.0)), arc.nearest(v(-5.0, 0.0)));
+    }
+
+    /// The least distance from the curve to points of the segment `a`–`b`
+    /// 10 000 steps apart along it: an upper bound on the exact distance,
+    /// within a step's length of it.
+    fn sampled_distance(curve: &Curve, a: Vec2, b: Vec2) -> f64 {
+        (0..=10_000)
+            .map(|i| a + (b - a) * (i as f64 / 10_000.0))
+            .map(|p| (p - curve.nearest(p)).norm())
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    #[test]
+    fn a_segments_distance_to_a_curve_is_the_least_over_its_points() {
+        let arc = |from: f64, to: f64| Curve::Arc {
+            center: v(1.0, -1.0),
+            radius: 3.0,
+            from: from.to_radians(),
+            to: to.to_radians(),
+        };
+        let curves = [
+            Curve::Segment {
+                from: v(-1.0, 2.0),
+                to: v(4.0, 3.0),
+            },
+            Curve::Polyline {
+                points: vec![v(0.0, 0.0), v(3.0, 1.0), v(2.0, 4.0)],
+                closed: true,
+            },
+            arc(20.0, 160.0),
+            arc(200.0, 30.0),
+            arc(100.0, 110.0),
+        ];
+        let segments = [
+            (v(0.0, 0.0), v(6.0, 5.0)),
+            (v(-4.0, 6.0), v(-3.0, 7.0)),
+            (v(1.0, -1.0), v(1.5, -0.5)),
+            (v(-5.0, -1.0), v(7.0, -1.0)),
+            (v(2.0, 2.5), v(2.0, 2.5)),
+        ];
+        for curve in &curves {
+            for &(a, b) in &segments {
+                let exact = curve.squared_distance_to_segment(a, b).sqrt();
+                let sampled = sampled_distance(curve, a, b);
+                let step = (b - a).norm() / 10_000.0;
+                assert!(
+                    exact <= sampled + 1e-12 && exact >= sampled - step - 1e-12,
+                    "{curve:?} to {a}–{b}: {exact} vs sampled {sampled}"
+                );
+            }
+        }
+        // Crossing segments are 0 apart, parallel ones their offset.
+        let wall = Curve::Segment {
+            from: v(0.0, 0.0),
+            to: v(4.0, 0.0),
+        };
+        assert_eq!(
+            wall.squared_distance_to_segment(v(1.0, -1.0), v(2.0, 1.0)),
+            0.0
+        );
+        assert_eq!(
+            wall.squared_distance_to_segment(v(1.0, 2.0), v(3.0, 2.0)),
+            4.0
+        );
     }
 
     #[test]

@@ -125,13 +125,22 @@ fn check_arm_base(scenario: &Lowered, error: &mut dyn FnMut(Diagnostic)) {
     let ellipses = scenario.obstacles.iter().enumerate();
     let over_base = ellipses
         .filter(|(_, obstacle)| obstacle.ellipse().contains(base))
-        .map(|(index, obstacle)| (scenario.obstacle_headers[index], obstacle.display_name(index)));
+        .map(|(index, obstacle)| {
+            (
+                scenario.obstacle_headers[index],
+                obstacle.display_name(index),
+            )
+        });
     let walls = scenario.walls.iter().enumerate();
     let walls_over_base = walls
         .filter(|(_, wall)| wall.distance_to_curve(base) <= wall.width)
         .map(|(index, wall)| (scenario.wall_headers[index], wall.display_name(index)));
     for (header, name) in over_base.chain(walls_over_base) {
-        error(diag::obstacle_over_arm_base(header, scenario.robot_header, &name));
+        error(diag::obstacle_over_arm_base(
+            header,
+            scenario.robot_header,
+            &name,
+        ));
     }
 }
 

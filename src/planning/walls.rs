@@ -22,8 +22,6 @@
 //! Clearance is the solver's `R_w = δ²/w² − 1` with `δ` the distance to the
 //! piece's curve, allowed down to `−CLEARANCE_TOLERANCE` as for ellipses.
 
-use std::f64::consts::TAU;
-
 use super::boundary::{unit, Boundary, CLEARANCE_TOLERANCE};
 use super::roots::{periodic_roots, sample_count};
 use crate::dynamics::walls::WallShape;
@@ -191,100 +189,8 @@ impl WallPiece {
 
     /// The squared distance from the segment `p`–`q` to the piece's curve.
     fn segment_distance_squared(&self, p: Vec2, q: Vec2) -> f64 {
-        let to_curve = |x: Vec2| (x - self.curve.nearest(x)).norm_squared();
-        let from_ends = to_curve(p).min(to_curve(q));
-        if p == q {
-            return from_ends;
-        }
-        let to_segment = |x: Vec2| squared_distance_to_segment(x, p, q);
-        match self.curve {
-            Curve::Segment { from, to } if segments_cross(p, q, from, to) => 0.0,
-            Curve::Segment { from, to } => from_ends.min(to_segment(from)).min(to_segment(to)),
-            Curve::Arc {
-                center,
-                radius,
-                from,
-                to,
-            } => {
-                let arc = ArcSpine {
-                    center,
-                    radius,
-                    from,
-                    sweep: (to - from).rem_euclid(TAU),
-                };
-                if arc.meets_segment(p, q) {
-                    return 0.0;
-                }
-                arc.candidates(p, q)
-                    .into_iter()
-                    .map(to_segment)
-                    .fold(from_ends, f64::min)
-            }
-            Curve::Polyline { .. } => unreachable!("pieces are segments or arcs"),
-        }
+        self.curve.squared_distance_to_segment(p, q)
     }
-}
-
-/// An arc as its centre, radius, first angle and counter-clockwise sweep.
-struct ArcSpine {
-    center: Vec2,
-    radius: f64,
-    from: f64,
-    sweep: f64,
-}
-
-impl ArcSpine {
-    fn holds_direction(&self, direction: Vec2) -> bool {
-        (direction.y.atan2(direction.x) - self.from).rem_euclid(TAU) <= self.sweep
-    }
-
-    /// True when the segment `p`–`q` (`p ≠ q`) meets the arc: where
-    /// `|p + s (q − p) − c|² = ρ²` with `s ∈ [0, 1]`, in the arc's angles.
-    fn meets_segment(&self, p: Vec2, q: Vec2) -> bool {
-        let (along, offset) = (q - p, p - self.center);
-        let a = along.norm_squared();
-        let b = 2.0 * along.dot(&offset);
-        let c = offset.norm_squared() - self.radius * self.radius;
-        let discriminant = b * b - 4.0 * a * c;
-        if discriminant < 0.0 {
-            return false;
-        }
-        let root = discriminant.sqrt();
-        [(-b - root) / (2.0 * a), (-b + root) / (2.0 * a)]
-            .into_iter()
-            .any(|s| (0.0..=1.0).contains(&s) && self.holds_direction(offset + along * s))
-    }
-
-    /// The arc's points where the nearest approach to a segment `p`–`q` it
-    /// does not meet can lie, besides the segment's ends: the arc's ends,
-    /// and its points whose tangent is parallel to the segment.
-    fn candidates(&self, p: Vec2, q: Vec2) -> Vec<Vec2> {
-        let normal = {
-            let along = (q - p).normalize();
-            Vec2::new(-along.y, along.x)
-        };
-        let mut points = vec![
-            self.center + self.radius * unit(self.from),
-            self.center + self.radius * unit(self.from + self.sweep),
-        ];
-        for direction in [normal, -normal] {
-            if self.holds_direction(direction) {
-                points.push(self.center + self.radius * direction);
-            }
-        }
-        points
-    }
-}
-
-fn squared_distance_to_segment(x: Vec2, from: Vec2, to: Vec2) -> f64 {
-    (x - Curve::Segment { from, to }.nearest(x)).norm_squared()
-}
-
-/// True when the segments `p`–`q` and `a`–`b` cross at a point inside both
-/// (a touching end shows as a zero distance from it instead).
-fn segments_cross(p: Vec2, q: Vec2, a: Vec2, b: Vec2) -> bool {
-    let side = |o: Vec2, d: Vec2, x: Vec2| (d - o).perp(&(x - o));
-    side(p, q, a) * side(p, q, b) < 0.0 && side(a, b, p) * side(a, b, q) < 0.0
 }
 
 #[cfg(test)]

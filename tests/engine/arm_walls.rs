@@ -85,7 +85,9 @@ fn worst_against_reference(recorder: &Recorder, reference: &[[f64; 2]], dt: f64)
             continue;
         }
         let (r, theta) = sample.joints.expect("an arm reports its joints");
-        let error = (r - reference[n][0]).abs().max((theta - reference[n][1]).abs());
+        let error = (r - reference[n][0])
+            .abs()
+            .max((theta - reference[n][1]).abs());
         worst = worst.max(error);
         compared += 1;
     }
@@ -104,7 +106,10 @@ fn an_arm_beside_a_wall_follows_the_formulas_to_1e_6_under_both_turn_rules() {
         simulate(&scenario, &mut recorder);
         let (worst, compared) = worst_against_reference(&recorder, &reference, dt);
         assert!(compared > 2900, "{law}: {compared} steps compared");
-        assert!(worst < 1e-6, "{law}: the arm is {worst} from the scalar rk4");
+        assert!(
+            worst < 1e-6,
+            "{law}: the arm is {worst} from the scalar rk4"
+        );
         // The wall did matter: its zone was entered and left on the way.
         let shelf = Some(ObstacleId::Wall(0));
         let kinds: Vec<_> = recorder
@@ -126,7 +131,11 @@ fn ending(scenario: &Scenario, solver: SolverSettings) -> (f64, Vec2, &'static s
     let mut scenario = scenario.clone();
     scenario.solver = solver;
     let summary = simulate(&scenario, &mut Recorder::default());
-    (summary.outcome.t(), summary.final_position, summary.outcome.kind_name())
+    (
+        summary.outcome.t(),
+        summary.final_position,
+        summary.outcome.kind_name(),
+    )
 }
 
 #[test]
@@ -137,14 +146,34 @@ fn the_arm_walls_example_agrees_between_rk4_and_dopri5() {
     assert_eq!(file.file.scenarios.len(), 2);
     for scenario in &file.file.scenarios {
         let (t_max, tolerance) = (scenario.solver.t_max(), scenario.solver.tolerance());
-        let rk4 = ending(scenario, SolverSettings::Rk4 { dt: 0.005, t_max, tolerance });
+        let rk4 = ending(
+            scenario,
+            SolverSettings::Rk4 {
+                dt: 0.005,
+                t_max,
+                tolerance,
+            },
+        );
         let dopri5 = ending(
             scenario,
-            SolverSettings::Dopri5 { rtol: 1e-10, atol: 1e-12, t_max, tolerance },
+            SolverSettings::Dopri5 {
+                rtol: 1e-10,
+                atol: 1e-12,
+                t_max,
+                tolerance,
+            },
         );
         assert_eq!(rk4.2, dopri5.2, "{}: {rk4:?} vs {dopri5:?}", scenario.name);
-        assert!((rk4.0 - dopri5.0).abs() < 1e-5, "{}: {rk4:?} vs {dopri5:?}", scenario.name);
-        assert!((rk4.1 - dopri5.1).norm() < 1e-5, "{}: {rk4:?} vs {dopri5:?}", scenario.name);
+        assert!(
+            (rk4.0 - dopri5.0).abs() < 1e-5,
+            "{}: {rk4:?} vs {dopri5:?}",
+            scenario.name
+        );
+        assert!(
+            (rk4.1 - dopri5.1).norm() < 1e-5,
+            "{}: {rk4:?} vs {dopri5:?}",
+            scenario.name
+        );
     }
 }
 
@@ -179,12 +208,20 @@ fn a_wall_driven_into_the_arms_body_is_a_located_collision() {
                solver {solver} }}"
         ));
         let summary = simulate(&scenario, &mut Recorder::default());
-        let Outcome::Collision { obstacle, t, position } = &summary.outcome else {
+        let Outcome::Collision {
+            obstacle,
+            t,
+            position,
+        } = &summary.outcome
+        else {
             panic!("{solver}: {:?}", summary.outcome);
         };
         assert_eq!(obstacle.label.as_deref(), Some("sweeper"), "{solver}");
         assert!((t - 3.5).abs() < 1e-6, "{solver}: t = {t}");
-        assert!((position - Vec2::new(0.0, 8.0)).norm() < 1e-5, "{solver}: {position}");
+        assert!(
+            (position - Vec2::new(0.0, 8.0)).norm() < 1e-5,
+            "{solver}: {position}"
+        );
     }
 }
 
@@ -199,15 +236,24 @@ fn a_link_driven_into_a_fixed_wall_is_a_collision_of_the_body() {
     let file = navsim::model::compile("arm.nav", source.as_bytes()).expect("it compiles");
     let post = file.file.scenarios.iter().find(|s| s.name == "arm_post");
     let summary = simulate(post.expect("arm_post"), &mut Recorder::default());
-    let Outcome::Collision { obstacle, position, .. } = &summary.outcome else {
+    let Outcome::Collision {
+        obstacle, position, ..
+    } = &summary.outcome
+    else {
         panic!("{:?}", summary.outcome);
     };
     assert_eq!(obstacle.label.as_deref(), Some("post"));
     let (a, b) = (Vec2::new(-7.0, 1.0), Vec2::new(-5.5, 1.5));
     let along = ((position - a).dot(&(b - a)) / (b - a).norm_squared()).clamp(0.0, 1.0);
     let end_effector_gap = (position - (a + (b - a) * along)).norm() - 0.25;
-    assert!(end_effector_gap > 0.2, "the end-effector touched: {end_effector_gap}");
+    assert!(
+        end_effector_gap > 0.2,
+        "the end-effector touched: {end_effector_gap}"
+    );
     let direction = position / position.norm();
     let body_to_end = (b - direction * b.dot(&direction)).norm();
-    assert!((body_to_end - 0.25).abs() < 1e-6, "body {body_to_end} from the post's end");
+    assert!(
+        (body_to_end - 0.25).abs() < 1e-6,
+        "body {body_to_end} from the post's end"
+    );
 }

@@ -351,7 +351,9 @@ fn a_motion_undefined_from_some_time_on_is_a_numerical_error_under_every_law() {
     ];
     let solvers = ["rk4 { dt = 0.01  t_max = 50 }", "dopri5 { t_max = 50 }"];
     let cases = laws.iter().flat_map(|law| {
-        let pairs = obstacles.iter().flat_map(|o| solvers.iter().map(move |s| (o, s)));
+        let pairs = obstacles
+            .iter()
+            .flat_map(|o| solvers.iter().map(move |s| (o, s)));
         pairs.map(move |(obstacle, solver)| (law, obstacle, solver))
     });
     for (law, obstacle, solver) in cases {

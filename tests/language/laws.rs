@@ -417,8 +417,8 @@ mod cli {
         assert_eq!(code(&output), 2, "{text}");
         assert!(
             text.contains(
-                "--law does not apply to 3 files: examples/arms.nav, examples/fig4_rp_arm.nav, \
-                 examples/moving/arm.nav\n"
+                "--law does not apply to 4 files: examples/arms.nav, examples/fig4_rp_arm.nav, \
+                 examples/moving/arm.nav, examples/walls/arm.nav\n"
             ),
             "{text}"
         );
