@@ -23,26 +23,29 @@ fn crossing(solver: &str) -> navsim::model::Scenario {
     ))
 }
 
-/// `(ṙ, θ̇)` at joint state `y` and time `t` by the formulas written out on
-/// scalars: the end-effector `x = (ℓ + r)(cos θ, sin θ)`; the circle's
-/// `R = d² − 1`, `D = d²/(1 + d_max)²`, `β` from `f = d × (e − x)`, term
-/// `(1 − D) β / R` for `D < 1`; the link's `(d_max − r) β0 / r` for
-/// `r < d_max`, `β0` from `f0 = p2 cos θ − p1 sin θ`; `u` by (4) and (6).
-fn scalar_rate(t: f64, y: [f64; 2]) -> [f64; 2] {
+/// `β = 1` if `f ≤ 0`, else `−1`.
+pub(super) fn beta(f: f64) -> f64 {
+    if f <= 0.0 {
+        1.0
+    } else {
+        -1.0
+    }
+}
+
+/// `(ṙ, θ̇)` of the arm of Fig. 4 (link 5, start (4.3, 8.4), target
+/// (−9.3, −1.9), `d_max = 1.5`, speed 1) at joint state `y`, by the formulas
+/// written out on scalars: the end-effector `x = (ℓ + r)(cos θ, sin θ)`;
+/// the obstacles' part of `S`, `terms(x, e − x)`; the link's
+/// `(d_max − r) β0 / r` for `r < d_max`, `β0` from `f0 = p2 cos θ − p1 sin θ`;
+/// `u` by (4) and (6).
+pub(super) fn fig4_scalar_rate(y: [f64; 2], terms: impl Fn([f64; 2], [f64; 2]) -> f64) -> [f64; 2] {
     let (link, d_max, e) = (5.0, 1.5, [-9.3, -1.9]);
     let k = 1.0 / ((4.3f64 + 9.3).powi(2) + (8.4f64 + 1.9).powi(2)).sqrt();
-    let beta = |f: f64| if f <= 0.0 { 1.0 } else { -1.0 };
     let (r, theta) = (y[0], y[1]);
     let (s, c) = theta.sin_cos();
     let x = [(link + r) * c, (link + r) * s];
     let (gx, gy) = (e[0] - x[0], e[1] - x[1]);
-    let (dx, dy) = (x[0] - (-6.0 + 0.5 * t), x[1] - (12.0 - 0.5 * t));
-    let d2 = dx * dx + dy * dy;
-    let zone = d2 / ((1.0 + d_max) * (1.0 + d_max));
-    let mut sum = 0.0;
-    if zone < 1.0 {
-        sum += (1.0 - zone) * beta(dx * gy - dy * gx) / (d2 - 1.0);
-    }
+    let mut sum = terms(x, [gx, gy]);
     if r < d_max {
         sum += (d_max - r) * beta(e[1] * c - e[0] * s) / r;
     }
@@ -51,21 +54,59 @@ fn scalar_rate(t: f64, y: [f64; 2]) -> [f64; 2] {
     [u[0] * c + u[1] * s, (u[1] * c - u[0] * s) / (link + r)]
 }
 
-/// The joint path by the classical rk4, every step stored.
-fn scalar_rk4(steps: usize, dt: f64) -> Vec<[f64; 2]> {
+/// The moving circle's term at `x` and time `t` (goal offset `g`):
+/// `R = d² − 1`, `D = d²/(1 + d_max)²`, `β` from `f = d × g`, term
+/// `(1 − D) β / R` for `D < 1`.
+fn crosser_term(t: f64, x: [f64; 2], g: [f64; 2]) -> f64 {
+    let (dx, dy) = (x[0] - (-6.0 + 0.5 * t), x[1] - (12.0 - 0.5 * t));
+    let d2 = dx * dx + dy * dy;
+    let zone = d2 / ((1.0 + 1.5) * (1.0 + 1.5));
+    match zone < 1.0 {
+        true => (1.0 - zone) * beta(dx * g[1] - dy * g[0]) / (d2 - 1.0),
+        false => 0.0,
+    }
+}
+
+/// The joint path of Fig. 4's arm by the classical rk4 of `rate(t, y)`,
+/// every step stored.
+pub(super) fn scalar_rk4(
+    steps: usize,
+    dt: f64,
+    rate: impl Fn(f64, [f64; 2]) -> [f64; 2],
+) -> Vec<[f64; 2]> {
     let add = |y: [f64; 2], k: [f64; 2], h: f64| [y[0] + h * k[0], y[1] + h * k[1]];
     let mut y = [(4.3f64.hypot(8.4)) - 5.0, 8.4f64.atan2(4.3)];
     let mut path = vec![y];
     for n in 0..steps {
         let t = n as f64 * dt;
-        let k1 = scalar_rate(t, y);
-        let k2 = scalar_rate(t + dt / 2.0, add(y, k1, dt / 2.0));
-        let k3 = scalar_rate(t + dt / 2.0, add(y, k2, dt / 2.0));
-        let k4 = scalar_rate(t + dt, add(y, k3, dt));
+        let k1 = rate(t, y);
+        let k2 = rate(t + dt / 2.0, add(y, k1, dt / 2.0));
+        let k3 = rate(t + dt / 2.0, add(y, k2, dt / 2.0));
+        let k4 = rate(t + dt, add(y, k3, dt));
         y = std::array::from_fn(|i| y[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
         path.push(y);
     }
     path
+}
+
+/// The largest joint difference between a recorded run and `reference` at
+/// the steps (event rows fall between them), and how many were compared.
+pub(super) fn worst_against(recorder: &Recorder, reference: &[[f64; 2]], dt: f64) -> (f64, usize) {
+    let mut compared = 0;
+    let mut worst: f64 = 0.0;
+    for sample in &recorder.samples {
+        let n = (sample.t / dt).round() as usize;
+        if (sample.t - n as f64 * dt).abs() > 1e-9 {
+            continue;
+        }
+        let (r, theta) = sample.joints.expect("an arm reports its joints");
+        let error = (r - reference[n][0])
+            .abs()
+            .max((theta - reference[n][1]).abs());
+        worst = worst.max(error);
+        compared += 1;
+    }
+    (worst, compared)
 }
 
 #[test]
@@ -74,36 +115,26 @@ fn an_arm_among_a_moving_circle_follows_the_formulas_to_1e_6() {
     let scenario = crossing("solver rk4 { dt = 0.01  t_max = 30 }");
     let mut recorder = Recorder::default();
     simulate(&scenario, &mut recorder);
-    let reference = scalar_rk4(3000, dt);
-    let mut compared = 0;
-    let mut worst: f64 = 0.0;
-    for sample in &recorder.samples {
-        let n = (sample.t / dt).round() as usize;
-        // Event rows fall between steps: compare the steps.
-        if (sample.t - n as f64 * dt).abs() > 1e-9 {
-            continue;
-        }
-        let (r, theta) = sample.joints.expect("an arm reports its joints");
-        worst = worst.max(
-            (r - reference[n][0])
-                .abs()
-                .max((theta - reference[n][1]).abs()),
-        );
-        compared += 1;
-    }
+    let rate = |t, y| fig4_scalar_rate(y, |x, g| crosser_term(t, x, g));
+    let reference = scalar_rk4(3000, dt, rate);
+    let (worst, compared) = worst_against(&recorder, &reference, dt);
     assert!(compared > 2900, "{compared} steps compared");
     assert!(worst < 1e-6, "the arm is {worst} from the scalar rk4");
     // The circle did matter: its zone was entered and left on the way.
-    let crosser = Some(ObstacleId::Ellipse(0));
+    assert_zone_visited(&recorder, ObstacleId::Ellipse(0));
+}
+
+/// The run entered and left `obstacle`'s sensing zone.
+pub(super) fn assert_zone_visited(recorder: &Recorder, obstacle: ObstacleId) {
     let kinds: Vec<_> = recorder
         .events
         .iter()
-        .filter(|e| e.kind.obstacle() == crosser)
+        .filter(|e| e.kind.obstacle() == Some(obstacle))
         .map(|e| e.kind.name())
         .collect();
     assert!(
         kinds.contains(&"entered_sensing_zone") && kinds.contains(&"left_sensing_zone"),
-        "{kinds:?}"
+        "{obstacle:?}: {kinds:?}"
     );
 }
 

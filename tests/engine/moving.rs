@@ -38,31 +38,36 @@ fn ending(scenario: &Scenario) -> (String, f64, Vec2) {
 #[test]
 fn the_moving_examples_agree_between_rk4_and_dopri5() {
     for name in ["crossing.nav", "rotating.nav", "door.nav"] {
-        let scenario = example(name);
-        let t_max = scenario.solver.t_max();
-        let tolerance = scenario.solver.tolerance();
-        let rk4 = with_solver(
-            scenario.clone(),
-            SolverSettings::Rk4 {
-                dt: 0.005,
-                t_max,
-                tolerance,
-            },
-        );
-        let dopri5 = with_solver(
-            scenario,
-            SolverSettings::Dopri5 {
-                rtol: 1e-10,
-                atol: 1e-12,
-                t_max,
-                tolerance,
-            },
-        );
-        let (a, b) = (ending(&rk4), ending(&dopri5));
-        assert_eq!(a.0, b.0, "{name}: {a:?} vs {b:?}");
-        assert!((a.1 - b.1).abs() < 1e-5, "{name}: t {a:?} vs {b:?}");
-        assert!((a.2 - b.2).norm() < 1e-5, "{name}: position {a:?} vs {b:?}");
+        assert_integrators_agree(name, &example(name));
     }
+}
+
+/// `scenario` ends the same way under rk4 (`dt = 0.005`) and a tight
+/// dopri5: the same kind of outcome, at the same time and place to 1e-5.
+pub(super) fn assert_integrators_agree(name: &str, scenario: &Scenario) {
+    let t_max = scenario.solver.t_max();
+    let tolerance = scenario.solver.tolerance();
+    let rk4 = with_solver(
+        scenario.clone(),
+        SolverSettings::Rk4 {
+            dt: 0.005,
+            t_max,
+            tolerance,
+        },
+    );
+    let dopri5 = with_solver(
+        scenario.clone(),
+        SolverSettings::Dopri5 {
+            rtol: 1e-10,
+            atol: 1e-12,
+            t_max,
+            tolerance,
+        },
+    );
+    let (a, b) = (ending(&rk4), ending(&dopri5));
+    assert_eq!(a.0, b.0, "{name}: {a:?} vs {b:?}");
+    assert!((a.1 - b.1).abs() < 1e-5, "{name}: t {a:?} vs {b:?}");
+    assert!((a.2 - b.2).norm() < 1e-5, "{name}: position {a:?} vs {b:?}");
 }
 
 /// A circle of radius 1 sweeping along y = 5 at speed 2 into a robot of
@@ -84,6 +89,12 @@ fn an_obstacle_running_into_a_robot_that_stands_still_is_a_located_collision() {
 /// ends in a collision with its circle "ram" (the first obstacle) at time
 /// `contact` (to 1e-6) where the robot stood, `at` (to 1e-5).
 pub(super) fn assert_rammed(body: &str, contact: f64, at: Vec2) {
+    assert_rammed_by(body, (ObstacleKind::Circle, "ram"), contact, at);
+}
+
+/// [`assert_rammed`] by the first obstacle of its kind, of kind and label
+/// `rammer`.
+pub(super) fn assert_rammed_by(body: &str, rammer: (ObstacleKind, &str), contact: f64, at: Vec2) {
     for solver in ["rk4 { dt = 0.01  t_max = 20 }", "dopri5 { t_max = 20 }"] {
         let scenario = compiled(&format!("scenario \"hit\" {{ {body}\n solver {solver} }}"));
         let summary = simulate(&scenario, &mut Recorder::default());
@@ -97,7 +108,7 @@ pub(super) fn assert_rammed(body: &str, contact: f64, at: Vec2) {
         };
         assert_eq!(
             (obstacle.kind, obstacle.index, obstacle.label.as_deref()),
-            (ObstacleKind::Circle, Some(0), Some("ram"))
+            (rammer.0, Some(0), Some(rammer.1))
         );
         assert!((t - contact).abs() < 1e-6, "{solver}: t = {t}");
         assert!((position - at).norm() < 1e-5, "{solver}: {position}");
