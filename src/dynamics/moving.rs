@@ -412,9 +412,10 @@ impl MovingField {
     /// Whether some moving obstacle's geometry is undefined at time `t`: a
     /// motion left its centre, angle or curve NaN (`sqrt(1 − t)` after
     /// `t = 1`). The one answer every law reads: the paper's sum turns NaN
-    /// through [`Self::accumulate`]'s terms, the other laws steer
-    /// [`Steering::UNDEFINED`](super::laws::Steering::UNDEFINED), so each run
-    /// ends as a numerical error (not finite) at the step that reaches `t`.
+    /// through [`Self::accumulate`]'s terms, the other laws' evaluation at a
+    /// step's end is [`Steering::UNDEFINED`](super::laws::Steering::UNDEFINED),
+    /// so each run ends as a numerical error (not finite) at the step that
+    /// reaches `t`.
     pub fn undefined_at(&self, t: f64) -> bool {
         let ellipse = |m: &MovingEllipse| {
             let angle = m.angle.as_ref().map_or(0.0, |angle| angle.at(t));

@@ -186,9 +186,6 @@ impl<const PAPER_LAW: bool> PointMassSystem<PAPER_LAW> {
     /// never: its collisions are judged at step ends).
     fn steer(&self, other: &OtherLaw, t: f64, x: Vec2) -> Result<Steering, ObstacleId> {
         let (e, gain, obstacles) = (self.target, self.gain, self.obstacles_at(t));
-        if !self.moving.is_empty() && self.moving.undefined_at(t) {
-            return Ok(Steering::UNDEFINED);
-        }
         let ids = &self.static_ids;
         match other {
             OtherLaw::Apf(apf, reach) => {
@@ -256,7 +253,14 @@ impl<const PAPER_LAW: bool> PointMassSystem<PAPER_LAW> {
     /// events and clearance.
     fn evaluate_other(&self, other: &OtherLaw, t: f64, x: Vec2) -> Evaluation<Vec2> {
         let field = self.field.accumulate_full(x, self.target);
-        let (steering, inside) = match self.steer(other, t, x) {
+        // Once per step, at its end: a geometry undefined there ends the
+        // run at the step that reached it, as the paper's NaN sum does.
+        let undefined = !self.moving.is_empty() && self.moving.undefined_at(t);
+        let steered = match undefined {
+            true => Ok(Steering::UNDEFINED),
+            false => self.steer(other, t, x),
+        };
+        let (steering, inside) = match steered {
             Ok(steering) => (steering, None),
             Err(id) => (
                 Steering {

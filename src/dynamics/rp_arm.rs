@@ -54,6 +54,9 @@ pub struct RpArmSystem {
     moving: MovingField,
     /// Each fixed ellipse's index in the scenario, when some obstacle moves.
     static_ids: StaticIds,
+    /// No obstacle at all: the arm's body has nothing to touch, and the
+    /// step skips its test with one branch.
+    bare: bool,
 }
 
 /// One artificial obstacle's contribution at a joint state.
@@ -74,7 +77,9 @@ impl RpArmSystem {
             Some((obstacles, walls)) => (&obstacles[..], &walls[..]),
             None => (&scenario.obstacles[..], &scenario.walls[..]),
         };
+        let bare = scenario.obstacles.is_empty() && scenario.walls.is_empty();
         RpArmSystem {
+            bare,
             link: arm.link,
             initial: Vector2::new(r0, theta0),
             max_extension: arm.max_extension,
@@ -153,7 +158,18 @@ impl RpArmSystem {
     /// The first obstacle the arm's body, the segment from the base to the
     /// end-effector `p`, touches at time `t`: fixed ellipses, fixed walls,
     /// then the moving ones.
+    #[inline]
     fn body_collision(&self, t: f64, p: Vec2) -> Option<ObstacleId> {
+        if self.bare {
+            return None;
+        }
+        self.body_collision_among_obstacles(t, p)
+    }
+
+    /// [`Self::body_collision`] when there are obstacles: out of line, so
+    /// that a bare arm's step keeps only the branch.
+    #[inline(never)]
+    fn body_collision_among_obstacles(&self, t: f64, p: Vec2) -> Option<ObstacleId> {
         let (base, ids) = (Vec2::zeros(), &self.static_ids);
         let touching = |shape: &EllipseShape| shape.touches_segment(base, p);
         let ellipse = self.field.shapes().iter().position(touching);
