@@ -253,7 +253,14 @@ impl<const PAPER_LAW: bool> PointMassSystem<PAPER_LAW> {
     /// events and clearance.
     fn evaluate_other(&self, other: &OtherLaw, t: f64, x: Vec2) -> Evaluation<Vec2> {
         let field = self.field.accumulate_full(x, self.target);
-        let (steering, inside) = match self.steer(other, t, x) {
+        // Once per step, at its end: a geometry undefined there ends the
+        // run at the step that reached it, as the paper's NaN sum does.
+        let undefined = !self.moving.is_empty() && self.moving.undefined_at(t);
+        let steered = match undefined {
+            true => Ok(Steering::UNDEFINED),
+            false => self.steer(other, t, x),
+        };
+        let (steering, inside) = match steered {
             Ok(steering) => (steering, None),
             Err(id) => (
                 Steering {
@@ -294,15 +301,7 @@ impl<const PAPER_LAW: bool> PointMassSystem<PAPER_LAW> {
 
     /// The walls' terms continuing `sum` at `x`, named by scenario index.
     fn wall_terms(&self, sum: f64, x: Vec2) -> TermSum<ObstacleId> {
-        let walls = self.walls.accumulate(sum, x, self.target);
-        let ids = &self.static_ids;
-        TermSum {
-            sum: walls.sum,
-            inside: walls.inside.map(|w| ids.wall(w)),
-            min_r: walls.min_r,
-            nearest: walls.nearest.map(|w| ids.wall(w)),
-            zones: walls.zones,
-        }
+        named_wall_terms(&self.walls, &self.static_ids, sum, x, self.target)
     }
 
     /// The obstacle the CBF filter has breached at `x` and time `t`: `R ≤ −`
@@ -556,6 +555,25 @@ pub(super) fn with_sensing(
         },
         zones: walls::combined_zones(evaluation.zones, more.zones),
         ..evaluation
+    }
+}
+
+/// The terms of `walls` continuing `sum` at `x` for target `e`, named by
+/// their scenario index through `ids`.
+pub(super) fn named_wall_terms(
+    walls: &WallField,
+    ids: &StaticIds,
+    sum: f64,
+    x: Vec2,
+    e: Vec2,
+) -> TermSum<ObstacleId> {
+    let terms = walls.accumulate(sum, x, e);
+    TermSum {
+        sum: terms.sum,
+        inside: terms.inside.map(|w| ids.wall(w)),
+        min_r: terms.min_r,
+        nearest: terms.nearest.map(|w| ids.wall(w)),
+        zones: terms.zones,
     }
 }
 

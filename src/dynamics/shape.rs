@@ -90,6 +90,22 @@ impl EllipseShape {
         self.body.gradient(x - self.center)
     }
 
+    /// Whether the segment `a`–`b` meets the body (`R_l ≤ 0` somewhere on
+    /// it). Along `x(s) = a + s(b − a)` the measure is a quadratic in `s`,
+    /// `Q(d + s v) − 1 = Q(d) + 2 s B(d, v) + s² Q(v) − 1` with `d = a − o_l`,
+    /// `v = b − a` and `B` the form's bilinear part, smallest at
+    /// `s = −B(d, v)/Q(v)` clamped to `[0, 1]`.
+    pub fn touches_segment(&self, a: Vec2, b: Vec2) -> bool {
+        let (d, v, q) = (a - self.center, b - a, &self.body);
+        let along = q.value(v);
+        let cross = q.xx * d.x * v.x + 0.5 * q.xy * (d.x * v.y + d.y * v.x) + q.yy * d.y * v.y;
+        let s = match along > 0.0 {
+            true => (-cross / along).clamp(0.0, 1.0),
+            false => 0.0,
+        };
+        self.body_value(a + v * s) <= 0.0
+    }
+
     /// The boundary point nearest to `x` and the Euclidean distance to it.
     pub fn nearest(&self, x: Vec2) -> Nearest {
         let (s, c) = self.angle.sin_cos();
@@ -237,6 +253,25 @@ mod tests {
             span: Default::default(),
         };
         EllipseShape::new(&obstacle, 0.25, 1.0)
+    }
+
+    proptest! {
+        /// A segment touches the ellipse exactly when the least `R_l` over
+        /// 2 000 points along it is ≤ 0, up to segments that graze it
+        /// (least `R_l` within the sampling's reach of 0, left undecided).
+        #[test]
+        fn a_segment_touches_an_ellipse_when_some_point_of_it_is_inside(
+            angle in -3.2f64..3.2,
+            (ax, ay, bx, by) in (-6.0f64..6.0, -6.0f64..6.0, -6.0f64..6.0, -6.0f64..6.0),
+        ) {
+            let shape = rotated(angle);
+            let (a, b) = (Vec2::new(ax, ay), Vec2::new(bx, by));
+            let least = (0..=2000)
+                .map(|i| shape.body_value(a + (b - a) * (i as f64 / 2000.0)))
+                .fold(f64::INFINITY, f64::min);
+            prop_assume!(least.abs() > 1e-3);
+            prop_assert_eq!(shape.touches_segment(a, b), least <= 0.0);
+        }
     }
 
     /// The nearest point lies on the boundary, and the offset to it is

@@ -25,6 +25,47 @@ impl Curve {
         }
     }
 
+    /// The squared smallest distance between the curve and the segment
+    /// `p`–`q` (an RP arm's body, a shortest path's edge): 0 when they meet.
+    pub fn squared_distance_to_segment(&self, p: Vec2, q: Vec2) -> f64 {
+        let to_curve = |x: Vec2| (x - self.nearest(x)).norm_squared();
+        let from_ends = to_curve(p).min(to_curve(q));
+        if p == q {
+            return from_ends;
+        }
+        let to_segment = |x: Vec2| squared_distance_to_segment(x, p, q);
+        let segment_to_segment = |(from, to): (Vec2, Vec2)| match segments_cross(p, q, from, to) {
+            true => 0.0,
+            false => to_segment(from).min(to_segment(to)),
+        };
+        match *self {
+            Curve::Segment { from, to } => from_ends.min(segment_to_segment((from, to))),
+            Curve::Polyline { ref points, closed } => chain(points, closed)
+                .map(segment_to_segment)
+                .fold(from_ends, f64::min),
+            Curve::Arc {
+                center,
+                radius,
+                from,
+                to,
+            } => {
+                let arc = ArcSpine {
+                    center,
+                    radius,
+                    from,
+                    sweep: arc_sweep(from, to),
+                };
+                if arc.meets_segment(p, q) {
+                    return 0.0;
+                }
+                arc.candidates(p, q)
+                    .into_iter()
+                    .map(to_segment)
+                    .fold(from_ends, f64::min)
+            }
+        }
+    }
+
     /// The segments of a segment or polyline, in order (a closed polyline
     /// ends with the one back to its first point); none for an arc.
     pub fn segments(&self) -> Vec<(Vec2, Vec2)> {
@@ -123,6 +164,72 @@ fn nearest_on_polyline(points: &[Vec2], closed: bool, p: Vec2) -> Vec2 {
     best
 }
 
+/// An arc as its centre, radius, first angle and counter-clockwise sweep.
+struct ArcSpine {
+    center: Vec2,
+    radius: f64,
+    from: f64,
+    sweep: f64,
+}
+
+impl ArcSpine {
+    fn holds_direction(&self, direction: Vec2) -> bool {
+        (direction.y.atan2(direction.x) - self.from).rem_euclid(TAU) <= self.sweep
+    }
+
+    /// True when the segment `p`–`q` (`p ≠ q`) meets the arc: where
+    /// `|p + s (q − p) − c|² = ρ²` with `s ∈ [0, 1]`, in the arc's angles.
+    fn meets_segment(&self, p: Vec2, q: Vec2) -> bool {
+        let (along, offset) = (q - p, p - self.center);
+        let a = along.norm_squared();
+        let b = 2.0 * along.dot(&offset);
+        let c = offset.norm_squared() - self.radius * self.radius;
+        let discriminant = b * b - 4.0 * a * c;
+        if discriminant < 0.0 {
+            return false;
+        }
+        let root = discriminant.sqrt();
+        [(-b - root) / (2.0 * a), (-b + root) / (2.0 * a)]
+            .into_iter()
+            .any(|s| (0.0..=1.0).contains(&s) && self.holds_direction(offset + along * s))
+    }
+
+    /// The arc's points where the nearest approach to a segment `p`–`q` it
+    /// does not meet can lie, besides the segment's ends: the arc's ends,
+    /// and its points whose tangent is parallel to the segment.
+    fn candidates(&self, p: Vec2, q: Vec2) -> Vec<Vec2> {
+        let unit = |angle: f64| {
+            let (s, c) = angle.sin_cos();
+            Vec2::new(c, s)
+        };
+        let normal = {
+            let along = (q - p).normalize();
+            Vec2::new(-along.y, along.x)
+        };
+        let mut points = vec![
+            self.center + self.radius * unit(self.from),
+            self.center + self.radius * unit(self.from + self.sweep),
+        ];
+        for direction in [normal, -normal] {
+            if self.holds_direction(direction) {
+                points.push(self.center + self.radius * direction);
+            }
+        }
+        points
+    }
+}
+
+fn squared_distance_to_segment(x: Vec2, from: Vec2, to: Vec2) -> f64 {
+    (x - nearest_on_segment(from, to, x)).norm_squared()
+}
+
+/// True when the segments `p`–`q` and `a`–`b` cross at a point inside both
+/// (a touching end shows as a zero distance from it instead).
+fn segments_cross(p: Vec2, q: Vec2, a: Vec2, b: Vec2) -> bool {
+    let side = |o: Vec2, d: Vec2, x: Vec2| (d - o).perp(&(x - o));
+    side(p, q, a) * side(p, q, b) < 0.0 && side(a, b, p) * side(a, b, q) < 0.0
+}
+
 /// `(to − from) mod 2π`, the angle an arc sweeps counter-clockwise.
 pub(super) fn arc_sweep(from: f64, to: f64) -> f64 {
     (to - from).rem_euclid(TAU)
@@ -210,6 +317,70 @@ mod tests {
         assert!((opposite.nearest(v(-5.0, 0.0)) - v(-2.0, 0.0)).norm() < 1e-12);
         assert!((opposite.nearest(v(5.0, 0.2)) - to_end).norm() < 1e-12);
         assert_eq!(arc.nearest(v(0.0, 0.0)), arc.nearest(v(-5.0, 0.0)));
+    }
+
+    /// The least distance from the curve to points of the segment `a`–`b`
+    /// 10 000 steps apart along it: an upper bound on the exact distance,
+    /// within a step's length of it.
+    fn sampled_distance(curve: &Curve, a: Vec2, b: Vec2) -> f64 {
+        (0..=10_000)
+            .map(|i| a + (b - a) * (i as f64 / 10_000.0))
+            .map(|p| (p - curve.nearest(p)).norm())
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    #[test]
+    fn a_segments_distance_to_a_curve_is_the_least_over_its_points() {
+        let arc = |from: f64, to: f64| Curve::Arc {
+            center: v(1.0, -1.0),
+            radius: 3.0,
+            from: from.to_radians(),
+            to: to.to_radians(),
+        };
+        let curves = [
+            Curve::Segment {
+                from: v(-1.0, 2.0),
+                to: v(4.0, 3.0),
+            },
+            Curve::Polyline {
+                points: vec![v(0.0, 0.0), v(3.0, 1.0), v(2.0, 4.0)],
+                closed: true,
+            },
+            arc(20.0, 160.0),
+            arc(200.0, 30.0),
+            arc(100.0, 110.0),
+        ];
+        let segments = [
+            (v(0.0, 0.0), v(6.0, 5.0)),
+            (v(-4.0, 6.0), v(-3.0, 7.0)),
+            (v(1.0, -1.0), v(1.5, -0.5)),
+            (v(-5.0, -1.0), v(7.0, -1.0)),
+            (v(2.0, 2.5), v(2.0, 2.5)),
+        ];
+        for curve in &curves {
+            for &(a, b) in &segments {
+                let exact = curve.squared_distance_to_segment(a, b).sqrt();
+                let sampled = sampled_distance(curve, a, b);
+                let step = (b - a).norm() / 10_000.0;
+                assert!(
+                    exact <= sampled + 1e-12 && exact >= sampled - step - 1e-12,
+                    "{curve:?} to {a}–{b}: {exact} vs sampled {sampled}"
+                );
+            }
+        }
+        // Crossing segments are 0 apart, parallel ones their offset.
+        let wall = Curve::Segment {
+            from: v(0.0, 0.0),
+            to: v(4.0, 0.0),
+        };
+        assert_eq!(
+            wall.squared_distance_to_segment(v(1.0, -1.0), v(2.0, 1.0)),
+            0.0
+        );
+        assert_eq!(
+            wall.squared_distance_to_segment(v(1.0, 2.0), v(3.0, 2.0)),
+            4.0
+        );
     }
 
     #[test]
