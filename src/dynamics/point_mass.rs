@@ -394,7 +394,7 @@ impl<const PAPER_LAW: bool> System for PointMassSystem<PAPER_LAW> {
         }
         let field = self.field.accumulate_full(*y, self.target);
         let ids = &self.static_ids;
-        let evaluation = Evaluation {
+        let mut evaluation = Evaluation {
             rate: law::velocity(*y, self.target, self.gain, field.sum),
             law: LawValue::Paper { sum: field.sum },
             inside: field.inside.map(|l| ids.ellipse(l)),
@@ -402,10 +402,13 @@ impl<const PAPER_LAW: bool> System for PointMassSystem<PAPER_LAW> {
             nearest: field.detail.nearest.map(|l| ids.ellipse(l)),
             zones: field.detail.zones,
         };
-        if self.ellipses_only {
-            return evaluation;
+        // Completed in place rather than returned from either branch, so
+        // that the ellipses-only evaluation is built where the caller
+        // wants it (the integrator's `end`), not on the stack and copied.
+        if !self.ellipses_only {
+            self.complete_beyond_ellipses(t, *y, &mut evaluation);
         }
-        self.beyond_ellipses(t, *y, evaluation)
+        evaluation
     }
 
     #[inline(always)]
@@ -505,6 +508,14 @@ impl<const PAPER_LAW: bool> PointMassSystem<PAPER_LAW> {
             sum = moving.sum;
         }
         Ok(law::velocity(x, self.target, self.gain, sum))
+    }
+
+    /// Completes the paper's `evaluation` of the static ellipses at `x` and
+    /// time `t` with the walls' and the moving obstacles' terms, collisions
+    /// and sensing zones.
+    #[inline(never)]
+    fn complete_beyond_ellipses(&self, t: f64, x: Vec2, evaluation: &mut Evaluation<Vec2>) {
+        *evaluation = self.beyond_ellipses(t, x, *evaluation);
     }
 
     /// The paper's `evaluation` of the static ellipses at `x` and time `t`,

@@ -197,11 +197,11 @@ impl<Sys: System> Integrator<Sys> for Dopri5<Sys::State> {
     fn advance(
         &mut self,
         sys: &Sys,
-        t: f64,
-        y: &Sys::State,
+        (t, y): (f64, &Sys::State),
         eval: &Evaluation<Sys::State>,
         t_end: f64,
         stats: &mut Stats,
+        end: &mut Evaluation<Sys::State>,
     ) -> Advance<Sys::State> {
         let span = t_end - t;
         let mut h = match self.h {
@@ -254,10 +254,10 @@ impl<Sys: System> Integrator<Sys> for Dopri5<Sys::State> {
                         self.h = Some(next);
                         self.dense = Some((h, trial.dense));
                         stats.steps += 1;
+                        *end = trial.eval;
                         return Advance::Accepted {
                             t: if last { t_end } else { t + h },
                             y: trial.y,
-                            eval: trial.eval,
                             last,
                         };
                     }

@@ -134,21 +134,38 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         let y = self.sys.initial_state();
         let eval = self.sys.evaluate(0.0, &y);
         self.stats.evaluations += 1;
-        let mut here = self.point(0.0, y, eval);
-        self.record(&here);
-        self.emit_sample(&here);
-        let outcome = self.integrate(integrator, &mut here);
+        let start = self.point(0.0, y, eval);
+        self.record(&start);
+        self.emit_sample(&start);
+        let mut points = [start; 2];
+        let (outcome, here) = self.integrate(integrator, &mut points);
         // Uniform samples end on a grid time; the final state comes last.
-        self.emit_sample(&here);
-        let summary = self.summary(outcome, &here, started.elapsed().as_secs_f64());
+        self.emit_sample(here);
+        let summary = self.summary(outcome, here, started.elapsed().as_secs_f64());
         self.observer.finish(&summary);
         summary
     }
 
-    fn integrate<I: Integrator<Sys>>(
+    /// Runs from the point in `points` (both hold it) to the outcome, and
+    /// the point where the run ended. The current point and the next one
+    /// live in `points` and trade places by reference at every step, so a
+    /// step copies no point.
+    fn integrate<'p, I: Integrator<Sys>>(
         &mut self,
         integrator: &mut I,
-        here: &mut Point<Sys::State>,
+        points: &'p mut [Point<Sys::State>; 2],
+    ) -> (Outcome, &'p Point<Sys::State>) {
+        let [mut here, mut next] = points.each_mut();
+        let outcome = self.steps(integrator, &mut here, &mut next);
+        (outcome, here)
+    }
+
+    /// The steps from `here`, with `next` the room for the next point.
+    fn steps<'p, I: Integrator<Sys>>(
+        &mut self,
+        integrator: &mut I,
+        here: &mut &'p mut Point<Sys::State>,
+        next: &mut &'p mut Point<Sys::State>,
     ) -> Outcome {
         if let Some(obstacle) = here.eval.inside {
             return self.collide(here, obstacle);
@@ -165,19 +182,14 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             if self.stats.steps + self.stats.rejected >= self.max_steps {
                 return self.numerical_error(NumericalIssue::StepLimit, here);
             }
-            match integrator.advance(
-                self.sys,
-                here.t,
-                &here.y,
-                &here.eval,
-                t_max,
-                &mut self.stats,
-            ) {
-                Advance::Accepted { t, y, eval, last } => {
-                    if !y.is_finite() || !eval.rate.is_finite() {
+            let stats = &mut self.stats;
+            let from = (here.t, &here.y);
+            match integrator.advance(self.sys, from, &here.eval, t_max, stats, &mut next.eval) {
+                Advance::Accepted { t, y, last } => {
+                    if !y.is_finite() || !next.eval.rate.is_finite() {
                         return self.numerical_error(NumericalIssue::NotFinite, here);
                     }
-                    let next = self.point(t, y, eval);
+                    self.place(next, t, y);
                     if let Some(outcome) = self.finish_step(integrator, here, next) {
                         return outcome;
                     }
@@ -198,7 +210,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
                     }
                 }
                 Advance::Blocked { h, obstacle } => {
-                    return self.locate_collision(integrator, here, h, obstacle)
+                    return self.locate_collision(integrator, (here, next), h, obstacle)
                 }
                 Advance::Collided { obstacle } => return self.collide(here, obstacle),
                 Advance::Failed(issue) => return self.numerical_error(issue, here),
@@ -207,26 +219,38 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
     }
 
     fn point(&self, t: f64, y: Sys::State, eval: Evaluation<Sys::State>) -> Point<Sys::State> {
-        let position = self.sys.position(&y);
-        Point {
+        let mut point = Point {
             t,
             y,
             eval,
-            position,
-            distance: (position - self.sys.target()).norm(),
-            in_workspace: self.scenario.workspace.contains(position),
-        }
+            position: Vec2::zeros(),
+            distance: 0.0,
+            in_workspace: false,
+        };
+        self.place(&mut point, t, y);
+        point
+    }
+
+    /// Puts `point` (whose `eval` is already the field there) at `(t, y)`.
+    fn place(&self, point: &mut Point<Sys::State>, t: f64, y: Sys::State) {
+        let position = self.sys.position(&y);
+        point.t = t;
+        point.y = y;
+        point.position = position;
+        point.distance = (position - self.sys.target()).norm();
+        point.in_workspace = self.scenario.workspace.contains(position);
     }
 
     /// Emits the events of the step `here → next` in time order and moves to
-    /// `next`, or to the located convergence point when the step crosses it.
-    fn finish_step<I: Integrator<Sys>>(
+    /// `next`, or to the located convergence point when the step crosses it;
+    /// `next` is then the room for the following point.
+    fn finish_step<'p, I: Integrator<Sys>>(
         &mut self,
         integrator: &I,
-        here: &mut Point<Sys::State>,
-        next: Point<Sys::State>,
+        here: &mut &'p mut Point<Sys::State>,
+        next: &mut &'p mut Point<Sys::State>,
     ) -> Option<Outcome> {
-        self.find_events(integrator, here, &next);
+        self.find_events(integrator, here, next);
         if self.pending.is_empty() {
             self.advance_to(integrator, here, next);
             return None;
@@ -240,16 +264,17 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             self.pending.truncate(index + 1);
         }
         let pending = std::mem::take(&mut self.pending);
-        let mut last_point = next;
+        let mut last_point = **next;
         for &(tau, kind) in &pending {
-            let at = self.point_within(integrator, here, tau).unwrap_or(next);
+            let at = self.point_within(integrator, here, tau).unwrap_or(**next);
             self.emit_uniform_samples(integrator, here, &at);
             self.emit_event(kind, &at);
             last_point = at;
         }
         self.pending = pending;
         if converged_at.is_some() {
-            self.advance_to(integrator, here, last_point);
+            **next = last_point;
+            self.advance_to(integrator, here, next);
             return Some(Outcome::Converged { t: here.t });
         }
         self.advance_to(integrator, here, next);
@@ -272,19 +297,20 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
     }
 
     /// Moves from `here` to `next` within the current step, sending the
-    /// samples on the way.
-    fn advance_to<I: Integrator<Sys>>(
+    /// samples on the way: the two trade places, `next` becoming the room
+    /// for the following point.
+    fn advance_to<'p, I: Integrator<Sys>>(
         &mut self,
         integrator: &I,
-        here: &mut Point<Sys::State>,
-        next: Point<Sys::State>,
+        here: &mut &'p mut Point<Sys::State>,
+        next: &mut &'p mut Point<Sys::State>,
     ) {
         if self.wants_steps {
-            self.emit_uniform_samples(integrator, here, &next);
+            self.emit_uniform_samples(integrator, here, next);
             self.emit_samples_within(integrator, here, next.t);
         }
         self.books.path_length += (next.position - here.position).norm();
-        *here = next;
+        std::mem::swap(here, next);
         self.record(here);
         if self.uniform.is_none() {
             self.emit_sample(here);
@@ -405,10 +431,10 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
     /// The step of size `h` from `here` ran into `obstacle`: finds the last
     /// free instant within it, emits the events up to there, and collides
     /// (with the first obstacle met, which bisection may find to be another).
-    fn locate_collision<I: Integrator<Sys>>(
+    fn locate_collision<'p, I: Integrator<Sys>>(
         &mut self,
         integrator: &I,
-        here: &mut Point<Sys::State>,
+        (here, next): (&mut &'p mut Point<Sys::State>, &mut &'p mut Point<Sys::State>),
         h: f64,
         mut obstacle: ObstacleId,
     ) -> Outcome {
@@ -424,7 +450,8 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             }
         }
         if let Some(last_free) = self.point_within(integrator, here, lo) {
-            if let Some(outcome) = self.finish_step(integrator, here, last_free) {
+            **next = last_free;
+            if let Some(outcome) = self.finish_step(integrator, here, next) {
                 return outcome;
             }
         }

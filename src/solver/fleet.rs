@@ -143,6 +143,7 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
     ) {
         let t_max = self.scenario.solver.t_max();
         let mut eval = self.sys.evaluate(*t, y);
+        let mut next_eval = eval;
         self.stats.evaluations += 1;
         while self.members.iter().any(|m| m.outcome.is_none()) {
             if self.stats.steps + self.stats.rejected >= self.max_steps {
@@ -152,12 +153,12 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
                     position,
                 });
             }
-            let advance = integrator.advance(&self.sys, *t, y, &eval, t_max, &mut self.stats);
+            let stats = &mut self.stats;
+            let advance = integrator.advance(&self.sys, (*t, y), &eval, t_max, stats, &mut next_eval);
             match advance {
                 Advance::Accepted {
                     t: next_t,
                     y: next,
-                    eval: next_eval,
                     last,
                 } => {
                     if !next.is_finite() || !next_eval.rate.is_finite() {

@@ -7,14 +7,10 @@ use crate::dynamics::{Evaluation, ObstacleId, System};
 /// The result of asking an integrator to move on from `(t, y)`.
 #[derive(Debug)]
 pub(crate) enum Advance<St> {
-    /// A step to time `t` was accepted; `eval` is the field at its end, and
-    /// `last` says that `t` is the end of the time span.
-    Accepted {
-        t: f64,
-        y: St,
-        eval: Evaluation<St>,
-        last: bool,
-    },
+    /// A step to time `t` was accepted, ending at `y` (the field there was
+    /// written to the caller's `end`), and `last` says that `t` is the end
+    /// of the time span.
+    Accepted { t: f64, y: St, last: bool },
     /// The step of size `h` left the free space (a stage or its end point is
     /// inside an obstacle): the driver locates the collision within it with
     /// [`Integrator::state_within`].
@@ -31,16 +27,20 @@ pub(crate) enum Advance<St> {
 }
 
 pub(crate) trait Integrator<Sys: System> {
-    /// One step from `(t, y)` where the field is `eval`, never past `t_end`
-    /// (rk4 ends on the first grid time at or after it).
+    /// One step from `from = (t, y)` where the field is `eval`, never past `t_end`
+    /// (rk4 ends on the first grid time at or after it). The field at the
+    /// end of an accepted step is written to `end` (which any other answer
+    /// may leave overwritten): in place, so the driver's next point is not
+    /// assembled on the stack and copied on at every step (store-forwarding
+    /// stalls, see docs/performance.md).
     fn advance(
         &mut self,
         sys: &Sys,
-        t: f64,
-        y: &Sys::State,
+        from: (f64, &Sys::State),
         eval: &Evaluation<Sys::State>,
         t_end: f64,
         stats: &mut Stats,
+        end: &mut Evaluation<Sys::State>,
     ) -> Advance<Sys::State>;
 
     /// The state `tau` after the start of the step last returned by

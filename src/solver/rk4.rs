@@ -12,7 +12,7 @@
 
 use super::integrator::{Advance, Integrator};
 use super::summary::Stats;
-use crate::dynamics::{ObstacleId, System};
+use crate::dynamics::{Evaluation, ObstacleId, System};
 
 /// How often a step that breaks the law's promise may be halved: sub-steps
 /// of `dt / 256` cut rk4's `O(h⁵)` truncation error per unit of time by
@@ -139,11 +139,11 @@ impl<Sys: System> Integrator<Sys> for Rk4<Sys::State> {
     fn advance(
         &mut self,
         sys: &Sys,
-        t: f64,
-        y: &Sys::State,
-        eval: &crate::dynamics::Evaluation<Sys::State>,
+        (t, y): (f64, &Sys::State),
+        eval: &Evaluation<Sys::State>,
         _t_end: f64,
         stats: &mut Stats,
+        end: &mut Evaluation<Sys::State>,
     ) -> Advance<Sys::State> {
         let h = self.dt;
         self.start = Some((t, *y, eval.rate));
@@ -153,7 +153,7 @@ impl<Sys: System> Integrator<Sys> for Rk4<Sys::State> {
         };
         // The grid time `n · dt`, not `t + h`, so no rounding accumulates.
         let t_next = (self.n + 1) as f64 * self.dt;
-        let end = sys.evaluate(t_next, &next);
+        *end = sys.evaluate(t_next, &next);
         stats.evaluations += 1;
         if let Some(obstacle) = end.inside {
             return Advance::Blocked { h, obstacle };
@@ -163,7 +163,6 @@ impl<Sys: System> Integrator<Sys> for Rk4<Sys::State> {
         Advance::Accepted {
             t: t_next,
             y: next,
-            eval: end,
             last: self.n >= self.n_last,
         }
     }
