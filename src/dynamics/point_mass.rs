@@ -392,23 +392,23 @@ impl<const PAPER_LAW: bool> System for PointMassSystem<PAPER_LAW> {
         if let (false, Some(other)) = (PAPER_LAW, &self.other_law) {
             return self.evaluate_other(other, t, *y);
         }
-        let field = self.field.accumulate_full(*y, self.target);
-        let ids = &self.static_ids;
-        let mut evaluation = Evaluation {
-            rate: law::velocity(*y, self.target, self.gain, field.sum),
-            law: LawValue::Paper { sum: field.sum },
-            inside: field.inside.map(|l| ids.ellipse(l)),
-            min_r: field.detail.min_r,
-            nearest: field.detail.nearest.map(|l| ids.ellipse(l)),
-            zones: field.detail.zones,
-        };
-        // Completed in place rather than returned from either branch, so
-        // that the ellipses-only evaluation is built where the caller
-        // wants it (the integrator's `end`), not on the stack and copied.
+        let mut evaluation = self.paper_among_ellipses(y);
         if !self.ellipses_only {
             self.complete_beyond_ellipses(t, *y, &mut evaluation);
         }
         evaluation
+    }
+
+    #[inline(always)]
+    fn evaluate_into(&self, t: f64, y: &Vec2, out: &mut Evaluation<Vec2>) {
+        if let (false, Some(other)) = (PAPER_LAW, &self.other_law) {
+            *out = self.evaluate_other(other, t, *y);
+            return;
+        }
+        *out = self.paper_among_ellipses(y);
+        if !self.ellipses_only {
+            self.complete_beyond_ellipses(t, *y, out);
+        }
     }
 
     #[inline(always)]
@@ -492,6 +492,21 @@ pub(super) const NEVER_NEAR: Probe = Probe {
 };
 
 impl<const PAPER_LAW: bool> PointMassSystem<PAPER_LAW> {
+    /// The paper's evaluation at `y` of the static ellipses alone.
+    #[inline(always)]
+    fn paper_among_ellipses(&self, y: &Vec2) -> Evaluation<Vec2> {
+        let field = self.field.accumulate_full(*y, self.target);
+        let ids = &self.static_ids;
+        Evaluation {
+            rate: law::velocity(*y, self.target, self.gain, field.sum),
+            law: LawValue::Paper { sum: field.sum },
+            inside: field.inside.map(|l| ids.ellipse(l)),
+            min_r: field.detail.min_r,
+            nearest: field.detail.nearest.map(|l| ids.ellipse(l)),
+            zones: field.detail.zones,
+        }
+    }
+
     /// The rate at `x` and time `t` once the static ellipses gave `sum`:
     /// the walls' terms, then the moving obstacles'.
     fn rate_beyond_ellipses(&self, t: f64, x: Vec2, sum: f64) -> Result<Vec2, ObstacleId> {

@@ -153,7 +153,7 @@ impl<Sys: System> Integrator<Sys> for Rk4<Sys::State> {
         };
         // The grid time `n · dt`, not `t + h`, so no rounding accumulates.
         let t_next = (self.n + 1) as f64 * self.dt;
-        *end = sys.evaluate(t_next, &next);
+        sys.evaluate_into(t_next, &next, end);
         stats.evaluations += 1;
         if let Some(obstacle) = end.inside {
             return Advance::Blocked { h, obstacle };
