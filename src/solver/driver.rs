@@ -434,7 +434,10 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
     fn locate_collision<'p, I: Integrator<Sys>>(
         &mut self,
         integrator: &I,
-        (here, next): (&mut &'p mut Point<Sys::State>, &mut &'p mut Point<Sys::State>),
+        (here, next): (
+            &mut &'p mut Point<Sys::State>,
+            &mut &'p mut Point<Sys::State>,
+        ),
         h: f64,
         mut obstacle: ObstacleId,
     ) -> Outcome {

@@ -154,7 +154,8 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
                 });
             }
             let stats = &mut self.stats;
-            let advance = integrator.advance(&self.sys, (*t, y), &eval, t_max, stats, &mut next_eval);
+            let advance =
+                integrator.advance(&self.sys, (*t, y), &eval, t_max, stats, &mut next_eval);
             match advance {
                 Advance::Accepted {
                     t: next_t,

@@ -10,7 +10,11 @@ pub(crate) enum Advance<St> {
     /// A step to time `t` was accepted, ending at `y` (the field there was
     /// written to the caller's `end`), and `last` says that `t` is the end
     /// of the time span.
-    Accepted { t: f64, y: St, last: bool },
+    Accepted {
+        t: f64,
+        y: St,
+        last: bool,
+    },
     /// The step of size `h` left the free space (a stage or its end point is
     /// inside an obstacle): the driver locates the collision within it with
     /// [`Integrator::state_within`].
