@@ -75,8 +75,7 @@ pub struct ObstacleField {
     /// How `β_l` is chosen; `None` for laws that do not turn (every `β_l`
     /// is then +1 and never switches).
     turn: Option<Turn>,
-    /// The free-space skip of the plain scan; `None` with an index (whose
-    /// query is already cheap) or when some zone cannot be boxed.
+    /// The free-space skip; `None` when some zone cannot be boxed.
     free_space: Option<FreeSpace>,
 }
 
@@ -89,7 +88,8 @@ pub struct ObstacleField {
 /// Why it is exact: every point where the engine evaluates `D_l < 1` lies
 /// in zone `l`'s padded box ([`Aabb::of_zone`], the spatial index's own
 /// guarantee), and the disk's radius is below the distance from its centre
-/// to every box, so no point of the disk is in any box.
+/// to every box, so no point of the disk is in any box. The field is
+/// static, so a disk stays exact for the whole run.
 #[derive(Debug, Clone)]
 struct FreeSpace {
     /// Each zone's padded box, in obstacle order.
@@ -135,19 +135,37 @@ impl FreeSpace {
         (p - disk.center).norm_squared() < disk.radius_squared
     }
 
-    /// Remembers the largest disk about `p` that stays clear of every box.
+    /// Remembers the largest disk about `p` that stays clear of every box:
+    /// of all of them, or, through `index`, of those within a cell's edge of
+    /// `p` (the disk then reaches no farther than that edge).
     #[cold]
     #[inline(never)]
-    fn remember_around(&self, p: Vec2) {
-        let nearest = self
-            .boxes
-            .iter()
-            .map(|b| {
-                let dx = (b.min.x - p.x).max(p.x - b.max.x).max(0.0);
-                let dy = (b.min.y - p.y).max(p.y - b.max.y).max(0.0);
-                dx * dx + dy * dy
-            })
-            .fold(f64::INFINITY, f64::min);
+    fn remember_around(&self, p: Vec2, index: Option<&ZoneGrid>) {
+        let distance_squared = |b: &Aabb| {
+            let dx = (b.min.x - p.x).max(p.x - b.max.x).max(0.0);
+            let dy = (b.min.y - p.y).max(p.y - b.max.y).max(0.0);
+            dx * dx + dy * dy
+        };
+        let nearest = match index {
+            None => self
+                .boxes
+                .iter()
+                .map(distance_squared)
+                .fold(f64::INFINITY, f64::min),
+            Some(index) => {
+                let reach = Vec2::repeat(index.cell_edge());
+                // Padded, so that it holds every point of the disk however
+                // `p ± reach` and the disk test round.
+                let Some(square) = Aabb::padded(p - reach, p + reach) else {
+                    return;
+                };
+                let mut nearest = reach.x * reach.x;
+                index.for_each_overlapping(&square, |l| {
+                    nearest = nearest.min(distance_squared(&self.boxes[l]));
+                });
+                nearest
+            }
+        };
         self.disk.set(FreeDisk {
             center: p,
             radius_squared: nearest * FREE_DISK_SHRINK,
@@ -313,11 +331,11 @@ impl ObstacleField {
             field.body_yy[g][j] = body.yy;
             field.shapes.push(shape);
         }
+        let forms = field.zone_forms();
         if field.len >= INDEX_MIN_OBSTACLES {
-            field.index = Some(ZoneGrid::new(&field.zone_forms()));
-        } else {
-            field.free_space = FreeSpace::new(&field.zone_forms());
+            field.index = Some(ZoneGrid::new(&forms));
         }
+        field.free_space = FreeSpace::new(&forms);
         field
     }
 
@@ -327,10 +345,13 @@ impl ObstacleField {
         self
     }
 
-    /// The same field without its spatial index: every evaluation scans all
+    /// The same field without its spatial index, and without the
+    /// free-space skip that went through it: every evaluation scans all
     /// obstacles. The reference the index is tested against.
     pub fn without_index(mut self) -> Self {
-        self.index = None;
+        if self.index.take().is_some() {
+            self.free_space = None;
+        }
         self
     }
 
@@ -389,8 +410,14 @@ impl ObstacleField {
         self.sum_over_zones::<true>(p, e)
     }
 
+    /// Inside the free-space skip's disk neither the scan nor the index
+    /// runs; a step end (`FULL`) that either finds in free space starts a
+    /// new disk.
     #[inline(always)]
     fn sum_over_zones<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
+        if self.free_space.as_ref().is_some_and(|free| free.holds(p)) {
+            return FieldSum::EMPTY;
+        }
         match &self.index {
             Some(index) => self.sum_over_candidates::<FULL>(index, p, e),
             None => self.sum_over_all::<FULL>(p, e),
@@ -479,25 +506,29 @@ impl ObstacleField {
                 self.add_term::<FULL>(&mut acc, g, j, d, p, e);
             }
         }
+        if FULL && acc.detail.nearest.is_none() {
+            self.remember_free_disk(p);
+        }
         acc
+    }
+
+    /// Starts a new free-space disk about `p`, if the skip is on.
+    #[inline(always)]
+    fn remember_free_disk(&self, p: Vec2) {
+        if let Some(free) = &self.free_space {
+            free.remember_around(p, self.index.as_ref());
+        }
     }
 
     /// The plain sum over all obstacles: the vectorised scan finds the
     /// groups holding an obstacle whose zone contains `p`; outside every zone
     /// (nearly every evaluation) that is all, and the sum is empty.
-    ///
-    /// Inside the free-space skip's disk not even the scan runs; a step end
-    /// (`FULL`) that the scan finds in free space starts a new disk.
     #[inline(always)]
     fn sum_over_all<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
-        let free_space = self.free_space.as_ref();
-        if free_space.is_some_and(|free| free.holds(p)) {
-            return FieldSum::EMPTY;
-        }
         match self.next_group_in_zone(0, p) {
             None => {
-                if let Some(free) = free_space.filter(|_| FULL) {
-                    free.remember_around(p);
+                if FULL {
+                    self.remember_free_disk(p);
                 }
                 FieldSum::EMPTY
             }

@@ -265,6 +265,35 @@ impl ZoneGrid {
         }
     }
 
+    /// The edge of a cell (infinite for a grid without cells).
+    pub fn cell_edge(&self) -> f64 {
+        1.0 / self.inv_cell
+    }
+
+    /// Visits every obstacle whose box may overlap `square`: those stored
+    /// in the cells the square overlaps (a box in several of them is
+    /// visited once per cell) and those returned everywhere. A box that
+    /// overlaps the square overlaps one of those cells, because cells are
+    /// found for both with the same monotone rounding.
+    pub fn for_each_overlapping(&self, square: &Aabb, mut visit: impl FnMut(usize)) {
+        if self.cols > 0 {
+            let (x0, x1) = (
+                self.col_clamped(square.min.x),
+                self.col_clamped(square.max.x),
+            );
+            let (y0, y1) = (
+                self.row_clamped(square.min.y),
+                self.row_clamped(square.max.y),
+            );
+            CellRange { x0, x1, y0, y1 }.for_each_cell(self.cols, |k| {
+                let cell =
+                    &self.entries[self.cell_start[k] as usize..self.cell_start[k + 1] as usize];
+                cell.iter().for_each(|&l| visit(l as usize));
+            });
+        }
+        self.everywhere.iter().for_each(|&l| visit(l as usize));
+    }
+
     /// Grid dimensions `(columns, rows)`, for reports and tests.
     pub fn dimensions(&self) -> (usize, usize) {
         (self.cols, self.rows)

@@ -104,37 +104,83 @@ fn whole_runs_are_bit_identical_with_and_without_the_index() {
     }
 }
 
-/// A random walk through a field too small for the index, in steps short
-/// enough that the free-space skip's disks serve many points and long
-/// enough that the walk enters and leaves zones again and again: at every
-/// point the field with the skip gives the scan's very bits.
-#[test]
-fn field_evaluations_are_bit_identical_with_and_without_the_free_space_skip() {
-    let scenario = crowded(24, 3);
-    let skipping = ObstacleField::new(&scenario.obstacles, 0.3, scenario.d_max);
-    let scanning = skipping.clone().without_free_space_skip();
+/// A random walk of `steps` steps from `start` through `scenario`'s
+/// workspace grown by `margin` on every side, in steps short enough that the free-space skip's disks
+/// serve many points and long enough that the walk enters and leaves zones
+/// again and again: at every point, and between points, `field` gives
+/// `reference`'s very bits. Returns the leftmost point's `x`.
+fn walk_is_bit_identical(
+    scenario: &Scenario,
+    field: &ObstacleField,
+    reference: &ObstacleField,
+    start: Vec2,
+    steps: usize,
+    margin: f64,
+) -> f64 {
     let e = scenario.target.center;
-    let (min, max) = (scenario.workspace.min, scenario.workspace.max);
+    let margin = Vec2::repeat(margin);
+    let (min, max) = (
+        scenario.workspace.min - margin,
+        scenario.workspace.max + margin,
+    );
     let mut random = RandomStream::new(2, 0);
-    let mut p = min + (max - min) * 0.5;
+    let mut p = start;
     let (mut in_zone, mut zone_changes, mut was_in) = (0, 0, false);
-    for _ in 0..200_000 {
+    let mut leftmost = p.x;
+    for _ in 0..steps {
         let step = Vec2::new(random.in_range(-1.0..1.0), random.in_range(-1.0..1.0)) * 0.05;
         p = (p + step).sup(&min).inf(&max);
-        let a = assert_bit_identical_at(&skipping, &scanning, p, e);
+        leftmost = leftmost.min(p.x);
+        let a = assert_bit_identical_at(field, reference, p, e);
         let nudged = p + step * 0.5;
-        assert_eq!(
-            skipping.accumulate(nudged, e),
-            scanning.accumulate(nudged, e)
-        );
+        assert_eq!(field.accumulate(nudged, e), reference.accumulate(nudged, e));
         let is_in = a.detail.nearest.is_some();
         in_zone += usize::from(is_in);
         zone_changes += usize::from(is_in != was_in);
         was_in = is_in;
     }
     assert!(
-        in_zone > 2_000 && zone_changes > 200,
+        in_zone > steps / 100 && zone_changes > steps / 1000,
         "the walk should often enter zones: {in_zone} points in one, {zone_changes} entries and exits"
+    );
+    leftmost
+}
+
+/// A field too small for the index: the skip against the scan.
+#[test]
+fn field_evaluations_are_bit_identical_with_and_without_the_free_space_skip() {
+    let scenario = crowded(24, 3);
+    let skipping = ObstacleField::new(&scenario.obstacles, 0.3, scenario.d_max);
+    let scanning = skipping.clone().without_free_space_skip();
+    let centre = (scenario.workspace.min + scenario.workspace.max) * 0.5;
+    walk_is_bit_identical(&scenario, &skipping, &scanning, centre, 200_000, 0.0);
+}
+
+/// A field with an index, whose skip looks for the boxes near the walk in
+/// the grid, with one zone too large for the cells (returned everywhere),
+/// and a walk from beside the leftmost obstacle, in and out of the grid: the index
+/// and its skip against the scan.
+#[test]
+fn field_evaluations_through_the_index_are_bit_identical_with_the_skip() {
+    let mut scenario = crowded(300, 8);
+    scenario.obstacles[0].center = scenario.workspace.max;
+    scenario.obstacles[0].d_max = Some(60.0);
+    let leftmost = scenario.obstacles[1..]
+        .iter()
+        .map(|o| o.center)
+        .min_by(|a, b| a.x.total_cmp(&b.x))
+        .expect("300 obstacles");
+    // Left of this no sensing zone reaches, nor the grid over their boxes.
+    let grid_edge = (scenario.obstacles.iter())
+        .map(|o| o.center.x - o.semi_axes.max() - o.effective_d_max(scenario.d_max) - 0.3)
+        .fold(f64::INFINITY, f64::min);
+    let indexed = ObstacleField::new(&scenario.obstacles, 0.3, scenario.d_max);
+    let plain = indexed.clone().without_index();
+    let start = leftmost - Vec2::new(3.0, 0.0);
+    let reached = walk_is_bit_identical(&scenario, &indexed, &plain, start, 100_000, 30.0);
+    assert!(
+        reached < grid_edge - 1.0,
+        "the walk stayed on the grid: {reached} against {grid_edge}"
     );
 }
 
