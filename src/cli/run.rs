@@ -21,7 +21,7 @@ use super::trajectory::TrajectoryCsv;
 use super::Exit;
 use crate::model::{self, Scenario, SolverSettings};
 use crate::number::Sig;
-use crate::solver::{simulate, Sampling, Summary};
+use crate::solver::{simulate, ObstacleNames, Sampling, Summary};
 
 #[derive(Debug, clap::Args)]
 pub(super) struct RunArgs {
@@ -394,7 +394,8 @@ fn json_of(summary: &Summary, layout: Layout) -> serde_json::Result<String> {
 }
 
 fn simulate_to_csv(scenario: &Scenario, out: impl Write, args: &RunArgs) -> io::Result<Summary> {
-    let mut csv = TrajectoryCsv::new(out, args.every.unwrap_or(1), args.sampling());
+    let names = ObstacleNames::new(scenario);
+    let mut csv = TrajectoryCsv::new(out, names, args.every.unwrap_or(1), args.sampling());
     let summary = simulate(scenario, &mut csv);
     csv.close()?;
     Ok(summary)

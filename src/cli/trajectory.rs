@@ -25,13 +25,14 @@ use crate::solver::{Event, EventKind, Observer, ObstacleNames, Sample, Sampling,
 
 /// The trajectory CSV writer: `every` thins the samples, `sampling` says
 /// what a sample is (an accepted step, or a uniform time).
-pub struct TrajectoryCsv<W: Write> {
+pub struct TrajectoryCsv<'a, W: Write> {
     out: csv::Writer<W>,
     sampling: Sampling,
     every: u64,
     /// Samples seen, per robot (one entry for a single robot).
     samples: Vec<u64>,
-    names: Option<ObstacleNames>,
+    /// The names of the obstacles of the scenario it writes.
+    names: ObstacleNames<'a>,
     /// A fleet's robot labels; empty for one robot.
     labels: Vec<String>,
     /// Per robot, the latest instant not yet written, so events at the
@@ -62,15 +63,16 @@ enum Cell<'a> {
     Text(&'a str),
 }
 
-impl<W: Write> TrajectoryCsv<W> {
-    /// Every `every`-th sample (0 is taken as 1) of those `sampling` asks for.
-    pub fn new(out: W, every: u64, sampling: Sampling) -> Self {
+impl<'a, W: Write> TrajectoryCsv<'a, W> {
+    /// Every `every`-th sample (0 is taken as 1) of those `sampling` asks
+    /// for, of a run of the scenario whose obstacles `names` names.
+    pub fn new(out: W, names: ObstacleNames<'a>, every: u64, sampling: Sampling) -> Self {
         TrajectoryCsv {
             out: csv::Writer::from_writer(out),
             sampling,
             every: every.max(1),
             samples: vec![0],
-            names: None,
+            names,
             labels: Vec::new(),
             pending: vec![None],
             error: None,
@@ -129,10 +131,9 @@ impl<W: Write> TrajectoryCsv<W> {
     }
 
     fn cells_of(&self, kind: &EventKind) -> EventCells {
-        let obstacle = match (&self.names, kind.obstacle()) {
-            (Some(names), Some(id)) => names.get(id).name,
-            _ => String::new(),
-        };
+        let obstacle = kind
+            .obstacle()
+            .map_or_else(String::new, |id| self.names.get(id).name);
         let beta = match kind {
             EventKind::BetaSwitched { beta, .. } => format!("{beta:+}"),
             _ => String::new(),
@@ -145,13 +146,12 @@ impl<W: Write> TrajectoryCsv<W> {
     }
 }
 
-impl<W: Write> Observer for TrajectoryCsv<W> {
+impl<W: Write> Observer for TrajectoryCsv<'_, W> {
     fn sampling(&self) -> Sampling {
         self.sampling
     }
 
     fn start(&mut self, scenario: &Scenario) {
-        self.names = Some(ObstacleNames::new(scenario));
         self.labels = scenario.fleet.iter().map(|r| r.label.clone()).collect();
         let robots = self.labels.len().max(1);
         (self.samples, self.pending) = (vec![0; robots], (0..robots).map(|_| None).collect());

@@ -148,7 +148,7 @@ impl Books {
     /// The closest approach, named, with the gap `gap(closest)` to it.
     pub(super) fn clearance(
         &self,
-        names: &ObstacleNames,
+        names: &ObstacleNames<'_>,
         gap: impl FnOnce(&Closest) -> Option<f64>,
     ) -> Option<Clearance> {
         self.closest.map(|c| Clearance {

@@ -49,7 +49,7 @@ impl UniformClock {
 pub(crate) struct Driver<'a, Sys: System, O: Observer> {
     sys: &'a Sys,
     scenario: &'a Scenario,
-    names: ObstacleNames,
+    names: ObstacleNames<'a>,
     observer: &'a mut O,
     wants_steps: bool,
     /// `None` when samples follow the accepted steps.

@@ -66,7 +66,7 @@ impl Watched<FleetSystem> for Robot {
 pub(crate) struct FleetDriver<'a, O: Observer> {
     sys: FleetSystem,
     scenario: &'a Scenario,
-    names: ObstacleNames,
+    names: ObstacleNames<'a>,
     observer: &'a mut O,
     members: Vec<Member>,
     stats: Stats,

@@ -7,7 +7,7 @@ use std::fmt::{self, Display, Formatter};
 use serde::Serialize;
 
 use crate::dynamics::ObstacleId;
-use crate::model::{Curve, ObstacleShape, Scenario};
+use crate::model::{Curve, FleetRobot, Obstacle, ObstacleShape, Scenario, Wall};
 
 /// The name of an unlabelled wall: `wall#0` (0-based among walls).
 fn wall_name(index: usize) -> String {
@@ -66,36 +66,24 @@ impl Display for ObstacleRef {
     }
 }
 
-/// The names of one scenario's obstacles.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ObstacleNames {
-    ellipses: Vec<(ObstacleShape, Option<String>)>,
-    walls: Vec<(ObstacleKind, Option<String>)>,
-    /// The labels of a fleet's robots.
-    robots: Vec<String>,
+/// The names of one scenario's obstacles, read from the scenario when asked:
+/// a run names a few obstacles (its events, its closest approach), so
+/// nothing is copied per obstacle (100 000 of them would cost a run among
+/// them more than a tenth of its time).
+#[derive(Debug, Clone, Copy)]
+pub struct ObstacleNames<'a> {
+    ellipses: &'a [Obstacle],
+    walls: &'a [Wall],
+    /// A fleet's robots.
+    robots: &'a [FleetRobot],
 }
 
-impl ObstacleNames {
-    pub fn new(scenario: &Scenario) -> ObstacleNames {
+impl<'a> ObstacleNames<'a> {
+    pub fn new(scenario: &'a Scenario) -> ObstacleNames<'a> {
         ObstacleNames {
-            ellipses: scenario
-                .obstacles
-                .iter()
-                .map(|obstacle| (obstacle.shape, obstacle.label.clone()))
-                .collect(),
-            walls: scenario
-                .walls
-                .iter()
-                .map(|wall| {
-                    let kind = match wall.curve {
-                        Curve::Segment { .. } => ObstacleKind::Segment,
-                        Curve::Polyline { .. } => ObstacleKind::Polyline,
-                        Curve::Arc { .. } => ObstacleKind::Arc,
-                    };
-                    (kind, wall.label.clone())
-                })
-                .collect(),
-            robots: scenario.fleet.iter().map(|r| r.label.clone()).collect(),
+            ellipses: &scenario.obstacles,
+            walls: &scenario.walls,
+            robots: &scenario.fleet,
         }
     }
 
@@ -113,20 +101,21 @@ impl ObstacleNames {
             ObstacleId::MaxExtension => artificial(ObstacleKind::MaxExtension, "max_extension"),
             ObstacleId::WorkspaceDisk => artificial(ObstacleKind::WorkspaceDisk, "workspace_disk"),
             ObstacleId::Wall(index) => {
-                let (kind, label) = self
-                    .walls
-                    .get(index)
-                    .cloned()
-                    .unwrap_or((ObstacleKind::Segment, None));
+                let wall = self.walls.get(index);
+                let label = wall.and_then(|wall| wall.label.clone());
                 ObstacleRef {
-                    kind,
+                    kind: wall.map_or(ObstacleKind::Segment, |wall| match wall.curve {
+                        Curve::Segment { .. } => ObstacleKind::Segment,
+                        Curve::Polyline { .. } => ObstacleKind::Polyline,
+                        Curve::Arc { .. } => ObstacleKind::Arc,
+                    }),
                     index: Some(index),
                     name: label.clone().unwrap_or_else(|| wall_name(index)),
                     label,
                 }
             }
             ObstacleId::Robot(index) => {
-                let label = self.robots.get(index).cloned();
+                let label = self.robots.get(index).map(|robot| robot.label.clone());
                 ObstacleRef {
                     kind: ObstacleKind::Robot,
                     index: Some(index),
@@ -135,15 +124,12 @@ impl ObstacleNames {
                 }
             }
             ObstacleId::Ellipse(index) => {
-                let (shape, label) = self
-                    .ellipses
-                    .get(index)
-                    .cloned()
-                    .unwrap_or((ObstacleShape::Ellipse, None));
+                let obstacle = self.ellipses.get(index);
+                let label = obstacle.and_then(|obstacle| obstacle.label.clone());
                 ObstacleRef {
-                    kind: match shape {
-                        ObstacleShape::Ellipse => ObstacleKind::Ellipse,
-                        ObstacleShape::Circle => ObstacleKind::Circle,
+                    kind: match obstacle.map(|obstacle| obstacle.shape) {
+                        Some(ObstacleShape::Circle) => ObstacleKind::Circle,
+                        Some(ObstacleShape::Ellipse) | None => ObstacleKind::Ellipse,
                     },
                     index: Some(index),
                     name: label.clone().unwrap_or_else(|| format!("#{index}")),
@@ -158,29 +144,39 @@ impl ObstacleNames {
 mod tests {
     use super::*;
 
-    fn names() -> ObstacleNames {
-        ObstacleNames {
-            ellipses: vec![
-                (ObstacleShape::Ellipse, Some("shelf".to_owned())),
-                (ObstacleShape::Circle, None),
-            ],
-            walls: vec![
-                (ObstacleKind::Polyline, None),
-                (ObstacleKind::Arc, Some("bend".to_owned())),
-            ],
-            robots: vec!["a".to_owned()],
-        }
+    /// A labelled ellipse, a circle, an unlabelled polyline, a labelled arc
+    /// and two robots.
+    fn scenario() -> Scenario {
+        let source = r#"scenario "named" {
+            ellipse "shelf" { center = (5, 5)  axes = (1, 0.5) }
+            circle { center = (9, 5)  radius = 0.5 }
+            polyline { points = [(0, 9), (4, 9), (4, 12)]  width = 0.1 }
+            arc "bend" { center = (12, 12)  radius = 2  from = 0deg  to = 90deg  width = 0.1 }
+            robot point_mass "a" { start = (0, 0)  target { center = (14, 0) } }
+            robot point_mass "b" { start = (14, 2)  target { center = (0, 2) } }
+          }"#;
+        let compiled = crate::model::compile("named.nav", source.as_bytes()).expect("compiles");
+        compiled
+            .file
+            .scenarios
+            .into_iter()
+            .next()
+            .expect("one scenario")
+    }
+
+    fn name(id: ObstacleId) -> ObstacleRef {
+        ObstacleNames::new(&scenario()).get(id)
     }
 
     #[test]
     fn walls_are_named_apart_from_ellipses() {
-        let first = names().get(ObstacleId::Wall(0));
+        let first = name(ObstacleId::Wall(0));
         assert_eq!(
             (first.kind, first.name.as_str()),
             (ObstacleKind::Polyline, "wall#0")
         );
         assert_eq!(first.to_string(), "wall#0");
-        let bend = names().get(ObstacleId::Wall(1));
+        let bend = name(ObstacleId::Wall(1));
         assert_eq!(
             (bend.kind, bend.to_string()),
             (ObstacleKind::Arc, "\"bend\"".to_owned())
@@ -189,7 +185,7 @@ mod tests {
 
     #[test]
     fn robots_are_named_as_robots() {
-        let robot = names().get(ObstacleId::Robot(0));
+        let robot = name(ObstacleId::Robot(0));
         assert_eq!(
             (robot.kind, robot.name.as_str(), robot.to_string()),
             (ObstacleKind::Robot, "a", "robot \"a\"".to_owned())
@@ -198,17 +194,17 @@ mod tests {
 
     #[test]
     fn labels_are_quoted_in_messages_and_bare_in_names() {
-        let shelf = names().get(ObstacleId::Ellipse(0));
+        let shelf = name(ObstacleId::Ellipse(0));
         assert_eq!(
             (shelf.to_string(), shelf.name.as_str()),
             ("\"shelf\"".to_owned(), "shelf")
         );
-        let pillar = names().get(ObstacleId::Ellipse(1));
+        let pillar = name(ObstacleId::Ellipse(1));
         assert_eq!(
             (pillar.to_string(), pillar.kind),
             ("#1".to_owned(), ObstacleKind::Circle)
         );
-        let link = names().get(ObstacleId::Link);
+        let link = name(ObstacleId::Link);
         assert_eq!(
             (link.to_string(), link.name.as_str()),
             ("the arm's link".to_owned(), "link")
@@ -222,7 +218,7 @@ mod tests {
             ObstacleId::Link,
             ObstacleId::MaxExtension,
         ] {
-            let value = serde_json::to_value(names().get(id)).expect("serialises");
+            let value = serde_json::to_value(name(id)).expect("serialises");
             let keys: Vec<&str> = value
                 .as_object()
                 .expect("an object")

@@ -56,9 +56,9 @@ pub fn simulate_to_feed(scenario: &Scenario) -> Receiver<Feed> {
 }
 
 /// Sends a thinned stream of samples, every event, and the outcome.
-pub struct EngineFeed {
+pub struct EngineFeed<'a> {
     sender: Sender<Feed>,
-    names: ObstacleNames,
+    names: ObstacleNames<'a>,
     /// Samples are kept one per time bucket of this length, per robot.
     bucket: f64,
     last_bucket: Vec<Option<i64>>,
@@ -69,8 +69,8 @@ pub struct EngineFeed {
     labels: Vec<String>,
 }
 
-impl EngineFeed {
-    pub fn new(scenario: &Scenario, sender: Sender<Feed>) -> EngineFeed {
+impl<'a> EngineFeed<'a> {
+    pub fn new(scenario: &'a Scenario, sender: Sender<Feed>) -> EngineFeed<'a> {
         EngineFeed {
             sender,
             names: ObstacleNames::new(scenario),
@@ -139,7 +139,7 @@ impl EngineFeed {
     }
 }
 
-impl Observer for EngineFeed {
+impl Observer for EngineFeed<'_> {
     fn step(&mut self, sample: &Sample) {
         let robot = sample.robot.unwrap_or(0);
         let due = self.last_bucket[robot].is_none_or(|last| self.bucket_of(sample.t) > last);

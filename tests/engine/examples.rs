@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use navsim::cli::trajectory::TrajectoryCsv;
 use navsim::model::{self, Robot, Scenario, SolverSettings};
 use navsim::number::Sig;
-use navsim::solver::{simulate, EventKind, Recorder, Sampling, Summary};
+use navsim::solver::{simulate, EventKind, ObstacleNames, Recorder, Sampling, Summary};
 
 /// Every scenario of every `examples/*.nav`, as `(file stem, scenario)`.
 fn examples() -> Vec<(String, Scenario)> {
@@ -71,7 +71,8 @@ fn summary_snapshot(summary: &Summary) -> serde_json::Value {
 /// Every 100th CSV row (and the events and the last row), 6 significant digits.
 fn downsampled_trajectory(scenario: &Scenario) -> String {
     let mut buffer = Vec::new();
-    let mut csv = TrajectoryCsv::new(&mut buffer, 100, Sampling::Steps);
+    let names = ObstacleNames::new(scenario);
+    let mut csv = TrajectoryCsv::new(&mut buffer, names, 100, Sampling::Steps);
     simulate(scenario, &mut csv);
     csv.close().expect("writes to memory");
     let text = String::from_utf8(buffer).expect("CSV is UTF-8");
