@@ -148,12 +148,13 @@ mod tests {
     /// and two robots.
     fn scenario() -> Scenario {
         let source = r#"scenario "named" {
+            d_max = 0.5
             ellipse "shelf" { center = (5, 5)  axes = (1, 0.5) }
             circle { center = (9, 5)  radius = 0.5 }
             polyline { points = [(0, 9), (4, 9), (4, 12)]  width = 0.1 }
             arc "bend" { center = (12, 12)  radius = 2  from = 0deg  to = 90deg  width = 0.1 }
-            robot point_mass "a" { start = (0, 0)  target { center = (14, 0) } }
-            robot point_mass "b" { start = (14, 2)  target { center = (0, 2) } }
+            robot point_mass "a" { start = (0, 0)  radius = 0.3  target { center = (14, 0) } }
+            robot point_mass "b" { start = (14, 2)  radius = 0.3  target { center = (0, 2) } }
           }"#;
         let compiled = crate::model::compile("named.nav", source.as_bytes()).expect("compiles");
         compiled
