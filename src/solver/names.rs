@@ -156,13 +156,8 @@ mod tests {
             robot point_mass "a" { start = (0, 0)  radius = 0.3  target { center = (14, 0) } }
             robot point_mass "b" { start = (14, 2)  radius = 0.3  target { center = (0, 2) } }
           }"#;
-        let compiled = crate::model::compile("named.nav", source.as_bytes()).expect("compiles");
-        compiled
-            .file
-            .scenarios
-            .into_iter()
-            .next()
-            .expect("one scenario")
+        let compiled = crate::model::compile("named.nav", source.as_bytes());
+        compiled.expect("compiles").file.scenarios.remove(0)
     }
 
     fn name(id: ObstacleId) -> ObstacleRef {
