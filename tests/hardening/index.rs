@@ -184,6 +184,39 @@ fn field_evaluations_through_the_index_are_bit_identical_with_the_skip() {
     );
 }
 
+/// Two clusters 120 apart, many cells of empty grid between them: a disk
+/// remembered in the gap, where no box lies within a cell's edge, must
+/// still stop at that edge, or it would reach over the second cluster.
+#[test]
+fn a_disk_in_empty_cells_reaches_no_farther_than_a_cell_edge() {
+    let scenario = crowded(64, 1);
+    let mut obstacles = scenario.obstacles.clone();
+    let shift = Vec2::new(
+        scenario.workspace.max.x - scenario.workspace.min.x + 120.0,
+        0.0,
+    );
+    obstacles.extend(scenario.obstacles.iter().map(|o| {
+        let mut far = o.clone();
+        far.center += shift;
+        far
+    }));
+    let indexed = ObstacleField::new(&obstacles, 0.3, scenario.d_max);
+    let plain = indexed.clone().without_index();
+    let e = scenario.target.center;
+    let y = 0.5 * (scenario.workspace.min.y + scenario.workspace.max.y);
+    let (from, to) = (scenario.workspace.min.x, scenario.workspace.max.x + shift.x);
+    let mut in_far_zones = 0;
+    for i in 0..=20_000 {
+        let p = Vec2::new(from + (to - from) * i as f64 / 20_000.0, y);
+        let a = assert_bit_identical_at(&indexed, &plain, p, e);
+        in_far_zones += usize::from(a.detail.nearest.is_some() && p.x > shift.x);
+    }
+    assert!(
+        in_far_zones > 10,
+        "the line should cross zones of the far cluster: {in_far_zones}"
+    );
+}
+
 #[test]
 fn whole_runs_are_bit_identical_with_and_without_the_free_space_skip() {
     for seed in 0..4 {
