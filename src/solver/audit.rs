@@ -63,16 +63,25 @@ impl Auditor {
     }
 
     /// Records the potential at the end of a step, given as `L = ½ distance²`
-    /// for `L` and as `value` for the others. A rise counts when it exceeds
+    /// for `L` and as `value()` for the others (computed only for them: the
+    /// paper's law pays nothing for a value it would not read). A rise counts when it exceeds
     /// the rounding error of computing the function: for `L`, what rounding
     /// the position to the nearest double can do, bounded by
     /// `4 ε ‖x − e‖ (‖x‖₁ + ‖e‖₁)`; for `U` and `φ`, which sum or exponentiate
     /// many rounded terms, `64 ε |V|`. Below that the sign of a difference of
     /// two computed values means nothing.
-    pub(crate) fn record(&mut self, t: f64, position: Vec2, distance: f64, value: f64) {
-        let current = match self.audit.potential.is_lyapunov() {
+    #[inline]
+    pub(crate) fn record(
+        &mut self,
+        t: f64,
+        position: Vec2,
+        distance: f64,
+        value: impl FnOnce() -> f64,
+    ) {
+        let lyapunov = self.audit.potential.is_lyapunov();
+        let current = match lyapunov {
             true => 0.5 * distance * distance,
-            false => value,
+            false => value(),
         };
         let rise = current - self.previous;
         self.previous = current;
@@ -80,9 +89,9 @@ impl Auditor {
             return;
         }
         // The floor only matters for a rise, rare enough to pay for it then.
-        let floor = match self.audit.potential.is_lyapunov() {
+        let floor = match lyapunov {
             true => 4.0 * f64::EPSILON * distance * (position.lp_norm(1) + self.target_norm),
-            false => 64.0 * f64::EPSILON * value.abs(),
+            false => 64.0 * f64::EPSILON * current.abs(),
         };
         if rise > floor {
             self.audit.monotonic = false;

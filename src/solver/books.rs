@@ -101,14 +101,14 @@ impl Books {
         }
     }
 
-    /// Audit and clearance at an accepted point: the potential (`value` for
-    /// the potentials that are not `L`), `dL/dt`, and the nearest sensing
+    /// Audit and clearance at an accepted point: the potential (`value()`,
+    /// asked only for the potentials that are not `L`), `dL/dt`, and the nearest sensing
     /// zone's obstacle and `R`.
     #[inline]
     pub(super) fn record(
         &mut self,
         (t, position, distance): (f64, Vec2, f64),
-        (value, rate): (f64, f64),
+        (value, rate): (impl FnOnce() -> f64, f64),
         nearest: Option<ObstacleId>,
         min_r: f64,
     ) {

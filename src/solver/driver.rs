@@ -254,7 +254,10 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
 
     /// Emits the events of the step `here → next` in time order and moves to
     /// `next`, or to the located convergence point when the step crosses it;
-    /// `next` is then the room for the following point.
+    /// `next` is then the room for the following point. Inlined into the
+    /// loop with the step without events, so that the common step calls no
+    /// function of the driver's that saves and restores registers.
+    #[inline(always)]
     fn finish_step<'p, I: Integrator<Sys>>(
         &mut self,
         integrator: &I,
@@ -266,6 +269,17 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             self.advance_to(integrator, here, next);
             return None;
         }
+        self.emit_pending(integrator, here, next)
+    }
+
+    /// [`finish_step`](Self::finish_step) for a step with events.
+    #[inline(never)]
+    fn emit_pending<'p, I: Integrator<Sys>>(
+        &mut self,
+        integrator: &I,
+        here: &mut &'p mut Point<Sys::State>,
+        next: &mut &'p mut Point<Sys::State>,
+    ) -> Option<Outcome> {
         self.pending.sort_by(|a, b| a.0.total_cmp(&b.0));
         let converged_at = self
             .pending
@@ -310,6 +324,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
     /// Moves from `here` to `next` within the current step, sending the
     /// samples on the way: the two trade places, `next` becoming the room
     /// for the following point.
+    #[inline(always)]
     fn advance_to<'p, I: Integrator<Sys>>(
         &mut self,
         integrator: &I,
@@ -385,9 +400,10 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
     }
 
     /// Audit and clearance bookkeeping for an accepted point.
+    #[inline]
     fn record(&mut self, here: &Point<Sys::State>) {
         let (law, target) = (here.eval.law, self.sys.target());
-        let potential = law.potential(here.position, target);
+        let potential = || law.potential(here.position, target);
         let rate = law.lyapunov_rate(here.position, target, self.sys.gain());
         self.books.record(
             (here.t, here.position, here.distance),

@@ -493,7 +493,8 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             let (sample, nearest, law) = self.look(i, t, y);
             if moving {
                 let (position, distance) = (sample.position, self.distance(y, i));
-                let value = law.potential(position, self.sys.target_of(i));
+                let e = self.sys.target_of(i);
+                let value = || law.potential(position, e);
                 self.members[i].books.record(
                     (t, position, distance),
                     (value, sample.lyapunov_rate),
