@@ -414,7 +414,9 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
     }
 
     /// Fills `pending` with the events of the step `from → to`, each with its
-    /// located offset `tau` into the step.
+    /// located offset `tau` into the step. Inlined into the loop like
+    /// [`finish_step`](Self::finish_step); the zones' scan, rare, is not.
+    #[inline(always)]
     fn find_events<I: Integrator<Sys>>(
         &mut self,
         integrator: &I,
@@ -429,24 +431,32 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         );
         let pending = &mut self.pending;
         let mut found = |tau, kind| pending.push((tau, kind));
-        let mut scan = StepScan {
-            integrator,
-            sys: self.sys,
-            stats: &mut self.stats,
-            robot: TheRobot,
-            t: from.t,
-            h: to.t - from.t,
-        };
+        let mut scan = step_scan(integrator, self.sys, &mut self.stats, from, to);
         scan.target_events(target, (from.distance, to.distance), &mut found);
         let workspace = &self.scenario.workspace;
         scan.workspace_exit(workspace, (from.in_workspace, to.in_workspace), &mut found);
         if from.eval.zones != to.eval.zones {
-            let nearby = &mut self.nearby;
-            nearby.clear();
-            self.sys
-                .obstacles_near(from.t, scan.h, &from.y, &to.y, nearby);
-            scan.zone_events(((from.t, &from.y), (to.t, &to.y)), nearby, &mut found);
+            self.find_zone_events(integrator, from, to);
         }
+    }
+
+    /// Adds to `pending` the sensing-zone events of the step `from → to`,
+    /// whose ends lie in different zones.
+    #[inline(never)]
+    fn find_zone_events<I: Integrator<Sys>>(
+        &mut self,
+        integrator: &I,
+        from: &Point<Sys::State>,
+        to: &Point<Sys::State>,
+    ) {
+        let mut scan = step_scan(integrator, self.sys, &mut self.stats, from, to);
+        let nearby = &mut self.nearby;
+        nearby.clear();
+        self.sys
+            .obstacles_near(from.t, scan.h, &from.y, &to.y, nearby);
+        let pending = &mut self.pending;
+        let mut found = |tau, kind| pending.push((tau, kind));
+        scan.zone_events(((from.t, &from.y), (to.t, &to.y)), nearby, &mut found);
     }
 
     /// The step of size `h` from `here` ran into `obstacle`: finds the last
@@ -585,5 +595,23 @@ pub(super) fn path_ratio(
     match shortest {
         Ok(shortest) if outcome.is_converged() && *shortest > 0.0 => Some(path_length / shortest),
         _ => None,
+    }
+}
+
+/// The step `from → to` of `integrator` over `sys`, to scan for events.
+fn step_scan<'a, Sys: System, I: Integrator<Sys>>(
+    integrator: &'a I,
+    sys: &'a Sys,
+    stats: &'a mut Stats,
+    from: &Point<Sys::State>,
+    to: &Point<Sys::State>,
+) -> StepScan<'a, Sys, I, TheRobot> {
+    StepScan {
+        integrator,
+        sys,
+        stats,
+        robot: TheRobot,
+        t: from.t,
+        h: to.t - from.t,
     }
 }
