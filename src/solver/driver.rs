@@ -400,7 +400,7 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
     }
 
     /// Audit and clearance bookkeeping for an accepted point.
-    #[inline]
+    #[inline(always)]
     fn record(&mut self, here: &Point<Sys::State>) {
         let (law, target) = (here.eval.law, self.sys.target());
         let potential = || law.potential(here.position, target);
