@@ -220,6 +220,19 @@ struct Command {
     inside: Option<ObstacleId>,
 }
 
+impl Command {
+    /// A law other than the paper's where a moving obstacle's geometry is
+    /// undefined: NaN, a numerical error, as for the single robot.
+    const UNDEFINED: Command = Command {
+        velocity: Steering::UNDEFINED.velocity,
+        law: LawValue::Other {
+            velocity: Steering::UNDEFINED.velocity,
+            potential: Steering::UNDEFINED.potential,
+        },
+        inside: None,
+    };
+}
+
 /// The fleet under the scenario's law.
 #[derive(Debug, Clone)]
 pub struct FleetSystem {
@@ -522,6 +535,13 @@ impl FleetSystem {
             })
     }
 
+    /// Whether some moving obstacle's geometry is undefined at time `t`
+    /// ([`MovingField::undefined_at`]; every robot's surroundings move alike).
+    fn motion_undefined_at(&self, t: f64) -> bool {
+        let moving = self.surroundings.first().map(|around| &around.moving);
+        moving.is_some_and(|moving| !moving.is_empty() && moving.undefined_at(t))
+    }
+
     /// Robot `i`'s command at state `y` and time `t`, where it sees `view`.
     fn command(&self, t: f64, y: &FleetState, i: usize, view: &RobotView) -> Command {
         match &self.other_law {
@@ -797,9 +817,16 @@ impl System for FleetSystem {
             nearest: None,
             zones: ZoneKey::default(),
         };
+        // Once per step, at its end, as for the single robot: a geometry a
+        // motion leaves undefined there ends the run at the step that
+        // reached it (the paper's sum turns NaN by itself).
+        let undefined = self.other_law.is_some() && self.motion_undefined_at(t);
         for i in 0..self.len() {
             let view = self.robot_view(t, y, i);
-            let command = self.command(t, y, i, &view);
+            let command = match undefined && !self.stopped[i] {
+                true => Command::UNDEFINED,
+                false => self.command(t, y, i, &view),
+            };
             if i == 0 {
                 evaluation.law = command.law;
             }

@@ -284,4 +284,12 @@ pub trait System {
     /// The Euclidean distance from `position` to `obstacle` (inflated by the
     /// robot radius) at time `t`, when the robot has that obstacle.
     fn gap(&self, t: f64, position: Vec2, obstacle: ObstacleId) -> Option<f64>;
+
+    /// Where a robot at state `y` (just before a collision with `obstacle`
+    /// at time `t`) touches it, when that is not at its position: the
+    /// point of an RP arm's body nearest the obstacle. `None` (the default:
+    /// a point mass) when its position touches.
+    fn body_contact(&self, _t: f64, _y: &Self::State, _obstacle: ObstacleId) -> Option<Vec2> {
+        None
+    }
 }

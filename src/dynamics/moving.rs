@@ -19,6 +19,11 @@
 //! grown by its reach. A query at time `t` looks the point up in the grid of
 //! `t`'s window, rebuilt when a query's time leaves it; candidates come
 //! ascending, so the sum is the plain scan's to the last bit.
+//!
+//! An RP arm's body test ([`MovingField::first_touching_segment`]) reads
+//! the same boxes for any number of moving obstacles: only those whose box
+//! meets the body's box are tested (through the grid from
+//! [`INDEX_MIN_MOVING`] on), and the first one touching is the plain scan's.
 
 use std::cell::RefCell;
 
@@ -102,17 +107,32 @@ pub struct MovingField {
     ellipses: Vec<MovingEllipse>,
     walls: Vec<MovingWall>,
     turn: Option<Turn>,
-    /// The swept-box grid of one time window, for fields of at least
-    /// [`INDEX_MIN_MOVING`]; `None` scans them all. A run's system is its
-    /// own, so the cell is never shared between threads.
-    index: Option<RefCell<Option<Window>>>,
+    lookup: Lookup,
+    /// The swept boxes of the last time window queried. A run's system is
+    /// its own, so the cell is never shared between threads.
+    window: RefCell<Option<Window>>,
 }
 
-/// The index of one time window: `k` with the grid of `[kΔ, (k+1)Δ]`.
+/// How a field's queries find the obstacles that may matter.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Lookup {
+    /// Every obstacle, every query: the reference the others are tested
+    /// against.
+    Scan,
+    /// Swept boxes for the arm's body test; the law's sums scan (below
+    /// [`INDEX_MIN_MOVING`], where a scan is cheaper than a grid).
+    Boxes,
+    /// The swept boxes' grid for every query.
+    Grid,
+}
+
+/// The index of one time window `[kΔ, (k+1)Δ]`: each obstacle's swept box
+/// (`None`: unbounded), and their grid when the field is [`Lookup::Grid`].
 #[derive(Debug, Clone)]
 struct Window {
     k: i64,
-    grid: ZoneGrid,
+    boxes: Vec<Option<Aabb>>,
+    grid: Option<ZoneGrid>,
 }
 
 /// A moving obstacle's distance measure at one point and time: the
@@ -186,12 +206,16 @@ impl MovingField {
                 })
             })
             .collect();
-        let indexed = ellipses.len() + walls.len() >= INDEX_MIN_MOVING;
+        let lookup = match ellipses.len() + walls.len() >= INDEX_MIN_MOVING {
+            true => Lookup::Grid,
+            false => Lookup::Boxes,
+        };
         MovingField {
             ellipses,
             walls,
             turn: Some(Turn::Centre),
-            index: indexed.then(|| RefCell::new(None)),
+            lookup,
+            window: RefCell::new(None),
         }
     }
 
@@ -204,7 +228,7 @@ impl MovingField {
     /// The same field scanning every moving obstacle at every query: the
     /// reference its index is tested against.
     pub fn without_index(mut self) -> Self {
-        self.index = None;
+        self.lookup = Lookup::Scan;
         self
     }
 
@@ -238,25 +262,37 @@ impl MovingField {
     /// Visits, ascending, the moving obstacles (by position in [`ids`](Self::ids))
     /// whose sensing zone may hold `p` or `q` at some time of `[t0, t1]`.
     pub fn for_each_near(&self, t0: f64, t1: f64, p: Vec2, q: Vec2, visit: &mut dyn FnMut(usize)) {
-        let Some(cell) = &self.index else {
+        if self.lookup != Lookup::Grid {
             (0..self.len()).for_each(visit);
             return;
-        };
+        }
+        self.in_window(t0, t1, |window| {
+            match window.and_then(|w| w.grid.as_ref()) {
+                Some(grid) => grid.for_each_near_either(p, q, visit),
+                None => (0..self.len()).for_each(visit),
+            }
+        });
+    }
+
+    /// `query` of the window holding `[t0, t1]`, built if the last query's
+    /// was another; of `None` for a span across windows, or a time no
+    /// window holds (NaN, huge): there every obstacle may matter.
+    fn in_window<R>(&self, t0: f64, t1: f64, query: impl FnOnce(Option<&Window>) -> R) -> R {
         let k = (t0 / WINDOW).floor();
-        // A span across windows, or a time no window holds (NaN, huge):
-        // every obstacle.
         let fits = k.abs() < 1e15 && t1 <= (k + 1.0) * WINDOW;
         if !fits {
-            (0..self.len()).for_each(visit);
-            return;
+            return query(None);
         }
         let k = k as i64;
-        if cell.borrow().as_ref().is_none_or(|window| window.k != k) {
-            *cell.borrow_mut() = Some(self.window(k));
+        if self
+            .window
+            .borrow()
+            .as_ref()
+            .is_none_or(|window| window.k != k)
+        {
+            *self.window.borrow_mut() = Some(self.window(k));
         }
-        let window = cell.borrow();
-        let cells = &window.as_ref().expect("the window was just built").grid;
-        cells.for_each_near_either(p, q, visit);
+        query(self.window.borrow().as_ref())
     }
 
     /// The grid of window `k`: each obstacle's box over `[kΔ, (k+1)Δ]`.
@@ -280,10 +316,8 @@ impl MovingField {
             }
         });
         let boxes: Vec<Option<Aabb>> = ellipses.chain(walls).collect();
-        Window {
-            k,
-            grid: ZoneGrid::over_boxes(&boxes),
-        }
+        let grid = (self.lookup == Lookup::Grid).then(|| ZoneGrid::over_boxes(&boxes));
+        Window { k, boxes, grid }
     }
 
     /// The id of the `k`-th moving obstacle (in [`ids`](Self::ids)).
@@ -426,14 +460,28 @@ impl MovingField {
     }
 
     /// The first moving obstacle (in [`ids`](Self::ids)) the segment `a`–`b`
-    /// touches at time `t` (an RP arm's body), ellipses then walls.
+    /// touches at time `t` (an RP arm's body), ellipses then walls: the
+    /// first of those whose swept box meets the segment's.
     pub fn first_touching_segment(&self, t: f64, a: Vec2, b: Vec2) -> Option<ObstacleId> {
-        let ellipse =
-            (0..self.ellipses.len()).find(|&k| self.ellipse_at(k, t).touches_segment(a, b));
-        let wall = || {
-            (self.ellipses.len()..self.len()).find(|&k| self.wall_at(k, t).touches_segment(a, b))
+        let touching = |k: usize| self.touches_segment(k, t, a, b);
+        let scan = || (0..self.len()).find(|&k| touching(k));
+        let segment_box = Aabb::padded(a.inf(&b), a.sup(&b));
+        let first = match (self.lookup, segment_box) {
+            (Lookup::Scan, _) | (_, None) => scan(),
+            (_, Some(segment_box)) => self.in_window(t, t, |window| match window {
+                Some(window) => window.first_meeting(&segment_box, touching),
+                None => scan(),
+            }),
         };
-        Some(self.id(ellipse.or_else(wall)?))
+        Some(self.id(first?))
+    }
+
+    /// Whether moving obstacle `k` touches the segment `a`–`b` at time `t`.
+    fn touches_segment(&self, k: usize, t: f64, a: Vec2, b: Vec2) -> bool {
+        match k < self.ellipses.len() {
+            true => self.ellipse_at(k, t).touches_segment(a, b),
+            false => self.wall_at(k, t).touches_segment(a, b),
+        }
     }
 
     /// The first moving obstacle (in [`ids`](Self::ids)) with `R(x) ≤ depth`
@@ -515,6 +563,26 @@ impl MovingField {
             true => self.ellipse_at(k, t).nearest(x).distance,
             false => self.wall_at(k, t).gap(x),
         })
+    }
+}
+
+impl Window {
+    /// The least `k` with `touching(k)` among the obstacles whose box
+    /// meets `region` (every obstacle touching something in `region` is
+    /// one of them). The grid's cells hold a box once each, and a box in
+    /// several cells is met again: the least is kept, not the first seen.
+    fn first_meeting(&self, region: &Aabb, touching: impl Fn(usize) -> bool) -> Option<usize> {
+        let meets = |k: usize| self.boxes[k].is_none_or(|b| b.overlaps(region));
+        let Some(grid) = &self.grid else {
+            return (0..self.boxes.len()).find(|&k| meets(k) && touching(k));
+        };
+        let mut first: Option<usize> = None;
+        grid.for_each_overlapping(region, |k| {
+            if first.is_none_or(|f| k < f) && meets(k) && touching(k) {
+                first = Some(k);
+            }
+        });
+        first
     }
 }
 

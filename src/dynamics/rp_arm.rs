@@ -190,12 +190,52 @@ impl RpArmSystem {
             .or_else(moving)
     }
 
+    /// The point `s p` of the body (`s ∈ [0, 1]`, `p` the end-effector)
+    /// nearest `obstacle` at time `t`, and its gap: the best of
+    /// [`CONTACT_SAMPLES`] points along it, refined by golden sections
+    /// between its neighbours (the gap along a segment is unimodal for an
+    /// ellipse or a straight wall, and nearly so near a contact).
+    fn nearest_on_body(&self, t: f64, p: Vec2, obstacle: ObstacleId) -> Option<(f64, f64)> {
+        let gap = |s: f64| self.gap(t, p * s, obstacle).unwrap_or(f64::INFINITY);
+        let n = CONTACT_SAMPLES as f64;
+        let best = (0..=CONTACT_SAMPLES)
+            .map(|i| (i as f64 / n, gap(i as f64 / n)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))?;
+        let (mut lo, mut hi) = ((best.0 - 1.0 / n).max(0.0), (best.0 + 1.0 / n).min(1.0));
+        const INVERSE_PHI: f64 = 0.618_033_988_749_894_8;
+        for _ in 0..GOLDEN_SECTIONS {
+            let (a, b) = (hi - INVERSE_PHI * (hi - lo), lo + INVERSE_PHI * (hi - lo));
+            match gap(a) <= gap(b) {
+                true => hi = b,
+                false => lo = a,
+            }
+        }
+        let s = 0.5 * (lo + hi);
+        let refined = (s, gap(s));
+        Some(match refined.1 <= best.1 {
+            true => refined,
+            false => best,
+        })
+    }
+
     /// Joint rates (6) from the end-effector velocity `u`.
     fn joint_rates(&self, y: &Vector2<f64>, u: Vec2) -> Vector2<f64> {
         let (s, c) = y.y.sin_cos();
         Vector2::new(u.x * c + u.y * s, (u.y * c - u.x * s) / (self.link + y.x))
     }
 }
+
+/// Points along the body [`RpArmSystem::nearest_on_body`] compares first.
+const CONTACT_SAMPLES: usize = 64;
+
+/// Golden sections after them: `0.618^60 · 2/64` is far below `f64`'s
+/// resolution of the body's length.
+const GOLDEN_SECTIONS: usize = 60;
+
+/// A body point this much nearer the base than the end-effector (as a
+/// fraction of the body's length, and nearer the obstacle) makes a
+/// collision the body's: a touch at the end-effector itself is its own.
+const BODY_CONTACT_MARGIN: f64 = 1e-6;
 
 /// The arm runs the paper's law with either turn rule; compilation refuses
 /// other laws on it, and a scenario built by hand with one runs the paper's
@@ -382,6 +422,20 @@ impl System for RpArmSystem {
             side,
             body,
         }
+    }
+
+    /// The body's point nearest `obstacle` when it is nearer than the
+    /// end-effector and not at it; the artificial obstacles (joint limits)
+    /// are the end-effector's.
+    fn body_contact(&self, t: f64, y: &Vector2<f64>, obstacle: ObstacleId) -> Option<Vec2> {
+        if matches!(obstacle, ObstacleId::Link | ObstacleId::MaxExtension) {
+            return None;
+        }
+        let p = self.position(y);
+        let tip = self.gap(t, p, obstacle)?;
+        let (s, nearest) = self.nearest_on_body(t, p, obstacle)?;
+        let body = s < 1.0 - BODY_CONTACT_MARGIN && nearest < tip;
+        body.then(|| p * s)
     }
 
     fn gap(&self, t: f64, position: Vec2, obstacle: ObstacleId) -> Option<f64> {

@@ -126,6 +126,18 @@ impl Books {
         }
     }
 
+    /// A part other than the robot's position touched `obstacle` at
+    /// `(t, position)` (an arm's body): that is the closest approach,
+    /// `R = 0` there, whatever the position's own approach was.
+    pub(super) fn note_contact(&mut self, obstacle: ObstacleId, t: f64, position: Vec2) {
+        self.closest = Some(Closest {
+            min_r: 0.0,
+            obstacle,
+            t,
+            position,
+        });
+    }
+
     /// Notes what an event at `(t, position)` changes in the books: the first
     /// entry into the target, the first exit from a written workspace.
     pub(super) fn note_event(

@@ -9,7 +9,7 @@ use super::events::{StepScan, TheRobot};
 use super::integrator::{Advance, Integrator};
 use super::names::ObstacleNames;
 use super::observer::{Observer, Sampling};
-use super::outcome::{Event, EventKind, NumericalIssue, Outcome, Sample};
+use super::outcome::{Event, EventKind, NumericalIssue, Outcome, Part, Sample};
 use super::summary::{RobotResult, Stats, Summary};
 use super::Limits;
 use crate::dynamics::laws::paper as law;
@@ -480,11 +480,20 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
     }
 
     fn collide(&mut self, here: &Point<Sys::State>, obstacle: ObstacleId) -> Outcome {
-        self.emit_event(EventKind::Collision { obstacle }, here);
+        let body_contact = self.sys.body_contact(here.t, &here.y, obstacle);
+        let (part, position) = match body_contact {
+            Some(contact) => {
+                self.books.note_contact(obstacle, here.t, contact);
+                (Part::Body, contact)
+            }
+            None => (Part::Tip, here.position),
+        };
+        self.emit_event(EventKind::Collision { obstacle, part }, here);
         Outcome::Collision {
             obstacle: self.names.get(obstacle),
             t: here.t,
-            position: here.position,
+            position,
+            part,
         }
     }
 

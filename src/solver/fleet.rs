@@ -30,7 +30,7 @@ use super::events::{StepScan, Watched};
 use super::integrator::{Advance, Integrator};
 use super::names::ObstacleNames;
 use super::observer::Observer;
-use super::outcome::{Event, EventKind, NumericalIssue, Outcome, Sample};
+use super::outcome::{Event, EventKind, NumericalIssue, Outcome, Part, Sample};
 use super::summary::{RobotResult, RobotSummary, Stats, Summary, WorkspaceExit};
 use super::{Audit, Limits, EVENT_TIME_TOLERANCE};
 use crate::dynamics::laws::paper as law;
@@ -422,7 +422,12 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             }
         }
         for (robot, obstacle) in hit {
-            self.emit_event(robot, EventKind::Collision { obstacle }, t, &contact);
+            // A fleet's robots are point masses: their position touched.
+            let kind = EventKind::Collision {
+                obstacle,
+                part: Part::Tip,
+            };
+            self.emit_event(robot, kind, t, &contact);
             let position = contact.position(robot);
             *y = y.with_position(robot, position);
             let obstacle = self.names.get(obstacle);
@@ -430,6 +435,7 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
                 obstacle,
                 t,
                 position,
+                part: Part::Tip,
             };
             self.finish_robot(robot, outcome, position);
         }

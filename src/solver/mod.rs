@@ -46,7 +46,7 @@ pub use audit::{Audit, Rise};
 pub use driver::EVENT_TIME_TOLERANCE;
 pub use names::{ObstacleKind, ObstacleNames, ObstacleRef};
 pub use observer::{Observer, Recorder, Sampling};
-pub use outcome::{Event, EventKind, Headline, NumericalIssue, Outcome, Sample};
+pub use outcome::{Event, EventKind, Headline, NumericalIssue, Outcome, Part, Sample};
 pub use summary::{Clearance, RobotResult, RobotSummary, Stats, Summary, WorkspaceExit};
 
 use crate::dynamics::walls::WallShape;

@@ -84,9 +84,11 @@ pub enum EventKind {
         obstacle: ObstacleId,
         beta: i8,
     },
-    /// The robot reached an obstacle (`R_l ≤ 0`, or `r ≤ 0` for the arm).
+    /// The robot reached an obstacle (`R_l ≤ 0`, or `r ≤ 0` for the arm)
+    /// with `part`.
     Collision {
         obstacle: ObstacleId,
+        part: Part,
     },
     /// The robot crossed the workspace boundary outwards.
     LeftWorkspace,
@@ -94,8 +96,9 @@ pub enum EventKind {
 
 impl EventKind {
     /// `entered_target`, `converged`, `entered_sensing_zone`,
-    /// `left_sensing_zone`, `beta_switched`, `collision`, `left_workspace`:
-    /// the trajectory CSV's `event` column.
+    /// `left_sensing_zone`, `beta_switched`, `collision` (`body_collision`
+    /// for an arm's body), `left_workspace`: the trajectory CSV's `event`
+    /// column.
     pub fn name(&self) -> &'static str {
         match self {
             EventKind::EnteredTarget => "entered_target",
@@ -103,7 +106,12 @@ impl EventKind {
             EventKind::EnteredSensingZone { .. } => "entered_sensing_zone",
             EventKind::LeftSensingZone { .. } => "left_sensing_zone",
             EventKind::BetaSwitched { .. } => "beta_switched",
-            EventKind::Collision { .. } => "collision",
+            EventKind::Collision {
+                part: Part::Tip, ..
+            } => "collision",
+            EventKind::Collision {
+                part: Part::Body, ..
+            } => "body_collision",
             EventKind::LeftWorkspace => "left_workspace",
         }
     }
@@ -114,8 +122,34 @@ impl EventKind {
             EventKind::EnteredSensingZone { obstacle }
             | EventKind::LeftSensingZone { obstacle }
             | EventKind::BetaSwitched { obstacle, .. }
-            | EventKind::Collision { obstacle } => Some(obstacle),
+            | EventKind::Collision { obstacle, .. } => Some(obstacle),
             EventKind::EnteredTarget | EventKind::Converged | EventKind::LeftWorkspace => None,
+        }
+    }
+}
+
+/// The part of the robot that touched an obstacle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Part {
+    /// The robot's position: the point mass, the arm's end-effector.
+    Tip,
+    /// The RP arm's body, the segment from its base to the end-effector.
+    Body,
+}
+
+impl Part {
+    /// A collision's JSON names the part only when it is the body, so that
+    /// every other output reads as before.
+    fn is_tip(&self) -> bool {
+        *self == Part::Tip
+    }
+
+    /// `with`, or `of the arm's body with`: how a collision's text names it.
+    pub fn preposition(self) -> &'static str {
+        match self {
+            Part::Tip => "with",
+            Part::Body => "of the arm's body with",
         }
     }
 }
@@ -149,11 +183,15 @@ impl Display for NumericalIssue {
 pub enum Outcome {
     /// `‖x − e‖ ≤ tolerance` at time `t`.
     Converged { t: f64 },
-    /// The robot hit `obstacle` at `t`, `position`.
+    /// The robot hit `obstacle` at `t`, `position`: with `part`, where
+    /// that part touched (the arm's body: the point of the body nearest
+    /// the obstacle, not the end-effector).
     Collision {
         obstacle: ObstacleRef,
         t: f64,
         position: Vec2,
+        #[serde(skip_serializing_if = "Part::is_tip")]
+        part: Part,
     },
     /// The distance to the target stopped falling meaningfully, while the
     /// robot was held by `obstacle` (the nearest one whose sensing zone it
@@ -201,7 +239,8 @@ impl Outcome {
     }
 }
 
-/// The outcome without its time and place: `collision with "wall"`.
+/// The outcome without its time and place: `collision with "wall"`,
+/// `collision of the arm's body with "post"`.
 pub struct Headline<'a>(&'a Outcome);
 
 impl Outcome {
@@ -216,7 +255,9 @@ impl Display for Headline<'_> {
     fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
         match self.0 {
             Outcome::Converged { .. } => f.write_str("converged"),
-            Outcome::Collision { obstacle, .. } => write!(f, "collision with {obstacle}"),
+            Outcome::Collision { obstacle, part, .. } => {
+                write!(f, "collision {} {obstacle}", part.preposition())
+            }
             Outcome::Stalled {
                 obstacle: Some(obstacle),
                 ..

@@ -130,8 +130,12 @@ impl<'a> EngineFeed<'a> {
                     Severity::Info,
                 )
             }
-            EventKind::Collision { obstacle } => (
-                format!("collision with {}", self.names.get(obstacle)),
+            EventKind::Collision { obstacle, part } => (
+                format!(
+                    "collision {} {}",
+                    part.preposition(),
+                    self.names.get(obstacle)
+                ),
                 Severity::Problem,
             ),
             EventKind::LeftWorkspace => ("left the workspace".into(), Severity::Problem),

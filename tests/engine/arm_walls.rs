@@ -5,11 +5,11 @@
 //! collisions located in time by both integrators.
 
 use super::arm_moving::{assert_zone_visited, beta, fig4_scalar_rate, scalar_rk4, worst_against};
-use super::moving::{assert_integrators_agree, assert_rammed, assert_rammed_by};
+use super::moving::{assert_integrators_agree, assert_part_rammed_by};
 use super::scenarios::compiled;
 use navsim::dynamics::ObstacleId;
 use navsim::model::{Scenario, Vec2};
-use navsim::solver::{simulate, ObstacleKind, Outcome, Recorder};
+use navsim::solver::{simulate, ObstacleKind, Outcome, Part, Recorder};
 
 /// The arm of Fig. 4 and the wall "shelf", the segment (−5.5, 3.5)–(−3.5,
 /// 5.5) of width 0.25 across the end-effector's way, under `law`.
@@ -90,59 +90,77 @@ const CRAWLING_ARM: &str = "robot rp_arm { link = 5  start = (0, 8)  speed = 1e-
      d_max = 0.5";
 
 /// A circle of radius 1 sweeping along `y = 4` at speed 2 into the body:
-/// `c(t) = (−6 + 2t, 4)` meets `x = 0` at `t = 2.5`; the end-effector, 4
-/// above, is never within 3 of it.
+/// `c(t) = (−6 + 2t, 4)` meets `x = 0` at `t = 2.5`, at the body's point
+/// `(0, 4)`; the end-effector, 4 above, is never within 3 of it.
 #[test]
 fn a_moving_circle_running_into_the_arms_body_is_a_located_collision() {
-    assert_rammed(
+    assert_part_rammed_by(
         &format!("{CRAWLING_ARM} circle \"ram\" {{ center = (-6 + 2*t, 4)  radius = 1 }}"),
+        (ObstacleKind::Circle, "ram"),
         2.5,
-        Vec2::new(0.0, 8.0),
+        (Part::Body, Vec2::new(0.0, 4.0)),
     );
 }
 
-/// A vertical segment of width 0.5 sweeping right along `x = −4 + t`,
-/// spanning `y ∈ [2, 3]`: its inflated body meets the arm's at `x = −0.5`,
-/// `t = 3.5`; the end-effector is 5 above.
+/// A slanted segment of width 0.5 sweeping right, its lower end at
+/// `(−4 + t, 2)` nearest the body: its inflated body meets the arm's at
+/// `x = −0.5`, `t = 3.5`, at the body's point `(0, 2)`; the end-effector
+/// is 6 above.
 #[test]
 fn a_wall_driven_into_the_arms_body_is_a_located_collision() {
-    assert_rammed_by(
+    assert_part_rammed_by(
         &format!(
-            "{CRAWLING_ARM} segment \"sweeper\" {{ from = (-4 + t, 2)  to = (-4 + t, 3)  width = 0.5 }}"
+            "{CRAWLING_ARM} segment \"sweeper\" {{ from = (-4 + t, 2)  to = (-4.5 + t, 3)  width = 0.5 }}"
         ),
         (ObstacleKind::Segment, "sweeper"),
         3.5,
-        Vec2::new(0.0, 8.0),
+        (Part::Body, Vec2::new(0.0, 2.0)),
     );
 }
 
 /// The example's `arm_post`: the end-effector passes outside the post and
 /// the body sweeps into its near end (−5.5, 1.5): at the collision the
-/// end-effector is clear of the post, and the body (the segment from the
-/// origin to it) is `w = 0.25` from that end, to the location's precision.
+/// end-effector is clear of the post, and the outcome names the body and
+/// its point nearest that end, on the segment from the origin to the
+/// end-effector, `w = 0.25` from the end to the location's precision; the
+/// clearance is that contact, not the end-effector's closest approach.
 #[test]
 fn a_link_driven_into_a_fixed_wall_is_a_collision_of_the_body() {
     let scenarios = example_scenarios();
     let post = scenarios.iter().find(|s| s.name == "arm_post");
     let summary = simulate(post.expect("arm_post"), &mut Recorder::default());
     let Outcome::Collision {
-        obstacle, position, ..
+        obstacle,
+        position: contact,
+        part: Part::Body,
+        t,
     } = &summary.result.outcome
     else {
         panic!("{:?}", summary.result.outcome);
     };
     assert_eq!(obstacle.label.as_deref(), Some("post"));
+    let end_effector = summary.result.final_position;
     let (a, b) = (Vec2::new(-7.0, 1.0), Vec2::new(-5.5, 1.5));
-    let along = ((position - a).dot(&(b - a)) / (b - a).norm_squared()).clamp(0.0, 1.0);
-    let end_effector_gap = (position - (a + (b - a) * along)).norm() - 0.25;
+    let along = ((end_effector - a).dot(&(b - a)) / (b - a).norm_squared()).clamp(0.0, 1.0);
+    let end_effector_gap = (end_effector - (a + (b - a) * along)).norm() - 0.25;
     assert!(
         end_effector_gap > 0.2,
         "the end-effector touched: {end_effector_gap}"
     );
-    let direction = position / position.norm();
-    let body_to_end = (b - direction * b.dot(&direction)).norm();
+    let direction = end_effector / end_effector.norm();
+    let off_the_body = (contact - direction * contact.dot(&direction)).norm();
+    assert!(off_the_body < 1e-9, "the contact {contact} is off the body");
+    let shorter = contact.norm() < end_effector.norm() - 0.1;
     assert!(
-        (body_to_end - 0.25).abs() < 1e-6,
-        "body {body_to_end} from the post's end"
+        shorter,
+        "the contact {contact} is not short of the end-effector"
     );
+    assert!(
+        ((contact - b).norm() - 0.25).abs() < 1e-6,
+        "the contact {contact} is not 0.25 from the post's end"
+    );
+    let clearance = summary.result.clearance.as_ref().expect("a clearance");
+    assert_eq!((clearance.t, clearance.position), (*t, *contact));
+    let gap = clearance.gap.expect("a wall's gap");
+    assert!((0.0..1e-6).contains(&gap), "clearance gap {gap}");
 }

@@ -4,7 +4,9 @@
 
 use super::scenarios::compiled;
 use navsim::model::{Scenario, Vec2};
-use navsim::solver::{simulate, EventKind, ObstacleKind, ObstacleRef, Outcome, Recorder, Summary};
+use navsim::solver::{
+    simulate, EventKind, ObstacleKind, ObstacleRef, Outcome, Part, Recorder, Summary,
+};
 
 /// Two robots nearly head-on (b is 0.2 off a's line), radius 0.3 each.
 pub(super) fn head_on(solver: &str) -> Scenario {
@@ -208,6 +210,7 @@ fn collision_of(summary: &Summary, recorder: &Recorder, i: usize) -> (ObstacleRe
         obstacle,
         t,
         position,
+        part: Part::Tip,
     } = &summary.robots[i].result.outcome
     else {
         panic!("robot {i}: {}", summary.robots[i].result.outcome);

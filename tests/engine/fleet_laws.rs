@@ -155,3 +155,41 @@ fn the_cbf_filter_keeps_swap4s_robots_apart() {
     assert!(closest > 0.8 - 1e-6, "closest approach {closest}");
     assert!(closest < 0.9, "the robots never met: {closest}");
 }
+
+/// A motion undefined from `t = 1` on (`sqrt(1 − t)`), far from both
+/// robots, ends a fleet's run as a numerical error at the step that
+/// reaches past it, under every law and both integrators, for a moving
+/// ellipse and a moving wall alike: the fleet reads
+/// `MovingField::undefined_at` as the single robot does.
+#[test]
+fn a_motion_undefined_from_some_time_on_ends_a_fleet_as_a_numerical_error_under_every_law() {
+    let obstacles = [
+        "ellipse { center = (sqrt(1 - t), 50)  axes = (1, 1) }",
+        "segment { from = (sqrt(1 - t), 50)  to = (5, 50)  width = 0.5 }",
+    ];
+    let solvers = ["rk4 { dt = 0.01  t_max = 50 }", "dopri5 { t_max = 50 }"];
+    for law in LAWS {
+        for (obstacle, solver) in obstacles.iter().flat_map(|o| solvers.map(|s| (o, s))) {
+            let scenario = compiled(&format!(
+                r#"scenario "undefined" {{
+                  d_max = 1
+                  robot point_mass "a" {{ start = (0, 0)  radius = 0.3  target {{ center = (20, 0) }} }}
+                  robot point_mass "b" {{ start = (20, 3)  radius = 0.3  target {{ center = (0, 3) }} }}
+                  {obstacle}
+                  law {law}  solver {solver}
+                }}"#
+            ));
+            let summary = simulate(&scenario, &mut Recorder::default());
+            let case = format!("{law} {obstacle} {solver}");
+            assert_eq!(summary.robots.len(), 2, "{case}");
+            for robot in &summary.robots {
+                let Outcome::NumericalError { reason, t, .. } = robot.result.outcome else {
+                    panic!("{case}: {:?}", robot.result.outcome);
+                };
+                assert_eq!(reason, navsim::solver::NumericalIssue::NotFinite, "{case}");
+                // rk4's step is 0.01 long, dopri5's at most `moving::MAX_STEP` = 0.05.
+                assert!(t <= 1.0 && t > 1.0 - 0.051, "{case}: at t = {t}");
+            }
+        }
+    }
+}

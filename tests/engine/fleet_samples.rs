@@ -312,6 +312,7 @@ fn a_fleet_robot_leaving_the_world_disk_collides_with_it_and_the_others_run_on()
         obstacle,
         t,
         position,
+        part: navsim::solver::Part::Tip,
     } = &summary.robots[0].result.outcome
     else {
         panic!("{}", summary.robots[0].result.outcome);

@@ -5,7 +5,7 @@
 use super::scenarios::compiled;
 use navsim::dynamics::{PointMassSystem, Potential, System};
 use navsim::model::{Law, Robot, Scenario, SolverSettings, Vec2};
-use navsim::solver::{simulate, simulate_system, Limits, ObstacleKind, Outcome, Recorder};
+use navsim::solver::{simulate, simulate_system, Limits, ObstacleKind, Outcome, Part, Recorder};
 
 fn example(name: &str) -> Scenario {
     let path = format!("{}/examples/moving/{name}", env!("CARGO_MANIFEST_DIR"));
@@ -93,8 +93,18 @@ pub(super) fn assert_rammed(body: &str, contact: f64, at: Vec2) {
 }
 
 /// [`assert_rammed`] by the first obstacle of its kind, of kind and label
-/// `rammer`.
+/// `rammer`, with the robot's position.
 pub(super) fn assert_rammed_by(body: &str, rammer: (ObstacleKind, &str), contact: f64, at: Vec2) {
+    assert_part_rammed_by(body, rammer, contact, (Part::Tip, at));
+}
+
+/// [`assert_rammed_by`] touching with `part` at `at`.
+pub(super) fn assert_part_rammed_by(
+    body: &str,
+    rammer: (ObstacleKind, &str),
+    contact: f64,
+    (part, at): (Part, Vec2),
+) {
     for solver in ["rk4 { dt = 0.01  t_max = 20 }", "dopri5 { t_max = 20 }"] {
         let scenario = compiled(&format!("scenario \"hit\" {{ {body}\n solver {solver} }}"));
         let summary = simulate(&scenario, &mut Recorder::default());
@@ -102,10 +112,12 @@ pub(super) fn assert_rammed_by(body: &str, rammer: (ObstacleKind, &str), contact
             obstacle,
             t,
             position,
+            part: touched,
         } = &summary.result.outcome
         else {
             panic!("{solver}: {:?}", summary.result.outcome);
         };
+        assert_eq!(*touched, part, "{solver}");
         assert_eq!(
             (obstacle.kind, obstacle.index, obstacle.label.as_deref()),
             (rammer.0, Some(0), Some(rammer.1))
