@@ -21,7 +21,7 @@
 //! ascending, so the sum is the plain scan's to the last bit.
 //!
 //! An RP arm's body test ([`MovingField::first_touching_segment`]) reads
-//! the same boxes for any number of moving obstacles: only those whose box
+//! the same boxes from [`BOXES_MIN_MOVING`] moving obstacles on: only those whose box
 //! meets the body's box are tested (through the grid from
 //! [`INDEX_MIN_MOVING`] on), and the first one touching is the plain scan's.
 
@@ -37,6 +37,12 @@ use crate::model::{Curve, Obstacle, TimeExpr, Turn, Vec2, Wall};
 /// From this many moving obstacles on, queries go through the swept-box
 /// index; below, a plain scan is cheaper.
 pub const INDEX_MIN_MOVING: usize = 32;
+
+/// From this many moving obstacles on, the arm's body test skips those
+/// whose swept box misses the body's: the box test costs about a quarter
+/// of one obstacle's test (measured on `examples/moving/arm.nav`, whose one
+/// circle stays by the body: +9 % instructions with the boxes).
+pub const BOXES_MIN_MOVING: usize = 2;
 
 /// The length `Δ` of the index's time windows. An obstacle's box grows by
 /// the distance it travels in a window, so `Δ` is short against the time an
@@ -119,8 +125,9 @@ enum Lookup {
     /// Every obstacle, every query: the reference the others are tested
     /// against.
     Scan,
-    /// Swept boxes for the arm's body test; the law's sums scan (below
-    /// [`INDEX_MIN_MOVING`], where a scan is cheaper than a grid).
+    /// Swept boxes for the arm's body test; the law's sums scan (from
+    /// [`BOXES_MIN_MOVING`] to [`INDEX_MIN_MOVING`], where a scan is
+    /// cheaper than a grid).
     Boxes,
     /// The swept boxes' grid for every query.
     Grid,
@@ -206,9 +213,10 @@ impl MovingField {
                 })
             })
             .collect();
-        let lookup = match ellipses.len() + walls.len() >= INDEX_MIN_MOVING {
-            true => Lookup::Grid,
-            false => Lookup::Boxes,
+        let lookup = match ellipses.len() + walls.len() {
+            n if n >= INDEX_MIN_MOVING => Lookup::Grid,
+            n if n >= BOXES_MIN_MOVING => Lookup::Boxes,
+            _ => Lookup::Scan,
         };
         MovingField {
             ellipses,
@@ -465,18 +473,21 @@ impl MovingField {
     pub fn first_touching_segment(&self, t: f64, a: Vec2, b: Vec2) -> Option<ObstacleId> {
         let touching = |k: usize| self.touches_segment(k, t, a, b);
         let scan = || (0..self.len()).find(|&k| touching(k));
-        let segment_box = Aabb::padded(a.inf(&b), a.sup(&b));
-        let first = match (self.lookup, segment_box) {
-            (Lookup::Scan, _) | (_, None) => scan(),
-            (_, Some(segment_box)) => self.in_window(t, t, |window| match window {
-                Some(window) => window.first_meeting(&segment_box, touching),
+        let first = match self.lookup {
+            Lookup::Scan => scan(),
+            Lookup::Boxes | Lookup::Grid => match Aabb::padded(a.inf(&b), a.sup(&b)) {
+                Some(segment_box) => self.in_window(t, t, |window| match window {
+                    Some(window) => window.first_meeting(&segment_box, touching),
+                    None => scan(),
+                }),
                 None => scan(),
-            }),
+            },
         };
         Some(self.id(first?))
     }
 
     /// Whether moving obstacle `k` touches the segment `a`–`b` at time `t`.
+    #[inline]
     fn touches_segment(&self, k: usize, t: f64, a: Vec2, b: Vec2) -> bool {
         match k < self.ellipses.len() {
             true => self.ellipse_at(k, t).touches_segment(a, b),
