@@ -362,13 +362,13 @@ fn draw_outcome<DB: DrawingBackend>(
         (COLLISION, STALL, String::new())
     };
     match &run.summary.result.outcome {
-        Outcome::Collision {
-            obstacle, position, ..
-        } => place(
+        Outcome::Collision { position, .. } => place(
             chart,
             Swatch::Collision(collision),
             *position,
-            &format!("{law}collision with {obstacle}"),
+            // `collision with …`, or `collision of the arm's body with …`
+            // where the body touched (the mark is at its contact point).
+            &format!("{law}{}", run.summary.result.outcome.headline()),
             view,
             ink,
             entries,
