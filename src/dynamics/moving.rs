@@ -39,9 +39,9 @@ use crate::model::{Curve, Obstacle, TimeExpr, Turn, Vec2, Wall};
 pub const INDEX_MIN_MOVING: usize = 32;
 
 /// From this many moving obstacles on, the arm's body test skips those
-/// whose swept box misses the body's: the box test costs about a quarter
-/// of one obstacle's test (measured on `examples/moving/arm.nav`, whose one
-/// circle stays by the body: +9 % instructions with the boxes).
+/// whose swept box misses the body's; one obstacle alone gains nothing
+/// from its box (`examples/moving/arm.nav`, whose one circle stays by the
+/// body, ran +9 % instructions with it: docs/performance.md).
 pub const BOXES_MIN_MOVING: usize = 2;
 
 /// The length `Δ` of the index's time windows. An obstacle's box grows by

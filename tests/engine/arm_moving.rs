@@ -223,18 +223,19 @@ fn an_arm_runs_bit_identically_with_and_without_the_swept_box_index() {
     assert!(a == b, "the indexed run differs from the plain one");
 }
 
-/// The arm of Fig. 4 among 40 moving circles that sweep through its
-/// body: two rings about the base, inside the link's length (radius 3)
+/// The arm of Fig. 4 among `2 n` moving circles that sweep through its
+/// body (`n = 20`: 40, through the swept-box grid; `n = 5`: 10, through the
+/// boxes alone): two rings about the base, inside the link's length (radius 3)
 /// and inside its reach (radius 7), turning at `ω` against each other,
 /// each with a gap about the arm's first angle `θ0 ≈ 1.097` so that the
 /// start is free.
-fn body_swarm(omega: f64) -> navsim::model::Scenario {
+fn body_swarm(omega: f64, n: usize) -> navsim::model::Scenario {
     compiled(&format!(
         r#"scenario "body_swarm" {{
           robot rp_arm {{ link = 5  start = (4.3, 8.4)  speed = 1 }}
           target {{ center = (-9.3, -1.9)  radius = 0.5 }}
           d_max = 1.5
-          for i in 0..20 {{
+          for i in 0..{n} {{
             circle {{ center = (3*cos(1.8 + 0.26*i + {omega}*t), 3*sin(1.8 + 0.26*i + {omega}*t))  radius = 0.3 }}
             circle {{ center = (7*cos(1.7 + 0.27*i - {omega}*t), 7*sin(1.7 + 0.27*i - {omega}*t))  radius = 0.4 }}
           }}
@@ -250,15 +251,21 @@ fn body_swarm_arm(scenario: &navsim::model::Scenario) -> RpArmSystem {
     RpArmSystem::new(arm, scenario)
 }
 
-/// The body test through the swept boxes (and their grid: 40 ≥ 32) finds
-/// the obstacle the plain scan finds, at every state of a lattice of
-/// times and joint states, many of which touch a circle with the body
-/// only (the end-effector is outside every circle's body there).
+/// The body test through the swept boxes (and their grid from 32 moving
+/// obstacles on) finds the obstacle the plain scan finds, at every state
+/// of a lattice of times and joint states, many of which touch a circle
+/// with the body only (the end-effector is outside every circle's body
+/// there).
 #[test]
 fn the_indexed_body_test_finds_the_plain_scans_obstacle() {
+    for n in [20, 5] {
+        assert_body_tests_agree(&body_swarm(0.05, n));
+    }
+}
+
+fn assert_body_tests_agree(scenario: &navsim::model::Scenario) {
     use navsim::dynamics::System;
-    let scenario = body_swarm(0.05);
-    let indexed = body_swarm_arm(&scenario);
+    let indexed = body_swarm_arm(scenario);
     let plain = indexed.clone().without_index();
     let (mut states, mut body_hits) = (0, 0);
     for t in [0.0, 0.3, 1.7, 5.2, 9.9, 37.45] {
@@ -267,25 +274,24 @@ fn the_indexed_body_test_finds_the_plain_scans_obstacle() {
                 let y = nalgebra::Vector2::new(r, step as f64 * 0.025);
                 let (a, b) = (indexed.rate(t, &y), plain.rate(t, &y));
                 assert_eq!(a, b, "t = {t}, y = {y:?}");
-                let end_effector = indexed.position(&y);
-                let ee_inside = |id: ObstacleId| indexed.probe(t, &y, id).body <= 0.0;
+                let end_effector_inside = |id| indexed.probe(t, &y, id).body <= 0.0;
                 if let Err(id) = a {
-                    body_hits += usize::from(!ee_inside(id) && end_effector.norm() > 0.0);
+                    body_hits += usize::from(!end_effector_inside(id));
                 }
                 states += 1;
             }
         }
     }
-    assert!(body_hits > 100, "{body_hits} body hits in {states} states");
+    assert!(body_hits > 50, "{body_hits} body hits in {states} states");
 }
 
-/// Whole runs among the body swarm, at three speeds of the rings, are
-/// the same to the last bit with and without the swept boxes, and end
-/// as collisions.
+/// Whole runs among the body swarm, at three speeds of the rings and two
+/// sizes, are the same to the last bit with and without the swept boxes,
+/// and end as collisions.
 #[test]
 fn an_arm_among_a_swarm_hitting_its_body_runs_bit_identically_with_and_without_the_index() {
-    for omega in [0.05, 0.2, -0.3] {
-        let scenario = body_swarm(omega);
+    for (omega, n) in [(0.05, 20), (0.2, 20), (-0.3, 20), (0.2, 5)] {
+        let scenario = body_swarm(omega, n);
         let indexed = body_swarm_arm(&scenario);
         let plain = indexed.clone().without_index();
         let run_text = |system: &RpArmSystem| {
