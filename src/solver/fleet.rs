@@ -8,18 +8,23 @@
 //! others: converged, it is parked at its located convergence point
 //! (within the tolerance of its target), and its events later in that
 //! step are dropped, as the single robot's; collided, it stays at the
-//! located point of contact. A collision stops the robot at that
+//! located point of contact, its path length counting the stretch from
+//! its step's start to there. A collision stops the robot at that
 //! point from the start of the step it happened in, and the step is taken
 //! again for the others (so rk4 keeps its grid `n · dt`): the others see the
 //! stopped robot at most one step early. The run ends when every robot has
-//! its outcome, or at `t_max` (`timeout` for those still moving).
+//! its outcome (at the located contact when the last one collides), or at
+//! `t_max` (`timeout` for those still moving).
 //!
-//! Samples come one per robot ([`Sample::robot`]) at the accepted steps, or
-//! at the uniform times `k · dt` of [`super::Sampling::Uniform`] from the
-//! integrator's dense output (in time order with the events), a stopped
-//! robot held where it stopped; [`super::Sampling::StepsAndWithin`] is taken as
-//! the steps. Each robot's books ([`Books`]) and event scan
-//! ([`StepScan`]) are the single robot's.
+//! Samples come one per robot ([`Sample::robot`]) at the accepted steps
+//! (and, for [`Sampling::StepsAndWithin`], evenly spaced inside each from
+//! the integrator's dense output), or at the uniform times `k · dt` of
+//! [`Sampling::Uniform`] from the dense output, in time order with the
+//! events, a stopped robot held where it stopped, and the final state
+//! last. The samples inside a step cut short by a collision are sent up to
+//! the contact, and the step taken again sends only those after it. Each
+//! robot's books ([`Books`]) and event scan ([`StepScan`]) are the single
+//! robot's.
 
 use std::time::Instant;
 
@@ -29,7 +34,7 @@ use super::driver::{path_ratio, UniformClock};
 use super::events::{StepScan, Watched};
 use super::integrator::{Advance, Integrator};
 use super::names::ObstacleNames;
-use super::observer::Observer;
+use super::observer::{Observer, Sampling};
 use super::outcome::{Event, EventKind, NumericalIssue, Outcome, Sample};
 use super::summary::{RobotResult, RobotSummary, Stats, Summary, WorkspaceExit};
 use super::{Audit, Limits, EVENT_TIME_TOLERANCE};
@@ -83,10 +88,13 @@ pub(crate) struct FleetDriver<'a, O: Observer> {
     wants_steps: bool,
     /// `None` when samples follow the accepted steps.
     uniform: Option<UniformClock>,
-    /// The latest instant sent to the observer (a sample or an event), so
-    /// the first and final uniform samples neither repeat nor go back in
-    /// time.
-    sent_until: Option<f64>,
+    /// Interpolated samples sent inside each step
+    /// ([`Sampling::StepsAndWithin`]).
+    samples_within_step: usize,
+    /// The latest instant whose samples were sent, so that no instant is
+    /// sent twice and a step taken again after a collision sends none
+    /// before it.
+    sampled_until: Option<f64>,
 }
 
 impl<'a, O: Observer> FleetDriver<'a, O> {
@@ -131,7 +139,11 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             nearby: Vec::new(),
             wants_steps: observer.wants_steps(),
             uniform: UniformClock::of(observer.sampling()).filter(|_| observer.wants_steps()),
-            sent_until: None,
+            samples_within_step: match observer.sampling() {
+                Sampling::StepsAndWithin(count) if observer.wants_steps() => count,
+                Sampling::StepsAndWithin(_) | Sampling::Uniform(_) | Sampling::Steps => 0,
+            },
+            sampled_until: None,
             observer,
         }
     }
@@ -205,11 +217,16 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
                     else {
                         return self.not_finite(*t, y);
                     };
-                    let contact = self.held(contact);
-                    let at = (*t + free, contact);
-                    self.emit_uniform_samples(integrator, *t, at.0, at);
+                    let at = (*t + free, self.held(contact));
+                    self.emit_samples_due(integrator, (*t, free), at.0, at);
                     if !self.collide_at(at, Some(obstacle), y) {
                         return self.not_finite(*t, y);
+                    }
+                    if self.moving().next().is_none() {
+                        // The last robot moving collided: the run ends
+                        // at the located contact, as the single robot's.
+                        (*t, *y) = at;
+                        return;
                     }
                     eval = self.sys.evaluate(*t, y);
                 }
@@ -273,7 +290,7 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
                 .state_within(&self.sys, tau, &mut self.stats)
                 .unwrap_or(*to);
             let at = self.held(at);
-            self.emit_uniform_samples(integrator, t, t + tau, (t + tau, at));
+            self.emit_samples_due(integrator, (t, next_t - t), t + tau, (t + tau, at));
             self.emit_event(i, kind, t + tau, &at);
             if kind == EventKind::Converged {
                 self.finish_robot(i, Outcome::Converged { t: t + tau }, at.position(i));
@@ -282,7 +299,7 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
         }
         self.pending = pending;
         let to = self.held(*to);
-        self.emit_uniform_samples(integrator, t, next_t, (next_t, to));
+        self.emit_samples_due(integrator, (t, next_t - t), next_t, (next_t, to));
         for i in 0..self.members.len() {
             let moved = (to.position(i) - from.position(i)).norm();
             self.members[i].books.path_length += moved;
@@ -300,14 +317,14 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
         y
     }
 
-    /// The uniform samples due by `until` in the current step from `t`,
-    /// whose state at `end.0` is `end.1`: from the integrator's dense
-    /// output, every stopped robot held where it stopped. Sampling is
-    /// output, not work: it is not counted in the run's statistics.
-    fn emit_uniform_samples<I: Integrator<FleetSystem>>(
+    /// The samples asked for between the steps that are due by `until` in
+    /// the current step (from `t`, of size `h`), whose state at `end.0` is
+    /// `end.1`: the uniform times, or the evenly spaced instants inside the
+    /// step not yet sampled.
+    fn emit_samples_due<I: Integrator<FleetSystem>>(
         &mut self,
         integrator: &I,
-        t: f64,
+        (t, h): (f64, f64),
         until: f64,
         end: (f64, FleetState),
     ) {
@@ -316,14 +333,35 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             .as_mut()
             .and_then(|clock| clock.take_due(until))
         {
-            let state = match s == end.0 {
-                true => Ok(end.1),
-                false => integrator.state_within(&self.sys, s - t, &mut Stats::default()),
-            };
-            if let Ok(state) = state {
-                let state = self.held(state);
-                self.emit_samples(s, &state);
+            self.emit_sample_within(integrator, t, s, end);
+        }
+        let count = self.samples_within_step;
+        for k in 1..=count {
+            let s = t + h * k as f64 / (count + 1) as f64;
+            if s <= until && self.sampled_until.is_none_or(|sent| s > sent) {
+                self.emit_sample_within(integrator, t, s, end);
             }
+        }
+    }
+
+    /// Every robot's sample at `s` in the current step from `t`, whose
+    /// state at `end.0` is `end.1`: from the integrator's dense output,
+    /// every stopped robot held where it stopped. Sampling is output, not
+    /// work: it is not counted in the run's statistics.
+    fn emit_sample_within<I: Integrator<FleetSystem>>(
+        &mut self,
+        integrator: &I,
+        t: f64,
+        s: f64,
+        end: (f64, FleetState),
+    ) {
+        let state = match s == end.0 {
+            true => Ok(end.1),
+            false => integrator.state_within(&self.sys, s - t, &mut Stats::default()),
+        };
+        if let Ok(state) = state {
+            let state = self.held(state);
+            self.emit_samples(s, &state);
         }
     }
 
@@ -424,6 +462,9 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
         for (robot, obstacle) in hit {
             self.emit_event(robot, EventKind::Collision { obstacle }, t, &contact);
             let position = contact.position(robot);
+            // The stretch from the step's start to the contact, as the
+            // single robot's last step ends there.
+            self.members[robot].books.path_length += (position - y.position(robot)).norm();
             *y = y.with_position(robot, position);
             let obstacle = self.names.get(obstacle);
             let outcome = Outcome::Collision {
@@ -505,6 +546,9 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
                 self.observer.step(&sample);
             }
         }
+        if steps {
+            self.sampled_until = Some(t);
+        }
     }
 
     /// Robot `i`'s sample at `(t, y)`, the obstacle of the nearest sensing
@@ -534,13 +578,13 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             let sample = self.look(i, t, y).0;
             self.observer.step(&sample);
         }
-        self.sent_until = Some(t);
+        self.sampled_until = Some(t);
     }
 
-    /// Every robot's uniform sample at `(t, y)`, the start or the end of
-    /// the run, unless something at or after `t` was sent.
+    /// Every robot's sample at `(t, y)`, the start or the end of the run,
+    /// unless samples at or after `t` were sent.
     fn emit_unsent_samples(&mut self, t: f64, y: &FleetState) {
-        if self.uniform.is_some() && self.sent_until.is_none_or(|sent| t > sent) {
+        if self.wants_steps && self.sampled_until.is_none_or(|sent| t > sent) {
             self.emit_samples(t, y);
         }
     }
@@ -555,7 +599,6 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             sample: self.look(i, t, y).0,
         };
         self.observer.event(&event);
-        self.sent_until = Some(self.sent_until.map_or(t, |sent| sent.max(t)));
     }
 
     fn robot_summary(&self, i: usize, t: f64, y: &FleetState) -> RobotSummary {

@@ -201,6 +201,47 @@ fn four_robots_swapping_corners_collide_pairwise_located_in_time() {
     }
 }
 
+/// The chords between robot `i`'s samples at the steps, which end at its
+/// final state.
+fn chords_of(recorder: &Recorder, i: usize) -> f64 {
+    let rows = positions_of(recorder, i);
+    rows.windows(2).map(|w| (w[1].1 - w[0].1).norm()).sum()
+}
+
+#[test]
+fn a_collided_robots_path_runs_to_its_contact() {
+    let source = std::fs::read_to_string("examples/robots/swap4.nav").expect("the example");
+    let swap4 = compiled(&source);
+    let falling = under_a_falling_circle("solver rk4 { dt = 0.01  t_max = 60 }");
+    for scenario in [swap4, falling] {
+        let mut recorder = Recorder::default();
+        let summary = simulate(&scenario, &mut recorder);
+        for (i, robot) in summary.robots.iter().enumerate() {
+            let Outcome::Collision { position, .. } = robot.result.outcome else {
+                panic!("robot {i}: {}", robot.result.outcome);
+            };
+            // The last step's stretch up to the located contact counts,
+            // as the single robot's: the length is the chords' between
+            // the accepted steps, and the contact.
+            let chords = chords_of(&recorder, i);
+            let length = robot.result.path_length;
+            assert!(
+                (length - chords).abs() < 1e-12 * chords,
+                "robot {i}: {length} vs {chords}"
+            );
+            let last_step = positions_of(&recorder, i)
+                .into_iter()
+                .rev()
+                .find(|(_, p)| *p != position)
+                .expect("a step before the contact");
+            assert!(
+                (position - last_step.1).norm() > 1e-6,
+                "robot {i}: no last stretch"
+            );
+        }
+    }
+}
+
 /// Robot `i`'s collision: what it hit, when and where; its collision event
 /// comes at that very instant.
 fn collision_of(summary: &Summary, recorder: &Recorder, i: usize) -> (ObstacleRef, f64, Vec2) {

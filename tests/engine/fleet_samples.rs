@@ -62,11 +62,10 @@ fn samples_of(uniform: &Uniform, i: usize) -> Vec<&Sample> {
 }
 
 /// What sampling must not change, and what every uniform stream keeps:
-/// each robot's samples and events in time order, its samples at
-/// `k · interval` up to the run's end, then the final state once unless
-/// an event came at or after it (a run ending on a collision ends at the
-/// start of the step it was located in), and after its outcome its
-/// samples held where it stopped.
+/// each robot's samples and events in time order, none after the run's
+/// end, its samples at `k · interval` up to the run's end, then the final
+/// state once (unless it fell on the grid), last, and after its outcome
+/// its samples held where it stopped.
 fn check_stream(summary: &Summary, uniform: &Uniform, plain: &Summary) {
     assert_eq!(
         summary.stats, plain.stats,
@@ -94,21 +93,18 @@ fn check_stream(summary: &Summary, uniform: &Uniform, plain: &Summary) {
             );
         }
         let last_event = uniform.events.iter().map(Event::t).fold(0.0, f64::max);
-        let end = summary.final_time.max(last_event);
-        let on_grid = (end / uniform.interval).floor() as usize + 1;
-        let final_sent = summary.final_time > last_event
-            && uniform.interval * (on_grid - 1) as f64 != summary.final_time;
+        assert!(last_event <= summary.final_time, "an event after the end");
+        let on_grid = (summary.final_time / uniform.interval).floor() as usize + 1;
+        let final_sent = uniform.interval * (on_grid - 1) as f64 != summary.final_time;
         assert_eq!(
             samples.len(),
             on_grid + usize::from(final_sent),
             "robot {i}"
         );
-        if final_sent {
-            assert_eq!(
-                last.t, summary.final_time,
-                "robot {i}: the final state last"
-            );
-        }
+        assert_eq!(
+            last.t, summary.final_time,
+            "robot {i}: the final state last"
+        );
         for sample in samples.iter().filter(|s| s.t > robot.result.outcome.t()) {
             assert_eq!(
                 sample.position, robot.result.final_position,
@@ -195,14 +191,27 @@ fn dopri5_uniform_samples_of_a_fleet_follow_a_fine_rk4_to_1e_6() {
 #[test]
 fn collided_robots_hold_their_contact_in_later_uniform_samples() {
     let scenario = under_a_falling_circle("solver rk4 { dt = 0.01  t_max = 60 }");
-    let (summary, uniform, plain, _) = sampled(&scenario, 0.25);
+    let (summary, uniform, plain, steps) = sampled(&scenario, 0.25);
     check_stream(&summary, &uniform, &plain);
     for (i, robot) in summary.robots.iter().enumerate() {
+        // At the steps too, the final state is the last sample.
+        let last = positions_of(&steps, i).pop().expect("samples");
+        assert_eq!(last, (summary.final_time, robot.result.final_position));
         let Outcome::Collision { position, .. } = robot.result.outcome else {
             panic!("robot {i}: {}", robot.result.outcome);
         };
         assert_eq!(robot.result.final_position, position, "robot {i}");
     }
+    // The run ends where the last robot's collision was located, inside
+    // its rk4 step, and that robot's final state comes after the event.
+    let last_hit = summary.robots[1].result.outcome.t();
+    assert_eq!(summary.final_time, last_hit);
+    assert!((last_hit / 0.01).fract() > 1e-6, "t = {last_hit}");
+    let b: Vec<_> = uniform.stream.iter().filter(|s| s.0 == 1).collect();
+    assert_eq!(
+        b[b.len() - 2..],
+        [&(1, last_hit, true), &(1, last_hit, false)]
+    );
     // Robot a is hit first; its samples while b runs on hold its contact
     // (`check_stream`), and there are some.
     let later = samples_of(&uniform, 0)
@@ -339,4 +348,80 @@ fn a_fleet_robot_leaving_the_world_disk_collides_with_it_and_the_others_run_on()
         stay.result.outcome
     );
     assert!(stay.result.outcome.t() > *t + 10.0);
+}
+
+/// Samples at the steps and `n` inside each, as `plot` asks for dopri5.
+#[derive(Default)]
+struct Within {
+    samples: Vec<Sample>,
+}
+
+impl Observer for Within {
+    fn sampling(&self) -> Sampling {
+        Sampling::StepsAndWithin(3)
+    }
+    fn step(&mut self, sample: &Sample) {
+        self.samples.push(*sample);
+    }
+}
+
+/// Robot `i`'s position at `t` on `rows` (a fine rk4), linear between
+/// its steps.
+fn on_rows(rows: &[(f64, Vec2)], t: f64) -> Vec2 {
+    let n = rows
+        .partition_point(|(s, _)| *s <= t)
+        .clamp(1, rows.len() - 1);
+    let ((t0, p0), (t1, p1)) = (rows[n - 1], rows[n]);
+    p0 + (p1 - p0) * ((t - t0) / (t1 - t0))
+}
+
+#[test]
+fn a_dopri5_fleet_sends_three_samples_inside_each_step_on_its_dense_output() {
+    let scenario = head_on("solver dopri5 { rtol = 1e-8  atol = 1e-10  t_max = 30 }");
+    let mut within = Within::default();
+    let summary = simulate(&scenario, &mut within);
+    let mut steps = Recorder::default();
+    let plain = simulate(&scenario, &mut steps);
+    assert_eq!(
+        summary.stats, plain.stats,
+        "sampling is not counted as work"
+    );
+    let mut fine = Recorder::default();
+    simulate(&head_on("solver rk4 { dt = 0.001  t_max = 30 }"), &mut fine);
+    let mut off_the_chord: f64 = 0.0;
+    for i in 0..2 {
+        let at_steps = positions_of(&steps, i);
+        let samples: Vec<&Sample> = within
+            .samples
+            .iter()
+            .filter(|s| s.robot == Some(i))
+            .collect();
+        // Every accepted step: its end, and three samples inside it.
+        assert_eq!(at_steps.len() as u64, summary.stats.steps + 1, "robot {i}");
+        assert_eq!(samples.len(), 4 * at_steps.len() - 3, "robot {i}");
+        let fine_rows = positions_of(&fine, i);
+        for (step, chunk) in at_steps.windows(2).zip(samples.chunks(4)) {
+            let [(t0, p0), (t1, p1)] = [step[0], step[1]];
+            assert_eq!(
+                (chunk[0].t, chunk[0].position),
+                (t0, p0),
+                "robot {i}: the step"
+            );
+            for (k, sample) in chunk[1..].iter().enumerate() {
+                let t = t0 + (t1 - t0) * (k + 1) as f64 / 4.0;
+                assert_eq!(sample.t, t, "robot {i}: evenly spaced");
+                let off = (sample.position - on_rows(&fine_rows, t)).norm();
+                assert!(off < 1e-6, "robot {i} at t = {t}: {off} from the fine rk4");
+                let chord = p0 + (p1 - p0) * ((t - t0) / (t1 - t0));
+                off_the_chord = off_the_chord.max((sample.position - chord).norm());
+            }
+        }
+        let last = samples.last().expect("samples");
+        assert_eq!(
+            last.t, summary.final_time,
+            "robot {i}: the final state last"
+        );
+    }
+    // The robots bent round each other: the chords would have missed.
+    assert!(off_the_chord > 1e-4, "{off_the_chord} off the chords");
 }
