@@ -13,8 +13,8 @@
 //! point from the start of the step it happened in, and the step is taken
 //! again for the others (so rk4 keeps its grid `n · dt`): the others see the
 //! stopped robot at most one step early. The run ends when every robot has
-//! its outcome (at the located contact when the last one collides), or at
-//! `t_max` (`timeout` for those still moving).
+//! its outcome (at the located convergence or contact of the last one, as
+//! the single robot's), or at `t_max` (`timeout` for those still moving).
 //!
 //! Samples come one per robot ([`Sample::robot`]) at the accepted steps
 //! (and, for [`Sampling::StepsAndWithin`], evenly spaced inside each from
@@ -198,8 +198,8 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
                     if !next.is_finite() || !next_eval.rate.is_finite() {
                         return self.not_finite(*t, y);
                     }
-                    let (held, stopped) = self.finish_step(integrator, (*t, y), (next_t, &next));
-                    (*t, *y) = (next_t, held);
+                    let (end, stopped) = self.finish_step(integrator, (*t, y), (next_t, &next));
+                    (*t, *y) = end;
                     eval = match stopped {
                         true => self.sys.evaluate(*t, y),
                         false => next_eval,
@@ -261,15 +261,16 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
     }
 
     /// Emits the events of the accepted step `from → to` in time order, and
-    /// the uniform samples between them; the robots that converged in it
-    /// get their outcome and are parked at their located convergence. The
-    /// step's end with them parked, and whether any was.
+    /// the samples between them; the robots that converged in it get their
+    /// outcome and are parked at their located convergence. The step's end
+    /// with them parked — the last one's convergence when no robot moves
+    /// on, where the run ends as the single robot's — and whether any was.
     fn finish_step<I: Integrator<FleetSystem>>(
         &mut self,
         integrator: &I,
         (t, from): (f64, &FleetState),
         (next_t, to): (f64, &FleetState),
-    ) -> (FleetState, bool) {
+    ) -> ((f64, FleetState), bool) {
         self.pending.clear();
         for i in self.moving() {
             self.find_events(integrator, (t, from), (next_t, to), i);
@@ -284,7 +285,7 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             before
         });
         let pending = std::mem::take(&mut self.pending);
-        let mut stopped = false;
+        let (mut stopped, mut last_stop) = (false, t);
         for &(tau, i, kind) in &pending {
             let at = integrator
                 .state_within(&self.sys, tau, &mut self.stats)
@@ -294,17 +295,21 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             self.emit_event(i, kind, t + tau, &at);
             if kind == EventKind::Converged {
                 self.finish_robot(i, Outcome::Converged { t: t + tau }, at.position(i));
-                stopped = true;
+                (stopped, last_stop) = (true, t + tau);
             }
         }
         self.pending = pending;
         let to = self.held(*to);
-        self.emit_samples_due(integrator, (t, next_t - t), next_t, (next_t, to));
+        let end = match self.moving().next() {
+            None if stopped => last_stop,
+            _ => next_t,
+        };
+        self.emit_samples_due(integrator, (t, next_t - t), end, (end, to));
         for i in 0..self.members.len() {
             let moved = (to.position(i) - from.position(i)).norm();
             self.members[i].books.path_length += moved;
         }
-        (to, stopped)
+        ((end, to), stopped)
     }
 
     /// `y` with every stopped robot where it stopped.

@@ -288,6 +288,7 @@ fn every_t_samples_each_robot_of_a_fleet_at_uniform_times() {
     assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
     let (header, rows) = parse_csv(&stdout(&output));
     assert_eq!(header[..2], ["robot", "t"]);
+    let mut rows_after = Vec::new();
     for robot in ["east", "west"] {
         let own: Vec<_> = rows.iter().filter(|row| row["robot"] == robot).collect();
         let (last, rest) = own.split_last().expect("rows");
@@ -313,14 +314,15 @@ fn every_t_samples_each_robot_of_a_fleet_at_uniform_times() {
             .expect("converged");
         let point =
             |row: &&std::collections::HashMap<String, String>| (number(row, "x"), number(row, "y"));
-        assert!(
-            own.len() > converged + 1,
-            "{robot}: no row after converging"
-        );
+        rows_after.push(own.len() - converged - 1);
         assert!(own[converged..]
             .iter()
             .all(|row| point(row) == point(&own[converged])));
     }
+    // The robot that converged first was held on; the run ended at the
+    // other's convergence, its final state in that row.
+    rows_after.sort();
+    assert!(rows_after[0] == 0 && rows_after[1] > 0, "{rows_after:?}");
     let flood = navsim(&[
         "run",
         "examples/robots/corridor.nav",

@@ -120,6 +120,14 @@ fn rk4_uniform_samples_of_a_fleet_are_its_steps_and_stop_at_the_located_converge
     let scenario = head_on("solver rk4 { dt = 0.01  t_max = 200 }");
     let (summary, uniform, plain, steps) = sampled(&scenario, 0.05);
     check_stream(&summary, &uniform, &plain);
+    // The run ends at the last located convergence, as one robot's does,
+    // not at the end of its step.
+    assert_eq!(summary.final_time, summary.result.outcome.t());
+    assert!(
+        (summary.final_time / 0.01).fract() > 1e-6,
+        "t = {}",
+        summary.final_time
+    );
     for (i, robot) in summary.robots.iter().enumerate() {
         assert!(
             robot.result.outcome.is_converged(),
@@ -153,9 +161,13 @@ fn rk4_uniform_samples_of_a_fleet_are_its_steps_and_stop_at_the_located_converge
         let target = [Vec2::new(10.0, 0.0), Vec2::new(0.0, 0.2)][i];
         let distance = (robot.result.final_position - target).norm();
         assert!((distance - 1e-3).abs() < 1e-9, "robot {i}: {distance}");
-        // The step rows hold the same point after it.
-        let after = rows.iter().filter(|(t, _)| *t > robot.result.outcome.t());
-        assert!(after.clone().count() > 0, "robot {i} stopped last");
+        // The step rows hold the same point after it (the last robot's
+        // row at its convergence is the run's end).
+        let after = rows.iter().filter(|(t, _)| *t >= robot.result.outcome.t());
+        assert!(
+            after.clone().count() > 0,
+            "robot {i}: no row after its stop"
+        );
         assert!(after
             .into_iter()
             .all(|(_, p)| *p == robot.result.final_position));
