@@ -300,9 +300,9 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
         }
         self.pending = pending;
         let to = self.held(*to);
-        let end = match self.moving().next() {
-            None if stopped => last_stop,
-            _ => next_t,
+        let end = match stopped && self.moving().next().is_none() {
+            true => last_stop,
+            false => next_t,
         };
         self.emit_samples_due(integrator, (t, next_t - t), end, (end, to));
         for i in 0..self.members.len() {
