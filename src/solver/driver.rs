@@ -505,6 +505,9 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         self.sys.rate(t + tau, &y).map(|_| ())
     }
 
+    /// Out of line: a run collides once, and its body (the arm's contact
+    /// point) kept the common step's loop from being laid out as before.
+    #[inline(never)]
     fn collide(&mut self, here: &Point<Sys::State>, obstacle: ObstacleId) -> Outcome {
         let body_contact = self.sys.body_contact(here.t, &here.y, obstacle);
         let (part, position) = match body_contact {

@@ -55,8 +55,9 @@ impl<Sys: System, I: Integrator<Sys>, R: Watched<Sys>> StepScan<'_, Sys, I, R> {
 
     /// Entering the target disk of radius `radius` about `target`, and
     /// converging (coming within `tolerance`), from the distances to the
-    /// target at the step's two ends.
-    #[inline]
+    /// target at the step's two ends. Inlined into both drivers' common
+    /// step (two comparisons; `locate` stays out of line).
+    #[inline(always)]
     pub(super) fn target_events(
         &mut self,
         (target, radius, tolerance): (Vec2, f64, f64),
@@ -76,7 +77,7 @@ impl<Sys: System, I: Integrator<Sys>, R: Watched<Sys>> StepScan<'_, Sys, I, R> {
     }
 
     /// Leaving `workspace`, from whether the step's ends lie in it.
-    #[inline]
+    #[inline(always)]
     pub(super) fn workspace_exit(
         &mut self,
         workspace: &Workspace,
