@@ -7,7 +7,7 @@ use std::thread;
 use crate::model::Scenario;
 use crate::number::Sig;
 use crate::solver::{
-    simulate, Event, EventKind, Observer, ObstacleNames, Outcome, Sample, Summary,
+    simulate, Event, EventKind, Observer, ObstacleNames, Outcome, Part, Sample, Summary,
 };
 
 use super::app::Launcher;
@@ -165,9 +165,17 @@ impl Observer for EngineFeed<'_> {
             Some(label) => format!("robot \"{label}\" "),
             None => String::new(),
         };
+        // The sample is the robot's position; an arm's body touches
+        // elsewhere (the summary's outcome gives that contact point).
+        let place = match event.kind {
+            EventKind::Collision {
+                part: Part::Body, ..
+            } => "; end-effector at",
+            _ => " at",
+        };
         self.send(Feed::Event(TraceEvent {
             t: event.t(),
-            text: format!("{who}{text} at ({:.3}, {:.3})", at.x, at.y),
+            text: format!("{who}{text}{place} ({:.3}, {:.3})", at.x, at.y),
             severity,
         }));
     }
