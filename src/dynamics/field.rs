@@ -415,13 +415,20 @@ impl ObstacleField {
     /// new disk.
     #[inline(always)]
     fn sum_over_zones<const FULL: bool>(&self, p: Vec2, e: Vec2) -> FieldSum {
-        if self.free_space.as_ref().is_some_and(|free| free.holds(p)) {
+        if self.in_free_space(p) {
             return FieldSum::EMPTY;
         }
         match &self.index {
             Some(index) => self.sum_over_candidates::<FULL>(index, p, e),
             None => self.sum_over_all::<FULL>(p, e),
         }
+    }
+
+    /// Whether `p` is in the free-space skip's disk, where no sensing zone
+    /// holds it and the sum is empty (`false` without the skip).
+    #[inline(always)]
+    pub fn in_free_space(&self, p: Vec2) -> bool {
+        self.free_space.as_ref().is_some_and(|free| free.holds(p))
     }
 
     /// The same field evaluated with the portable kernel only, whatever the

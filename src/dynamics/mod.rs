@@ -150,6 +150,22 @@ pub struct Evaluation<St> {
     pub zones: ZoneKey,
 }
 
+impl<St> Evaluation<St> {
+    /// The paper's law at a point outside every sensing zone, where the
+    /// command is `rate`: `S = 0`, nothing inside, nothing near.
+    #[inline(always)]
+    pub fn paper_outside_zones(rate: St) -> Self {
+        Evaluation {
+            rate,
+            law: LawValue::Paper { sum: 0.0 },
+            inside: None,
+            min_r: f64::INFINITY,
+            nearest: None,
+            zones: ZoneKey::default(),
+        }
+    }
+}
+
 /// The law's own numbers at a point, as few as determine the rest.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum LawValue {

@@ -378,6 +378,9 @@ impl<const PAPER_LAW: bool> System for PointMassSystem<PAPER_LAW> {
         if let (false, Some(other)) = (PAPER_LAW, &self.other_law) {
             return self.steer(other, t, *y).map(|steering| steering.velocity);
         }
+        if self.in_free_space(y) {
+            return Ok(law::velocity_outside_zones(*y, self.target, self.gain));
+        }
         let field = self.field.accumulate(*y, self.target);
         match field.inside {
             Some(l) => Err(self.static_ids.ellipse(l)),
@@ -391,23 +394,15 @@ impl<const PAPER_LAW: bool> System for PointMassSystem<PAPER_LAW> {
         if let (false, Some(other)) = (PAPER_LAW, &self.other_law) {
             return self.evaluate_other(other, t, *y);
         }
+        if self.in_free_space(y) {
+            let rate = law::velocity_outside_zones(*y, self.target, self.gain);
+            return Evaluation::paper_outside_zones(rate);
+        }
         let mut evaluation = self.paper_among_ellipses(y);
         if !self.ellipses_only {
             self.complete_beyond_ellipses(t, *y, &mut evaluation);
         }
         evaluation
-    }
-
-    #[inline(always)]
-    fn evaluate_into(&self, t: f64, y: &Vec2, out: &mut Evaluation<Vec2>) {
-        if let (false, Some(other)) = (PAPER_LAW, &self.other_law) {
-            *out = self.evaluate_other(other, t, *y);
-            return;
-        }
-        *out = self.paper_among_ellipses(y);
-        if !self.ellipses_only {
-            self.complete_beyond_ellipses(t, *y, out);
-        }
     }
 
     #[inline(always)]
@@ -491,6 +486,15 @@ pub(super) const NEVER_NEAR: Probe = Probe {
 };
 
 impl<const PAPER_LAW: bool> PointMassSystem<PAPER_LAW> {
+    /// Whether `y` is in the field's free space, where no sensing zone of
+    /// any obstacle holds it (walls and moving obstacles have no free-space
+    /// skip, so only fields of static ellipses have one): nearly every
+    /// evaluation of a run, which then needs no sum.
+    #[inline(always)]
+    fn in_free_space(&self, y: &Vec2) -> bool {
+        self.ellipses_only && self.field.in_free_space(*y)
+    }
+
     /// The paper's evaluation at `y` of the static ellipses alone.
     #[inline(always)]
     fn paper_among_ellipses(&self, y: &Vec2) -> Evaluation<Vec2> {

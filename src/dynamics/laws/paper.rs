@@ -102,6 +102,15 @@ pub fn velocity(x: Vec2, e: Vec2, gain: f64, sum: f64) -> Vec2 {
     Vec2::new(scale * (g.x - g.y * sum), scale * (g.y + g.x * sum))
 }
 
+/// The controllers (4) outside every sensing zone: there `S = 0`, so
+/// `ε = 0` and `u = v (cos ξ, sin ξ) = k (e − x)`, the goal direction at the
+/// speed (2). The same numbers as [`velocity`] with `sum = 0`, without the
+/// work that `S` needs.
+#[inline(always)]
+pub fn velocity_outside_zones(x: Vec2, e: Vec2, gain: f64) -> Vec2 {
+    (e - x) * gain
+}
+
 /// The Lyapunov function of Theorem 2, `L = ½ ‖x − e‖²`.
 pub fn lyapunov(x: Vec2, e: Vec2) -> f64 {
     0.5 * (x - e).norm_squared()
