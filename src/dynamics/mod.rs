@@ -36,8 +36,14 @@ pub trait State:
     /// The components, for error norms and finiteness checks.
     fn components(&self) -> &[f64];
 
+    /// Whether no component is infinite or NaN. `c − c` is `+0` for every
+    /// finite `c` and NaN otherwise, and a sum of zeros is zero, so one
+    /// subtraction per component and one comparison answer it: the drivers
+    /// ask at every step, and the classification per component costs
+    /// several times more.
+    #[inline(always)]
     fn is_finite(&self) -> bool {
-        self.components().iter().all(|c| c.is_finite())
+        self.components().iter().map(|c| c - c).sum::<f64>() == 0.0
     }
 }
 
@@ -307,5 +313,36 @@ pub trait System {
     /// a point mass) when its position touches.
     fn body_contact(&self, _t: f64, _y: &Self::State, _obstacle: ObstacleId) -> Option<Vec2> {
         None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::State;
+    use nalgebra::{Vector2, Vector4};
+
+    #[test]
+    fn a_state_is_finite_exactly_when_every_component_is() {
+        let specials = [f64::INFINITY, f64::NEG_INFINITY, f64::NAN];
+        let ordinary = [
+            0.0,
+            -0.0,
+            1.0,
+            -3.5,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            5e-324,
+        ];
+        for &a in &ordinary {
+            for &b in &ordinary {
+                assert!(Vector2::new(a, b).is_finite(), "({a}, {b})");
+            }
+            for &bad in &specials {
+                assert!(!Vector2::new(a, bad).is_finite(), "({a}, {bad})");
+                assert!(!Vector2::new(bad, a).is_finite(), "({bad}, {a})");
+                assert!(!Vector4::new(a, a, bad, a).is_finite(), "({a}, {bad})");
+            }
+        }
     }
 }

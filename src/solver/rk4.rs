@@ -40,6 +40,14 @@ fn last_step(dt: f64, t_end: f64) -> u64 {
     (t_end / dt - 1e-9).ceil().max(1.0) as u64
 }
 
+/// `t_n = n · dt`. A step count fits an `i64`, which converts to `f64` in
+/// one instruction on x86-64 (a `u64` takes a branchy sequence), with the
+/// same result.
+#[inline(always)]
+fn grid_time(n: u64, dt: f64) -> f64 {
+    n as i64 as f64 * dt
+}
+
 impl<St> Rk4<St> {
     pub(crate) fn new(dt: f64, t_end: f64) -> Self {
         Rk4 {
@@ -135,7 +143,7 @@ impl<St: crate::dynamics::State> Rk4<St> {
 }
 
 impl<Sys: System> Integrator<Sys> for Rk4<Sys::State> {
-    #[inline]
+    #[inline(always)]
     fn advance(
         &mut self,
         sys: &Sys,
@@ -152,7 +160,7 @@ impl<Sys: System> Integrator<Sys> for Rk4<Sys::State> {
             Err(obstacle) => return Advance::Blocked { h, obstacle },
         };
         // The grid time `n · dt`, not `t + h`, so no rounding accumulates.
-        let t_next = (self.n + 1) as f64 * self.dt;
+        let t_next = grid_time(self.n + 1, self.dt);
         sys.evaluate_into(t_next, &next, end);
         stats.evaluations += 1;
         if let Some(obstacle) = end.inside {
