@@ -254,14 +254,6 @@ pub trait System {
     /// The vector field and its details at time `t`, once per step.
     fn evaluate(&self, t: f64, y: &Self::State) -> Evaluation<Self::State>;
 
-    /// [`evaluate`](Self::evaluate) written to `out`: the integrators' step
-    /// end, which a system can build in place instead of on the stack and
-    /// copied (the paper's law: docs/performance.md, session 8).
-    #[inline(always)]
-    fn evaluate_into(&self, t: f64, y: &Self::State, out: &mut Evaluation<Self::State>) {
-        *out = self.evaluate(t, y);
-    }
-
     /// Whether an integrator's step from `from` at time `t` to `to`, `h` long, keeps
     /// what the law promises in continuous time, to the margin the law
     /// states (the CBF filter's barriers, [`laws::cbf::Cbf::keeps_barriers`]);

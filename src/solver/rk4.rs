@@ -161,7 +161,7 @@ impl<Sys: System> Integrator<Sys> for Rk4<Sys::State> {
         };
         // The grid time `n · dt`, not `t + h`, so no rounding accumulates.
         let t_next = grid_time(self.n + 1, self.dt);
-        sys.evaluate_into(t_next, &next, end);
+        *end = sys.evaluate(t_next, &next);
         stats.evaluations += 1;
         if let Some(obstacle) = end.inside {
             return Advance::Blocked { h, obstacle };
