@@ -7,16 +7,18 @@
 //! starts and the target disks, from the workspace border and from the
 //! arm's link, and semi-axes and wall sizes stay in gen's ranges. Numbers
 //! are rounded as gen rounds them, so the text written later is exactly
-//! the model run now. A moving obstacle moves by a constant offset folded
-//! into its motion ([`TimeExpr::shifted`]): `c + A·sin(ωt)` becomes
-//! `c' + A·sin(ωt)`, and the file still reads like gen's.
+//! the model run now. A moving obstacle or wall moves by a constant offset
+//! folded into its motion ([`TimeExpr::shifted`]): `c + A·sin(ωt)` becomes
+//! `c' + A·sin(ωt)`, and the file still reads like gen's; a swing of gen's
+//! form also changes its frequency, amplitude or direction within gen's
+//! ranges.
 
 use std::f64::consts::{PI, TAU};
 
 use super::Part;
 use crate::gen::{
-    round, round_to, sensing_disk, wall_sizes_fit, wall_widths, GenSettings, RandomStream,
-    ARC_SWEEPS,
+    round, round_to, sensing_disk, swing, wall_sizes_fit, wall_widths, GenSettings, RandomStream,
+    ARC_SWEEPS, SWING_FREQUENCIES,
 };
 use crate::model::{Curve, Motion, Obstacle, Robot, Scenario, TimeValue, Vec2, Wall};
 
@@ -130,6 +132,12 @@ fn change_ellipse(
                 obstacle.center = motion.pair_at("center", 0.0, obstacle.center);
             }
         }
+        // Half the resizes of a moving ellipse change its swing instead.
+        1 if obstacle.moves() && random.count(0..=1) == 0 => {
+            if let Some(motion) = &mut obstacle.motion {
+                change_swing(motion, settings, random);
+            }
+        }
         1 => {
             let (smallest, largest) = settings.semi_axes;
             let factor = random.in_range(RESIZE);
@@ -150,9 +158,9 @@ fn change_ellipse(
             // shifting that; an angle is kept in [0, π) only while fixed.
             if !moving_angle {
                 obstacle.angle = round_to(turned.rem_euclid(PI), 1000.0);
-            } else if let Some(motion) = &mut obstacle.motion {
-                shift_angle(motion, turned - obstacle.angle);
-                obstacle.angle = motion.number_at("angle", 0.0, obstacle.angle);
+            } else {
+                shift_number(&mut obstacle.motion, "angle", turned - obstacle.angle);
+                obstacle.angle = obstacle.pose_at(0.0).1;
             }
         }
     }
@@ -170,26 +178,89 @@ fn shift_motion(motion: &mut Option<Motion>, name: &str, by: Vec2) {
     }
 }
 
-fn shift_angle(motion: &mut Motion, by: f64) {
-    if let Some(TimeValue::Number(angle)) = motion.get("angle") {
-        let turned = TimeValue::Number(angle.shifted(by, |value| round_to(value, 1000.0)));
-        motion.insert("angle", turned);
+/// Moves number property `name` of a motion by `by`, when it moves.
+fn shift_number(motion: &mut Option<Motion>, name: &str, by: f64) {
+    let Some(motion) = motion else { return };
+    if let Some(TimeValue::Number(value)) = motion.get(name) {
+        let moved = TimeValue::Number(value.shifted(by, |value| round_to(value, 1000.0)));
+        motion.insert(name, moved);
+    }
+}
+
+/// Changes every swing of gen's form in `motion` alike (a wall whose ends
+/// swing together keeps its shape): its frequency scaled within gen's
+/// [`SWING_FREQUENCIES`], its amplitude scaled within gen's semi-axes (a
+/// swing's amplitude is a semi-axis), or its direction turned (up to
+/// [`ROTATION`], kept in gen's `[0, π)`). The start stays where it was.
+fn change_swing(motion: &mut Motion, settings: &GenSettings, random: &mut RandomStream) {
+    let change = random.count(0..=2);
+    let (factor, turn) = (
+        random.in_range(RESIZE),
+        random.in_range(-ROTATION..ROTATION),
+    );
+    let swings: Vec<(String, Vec2, Vec2, f64)> = motion
+        .iter()
+        .filter_map(|(name, value)| {
+            let TimeValue::Pair(x, y) = value else {
+                return None;
+            };
+            let ((cx, ax, omega), (cy, ay, omega_y)) = (x.as_swing()?, y.as_swing()?);
+            let amplitude = Vec2::new(ax, ay);
+            (omega == omega_y && amplitude.norm() > 0.0)
+                .then(|| (name.to_owned(), Vec2::new(cx, cy), amplitude, omega))
+        })
+        .collect();
+    let (smallest, largest) = settings.semi_axes;
+    for (name, center, amplitude, omega) in swings {
+        let (amplitude, omega) = match change {
+            0 => {
+                let (low, high) = (SWING_FREQUENCIES.start, SWING_FREQUENCIES.end);
+                (
+                    amplitude,
+                    round_to((omega * factor).clamp(low, high), 100.0),
+                )
+            }
+            1 => {
+                let length = (amplitude.norm() * factor).clamp(smallest, largest);
+                (amplitude * (length / amplitude.norm()), omega)
+            }
+            _ => {
+                let direction = (amplitude.y.atan2(amplitude.x) + turn).rem_euclid(PI);
+                let unit = Vec2::new(direction.cos(), direction.sin());
+                (unit * amplitude.norm(), omega)
+            }
+        };
+        let amplitude = Vec2::new(round_to(amplitude.x, 1000.0), round_to(amplitude.y, 1000.0));
+        motion.insert(&name, swing(center, amplitude, omega));
     }
 }
 
 /// A wall shifted, one end (vertex) moved, an arc's radius or one end
-/// turned, or the width drawn again; a moving wall only changes width.
+/// turned, the width drawn again or, for a moving wall, its swing
+/// changed. A moving end, centre or angle moves by its motion's offset,
+/// so the wall starts where the rules were checked.
 fn change_wall(wall: &mut Wall, settings: &GenSettings, random: &mut RandomStream) {
-    let operation = match wall.motion {
-        Some(_) => 3,
-        None => random.count(0..=3),
-    };
-    match (operation, &mut wall.curve) {
-        (3, _) => wall.width = round_to(random.in_closed_range(wall_widths(settings)), 100.0),
+    let operation = random.count(0..=if wall.moves() { 4 } else { 3 });
+    let Wall {
+        curve,
+        motion,
+        width,
+        ..
+    } = wall;
+    match (operation, curve) {
+        (4, _) => {
+            if let Some(motion) = motion {
+                change_swing(motion, settings, random);
+            }
+        }
+        (3, _) => *width = round_to(random.in_closed_range(wall_widths(settings)), 100.0),
         (0, curve) => {
             let by = shift(random, OBSTACLE_SHIFT);
             for point in points(curve) {
                 *point = round(*point + by);
+            }
+            for name in point_names(curve) {
+                shift_motion(motion, name, by);
             }
         }
         (
@@ -200,28 +271,48 @@ fn change_wall(wall: &mut Wall, settings: &GenSettings, random: &mut RandomStrea
         ) => {
             if operation == 1 {
                 *radius = round_to(*radius * random.in_range(RESIZE), 100.0);
-                return;
-            }
-            let turned = |end: f64, random: &mut RandomStream| {
-                round_to(
-                    (end + random.in_range(-ROTATION..ROTATION)).rem_euclid(TAU),
-                    1000.0,
-                )
-            };
-            let (start, end) = match random.count(0..=1) {
-                0 => (turned(*from, random), *to),
-                _ => (*from, turned(*to, random)),
-            };
-            // Only sweeps gen draws; else no change, and the draw is retried.
-            if ARC_SWEEPS.contains(&(end - start).rem_euclid(TAU)) {
-                (*from, *to) = (start, end);
+            } else {
+                turn_arc_end(from, to, motion, random);
             }
         }
         (_, curve) => {
+            let names = point_names(curve);
             let mut ends = points(curve);
             let index = random.count(0..=ends.len() - 1);
-            *ends[index] = round(*ends[index] + shift(random, OBSTACLE_SHIFT));
+            let by = shift(random, OBSTACLE_SHIFT);
+            *ends[index] = round(*ends[index] + by);
+            if let Some(name) = names.get(index) {
+                shift_motion(motion, name, by);
+            }
         }
+    }
+    wall.curve = wall.curve_at(0.0);
+}
+
+/// One end of an arc turned (up to [`ROTATION`]) when the sweep stays one
+/// gen draws; else no change, and the draw is retried.
+fn turn_arc_end(
+    from: &mut f64,
+    to: &mut f64,
+    motion: &mut Option<Motion>,
+    random: &mut RandomStream,
+) {
+    let first = random.count(0..=1) == 0;
+    let (name, end, other) = match first {
+        true => ("from", from, *to),
+        false => ("to", to, *from),
+    };
+    let turned = round_to(
+        (*end + random.in_range(-ROTATION..ROTATION)).rem_euclid(TAU),
+        1000.0,
+    );
+    let sweep = match first {
+        true => other - turned,
+        false => turned - other,
+    };
+    if ARC_SWEEPS.contains(&sweep.rem_euclid(TAU)) {
+        shift_number(motion, name, turned - *end);
+        *end = turned;
     }
 }
 
@@ -232,6 +323,16 @@ fn points(curve: &mut Curve) -> Vec<&mut Vec2> {
         Curve::Segment { from, to } => vec![from, to],
         Curve::Polyline { points, .. } => points.iter_mut().collect(),
         Curve::Arc { center, .. } => vec![center],
+    }
+}
+
+/// The names of [`points`] in the language, those that may move (a
+/// polyline's vertices never do).
+fn point_names(curve: &Curve) -> &'static [&'static str] {
+    match curve {
+        Curve::Segment { .. } => &["from", "to"],
+        Curve::Polyline { .. } => &[],
+        Curve::Arc { .. } => &["center"],
     }
 }
 
@@ -400,6 +501,116 @@ mod tests {
             "{motions_shifted} moving ellipses shifted"
         );
         assert!(robots_moved > 20, "{robots_moved} robot mutations");
+    }
+
+    /// Gen's walls set swinging as gen swings ellipses (both ends of a
+    /// segment alike, an arc's centre, and an arc's `to` wobbling).
+    fn swinging_walls(field: &mut Scenario) {
+        for (index, wall) in field.walls.iter_mut().enumerate() {
+            let amplitude = Vec2::new(0.6, 0.8) * (1.0 + index as f64 * 0.1);
+            let mut motion = Motion::default();
+            match wall.curve {
+                Curve::Segment { from, to } => {
+                    motion.insert("from", swing(from, amplitude, 0.2));
+                    motion.insert("to", swing(to, amplitude, 0.2));
+                }
+                Curve::Arc { center, to, .. } => {
+                    motion.insert("center", swing(center, amplitude, 0.3));
+                    let wobble = TimeValue::parse(&format!("{to} + 0.05*sin(0.4*t)"));
+                    motion.insert("to", wobble.expect("a moving angle"));
+                }
+                Curve::Polyline { .. } => {}
+            }
+            wall.motion = Some(motion);
+        }
+    }
+
+    /// A moving wall's mutations change its place, one end, an arc's
+    /// radius and end, its width and its swing; every mutant reads back
+    /// from its text to the walls that ran and compiles without warnings.
+    #[test]
+    fn moving_walls_mutate_every_kind_of_number_and_compile_cleanly() {
+        let settings = GenSettings {
+            obstacles: "6".parse().expect("a count"),
+            shapes: vec![ShapeKind::Segment, ShapeKind::Arc],
+            ..GenSettings::default()
+        };
+        let mut seen = std::collections::BTreeMap::<&str, usize>::new();
+        for index in 0..8 {
+            let mut field = generate(&settings, index).expect("a field").scenario;
+            swinging_walls(&mut field);
+            let mut random = RandomStream::new(13, index as u64);
+            for _ in 0..40 {
+                let mutant = mutate(&field, None, &settings, &mut random).expect("a mutant");
+                assert!(respects_assumption_1(&mutant, &settings));
+                let text = super::super::render("", &mutant);
+                let compiled = crate::model::compile("mutant.nav", text.as_bytes())
+                    .unwrap_or_else(|errors| panic!("{text}\n{errors:?}"));
+                assert!(compiled.warnings.is_empty(), "{text}");
+                let back = &compiled.file.scenarios[0].walls;
+                for ((after, read), before) in mutant.walls.iter().zip(back).zip(&field.walls) {
+                    assert_eq!((&read.curve, &read.motion), (&after.curve, &after.motion));
+                    assert_eq!(after.curve_at(0.0), after.curve, "it starts as checked");
+                    for kind in wall_changes(before, after) {
+                        *seen.entry(kind).or_default() += 1;
+                    }
+                }
+            }
+        }
+        let kinds = ["place", "end", "radius", "arc end", "width", "swing"];
+        for kind in kinds {
+            assert!(seen.get(kind).is_some_and(|&n| n > 0), "{kind}: {seen:?}");
+        }
+    }
+
+    /// What a mutation changed of a moving wall.
+    fn wall_changes(before: &Wall, after: &Wall) -> Vec<&'static str> {
+        let mut kinds = Vec::new();
+        if before.width != after.width {
+            kinds.push("width");
+        }
+        let (Some(old), Some(new)) = (&before.motion, &after.motion) else {
+            panic!("a moving wall keeps moving");
+        };
+        if old != new && before.curve == after.curve {
+            kinds.push("swing");
+        }
+        match (&before.curve, &after.curve) {
+            (Curve::Segment { from, to }, Curve::Segment { from: f, to: t }) => {
+                let moved = (from != f, to != t);
+                match moved {
+                    (true, true) => kinds.push("place"),
+                    (true, false) | (false, true) => kinds.push("end"),
+                    _ => {}
+                }
+            }
+            (
+                Curve::Arc {
+                    center,
+                    radius,
+                    from,
+                    to,
+                },
+                Curve::Arc {
+                    center: c,
+                    radius: r,
+                    from: f,
+                    to: t,
+                },
+            ) => {
+                if center != c {
+                    kinds.push("place");
+                }
+                if radius != r {
+                    kinds.push("radius");
+                }
+                if from != f || to != t {
+                    kinds.push("arc end");
+                }
+            }
+            _ => panic!("the kind of curve stays"),
+        }
+        kinds
     }
 
     #[test]

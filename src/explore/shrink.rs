@@ -12,18 +12,21 @@
 //!    robot radius, target radius, of every robot of a fleet too, solver
 //!    settings, angle), and the written workspace dropped for the derived
 //!    one;
-//! 3. **digits**: every number rounded to the fewest significant digits
-//!    that still fail;
-//! 4. **simple values**: angles 0, starts and targets on integers.
+//! 3. **motions**: each moving obstacle or wall fixed where it starts,
+//!    else each moving value held at its start or stripped of one
+//!    `t`-dependent term ([`TimeExpr::simpler`]);
+//! 4. **digits**: every number rounded to the fewest significant digits
+//!    that still fail, a motion's constants too;
+//! 5. **simple values**: angles 0, starts and targets on integers.
 //!
-//! A moving obstacle's numbers are those of its motion's text, which the
-//! passes leave as they are (its semi-axes shrink like any others). The
+//! A moving value changed by a pass moves the fixed fields with it (they
+//! hold its value at `t = 0`, as the compiler sets them). The
 //! passes repeat until none changes anything, so the result is 1-minimal
 //! (removing any one remaining part makes `fails` false: the last parts
-//! pass tried each). Every accepted change lowers the
-//! obstacle count, a digit count or sets a default, so the loop ends.
+//! pass tried each). Every accepted change lowers the obstacle count, a
+//! digit count or a motion's terms, or sets a default, so the loop ends.
 
-use crate::model::{Curve, Robot, Scenario, SolverSettings, Vec2};
+use crate::model::{Curve, Motion, Robot, Scenario, SolverSettings, TimeExpr, Vec2};
 
 use super::mutate::{mirror_first_robot, start};
 use super::text::default_of;
@@ -59,6 +62,7 @@ pub fn shrink(
     loop {
         let mut changed = remove_parts(&mut current, &std::mem::take(&mut hint), &mut counted);
         changed |= reset_defaults(&mut current, &mut counted);
+        changed |= simplify_motions(&mut current, &mut counted);
         changed |= round_numbers(&mut current, &mut counted);
         changed |= simplify_values(&mut current, &mut counted);
         if !changed {
@@ -202,6 +206,14 @@ enum Knob {
     ArcRadius(usize),
     /// An arc's `from` (`to` when true).
     ArcEnd(usize, bool),
+    /// Constant `constant` of tree `component` (0 for x or a number, 1
+    /// for y) of moving value `value` (in name order) of a moving part.
+    MotionConstant {
+        part: Part,
+        value: usize,
+        component: usize,
+        constant: usize,
+    },
     Dt,
     TMax,
     Tolerance,
@@ -260,6 +272,11 @@ impl Knob {
                 Knob::AxisB(index),
                 Knob::Angle(index),
             ]);
+            motion_knobs(
+                &mut knobs,
+                Part::Obstacle(index),
+                &scenario.obstacles[index].motion,
+            );
         }
         for (wall, shape) in scenario.walls.iter().enumerate() {
             let points = match &shape.curve {
@@ -278,6 +295,7 @@ impl Knob {
                     Knob::ArcEnd(wall, true),
                 ]);
             }
+            motion_knobs(&mut knobs, Part::Wall(wall), &shape.motion);
         }
         knobs
     }
@@ -336,14 +354,16 @@ impl Knob {
             }
             Knob::WallPoint { wall, point, axis } => {
                 let wall = scenario.walls.get_mut(wall)?;
-                if wall.motion.is_some() {
+                let (name, coordinates): (&str, &mut Vec2) = match &mut wall.curve {
+                    Curve::Segment { from, to } => {
+                        [("from", from), ("to", to)].into_iter().nth(point)?
+                    }
+                    Curve::Polyline { points, .. } => ("points", points.get_mut(point)?),
+                    Curve::Arc { center, .. } => ("center", center),
+                };
+                if moves(&wall.motion, name) {
                     return None;
                 }
-                let coordinates: &mut Vec2 = match &mut wall.curve {
-                    Curve::Segment { from, to } => [from, to].into_iter().nth(point)?,
-                    Curve::Polyline { points, .. } => points.get_mut(point)?,
-                    Curve::Arc { center, .. } => center,
-                };
                 &mut coordinates[axis]
             }
             Knob::WallWidth(index) => &mut scenario.walls.get_mut(index)?.width,
@@ -359,6 +379,17 @@ impl Knob {
                     Curve::Arc { from, .. } if !moving => from,
                     _ => return None,
                 }
+            }
+            Knob::MotionConstant {
+                part,
+                value,
+                component,
+                constant,
+            } => {
+                let motion = motion_mut(scenario, part)?.as_mut()?;
+                let value = motion.values_mut().nth(value)?;
+                let tree = value.exprs_mut().into_iter().nth(component)?;
+                tree.constants_mut().into_iter().nth(constant)?
             }
             Knob::Dt => match &mut scenario.solver {
                 SolverSettings::Rk4 { dt, .. } => dt,
@@ -409,6 +440,110 @@ impl Knob {
     }
 }
 
+/// A knob for each constant of each tree of `motion`, of `part`.
+fn motion_knobs(knobs: &mut Vec<Knob>, part: Part, motion: &Option<Motion>) {
+    let Some(motion) = motion else { return };
+    for (value, (_, moving)) in motion.iter().enumerate() {
+        let mut moving = moving.clone();
+        for (component, tree) in moving.exprs_mut().into_iter().enumerate() {
+            let constants = tree.constants_mut().len();
+            knobs.extend((0..constants).map(|constant| Knob::MotionConstant {
+                part,
+                value,
+                component,
+                constant,
+            }));
+        }
+    }
+}
+
+/// The motion of an ellipse or a wall (`None` for a robot or no part).
+fn motion_mut(scenario: &mut Scenario, part: Part) -> Option<&mut Option<Motion>> {
+    match part {
+        Part::Obstacle(index) => Some(&mut scenario.obstacles.get_mut(index)?.motion),
+        Part::Wall(index) => Some(&mut scenario.walls.get_mut(index)?.motion),
+        Part::Robot(_) => None,
+    }
+}
+
+/// Sets every moving part's fixed fields to its motion's values at
+/// `t = 0`, as the compiler sets them; a motion left with no moving
+/// value is none.
+fn settle_motions(scenario: &mut Scenario) {
+    for obstacle in &mut scenario.obstacles {
+        if obstacle.motion.as_ref().is_some_and(Motion::is_empty) {
+            obstacle.motion = None;
+        }
+        (obstacle.center, obstacle.angle) = obstacle.pose_at(0.0);
+    }
+    for wall in &mut scenario.walls {
+        if wall.motion.as_ref().is_some_and(Motion::is_empty) {
+            wall.motion = None;
+        }
+        wall.curve = wall.curve_at(0.0);
+    }
+}
+
+/// Pass 3: each moving part fixed where it starts, else, one at a time
+/// while `fails` holds, a moving value held at its start or stripped of
+/// a term.
+fn simplify_motions(current: &mut Scenario, fails: &mut dyn FnMut(&Scenario) -> bool) -> bool {
+    let moving = parts(current)
+        .into_iter()
+        .filter(|&part| motion_mut(current, part).is_some_and(|motion| motion.is_some()));
+    let mut changed = false;
+    for part in moving.collect::<Vec<_>>() {
+        let mut accept = |motion: Option<Motion>, current: &mut Scenario| {
+            let mut candidate = current.clone();
+            *motion_mut(&mut candidate, part).expect("a moving part") = motion;
+            settle_motions(&mut candidate);
+            let accepted = fails(&candidate);
+            if accepted {
+                *current = candidate;
+            }
+            accepted
+        };
+        if accept(None, current) {
+            changed = true;
+            continue;
+        }
+        while let Some(Some(motion)) = motion_mut(current, part).map(|motion| motion.clone()) {
+            if !simpler_motions(&motion)
+                .into_iter()
+                .any(|simpler| accept(simpler, current))
+            {
+                break;
+            }
+            changed = true;
+        }
+    }
+    changed
+}
+
+/// `motion` with one tree replaced by each of its [`TimeExpr::simpler`]
+/// ones; a value that no longer moves is dropped from the motion.
+fn simpler_motions(motion: &Motion) -> Vec<Option<Motion>> {
+    let mut simpler = Vec::new();
+    for (name, value) in motion.iter() {
+        let mut value = value.clone();
+        let trees = value.exprs_mut().len();
+        for component in 0..trees {
+            let tree: TimeExpr = value.exprs_mut()[component].clone();
+            for replacement in tree.simpler() {
+                let mut changed = value.clone();
+                *changed.exprs_mut()[component] = replacement;
+                let mut candidate = motion.clone();
+                match changed.is_constant() {
+                    true => candidate.remove(name),
+                    false => candidate.insert(name, changed),
+                }
+                simpler.push((!candidate.is_empty()).then_some(candidate));
+            }
+        }
+    }
+    simpler
+}
+
 /// Sets `knob` to `value` if that is a change and `fails` still holds.
 fn try_value(
     current: &mut Scenario,
@@ -425,6 +560,7 @@ fn try_value(
     }
     *slot = value;
     mirror_first_robot(&mut candidate);
+    settle_motions(&mut candidate);
     if !fails(&candidate) {
         return false;
     }
@@ -732,6 +868,116 @@ mod tests {
             shrunk.robot.start(),
             Vec2::new(0.0, 0.0),
             "robot a, the first"
+        );
+    }
+
+    /// A swinging ellipse (drawn numbers, as gen's) and a turning one.
+    const SWINGS: &str = "scenario \"swings\" {
+  robot point_mass { start = (1, 2) }
+  target { center = (25, 26) }
+  d_max = 1
+  ellipse { center = (10.1234 + 2.345*sin(0.2371*t), 11.87 + 1.234*sin(0.2371*t))  axes = (1.5, 0.8) }
+  ellipse { center = (20.5, 7.25)  axes = (1.5, 1.25)  angle = 0.3 + 0.01234*t }
+}
+";
+
+    /// Shrinks the swings under a predicate on the swinging ellipse (the
+    /// only one whose centre starts within 1 of `x = 10.1234`), checking
+    /// on every candidate that the fixed fields hold the start.
+    fn shrunk_swings(needs: &dyn Fn(&crate::model::Obstacle) -> bool) -> Scenario {
+        let field = compile("swings.nav", SWINGS.as_bytes())
+            .expect("the swings compile")
+            .file
+            .scenarios
+            .remove(0);
+        let mut fails = |scenario: &Scenario| {
+            for obstacle in &scenario.obstacles {
+                assert_eq!(obstacle.pose_at(0.0), (obstacle.center, obstacle.angle));
+            }
+            scenario
+                .obstacles
+                .iter()
+                .any(|o| (o.center.x - 10.1234).abs() < 1.0 && needs(o))
+        };
+        assert!(fails(&field));
+        shrink(&field, &[], &mut fails).scenario
+    }
+
+    #[test]
+    fn a_swing_the_failure_needs_keeps_its_term_with_rounder_numbers() {
+        // Needs the swing along x (0.3 or more by t = 5), not along y.
+        let shrunk = shrunk_swings(&|o| (o.pose_at(5.0).0.x - o.center.x).abs() > 0.3);
+        assert_eq!(
+            shrunk.obstacles.len(),
+            1,
+            "the turning ellipse is not needed"
+        );
+        let swing = &shrunk.obstacles[0];
+        let center = swing.motion.as_ref().and_then(|m| m.get("center"));
+        assert_eq!(
+            center.map(|c| c.to_string()).as_deref(),
+            Some("(10.0 + (2.0 * sin(0.2 * t)), 10.0)"),
+            "12 drawn digits down to 4, the motion along y gone"
+        );
+        assert_eq!(
+            swing.center,
+            Vec2::new(10.0, 10.0),
+            "the start moved with it"
+        );
+    }
+
+    #[test]
+    fn a_swing_the_failure_does_not_need_becomes_a_fixed_ellipse() {
+        let shrunk = shrunk_swings(&|o| (o.center.y - 11.87).abs() < 1.0);
+        assert_eq!(shrunk.obstacles.len(), 1);
+        let fixed = &shrunk.obstacles[0];
+        assert!(fixed.motion.is_none(), "{fixed:?}");
+        assert_eq!(fixed.center, Vec2::new(10.0, 12.0));
+        let text = super::super::text::render("", &shrunk);
+        assert!(text.contains("center = (10, 12)"), "{text}");
+    }
+
+    #[test]
+    fn a_moving_walls_numbers_round_and_its_fixed_end_rounds_like_any() {
+        let source = "scenario \"gate\" {
+  robot point_mass { start = (1, 2) }
+  target { center = (25, 26) }
+  d_max = 1
+  segment { from = (10.123 + 1.4142*sin(0.3183*t), 5.5)  to = (12.345, 8.765)  width = 0.25 }
+}
+";
+        let field = compile("gate.nav", source.as_bytes())
+            .expect("the gate compiles")
+            .file
+            .scenarios
+            .remove(0);
+        // Needs `from` to swing by 0.5 or more by t = 3.
+        let mut fails = |scenario: &Scenario| {
+            scenario.walls.iter().any(|wall| {
+                let Curve::Segment { from, .. } = wall.curve_at(3.0) else {
+                    return false;
+                };
+                let Curve::Segment { from: start, .. } = wall.curve else {
+                    return false;
+                };
+                assert_eq!(wall.curve_at(0.0), wall.curve, "the start is the motion's");
+                (from - start).norm() > 0.5
+            })
+        };
+        let shrunk = shrink(&field, &[], &mut fails).scenario;
+        let wall = &shrunk.walls[0];
+        let from = wall.motion.as_ref().and_then(|m| m.get("from"));
+        assert_eq!(
+            from.map(|c| c.to_string()).as_deref(),
+            Some("(10.0 + (1.0 * sin(0.3 * t)), 6.0)")
+        );
+        assert_eq!(
+            wall.curve,
+            Curve::Segment {
+                from: Vec2::new(10.0, 6.0),
+                to: Vec2::new(10.0, 9.0),
+            },
+            "the fixed end rounds though the other moves"
         );
     }
 

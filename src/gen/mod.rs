@@ -276,14 +276,24 @@ fn set_in_motion(scenario: &mut Scenario, settings: &GenSettings, index: usize) 
             round_to(amplitude * direction.cos(), 1000.0),
             round_to(amplitude * direction.sin(), 1000.0),
         );
-        let omega = round_to(random.in_range(0.1..0.5), 100.0);
-        let (cx, cy) = (obstacle.center.x, obstacle.center.y);
-        let text = format!("({cx} + {ax}*sin({omega}*t), {cy} + {ay}*sin({omega}*t))");
-        let center = TimeValue::parse(&text).expect("the swing is a valid moving centre");
+        let omega = round_to(random.in_range(SWING_FREQUENCIES), 100.0);
         let mut motion = Motion::default();
-        motion.insert("center", center);
+        motion.insert("center", swing(obstacle.center, Vec2::new(ax, ay), omega));
         obstacle.motion = Some(motion);
     }
+}
+
+/// The frequencies `ω` of gen's swings (rounded to hundredths, so both
+/// ends may come out).
+pub(crate) const SWING_FREQUENCIES: std::ops::Range<f64> = 0.1..0.5;
+
+/// Gen's swing of a point about `center`: `c + a·sin(ω t)` in each
+/// coordinate, written as gen writes it (the amplitudes `a` to
+/// thousandths, `ω` to hundredths, as drawn).
+pub(crate) fn swing(center: Vec2, amplitude: Vec2, omega: f64) -> TimeValue {
+    let (cx, cy, ax, ay) = (center.x, center.y, amplitude.x, amplitude.y);
+    let text = format!("({cx} + {ax}*sin({omega}*t), {cy} + {ay}*sin({omega}*t))");
+    TimeValue::parse(&text).expect("a swing is a valid moving point")
 }
 
 /// Salt of the seed of the stream that chooses the moving ellipses.

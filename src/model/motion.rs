@@ -124,6 +124,59 @@ impl TimeExpr {
     pub fn is_constant(&self) -> bool {
         matches!(self.0, Node::Constant(_))
     }
+
+    /// The tree's constants, in the order its text writes them: the
+    /// numbers `explore` rounds. Changing one keeps the tree folded (no
+    /// node of constants only), so its text still reads back to it.
+    pub fn constants_mut(&mut self) -> Vec<&mut f64> {
+        let mut constants = Vec::new();
+        self.0.constants_mut(&mut constants);
+        constants
+    }
+
+    /// Simpler trees, each with less motion: the value at `t = 0` held
+    /// for ever, then the expression with one `t`-dependent term of its
+    /// outer sum dropped, for each such term (`10 + 3·sin(0.2t) + t`
+    /// gives `10 + t` and `10 + 3·sin(0.2t)`); folded, without repeats.
+    pub fn simpler(&self) -> Vec<TimeExpr> {
+        if self.is_constant() {
+            return Vec::new();
+        }
+        let mut simpler = vec![Node::Constant(self.at(0.0))];
+        for node in self.0.without_terms() {
+            if !simpler.contains(&node) {
+                simpler.push(node);
+            }
+        }
+        simpler.into_iter().map(TimeExpr).collect()
+    }
+
+    /// `(c, a, ω)` when the expression is the swing `c + a·sin(ω·t)`
+    /// that `gen` writes (`a` may be written negated).
+    pub fn as_swing(&self) -> Option<(f64, f64, f64)> {
+        let Node::Binary(BinaryOp::Add, offset, swing) = &self.0 else {
+            return None;
+        };
+        let (sign, swing) = match &**swing {
+            Node::Negate(inner) => (-1.0, &**inner),
+            other => (1.0, other),
+        };
+        let Node::Binary(BinaryOp::Multiply, amplitude, sine) = swing else {
+            return None;
+        };
+        let Node::Call(Function::Sin, argument, None) = &**sine else {
+            return None;
+        };
+        let Node::Binary(BinaryOp::Multiply, omega, time) = &**argument else {
+            return None;
+        };
+        match (&**offset, &**amplitude, &**omega, &**time) {
+            (Node::Constant(c), Node::Constant(a), Node::Constant(w), Node::Time) => {
+                Some((*c, sign * a, *w))
+            }
+            _ => None,
+        }
+    }
 }
 
 impl TimeValue {
@@ -143,6 +196,22 @@ impl TimeValue {
         }
     }
 
+    /// Its trees: one for a number, `x` and `y` for a pair.
+    pub fn exprs_mut(&mut self) -> Vec<&mut TimeExpr> {
+        match self {
+            TimeValue::Number(x) => vec![x],
+            TimeValue::Pair(x, y) => vec![x, y],
+        }
+    }
+
+    /// Whether no tree mentions `t`: the property does not move.
+    pub fn is_constant(&self) -> bool {
+        match self {
+            TimeValue::Number(x) => x.is_constant(),
+            TimeValue::Pair(x, y) => x.is_constant() && y.is_constant(),
+        }
+    }
+
     /// The value at `t` as the constant evaluator gives it.
     pub(super) fn value_at(&self, t: f64) -> Value {
         match self {
@@ -153,6 +222,61 @@ impl TimeValue {
 }
 
 impl Node {
+    fn constants_mut<'a>(&'a mut self, out: &mut Vec<&'a mut f64>) {
+        match self {
+            Node::Constant(c) => out.push(c),
+            Node::Time => {}
+            Node::Negate(x) => x.constants_mut(out),
+            Node::Binary(_, a, b) | Node::Power(a, b) => {
+                a.constants_mut(out);
+                b.constants_mut(out);
+            }
+            Node::Call(_, x, y) => {
+                x.constants_mut(out);
+                if let Some(y) = y {
+                    y.constants_mut(out);
+                }
+            }
+        }
+    }
+
+    /// Whether the node is a summand that [`Node::without_terms`] may
+    /// drop: one that mentions `t` and is no sum itself (whose own
+    /// summands are dropped one by one instead).
+    fn is_term(&self) -> bool {
+        match self {
+            Node::Negate(x) => x.is_term(),
+            Node::Binary(BinaryOp::Add | BinaryOp::Subtract, ..) | Node::Constant(_) => false,
+            _ => true,
+        }
+    }
+
+    /// The node with one `t`-dependent summand of its outer sum (through
+    /// signs and nested sums) dropped, for each such summand.
+    fn without_terms(&self) -> Vec<Node> {
+        match self {
+            Node::Binary(op @ (BinaryOp::Add | BinaryOp::Subtract), a, b) => {
+                let mut out = Vec::new();
+                if b.is_term() {
+                    out.push((**a).clone());
+                }
+                if a.is_term() {
+                    out.push(match op {
+                        BinaryOp::Add => (**b).clone(),
+                        _ => negate((**b).clone()),
+                    });
+                }
+                let left = a.without_terms().into_iter();
+                out.extend(left.map(|a| operation(*op, a, (**b).clone())));
+                let right = b.without_terms().into_iter();
+                out.extend(right.map(|b| operation(*op, (**a).clone(), b)));
+                out
+            }
+            Node::Negate(x) => x.without_terms().into_iter().map(negate).collect(),
+            _ => Vec::new(),
+        }
+    }
+
     fn at(&self, t: f64) -> f64 {
         match self {
             Node::Constant(c) => *c,
@@ -697,6 +821,21 @@ impl Motion {
         self.properties.insert(name.to_owned(), value);
     }
 
+    /// Makes property `name` keep its value: it no longer moves.
+    pub fn remove(&mut self, name: &str) {
+        self.properties.remove(name);
+    }
+
+    /// Whether no property moves.
+    pub fn is_empty(&self) -> bool {
+        self.properties.is_empty()
+    }
+
+    /// The moving values, in name order (that of [`Motion::iter`]).
+    pub fn values_mut(&mut self) -> impl Iterator<Item = &mut TimeValue> {
+        self.properties.values_mut()
+    }
+
     /// The motion of property `name`, when it moves.
     pub fn get(&self, name: &str) -> Option<&TimeValue> {
         self.properties.get(name)
@@ -832,6 +971,16 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
+    impl TimeValue {
+        fn exprs_mut_clone(&self) -> Vec<TimeExpr> {
+            self.clone()
+                .exprs_mut()
+                .into_iter()
+                .map(|x| x.clone())
+                .collect()
+        }
+    }
+
     /// `text` compiled as a moving value, and evaluated by the constant
     /// evaluator with `t` bound to `t`.
     fn both(text: &str, t: f64) -> (TimeValue, Value) {
@@ -920,6 +1069,67 @@ mod tests {
         }
         let rounded = number("1.234 + t").shifted(0.1, |x| (x * 100.0).round() / 100.0);
         assert_eq!(rounded.to_string(), "1.33 + t");
+    }
+
+    #[test]
+    fn simpler_trees_hold_the_start_or_drop_one_term_and_read_back() {
+        let number = |text: &str| match TimeValue::parse(text) {
+            Ok(TimeValue::Number(x)) => x,
+            other => panic!("{text}: {other:?}"),
+        };
+        let texts = |text: &str| -> Vec<String> {
+            number(text)
+                .simpler()
+                .iter()
+                .map(|x| x.to_string())
+                .collect()
+        };
+        assert_eq!(
+            texts("10 + 3*sin(0.2*t) + t"),
+            ["10.0", "10.0 + (3.0 * sin(0.2 * t))", "10.0 + t"]
+        );
+        assert_eq!(
+            texts("2 - (t - 3*cos(t))"),
+            ["5.0", "2.0 - t", "2.0 - (-(3.0 * cos(t)))"]
+        );
+        assert_eq!(texts("1 + 2*cos(t)"), ["3.0", "1.0"]);
+        assert_eq!(
+            texts("1 + -(2*cos(t))"),
+            ["-1.0", "1.0"],
+            "a negated term drops"
+        );
+        assert_eq!(texts("sin(t)"), ["0.0"]);
+        assert!(number("4").simpler().is_empty());
+        for text in ["10 + 3*sin(0.2*t) + t", "2 - (t - 3*cos(t))"] {
+            for simpler in number(text).simpler() {
+                assert_eq!(
+                    number(&simpler.to_string()),
+                    simpler,
+                    "{simpler} reads back"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn constants_are_listed_in_writing_order_and_a_swing_is_recognised() {
+        let TimeValue::Number(mut swing) =
+            TimeValue::parse("12.5 + 0.75*sin(0.23*t)").expect("parses")
+        else {
+            panic!("a number");
+        };
+        let constants: Vec<f64> = swing.constants_mut().into_iter().map(|c| *c).collect();
+        assert_eq!(constants, [12.5, 0.75, 0.23]);
+        assert_eq!(swing.as_swing(), Some((12.5, 0.75, 0.23)));
+        *swing.constants_mut()[2] = 0.2;
+        assert_eq!(swing.to_string(), "12.5 + (0.75 * sin(0.2 * t))");
+        let negated = TimeValue::parse("3 + -0.5*sin(0.1*t)").expect("parses");
+        assert_eq!(
+            negated.exprs_mut_clone()[0].as_swing(),
+            Some((3.0, -0.5, 0.1))
+        );
+        let other = TimeValue::parse("3 + 0.5*cos(0.1*t)").expect("parses");
+        assert_eq!(other.exprs_mut_clone()[0].as_swing(), None);
     }
 
     #[test]
