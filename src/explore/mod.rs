@@ -436,3 +436,75 @@ fn distinct(shrunk: Vec<Counterexample>) -> Vec<Counterexample> {
         .map(|(_, counterexample)| counterexample)
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solver::simulate;
+
+    /// The significant digits of every constant of every moving value.
+    fn motion_digits(scenario: &Scenario) -> u32 {
+        let motions = scenario.obstacles.iter().filter_map(|o| o.motion.as_ref());
+        let walls = scenario.walls.iter().filter_map(|w| w.motion.as_ref());
+        let mut digits = 0;
+        for motion in motions.chain(walls) {
+            let mut motion = motion.clone();
+            for value in motion.values_mut() {
+                for tree in value.exprs_mut() {
+                    let constants = tree.constants_mut().into_iter();
+                    digits += constants.map(|c| significant_digits(*c)).sum::<u32>();
+                }
+            }
+        }
+        digits
+    }
+
+    /// The first failure among gen's swinging fields (seed 3, as the
+    /// integration tests search) that needs its swing shrinks to rounder
+    /// motion numbers, and its text still fails the same way.
+    #[test]
+    fn a_drawn_moving_failure_shrinks_to_rounder_motion_numbers_and_still_fails() {
+        let settings = ExploreSettings {
+            seed: 3,
+            obstacles: "3..6".parse().expect("a count"),
+            moving: 0.5,
+            ..ExploreSettings::default()
+        };
+        let gen_settings = settings.gen_settings();
+        let (found, shrunk) = (0..64)
+            .find_map(|run| {
+                let scenario = crate::gen::generate(&gen_settings, run).ok()?.scenario;
+                let summary = simulate(&scenario, &mut ());
+                let kind = FailureKind::of(&summary.result.outcome)?;
+                let found = Found {
+                    run,
+                    origin: Origin::Sampled,
+                    kind,
+                    scenario,
+                    summary,
+                };
+                let shrunk = shrink_found(&found)?;
+                shrunk
+                    .scenario
+                    .has_moving_obstacles()
+                    .then_some((found, shrunk))
+            })
+            .expect("a failure that needs a moving obstacle");
+        // The obstacle the failure names, as drawn, against every motion
+        // the shrunk field keeps.
+        let named = named_obstacle(&found.summary).and_then(Part::obstacle);
+        let mut drawn_alone = found.scenario.clone();
+        drawn_alone.obstacles = named
+            .map(|i| found.scenario.obstacles[i].clone())
+            .into_iter()
+            .collect();
+        let (drawn, kept) = (motion_digits(&drawn_alone), motion_digits(&shrunk.scenario));
+        assert!(
+            kept < drawn,
+            "{kept} digits kept of {drawn}: {}",
+            render("", &shrunk.scenario)
+        );
+        let again = reproduce(&shrunk.scenario, found.kind, &Limits::default());
+        assert!(again.is_some(), "the shrunk text fails as a {}", found.kind);
+    }
+}
