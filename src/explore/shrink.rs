@@ -681,8 +681,13 @@ mod tests {
 ";
 
     fn field() -> Scenario {
-        compile("field.nav", FIELD.as_bytes())
-            .expect("the field compiles")
+        scenario_of("field.nav", FIELD)
+    }
+
+    /// The one scenario of `source`, which compiles.
+    fn scenario_of(name: &str, source: &str) -> Scenario {
+        compile(name, source.as_bytes())
+            .unwrap_or_else(|errors| panic!("{name} compiles: {errors:?}"))
             .file
             .scenarios
             .remove(0)
@@ -788,11 +793,7 @@ mod tests {
 ";
 
     fn crowd() -> Scenario {
-        compile("crowd.nav", CROWD.as_bytes())
-            .expect("the crowd compiles")
-            .file
-            .scenarios
-            .remove(0)
+        scenario_of("crowd.nav", CROWD)
     }
 
     #[test]
@@ -885,11 +886,7 @@ mod tests {
     /// only one whose centre starts within 1 of `x = 10.1234`), checking
     /// on every candidate that the fixed fields hold the start.
     fn shrunk_swings(needs: &dyn Fn(&crate::model::Obstacle) -> bool) -> Scenario {
-        let field = compile("swings.nav", SWINGS.as_bytes())
-            .expect("the swings compile")
-            .file
-            .scenarios
-            .remove(0);
+        let field = scenario_of("swings.nav", SWINGS);
         let mut fails = |scenario: &Scenario| {
             for obstacle in &scenario.obstacles {
                 assert_eq!(obstacle.pose_at(0.0), (obstacle.center, obstacle.angle));
@@ -946,11 +943,7 @@ mod tests {
   segment { from = (10.123 + 1.4142*sin(0.3183*t), 5.5)  to = (12.345, 8.765)  width = 0.25 }
 }
 ";
-        let field = compile("gate.nav", source.as_bytes())
-            .expect("the gate compiles")
-            .file
-            .scenarios
-            .remove(0);
+        let field = scenario_of("gate.nav", source);
         // Needs `from` to swing by 0.5 or more by t = 3.
         let mut fails = |scenario: &Scenario| {
             scenario.walls.iter().any(|wall| {
