@@ -162,3 +162,6 @@ mod fleet_samples;
 
 #[path = "engine/moving.rs"]
 mod moving;
+
+#[path = "engine/moving_rate.rs"]
+mod moving_rate;

@@ -151,9 +151,10 @@ pub struct TimedBarrier {
     pub rate: f64,
 }
 
-/// The relative time step `δ` of [`MovingField::barrier`]'s central
-/// difference: about `ε^{1/3}`, which balances its truncation error
-/// (`∝ δ²`) against the rounding of `R` (`∝ 1/δ`).
+/// The relative time step `δ` of [`MovingField::barrier`]'s one-sided
+/// difference, taken only where a motion's speed is unbounded (no error
+/// bound holds there; the central difference this step was chosen for,
+/// `∝ ε^{1/3}`, was the rate everywhere before the exact one).
 pub const RATE_STEP: f64 = 6e-6;
 
 /// The moving field's share of the law at one point.
@@ -516,31 +517,37 @@ impl MovingField {
     }
 
     /// `R`, `∇R` and `∂R/∂t` (at fixed `x`) of moving obstacle `k` at `x`
-    /// and time `t`: the time-varying barrier of the CBF filter. The rate
-    /// is the central difference `(R(t + δ) − R(t − δ)) / 2δ` with
-    /// `δ =` [`RATE_STEP`]`·max(1, |t|)`, whose error is at most
-    /// `δ²/6 · max|∂³R/∂t³| + ε_R/δ` (`ε_R` the rounding of `R`, about
-    /// `1e-16 (|R| + 1)`): about 1e-11 for obstacles that cross their own
-    /// size in a unit of time or more slowly (docs/laws.md).
+    /// and time `t`: the time-varying barrier of the CBF filter. `R` depends
+    /// on `t` through the obstacle's pose alone, so `∂R/∂t = −∇R · v` with
+    /// `v` the velocity of the obstacle's point at `x`: for an ellipse the
+    /// rigid motion's `ċ + θ̇ J (x − c)` ([`MovingEllipse::velocity_at`]),
+    /// for a wall that of the curve's nearest point
+    /// ([`MovingCurve::velocity_at`]), the velocities exact from the
+    /// motion's trees ([`TimeExpr::at_with_rate`]). Where the motion's
+    /// speed is unbounded at `t` (`sqrt(t)` at `t = 0`), the rate is the
+    /// mean one over the next `δ =` [`RATE_STEP`]`·max(1, |t|)`,
+    /// `(R(t + δ) − R(t)) / δ`.
     pub fn barrier(&self, k: usize, t: f64, x: Vec2) -> TimedBarrier {
-        let (value, gradient) = match self.ellipses.get(k) {
-            Some(_) => {
+        let (value, gradient, velocity) = match self.ellipses.get(k) {
+            Some(m) => {
                 let shape = self.ellipse_at(k, t);
-                (shape.body_value(x), shape.body_gradient(x))
+                let velocity = m.velocity_at(t, x - shape.center);
+                (shape.body_value(x), shape.body_gradient(x), velocity)
             }
-            None => self.wall_at(k, t).body_value_and_gradient(x),
+            None => {
+                let (wall, curve) = (self.wall_at(k, t), &self.walls[k - self.ellipses.len()].curve);
+                let nearest = wall.curve.nearest(x);
+                let (value, gradient) = wall.body_at_offset(x - nearest);
+                (value, gradient, curve.velocity_at(t, nearest))
+            }
         };
-        let delta = RATE_STEP * t.abs().max(1.0);
-        let (late, early) = (
-            self.body_value(k, t + delta, x),
-            self.body_value(k, t - delta, x),
-        );
-        let central = (late - early) / (2.0 * delta);
-        // A motion undefined before its start (`sqrt(t)` at `t = 0`): the
-        // one-sided difference, with error `δ/2 · max|∂²R/∂t²|`.
-        let rate = match central.is_finite() {
-            true => central,
-            false => (late - value) / delta,
+        let exact = -gradient.dot(&velocity);
+        let rate = match exact.is_finite() {
+            true => exact,
+            false => {
+                let delta = RATE_STEP * t.abs().max(1.0);
+                (self.body_value(k, t + delta, x) - value) / delta
+            }
         };
         TimedBarrier {
             value,
@@ -597,7 +604,62 @@ impl Window {
     }
 }
 
+impl MovingCurve {
+    /// The velocity at time `t` of the curve's point `p` (on the curve at
+    /// `t`) as the curve moves: a segment's point at `s ∈ [0, 1]` along it
+    /// moves by `A' + s (B' − A')`, an arc's at the fraction `s` of its sweep
+    /// by `C' + J (p − C) (from' + s (to' − from'))`. The nearest point's
+    /// own slide along the curve is not in it: `δ²` is least there, so the
+    /// slide changes it only to second order (Danskin's theorem), and at an
+    /// end the end's own motion carries it.
+    fn velocity_at(&self, t: f64, p: Vec2) -> Vec2 {
+        match self {
+            MovingCurve::Segment { from, to } => {
+                let ((a, a_rate), (b, b_rate)) = (with_rate(from, t), with_rate(to, t));
+                let along = b - a;
+                let length_squared = along.norm_squared();
+                let s = match length_squared > 0.0 {
+                    true => ((p - a).dot(&along) / length_squared).clamp(0.0, 1.0),
+                    false => 0.0,
+                };
+                a_rate + (b_rate - a_rate) * s
+            }
+            MovingCurve::Arc {
+                center, from, to, ..
+            } => {
+                let (c, c_rate) = with_rate(center, t);
+                let ((from, from_rate), (to, to_rate)) = (from.at_with_rate(t), to.at_with_rate(t));
+                let offset = p - c;
+                let s = sweep_fraction(offset.y.atan2(offset.x), from, to);
+                c_rate + Vec2::new(-offset.y, offset.x) * (from_rate + s * (to_rate - from_rate))
+            }
+        }
+    }
+}
+
+/// Where `angle` lies in the arc's sweep from `from` to `to`
+/// counter-clockwise, as a fraction in `[0, 1]`; an angle outside (an end
+/// rounded past itself) is at the nearer end, and a sweep of 0 at `from`.
+fn sweep_fraction(angle: f64, from: f64, to: f64) -> f64 {
+    use std::f64::consts::TAU;
+    let (sweep, along) = ((to - from).rem_euclid(TAU), (angle - from).rem_euclid(TAU));
+    match along <= sweep {
+        true if sweep > 0.0 => along / sweep,
+        true => 0.0,
+        false if TAU - along < along - sweep => 0.0,
+        false => 1.0,
+    }
+}
+
 impl MovingEllipse {
+    /// The velocity at time `t` of the body's point at offset `d` from its
+    /// centre: `ċ + θ̇ J d`, with `J d = (−d_y, d_x)` the quarter turn.
+    fn velocity_at(&self, t: f64, d: Vec2) -> Vec2 {
+        let (_, center_rate) = with_rate(&self.center, t);
+        let turn_rate = self.angle.as_ref().map_or(0.0, |a| a.at_with_rate(t).1);
+        center_rate + Vec2::new(-d.y, d.x) * turn_rate
+    }
+
     /// The body's and the zone's forms at time `t`.
     #[inline]
     fn forms(&self, t: f64) -> (QuadraticForm, QuadraticForm) {
@@ -620,6 +682,12 @@ impl MovingEllipse {
 #[inline]
 fn at(pair: &[TimeExpr; 2], t: f64) -> Vec2 {
     Vec2::new(pair[0].at(t), pair[1].at(t))
+}
+
+/// The point of a pair of trees at `t` and its velocity there.
+fn with_rate(pair: &[TimeExpr; 2], t: f64) -> (Vec2, Vec2) {
+    let ((x, dx), (y, dy)) = (pair[0].at_with_rate(t), pair[1].at_with_rate(t));
+    (Vec2::new(x, y), Vec2::new(dx, dy))
 }
 
 /// The box of a pair of trees over `[t0, t1]`, `(lo, hi)`.

@@ -156,7 +156,11 @@ impl WallShape {
     /// distance to the curve, valid wherever the nearest point is unique
     /// (it jumps across the medial axis of a concave wall).
     pub fn body_value_and_gradient(&self, x: Vec2) -> (f64, Vec2) {
-        let d = self.offset(x);
+        self.body_at_offset(self.offset(x))
+    }
+
+    /// `(R_w, ∇R_w)` at offset `d` from the curve's nearest point.
+    pub fn body_at_offset(&self, d: Vec2) -> (f64, Vec2) {
         (self.body.value(d) - 1.0, self.body.gradient(d))
     }
 

@@ -82,6 +82,21 @@ impl TimeExpr {
         self.0.at(t)
     }
 
+    /// The value at time `t` (to the bit [`at`](Self::at)'s) and its rate
+    /// `d/dt` there, by forward-mode differentiation of the tree: each node
+    /// gives its value and derivative, combined by the chain rule. Where the
+    /// expression is not differentiable at `t` the rate is the *right*
+    /// derivative (the motion's from `t` on, which the step after `t`
+    /// follows): `abs` at 0 moves by `|u'|`, `min`/`max` of equal operands
+    /// by the lesser/greater rate, `hypot` at the origin by `hypot(u', v')`;
+    /// `floor`, `ceil` and `round` have rate 0 (their jumps have none).
+    /// Where the motion is unbounded at `t` (`sqrt` at 0, `asin` at ±1, a
+    /// pole) the rate is infinite or NaN.
+    #[inline]
+    pub fn at_with_rate(&self, t: f64) -> (f64, f64) {
+        self.0.jet(t)
+    }
+
     /// An interval `[lo, hi]` holding the value at every time of
     /// `[t0, t1]`, rounding included; `(−∞, +∞)` where no finite bound is
     /// known (a pole of `tan`, a division by an interval holding 0, NaN).
@@ -174,6 +189,50 @@ impl Node {
         }
     }
 
+    /// `(value, d/dt)` at `t`: the value by [`Node::at`]'s operations in
+    /// its order, the rate by the chain rule (see [`TimeExpr::at_with_rate`]).
+    fn jet(&self, t: f64) -> (f64, f64) {
+        match self {
+            Node::Constant(c) => (*c, 0.0),
+            Node::Time => (t, 1.0),
+            Node::Negate(x) => {
+                let (x, dx) = x.jet(t);
+                (-x, -dx)
+            }
+            Node::Binary(op, a, b) => {
+                let ((a, da), (b, db)) = (a.jet(t), b.jet(t));
+                match op {
+                    BinaryOp::Add => (a + b, da + db),
+                    BinaryOp::Subtract => (a - b, da - db),
+                    BinaryOp::Multiply => (a * b, moved(b, da) + moved(a, db)),
+                    BinaryOp::Divide => {
+                        let quotient = a / b;
+                        (quotient, moved(1.0 / b, da - moved(quotient, db)))
+                    }
+                }
+            }
+            Node::Power(base, exponent) => {
+                let ((b, db), (e, de)) = (base.jet(t), exponent.jet(t));
+                let value = b.powf(e);
+                // `d(b^e) = e b^(e−1) b' + b^e ln(b) e'`, each term only
+                // where its operand moves: a constant exponent takes no
+                // logarithm of a negative base.
+                let slope = match e == 0.0 {
+                    true => 0.0,
+                    false => e * b.powf(e - 1.0),
+                };
+                let rate = moved(slope, db) + moved(value * b.ln(), de);
+                (value, rate)
+            }
+            Node::Call(function, x, y) => {
+                let x = x.jet(t);
+                let y = y.as_ref().map_or((f64::NAN, 0.0), |y| y.jet(t));
+                let value = function.apply(x.0, y.0);
+                (value, call_rate(*function, x, y, value))
+            }
+        }
+    }
+
     fn bounds(&self, time: Interval) -> Interval {
         match self {
             Node::Constant(c) => Interval::new(*c, *c),
@@ -189,6 +248,53 @@ impl Node {
                 x.bounds(time).call(*function, y)
             }
         }
+    }
+}
+
+/// `factor · rate`, the chain rule's product, and 0 where the operand does
+/// not move (`rate = 0`) whatever the factor: a constant's infinite slope
+/// (`sqrt` of a part that is 0 and still) is no motion.
+#[inline]
+fn moved(factor: f64, rate: f64) -> f64 {
+    match rate == 0.0 {
+        true => 0.0,
+        false => factor * rate,
+    }
+}
+
+/// The rate of `function(x, y) = value` for operands `(x, x')` and
+/// `(y, y')` (`y` NaN for a function of one), the right derivative at a
+/// kink (see [`TimeExpr::at_with_rate`]).
+fn call_rate(function: Function, (x, dx): (f64, f64), (y, dy): (f64, f64), value: f64) -> f64 {
+    use std::cmp::Ordering::{Equal, Greater, Less};
+    let on_unit = || 1.0 / (1.0 - x * x).sqrt();
+    match function {
+        Function::Sqrt => moved(0.5 / value, dx),
+        Function::Sin => moved(x.cos(), dx),
+        Function::Cos => moved(-x.sin(), dx),
+        Function::Tan => moved(1.0 + value * value, dx),
+        Function::Asin => moved(on_unit(), dx),
+        Function::Acos => moved(-on_unit(), dx),
+        Function::Atan => moved(1.0 / (1.0 + x * x), dx),
+        // `atan2(x, y)`, the angle of `(y, x)`.
+        Function::Atan2 => (moved(y, dx) - moved(x, dy)) / (x * x + y * y),
+        Function::Abs if x == 0.0 => dx.abs(),
+        Function::Abs => moved(x.signum(), dx),
+        Function::Exp => moved(value, dx),
+        Function::Ln => moved(1.0 / x, dx),
+        Function::Hypot if value == 0.0 => dx.hypot(dy),
+        Function::Hypot => (moved(x, dx) + moved(y, dy)) / value,
+        Function::Floor | Function::Ceil | Function::Round => 0.0,
+        // The operand `f64::min`/`max` returns (the other one where one is
+        // NaN), and at a tie the one that leads from `t` on.
+        Function::Min | Function::Max => match (x.partial_cmp(&y), function == Function::Min) {
+            (Some(Equal), true) => dx.min(dy),
+            (Some(Equal), false) => dx.max(dy),
+            (Some(Less), true) | (Some(Greater), false) => dx,
+            (Some(_), _) => dy,
+            (None, _) if x.is_nan() => dy,
+            (None, _) => dx,
+        },
     }
 }
 
@@ -875,6 +981,100 @@ mod tests {
         }
     }
 
+    /// The trees of a compiled value: one for a number, two for a pair.
+    fn trees(value: &TimeValue) -> Vec<&TimeExpr> {
+        match value {
+            TimeValue::Number(x) => vec![x],
+            TimeValue::Pair(x, y) => vec![x, y],
+        }
+    }
+
+    /// `f'(t)` by the sixth-order central difference of step `h` (error
+    /// `h⁶/140 · |f⁽⁷⁾|`, rounding `≈ ε |f| / h`).
+    fn sixth_order_rate(f: impl Fn(f64) -> f64, t: f64, h: f64) -> f64 {
+        let d = |j: f64| f(t + j * h) - f(t - j * h);
+        (45.0 * d(1.0) - 9.0 * d(2.0) + d(3.0)) / (60.0 * h)
+    }
+
+    #[test]
+    fn the_rate_comes_with_the_values_bits() {
+        for text in EXPRESSIONS {
+            for t in [0.0, 0.37, 1.0, 2.5, 17.0, -3.25, 1e3] {
+                let (compiled, _) = both(text, t);
+                for tree in trees(&compiled) {
+                    let (value, _) = tree.at_with_rate(t);
+                    assert_eq!(value.to_bits(), tree.at(t).to_bits(), "{text} at {t}");
+                }
+            }
+        }
+    }
+
+    /// Every operation and function of the language, at times away from
+    /// their kinks and jumps, against the sixth-order difference.
+    #[test]
+    fn the_rate_is_the_derivative_of_every_operation() {
+        let expressions = EXPRESSIONS.iter().chain(&[
+            "t ^ 2.5 + (1 + t*t) ^ (0.5*t) + 3 ^ t - 1 / (2 + sin(t))",
+            "atan2(1 + t*t, t) + hypot(0.5*t, sin(t)) + max(sin(t), cos(t)) - min(t*t, 3)",
+        ]);
+        for text in expressions {
+            for t in [0.37, 1.3, 2.71, -3.3, 17.1] {
+                let (compiled, _) = both(text, t);
+                for tree in trees(&compiled) {
+                    let (value, rate) = tree.at_with_rate(t);
+                    if !value.is_finite() {
+                        continue;
+                    }
+                    let expected = sixth_order_rate(|t| tree.at(t), t, 1e-3);
+                    assert!(
+                        (rate - expected).abs() <= 1e-8 * expected.abs().max(1.0),
+                        "{text} at {t}: {rate} vs {expected}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// At a kink the rate is the right derivative, `lim (f(t + h) − f(t)) / h`:
+    /// here every expression is linear on each side, so the forward
+    /// difference is that limit to rounding.
+    #[test]
+    fn at_a_kink_the_rate_is_the_right_derivative() {
+        let cases = [
+            ("abs(t - 1)", 1.0, 1.0),
+            ("abs(1 - t)", 1.0, 1.0),
+            ("min(t, 2 - t)", 1.0, -1.0),
+            ("max(t, 2 - t)", 1.0, 1.0),
+            ("12.5 - 0.15 * min(t, 40)", 40.0, 0.0),
+            ("hypot(t - 1, 2*t - 2)", 1.0, 5f64.sqrt()),
+            // Both right-continuous at 2, so flat from there on.
+            ("floor(t) + round(t + 0.5)", 2.0, 0.0),
+        ];
+        for (text, t, right) in cases {
+            let (compiled, _) = both(text, t);
+            let tree = trees(&compiled)[0];
+            let (_, rate) = tree.at_with_rate(t);
+            assert!((rate - right).abs() < 1e-15, "{text} at {t}: {rate}");
+            let h = 1e-6;
+            let forward = (tree.at(t + h) - tree.at(t)) / h;
+            assert!((forward - right).abs() < 1e-8, "{text}: forward {forward}");
+        }
+    }
+
+    /// Where the motion is unbounded the rate says so (`MovingField::barrier`
+    /// then takes a one-sided difference), and a still part of the tree adds
+    /// no motion whatever its slope.
+    #[test]
+    fn an_unbounded_rate_is_not_finite_and_a_still_part_adds_none() {
+        for (text, t) in [("sqrt(t)", 0.0), ("asin(t)", 1.0), ("ln(t)", 0.0)] {
+            let (compiled, _) = both(text, t);
+            let (_, rate) = trees(&compiled)[0].at_with_rate(t);
+            assert!(!rate.is_finite(), "{text} at {t}: {rate}");
+        }
+        let (compiled, _) = both("t + sqrt(t - t)", 2.0);
+        assert_eq!(trees(&compiled)[0].at_with_rate(2.0), (2.0, 1.0));
+    }
+
     #[test]
     fn the_text_reads_back_to_the_same_tree() {
         for text in EXPRESSIONS {
@@ -988,6 +1188,34 @@ mod tests {
                     prop_assert!(lo <= value && value <= hi, "{text} at t = {t}: {value} outside [{lo}, {hi}]");
                 }
             }
+        }
+
+        /// Wherever a random expression is smooth about `t` (the sixth-order
+        /// differences of steps 2e-3 and 1e-3 agree to 1e-10), the rate is
+        /// their derivative to 1e-7 (relative, or absolute below 1).
+        #[test]
+        fn the_rate_is_the_derivative_of_random_expressions(
+            text in expression(),
+            t in -20.0..20.0f64,
+        ) {
+            let source = format!("let v = {text}");
+            let file = crate::syntax::parse(&source).expect("the test expression parses");
+            let crate::syntax::ast::TopItem::Let(binding) = &file.items[0] else {
+                panic!("a let");
+            };
+            let compiled = compile(&binding.value, &Scope::default());
+            prop_assume!(compiled.is_ok());
+            let Ok(TimeValue::Number(expr)) = compiled else { panic!("a number") };
+            let (coarse, fine) = (
+                sixth_order_rate(|t| expr.at(t), t, 2e-3),
+                sixth_order_rate(|t| expr.at(t), t, 1e-3),
+            );
+            prop_assume!((coarse - fine).abs() <= 1e-10 * fine.abs().max(1.0));
+            let (_, rate) = expr.at_with_rate(t);
+            prop_assert!(
+                (rate - fine).abs() <= 1e-7 * fine.abs().max(1.0),
+                "{text} at t = {t}: {rate} vs {fine}"
+            );
         }
     }
 }

@@ -7,12 +7,12 @@ use navsim::dynamics::{PointMassSystem, Potential, System};
 use navsim::model::{Law, Robot, Scenario, SolverSettings, Vec2};
 use navsim::solver::{simulate, simulate_system, Limits, ObstacleKind, Outcome, Part, Recorder};
 
-fn example(name: &str) -> Scenario {
+pub(super) fn example(name: &str) -> Scenario {
     let path = format!("{}/examples/moving/{name}", env!("CARGO_MANIFEST_DIR"));
     compiled(&std::fs::read_to_string(path).expect("the example exists"))
 }
 
-fn system(scenario: &Scenario) -> PointMassSystem {
+pub(super) fn system(scenario: &Scenario) -> PointMassSystem {
     let Robot::PointMass(robot) = &scenario.robot else {
         panic!("a point mass");
     };
