@@ -535,7 +535,10 @@ impl MovingField {
                 (shape.body_value(x), shape.body_gradient(x), velocity)
             }
             None => {
-                let (wall, curve) = (self.wall_at(k, t), &self.walls[k - self.ellipses.len()].curve);
+                let (wall, curve) = (
+                    self.wall_at(k, t),
+                    &self.walls[k - self.ellipses.len()].curve,
+                );
                 let nearest = wall.curve.nearest(x);
                 let (value, gradient) = wall.body_at_offset(x - nearest);
                 (value, gradient, curve.velocity_at(t, nearest))

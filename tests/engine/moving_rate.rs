@@ -8,7 +8,7 @@ use super::scenarios::compiled;
 use navsim::dynamics::moving::MovingField;
 use navsim::dynamics::System;
 use navsim::model::{Law, Robot, Scenario, Vec2};
-use navsim::solver::{simulate, Recorder};
+use navsim::solver::{simulate, Outcome, Recorder};
 
 /// The moving obstacles of `scenario` as its point mass sees them.
 fn moving_field(scenario: &Scenario) -> MovingField {
@@ -31,13 +31,21 @@ fn sixth_order_rate(field: &MovingField, k: usize, t: f64, x: Vec2, h: f64) -> f
 }
 
 /// The difference's rate where `R` is smooth in time about `t`: where the
-/// steps 2e-3 and 1e-3 agree to 1e-10 (relative, or absolute below 1). A
+/// steps 2e-3 and 1e-3 agree to 1e-10 (relative, or absolute below 1),
+/// beside the rounding of a large `R`, `≈ 1e-13 |R|` at these steps. A
 /// kink of the motion (`min(t, 40)` at 40) or a jump of a wall's nearest
 /// point within `3h` of `t` makes them differ by far more.
 fn smooth_rate(field: &MovingField, k: usize, t: f64, x: Vec2) -> Option<f64> {
     let coarse = sixth_order_rate(field, k, t, x, 2e-3);
     let fine = sixth_order_rate(field, k, t, x, 1e-3);
-    ((coarse - fine).abs() <= 1e-10 * fine.abs().max(1.0)).then_some(fine)
+    let rounding = 1e-12 * field.body_value(k, t, x).abs();
+    ((coarse - fine).abs() <= 1e-10 * fine.abs().max(1.0) + rounding).then_some(fine)
+}
+
+/// Whether `rate` is the difference's `expected` to 1e-8 (relative, or
+/// absolute below 1), beside the difference's own rounding for a large `R`.
+fn agrees(rate: f64, expected: f64, value: f64) -> bool {
+    (rate - expected).abs() <= 1e-8 * expected.abs().max(1.0) + 1e-12 * value.abs()
 }
 
 /// Every motion the language has: a translating circle, a turning
@@ -68,11 +76,10 @@ fn the_exact_rate_is_the_time_derivative_of_every_motion_kind() {
                     skipped += 1;
                     continue;
                 };
-                let rate = field.barrier(k, t, x).rate;
-                let error = (rate - expected).abs();
+                let barrier = field.barrier(k, t, x);
                 assert!(
-                    error <= 1e-8 * expected.abs().max(1.0),
-                    "obstacle {k} at t = {t}, x = {x:?}: {rate} vs {expected}"
+                    agrees(barrier.rate, expected, barrier.value),
+                    "obstacle {k} at t = {t}, x = {x:?}: {barrier:?} vs {expected}"
                 );
                 checked += 1;
             }
@@ -86,7 +93,7 @@ fn the_exact_rate_is_the_time_derivative_of_every_motion_kind() {
 /// Along the filter's runs on the moving examples, at every step end: the
 /// commanded `u` keeps every moving constraint `∇R · u + ∂R/∂t + γ R ≥ 0`
 /// with the difference's rate (to 1e-9 of the terms' size), and the exact
-/// rate the filter used agrees with it (1e-8).
+/// rate the filter used agrees with it ([`agrees`]).
 #[test]
 fn the_cbf_filter_keeps_every_moving_constraint_along_its_runs() {
     let gamma = 1.0;
@@ -106,17 +113,53 @@ fn the_cbf_filter_keeps_every_moving_constraint_along_its_runs() {
                     skipped += 1;
                     continue;
                 };
-                let error = (barrier.rate - rate).abs();
-                assert!(error <= 1e-8 * rate.abs().max(1.0), "{name} at t = {t}: {barrier:?} vs {rate}");
+                assert!(
+                    agrees(barrier.rate, rate, barrier.value),
+                    "{name} at t = {t}: {barrier:?} vs {rate}"
+                );
                 let slack = barrier.gradient.dot(&u) + rate + gamma * barrier.value;
-                let size = rate.abs() + gamma * barrier.value.abs() + barrier.gradient.norm() * u.norm();
-                assert!(slack >= -1e-9 * size, "{name} at t = {t}: slack {slack} of {size}");
+                let size =
+                    rate.abs() + gamma * barrier.value.abs() + barrier.gradient.norm() * u.norm();
+                assert!(
+                    slack >= -1e-9 * size,
+                    "{name} at t = {t}: slack {slack} of {size}"
+                );
                 checked += 1;
             }
         }
         assert!(checked > 1000, "{name}: {checked}");
-        // `door.nav`'s `min(t, 40)` has a kink at t = 40: a few step ends
-        // lie within 3h of it.
-        assert!(skipped <= 8, "{name}: {skipped} of {checked} skipped");
+        // Where `R` barely changes (the stalled robot of `rotating.nav`)
+        // the differences' rounding may exceed the smoothness test.
+        assert!(
+            skipped * 100 <= checked,
+            "{name}: {skipped} of {checked} skipped"
+        );
     }
+}
+
+/// A bar of length 6 turning at 0.4 about its middle, under dopri5. The
+/// old central difference (`δ = 6e-6 · max(1, |t|)`) erred by
+/// `δ²/6 · |∂³R/∂t³|`, about 2e-9 at t = 7.7, above the step check's room
+/// `γ B = 2e-10` per unit of time: every step failed the check, and the run
+/// ended in step underflow at t = 7.73. With the exact rate it runs on.
+#[test]
+fn a_turning_bar_under_dopri5_keeps_its_steps() {
+    let scenario = compiled(
+        "scenario \"bar\" {
+           robot point_mass { start = (2, 10)  speed = 1.0  radius = 0.2 }
+           target { center = (18, 10)  radius = 0.3 }
+           d_max = 1
+           segment \"bar\" { from = (10 + 3*cos(0.4*t), 10 + 3*sin(0.4*t))  to = (10 - 3*cos(0.4*t), 10 - 3*sin(0.4*t))  width = 0.2 }
+           law cbf { gamma = 2 }
+           solver dopri5 { t_max = 20 }
+         }",
+    );
+    let summary = simulate(&scenario, &mut Recorder::default());
+    assert!(
+        matches!(summary.result.outcome, Outcome::Timeout { .. }),
+        "{:?}",
+        summary.result.outcome
+    );
+    let clearance = summary.result.clearance.expect("it meets the bar");
+    assert!(clearance.min_r > 0.0, "{clearance:?}");
 }

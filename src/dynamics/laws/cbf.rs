@@ -52,10 +52,10 @@
 //! ∇R_l(x, t) · u ≥ −γ R_l(x, t) − ∂R_l/∂t(x, t)     for every moving l
 //! ```
 //!
-//! with `∂R_l/∂t` at fixed `x` from the obstacle's motion
-//! ([`MovingField::barrier`](crate::dynamics::moving::MovingField::barrier),
-//! a central difference with a stated error, far below the step check's
-//! room). The comparison lemma gives `R_l(x(t), t) ≥ e^{−γt} R_l(x(0), 0)`
+//! with `∂R_l/∂t = −∇R_l · v` at fixed `x`, `v` the velocity of the
+//! obstacle's point at `x`, exact from the motion's expressions
+//! ([`MovingField::barrier`](crate::dynamics::moving::MovingField::barrier);
+//! the right derivative where a motion has a kink). The comparison lemma gives `R_l(x(t), t) ≥ e^{−γt} R_l(x(0), 0)`
 //! as before, and the step check compares `R_l(to, t + h)` with
 //! `R_l(from, t)`. `u = 0` no longer satisfies a constraint whose obstacle
 //! approaches (`∂R/∂t < −γR`), and the QP has no speed bound, so one
