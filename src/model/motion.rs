@@ -1161,6 +1161,21 @@ mod tests {
         })
     }
 
+    /// A random expression compiled, `None` when a constant part folds to a
+    /// non-finite number (which the language refuses).
+    fn random_number(text: &str) -> Option<TimeExpr> {
+        let source = format!("let v = {text}");
+        let file = crate::syntax::parse(&source).expect("the test expression parses");
+        let crate::syntax::ast::TopItem::Let(binding) = &file.items[0] else {
+            panic!("a let");
+        };
+        match compile(&binding.value, &Scope::default()) {
+            Ok(TimeValue::Number(expr)) => Some(expr),
+            Ok(TimeValue::Pair(..)) => panic!("a number"),
+            Err(_) => None,
+        }
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(400))]
         /// Every value at a time of the window lies in the window's bounds.
@@ -1171,15 +1186,9 @@ mod tests {
             width in 0.0..3.0f64,
             samples in proptest::collection::vec(0.0..=1.0f64, 1..12),
         ) {
-            let source = format!("let v = {text}");
-            let file = crate::syntax::parse(&source).expect("the test expression parses");
-            let crate::syntax::ast::TopItem::Let(binding) = &file.items[0] else {
-                panic!("a let");
-            };
-            // Constant parts that fold to a non-finite number are refused.
-            let compiled = compile(&binding.value, &Scope::default());
-            prop_assume!(compiled.is_ok());
-            let Ok(TimeValue::Number(expr)) = compiled else { panic!("a number") };
+            let expr = random_number(&text);
+            prop_assume!(expr.is_some());
+            let expr = expr.expect("assumed");
             let (lo, hi) = expr.bounds(t0, t0 + width);
             for s in samples.iter().chain(&[0.0, 1.0]) {
                 let t = t0 + width * s;
@@ -1198,14 +1207,9 @@ mod tests {
             text in expression(),
             t in -20.0..20.0f64,
         ) {
-            let source = format!("let v = {text}");
-            let file = crate::syntax::parse(&source).expect("the test expression parses");
-            let crate::syntax::ast::TopItem::Let(binding) = &file.items[0] else {
-                panic!("a let");
-            };
-            let compiled = compile(&binding.value, &Scope::default());
-            prop_assume!(compiled.is_ok());
-            let Ok(TimeValue::Number(expr)) = compiled else { panic!("a number") };
+            let expr = random_number(&text);
+            prop_assume!(expr.is_some());
+            let expr = expr.expect("assumed");
             let (coarse, fine) = (
                 sixth_order_rate(|t| expr.at(t), t, 2e-3),
                 sixth_order_rate(|t| expr.at(t), t, 1e-3),

@@ -144,22 +144,20 @@ fn the_cbf_filter_keeps_every_moving_constraint_along_its_runs() {
 /// ended in step underflow at t = 7.73. With the exact rate it runs on.
 #[test]
 fn a_turning_bar_under_dopri5_keeps_its_steps() {
-    let scenario = compiled(
-        "scenario \"bar\" {
-           robot point_mass { start = (2, 10)  speed = 1.0  radius = 0.2 }
-           target { center = (18, 10)  radius = 0.3 }
-           d_max = 1
-           segment \"bar\" { from = (10 + 3*cos(0.4*t), 10 + 3*sin(0.4*t))  to = (10 - 3*cos(0.4*t), 10 - 3*sin(0.4*t))  width = 0.2 }
-           law cbf { gamma = 2 }
-           solver dopri5 { t_max = 20 }
-         }",
-    );
-    let summary = simulate(&scenario, &mut Recorder::default());
-    assert!(
-        matches!(summary.result.outcome, Outcome::Timeout { .. }),
-        "{:?}",
-        summary.result.outcome
-    );
+    let summary = simulate(&compiled(TURNING_BAR), &mut Recorder::default());
+    let Outcome::Timeout { t, .. } = summary.result.outcome else {
+        panic!("{:?}", summary.result.outcome);
+    };
+    assert_eq!(t, 20.0);
     let clearance = summary.result.clearance.expect("it meets the bar");
     assert!(clearance.min_r > 0.0, "{clearance:?}");
 }
+
+const TURNING_BAR: &str = "scenario \"bar\" {
+    robot point_mass { start = (2, 10)  speed = 1.0  radius = 0.2 }
+    target { center = (18, 10)  radius = 0.3 }
+    d_max = 1
+    segment \"bar\" { from = (10 + 3*cos(0.4*t), 10 + 3*sin(0.4*t))  to = (10 - 3*cos(0.4*t), 10 - 3*sin(0.4*t))  width = 0.2 }
+    law cbf { gamma = 2 }
+    solver dopri5 { t_max = 20 }
+  }";
