@@ -216,12 +216,13 @@ impl Node {
                 let value = b.powf(e);
                 // `d(b^e) = e b^(e−1) b' + b^e ln(b) e'`, each term only
                 // where its operand moves: a constant exponent takes no
-                // logarithm of a negative base.
-                let slope = match e == 0.0 {
+                // logarithm of a negative base. `b^0` is 1 whatever `b`
+                // does, even unbounded (`(sqrt(t) + t)^0` at 0).
+                let along_base = match e == 0.0 {
                     true => 0.0,
-                    false => e * b.powf(e - 1.0),
+                    false => moved(e * b.powf(e - 1.0), db),
                 };
-                let rate = moved(slope, db) + moved(value * b.ln(), de);
+                let rate = along_base + moved(value * b.ln(), de);
                 (value, rate)
             }
             Node::Call(function, x, y) => {
