@@ -162,3 +162,6 @@ mod fleet_samples;
 
 #[path = "engine/moving.rs"]
 mod moving;
+
+#[path = "engine/stream.rs"]
+mod stream;

@@ -8,7 +8,8 @@ use super::books::{Books, StallWatch};
 use super::events::{StepScan, TheRobot};
 use super::integrator::{Advance, Integrator};
 use super::names::ObstacleNames;
-use super::observer::{Observer, Sampling};
+use super::clock::SampleClock;
+use super::observer::Observer;
 use super::outcome::{Event, EventKind, NumericalIssue, Outcome, Part, Sample};
 use super::summary::{RobotResult, Stats, Summary};
 use super::Limits;
@@ -32,50 +33,14 @@ struct Point<St> {
     in_workspace: bool,
 }
 
-/// Where the uniform samples of [`Sampling::Uniform`] stand (both drivers
-/// keep one).
-#[derive(Debug, Clone, Copy)]
-pub(super) struct UniformClock {
-    interval: f64,
-    /// The index `k` of the next sample time `k · interval`.
-    next: u64,
-}
-
-impl UniformClock {
-    /// The clock of `sampling`, `None` unless it asks for uniform times;
-    /// `t = 0` is sent before the first step.
-    pub(super) fn of(sampling: Sampling) -> Option<Self> {
-        match sampling {
-            Sampling::Uniform(interval) if interval > 0.0 => {
-                Some(UniformClock { interval, next: 1 })
-            }
-            Sampling::Uniform(_) | Sampling::Steps | Sampling::StepsAndWithin(_) => None,
-        }
-    }
-
-    /// The next sample time if it is due by `until`, counted as sent.
-    pub(super) fn take_due(&mut self, until: f64) -> Option<f64> {
-        let t = self.next as f64 * self.interval;
-        (t <= until).then(|| {
-            self.next += 1;
-            t
-        })
-    }
-}
-
 pub(crate) struct Driver<'a, Sys: System, O: Observer> {
     sys: &'a Sys,
     scenario: &'a Scenario,
     names: ObstacleNames<'a>,
     observer: &'a mut O,
     wants_steps: bool,
-    /// `None` when samples follow the accepted steps.
-    uniform: Option<UniformClock>,
-    /// Interpolated samples sent inside each accepted step
-    /// ([`Sampling::StepsAndWithin`]).
-    samples_within_step: usize,
-    /// The time of the last sample sent, so no instant is sent twice.
-    last_sample_t: Option<f64>,
+    /// The samples between the accepted steps, and the latest one sent.
+    clock: SampleClock,
     max_steps: u64,
     stats: Stats,
     books: Books,
@@ -103,19 +68,12 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
                 eval.law.potential(start, sys.target())
             }
         };
-        let uniform = UniformClock::of(observer.sampling());
-        let samples_within_step = match observer.sampling() {
-            Sampling::StepsAndWithin(count) => count,
-            Sampling::Uniform(_) | Sampling::Steps => 0,
-        };
         Driver {
             sys,
             scenario,
             names: ObstacleNames::new(scenario),
             wants_steps: observer.wants_steps(),
-            uniform,
-            samples_within_step,
-            last_sample_t: None,
+            clock: SampleClock::new(observer.sampling(), observer.wants_steps()),
             observer,
             max_steps: limits.max_steps,
             stats: Stats::default(),
@@ -289,17 +247,20 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             self.pending.truncate(index + 1);
         }
         let pending = std::mem::take(&mut self.pending);
+        // The samples inside the step are spaced over all of it, also when
+        // the run ends at a convergence located inside it (as a fleet's).
+        let h = next.t - here.t;
         let mut last_point = **next;
         for &(tau, kind) in &pending {
             let at = self.point_within(integrator, here, tau).unwrap_or(**next);
-            self.emit_uniform_samples(integrator, here, &at);
+            self.emit_samples_due(integrator, (here, h), &at);
             self.emit_event(kind, &at);
             last_point = at;
         }
         self.pending = pending;
         if converged_at.is_some() {
             **next = last_point;
-            self.advance_to(integrator, here, next);
+            self.move_to(here, next);
             return Some(Outcome::Converged { t: here.t });
         }
         self.advance_to(integrator, here, next);
@@ -332,53 +293,44 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         next: &mut &'p mut Point<Sys::State>,
     ) {
         if self.wants_steps {
-            self.emit_uniform_samples(integrator, here, next);
-            self.emit_samples_within(integrator, here, next.t);
+            self.emit_samples_due(integrator, (here, next.t - here.t), next);
         }
+        self.move_to(here, next);
+    }
+
+    /// Moves from `here` to `next`, whose samples before it were sent: the
+    /// two trade places, and the sample at `next` follows when samples
+    /// follow the steps.
+    #[inline(always)]
+    fn move_to<'p>(
+        &mut self,
+        here: &mut &'p mut Point<Sys::State>,
+        next: &mut &'p mut Point<Sys::State>,
+    ) {
         self.books.path_length += (next.position - here.position).norm();
         std::mem::swap(here, next);
         self.record(here);
-        if self.uniform.is_none() {
+        if self.clock.follows_steps() {
             self.emit_sample(here);
         }
     }
 
-    /// The uniform samples due after `from` up to `to` (both in the current
-    /// step), from the integrator's dense output; `to` itself when it falls
-    /// on a sample time. Sampling is output, not work: it is not counted in
-    /// the run's statistics.
-    fn emit_uniform_samples<I: Integrator<Sys>>(
+    /// The samples between the steps that are due by `to` in the current
+    /// step (from `from`, of size `h`), not yet sent ([`SampleClock`]): from
+    /// the integrator's dense output, `to` itself when one falls on it.
+    /// Out of line: most runs ask for none.
+    #[inline(never)]
+    fn emit_samples_due<I: Integrator<Sys>>(
         &mut self,
         integrator: &I,
-        from: &Point<Sys::State>,
+        (from, h): (&Point<Sys::State>, f64),
         to: &Point<Sys::State>,
     ) {
-        if !self.wants_steps {
-            return;
-        }
-        while let Some(t) = self.uniform.as_mut().and_then(|clock| clock.take_due(to.t)) {
+        while let Some(t) = self.clock.next_due((from.t, h), to.t) {
             if t == to.t {
-                self.emit_sample(to);
+                self.send_sample(to);
             } else if let Some(sample) = self.interpolated(integrator, from, t) {
-                self.emit_sample(&sample);
-            }
-        }
-    }
-
-    /// The observer's evenly spaced interpolated samples strictly between
-    /// `here` and `t_next`, which lie within the current step.
-    fn emit_samples_within<I: Integrator<Sys>>(
-        &mut self,
-        integrator: &I,
-        here: &Point<Sys::State>,
-        t_next: f64,
-    ) {
-        let count = self.samples_within_step;
-        let h = t_next - here.t;
-        for i in 1..=count {
-            let t = here.t + h * i as f64 / (count + 1) as f64;
-            if let Some(within) = self.interpolated(integrator, here, t) {
-                self.emit_sample(&within);
+                self.send_sample(&sample);
             }
         }
     }
@@ -517,7 +469,12 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
             }
             None => (Part::Tip, here.position),
         };
-        self.emit_event(EventKind::Collision { obstacle, part }, here);
+        let kind = EventKind::Collision {
+            obstacle,
+            part,
+            contact: position,
+        };
+        self.emit_event(kind, here);
         Outcome::Collision {
             obstacle: self.names.get(obstacle),
             t: here.t,
@@ -549,12 +506,17 @@ impl<'a, Sys: System, O: Observer> Driver<'a, Sys, O> {
         }
     }
 
+    /// Sends the sample at `here` unless one at or after it was sent.
     fn emit_sample(&mut self, here: &Point<Sys::State>) {
-        if self.wants_steps && self.last_sample_t != Some(here.t) {
-            self.last_sample_t = Some(here.t);
-            let sample = self.sample(here);
-            self.observer.step(&sample);
+        if self.wants_steps && self.clock.is_unsent(here.t) {
+            self.clock.sent(here.t);
+            self.send_sample(here);
         }
+    }
+
+    fn send_sample(&mut self, here: &Point<Sys::State>) {
+        let sample = self.sample(here);
+        self.observer.step(&sample);
     }
 
     /// Sends the event, noting in the summary what it changes there.

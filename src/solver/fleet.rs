@@ -17,9 +17,9 @@
 //! the single robot's), or at `t_max` (`timeout` for those still moving).
 //!
 //! Samples come one per robot ([`Sample::robot`]) at the accepted steps
-//! (and, for [`Sampling::StepsAndWithin`], evenly spaced inside each from
+//! (and, for [`super::Sampling::StepsAndWithin`], evenly spaced inside each from
 //! the integrator's dense output), or at the uniform times `k · dt` of
-//! [`Sampling::Uniform`] from the dense output, in time order with the
+//! [`super::Sampling::Uniform`] from the dense output, in time order with the
 //! events, a stopped robot held where it stopped, and the final state
 //! last. The samples inside a step cut short by a collision are sent up to
 //! the contact, and the step taken again sends only those after it. Each
@@ -30,11 +30,12 @@ use std::time::Instant;
 
 use super::audit::Auditor;
 use super::books::{Books, StallWatch};
-use super::driver::{path_ratio, UniformClock};
+use super::clock::SampleClock;
+use super::driver::path_ratio;
 use super::events::{StepScan, Watched};
 use super::integrator::{Advance, Integrator};
 use super::names::ObstacleNames;
-use super::observer::{Observer, Sampling};
+use super::observer::Observer;
 use super::outcome::{Event, EventKind, NumericalIssue, Outcome, Part, Sample};
 use super::summary::{RobotResult, RobotSummary, Stats, Summary, WorkspaceExit};
 use super::{Audit, Limits, EVENT_TIME_TOLERANCE};
@@ -86,15 +87,10 @@ pub(crate) struct FleetDriver<'a, O: Observer> {
     /// Reused buffer for the obstacles an event scan probes.
     nearby: Vec<ObstacleId>,
     wants_steps: bool,
-    /// `None` when samples follow the accepted steps.
-    uniform: Option<UniformClock>,
-    /// Interpolated samples sent inside each step
-    /// ([`Sampling::StepsAndWithin`]).
-    samples_within_step: usize,
-    /// The latest instant whose samples were sent, so that no instant is
-    /// sent twice and a step taken again after a collision sends none
-    /// before it.
-    sampled_until: Option<f64>,
+    /// The samples between the accepted steps, and the latest instant
+    /// sent: none is sent twice, and a step taken again after a collision
+    /// sends none before it.
+    clock: SampleClock,
 }
 
 impl<'a, O: Observer> FleetDriver<'a, O> {
@@ -138,12 +134,7 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             pending: Vec::new(),
             nearby: Vec::new(),
             wants_steps: observer.wants_steps(),
-            uniform: UniformClock::of(observer.sampling()).filter(|_| observer.wants_steps()),
-            samples_within_step: match observer.sampling() {
-                Sampling::StepsAndWithin(count) if observer.wants_steps() => count,
-                Sampling::StepsAndWithin(_) | Sampling::Uniform(_) | Sampling::Steps => 0,
-            },
-            sampled_until: None,
+            clock: SampleClock::new(observer.sampling(), observer.wants_steps()),
             observer,
         }
     }
@@ -333,19 +324,8 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
         until: f64,
         end: (f64, FleetState),
     ) {
-        while let Some(s) = self
-            .uniform
-            .as_mut()
-            .and_then(|clock| clock.take_due(until))
-        {
+        while let Some(s) = self.clock.next_due((t, h), until) {
             self.emit_sample_within(integrator, t, s, end);
-        }
-        let count = self.samples_within_step;
-        for k in 1..=count {
-            let s = t + h * k as f64 / (count + 1) as f64;
-            if s <= until && self.sampled_until.is_none_or(|sent| s > sent) {
-                self.emit_sample_within(integrator, t, s, end);
-            }
         }
     }
 
@@ -466,12 +446,13 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
         }
         for (robot, obstacle) in hit {
             // A fleet's robots are point masses: their position touched.
+            let position = contact.position(robot);
             let kind = EventKind::Collision {
                 obstacle,
                 part: Part::Tip,
+                contact: position,
             };
             self.emit_event(robot, kind, t, &contact);
-            let position = contact.position(robot);
             // The stretch from the step's start to the contact, as the
             // single robot's last step ends there.
             self.members[robot].books.path_length += (position - y.position(robot)).norm();
@@ -536,7 +517,7 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
     /// Clearance and audit of every moving robot at an accepted point, and
     /// the samples when they follow the steps: one view of each robot.
     fn record(&mut self, t: f64, y: &FleetState) {
-        let steps = self.wants_steps && self.uniform.is_none();
+        let steps = self.wants_steps && self.clock.follows_steps();
         for i in 0..self.members.len() {
             let moving = self.members[i].outcome.is_none();
             if !moving && !steps {
@@ -559,7 +540,7 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             }
         }
         if steps {
-            self.sampled_until = Some(t);
+            self.clock.sent(t);
         }
     }
 
@@ -590,13 +571,13 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             let sample = self.look(i, t, y).0;
             self.observer.step(&sample);
         }
-        self.sampled_until = Some(t);
+        self.clock.sent(t);
     }
 
     /// Every robot's sample at `(t, y)`, the start or the end of the run,
     /// unless samples at or after `t` were sent.
     fn emit_unsent_samples(&mut self, t: f64, y: &FleetState) {
-        if self.wants_steps && self.sampled_until.is_none_or(|sent| t > sent) {
+        if self.wants_steps && self.clock.is_unsent(t) {
             self.emit_samples(t, y);
         }
     }

@@ -30,6 +30,7 @@
 
 mod audit;
 mod books;
+mod clock;
 mod dopri5;
 mod driver;
 mod events;

@@ -62,8 +62,14 @@ impl Event {
     pub fn t(&self) -> f64 {
         self.sample.t
     }
+    /// Where it happened: a collision's contact point (which for the
+    /// arm's body is not the end-effector's [`Sample::position`]), else the
+    /// robot's position.
     pub fn position(&self) -> Vec2 {
-        self.sample.position
+        match self.kind {
+            EventKind::Collision { contact, .. } => contact,
+            _ => self.sample.position,
+        }
     }
 }
 
@@ -85,10 +91,13 @@ pub enum EventKind {
         beta: i8,
     },
     /// The robot reached an obstacle (`R_l ≤ 0`, or `r ≤ 0` for the arm)
-    /// with `part`.
+    /// with `part`, which touched at `contact`: the robot's position for
+    /// the tip, the body's point nearest the obstacle for the arm's body
+    /// (the outcome's `position`).
     Collision {
         obstacle: ObstacleId,
         part: Part,
+        contact: Vec2,
     },
     /// The robot crossed the workspace boundary outwards.
     LeftWorkspace,

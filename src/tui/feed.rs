@@ -7,7 +7,7 @@ use std::thread;
 use crate::model::Scenario;
 use crate::number::Sig;
 use crate::solver::{
-    simulate, Event, EventKind, Observer, ObstacleNames, Outcome, Part, Sample, Summary,
+    simulate, Event, EventKind, Observer, ObstacleNames, Outcome, Sample, Summary,
 };
 
 use super::app::Launcher;
@@ -130,7 +130,7 @@ impl<'a> EngineFeed<'a> {
                     Severity::Info,
                 )
             }
-            EventKind::Collision { obstacle, part } => (
+            EventKind::Collision { obstacle, part, .. } => (
                 format!(
                     "collision {} {}",
                     part.preposition(),
@@ -160,22 +160,16 @@ impl Observer for EngineFeed<'_> {
         self.flush_pending();
         self.send_sample(&event.sample);
         let (text, severity) = self.describe(&event.kind);
+        // A collision's contact point: for the arm's body, not the
+        // end-effector the trace shows.
         let at = event.position();
         let who = match event.sample.robot.and_then(|i| self.labels.get(i)) {
             Some(label) => format!("robot \"{label}\" "),
             None => String::new(),
         };
-        // The sample is the robot's position; an arm's body touches
-        // elsewhere (the summary's outcome gives that contact point).
-        let place = match event.kind {
-            EventKind::Collision {
-                part: Part::Body, ..
-            } => "; end-effector at",
-            _ => " at",
-        };
         self.send(Feed::Event(TraceEvent {
             t: event.t(),
-            text: format!("{who}{text}{place} ({:.3}, {:.3})", at.x, at.y),
+            text: format!("{who}{text} at ({:.3}, {:.3})", at.x, at.y),
             severity,
         }));
     }

@@ -9,7 +9,7 @@ use super::moving::{assert_integrators_agree, assert_part_rammed_by};
 use super::scenarios::compiled;
 use navsim::dynamics::ObstacleId;
 use navsim::model::{Scenario, Vec2};
-use navsim::solver::{simulate, ObstacleKind, Outcome, Part, Recorder};
+use navsim::solver::{simulate, EventKind, ObstacleKind, Outcome, Part, Recorder};
 
 /// The arm of Fig. 4 and the wall "shelf", the segment (−5.5, 3.5)–(−3.5,
 /// 5.5) of width 0.25 across the end-effector's way, under `law`.
@@ -128,7 +128,8 @@ fn a_wall_driven_into_the_arms_body_is_a_located_collision() {
 fn a_link_driven_into_a_fixed_wall_is_a_collision_of_the_body() {
     let scenarios = example_scenarios();
     let post = scenarios.iter().find(|s| s.name == "arm_post");
-    let summary = simulate(post.expect("arm_post"), &mut Recorder::default());
+    let mut recorder = Recorder::default();
+    let summary = simulate(post.expect("arm_post"), &mut recorder);
     let Outcome::Collision {
         obstacle,
         position: contact,
@@ -161,6 +162,19 @@ fn a_link_driven_into_a_fixed_wall_is_a_collision_of_the_body() {
     );
     let clearance = summary.result.clearance.as_ref().expect("a clearance");
     assert_eq!((clearance.t, clearance.position), (*t, *contact));
+    // The event carries the contact too; its sample (a trajectory row)
+    // stays the end-effector's state.
+    let event = recorder.events.last().expect("the collision event");
+    let EventKind::Collision {
+        part: Part::Body,
+        contact: event_contact,
+        ..
+    } = event.kind
+    else {
+        panic!("{:?}", event.kind);
+    };
+    assert_eq!((event.t(), event_contact, event.position()), (*t, *contact, *contact));
+    assert_eq!(event.sample.position, end_effector);
     let gap = clearance.gap.expect("a wall's gap");
     assert!((0.0..1e-6).contains(&gap), "clearance gap {gap}");
 }
