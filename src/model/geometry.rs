@@ -62,7 +62,8 @@ impl Ellipse {
     pub fn meets_segment(&self, a: Vec2, b: Vec2) -> bool {
         let (sin, cos) = self.angle.sin_cos();
         let (ax, ay) = (self.semi_axes.x, self.semi_axes.y);
-        let scaled = |d: Vec2| Vec2::new((cos * d.x + sin * d.y) / ax, (-sin * d.x + cos * d.y) / ay);
+        let scaled =
+            |d: Vec2| Vec2::new((cos * d.x + sin * d.y) / ax, (-sin * d.x + cos * d.y) / ay);
         let (d, v) = (scaled(a - self.center), scaled(b - a));
         let along = v.norm_squared();
         let s = match along > 0.0 {

@@ -146,7 +146,8 @@ fn check_arm_base(scenario: &Lowered, error: &mut dyn FnMut(Diagnostic)) {
             let ends_inside = [base, start]
                 .iter()
                 .any(|&end| wall.distance_to_curve(end) <= wall.width);
-            !ends_inside && wall.curve.squared_distance_to_segment(base, start) <= wall.width.powi(2)
+            !ends_inside
+                && wall.curve.squared_distance_to_segment(base, start) <= wall.width.powi(2)
         },
     );
     for (header, name) in across_body {

@@ -46,10 +46,9 @@ impl SampleClock {
     /// the first step.
     pub(super) fn new(sampling: Sampling, wants_steps: bool) -> Self {
         let uniform = match sampling {
-            Sampling::Uniform(interval) if interval > 0.0 && wants_steps => Some(UniformClock {
-                interval,
-                next: 1,
-            }),
+            Sampling::Uniform(interval) if interval > 0.0 && wants_steps => {
+                Some(UniformClock { interval, next: 1 })
+            }
             Sampling::Uniform(_) | Sampling::Steps | Sampling::StepsAndWithin(_) => None,
         };
         let within_step = match sampling {

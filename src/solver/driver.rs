@@ -5,10 +5,10 @@ use std::time::Instant;
 
 use super::audit::Auditor;
 use super::books::{Books, StallWatch};
+use super::clock::SampleClock;
 use super::events::{StepScan, TheRobot};
 use super::integrator::{Advance, Integrator};
 use super::names::ObstacleNames;
-use super::clock::SampleClock;
 use super::observer::Observer;
 use super::outcome::{Event, EventKind, NumericalIssue, Outcome, Part, Sample};
 use super::summary::{RobotResult, Stats, Summary};

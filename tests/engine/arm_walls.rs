@@ -173,7 +173,10 @@ fn a_link_driven_into_a_fixed_wall_is_a_collision_of_the_body() {
     else {
         panic!("{:?}", event.kind);
     };
-    assert_eq!((event.t(), event_contact, event.position()), (*t, *contact, *contact));
+    assert_eq!(
+        (event.t(), event_contact, event.position()),
+        (*t, *contact, *contact)
+    );
     assert_eq!(event.sample.position, end_effector);
     let gap = clearance.gap.expect("a wall's gap");
     assert!((0.0..1e-6).contains(&gap), "clearance gap {gap}");

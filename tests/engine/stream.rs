@@ -5,9 +5,7 @@
 //! sampled at its steps.
 
 use navsim::model::Scenario;
-use navsim::solver::{
-    simulate, Event, EventKind, Observer, Recorder, Sample, Sampling, Summary,
-};
+use navsim::solver::{simulate, Event, EventKind, Observer, Recorder, Sample, Sampling, Summary};
 
 use super::scenarios::*;
 
@@ -74,7 +72,10 @@ fn streamed(scenario: &Scenario, sampling: Sampling) -> (Stream, Recorder, Summa
     let summary = simulate(scenario, &mut stream);
     let mut steps = Recorder::default();
     let plain = simulate(scenario, &mut steps);
-    assert_eq!(summary.stats, plain.stats, "sampling is not counted as work");
+    assert_eq!(
+        summary.stats, plain.stats,
+        "sampling is not counted as work"
+    );
     assert_eq!(summary.result.outcome, plain.result.outcome);
     for pair in stream.sent.windows(2) {
         assert!(
@@ -143,7 +144,10 @@ fn samples_inside_dopri5_steps_come_in_time_order_with_the_zone_target_and_conve
         "{kinds:?}"
     );
     let split = check_within(&stream, &steps, 8);
-    assert!(split >= 3, "only {split} events fell inside a step's samples");
+    assert!(
+        split >= 3,
+        "only {split} events fell inside a step's samples"
+    );
     // The run ends at its located convergence: the event, then the state.
     let tail = &stream.sent[stream.sent.len() - 2..];
     assert!(matches!(&tail[0], Sent::Event(e) if e.kind == EventKind::Converged));
@@ -155,7 +159,10 @@ fn samples_inside_rk4_steps_come_in_time_order_with_the_events() {
     let scenario = fig1_like(rk4(0.5, 400.0, 1e-3));
     let (stream, steps, _) = streamed(&scenario, Sampling::StepsAndWithin(3));
     let split = check_within(&stream, &steps, 3);
-    assert!(split >= 3, "only {split} events fell inside a step's samples");
+    assert!(
+        split >= 3,
+        "only {split} events fell inside a step's samples"
+    );
 }
 
 #[test]
