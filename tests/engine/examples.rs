@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use navsim::cli::trajectory::TrajectoryCsv;
-use navsim::model::{self, Robot, Scenario, SolverSettings};
+use navsim::model::{self, Robot, Scenario, SolverSettings, Vec2};
 use navsim::number::Sig;
 use navsim::solver::{simulate, EventKind, ObstacleNames, Recorder, Sampling, Summary};
 
@@ -179,8 +179,19 @@ fn dopri5_and_rk4_agree_on_every_example() {
         );
         let gap = (a.result.final_position - b.result.final_position).norm();
         assert!(gap < 1e-5, "{stem}: final positions {gap:e} apart");
-        // The same events in the same order, at the same places.
-        let kinds = |r: &Recorder| r.events.iter().map(|e| e.kind).collect::<Vec<EventKind>>();
+        // The same events in the same order, at the same places (a
+        // collision's contact point is its place, compared below).
+        let kinds = |r: &Recorder| {
+            let kinds = r.events.iter().map(|e| match e.kind {
+                EventKind::Collision { obstacle, part, .. } => EventKind::Collision {
+                    obstacle,
+                    part,
+                    contact: Vec2::zeros(),
+                },
+                kind => kind,
+            });
+            kinds.collect::<Vec<EventKind>>()
+        };
         assert_eq!(kinds(&fixed), kinds(&adaptive), "{stem}");
         for (x, y) in fixed.events.iter().zip(&adaptive.events) {
             let gap = (x.position() - y.position()).norm();
