@@ -165,3 +165,6 @@ mod moving;
 
 #[path = "engine/moving_rate.rs"]
 mod moving_rate;
+
+#[path = "engine/stream.rs"]
+mod stream;
