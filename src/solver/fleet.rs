@@ -44,6 +44,10 @@ use crate::dynamics::{
 };
 use crate::model::{Scenario, Target, Vec2, MAX_ROBOTS};
 
+/// Robot `i`'s sample at an instant, the obstacle of the nearest sensing
+/// zone holding it, and its law's value there ([`FleetDriver::look`]).
+type Look = (Sample, Option<ObstacleId>, LawValue);
+
 /// One robot of the fleet and its books.
 struct Member {
     label: String,
@@ -52,8 +56,6 @@ struct Member {
     /// Where it stopped, once it has its outcome.
     parked: Option<Vec2>,
     books: Books,
-    /// Whether it was in the workspace at the last accepted step.
-    in_workspace: bool,
     /// The length of its own shortest path, or why there is none.
     shortest_path: Result<f64, String>,
 }
@@ -121,7 +123,6 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
                     outcome: None,
                     parked: None,
                     books: Books::new(audit, stall),
-                    in_workspace: scenario.workspace.contains(start),
                     shortest_path: super::planned_shortest_path(limits, || {
                         super::robot_shortest_path(scenario, &robot.robot, e)
                     }),
@@ -217,22 +218,23 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
                     else {
                         return self.not_finite(*t, y);
                     };
-                    let at = (*t + free, self.held(contact));
-                    self.emit_samples_due(integrator, (*t, free), at.0, at);
-                    if !self.collide_at(at, Some(obstacle), y) {
+                    let stretch = (free, contact);
+                    let Some(end) = self.stop_in_step(integrator, (*t, y), stretch, Some(obstacle))
+                    else {
                         return self.not_finite(*t, y);
-                    }
+                    };
                     if self.moving().next().is_none() {
-                        // The last robot moving collided: the run ends
-                        // at the located contact, as the single robot's.
-                        (*t, *y) = at;
+                        // The last robot moving stopped: the run ends at
+                        // its located contact or arrival, as the single
+                        // robot's.
+                        *t = end;
                         return;
                     }
                     eval = self.sys.evaluate(*t, y);
                 }
                 Advance::Collided { .. } => {
-                    let here = *y;
-                    if !self.collide_at((*t, here), None, y) {
+                    let stretch = (0.0, *y);
+                    if self.stop_in_step(integrator, (*t, y), stretch, None).is_none() {
                         return self.not_finite(*t, y);
                     }
                     eval = self.sys.evaluate(*t, y);
@@ -271,45 +273,74 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
         (t, from): (f64, &FleetState),
         (next_t, to): (f64, &FleetState),
     ) -> ((f64, FleetState), bool) {
+        let h = next_t - t;
+        self.gather_events(integrator, (t, from), (h, to), self.moving());
+        let last_stop = self.emit_pending(integrator, (t, h), to);
+        let to = self.held(*to);
+        let end = match last_stop {
+            Some(stop) if self.moving().next().is_none() => stop,
+            _ => next_t,
+        };
+        self.emit_samples_due(integrator, (t, h), end, (end, to));
+        for i in 0..self.members.len() {
+            let moved = (to.position(i) - from.position(i)).norm();
+            self.members[i].books.path_length += moved;
+        }
+        ((end, to), last_stop.is_some())
+    }
+
+    /// Fills `pending` with the events of `robots` in the stretch of the
+    /// current step from `(t, from)` to `to`, `h` later, in time order; a
+    /// robot's end at its located convergence, like the single robot's: its
+    /// events later in the step never happen.
+    fn gather_events<I: Integrator<FleetSystem>>(
+        &mut self,
+        integrator: &I,
+        (t, from): (f64, &FleetState),
+        (h, to): (f64, &FleetState),
+        robots: impl Iterator<Item = usize>,
+    ) {
         self.pending.clear();
-        for i in self.moving() {
-            self.find_events(integrator, (t, from), (next_t, to), i);
+        for i in robots {
+            self.find_events(integrator, (t, from), (t + h, to), i);
         }
         self.pending.sort_by(|a, b| a.0.total_cmp(&b.0));
-        // A robot stops at its located convergence, like the single robot:
-        // its events later in the step never happen.
         let mut converged = [false; MAX_ROBOTS];
         self.pending.retain(|&(_, i, kind)| {
             let before = !converged[i];
             converged[i] |= kind == EventKind::Converged;
             before
         });
+    }
+
+    /// Emits `pending`, the events of the stretch of the current step from
+    /// `t` to `to`, `h` later, with the samples due before each; a robot
+    /// that converges gets its outcome there, its books recording the
+    /// point (the single robot's last accepted point), and is parked. The
+    /// last convergence's time, if any.
+    fn emit_pending<I: Integrator<FleetSystem>>(
+        &mut self,
+        integrator: &I,
+        (t, h): (f64, f64),
+        to: &FleetState,
+    ) -> Option<f64> {
         let pending = std::mem::take(&mut self.pending);
-        let (mut stopped, mut last_stop) = (false, t);
+        let mut last_stop = None;
         for &(tau, i, kind) in &pending {
             let at = integrator
                 .state_within(&self.sys, tau, &mut self.stats)
                 .unwrap_or(*to);
             let at = self.held(at);
-            self.emit_samples_due(integrator, (t, next_t - t), t + tau, (t + tau, at));
+            self.emit_samples_due(integrator, (t, h), t + tau, (t + tau, at));
             self.emit_event(i, kind, t + tau, &at);
             if kind == EventKind::Converged {
+                self.note_books(i, t + tau, &at);
                 self.finish_robot(i, Outcome::Converged { t: t + tau }, at.position(i));
-                (stopped, last_stop) = (true, t + tau);
+                last_stop = Some(t + tau);
             }
         }
         self.pending = pending;
-        let to = self.held(*to);
-        let end = match stopped && self.moving().next().is_none() {
-            true => last_stop,
-            false => next_t,
-        };
-        self.emit_samples_due(integrator, (t, next_t - t), end, (end, to));
-        for i in 0..self.members.len() {
-            let moved = (to.position(i) - from.position(i)).norm();
-            self.members[i].books.path_length += moved;
-        }
-        ((end, to), stopped)
+        last_stop
     }
 
     /// `y` with every stopped robot where it stopped.
@@ -387,10 +418,9 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
         let distances = (self.distance(from, i), self.distance(to, i));
         let workspace = &self.scenario.workspace;
         let ends_in = (
-            self.members[i].in_workspace,
+            workspace.contains(from.position(i)),
             workspace.contains(to.position(i)),
         );
-        self.members[i].in_workspace = ends_in.1;
         let mut nearby = std::mem::take(&mut self.nearby);
         nearby.clear();
         self.sys
@@ -438,54 +468,93 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
         (lo, obstacle)
     }
 
-    /// The robot nearest to contact at `contact` (time `t`) collides, and
-    /// the robot it hit too; both are stopped there, and `y` (the step's
-    /// start) is updated with their positions. The world disk, when `met`
-    /// just after, is no sensing zone: the robot nearest its edge left it.
-    /// False when no robot is near anything (a blocked step nobody
-    /// explains).
-    fn collide_at(
+    /// The current step from `(t, y)` is cut short at `contact`, its last
+    /// free state `free` into it, `met` the obstacle met just after (`None`:
+    /// the step never started). The robot nearest to contact there and the
+    /// robot it hit each get their events up to the contact and collide,
+    /// their books recording the contact as the single robot's last step
+    /// ends at its last free point — unless one of them converged first:
+    /// then only those converge, and the others take the step again. The
+    /// stopped robots' positions are written into `y`; the time of the last
+    /// stop, or `None` when no robot is near anything (a blocked step
+    /// nobody explains).
+    fn stop_in_step<I: Integrator<FleetSystem>>(
         &mut self,
+        integrator: &I,
+        (t, y): (f64, &mut FleetState),
+        (free, contact): (f64, FleetState),
+        met: Option<ObstacleId>,
+    ) -> Option<f64> {
+        let at = (t + free, self.held(contact));
+        let hit = self.in_contact(at, met)?;
+        let robots = hit.iter().map(|&(robot, _)| robot);
+        self.gather_events(integrator, (t, y), (free, &at.1), robots);
+        let converging = |robot| {
+            self.pending
+                .iter()
+                .any(|&(_, i, kind)| i == robot && kind == EventKind::Converged)
+        };
+        let converged: Vec<usize> = hit.iter().map(|h| h.0).filter(|&i| converging(i)).collect();
+        if !converged.is_empty() {
+            self.pending.retain(|(_, i, _)| converged.contains(i));
+        }
+        let last_convergence = self.emit_pending(integrator, (t, free), &at.1);
+        self.emit_samples_due(integrator, (t, free), at.0, at);
+        if converged.is_empty() {
+            for &(robot, obstacle) in &hit {
+                self.note_books(robot, at.0, &at.1);
+                self.collide(robot, obstacle, at);
+            }
+        }
+        for &(robot, _) in &hit {
+            if let Some(parked) = self.members[robot].parked {
+                // The stretch from the step's start to where it stopped,
+                // as the single robot's last step ends there.
+                self.members[robot].books.path_length += (parked - y.position(robot)).norm();
+                *y = y.with_position(robot, parked);
+            }
+        }
+        Some(last_convergence.unwrap_or(at.0))
+    }
+
+    /// The robot nearest to contact at `contact` (time `t`), with what it
+    /// met, and the robot it hit if that one still moves. The world disk,
+    /// when `met` just after, is no sensing zone: the robot nearest its
+    /// edge left it. `None` when no robot is near anything.
+    fn in_contact(
+        &self,
         (t, contact): (f64, FleetState),
         met: Option<ObstacleId>,
-        y: &mut FleetState,
-    ) -> bool {
+    ) -> Option<Vec<(usize, ObstacleId)>> {
         let left_the_disk = match met {
             Some(ObstacleId::WorkspaceDisk) => self.sys.nearest_to_world_edge(&contact),
             _ => None,
         };
         let culprit = left_the_disk.map(|i| (i, ObstacleId::WorkspaceDisk));
-        let Some((i, obstacle)) = culprit.or_else(|| self.sys.closest_contact(t, &contact)) else {
-            return false;
-        };
+        let (i, obstacle) = culprit.or_else(|| self.sys.closest_contact(t, &contact))?;
         let mut hit = vec![(i, obstacle)];
         if let ObstacleId::Robot(j) = obstacle {
             if self.members[j].outcome.is_none() {
                 hit.push((j, ObstacleId::Robot(i)));
             }
         }
-        for (robot, obstacle) in hit {
-            // A fleet's robots are point masses: their position touched.
-            let kind = EventKind::Collision {
-                obstacle,
-                part: Part::Tip,
-            };
-            self.emit_event(robot, kind, t, &contact);
-            let position = contact.position(robot);
-            // The stretch from the step's start to the contact, as the
-            // single robot's last step ends there.
-            self.members[robot].books.path_length += (position - y.position(robot)).norm();
-            *y = y.with_position(robot, position);
-            let obstacle = self.names.get(obstacle);
-            let outcome = Outcome::Collision {
-                obstacle,
-                t,
-                position,
-                part: Part::Tip,
-            };
-            self.finish_robot(robot, outcome, position);
-        }
-        true
+        Some(hit)
+    }
+
+    /// `robot` collides with `obstacle` at `(t, contact)` and stops there.
+    fn collide(&mut self, robot: usize, obstacle: ObstacleId, (t, contact): (f64, FleetState)) {
+        // A fleet's robots are point masses: their position touched.
+        let part = Part::Tip;
+        self.emit_event(robot, EventKind::Collision { obstacle, part }, t, &contact);
+        let position = contact.position(robot);
+        let obstacle = self.names.get(obstacle);
+        let outcome = Outcome::Collision {
+            obstacle,
+            t,
+            position,
+            part,
+        };
+        self.finish_robot(robot, outcome, position);
     }
 
     /// Robot `i` has its outcome and stops at `position`.
@@ -542,20 +611,12 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
             if !moving && !steps {
                 continue;
             }
-            let (sample, nearest, law) = self.look(i, t, y);
+            let look = self.look(i, t, y);
             if moving {
-                let (position, distance) = (sample.position, self.distance(y, i));
-                let e = self.sys.target_of(i);
-                let value = || law.potential(position, e);
-                self.members[i].books.record(
-                    (t, position, distance),
-                    (value, sample.lyapunov_rate),
-                    nearest,
-                    sample.min_r,
-                );
+                self.write_books(i, t, y, &look);
             }
             if steps {
-                self.observer.step(&sample);
+                self.observer.step(&look.0);
             }
         }
         if steps {
@@ -563,9 +624,29 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
         }
     }
 
+    /// Robot `i`'s audit and clearance at `(t, y)`, where it stops.
+    fn note_books(&mut self, i: usize, t: f64, y: &FleetState) {
+        let look = self.look(i, t, y);
+        self.write_books(i, t, y, &look);
+    }
+
+    /// Robot `i`'s audit and clearance at `(t, y)`, where it looks as `look`.
+    fn write_books(&mut self, i: usize, t: f64, y: &FleetState, look: &Look) {
+        let (sample, nearest, law) = look;
+        let (position, distance) = (sample.position, self.distance(y, i));
+        let e = self.sys.target_of(i);
+        let value = || law.potential(position, e);
+        self.members[i].books.record(
+            (t, position, distance),
+            (value, sample.lyapunov_rate),
+            *nearest,
+            sample.min_r,
+        );
+    }
+
     /// Robot `i`'s sample at `(t, y)`, the obstacle of the nearest sensing
     /// zone holding it, and its law's value there.
-    fn look(&self, i: usize, t: f64, y: &FleetState) -> (Sample, Option<ObstacleId>, LawValue) {
+    fn look(&self, i: usize, t: f64, y: &FleetState) -> Look {
         let view = self.sys.robot_view(t, y, i);
         let (position, e) = (y.position(i), self.sys.target_of(i));
         let steering = self.sys.steering_of(t, y, i, &view);
