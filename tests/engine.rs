@@ -157,6 +157,9 @@ mod fleet;
 #[path = "engine/fleet_laws.rs"]
 mod fleet_laws;
 
+#[path = "engine/fleet_stops.rs"]
+mod fleet_stops;
+
 #[path = "engine/fleet_samples.rs"]
 mod fleet_samples;
 

@@ -633,6 +633,19 @@ impl FleetSystem {
             .map(|(_, i, id)| (i, id))
     }
 
+    /// The moving robot nearest to `obstacle` at `y` and time `t` (the
+    /// smallest `R`), other than the obstacle itself: which robot met it,
+    /// when a collision located just past `y` finds no robot in a sensing
+    /// zone (a stage of a long step went in, not the state).
+    pub fn nearest_to(&self, t: f64, y: &FleetState, obstacle: ObstacleId) -> Option<usize> {
+        (0..self.len())
+            .filter(|&i| !self.stopped[i] && obstacle != ObstacleId::Robot(i))
+            .map(|i| (self.probe_for(t, y, i, obstacle).body, i))
+            .filter(|(r, _)| r.is_finite())
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(_, i)| i)
+    }
+
     /// `D − 1`, `f` and `R` of `obstacle` as robot `i` sees it at `y` and
     /// time `t`.
     pub fn probe_for(&self, t: f64, y: &FleetState, i: usize, obstacle: ObstacleId) -> Probe {

@@ -219,7 +219,7 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
                         return self.not_finite(*t, y);
                     };
                     let stretch = (free, contact);
-                    let Some(end) = self.stop_in_step(integrator, (*t, y), stretch, Some(obstacle))
+                    let Some(end) = self.stop_in_step(integrator, (*t, y), stretch, obstacle)
                     else {
                         return self.not_finite(*t, y);
                     };
@@ -232,9 +232,9 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
                     }
                     eval = self.sys.evaluate(*t, y);
                 }
-                Advance::Collided { .. } => {
+                Advance::Collided { obstacle } => {
                     let stretch = (0.0, *y);
-                    if self.stop_in_step(integrator, (*t, y), stretch, None).is_none() {
+                    if self.stop_in_step(integrator, (*t, y), stretch, obstacle).is_none() {
                         return self.not_finite(*t, y);
                     }
                     eval = self.sys.evaluate(*t, y);
@@ -469,8 +469,7 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
     }
 
     /// The current step from `(t, y)` is cut short at `contact`, its last
-    /// free state `free` into it, `met` the obstacle met just after (`None`:
-    /// the step never started). The robot nearest to contact there and the
+    /// free state `free` into it, `met` the obstacle met just after. The robot nearest to contact there and the
     /// robot it hit each get their events up to the contact and collide,
     /// their books recording the contact as the single robot's last step
     /// ends at its last free point — unless one of them converged first:
@@ -483,7 +482,7 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
         integrator: &I,
         (t, y): (f64, &mut FleetState),
         (free, contact): (f64, FleetState),
-        met: Option<ObstacleId>,
+        met: ObstacleId,
     ) -> Option<f64> {
         let at = (t + free, self.held(contact));
         let hit = self.in_contact(at, met)?;
@@ -520,18 +519,22 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
     /// The robot nearest to contact at `contact` (time `t`), with what it
     /// met, and the robot it hit if that one still moves. The world disk,
     /// when `met` just after, is no sensing zone: the robot nearest its
-    /// edge left it. `None` when no robot is near anything.
+    /// edge left it; when no robot is in a sensing zone, the robot nearest
+    /// to `met` met it. `None` when nothing explains the contact.
     fn in_contact(
         &self,
         (t, contact): (f64, FleetState),
-        met: Option<ObstacleId>,
+        met: ObstacleId,
     ) -> Option<Vec<(usize, ObstacleId)>> {
         let left_the_disk = match met {
-            Some(ObstacleId::WorkspaceDisk) => self.sys.nearest_to_world_edge(&contact),
+            ObstacleId::WorkspaceDisk => self.sys.nearest_to_world_edge(&contact),
             _ => None,
         };
         let culprit = left_the_disk.map(|i| (i, ObstacleId::WorkspaceDisk));
-        let (i, obstacle) = culprit.or_else(|| self.sys.closest_contact(t, &contact))?;
+        let met_by = || Some((self.sys.nearest_to(t, &contact, met)?, met));
+        let (i, obstacle) = culprit
+            .or_else(|| self.sys.closest_contact(t, &contact))
+            .or_else(met_by)?;
         let mut hit = vec![(i, obstacle)];
         if let ObstacleId::Robot(j) = obstacle {
             if self.members[j].outcome.is_none() {

@@ -22,7 +22,8 @@ pub struct Summary {
     /// up: `outcome` is `converged` (at the last arrival) when every robot
     /// converged, else the first robot's that did not; `time_to_target` is
     /// the last arrival; `path_length` the robots' total; `final_distance`
-    /// the largest; `clearance` the closest any robot came; `audit` all
+    /// the largest; `clearance` the smallest `R` any robot saw (the single
+    /// robot's definition over all robots); `audit` all
     /// robots' rises; `final_position` robot 0's; `left_workspace` the
     /// first robot's exit; the shortest path is per robot only.
     pub result: RobotResult,
