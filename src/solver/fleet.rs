@@ -234,7 +234,10 @@ impl<'a, O: Observer> FleetDriver<'a, O> {
                 }
                 Advance::Collided { obstacle } => {
                     let stretch = (0.0, *y);
-                    if self.stop_in_step(integrator, (*t, y), stretch, obstacle).is_none() {
+                    if self
+                        .stop_in_step(integrator, (*t, y), stretch, obstacle)
+                        .is_none()
+                    {
                         return self.not_finite(*t, y);
                     }
                     eval = self.sys.evaluate(*t, y);

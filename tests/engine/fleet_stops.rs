@@ -85,9 +85,15 @@ fn a_fleet_robot_entering_a_zone_and_colliding_in_one_step_reports_both_in_order
     assert_eq!(clearance.t, robot_a.outcome.t());
     assert_eq!(clearance.obstacle.name, "post");
     assert!(clearance.min_r >= 0.0, "{clearance:?}");
-    assert!((clearance.min_r - expected.min_r).abs() < 1e-12, "{clearance:?} vs {expected:?}");
+    assert!(
+        (clearance.min_r - expected.min_r).abs() < 1e-12,
+        "{clearance:?} vs {expected:?}"
+    );
     let (gap, expected_gap) = (clearance.gap.expect("a gap"), expected.gap.expect("a gap"));
-    assert!((gap - expected_gap).abs() < 1e-12, "{gap} vs {expected_gap}");
+    assert!(
+        (gap - expected_gap).abs() < 1e-12,
+        "{gap} vs {expected_gap}"
+    );
     assert!((robot_a.path_length - single.result.path_length).abs() < 1e-12);
     assert_eq!(robot_a.audit.max_rate, single.result.audit.max_rate);
     // "b" never entered a zone: the fleet's clearance is "a"'s.
@@ -129,12 +135,17 @@ fn two_robots_entering_each_others_zones_and_colliding_in_one_step_report_both_i
         let Outcome::Collision { position, .. } = result.outcome else {
             panic!("robot {i}: {}", result.outcome);
         };
-        let Outcome::Collision { position: theirs, .. } = summary.robots[other].result.outcome
+        let Outcome::Collision {
+            position: theirs, ..
+        } = summary.robots[other].result.outcome
         else {
             panic!("robot {other}");
         };
         let gap = clearance.gap.expect("a gap");
-        assert!(((position - theirs).norm() - 0.6 - gap).abs() < 1e-12, "robot {i}: {gap}");
+        assert!(
+            ((position - theirs).norm() - 0.6 - gap).abs() < 1e-12,
+            "robot {i}: {gap}"
+        );
         assert!(clearance.min_r >= 0.0 && gap >= 0.0);
     }
 }
@@ -154,12 +165,19 @@ fn a_fleet_robot_converging_before_its_contact_in_a_step_converges() {
     let (a, rest) = PAST_THE_TARGET;
     let (fleet, fleet_events) = run(&alone_or_beside_b(true, a, rest));
     let (single, single_events) = run(&alone_or_beside_b(false, a, rest));
-    assert!(single.result.outcome.is_converged(), "{}", single.result.outcome);
+    assert!(
+        single.result.outcome.is_converged(),
+        "{}",
+        single.result.outcome
+    );
     let robot_a = &fleet.robots[0].result;
     assert_eq!(robot_a.outcome, single.result.outcome);
     assert!(robot_a.outcome.t() < 3.2);
     let a_events = events_of(&fleet_events, Some(0));
-    assert_eq!(timeline(&a_events), timeline(&events_of(&single_events, None)));
+    assert_eq!(
+        timeline(&a_events),
+        timeline(&events_of(&single_events, None))
+    );
     assert_eq!(a_events.last().map(|e| e.kind), Some(EventKind::Converged));
     assert_eq!(robot_a.final_position, single.result.final_position);
     // Its books end at its convergence, as the single robot's.
@@ -184,9 +202,18 @@ fn a_fleets_clearance_is_the_smallest_r_any_robot_saw_with_the_gap_there() {
         }"#,
     );
     let summary = simulate(&scenario, &mut ());
-    let clearance = |i: usize| summary.robots[i].result.clearance.clone().expect("a clearance");
+    let clearance = |i: usize| {
+        summary.robots[i]
+            .result
+            .clearance
+            .clone()
+            .expect("a clearance")
+    };
     let (a, b) = (clearance(0), clearance(1));
-    assert_eq!((a.obstacle.name.as_str(), b.obstacle.name.as_str()), ("large", "small"));
+    assert_eq!(
+        (a.obstacle.name.as_str(), b.obstacle.name.as_str()),
+        ("large", "small")
+    );
     // The single robot's definition over both robots: the smallest R, and
     // the gap where it was seen — here not the smallest gap.
     assert!(a.min_r < b.min_r, "{a:?} {b:?}");
