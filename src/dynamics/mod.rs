@@ -42,6 +42,7 @@ pub trait State:
     /// ask at every step, and the classification per component costs
     /// several times more.
     #[inline(always)]
+    #[allow(clippy::eq_op)] // `c − c` is the test, not a slip.
     fn is_finite(&self) -> bool {
         self.components().iter().map(|c| c - c).sum::<f64>() == 0.0
     }
