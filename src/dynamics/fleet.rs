@@ -822,14 +822,8 @@ impl System for FleetSystem {
 
     fn evaluate(&self, t: f64, y: &FleetState) -> Evaluation<FleetState> {
         let mut rate = FleetState::zeros(self.len());
-        let mut evaluation = Evaluation {
-            rate,
-            law: LawValue::Paper { sum: 0.0 },
-            inside: None,
-            min_r: f64::INFINITY,
-            nearest: None,
-            zones: ZoneKey::default(),
-        };
+        // From no robot near anything, each robot's view folded in below.
+        let mut evaluation = Evaluation::paper_outside_zones(rate);
         // Once per step, at its end, as for the single robot: a geometry a
         // motion leaves undefined there ends the run at the step that
         // reached it (the paper's sum turns NaN by itself).
