@@ -941,6 +941,19 @@ pub(super) fn obstacle_over_arm_base(obstacle: Span, robot: Span, name: &str) ->
     .help("the arm's body runs from the origin to its end-effector, so it would start inside this obstacle: move the obstacle off the origin")
 }
 
+pub(super) fn arm_body_across_obstacle(start: Span, obstacle: Span, name: &str) -> Diagnostic {
+    Diagnostic::error(
+        "navsim::arm_body_across_obstacle",
+        format!("the RP arm's body starts across obstacle {name}"),
+    )
+    .label(start, "the end-effector starts here")
+    .label(
+        obstacle,
+        "the body, from the base at the origin to the start, crosses this obstacle",
+    )
+    .help("move the start so that the segment from the origin to it clears the obstacle, or move the obstacle off that segment")
+}
+
 pub(super) fn too_many_obstacles(span: Span, limit: usize) -> Diagnostic {
     Diagnostic::error(
         "navsim::too_many_obstacles",

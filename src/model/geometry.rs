@@ -56,6 +56,23 @@ impl Ellipse {
         self.level(p) <= 1.0
     }
 
+    /// Whether the segment `a`–`b` meets the closed ellipse: the level
+    /// along it is a quadratic in the segment's parameter, minimised in
+    /// closed form (as the arm's body test, `EllipseShape::touches_segment`).
+    pub fn meets_segment(&self, a: Vec2, b: Vec2) -> bool {
+        let (sin, cos) = self.angle.sin_cos();
+        let (ax, ay) = (self.semi_axes.x, self.semi_axes.y);
+        let scaled =
+            |d: Vec2| Vec2::new((cos * d.x + sin * d.y) / ax, (-sin * d.x + cos * d.y) / ay);
+        let (d, v) = (scaled(a - self.center), scaled(b - a));
+        let along = v.norm_squared();
+        let s = match along > 0.0 {
+            true => (-d.dot(&v) / along).clamp(0.0, 1.0),
+            false => 0.0,
+        };
+        (d + v * s).norm_squared() <= 1.0
+    }
+
     /// Half-widths of the axis-aligned bounding box.
     pub fn half_extent(&self) -> Vec2 {
         let (sin, cos) = self.angle.sin_cos();

@@ -9,7 +9,7 @@
 use super::diagnostics::{self as diag, Diagnostic};
 use super::geometry::{self, Ellipse};
 use super::lower::{LawOrigin, Lowered};
-use super::{Law, Robot, Scenario, SolverSettings, Span, Vec2, Workspace};
+use super::{Law, Robot, Scenario, SolverSettings, Span, Vec2, Wall, Workspace};
 
 mod fleet;
 mod walls;
@@ -119,12 +119,53 @@ fn placed_robots(scenario: &Lowered) -> Vec<Placed> {
 
 /// An obstacle or wall (where it is at `t = 0`) over an RP arm's base, the
 /// origin: the arm's body, from the base to the end-effector, would start
-/// through it.
+/// through it. One that the body crosses between the base and the start,
+/// holding neither (the start inside one is `start_inside_obstacle`): the
+/// run would be a collision at `t = 0`.
 fn check_arm_base(scenario: &Lowered, error: &mut dyn FnMut(Diagnostic)) {
-    let base = Vec2::zeros();
+    let (base, start) = (Vec2::zeros(), scenario.robot.start());
+    let over_base = obstacles_where(
+        scenario,
+        |ellipse| ellipse.contains(base),
+        |wall| wall.distance_to_curve(base) <= wall.width,
+    );
+    for (header, name) in over_base {
+        error(diag::obstacle_over_arm_base(
+            header,
+            scenario.robot_header,
+            &name,
+        ));
+    }
+    let across_body = obstacles_where(
+        scenario,
+        |ellipse| {
+            let ends_inside = ellipse.contains(base) || ellipse.contains(start);
+            !ends_inside && ellipse.meets_segment(base, start)
+        },
+        |wall| {
+            let ends_inside = [base, start]
+                .iter()
+                .any(|&end| wall.distance_to_curve(end) <= wall.width);
+            !ends_inside
+                && wall.curve.squared_distance_to_segment(base, start) <= wall.width.powi(2)
+        },
+    );
+    for (header, name) in across_body {
+        let start_span = scenario.robot_spans.start;
+        error(diag::arm_body_across_obstacle(start_span, header, &name));
+    }
+}
+
+/// The header span and name of every obstacle whose ellipse (at `t = 0`)
+/// `ellipse` accepts, then of every wall `wall` accepts.
+fn obstacles_where(
+    scenario: &Lowered,
+    ellipse: impl Fn(&Ellipse) -> bool,
+    wall: impl Fn(&Wall) -> bool,
+) -> Vec<(Span, String)> {
     let ellipses = scenario.obstacles.iter().enumerate();
-    let over_base = ellipses
-        .filter(|(_, obstacle)| obstacle.ellipse().contains(base))
+    let ellipses = ellipses
+        .filter(|(_, obstacle)| ellipse(&obstacle.ellipse()))
         .map(|(index, obstacle)| {
             (
                 scenario.obstacle_headers[index],
@@ -132,16 +173,10 @@ fn check_arm_base(scenario: &Lowered, error: &mut dyn FnMut(Diagnostic)) {
             )
         });
     let walls = scenario.walls.iter().enumerate();
-    let walls_over_base = walls
-        .filter(|(_, wall)| wall.distance_to_curve(base) <= wall.width)
-        .map(|(index, wall)| (scenario.wall_headers[index], wall.display_name(index)));
-    for (header, name) in over_base.chain(walls_over_base) {
-        error(diag::obstacle_over_arm_base(
-            header,
-            scenario.robot_header,
-            &name,
-        ));
-    }
+    let walls = walls
+        .filter(|(_, w)| wall(w))
+        .map(|(index, w)| (scenario.wall_headers[index], w.display_name(index)));
+    ellipses.chain(walls).collect()
 }
 
 /// A robot starting at its target, or its start or target inside an
