@@ -429,6 +429,7 @@ impl Layout {
                 RobotKind::PointMass => None,
                 RobotKind::RpArm => Some(arm_link(side) + settings.d_max),
             },
+            arm_body: None,
             grid: DiskGrid::new(
                 min,
                 max,
@@ -441,6 +442,12 @@ impl Layout {
             _ => FLEET_ROBOT_RADIUS,
         };
         let (start, target) = sampler.start_and_target(fleet_radius)?;
+        if settings.robot == RobotKind::RpArm {
+            sampler.arm_body = Some(Curve::Segment {
+                from: Vec2::zeros(),
+                to: start,
+            });
+        }
         let mut fleet = Vec::new();
         if settings.robots > 1 {
             fleet.push((start, target));
@@ -572,6 +579,10 @@ struct Sampler<'a> {
     min: Vec2,
     max: Vec2,
     base_keep_out: Option<f64>,
+    /// The arm's body at its start, from the base to the end-effector: the
+    /// obstacles keep a gap clear of it (one across it does not compile,
+    /// `navsim::arm_body_across_obstacle`). `None` for a point mass.
+    arm_body: Option<Curve>,
     grid: DiskGrid,
 }
 
@@ -735,7 +746,11 @@ impl Sampler<'_> {
                 center.norm_squared() >= reach * reach
             }
         };
-        inside_workspace && clear
+        let off_body = self.arm_body.as_ref().is_none_or(|body| {
+            let reach = radius + self.settings.gap;
+            (center - body.nearest(center)).norm_squared() >= reach * reach
+        });
+        inside_workspace && clear && off_body
     }
 
     fn retry<T>(

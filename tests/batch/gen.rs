@@ -419,7 +419,9 @@ fn assert_compiles_cleanly_to_its_model(generated: &Generated) {
 /// of `rand`'s distributions: each section of the golden file is one
 /// command's output, file by file, and must come out byte for byte again.
 /// (Since gen writes through the formatter, the files are those texts as
-/// `navsim fmt` lays them out: the same tokens, columns aligned.)
+/// `navsim fmt` lays them out: the same tokens, columns aligned. Since gen
+/// keeps obstacles off an arm's body at its start, the one rp_arm file that
+/// had an obstacle's sensing zone over the body draws another obstacle.)
 #[test]
 fn gen_writes_the_golden_files_again() {
     let golden_path = crate::support::crate_dir().join("tests/fixtures/gen/golden.txt");
