@@ -385,9 +385,19 @@ fn json_of(summary: &Summary, layout: Layout) -> serde_json::Result<String> {
     }
 }
 
+/// A trajectory this long (about 150 MB of CSV) gets a note on stderr while
+/// the run goes on.
+const ROWS_WORTH_A_NOTE: u64 = 1_000_000;
+
 fn simulate_to_csv(scenario: &Scenario, out: impl Write, args: &RunArgs) -> io::Result<Summary> {
     let names = ObstacleNames::new(scenario);
-    let mut csv = TrajectoryCsv::new(out, names, args.every.unwrap_or(1), args.sampling());
+    let mut csv = TrajectoryCsv::new(out, names, args.every.unwrap_or(1), args.sampling())
+        .tell_at_rows(ROWS_WORTH_A_NOTE, |rows| {
+            eprintln!(
+                "navsim run: the trajectory has reached {rows} rows and the run goes on; \
+                 --every N writes every N-th step, --every-t DT one row per DT of time"
+            )
+        });
     let summary = simulate(scenario, &mut csv);
     csv.close()?;
     Ok(summary)

@@ -39,7 +39,13 @@ pub struct TrajectoryCsv<'a, W: Write> {
     /// same time join it and the final state is always written.
     pending: Vec<Option<Row>>,
     error: Option<csv::Error>,
+    /// Data rows written so far.
+    rows: u64,
+    /// The row count at which to tell, and whom ([`Self::tell_at_rows`]).
+    notice: Option<(u64, Notice<'a>)>,
 }
+
+type Notice<'a> = Box<dyn FnMut(u64) + 'a>;
 
 /// One instant, with the events located at it.
 struct Row {
@@ -76,7 +82,18 @@ impl<'a, W: Write> TrajectoryCsv<'a, W> {
             labels: Vec::new(),
             pending: vec![None],
             error: None,
+            rows: 0,
+            notice: None,
         }
+    }
+
+    /// Calls `tell` once, when the file reaches `rows` data rows: a run of
+    /// tiny steps (a fleet jammed at dopri5's tight tolerances takes steps
+    /// of 1e-9) writes gigabytes, and the user should hear of it while it
+    /// runs, not when the disk is full.
+    pub fn tell_at_rows(mut self, rows: u64, tell: impl FnMut(u64) + 'a) -> Self {
+        self.notice = Some((rows, Box::new(tell)));
+        self
     }
 
     /// Flushes and reports the first write error, if any.
@@ -128,6 +145,12 @@ impl<'a, W: Write> TrajectoryCsv<'a, W> {
         cells.extend([Cell::Text(&event), Cell::Text(&obstacle), Cell::Text(&beta)]);
         let result = self.out.serialize(cells);
         self.keep(result);
+        self.rows += 1;
+        if let Some((at, tell)) = &mut self.notice {
+            if self.rows == *at {
+                tell(self.rows);
+            }
+        }
     }
 
     fn cells_of(&self, kind: &EventKind) -> EventCells {

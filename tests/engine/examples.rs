@@ -199,3 +199,24 @@ fn dopri5_and_rk4_agree_on_every_example() {
         }
     }
 }
+
+/// The trajectory writer tells once, when the file reaches the row count it
+/// was given, and goes on writing.
+#[test]
+fn the_trajectory_writer_tells_once_when_it_reaches_a_row_count() {
+    let (_, scenario) = examples().remove(0);
+    let mut told = Vec::new();
+    let mut buffer = Vec::new();
+    let names = ObstacleNames::new(&scenario);
+    let mut csv = TrajectoryCsv::new(&mut buffer, names, 1, Sampling::Steps)
+        .tell_at_rows(25, |rows| told.push(rows));
+    simulate(&scenario, &mut csv);
+    csv.close().expect("writes to memory");
+    let rows = String::from_utf8(buffer)
+        .expect("CSV is UTF-8")
+        .lines()
+        .count()
+        - 1;
+    assert!(rows > 25, "the run wrote {rows} rows");
+    assert_eq!(told, [25]);
+}
