@@ -88,6 +88,20 @@ proptest! {
         prop_assert!(rate <= 1e-12 * (p.x - p.e).norm_squared() * p.gain, "dL/dt = {rate}");
     }
 
+    /// Outside every zone the engine takes `k (e − x)`: the controllers (4)
+    /// with `S = 0`, bit for bit, and the goal direction at speed `v`.
+    #[test]
+    fn the_free_space_velocity_is_the_law_with_no_term(
+        x in point(), e in point(), gain in 0.1..5.0f64,
+    ) {
+        let free = law::velocity_outside_zones(x, e, gain);
+        let general = law::velocity(x, e, gain, 0.0);
+        prop_assert_eq!(free.x.to_bits(), general.x.to_bits());
+        prop_assert_eq!(free.y.to_bits(), general.y.to_bits());
+        let v = gain * (x - e).norm();
+        prop_assert!((free.norm() - v).abs() <= 1e-12 * v.max(1.0));
+    }
+
     #[test]
     fn analytic_lyapunov_rate_matches_a_finite_difference(p in free_point()) {
         let u = law::velocity(p.x, p.e, p.gain, p.sum);
